@@ -1,0 +1,102 @@
+// The lighting maths: pure functions, each the twin of the function of the same
+// name in src/lighting/maths.rs (same arguments, same order, same guards).
+// tests/lighting_parity.rs runs both over one table of inputs.
+
+// max(base, 0)^e with 0^0 = 1; pow of a non-positive base is never evaluated.
+fn safe_pow(base: f32, e: f32) -> f32 {
+    // Guards shininess 0 and spot exponent 0: 0^0 = 1.
+    if e == 0.0 {
+        return 1.0;
+    }
+    // Guards pow of a negative or zero base (exp2(e·log2(base)) is undefined there).
+    if base <= 0.0 {
+        return 0.0;
+    }
+    return pow(base, e);
+}
+
+// v / |v|, or fallback where |v|² is below MIN_VEC_LEN_SQ, NaN or infinite.
+fn normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
+    let len_sq = dot(v, v);
+    // Guards zero, tiny and NaN vectors (zero-length normals, light at the point).
+    if !(len_sq >= MIN_VEC_LEN_SQ) || !(len_sq <= F32_MAX) {
+        return fallback;
+    }
+    return v / sqrt(len_sq);
+}
+
+// r = 2(n·l)n − l
+fn reflect_about(n: vec3<f32>, l: vec3<f32>) -> vec3<f32> {
+    return n * (2.0 * dot(n, l)) - l;
+}
+
+// Phong lobe max(v·r, 0)^α.
+fn phong_lobe(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, shininess: f32) -> f32 {
+    return safe_pow(dot(v, reflect_about(n, l)), shininess);
+}
+
+// Blinn-Phong lobe max(n·h, 0)^α, h = (l + v)/|l + v|.
+fn blinn_lobe(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, shininess: f32) -> f32 {
+    // Guards l = −v: h falls back to n.
+    let h = normalize_or(l + v, n);
+    return safe_pow(dot(n, h), shininess);
+}
+
+// R_d max(n·l, 0) + [n·l > 0] R_s lobe(n, l, v, α)
+fn reflectance(material: Material, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, blinn: bool) -> vec3<f32> {
+    let n_dot_l = dot(n, l);
+    // Guards light behind the surface: no diffuse and no specular.
+    if !(n_dot_l > 0.0) {
+        return vec3<f32>(0.0);
+    }
+    var lobe: f32;
+    if blinn {
+        lobe = blinn_lobe(n, l, v, material.shininess);
+    } else {
+        lobe = phong_lobe(n, l, v, material.shininess);
+    }
+    return material.diffuse * n_dot_l + material.specular * lobe;
+}
+
+// 1 / max(d², MIN_DIST_SQ)
+fn inverse_square(dist_sq: f32) -> f32 {
+    // Guards a light at the shaded point: d² → 0 would give +inf.
+    return 1.0 / max(dist_sq, MIN_DIST_SQ);
+}
+
+// cos^e φ where cos φ ≥ cos_cutoff (the cone is closed), else 0.
+fn spot_cone(cos_phi: f32, cos_cutoff: f32, exponent: f32) -> f32 {
+    if cos_phi < cos_cutoff {
+        return 0.0;
+    }
+    return safe_pow(cos_phi, exponent);
+}
+
+// l(x) = L / d²
+fn point_incident(light: PointLight, x: vec3<f32>, n: vec3<f32>) -> Incident {
+    let to_light = light.position - x;
+    let dist_sq = dot(to_light, to_light);
+    // Guards a light at the shaded point: l falls back to n.
+    let l = normalize_or(to_light, n);
+    return Incident(l, light.radiance * inverse_square(dist_sq));
+}
+
+// l(x) = cos^e(φ) L / d² inside the cone, 0 outside.
+fn spot_incident(light: SpotLight, x: vec3<f32>) -> Incident {
+    let to_light = light.position - x;
+    let dist_sq = dot(to_light, to_light);
+    // Guards a light at the shaded point: l falls back to the axis.
+    let l = normalize_or(to_light, -light.axis);
+    let cone = spot_cone(-dot(l, light.axis), light.cos_cutoff, light.exponent);
+    return Incident(l, light.radiance * (cone * inverse_square(dist_sq)));
+}
+
+// l(x) = L, no falloff.
+fn directional_incident(light: DirectionalLight) -> Incident {
+    return Incident(light.to_light, light.radiance);
+}
+
+// One light's contribution: radiance ⊙ reflectance.
+fn accumulate(material: Material, incident: Incident, n: vec3<f32>, v: vec3<f32>, blinn: bool) -> vec3<f32> {
+    return incident.radiance * reflectance(material, n, incident.l, v, blinn);
+}

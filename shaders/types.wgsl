@@ -1,0 +1,62 @@
+// GPU-layout structs. Each has a Rust twin `<Name>Raw` in src/gpu/layout.rs;
+// tests/shader_layout.rs checks sizes and member offsets through naga.
+
+struct Camera {
+    view_proj: mat4x4<f32>,
+    eye: vec3<f32>,
+    _pad0: f32,
+    ambient: vec3<f32>,  // Σ L_a over ambient lights
+    _pad1: f32,
+}
+
+struct PointLight {
+    position: vec3<f32>,
+    _pad0: f32,
+    radiance: vec3<f32>,  // L = colour · intensity
+    _pad1: f32,
+}
+
+struct SpotLight {
+    position: vec3<f32>,
+    cos_cutoff: f32,
+    axis: vec3<f32>,      // unit, pointing away from the light
+    exponent: f32,
+    radiance: vec3<f32>,
+    _pad0: f32,
+}
+
+struct DirectionalLight {
+    to_light: vec3<f32>,  // unit, towards the light
+    _pad0: f32,
+    radiance: vec3<f32>,
+    _pad1: f32,
+}
+
+struct Lights {
+    points: array<PointLight, MAX_POINT_LIGHTS>,
+    spots: array<SpotLight, MAX_SPOT_LIGHTS>,
+    directionals: array<DirectionalLight, MAX_DIRECTIONAL_LIGHTS>,
+}
+
+struct Material {
+    ambient: vec3<f32>,
+    shininess: f32,
+    diffuse: vec3<f32>,
+    _pad0: f32,
+    specular: vec3<f32>,
+    _pad1: f32,
+    emissive: vec3<f32>,
+    _pad2: f32,
+}
+
+struct Object {
+    model: mat4x4<f32>,
+    normal_matrix: mat3x3<f32>,  // inverse transpose of model's upper 3×3
+    material: Material,
+}
+
+// Incident light at a point: unit direction towards the light and attenuated radiance.
+struct Incident {
+    l: vec3<f32>,
+    radiance: vec3<f32>,
+}

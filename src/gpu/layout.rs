@@ -1,0 +1,228 @@
+//! GPU-layout twins of the WGSL structs in `shaders/types.wgsl` (`…Raw` here).
+//!
+//! Each is `#[repr(C)]`, `Pod`, and lists its members with their byte offsets so
+//! `tests/shader_layout.rs` can compare them with naga's layout of the WGSL.
+
+use crate::lighting::constants::{MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS};
+use crate::lighting::f32 as lit;
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat3, Mat4, Vec3};
+
+/// A Rust struct that mirrors a WGSL struct.
+pub trait GpuLayout: Pod {
+    /// The WGSL struct's name.
+    const WGSL_NAME: &'static str;
+    /// `(member name, byte offset)` in declaration order.
+    fn members() -> Vec<(&'static str, usize)>;
+}
+
+/// Defines a `#[repr(C)]` Pod struct and its [`GpuLayout`] member list.
+macro_rules! gpu_struct {
+    ($(#[$meta:meta])* $name:ident => $wgsl:literal { $($(#[$fmeta:meta])* $field:ident : $ty:ty),* $(,)? }) => {
+        $(#[$meta])*
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, Pod, Zeroable)]
+        pub struct $name {
+            $($(#[$fmeta])* pub $field: $ty,)*
+        }
+        impl GpuLayout for $name {
+            const WGSL_NAME: &'static str = $wgsl;
+            fn members() -> Vec<(&'static str, usize)> {
+                vec![$((stringify!($field), core::mem::offset_of!($name, $field)),)*]
+            }
+        }
+    };
+}
+
+gpu_struct! {
+    /// Camera and summed ambient light.
+    CameraRaw => "Camera" {
+        /// World-to-clip matrix, column-major.
+        view_proj: [[f32; 4]; 4],
+        /// Eye position.
+        eye: [f32; 3],
+        /// Padding.
+        _pad0: f32,
+        /// `Σ L_a`.
+        ambient: [f32; 3],
+        /// Padding.
+        _pad1: f32,
+    }
+}
+
+gpu_struct! {
+    /// One point light.
+    PointLightRaw => "PointLight" {
+        /// Position.
+        position: [f32; 3],
+        /// Padding.
+        _pad0: f32,
+        /// `L`.
+        radiance: [f32; 3],
+        /// Padding.
+        _pad1: f32,
+    }
+}
+
+gpu_struct! {
+    /// One spot light.
+    SpotLightRaw => "SpotLight" {
+        /// Position.
+        position: [f32; 3],
+        /// `cos(cutoff)`.
+        cos_cutoff: f32,
+        /// Unit axis.
+        axis: [f32; 3],
+        /// Spot exponent.
+        exponent: f32,
+        /// `L`.
+        radiance: [f32; 3],
+        /// Padding.
+        _pad0: f32,
+    }
+}
+
+gpu_struct! {
+    /// One directional light.
+    DirectionalLightRaw => "DirectionalLight" {
+        /// Unit vector towards the light.
+        to_light: [f32; 3],
+        /// Padding.
+        _pad0: f32,
+        /// `L`.
+        radiance: [f32; 3],
+        /// Padding.
+        _pad1: f32,
+    }
+}
+
+gpu_struct! {
+    /// The uniform light arrays, sized by the `MAX_…_LIGHTS` constants.
+    LightsRaw => "Lights" {
+        /// Point lights.
+        points: [PointLightRaw; MAX_POINT_LIGHTS as usize],
+        /// Spot lights.
+        spots: [SpotLightRaw; MAX_SPOT_LIGHTS as usize],
+        /// Directional lights.
+        directionals: [DirectionalLightRaw; MAX_DIRECTIONAL_LIGHTS as usize],
+    }
+}
+
+gpu_struct! {
+    /// A Phong material.
+    MaterialRaw => "Material" {
+        /// `R_a`.
+        ambient: [f32; 3],
+        /// `α`.
+        shininess: f32,
+        /// `R_d`.
+        diffuse: [f32; 3],
+        /// Padding.
+        _pad0: f32,
+        /// `R_s`.
+        specular: [f32; 3],
+        /// Padding.
+        _pad1: f32,
+        /// Emission.
+        emissive: [f32; 3],
+        /// Padding.
+        _pad2: f32,
+    }
+}
+
+gpu_struct! {
+    /// Per-object transform and material.
+    ObjectRaw => "Object" {
+        /// Object-to-world matrix.
+        model: [[f32; 4]; 4],
+        /// Inverse transpose of the model's upper 3×3, columns padded to 16 bytes.
+        normal_matrix: [[f32; 4]; 3],
+        /// The object's material.
+        material: MaterialRaw,
+    }
+}
+
+/// One vertex as uploaded: position then normal (not a uniform; no WGSL struct).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct VertexRaw {
+    /// Object-space position.
+    pub position: [f32; 3],
+    /// Object-space normal.
+    pub normal: [f32; 3],
+}
+
+impl CameraRaw {
+    /// Packs the camera matrix, eye and summed ambient light.
+    pub fn new(view_proj: Mat4, eye: Vec3, ambient: Vec3) -> Self {
+        Self {
+            view_proj: view_proj.to_cols_array_2d(),
+            eye: eye.into(),
+            _pad0: 0.0,
+            ambient: ambient.into(),
+            _pad1: 0.0,
+        }
+    }
+}
+
+impl LightsRaw {
+    /// Packs a light set; lights past the capacity are dropped (validation refuses them first).
+    pub fn new(set: &lit::LightSet) -> Self {
+        let mut raw = Self::zeroed();
+        for (slot, p) in raw.points.iter_mut().zip(&set.points) {
+            *slot = PointLightRaw {
+                position: p.position.into(),
+                _pad0: 0.0,
+                radiance: p.radiance.into(),
+                _pad1: 0.0,
+            };
+        }
+        for (slot, s) in raw.spots.iter_mut().zip(&set.spots) {
+            *slot = SpotLightRaw {
+                position: s.position.into(),
+                cos_cutoff: s.cos_cutoff,
+                axis: s.axis.into(),
+                exponent: s.exponent,
+                radiance: s.radiance.into(),
+                _pad0: 0.0,
+            };
+        }
+        for (slot, d) in raw.directionals.iter_mut().zip(&set.directionals) {
+            *slot = DirectionalLightRaw {
+                to_light: d.to_light.into(),
+                _pad0: 0.0,
+                radiance: d.radiance.into(),
+                _pad1: 0.0,
+            };
+        }
+        raw
+    }
+}
+
+impl MaterialRaw {
+    /// Packs a material.
+    pub fn new(m: &lit::Material) -> Self {
+        Self {
+            ambient: m.ambient.into(),
+            shininess: m.shininess,
+            diffuse: m.diffuse.into(),
+            _pad0: 0.0,
+            specular: m.specular.into(),
+            _pad1: 0.0,
+            emissive: m.emissive.into(),
+            _pad2: 0.0,
+        }
+    }
+}
+
+impl ObjectRaw {
+    /// Packs a model matrix, its normal matrix and a material.
+    pub fn new(model: Mat4, normal_matrix: Mat3, material: &lit::Material) -> Self {
+        let c = normal_matrix.to_cols_array_2d();
+        Self {
+            model: model.to_cols_array_2d(),
+            normal_matrix: c.map(|col| [col[0], col[1], col[2], 0.0]),
+            material: MaterialRaw::new(material),
+        }
+    }
+}

@@ -1,0 +1,13 @@
+//! Everything that touches wgpu: device set-up, GPU-layout structs, shader
+//! assembly, pipelines specialised per feature set, rendering and readback.
+
+mod context;
+mod features;
+pub mod layout;
+mod readback;
+mod renderer;
+pub mod shader;
+
+pub use context::Context;
+pub use features::FeatureSet;
+pub use renderer::{Renderer, object_matrices, world_winding_mesh};

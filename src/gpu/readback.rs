@@ -1,0 +1,82 @@
+//! Copying a rendered texture back into a [`Frame`].
+
+use super::context::Context;
+use crate::error::{Error, Result};
+use crate::output::Frame;
+
+/// Bytes per texel of the float formats shade renders into.
+fn texel_bytes(format: wgpu::TextureFormat) -> u32 {
+    match format {
+        wgpu::TextureFormat::Rgba16Float => 8,
+        _ => 16,
+    }
+}
+
+/// Submits `encoder` with a copy of `texture` appended, waits, and returns the pixels.
+pub fn read_frame(
+    ctx: &Context,
+    mut encoder: wgpu::CommandEncoder,
+    texture: &wgpu::Texture,
+    width: u32,
+    height: u32,
+    format: wgpu::TextureFormat,
+) -> Result<Frame> {
+    let texel = texel_bytes(format);
+    let row = (width * texel).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+        * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: row as u64 * height as u64,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(row),
+                rows_per_image: Some(height),
+            },
+        },
+        wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+    );
+    ctx.queue.submit([encoder.finish()]);
+    let slice = buffer.slice(..);
+    let (tx, rx) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    ctx.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| Error::Gpu(format!("device lost: {e}")))?;
+    rx.recv()
+        .map_err(|_| Error::Gpu("readback was never mapped".into()))?
+        .map_err(|e| Error::Gpu(format!("readback failed: {e}")))?;
+    let view = slice
+        .get_mapped_range()
+        .map_err(|e| Error::Gpu(format!("readback failed: {e}")))?;
+    let mut pixels = Vec::with_capacity(width as usize * height as usize);
+    for y in 0..height as usize {
+        let start = y * row as usize;
+        let bytes = &view[start..start + (width * texel) as usize];
+        if texel == 16 {
+            pixels.extend(bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(bytes));
+        } else {
+            let halves = bytemuck::pod_collect_to_vec::<u8, [half::f16; 4]>(bytes);
+            pixels.extend(halves.iter().map(|h| h.map(f32::from)));
+        }
+    }
+    drop(view);
+    buffer.unmap();
+    Ok(Frame {
+        width,
+        height,
+        pixels,
+    })
+}

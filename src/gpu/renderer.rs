@@ -1,0 +1,455 @@
+//! The headless forward renderer: scene in, linear float frame out.
+
+use super::context::Context;
+use super::features::FeatureSet;
+use super::layout::{CameraRaw, LightsRaw, ObjectRaw, VertexRaw};
+use super::shader;
+use crate::error::{Error, Result};
+use crate::geometry::{CpuMesh, mesh_for};
+use crate::output::Frame;
+use crate::scene::Scene;
+use glam::{Mat3, Mat4};
+use std::collections::HashMap;
+use wgpu::util::DeviceExt;
+
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Renders scenes on the GPU. Pipelines are compiled once per [`FeatureSet`] and cached.
+pub struct Renderer {
+    ctx: Context,
+    module: wgpu::ShaderModule,
+    frame_layout: wgpu::BindGroupLayout,
+    object_layout: wgpu::BindGroupLayout,
+    pipeline_layout: wgpu::PipelineLayout,
+    pipelines: HashMap<FeatureSet, wgpu::RenderPipeline>,
+    color_format: wgpu::TextureFormat,
+}
+
+/// One object's GPU mesh.
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+fn uniform_entry(binding: u32, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: dynamic,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+impl Renderer {
+    /// A renderer on a new headless context.
+    pub fn headless() -> Result<Self> {
+        Self::new(Context::headless()?)
+    }
+
+    /// A renderer on an existing context.
+    pub fn new(ctx: Context) -> Result<Self> {
+        let device = &ctx.device;
+        let source = shader::forward_source();
+        // Validate with naga first, for a readable error instead of a device panic.
+        shader::validate(&source)?;
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("forward.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+        let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame"),
+            entries: &[uniform_entry(0, false), uniform_entry(1, false)],
+        });
+        let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("object"),
+            entries: &[uniform_entry(0, true)],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("forward"),
+            bind_group_layouts: &[Some(&frame_layout), Some(&object_layout)],
+            immediate_size: 0,
+        });
+        let color_format = pick_color_format(&ctx.adapter);
+        Ok(Self {
+            ctx,
+            module,
+            frame_layout,
+            object_layout,
+            pipeline_layout,
+            pipelines: HashMap::new(),
+            color_format,
+        })
+    }
+
+    /// The context this renderer draws with.
+    pub fn context(&self) -> &Context {
+        &self.ctx
+    }
+
+    /// The float format frames are shaded into (`Rgba32Float` where the adapter
+    /// can multisample and resolve it, else `Rgba16Float`).
+    pub fn color_format(&self) -> wgpu::TextureFormat {
+        self.color_format
+    }
+
+    /// How many pipelines have been compiled so far.
+    pub fn pipelines_compiled(&self) -> usize {
+        self.pipelines.len()
+    }
+
+    /// Renders `scene` at its own output size into a linear float frame.
+    pub fn render(&mut self, scene: &Scene) -> Result<Frame> {
+        scene.validate()?;
+        let (width, height) = (scene.output.width, scene.output.height);
+        let max = self.ctx.device.limits().max_texture_dimension_2d;
+        if width > max || height > max {
+            return Err(Error::Unsupported(format!(
+                "output {width}x{height} exceeds this adapter's largest texture side of {max}"
+            )));
+        }
+        let scope = self
+            .ctx
+            .device
+            .push_error_scope(wgpu::ErrorFilter::Validation);
+        let oom = self
+            .ctx
+            .device
+            .push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let features = FeatureSet::of(scene);
+        self.pipeline(features);
+        let frame = self.draw(scene, features);
+        if let Some(e) = pollster::block_on(oom.pop()) {
+            return Err(Error::Gpu(format!("out of GPU memory: {e}")));
+        }
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(Error::Gpu(e.to_string()));
+        }
+        frame
+    }
+
+    fn pipeline(&mut self, features: FeatureSet) -> &wgpu::RenderPipeline {
+        let (device, module, layout, format) = (
+            &self.ctx.device,
+            &self.module,
+            &self.pipeline_layout,
+            self.color_format,
+        );
+        self.pipelines
+            .entry(features)
+            .or_insert_with(|| build_pipeline(device, module, layout, format, features))
+    }
+
+    fn draw(&self, scene: &Scene, features: FeatureSet) -> Result<Frame> {
+        let device = &self.ctx.device;
+        let (width, height) = (scene.output.width, scene.output.height);
+        let lights = scene.light_set().to_f32();
+        let view_proj = scene.camera.view_projection(width, height).as_mat4();
+        let camera = CameraRaw::new(view_proj, scene.camera.eye.as_vec3(), lights.ambient);
+        let frame_group = self.frame_bind_group(&camera, &LightsRaw::new(&lights));
+        let (object_group, stride) = self.object_bind_group(scene);
+        let meshes: Vec<GpuMesh> = scene
+            .objects
+            .iter()
+            .map(|o| self.upload_mesh(&world_winding_mesh(o)))
+            .collect();
+
+        let targets = Targets::new(device, width, height, features.msaa, self.color_format);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("frame"),
+        });
+        {
+            let bg = scene.output.background;
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("forward"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &targets.color_view,
+                    depth_slice: None,
+                    resolve_target: targets.resolve_view.as_ref(),
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: bg.x,
+                            g: bg.y,
+                            b: bg.z,
+                            a: 1.0,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.pipelines[&features]);
+            pass.set_bind_group(0, &frame_group, &[]);
+            for (i, mesh) in meshes.iter().enumerate() {
+                pass.set_bind_group(1, &object_group, &[(i as u64 * stride) as u32]);
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            }
+        }
+        super::readback::read_frame(
+            &self.ctx,
+            encoder,
+            &targets.readable,
+            width,
+            height,
+            self.color_format,
+        )
+    }
+
+    fn frame_bind_group(&self, camera: &CameraRaw, lights: &LightsRaw) -> wgpu::BindGroup {
+        let device = &self.ctx.device;
+        let uniform = |label, bytes: &[u8]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytes,
+                usage: wgpu::BufferUsages::UNIFORM,
+            })
+        };
+        let camera = uniform("camera", bytemuck::bytes_of(camera));
+        let lights = uniform("lights", bytemuck::bytes_of(lights));
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &self.frame_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: camera.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: lights.as_entire_binding(),
+                },
+            ],
+        })
+    }
+
+    /// All objects' uniforms in one buffer, bound with a dynamic offset per draw.
+    fn object_bind_group(&self, scene: &Scene) -> (wgpu::BindGroup, u64) {
+        let device = &self.ctx.device;
+        let size = std::mem::size_of::<ObjectRaw>() as u64;
+        let align = device.limits().min_uniform_buffer_offset_alignment as u64;
+        let stride = size.div_ceil(align) * align;
+        let mut bytes = vec![0u8; (stride * scene.objects.len().max(1) as u64) as usize];
+        for (i, o) in scene.objects.iter().enumerate() {
+            let material = scene.materials[o.material].material.to_f32();
+            let raw = ObjectRaw::new(
+                o.transform.matrix().as_mat4(),
+                o.transform.normal_matrix().as_mat3(),
+                &material,
+            );
+            let at = i * stride as usize;
+            bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(&raw));
+        }
+        let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("objects"),
+            contents: &bytes,
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("objects"),
+            layout: &self.object_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &buffer,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(size),
+                }),
+            }],
+        });
+        (group, stride)
+    }
+
+    fn upload_mesh(&self, mesh: &CpuMesh) -> GpuMesh {
+        let device = &self.ctx.device;
+        let vertices: Vec<VertexRaw> = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(p, n)| VertexRaw {
+                position: (*p).into(),
+                normal: (*n).into(),
+            })
+            .collect();
+        let init = |label, contents, usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+        };
+        GpuMesh {
+            vertices: init(
+                "vertices",
+                bytemuck::cast_slice(&vertices),
+                wgpu::BufferUsages::VERTEX,
+            ),
+            indices: init(
+                "indices",
+                bytemuck::cast_slice(&mesh.indices),
+                wgpu::BufferUsages::INDEX,
+            ),
+            index_count: mesh.indices.len() as u32,
+        }
+    }
+}
+
+/// The object's mesh with winding flipped where its transform mirrors, so front
+/// faces stay the outward ones after the transform.
+pub fn world_winding_mesh(object: &crate::scene::Object) -> CpuMesh {
+    let mut mesh = mesh_for(&object.shape);
+    if object.transform.mirrors() {
+        mesh.flip_winding();
+    }
+    mesh
+}
+
+/// Model and normal matrices of an object in `f32`, as the GPU receives them.
+pub fn object_matrices(object: &crate::scene::Object) -> (Mat4, Mat3) {
+    (
+        object.transform.matrix().as_mat4(),
+        object.transform.normal_matrix().as_mat3(),
+    )
+}
+
+fn pick_color_format(adapter: &wgpu::Adapter) -> wgpu::TextureFormat {
+    use wgpu::TextureFormatFeatureFlags as F;
+    let f = adapter
+        .get_texture_format_features(wgpu::TextureFormat::Rgba32Float)
+        .flags;
+    if f.contains(F::MULTISAMPLE_X4 | F::MULTISAMPLE_RESOLVE) {
+        wgpu::TextureFormat::Rgba32Float
+    } else {
+        wgpu::TextureFormat::Rgba16Float
+    }
+}
+
+fn build_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    format: wgpu::TextureFormat,
+    features: FeatureSet,
+) -> wgpu::RenderPipeline {
+    let constants = features.constants();
+    let options = wgpu::PipelineCompilationOptions {
+        constants: &constants,
+        zero_initialize_workgroup_memory: false,
+    };
+    let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("forward"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: options.clone(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<VertexRaw>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &attributes,
+            })],
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            front_face: wgpu::FrontFace::Ccw,
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: wgpu::MultisampleState {
+            count: features.msaa,
+            mask: !0,
+            alpha_to_coverage_enabled: false,
+        },
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_main"),
+            compilation_options: options,
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// The colour (multisampled where MSAA > 1), resolve and depth targets of one frame.
+struct Targets {
+    /// The single-sample texture read back: the colour target, or the resolve target.
+    readable: wgpu::Texture,
+    color_view: wgpu::TextureView,
+    resolve_view: Option<wgpu::TextureView>,
+    depth_view: wgpu::TextureView,
+}
+
+impl Targets {
+    fn new(
+        device: &wgpu::Device,
+        width: u32,
+        height: u32,
+        samples: u32,
+        format: wgpu::TextureFormat,
+    ) -> Self {
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label, format, samples, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let readable = texture("color", format, 1, usage | wgpu::TextureUsages::COPY_SRC);
+        let depth_view =
+            texture("depth", DEPTH_FORMAT, samples, usage).create_view(&Default::default());
+        let single_view = readable.create_view(&Default::default());
+        let (color_view, resolve_view) = if samples == 1 {
+            (single_view, None)
+        } else {
+            (
+                texture("color-msaa", format, samples, usage).create_view(&Default::default()),
+                Some(single_view),
+            )
+        };
+        Self {
+            readable,
+            color_view,
+            resolve_view,
+            depth_view,
+        }
+    }
+}

@@ -1,0 +1,48 @@
+//! WGSL source assembly and validation.
+//!
+//! The shader is the generated prelude (constants from
+//! [`crate::lighting::constants`]) followed by `shaders/types.wgsl`,
+//! `shaders/lighting.wgsl` and `shaders/forward.wgsl`.
+
+use crate::error::{Error, Result};
+use crate::lighting::constants::wgsl_constants;
+
+/// `shaders/types.wgsl`: the GPU-layout structs.
+pub const TYPES_WGSL: &str = include_str!("../../shaders/types.wgsl");
+/// `shaders/lighting.wgsl`: the pure lighting functions.
+pub const LIGHTING_WGSL: &str = include_str!("../../shaders/lighting.wgsl");
+/// `shaders/forward.wgsl`: bindings and entry points of the forward pass.
+pub const FORWARD_WGSL: &str = include_str!("../../shaders/forward.wgsl");
+
+/// The WGSL `const` declarations generated from the Rust constants.
+pub fn prelude() -> String {
+    let mut out = String::from("// Generated from src/lighting/constants.rs: do not edit.\n");
+    for (name, ty, value) in wgsl_constants() {
+        out.push_str(&format!("const {name}: {ty} = {value};\n"));
+    }
+    out.push_str(&format!("const F32_MAX: f32 = {:e};\n", f32::MAX));
+    out
+}
+
+/// The prelude, types and lighting functions: the library every entry-point file builds on.
+pub fn library_source() -> String {
+    [prelude().as_str(), TYPES_WGSL, LIGHTING_WGSL].join("\n")
+}
+
+/// The complete forward-pass shader.
+pub fn forward_source() -> String {
+    [library_source().as_str(), FORWARD_WGSL].join("\n")
+}
+
+/// Parses and validates WGSL with naga, as wgpu would.
+pub fn validate(source: &str) -> Result<(naga::Module, naga::valid::ModuleInfo)> {
+    let module =
+        naga::front::wgsl::parse_str(source).map_err(|e| Error::Gpu(e.emit_to_string(source)))?;
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .map_err(|e| Error::Gpu(e.emit_to_string(source)))?;
+    Ok((module, info))
+}

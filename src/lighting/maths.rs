@@ -1,0 +1,232 @@
+//! The lighting maths, written once and instantiated for `f32` and `f64`.
+//!
+//! Every function here has a twin of the same name and argument order in
+//! `shaders/lighting.wgsl`; `tests/lighting_parity.rs` runs both over the same
+//! table of inputs. Vectors are in world space; radiance is linear RGB.
+
+/// Expands to the lighting functions over one scalar type and its 3-vector.
+macro_rules! lighting_maths {
+    ($real:ty, $vec3:ty) => {
+        use $crate::lighting::constants::{MIN_DIST_SQ, MIN_VEC_LEN_SQ};
+
+        /// The scalar type these functions compute in.
+        pub type Real = $real;
+        /// The 3-vector type these functions compute in.
+        pub type Vec3 = $vec3;
+
+        /// Light arriving at a point from one light: unit direction `l` towards the
+        /// light and the radiance it delivers there (attenuation applied).
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Incident {
+            /// Unit vector from the shaded point towards the light.
+            pub l: Vec3,
+            /// Attenuated radiance `att · L`, linear RGB.
+            pub radiance: Vec3,
+        }
+
+        /// Phong material: `R_a`, `R_d`, `R_s`, shininess `α` and emission.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Material {
+            /// Ambient reflectance `R_a`.
+            pub ambient: Vec3,
+            /// Diffuse reflectance `R_d`.
+            pub diffuse: Vec3,
+            /// Specular reflectance `R_s`.
+            pub specular: Vec3,
+            /// Phong exponent `α ≥ 0`.
+            pub shininess: Real,
+            /// Emitted radiance, linear RGB.
+            pub emissive: Vec3,
+        }
+
+        /// A point light: radiance `L` (colour × intensity) at `position`.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct PointLight {
+            /// World-space position.
+            pub position: Vec3,
+            /// `L = colour · intensity`.
+            pub radiance: Vec3,
+        }
+
+        /// A spot light: a point light limited to a cone around `axis`.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct SpotLight {
+            /// World-space position.
+            pub position: Vec3,
+            /// Unit axis of the cone, pointing away from the light.
+            pub axis: Vec3,
+            /// `cos(cutoff)`: points with `cos φ < cos_cutoff` are unlit.
+            pub cos_cutoff: Real,
+            /// Spot exponent `e ≥ 0`.
+            pub exponent: Real,
+            /// `L = colour · intensity`.
+            pub radiance: Vec3,
+        }
+
+        /// A directional light: radiance `L` from direction `to_light`, no falloff.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct DirectionalLight {
+            /// Unit vector towards the light (minus the travel direction).
+            pub to_light: Vec3,
+            /// `L = colour · intensity`.
+            pub radiance: Vec3,
+        }
+
+        /// Every light of a scene, grouped by kind; ambient lights summed into one.
+        #[derive(Clone, Debug, Default, PartialEq)]
+        pub struct LightSet {
+            /// `Σ L_a` over the ambient lights.
+            pub ambient: Vec3,
+            /// Point lights.
+            pub points: Vec<PointLight>,
+            /// Spot lights.
+            pub spots: Vec<SpotLight>,
+            /// Directional lights.
+            pub directionals: Vec<DirectionalLight>,
+        }
+
+        /// `max(base, 0)^e` with `0^0 = 1`.
+        ///
+        /// The base is clamped first, so `pow` of a negative base is never evaluated.
+        pub fn safe_pow(base: Real, e: Real) -> Real {
+            // Guards shininess 0 and spot exponent 0: 0^0 = 1, and x^0 = 1 even for x ≤ 0.
+            if e == 0.0 {
+                return 1.0;
+            }
+            // Guards pow of a negative or zero base (undefined or -inf through log2).
+            if base <= 0.0 {
+                return 0.0;
+            }
+            base.powf(e)
+        }
+
+        /// `v / |v|`, or `fallback` where `|v|²` is below `MIN_VEC_LEN_SQ` or not finite.
+        pub fn normalize_or(v: Vec3, fallback: Vec3) -> Vec3 {
+            let len_sq = v.dot(v);
+            // Guards zero, tiny and NaN vectors (zero-length normals, light at the point).
+            if !(len_sq >= MIN_VEC_LEN_SQ as Real) || !len_sq.is_finite() {
+                return fallback;
+            }
+            v / len_sq.sqrt()
+        }
+
+        /// Mirror reflection of `l` about `n`: `r = 2(n·l)n − l`.
+        pub fn reflect_about(n: Vec3, l: Vec3) -> Vec3 {
+            n * (2.0 * n.dot(l)) - l
+        }
+
+        /// Phong lobe `max(v·r, 0)^α` with `r = 2(n·l)n − l`.
+        pub fn phong_lobe(n: Vec3, l: Vec3, v: Vec3, shininess: Real) -> Real {
+            safe_pow(v.dot(reflect_about(n, l)), shininess)
+        }
+
+        /// Blinn-Phong lobe `max(n·h, 0)^α` with `h = (l + v)/|l + v|`.
+        pub fn blinn_lobe(n: Vec3, l: Vec3, v: Vec3, shininess: Real) -> Real {
+            // Guards l = −v (light exactly behind the viewer's line): h falls back to n.
+            let h = normalize_or(l + v, n);
+            safe_pow(n.dot(h), shininess)
+        }
+
+        /// Reflected fraction for unit radiance from `l`:
+        /// `R_d max(n·l, 0) + [n·l > 0] R_s lobe(n, l, v, α)`.
+        pub fn reflectance(material: &Material, n: Vec3, l: Vec3, v: Vec3, blinn: bool) -> Vec3 {
+            let n_dot_l = n.dot(l);
+            // Guards light behind the surface: no diffuse and no specular.
+            if !(n_dot_l > 0.0) {
+                return Vec3::ZERO;
+            }
+            let lobe = if blinn {
+                blinn_lobe(n, l, v, material.shininess)
+            } else {
+                phong_lobe(n, l, v, material.shininess)
+            };
+            material.diffuse * n_dot_l + material.specular * lobe
+        }
+
+        /// Inverse-square falloff `1 / max(d², MIN_DIST_SQ)` (units: 1/length²).
+        pub fn inverse_square(dist_sq: Real) -> Real {
+            // Guards a light at the shaded point: d² → 0 would give +inf.
+            1.0 / dist_sq.max(MIN_DIST_SQ as Real)
+        }
+
+        /// Spot cone factor: `cos^e φ` where `cos φ ≥ cos_cutoff`, else 0.
+        pub fn spot_cone(cos_phi: Real, cos_cutoff: Real, exponent: Real) -> Real {
+            // Points exactly on the cone's edge count as inside (closed cone).
+            if cos_phi < cos_cutoff {
+                return 0.0;
+            }
+            safe_pow(cos_phi, exponent)
+        }
+
+        /// Incident light at `x` (unit normal `n`) from a point light: `l(x) = L / d²`.
+        pub fn point_incident(light: &PointLight, x: Vec3, n: Vec3) -> Incident {
+            let to_light = light.position - x;
+            let dist_sq = to_light.dot(to_light);
+            // Guards a light at the shaded point: l falls back to n (light head-on).
+            let l = normalize_or(to_light, n);
+            Incident {
+                l,
+                radiance: light.radiance * inverse_square(dist_sq),
+            }
+        }
+
+        /// Incident light at `x` from a spot light: `l(x) = cos^e(φ) L / d²` inside the cone.
+        pub fn spot_incident(light: &SpotLight, x: Vec3) -> Incident {
+            let to_light = light.position - x;
+            let dist_sq = to_light.dot(to_light);
+            // Guards a light at the shaded point: l falls back to the axis (on-axis, lit).
+            let l = normalize_or(to_light, -light.axis);
+            let cone = spot_cone(-l.dot(light.axis), light.cos_cutoff, light.exponent);
+            Incident {
+                l,
+                radiance: light.radiance * (cone * inverse_square(dist_sq)),
+            }
+        }
+
+        /// Incident light from a directional light: `l(x) = L`, no falloff.
+        pub fn directional_incident(light: &DirectionalLight) -> Incident {
+            Incident {
+                l: light.to_light,
+                radiance: light.radiance,
+            }
+        }
+
+        /// Radiance leaving `x` towards the viewer:
+        /// `I = E + R_a Σ L_a + Σ_lights att L (R_d max(n·l,0) + [n·l>0] R_s lobe)`.
+        ///
+        /// `n` and `v` are unit vectors; `n` already faces the viewer.
+        pub fn shade(
+            material: &Material,
+            lights: &LightSet,
+            x: Vec3,
+            n: Vec3,
+            v: Vec3,
+            blinn: bool,
+        ) -> Vec3 {
+            let mut sum = material.emissive + material.ambient * lights.ambient;
+            for light in &lights.points {
+                sum += accumulate(material, point_incident(light, x, n), n, v, blinn);
+            }
+            for light in &lights.spots {
+                sum += accumulate(material, spot_incident(light, x), n, v, blinn);
+            }
+            for light in &lights.directionals {
+                sum += accumulate(material, directional_incident(light), n, v, blinn);
+            }
+            sum
+        }
+
+        /// One light's contribution: `radiance ⊙ reflectance`.
+        pub fn accumulate(
+            material: &Material,
+            incident: Incident,
+            n: Vec3,
+            v: Vec3,
+            blinn: bool,
+        ) -> Vec3 {
+            incident.radiance * reflectance(material, n, incident.l, v, blinn)
+        }
+    };
+}
+
+pub(crate) use lighting_maths;

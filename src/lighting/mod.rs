@@ -1,0 +1,68 @@
+//! Lights, materials and the Phong lighting maths (the Rust twin of `shaders/lighting.wgsl`).
+//!
+//! [`f64`] is what the CPU references use; [`f32`] computes exactly what the GPU
+//! computes, for parity tests and the optional f32 reference.
+
+pub mod constants;
+mod maths;
+
+/// The lighting maths in `f64` (ground truth and CPU references).
+#[allow(missing_docs)]
+pub mod f64 {
+    super::maths::lighting_maths!(f64, glam::DVec3);
+}
+
+/// The lighting maths in `f32` (what the GPU computes).
+#[allow(missing_docs)]
+pub mod f32 {
+    super::maths::lighting_maths!(f32, glam::Vec3);
+}
+
+impl f64::LightSet {
+    /// The same lights rounded to `f32`.
+    pub fn to_f32(&self) -> f32::LightSet {
+        f32::LightSet {
+            ambient: self.ambient.as_vec3(),
+            points: self
+                .points
+                .iter()
+                .map(|p| f32::PointLight {
+                    position: p.position.as_vec3(),
+                    radiance: p.radiance.as_vec3(),
+                })
+                .collect(),
+            spots: self
+                .spots
+                .iter()
+                .map(|s| f32::SpotLight {
+                    position: s.position.as_vec3(),
+                    axis: s.axis.as_vec3(),
+                    cos_cutoff: s.cos_cutoff as f32,
+                    exponent: s.exponent as f32,
+                    radiance: s.radiance.as_vec3(),
+                })
+                .collect(),
+            directionals: self
+                .directionals
+                .iter()
+                .map(|d| f32::DirectionalLight {
+                    to_light: d.to_light.as_vec3(),
+                    radiance: d.radiance.as_vec3(),
+                })
+                .collect(),
+        }
+    }
+}
+
+impl f64::Material {
+    /// The same material rounded to `f32`.
+    pub fn to_f32(&self) -> f32::Material {
+        f32::Material {
+            ambient: self.ambient.as_vec3(),
+            diffuse: self.diffuse.as_vec3(),
+            specular: self.specular.as_vec3(),
+            shininess: self.shininess as f32,
+            emissive: self.emissive.as_vec3(),
+        }
+    }
+}

@@ -1,0 +1,181 @@
+//! Rendered frames and the one output path every backend writes through.
+//!
+//! A [`Frame`] holds linear-light RGBA in `f32`. [`encode_srgb8`] is the single
+//! sRGB encode (IEC 61966-2-1); [`Frame::save`] writes `.png` (8-bit sRGB) or
+//! `.exr` (linear 32-bit float) through a temporary file renamed into place, so a
+//! failed write never leaves a truncated image under the final name.
+
+use crate::error::{Error, Result};
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// A rendered image in linear light, row 0 at the top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width × height` linear RGBA pixels, row-major from the top row.
+    pub pixels: Vec<[f32; 4]>,
+}
+
+/// The sRGB transfer function of IEC 61966-2-1 on a linear value in [0, 1]:
+/// `12.92 c` for `c ≤ 0.0031308`, else `1.055 c^(1/2.4) − 0.055`.
+pub fn linear_to_srgb(c: f64) -> f64 {
+    if c <= 0.0031308 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// Inverse of [`linear_to_srgb`].
+pub fn srgb_to_linear(s: f64) -> f64 {
+    if s <= 0.04045 {
+        s / 12.92
+    } else {
+        ((s + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// Linear value → 8-bit sRGB: clamped to [0, 1] (NaN → 0), encoded, rounded to nearest.
+pub fn encode_srgb8(linear: f32) -> u8 {
+    // Guards NaN from a broken shader: encode as black rather than garbage.
+    let c = if linear.is_nan() {
+        0.0
+    } else {
+        (linear as f64).clamp(0.0, 1.0)
+    };
+    (linear_to_srgb(c) * 255.0).round() as u8
+}
+
+/// Image formats shade writes, chosen by the file extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FileFormat {
+    /// 8-bit sRGB PNG.
+    Png,
+    /// Linear 32-bit float OpenEXR.
+    Exr,
+}
+
+impl FileFormat {
+    /// The format for a path's extension (`.png` or `.exr`, any case).
+    pub fn from_path(path: &Path) -> Result<Self> {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        match ext.as_deref() {
+            Some("png") => Ok(Self::Png),
+            Some("exr") => Ok(Self::Exr),
+            _ => Err(Error::Image {
+                path: path.to_owned(),
+                message: "unsupported output format: use a .png or .exr file name".into(),
+            }),
+        }
+    }
+}
+
+impl Frame {
+    /// A frame filled with one colour.
+    pub fn filled(width: u32, height: u32, rgba: [f32; 4]) -> Self {
+        Self {
+            width,
+            height,
+            pixels: vec![rgba; width as usize * height as usize],
+        }
+    }
+
+    /// The pixel at column `x`, row `y` (row 0 at the top).
+    pub fn pixel(&self, x: u32, y: u32) -> [f32; 4] {
+        self.pixels[y as usize * self.width as usize + x as usize]
+    }
+
+    /// 8-bit sRGB RGBA bytes through [`encode_srgb8`] (alpha stored linearly).
+    pub fn to_srgb8(&self) -> image::RgbaImage {
+        let bytes = self
+            .pixels
+            .iter()
+            .flat_map(|p| {
+                let alpha = (p[3].clamp(0.0, 1.0) * 255.0).round() as u8;
+                [
+                    encode_srgb8(p[0]),
+                    encode_srgb8(p[1]),
+                    encode_srgb8(p[2]),
+                    alpha,
+                ]
+            })
+            .collect();
+        image::RgbaImage::from_raw(self.width, self.height, bytes).unwrap_or_default()
+    }
+
+    /// Counts of NaN and infinite values over every channel.
+    pub fn non_finite_counts(&self) -> (usize, usize) {
+        let values = self.pixels.iter().flatten();
+        let nan = values.clone().filter(|v| v.is_nan()).count();
+        let inf = values.filter(|v| v.is_infinite()).count();
+        (nan, inf)
+    }
+
+    /// Writes the frame to `path` (`.png` or `.exr`), atomically.
+    pub fn save(&self, path: impl AsRef<Path>) -> Result<()> {
+        let path = path.as_ref();
+        let format = FileFormat::from_path(path)?;
+        write_atomically(path, |out| {
+            self.encode(format, out).map_err(|e| e.to_string())
+        })
+    }
+
+    /// Encodes the frame in `format` into a seekable writer.
+    pub fn encode<W: Write + std::io::Seek>(
+        &self,
+        format: FileFormat,
+        out: &mut W,
+    ) -> image::ImageResult<()> {
+        match format {
+            FileFormat::Png => self.to_srgb8().write_to(out, image::ImageFormat::Png),
+            FileFormat::Exr => {
+                let floats: Vec<f32> = self.pixels.iter().flatten().copied().collect();
+                let img = image::Rgba32FImage::from_raw(self.width, self.height, floats)
+                    .unwrap_or_default();
+                image::DynamicImage::ImageRgba32F(img).write_to(out, image::ImageFormat::OpenExr)
+            }
+        }
+    }
+}
+
+/// Writes through `write` into a temporary file beside `path`, then renames it
+/// into place; on any failure the temporary file is removed and `path` untouched.
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::result::Result<(), String>,
+) -> Result<()> {
+    let io = |source| Error::Io {
+        path: path.to_owned(),
+        source,
+    };
+    let tmp = temporary_path(path);
+    let result = (|| {
+        let file = std::fs::File::create(&tmp).map_err(io)?;
+        let mut out = BufWriter::new(file);
+        write(&mut out).map_err(|message| Error::Image {
+            path: path.to_owned(),
+            message,
+        })?;
+        let file = out.into_inner().map_err(|e| io(e.into_error()))?;
+        file.sync_all().map_err(io)?;
+        std::fs::rename(&tmp, path).map_err(io)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+fn temporary_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}

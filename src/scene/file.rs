@@ -1,0 +1,526 @@
+//! The TOML scene file: raw serde structs and their conversion into a [`Scene`].
+//!
+//! Deserialisation catches syntax and type errors (with line, column and field
+//! path); conversion catches kinds, references and per-kind fields; then
+//! [`Scene::validate`] checks values. Every error names the field.
+
+use super::{
+    Camera, Light, NamedMaterial, Object, Output, Scene, Shape, Transform, default_material,
+};
+use crate::error::{Error, FieldError, Result};
+use crate::lighting::f64 as lit;
+use glam::DVec3;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+type V3 = [f64; 3];
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    output: Option<RawOutput>,
+    camera: Option<RawCamera>,
+    #[serde(default)]
+    materials: BTreeMap<String, RawMaterial>,
+    #[serde(default)]
+    lights: Vec<RawLight>,
+    #[serde(default)]
+    objects: Vec<RawObject>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOutput {
+    width: Option<u32>,
+    height: Option<u32>,
+    msaa: Option<u32>,
+    background: Option<V3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCamera {
+    eye: Option<V3>,
+    target: Option<V3>,
+    up: Option<V3>,
+    fov_y: Option<f64>,
+    near: Option<f64>,
+    far: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMaterial {
+    ambient: Option<V3>,
+    diffuse: Option<V3>,
+    specular: Option<V3>,
+    shininess: Option<f64>,
+    emissive: Option<V3>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLight {
+    kind: String,
+    position: Option<V3>,
+    direction: Option<V3>,
+    cutoff: Option<f64>,
+    exponent: Option<f64>,
+    color: Option<V3>,
+    intensity: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum RawScale {
+    Uniform(f64),
+    Axes(V3),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawObject {
+    shape: String,
+    material: Option<String>,
+    radius: Option<f64>,
+    segments: Option<u32>,
+    rings: Option<u32>,
+    size: Option<f64>,
+    major: Option<f64>,
+    minor: Option<f64>,
+    translate: Option<V3>,
+    rotate: Option<V3>,
+    scale: Option<RawScale>,
+}
+
+const LIGHT_KINDS: &[&str] = &["ambient", "point", "spot", "directional"];
+const SHAPES: &[&str] = &["sphere", "plane", "cube", "torus"];
+
+impl Scene {
+    /// Loads and validates a TOML scene file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Scene> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        Self::from_toml_str(&text, &path.display().to_string(), &name)
+    }
+
+    /// Parses and validates a TOML scene; `source` names it in errors.
+    pub fn from_toml_str(text: &str, source: &str, name: &str) -> Result<Scene> {
+        let raw = parse(text, source)?;
+        let mut errors = Vec::new();
+        let scene = convert(raw, name, &mut errors);
+        if let Some(scene) = &scene {
+            errors.extend(scene.check());
+        }
+        match scene {
+            Some(scene) if errors.is_empty() => Ok(scene),
+            _ => Err(Error::InvalidScene {
+                file: source.to_owned(),
+                errors,
+            }),
+        }
+    }
+}
+
+fn parse(text: &str, source: &str) -> Result<RawScene> {
+    let located = |span: Option<std::ops::Range<usize>>, message: String| {
+        let (line, column) = line_column(text, span.map_or(0, |s| s.start));
+        Error::Parse {
+            file: source.to_owned(),
+            line,
+            column,
+            message,
+        }
+    };
+    let deserializer =
+        toml::Deserializer::parse(text).map_err(|e| located(e.span(), tidy(e.message())))?;
+    serde_path_to_error::deserialize(deserializer).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        let message = tidy(inner.message());
+        let message = if path == "." {
+            message
+        } else {
+            format!("{path}: {message}")
+        };
+        located(inner.span(), message)
+    })
+}
+
+/// One-line message with a "did you mean" hint for unknown fields.
+fn tidy(message: &str) -> String {
+    let message = message.trim().replace('\n', " ");
+    let Some(rest) = message.strip_prefix("unknown field `") else {
+        return message;
+    };
+    let Some((name, expected)) = rest.split_once('`') else {
+        return message;
+    };
+    let candidates: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
+    match did_you_mean(name, &candidates) {
+        Some(hint) => format!("{message} (did you mean `{hint}`?)"),
+        None => message,
+    }
+}
+
+/// The closest candidate to `word` by edit distance, if it is close enough to be a typo.
+pub(crate) fn did_you_mean<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    candidates
+        .iter()
+        .map(|c| (strsim::damerau_levenshtein(word, c), *c))
+        .filter(|(d, c)| *d <= 2.max(c.len() / 3))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+fn v3(v: Option<V3>, default: DVec3) -> DVec3 {
+    v.map_or(default, DVec3::from_array)
+}
+
+fn convert(raw: RawScene, name: &str, errors: &mut Vec<FieldError>) -> Option<Scene> {
+    let camera = convert_camera(raw.camera, errors);
+    let output = convert_output(raw.output);
+    let mut materials: Vec<NamedMaterial> = raw
+        .materials
+        .into_iter()
+        .map(|(name, m)| NamedMaterial {
+            name,
+            material: convert_material(m),
+        })
+        .collect();
+    let lights = raw
+        .lights
+        .into_iter()
+        .enumerate()
+        .filter_map(|(i, l)| convert_light(i, l, errors))
+        .collect();
+    let objects = raw
+        .objects
+        .into_iter()
+        .enumerate()
+        .filter_map(|(i, o)| convert_object(i, o, &mut materials, errors))
+        .collect();
+    Some(Scene {
+        name: name.to_owned(),
+        output,
+        camera: camera?,
+        materials,
+        lights,
+        objects,
+    })
+}
+
+fn convert_camera(raw: Option<RawCamera>, errors: &mut Vec<FieldError>) -> Option<Camera> {
+    let Some(raw) = raw else {
+        errors.push(FieldError::new(
+            "camera",
+            "missing: a scene needs a [camera] table with an `eye`",
+        ));
+        return None;
+    };
+    let Some(eye) = raw.eye else {
+        errors.push(FieldError::new(
+            "camera.eye",
+            "missing: the camera needs an eye position",
+        ));
+        return None;
+    };
+    Some(Camera {
+        eye: DVec3::from_array(eye),
+        target: v3(raw.target, DVec3::ZERO),
+        up: v3(raw.up, DVec3::Y),
+        fov_y_deg: raw.fov_y.unwrap_or(45.0),
+        near: raw.near.unwrap_or(0.1),
+        far: raw.far.unwrap_or(100.0),
+    })
+}
+
+fn convert_output(raw: Option<RawOutput>) -> Output {
+    let default = Output::default();
+    let Some(raw) = raw else { return default };
+    Output {
+        width: raw.width.unwrap_or(default.width),
+        height: raw.height.unwrap_or(default.height),
+        msaa: raw.msaa.unwrap_or(default.msaa),
+        background: v3(raw.background, default.background),
+    }
+}
+
+fn convert_material(raw: RawMaterial) -> lit::Material {
+    let d = default_material();
+    let diffuse = v3(raw.diffuse, d.diffuse);
+    lit::Material {
+        ambient: v3(raw.ambient, diffuse),
+        diffuse,
+        specular: v3(raw.specular, d.specular),
+        shininess: raw.shininess.unwrap_or(d.shininess),
+        emissive: v3(raw.emissive, d.emissive),
+    }
+}
+
+/// Reports fields given that a light kind or shape does not use.
+fn reject_unused(path: &str, what: &str, given: &[(&str, bool)], errors: &mut Vec<FieldError>) {
+    for (field, present) in given {
+        if *present {
+            errors.push(FieldError::new(
+                format!("{path}.{field}"),
+                format!("not used by {what}"),
+            ));
+        }
+    }
+}
+
+/// The value of a required field, or an error naming it.
+fn required<T>(
+    value: Option<T>,
+    path: &str,
+    field: &str,
+    why: &str,
+    errors: &mut Vec<FieldError>,
+) -> Option<T> {
+    if value.is_none() {
+        errors.push(FieldError::new(
+            format!("{path}.{field}"),
+            format!("missing: {why}"),
+        ));
+    }
+    value
+}
+
+fn unknown_choice(path: String, what: &str, word: &str, choices: &[&str]) -> FieldError {
+    let hint = did_you_mean(word, choices)
+        .map(|c| format!(" (did you mean \"{c}\"?)"))
+        .unwrap_or_default();
+    FieldError::new(
+        path,
+        format!(
+            "unknown {what} \"{word}\"{hint}; expected one of {}",
+            choices.join(", ")
+        ),
+    )
+}
+
+fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> Option<Light> {
+    let path = format!("lights[{index}]");
+    let color = v3(raw.color, DVec3::ONE);
+    let intensity = raw.intensity.unwrap_or(1.0);
+    let spot_fields = [
+        ("cutoff", raw.cutoff.is_some()),
+        ("exponent", raw.exponent.is_some()),
+    ];
+    match raw.kind.as_str() {
+        "ambient" => {
+            let unused = [
+                ("position", raw.position.is_some()),
+                ("direction", raw.direction.is_some()),
+            ];
+            reject_unused(
+                &path,
+                "an ambient light",
+                &[&unused[..], &spot_fields[..]].concat(),
+                errors,
+            );
+            Some(Light::Ambient { color, intensity })
+        }
+        "point" => {
+            let unused = [("direction", raw.direction.is_some())];
+            reject_unused(
+                &path,
+                "a point light",
+                &[&unused[..], &spot_fields[..]].concat(),
+                errors,
+            );
+            let position = required(
+                raw.position,
+                &path,
+                "position",
+                "a point light needs a position",
+                errors,
+            )?;
+            Some(Light::Point {
+                position: DVec3::from_array(position),
+                color,
+                intensity,
+            })
+        }
+        "spot" => {
+            let position = required(
+                raw.position,
+                &path,
+                "position",
+                "a spot light needs a position",
+                errors,
+            );
+            let direction = required(
+                raw.direction,
+                &path,
+                "direction",
+                "a spot light needs a direction",
+                errors,
+            );
+            let cutoff = required(
+                raw.cutoff,
+                &path,
+                "cutoff",
+                "a spot light needs a cutoff angle",
+                errors,
+            );
+            Some(Light::Spot {
+                position: DVec3::from_array(position?),
+                direction: DVec3::from_array(direction?),
+                cutoff_deg: cutoff?,
+                exponent: raw.exponent.unwrap_or(0.0),
+                color,
+                intensity,
+            })
+        }
+        "directional" => {
+            let unused = [("position", raw.position.is_some())];
+            reject_unused(
+                &path,
+                "a directional light",
+                &[&unused[..], &spot_fields[..]].concat(),
+                errors,
+            );
+            let why = "a directional light needs the direction it travels";
+            let direction = required(raw.direction, &path, "direction", why, errors)?;
+            Some(Light::Directional {
+                direction: DVec3::from_array(direction),
+                color,
+                intensity,
+            })
+        }
+        other => {
+            errors.push(unknown_choice(
+                format!("{path}.kind"),
+                "light kind",
+                other,
+                LIGHT_KINDS,
+            ));
+            None
+        }
+    }
+}
+
+fn convert_object(
+    index: usize,
+    raw: RawObject,
+    materials: &mut Vec<NamedMaterial>,
+    errors: &mut Vec<FieldError>,
+) -> Option<Object> {
+    let path = format!("objects[{index}]");
+    let material = resolve_material(&path, raw.material.as_deref(), materials, errors);
+    let shape = convert_shape(&path, &raw, errors);
+    let scale = match raw.scale {
+        None => DVec3::ONE,
+        Some(RawScale::Uniform(s)) => DVec3::splat(s),
+        Some(RawScale::Axes(a)) => DVec3::from_array(a),
+    };
+    let transform = Transform {
+        translate: v3(raw.translate, DVec3::ZERO),
+        rotate_deg: v3(raw.rotate, DVec3::ZERO),
+        scale,
+    };
+    Some(Object {
+        shape: shape?,
+        material: material?,
+        transform,
+    })
+}
+
+fn resolve_material(
+    path: &str,
+    name: Option<&str>,
+    materials: &mut Vec<NamedMaterial>,
+    errors: &mut Vec<FieldError>,
+) -> Option<usize> {
+    let Some(name) = name else {
+        // Objects without a material share one default material, added on first use.
+        if let Some(i) = materials.iter().position(|m| m.name == "default") {
+            return Some(i);
+        }
+        materials.push(NamedMaterial {
+            name: "default".into(),
+            material: default_material(),
+        });
+        return Some(materials.len() - 1);
+    };
+    let found = materials.iter().position(|m| m.name == name);
+    if found.is_none() {
+        let names: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+        let hint = did_you_mean(name, &names)
+            .map(|c| format!(" (did you mean \"{c}\"?)"))
+            .unwrap_or_default();
+        errors.push(FieldError::new(
+            format!("{path}.material"),
+            format!("no material named \"{name}\"{hint}"),
+        ));
+    }
+    found
+}
+
+fn convert_shape(path: &str, raw: &RawObject, errors: &mut Vec<FieldError>) -> Option<Shape> {
+    let radius = ("radius", raw.radius.is_some());
+    let segments = ("segments", raw.segments.is_some());
+    let rings = ("rings", raw.rings.is_some());
+    let size = ("size", raw.size.is_some());
+    let major = ("major", raw.major.is_some());
+    let minor = ("minor", raw.minor.is_some());
+    match raw.shape.as_str() {
+        "sphere" => {
+            reject_unused(path, "a sphere", &[size, major, minor], errors);
+            Some(Shape::Sphere {
+                radius: raw.radius.unwrap_or(1.0),
+                segments: raw.segments.unwrap_or(64),
+                rings: raw.rings.unwrap_or(32),
+            })
+        }
+        "plane" | "cube" => {
+            let what = if raw.shape == "plane" {
+                "a plane"
+            } else {
+                "a cube"
+            };
+            reject_unused(path, what, &[radius, segments, rings, major, minor], errors);
+            let size = raw.size.unwrap_or(2.0);
+            Some(if raw.shape == "plane" {
+                Shape::Plane { size }
+            } else {
+                Shape::Cube { size }
+            })
+        }
+        "torus" => {
+            reject_unused(path, "a torus", &[radius, size], errors);
+            Some(Shape::Torus {
+                major: raw.major.unwrap_or(1.0),
+                minor: raw.minor.unwrap_or(0.25),
+                segments: raw.segments.unwrap_or(64),
+                rings: raw.rings.unwrap_or(32),
+            })
+        }
+        other => {
+            errors.push(unknown_choice(
+                format!("{path}.shape"),
+                "shape",
+                other,
+                SHAPES,
+            ));
+            None
+        }
+    }
+}

@@ -1,0 +1,310 @@
+//! The scene model: camera, lights, materials and objects as plain, validated data.
+//!
+//! A [`Scene`] knows nothing of wgpu. Load one from a TOML file with [`Scene::load`]
+//! (or [`Scene::from_toml_str`]), or build one in code and call [`Scene::validate`].
+
+mod camera;
+mod file;
+mod validate;
+
+pub use camera::Camera;
+
+use crate::lighting::f64 as lit;
+use glam::{DMat3, DMat4, DVec3};
+
+/// Output settings: image size, multisampling and background.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Output {
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Samples per pixel: 1 or 4.
+    pub msaa: u32,
+    /// Background radiance, linear RGB.
+    pub background: DVec3,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self {
+            width: 800,
+            height: 600,
+            msaa: 4,
+            background: DVec3::ZERO,
+        }
+    }
+}
+
+/// A light source. Radiance `L = color · intensity` (linear RGB).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Light {
+    /// Ambient light `L_a = color · intensity`, reflected by `R_a`.
+    Ambient {
+        /// Linear RGB colour.
+        color: DVec3,
+        /// Scale on `color`.
+        intensity: f64,
+    },
+    /// Point light, falloff `1/d²`.
+    Point {
+        /// World-space position.
+        position: DVec3,
+        /// Linear RGB colour.
+        color: DVec3,
+        /// Scale on `color`.
+        intensity: f64,
+    },
+    /// Spot light: `cos^e(φ) L / d²` inside the cone, 0 outside.
+    Spot {
+        /// World-space position.
+        position: DVec3,
+        /// Axis of the cone, pointing away from the light (need not be unit).
+        direction: DVec3,
+        /// Half-angle of the cone in degrees, in (0, 90].
+        cutoff_deg: f64,
+        /// Spot exponent `e ≥ 0`.
+        exponent: f64,
+        /// Linear RGB colour.
+        color: DVec3,
+        /// Scale on `color`.
+        intensity: f64,
+    },
+    /// Directional light: no falloff.
+    Directional {
+        /// The direction the light travels (need not be unit).
+        direction: DVec3,
+        /// Linear RGB colour.
+        color: DVec3,
+        /// Scale on `color`.
+        intensity: f64,
+    },
+}
+
+/// A procedural shape in its own object space.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// UV sphere at the origin: `segments` around × `rings` pole to pole.
+    Sphere {
+        /// Radius.
+        radius: f64,
+        /// Divisions around the Y axis.
+        segments: u32,
+        /// Divisions from pole to pole.
+        rings: u32,
+    },
+    /// Square in the XZ plane, normal +Y.
+    Plane {
+        /// Side length.
+        size: f64,
+    },
+    /// Axis-aligned cube centred at the origin.
+    Cube {
+        /// Side length.
+        size: f64,
+    },
+    /// Torus around the Y axis.
+    Torus {
+        /// Distance from the centre to the tube's centre.
+        major: f64,
+        /// Radius of the tube.
+        minor: f64,
+        /// Divisions around the Y axis.
+        segments: u32,
+        /// Divisions around the tube.
+        rings: u32,
+    },
+}
+
+/// Translate, rotate (degrees, X then Y then Z) and scale.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transform {
+    /// Translation.
+    pub translate: DVec3,
+    /// Rotation in degrees about X, Y, Z, applied X first: `R = Rz·Ry·Rx`.
+    pub rotate_deg: DVec3,
+    /// Scale per axis.
+    pub scale: DVec3,
+}
+
+impl Default for Transform {
+    fn default() -> Self {
+        Self {
+            translate: DVec3::ZERO,
+            rotate_deg: DVec3::ZERO,
+            scale: DVec3::ONE,
+        }
+    }
+}
+
+impl Transform {
+    /// Object-to-world matrix `M = T · Rz · Ry · Rx · S`.
+    pub fn matrix(&self) -> DMat4 {
+        let r = self.rotate_deg * (std::f64::consts::PI / 180.0);
+        DMat4::from_translation(self.translate)
+            * DMat4::from_rotation_z(r.z)
+            * DMat4::from_rotation_y(r.y)
+            * DMat4::from_rotation_x(r.x)
+            * DMat4::from_scale(self.scale)
+    }
+
+    /// Normal matrix: the inverse transpose of the upper 3×3 of [`Self::matrix`].
+    pub fn normal_matrix(&self) -> DMat3 {
+        DMat3::from_mat4(self.matrix()).inverse().transpose()
+    }
+
+    /// Whether the transform mirrors (negative determinant), which flips winding.
+    pub fn mirrors(&self) -> bool {
+        self.scale.x * self.scale.y * self.scale.z < 0.0
+    }
+}
+
+/// A drawable object: a shape, its material and its placement.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// The geometry.
+    pub shape: Shape,
+    /// Index into [`Scene::materials`].
+    pub material: usize,
+    /// Placement in the world.
+    pub transform: Transform,
+}
+
+/// A named material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedMaterial {
+    /// The name used by objects in the scene file.
+    pub name: String,
+    /// The Phong parameters.
+    pub material: lit::Material,
+}
+
+/// The default material: grey diffuse `R_d = R_a = 0.8`, no specular, `α = 32`.
+pub fn default_material() -> lit::Material {
+    let grey = DVec3::splat(0.8);
+    lit::Material {
+        ambient: grey,
+        diffuse: grey,
+        specular: DVec3::ZERO,
+        shininess: 32.0,
+        emissive: DVec3::ZERO,
+    }
+}
+
+/// A whole scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// A name for titles and reports (the file stem for loaded scenes).
+    pub name: String,
+    /// Output settings.
+    pub output: Output,
+    /// The camera.
+    pub camera: Camera,
+    /// Materials, referred to by index from objects.
+    pub materials: Vec<NamedMaterial>,
+    /// Lights, in file order.
+    pub lights: Vec<Light>,
+    /// Objects, in file order.
+    pub objects: Vec<Object>,
+}
+
+impl Scene {
+    /// An empty scene seen by `camera`, with default output settings.
+    pub fn new(name: impl Into<String>, camera: Camera) -> Self {
+        Self {
+            name: name.into(),
+            output: Output::default(),
+            camera,
+            materials: vec![],
+            lights: vec![],
+            objects: vec![],
+        }
+    }
+
+    /// Adds a material and returns its index for [`Object::material`].
+    pub fn add_material(&mut self, name: impl Into<String>, material: lit::Material) -> usize {
+        self.materials.push(NamedMaterial {
+            name: name.into(),
+            material,
+        });
+        self.materials.len() - 1
+    }
+
+    /// The built-in default scene: a red sphere lit by an ambient and a point light.
+    pub fn default_scene() -> Self {
+        let mut scene = Self::new(
+            "default",
+            Camera::looking_at(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO),
+        );
+        let red = DVec3::new(0.8, 0.1, 0.1);
+        let material = lit::Material {
+            ambient: red,
+            diffuse: red,
+            specular: DVec3::ONE,
+            shininess: 32.0,
+            emissive: DVec3::ZERO,
+        };
+        let red = scene.add_material("red", material);
+        scene.lights.push(Light::Ambient {
+            color: DVec3::splat(0.1),
+            intensity: 1.0,
+        });
+        scene.lights.push(Light::Point {
+            position: DVec3::new(2.0, 2.0, 2.0),
+            color: DVec3::ONE,
+            intensity: 10.0,
+        });
+        scene.objects.push(Object {
+            shape: Shape::Sphere {
+                radius: 1.0,
+                segments: 64,
+                rings: 32,
+            },
+            material: red,
+            transform: Transform::default(),
+        });
+        scene
+    }
+
+    /// The lights grouped by kind for the lighting maths (ambient summed, axes normalised,
+    /// cutoffs as cosines).
+    pub fn light_set(&self) -> lit::LightSet {
+        let mut set = lit::LightSet::default();
+        for light in &self.lights {
+            match *light {
+                Light::Ambient { color, intensity } => set.ambient += color * intensity,
+                Light::Point {
+                    position,
+                    color,
+                    intensity,
+                } => set.points.push(lit::PointLight {
+                    position,
+                    radiance: color * intensity,
+                }),
+                Light::Spot {
+                    position,
+                    direction,
+                    cutoff_deg,
+                    exponent,
+                    color,
+                    intensity,
+                } => set.spots.push(lit::SpotLight {
+                    position,
+                    axis: direction.normalize(),
+                    cos_cutoff: cutoff_deg.to_radians().cos(),
+                    exponent,
+                    radiance: color * intensity,
+                }),
+                Light::Directional {
+                    direction,
+                    color,
+                    intensity,
+                } => set.directionals.push(lit::DirectionalLight {
+                    to_light: -direction.normalize(),
+                    radiance: color * intensity,
+                }),
+            }
+        }
+        set
+    }
+}

@@ -1,0 +1,257 @@
+//! Value checks on a [`Scene`]: every problem found, each naming its field.
+
+use super::{Light, Scene, Shape};
+use crate::error::{Error, FieldError, Result};
+use crate::lighting::constants::{MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS};
+use glam::DVec3;
+
+/// Largest image side accepted before asking the adapter (wgpu's default 2-D limit).
+pub const MAX_IMAGE_SIDE: u32 = 8192;
+/// Largest tessellation (segments or rings) accepted for procedural shapes.
+pub const MAX_TESSELLATION: u32 = 4096;
+
+/// Collects field errors under a path prefix.
+struct Checker {
+    errors: Vec<FieldError>,
+}
+
+impl Checker {
+    fn fail(&mut self, field: String, message: impl Into<String>) {
+        self.errors.push(FieldError::new(field, message));
+    }
+
+    fn finite_vec(&mut self, field: String, v: DVec3) -> bool {
+        let ok = v.is_finite();
+        if !ok {
+            self.fail(field, "must be finite (no NaN or infinity)");
+        }
+        ok
+    }
+
+    fn colour(&mut self, field: String, v: DVec3) {
+        if self.finite_vec(field.clone(), v) && v.min_element() < 0.0 {
+            self.fail(field, "colour components must be >= 0");
+        }
+    }
+
+    fn direction(&mut self, field: String, v: DVec3) {
+        if self.finite_vec(field.clone(), v) && v.length_squared() < 1e-24 {
+            self.fail(field, "must not be the zero vector");
+        }
+    }
+
+    fn number(&mut self, field: String, x: f64, min: f64, min_inclusive: bool, max: f64) {
+        let above = if min_inclusive { x >= min } else { x > min };
+        if !x.is_finite() {
+            self.fail(field, "must be finite (no NaN or infinity)");
+        } else if !above || x > max {
+            let open = if min_inclusive { "[" } else { "(" };
+            let range = if max == f64::MAX {
+                format!("{}{min}, ∞)", open)
+            } else {
+                format!("{open}{min}, {max}]")
+            };
+            self.fail(field, format!("{x} is out of range {range}"));
+        }
+    }
+
+    fn tessellation(&mut self, field: String, n: u32, min: u32) {
+        if !(min..=MAX_TESSELLATION).contains(&n) {
+            self.fail(
+                field,
+                format!("{n} is out of range [{min}, {MAX_TESSELLATION}]"),
+            );
+        }
+    }
+}
+
+impl Scene {
+    /// Checks every value; `Err` lists all problems, naming each field.
+    pub fn validate(&self) -> Result<()> {
+        let errors = self.check();
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::InvalidScene {
+                file: format!("<{}>", self.name),
+                errors,
+            })
+        }
+    }
+
+    /// Every problem with the scene's values, in file order.
+    pub fn check(&self) -> Vec<FieldError> {
+        let mut c = Checker { errors: Vec::new() };
+        self.check_output(&mut c);
+        self.check_camera(&mut c);
+        for m in &self.materials {
+            let p = |f: &str| format!("materials.{}.{f}", m.name);
+            let m = &m.material;
+            c.colour(p("ambient"), m.ambient);
+            c.colour(p("diffuse"), m.diffuse);
+            c.colour(p("specular"), m.specular);
+            c.colour(p("emissive"), m.emissive);
+            c.number(p("shininess"), m.shininess, 0.0, true, f64::MAX);
+        }
+        for (i, light) in self.lights.iter().enumerate() {
+            check_light(&mut c, &format!("lights[{i}]"), light);
+        }
+        self.check_light_counts(&mut c);
+        for (i, o) in self.objects.iter().enumerate() {
+            self.check_object(&mut c, i, o);
+        }
+        c.errors
+    }
+
+    fn check_output(&self, c: &mut Checker) {
+        let o = &self.output;
+        for (field, v) in [("output.width", o.width), ("output.height", o.height)] {
+            if !(1..=MAX_IMAGE_SIDE).contains(&v) {
+                c.fail(
+                    field.into(),
+                    format!("{v} is out of range [1, {MAX_IMAGE_SIDE}]"),
+                );
+            }
+        }
+        if o.msaa != 1 && o.msaa != 4 {
+            c.fail(
+                "output.msaa".into(),
+                format!("{} samples are not supported: use 1 or 4", o.msaa),
+            );
+        }
+        c.colour("output.background".into(), o.background);
+    }
+
+    fn check_camera(&self, c: &mut Checker) {
+        let cam = &self.camera;
+        let eye_ok = c.finite_vec("camera.eye".into(), cam.eye);
+        let target_ok = c.finite_vec("camera.target".into(), cam.target);
+        let up_ok = c.finite_vec("camera.up".into(), cam.up);
+        let view = cam.target - cam.eye;
+        if eye_ok && target_ok && view.length_squared() < 1e-24 {
+            c.fail("camera.target".into(), "must differ from camera.eye");
+        } else if eye_ok
+            && target_ok
+            && up_ok
+            && view.normalize().cross(cam.up.normalize_or_zero()).length() < 1e-6
+        {
+            c.fail(
+                "camera.up".into(),
+                "must not be parallel to the view direction (target - eye)",
+            );
+        }
+        c.number("camera.fov_y".into(), cam.fov_y_deg, 0.0, false, 179.0);
+        c.number("camera.near".into(), cam.near, 0.0, false, f64::MAX);
+        if cam.far.is_finite() && cam.near.is_finite() && cam.far <= cam.near {
+            c.fail(
+                "camera.far".into(),
+                format!(
+                    "{} must be greater than camera.near ({})",
+                    cam.far, cam.near
+                ),
+            );
+        } else {
+            c.number("camera.far".into(), cam.far, 0.0, false, f64::MAX);
+        }
+    }
+
+    fn check_light_counts(&self, c: &mut Checker) {
+        let set = self.light_set();
+        for (kind, n, max) in [
+            ("point", set.points.len(), MAX_POINT_LIGHTS),
+            ("spot", set.spots.len(), MAX_SPOT_LIGHTS),
+            (
+                "directional",
+                set.directionals.len(),
+                MAX_DIRECTIONAL_LIGHTS,
+            ),
+        ] {
+            if n > max as usize {
+                c.fail(
+                    "lights".into(),
+                    format!("{n} {kind} lights exceed the capacity of {max}"),
+                );
+            }
+        }
+    }
+
+    fn check_object(&self, c: &mut Checker, index: usize, o: &super::Object) {
+        let p = |f: &str| format!("objects[{index}].{f}");
+        match o.shape {
+            Shape::Sphere {
+                radius,
+                segments,
+                rings,
+            } => {
+                c.number(p("radius"), radius, 0.0, false, f64::MAX);
+                c.tessellation(p("segments"), segments, 3);
+                c.tessellation(p("rings"), rings, 2);
+            }
+            Shape::Plane { size } | Shape::Cube { size } => {
+                c.number(p("size"), size, 0.0, false, f64::MAX)
+            }
+            Shape::Torus {
+                major,
+                minor,
+                segments,
+                rings,
+            } => {
+                c.number(p("major"), major, 0.0, false, f64::MAX);
+                c.number(p("minor"), minor, 0.0, false, f64::MAX);
+                c.tessellation(p("segments"), segments, 3);
+                c.tessellation(p("rings"), rings, 3);
+            }
+        }
+        if o.material >= self.materials.len() {
+            c.fail(
+                p("material"),
+                format!("material index {} does not exist", o.material),
+            );
+        }
+        let t = &o.transform;
+        c.finite_vec(p("translate"), t.translate);
+        c.finite_vec(p("rotate"), t.rotate_deg);
+        if c.finite_vec(p("scale"), t.scale) && t.scale.abs().min_element() == 0.0 {
+            c.fail(p("scale"), "must not be zero on any axis");
+        }
+    }
+}
+
+fn check_light(c: &mut Checker, path: &str, light: &Light) {
+    let p = |f: &str| format!("{path}.{f}");
+    let (color, intensity) = match light {
+        Light::Ambient { color, intensity } => (color, intensity),
+        Light::Point {
+            position,
+            color,
+            intensity,
+        } => {
+            c.finite_vec(p("position"), *position);
+            (color, intensity)
+        }
+        Light::Spot {
+            position,
+            direction,
+            cutoff_deg,
+            exponent,
+            color,
+            intensity,
+        } => {
+            c.finite_vec(p("position"), *position);
+            c.direction(p("direction"), *direction);
+            c.number(p("cutoff"), *cutoff_deg, 0.0, false, 90.0);
+            c.number(p("exponent"), *exponent, 0.0, true, f64::MAX);
+            (color, intensity)
+        }
+        Light::Directional {
+            direction,
+            color,
+            intensity,
+        } => {
+            c.direction(p("direction"), *direction);
+            (color, intensity)
+        }
+    };
+    c.colour(p("color"), *color);
+    c.number(p("intensity"), *intensity, 0.0, true, f64::MAX);
+}
