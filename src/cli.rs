@@ -6,11 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(
-    name = "shade",
-    version,
-    about = "GPU forward renderer for the classic lighting model"
-)]
+#[command(name = "shade", version, about = "GPU forward renderer for the classic lighting model")]
 struct Cli {
     /// Print progress and wgpu logs to stderr.
     #[arg(short, long, global = true)]
@@ -66,15 +62,8 @@ pub fn run() -> ExitCode {
 }
 
 fn init_logging(verbose: bool) {
-    let level = if verbose {
-        log::LevelFilter::Info
-    } else {
-        log::LevelFilter::Error
-    };
-    env_logger::Builder::new()
-        .filter_level(log::LevelFilter::Off)
-        .filter_module("shade", level)
-        .init();
+    let level = if verbose { log::LevelFilter::Info } else { log::LevelFilter::Error };
+    env_logger::Builder::new().filter_level(log::LevelFilter::Off).filter_module("shade", level).init();
     if verbose {
         log::set_max_level(log::LevelFilter::Info);
     }
@@ -97,11 +86,7 @@ fn render(args: RenderArgs) -> shade::Result<()> {
     // Refuse an unwritable output before spending time on the render.
     shade::output::FileFormat::from_path(&args.output)?;
     let mut renderer = Renderer::headless()?;
-    log::info!(
-        "rendering {} on {}",
-        scene.name,
-        renderer.context().adapter.get_info().name
-    );
+    log::info!("rendering {} on {}", scene.name, renderer.context().adapter.get_info().name);
     let frame = renderer.render(&scene)?;
     frame.save(&args.output)?;
     log::info!("wrote {}", args.output.display());
@@ -114,11 +99,7 @@ fn info(scene: Option<&Path>) -> shade::Result<()> {
     println!("{}", renderer.context().describe());
     println!("frame format:         {:?}", renderer.color_format());
     if let Some(scene) = scene {
-        println!(
-            "scene {}: {}",
-            scene.name,
-            shade::gpu::FeatureSet::of(&scene)
-        );
+        println!("scene {}: {}", scene.name, shade::gpu::FeatureSet::of(&scene));
     }
     Ok(())
 }

@@ -15,10 +15,7 @@ pub struct FieldError {
 impl FieldError {
     /// A field error from a path and a message.
     pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
-        Self {
-            field: field.into(),
-            message: message.into(),
-        }
+        Self { field: field.into(), message: message.into() }
     }
 }
 

@@ -10,11 +10,13 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod compare;
 pub mod error;
 pub mod geometry;
 pub mod gpu;
 pub mod lighting;
 pub mod output;
+pub mod reference;
 pub mod scene;
 
 pub use error::{Error, FieldError, Result};

@@ -31,7 +31,5 @@ fn quiet_wayland_loader() {
 /// The owner of the current process's home-less temp folder, as a stable suffix.
 fn unsafe_free_uid() -> u32 {
     use std::os::unix::fs::MetadataExt;
-    std::fs::metadata("/proc/self")
-        .map(|m| m.uid())
-        .unwrap_or(0)
+    std::fs::metadata("/proc/self").map(|m| m.uid()).unwrap_or(0)
 }

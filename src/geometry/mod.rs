@@ -41,15 +41,8 @@ impl CpuMesh {
         if face == Vec3::ZERO {
             return false;
         }
-        let mean = [a, b, c]
-            .map(|i| self.normals[i as usize])
-            .into_iter()
-            .sum::<Vec3>();
-        let tri = if face.dot(mean) >= 0.0 {
-            [a, b, c]
-        } else {
-            [a, c, b]
-        };
+        let mean = [a, b, c].map(|i| self.normals[i as usize]).into_iter().sum::<Vec3>();
+        let tri = if face.dot(mean) >= 0.0 { [a, b, c] } else { [a, c, b] };
         self.indices.extend_from_slice(&tri);
         true
     }

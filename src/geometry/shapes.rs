@@ -8,19 +8,10 @@ use std::f64::consts::{PI, TAU};
 /// The object-space mesh of a shape.
 pub fn mesh_for(shape: &Shape) -> CpuMesh {
     match *shape {
-        Shape::Sphere {
-            radius,
-            segments,
-            rings,
-        } => sphere(radius, segments, rings),
+        Shape::Sphere { radius, segments, rings } => sphere(radius, segments, rings),
         Shape::Plane { size } => plane(size),
         Shape::Cube { size } => cube(size),
-        Shape::Torus {
-            major,
-            minor,
-            segments,
-            rings,
-        } => torus(major, minor, segments, rings),
+        Shape::Torus { major, minor, segments, rings } => torus(major, minor, segments, rings),
     }
 }
 
@@ -78,14 +69,7 @@ pub fn torus(major: f64, minor: f64, segments: u32, rings: u32) -> CpuMesh {
 /// Square of side `size` in the XZ plane, centred at the origin, normal +Y.
 pub fn plane(size: f64) -> CpuMesh {
     let mut mesh = CpuMesh::default();
-    quad(
-        &mut mesh,
-        Vec3::ZERO,
-        Vec3::X,
-        Vec3::Z,
-        Vec3::Y,
-        size as f32 / 2.0,
-    );
+    quad(&mut mesh, Vec3::ZERO, Vec3::X, Vec3::Z, Vec3::Y, size as f32 / 2.0);
     mesh
 }
 
@@ -105,8 +89,7 @@ pub fn cube(size: f64) -> CpuMesh {
 /// Adds the square `centre ± half·u ± half·v` with normal `n`.
 fn quad(mesh: &mut CpuMesh, centre: Vec3, u: Vec3, v: Vec3, n: Vec3, half: f32) {
     let corners = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
-    let [a, b, c, d] =
-        corners.map(|(su, sv)| mesh.push_vertex(centre + (u * su + v * sv) * half, n));
+    let [a, b, c, d] = corners.map(|(su, sv)| mesh.push_vertex(centre + (u * su + v * sv) * half, n));
     mesh.push_triangle(a, b, c);
     mesh.push_triangle(a, c, d);
 }

@@ -29,10 +29,8 @@ impl Context {
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
         desc.backends = wgpu::Backends::VULKAN.with_env();
         let instance = wgpu::Instance::new(desc);
-        let adapter = pollster::block_on(wgpu::util::initialize_adapter_from_env_or_default(
-            &instance, None,
-        ))
-        .map_err(|_| Error::NoAdapter)?;
+        let adapter = pollster::block_on(wgpu::util::initialize_adapter_from_env_or_default(&instance, None))
+            .map_err(|_| Error::NoAdapter)?;
         Self::with_adapter(instance, adapter)
     }
 
@@ -44,14 +42,9 @@ impl Context {
             required_limits: adapter.limits(),
             ..Default::default()
         };
-        let (device, queue) = pollster::block_on(adapter.request_device(&desc))
-            .map_err(|e| Error::Gpu(format!("no device: {e}")))?;
-        Ok(Self {
-            instance,
-            adapter,
-            device,
-            queue,
-        })
+        let (device, queue) =
+            pollster::block_on(adapter.request_device(&desc)).map_err(|e| Error::Gpu(format!("no device: {e}")))?;
+        Ok(Self { instance, adapter, device, queue })
     }
 
     /// A one-paragraph description of the adapter for `shade info`.
@@ -64,23 +57,11 @@ impl Context {
             format!("driver:   {} {}", info.driver, info.driver_info),
             format!("backend:  {:?}", info.backend),
             format!("max texture side:     {}", limits.max_texture_dimension_2d),
-            format!(
-                "max uniform binding:  {} bytes",
-                limits.max_uniform_buffer_binding_size
-            ),
-            format!(
-                "timestamp queries:    {}",
-                features.contains(wgpu::Features::TIMESTAMP_QUERY)
-            ),
-            format!(
-                "shader f16:           {}",
-                features.contains(wgpu::Features::SHADER_F16)
-            ),
+            format!("max uniform binding:  {} bytes", limits.max_uniform_buffer_binding_size),
+            format!("timestamp queries:    {}", features.contains(wgpu::Features::TIMESTAMP_QUERY)),
+            format!("shader f16:           {}", features.contains(wgpu::Features::SHADER_F16)),
         ];
-        for format in [
-            wgpu::TextureFormat::Rgba32Float,
-            wgpu::TextureFormat::Rgba16Float,
-        ] {
+        for format in [wgpu::TextureFormat::Rgba32Float, wgpu::TextureFormat::Rgba16Float] {
             let f = self.adapter.get_texture_format_features(format);
             let counts: Vec<String> = [1, 2, 4, 8, 16]
                 .iter()

@@ -170,12 +170,7 @@ impl LightsRaw {
     pub fn new(set: &lit::LightSet) -> Self {
         let mut raw = Self::zeroed();
         for (slot, p) in raw.points.iter_mut().zip(&set.points) {
-            *slot = PointLightRaw {
-                position: p.position.into(),
-                _pad0: 0.0,
-                radiance: p.radiance.into(),
-                _pad1: 0.0,
-            };
+            *slot = PointLightRaw { position: p.position.into(), _pad0: 0.0, radiance: p.radiance.into(), _pad1: 0.0 };
         }
         for (slot, s) in raw.spots.iter_mut().zip(&set.spots) {
             *slot = SpotLightRaw {

@@ -7,6 +7,7 @@ pub mod layout;
 mod readback;
 mod renderer;
 pub mod shader;
+pub mod specialize;
 
 pub use context::Context;
 pub use features::FeatureSet;

@@ -22,8 +22,7 @@ pub fn read_frame(
     format: wgpu::TextureFormat,
 ) -> Result<Frame> {
     let texel = texel_bytes(format);
-    let row = (width * texel).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-        * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let row = (width * texel).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback"),
         size: row as u64 * height as u64,
@@ -34,17 +33,9 @@ pub fn read_frame(
         texture.as_image_copy(),
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(row),
-                rows_per_image: Some(height),
-            },
+            layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(row), rows_per_image: Some(height) },
         },
-        wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
+        wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
     );
     ctx.queue.submit([encoder.finish()]);
     let slice = buffer.slice(..);
@@ -52,15 +43,11 @@ pub fn read_frame(
     slice.map_async(wgpu::MapMode::Read, move |r| {
         let _ = tx.send(r);
     });
-    ctx.device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| Error::Gpu(format!("device lost: {e}")))?;
+    ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| Error::Gpu(format!("device lost: {e}")))?;
     rx.recv()
         .map_err(|_| Error::Gpu("readback was never mapped".into()))?
         .map_err(|e| Error::Gpu(format!("readback failed: {e}")))?;
-    let view = slice
-        .get_mapped_range()
-        .map_err(|e| Error::Gpu(format!("readback failed: {e}")))?;
+    let view = slice.get_mapped_range().map_err(|e| Error::Gpu(format!("readback failed: {e}")))?;
     let mut pixels = Vec::with_capacity(width as usize * height as usize);
     for y in 0..height as usize {
         let start = y * row as usize;
@@ -74,9 +61,5 @@ pub fn read_frame(
     }
     drop(view);
     buffer.unmap();
-    Ok(Frame {
-        width,
-        height,
-        pixels,
-    })
+    Ok(Frame { width, height, pixels })
 }

@@ -75,15 +75,7 @@ impl Renderer {
             immediate_size: 0,
         });
         let color_format = pick_color_format(&ctx.adapter);
-        Ok(Self {
-            ctx,
-            module,
-            frame_layout,
-            object_layout,
-            pipeline_layout,
-            pipelines: HashMap::new(),
-            color_format,
-        })
+        Ok(Self { ctx, module, frame_layout, object_layout, pipeline_layout, pipelines: HashMap::new(), color_format })
     }
 
     /// The context this renderer draws with.
@@ -112,14 +104,8 @@ impl Renderer {
                 "output {width}x{height} exceeds this adapter's largest texture side of {max}"
             )));
         }
-        let scope = self
-            .ctx
-            .device
-            .push_error_scope(wgpu::ErrorFilter::Validation);
-        let oom = self
-            .ctx
-            .device
-            .push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let oom = self.ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let features = FeatureSet::of(scene);
         self.pipeline(features);
         let frame = self.draw(scene, features);
@@ -133,15 +119,9 @@ impl Renderer {
     }
 
     fn pipeline(&mut self, features: FeatureSet) -> &wgpu::RenderPipeline {
-        let (device, module, layout, format) = (
-            &self.ctx.device,
-            &self.module,
-            &self.pipeline_layout,
-            self.color_format,
-        );
-        self.pipelines
-            .entry(features)
-            .or_insert_with(|| build_pipeline(device, module, layout, format, features))
+        let (device, module, layout, format) =
+            (&self.ctx.device, &self.module, &self.pipeline_layout, self.color_format);
+        self.pipelines.entry(features).or_insert_with(|| build_pipeline(device, module, layout, format, features))
     }
 
     fn draw(&self, scene: &Scene, features: FeatureSet) -> Result<Frame> {
@@ -152,16 +132,10 @@ impl Renderer {
         let camera = CameraRaw::new(view_proj, scene.camera.eye.as_vec3(), lights.ambient);
         let frame_group = self.frame_bind_group(&camera, &LightsRaw::new(&lights));
         let (object_group, stride) = self.object_bind_group(scene);
-        let meshes: Vec<GpuMesh> = scene
-            .objects
-            .iter()
-            .map(|o| self.upload_mesh(&world_winding_mesh(o)))
-            .collect();
+        let meshes: Vec<GpuMesh> = scene.objects.iter().map(|o| self.upload_mesh(&world_winding_mesh(o))).collect();
 
         let targets = Targets::new(device, width, height, features.msaa, self.color_format);
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("frame"),
-        });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         {
             let bg = scene.output.background;
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -171,21 +145,13 @@ impl Renderer {
                     depth_slice: None,
                     resolve_target: targets.resolve_view.as_ref(),
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: bg.x,
-                            g: bg.y,
-                            b: bg.z,
-                            a: 1.0,
-                        }),
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r: bg.x, g: bg.y, b: bg.z, a: 0.0 }),
                         store: wgpu::StoreOp::Store,
                     },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &targets.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
                     stencil_ops: None,
                 }),
                 timestamp_writes: None,
@@ -201,14 +167,7 @@ impl Renderer {
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
             }
         }
-        super::readback::read_frame(
-            &self.ctx,
-            encoder,
-            &targets.readable,
-            width,
-            height,
-            self.color_format,
-        )
+        super::readback::read_frame(&self.ctx, encoder, &targets.readable, width, height, self.color_format)
     }
 
     fn frame_bind_group(&self, camera: &CameraRaw, lights: &LightsRaw) -> wgpu::BindGroup {
@@ -226,14 +185,8 @@ impl Renderer {
             label: Some("frame"),
             layout: &self.frame_layout,
             entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: camera.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: lights.as_entire_binding(),
-                },
+                wgpu::BindGroupEntry { binding: 0, resource: camera.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: lights.as_entire_binding() },
             ],
         })
     }
@@ -247,11 +200,7 @@ impl Renderer {
         let mut bytes = vec![0u8; (stride * scene.objects.len().max(1) as u64) as usize];
         for (i, o) in scene.objects.iter().enumerate() {
             let material = scene.materials[o.material].material.to_f32();
-            let raw = ObjectRaw::new(
-                o.transform.matrix().as_mat4(),
-                o.transform.normal_matrix().as_mat3(),
-                &material,
-            );
+            let raw = ObjectRaw::new(o.transform.matrix().as_mat4(), o.transform.normal_matrix().as_mat3(), &material);
             let at = i * stride as usize;
             bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(&raw));
         }
@@ -281,29 +230,14 @@ impl Renderer {
             .positions
             .iter()
             .zip(&mesh.normals)
-            .map(|(p, n)| VertexRaw {
-                position: (*p).into(),
-                normal: (*n).into(),
-            })
+            .map(|(p, n)| VertexRaw { position: (*p).into(), normal: (*n).into() })
             .collect();
         let init = |label, contents, usage| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents,
-                usage,
-            })
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
         };
         GpuMesh {
-            vertices: init(
-                "vertices",
-                bytemuck::cast_slice(&vertices),
-                wgpu::BufferUsages::VERTEX,
-            ),
-            indices: init(
-                "indices",
-                bytemuck::cast_slice(&mesh.indices),
-                wgpu::BufferUsages::INDEX,
-            ),
+            vertices: init("vertices", bytemuck::cast_slice(&vertices), wgpu::BufferUsages::VERTEX),
+            indices: init("indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX),
             index_count: mesh.indices.len() as u32,
         }
     }
@@ -321,17 +255,12 @@ pub fn world_winding_mesh(object: &crate::scene::Object) -> CpuMesh {
 
 /// Model and normal matrices of an object in `f32`, as the GPU receives them.
 pub fn object_matrices(object: &crate::scene::Object) -> (Mat4, Mat3) {
-    (
-        object.transform.matrix().as_mat4(),
-        object.transform.normal_matrix().as_mat3(),
-    )
+    (object.transform.matrix().as_mat4(), object.transform.normal_matrix().as_mat3())
 }
 
 fn pick_color_format(adapter: &wgpu::Adapter) -> wgpu::TextureFormat {
     use wgpu::TextureFormatFeatureFlags as F;
-    let f = adapter
-        .get_texture_format_features(wgpu::TextureFormat::Rgba32Float)
-        .flags;
+    let f = adapter.get_texture_format_features(wgpu::TextureFormat::Rgba32Float).flags;
     if f.contains(F::MULTISAMPLE_X4 | F::MULTISAMPLE_RESOLVE) {
         wgpu::TextureFormat::Rgba32Float
     } else {
@@ -347,10 +276,7 @@ fn build_pipeline(
     features: FeatureSet,
 ) -> wgpu::RenderPipeline {
     let constants = features.constants();
-    let options = wgpu::PipelineCompilationOptions {
-        constants: &constants,
-        zero_initialize_workgroup_memory: false,
-    };
+    let options = wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false };
     let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("forward"),
@@ -378,20 +304,12 @@ fn build_pipeline(
             stencil: Default::default(),
             bias: Default::default(),
         }),
-        multisample: wgpu::MultisampleState {
-            count: features.msaa,
-            mask: !0,
-            alpha_to_coverage_enabled: false,
-        },
+        multisample: wgpu::MultisampleState { count: features.msaa, mask: !0, alpha_to_coverage_enabled: false },
         fragment: Some(wgpu::FragmentState {
             module,
             entry_point: Some("fs_main"),
             compilation_options: options,
-            targets: &[Some(wgpu::ColorTargetState {
-                format,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
+            targets: &[Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
         }),
         multiview_mask: None,
         cache: None,
@@ -408,18 +326,8 @@ struct Targets {
 }
 
 impl Targets {
-    fn new(
-        device: &wgpu::Device,
-        width: u32,
-        height: u32,
-        samples: u32,
-        format: wgpu::TextureFormat,
-    ) -> Self {
-        let size = wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        };
+    fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32, format: wgpu::TextureFormat) -> Self {
+        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
         let texture = |label, format, samples, usage| {
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
@@ -434,22 +342,13 @@ impl Targets {
         };
         let usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
         let readable = texture("color", format, 1, usage | wgpu::TextureUsages::COPY_SRC);
-        let depth_view =
-            texture("depth", DEPTH_FORMAT, samples, usage).create_view(&Default::default());
+        let depth_view = texture("depth", DEPTH_FORMAT, samples, usage).create_view(&Default::default());
         let single_view = readable.create_view(&Default::default());
         let (color_view, resolve_view) = if samples == 1 {
             (single_view, None)
         } else {
-            (
-                texture("color-msaa", format, samples, usage).create_view(&Default::default()),
-                Some(single_view),
-            )
+            (texture("color-msaa", format, samples, usage).create_view(&Default::default()), Some(single_view))
         };
-        Self {
-            readable,
-            color_view,
-            resolve_view,
-            depth_view,
-        }
+        Self { readable, color_view, resolve_view, depth_view }
     }
 }

@@ -34,15 +34,16 @@ pub fn forward_source() -> String {
     [library_source().as_str(), FORWARD_WGSL].join("\n")
 }
 
+/// Every complete shader shade builds, by name (each is validated by the tests).
+pub fn all_sources() -> Vec<(&'static str, String)> {
+    vec![("forward", forward_source())]
+}
+
 /// Parses and validates WGSL with naga, as wgpu would.
 pub fn validate(source: &str) -> Result<(naga::Module, naga::valid::ModuleInfo)> {
-    let module =
-        naga::front::wgsl::parse_str(source).map_err(|e| Error::Gpu(e.emit_to_string(source)))?;
-    let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::all(),
-    )
-    .validate(&module)
-    .map_err(|e| Error::Gpu(e.emit_to_string(source)))?;
+    let module = naga::front::wgsl::parse_str(source).map_err(|e| Error::Gpu(e.emit_to_string(source)))?;
+    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+        .validate(&module)
+        .map_err(|e| Error::Gpu(e.emit_to_string(source)))?;
     Ok((module, info))
 }

@@ -21,11 +21,7 @@ pub fn wgsl_constants() -> Vec<(&'static str, &'static str, String)> {
     vec![
         ("MAX_POINT_LIGHTS", "u32", format!("{MAX_POINT_LIGHTS}u")),
         ("MAX_SPOT_LIGHTS", "u32", format!("{MAX_SPOT_LIGHTS}u")),
-        (
-            "MAX_DIRECTIONAL_LIGHTS",
-            "u32",
-            format!("{MAX_DIRECTIONAL_LIGHTS}u"),
-        ),
+        ("MAX_DIRECTIONAL_LIGHTS", "u32", format!("{MAX_DIRECTIONAL_LIGHTS}u")),
         ("MIN_DIST_SQ", "f32", format!("{MIN_DIST_SQ:e}")),
         ("MIN_VEC_LEN_SQ", "f32", format!("{MIN_VEC_LEN_SQ:e}")),
     ]

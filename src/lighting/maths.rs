@@ -135,11 +135,8 @@ macro_rules! lighting_maths {
             if !(n_dot_l > 0.0) {
                 return Vec3::ZERO;
             }
-            let lobe = if blinn {
-                blinn_lobe(n, l, v, material.shininess)
-            } else {
-                phong_lobe(n, l, v, material.shininess)
-            };
+            let lobe =
+                if blinn { blinn_lobe(n, l, v, material.shininess) } else { phong_lobe(n, l, v, material.shininess) };
             material.diffuse * n_dot_l + material.specular * lobe
         }
 
@@ -164,10 +161,7 @@ macro_rules! lighting_maths {
             let dist_sq = to_light.dot(to_light);
             // Guards a light at the shaded point: l falls back to n (light head-on).
             let l = normalize_or(to_light, n);
-            Incident {
-                l,
-                radiance: light.radiance * inverse_square(dist_sq),
-            }
+            Incident { l, radiance: light.radiance * inverse_square(dist_sq) }
         }
 
         /// Incident light at `x` from a spot light: `l(x) = cos^e(φ) L / d²` inside the cone.
@@ -177,32 +171,19 @@ macro_rules! lighting_maths {
             // Guards a light at the shaded point: l falls back to the axis (on-axis, lit).
             let l = normalize_or(to_light, -light.axis);
             let cone = spot_cone(-l.dot(light.axis), light.cos_cutoff, light.exponent);
-            Incident {
-                l,
-                radiance: light.radiance * (cone * inverse_square(dist_sq)),
-            }
+            Incident { l, radiance: light.radiance * (cone * inverse_square(dist_sq)) }
         }
 
         /// Incident light from a directional light: `l(x) = L`, no falloff.
         pub fn directional_incident(light: &DirectionalLight) -> Incident {
-            Incident {
-                l: light.to_light,
-                radiance: light.radiance,
-            }
+            Incident { l: light.to_light, radiance: light.radiance }
         }
 
         /// Radiance leaving `x` towards the viewer:
         /// `I = E + R_a Σ L_a + Σ_lights att L (R_d max(n·l,0) + [n·l>0] R_s lobe)`.
         ///
         /// `n` and `v` are unit vectors; `n` already faces the viewer.
-        pub fn shade(
-            material: &Material,
-            lights: &LightSet,
-            x: Vec3,
-            n: Vec3,
-            v: Vec3,
-            blinn: bool,
-        ) -> Vec3 {
+        pub fn shade(material: &Material, lights: &LightSet, x: Vec3, n: Vec3, v: Vec3, blinn: bool) -> Vec3 {
             let mut sum = material.emissive + material.ambient * lights.ambient;
             for light in &lights.points {
                 sum += accumulate(material, point_incident(light, x, n), n, v, blinn);
@@ -217,13 +198,7 @@ macro_rules! lighting_maths {
         }
 
         /// One light's contribution: `radiance ⊙ reflectance`.
-        pub fn accumulate(
-            material: &Material,
-            incident: Incident,
-            n: Vec3,
-            v: Vec3,
-            blinn: bool,
-        ) -> Vec3 {
+        pub fn accumulate(material: &Material, incident: Incident, n: Vec3, v: Vec3, blinn: bool) -> Vec3 {
             incident.radiance * reflectance(material, n, incident.l, v, blinn)
         }
     };

@@ -26,10 +26,7 @@ impl f64::LightSet {
             points: self
                 .points
                 .iter()
-                .map(|p| f32::PointLight {
-                    position: p.position.as_vec3(),
-                    radiance: p.radiance.as_vec3(),
-                })
+                .map(|p| f32::PointLight { position: p.position.as_vec3(), radiance: p.radiance.as_vec3() })
                 .collect(),
             spots: self
                 .spots
@@ -45,10 +42,7 @@ impl f64::LightSet {
             directionals: self
                 .directionals
                 .iter()
-                .map(|d| f32::DirectionalLight {
-                    to_light: d.to_light.as_vec3(),
-                    radiance: d.radiance.as_vec3(),
-                })
+                .map(|d| f32::DirectionalLight { to_light: d.to_light.as_vec3(), radiance: d.radiance.as_vec3() })
                 .collect(),
         }
     }

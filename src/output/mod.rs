@@ -9,7 +9,8 @@ use crate::error::{Error, Result};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// A rendered image in linear light, row 0 at the top.
+/// A rendered image in linear light, row 0 at the top. Alpha is coverage: the
+/// fraction of the pixel's samples that hit geometry (0 over the background).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
     /// Width in pixels.
@@ -23,30 +24,18 @@ pub struct Frame {
 /// The sRGB transfer function of IEC 61966-2-1 on a linear value in [0, 1]:
 /// `12.92 c` for `c ≤ 0.0031308`, else `1.055 c^(1/2.4) − 0.055`.
 pub fn linear_to_srgb(c: f64) -> f64 {
-    if c <= 0.0031308 {
-        12.92 * c
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    }
+    if c <= 0.0031308 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
 }
 
 /// Inverse of [`linear_to_srgb`].
 pub fn srgb_to_linear(s: f64) -> f64 {
-    if s <= 0.04045 {
-        s / 12.92
-    } else {
-        ((s + 0.055) / 1.055).powf(2.4)
-    }
+    if s <= 0.04045 { s / 12.92 } else { ((s + 0.055) / 1.055).powf(2.4) }
 }
 
 /// Linear value → 8-bit sRGB: clamped to [0, 1] (NaN → 0), encoded, rounded to nearest.
 pub fn encode_srgb8(linear: f32) -> u8 {
     // Guards NaN from a broken shader: encode as black rather than garbage.
-    let c = if linear.is_nan() {
-        0.0
-    } else {
-        (linear as f64).clamp(0.0, 1.0)
-    };
+    let c = if linear.is_nan() { 0.0 } else { (linear as f64).clamp(0.0, 1.0) };
     (linear_to_srgb(c) * 255.0).round() as u8
 }
 
@@ -62,9 +51,7 @@ pub enum FileFormat {
 impl FileFormat {
     /// The format for a path's extension (`.png` or `.exr`, any case).
     pub fn from_path(path: &Path) -> Result<Self> {
-        let ext = path
-            .extension()
-            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
         match ext.as_deref() {
             Some("png") => Ok(Self::Png),
             Some("exr") => Ok(Self::Exr),
@@ -79,11 +66,7 @@ impl FileFormat {
 impl Frame {
     /// A frame filled with one colour.
     pub fn filled(width: u32, height: u32, rgba: [f32; 4]) -> Self {
-        Self {
-            width,
-            height,
-            pixels: vec![rgba; width as usize * height as usize],
-        }
+        Self { width, height, pixels: vec![rgba; width as usize * height as usize] }
     }
 
     /// The pixel at column `x`, row `y` (row 0 at the top).
@@ -91,22 +74,10 @@ impl Frame {
         self.pixels[y as usize * self.width as usize + x as usize]
     }
 
-    /// 8-bit sRGB RGBA bytes through [`encode_srgb8`] (alpha stored linearly).
-    pub fn to_srgb8(&self) -> image::RgbaImage {
-        let bytes = self
-            .pixels
-            .iter()
-            .flat_map(|p| {
-                let alpha = (p[3].clamp(0.0, 1.0) * 255.0).round() as u8;
-                [
-                    encode_srgb8(p[0]),
-                    encode_srgb8(p[1]),
-                    encode_srgb8(p[2]),
-                    alpha,
-                ]
-            })
-            .collect();
-        image::RgbaImage::from_raw(self.width, self.height, bytes).unwrap_or_default()
+    /// 8-bit sRGB RGB bytes through [`encode_srgb8`] (the background is opaque).
+    pub fn to_srgb8(&self) -> image::RgbImage {
+        let bytes = self.pixels.iter().flat_map(|p| [encode_srgb8(p[0]), encode_srgb8(p[1]), encode_srgb8(p[2])]).collect();
+        image::RgbImage::from_raw(self.width, self.height, bytes).unwrap_or_default()
     }
 
     /// Counts of NaN and infinite values over every channel.
@@ -121,23 +92,16 @@ impl Frame {
     pub fn save(&self, path: impl AsRef<Path>) -> Result<()> {
         let path = path.as_ref();
         let format = FileFormat::from_path(path)?;
-        write_atomically(path, |out| {
-            self.encode(format, out).map_err(|e| e.to_string())
-        })
+        write_atomically(path, |out| self.encode(format, out).map_err(|e| e.to_string()))
     }
 
     /// Encodes the frame in `format` into a seekable writer.
-    pub fn encode<W: Write + std::io::Seek>(
-        &self,
-        format: FileFormat,
-        out: &mut W,
-    ) -> image::ImageResult<()> {
+    pub fn encode<W: Write + std::io::Seek>(&self, format: FileFormat, out: &mut W) -> image::ImageResult<()> {
         match format {
             FileFormat::Png => self.to_srgb8().write_to(out, image::ImageFormat::Png),
             FileFormat::Exr => {
                 let floats: Vec<f32> = self.pixels.iter().flatten().copied().collect();
-                let img = image::Rgba32FImage::from_raw(self.width, self.height, floats)
-                    .unwrap_or_default();
+                let img = image::Rgba32FImage::from_raw(self.width, self.height, floats).unwrap_or_default();
                 image::DynamicImage::ImageRgba32F(img).write_to(out, image::ImageFormat::OpenExr)
             }
         }
@@ -150,18 +114,12 @@ pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::result::Result<(), String>,
 ) -> Result<()> {
-    let io = |source| Error::Io {
-        path: path.to_owned(),
-        source,
-    };
+    let io = |source| Error::Io { path: path.to_owned(), source };
     let tmp = temporary_path(path);
     let result = (|| {
         let file = std::fs::File::create(&tmp).map_err(io)?;
         let mut out = BufWriter::new(file);
-        write(&mut out).map_err(|message| Error::Image {
-            path: path.to_owned(),
-            message,
-        })?;
+        write(&mut out).map_err(|message| Error::Image { path: path.to_owned(), message })?;
         let file = out.into_inner().map_err(|e| io(e.into_error()))?;
         file.sync_all().map_err(io)?;
         std::fs::rename(&tmp, path).map_err(io)
@@ -173,9 +131,6 @@ pub fn write_atomically(
 }
 
 fn temporary_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }

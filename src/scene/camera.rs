@@ -22,14 +22,7 @@ pub struct Camera {
 impl Camera {
     /// A camera at `eye` looking at `target` with +Y up, 45° field of view, near 0.1, far 100.
     pub fn looking_at(eye: DVec3, target: DVec3) -> Self {
-        Self {
-            eye,
-            target,
-            up: DVec3::Y,
-            fov_y_deg: 45.0,
-            near: 0.1,
-            far: 100.0,
-        }
+        Self { eye, target, up: DVec3::Y, fov_y_deg: 45.0, near: 0.1, far: 100.0 }
     }
 
     /// World-to-view matrix (right-handed, looking down −Z).
@@ -39,12 +32,7 @@ impl Camera {
 
     /// View-to-clip matrix, depth mapped to [0, 1] as wgpu expects.
     pub fn projection(&self, aspect: f64) -> DMat4 {
-        glam::dcamera::rh::proj::directx::perspective(
-            self.fov_y_deg.to_radians(),
-            aspect,
-            self.near,
-            self.far,
-        )
+        glam::dcamera::rh::proj::directx::perspective(self.fov_y_deg.to_radians(), aspect, self.near, self.far)
     }
 
     /// World-to-clip matrix for an image of `width × height` pixels.

@@ -4,9 +4,7 @@
 //! path); conversion catches kinds, references and per-kind fields; then
 //! [`Scene::validate`] checks values. Every error names the field.
 
-use super::{
-    Camera, Light, NamedMaterial, Object, Output, Scene, Shape, Transform, default_material,
-};
+use super::{Camera, Light, NamedMaterial, Object, Output, Scene, Shape, Transform, default_material};
 use crate::error::{Error, FieldError, Result};
 use crate::lighting::f64 as lit;
 use glam::DVec3;
@@ -101,14 +99,8 @@ impl Scene {
     /// Loads and validates a TOML scene file.
     pub fn load(path: impl AsRef<Path>) -> Result<Scene> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_owned(), source })?;
+        let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         Self::from_toml_str(&text, &path.display().to_string(), &name)
     }
 
@@ -122,10 +114,7 @@ impl Scene {
         }
         match scene {
             Some(scene) if errors.is_empty() => Ok(scene),
-            _ => Err(Error::InvalidScene {
-                file: source.to_owned(),
-                errors,
-            }),
+            _ => Err(Error::InvalidScene { file: source.to_owned(), errors }),
         }
     }
 }
@@ -133,24 +122,14 @@ impl Scene {
 fn parse(text: &str, source: &str) -> Result<RawScene> {
     let located = |span: Option<std::ops::Range<usize>>, message: String| {
         let (line, column) = line_column(text, span.map_or(0, |s| s.start));
-        Error::Parse {
-            file: source.to_owned(),
-            line,
-            column,
-            message,
-        }
+        Error::Parse { file: source.to_owned(), line, column, message }
     };
-    let deserializer =
-        toml::Deserializer::parse(text).map_err(|e| located(e.span(), tidy(e.message())))?;
+    let deserializer = toml::Deserializer::parse(text).map_err(|e| located(e.span(), tidy(e.message())))?;
     serde_path_to_error::deserialize(deserializer).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
         let message = tidy(inner.message());
-        let message = if path == "." {
-            message
-        } else {
-            format!("{path}: {message}")
-        };
+        let message = if path == "." { message } else { format!("{path}: {message}") };
         located(inner.span(), message)
     })
 }
@@ -195,49 +174,21 @@ fn v3(v: Option<V3>, default: DVec3) -> DVec3 {
 fn convert(raw: RawScene, name: &str, errors: &mut Vec<FieldError>) -> Option<Scene> {
     let camera = convert_camera(raw.camera, errors);
     let output = convert_output(raw.output);
-    let mut materials: Vec<NamedMaterial> = raw
-        .materials
-        .into_iter()
-        .map(|(name, m)| NamedMaterial {
-            name,
-            material: convert_material(m),
-        })
-        .collect();
-    let lights = raw
-        .lights
-        .into_iter()
-        .enumerate()
-        .filter_map(|(i, l)| convert_light(i, l, errors))
-        .collect();
-    let objects = raw
-        .objects
-        .into_iter()
-        .enumerate()
-        .filter_map(|(i, o)| convert_object(i, o, &mut materials, errors))
-        .collect();
-    Some(Scene {
-        name: name.to_owned(),
-        output,
-        camera: camera?,
-        materials,
-        lights,
-        objects,
-    })
+    let mut materials: Vec<NamedMaterial> =
+        raw.materials.into_iter().map(|(name, m)| NamedMaterial { name, material: convert_material(m) }).collect();
+    let lights = raw.lights.into_iter().enumerate().filter_map(|(i, l)| convert_light(i, l, errors)).collect();
+    let objects =
+        raw.objects.into_iter().enumerate().filter_map(|(i, o)| convert_object(i, o, &mut materials, errors)).collect();
+    Some(Scene { name: name.to_owned(), output, camera: camera?, materials, lights, objects })
 }
 
 fn convert_camera(raw: Option<RawCamera>, errors: &mut Vec<FieldError>) -> Option<Camera> {
     let Some(raw) = raw else {
-        errors.push(FieldError::new(
-            "camera",
-            "missing: a scene needs a [camera] table with an `eye`",
-        ));
+        errors.push(FieldError::new("camera", "missing: a scene needs a [camera] table with an `eye`"));
         return None;
     };
     let Some(eye) = raw.eye else {
-        errors.push(FieldError::new(
-            "camera.eye",
-            "missing: the camera needs an eye position",
-        ));
+        errors.push(FieldError::new("camera.eye", "missing: the camera needs an eye position"));
         return None;
     };
     Some(Camera {
@@ -277,109 +228,45 @@ fn convert_material(raw: RawMaterial) -> lit::Material {
 fn reject_unused(path: &str, what: &str, given: &[(&str, bool)], errors: &mut Vec<FieldError>) {
     for (field, present) in given {
         if *present {
-            errors.push(FieldError::new(
-                format!("{path}.{field}"),
-                format!("not used by {what}"),
-            ));
+            errors.push(FieldError::new(format!("{path}.{field}"), format!("not used by {what}")));
         }
     }
 }
 
 /// The value of a required field, or an error naming it.
-fn required<T>(
-    value: Option<T>,
-    path: &str,
-    field: &str,
-    why: &str,
-    errors: &mut Vec<FieldError>,
-) -> Option<T> {
+fn required<T>(value: Option<T>, path: &str, field: &str, why: &str, errors: &mut Vec<FieldError>) -> Option<T> {
     if value.is_none() {
-        errors.push(FieldError::new(
-            format!("{path}.{field}"),
-            format!("missing: {why}"),
-        ));
+        errors.push(FieldError::new(format!("{path}.{field}"), format!("missing: {why}")));
     }
     value
 }
 
 fn unknown_choice(path: String, what: &str, word: &str, choices: &[&str]) -> FieldError {
-    let hint = did_you_mean(word, choices)
-        .map(|c| format!(" (did you mean \"{c}\"?)"))
-        .unwrap_or_default();
-    FieldError::new(
-        path,
-        format!(
-            "unknown {what} \"{word}\"{hint}; expected one of {}",
-            choices.join(", ")
-        ),
-    )
+    let hint = did_you_mean(word, choices).map(|c| format!(" (did you mean \"{c}\"?)")).unwrap_or_default();
+    FieldError::new(path, format!("unknown {what} \"{word}\"{hint}; expected one of {}", choices.join(", ")))
 }
 
 fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> Option<Light> {
     let path = format!("lights[{index}]");
     let color = v3(raw.color, DVec3::ONE);
     let intensity = raw.intensity.unwrap_or(1.0);
-    let spot_fields = [
-        ("cutoff", raw.cutoff.is_some()),
-        ("exponent", raw.exponent.is_some()),
-    ];
+    let spot_fields = [("cutoff", raw.cutoff.is_some()), ("exponent", raw.exponent.is_some())];
     match raw.kind.as_str() {
         "ambient" => {
-            let unused = [
-                ("position", raw.position.is_some()),
-                ("direction", raw.direction.is_some()),
-            ];
-            reject_unused(
-                &path,
-                "an ambient light",
-                &[&unused[..], &spot_fields[..]].concat(),
-                errors,
-            );
+            let unused = [("position", raw.position.is_some()), ("direction", raw.direction.is_some())];
+            reject_unused(&path, "an ambient light", &[&unused[..], &spot_fields[..]].concat(), errors);
             Some(Light::Ambient { color, intensity })
         }
         "point" => {
             let unused = [("direction", raw.direction.is_some())];
-            reject_unused(
-                &path,
-                "a point light",
-                &[&unused[..], &spot_fields[..]].concat(),
-                errors,
-            );
-            let position = required(
-                raw.position,
-                &path,
-                "position",
-                "a point light needs a position",
-                errors,
-            )?;
-            Some(Light::Point {
-                position: DVec3::from_array(position),
-                color,
-                intensity,
-            })
+            reject_unused(&path, "a point light", &[&unused[..], &spot_fields[..]].concat(), errors);
+            let position = required(raw.position, &path, "position", "a point light needs a position", errors)?;
+            Some(Light::Point { position: DVec3::from_array(position), color, intensity })
         }
         "spot" => {
-            let position = required(
-                raw.position,
-                &path,
-                "position",
-                "a spot light needs a position",
-                errors,
-            );
-            let direction = required(
-                raw.direction,
-                &path,
-                "direction",
-                "a spot light needs a direction",
-                errors,
-            );
-            let cutoff = required(
-                raw.cutoff,
-                &path,
-                "cutoff",
-                "a spot light needs a cutoff angle",
-                errors,
-            );
+            let position = required(raw.position, &path, "position", "a spot light needs a position", errors);
+            let direction = required(raw.direction, &path, "direction", "a spot light needs a direction", errors);
+            let cutoff = required(raw.cutoff, &path, "cutoff", "a spot light needs a cutoff angle", errors);
             Some(Light::Spot {
                 position: DVec3::from_array(position?),
                 direction: DVec3::from_array(direction?),
@@ -391,27 +278,13 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
         }
         "directional" => {
             let unused = [("position", raw.position.is_some())];
-            reject_unused(
-                &path,
-                "a directional light",
-                &[&unused[..], &spot_fields[..]].concat(),
-                errors,
-            );
+            reject_unused(&path, "a directional light", &[&unused[..], &spot_fields[..]].concat(), errors);
             let why = "a directional light needs the direction it travels";
             let direction = required(raw.direction, &path, "direction", why, errors)?;
-            Some(Light::Directional {
-                direction: DVec3::from_array(direction),
-                color,
-                intensity,
-            })
+            Some(Light::Directional { direction: DVec3::from_array(direction), color, intensity })
         }
         other => {
-            errors.push(unknown_choice(
-                format!("{path}.kind"),
-                "light kind",
-                other,
-                LIGHT_KINDS,
-            ));
+            errors.push(unknown_choice(format!("{path}.kind"), "light kind", other, LIGHT_KINDS));
             None
         }
     }
@@ -431,16 +304,9 @@ fn convert_object(
         Some(RawScale::Uniform(s)) => DVec3::splat(s),
         Some(RawScale::Axes(a)) => DVec3::from_array(a),
     };
-    let transform = Transform {
-        translate: v3(raw.translate, DVec3::ZERO),
-        rotate_deg: v3(raw.rotate, DVec3::ZERO),
-        scale,
-    };
-    Some(Object {
-        shape: shape?,
-        material: material?,
-        transform,
-    })
+    let transform =
+        Transform { translate: v3(raw.translate, DVec3::ZERO), rotate_deg: v3(raw.rotate, DVec3::ZERO), scale };
+    Some(Object { shape: shape?, material: material?, transform })
 }
 
 fn resolve_material(
@@ -454,22 +320,14 @@ fn resolve_material(
         if let Some(i) = materials.iter().position(|m| m.name == "default") {
             return Some(i);
         }
-        materials.push(NamedMaterial {
-            name: "default".into(),
-            material: default_material(),
-        });
+        materials.push(NamedMaterial { name: "default".into(), material: default_material() });
         return Some(materials.len() - 1);
     };
     let found = materials.iter().position(|m| m.name == name);
     if found.is_none() {
         let names: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
-        let hint = did_you_mean(name, &names)
-            .map(|c| format!(" (did you mean \"{c}\"?)"))
-            .unwrap_or_default();
-        errors.push(FieldError::new(
-            format!("{path}.material"),
-            format!("no material named \"{name}\"{hint}"),
-        ));
+        let hint = did_you_mean(name, &names).map(|c| format!(" (did you mean \"{c}\"?)")).unwrap_or_default();
+        errors.push(FieldError::new(format!("{path}.material"), format!("no material named \"{name}\"{hint}")));
     }
     found
 }
@@ -491,18 +349,10 @@ fn convert_shape(path: &str, raw: &RawObject, errors: &mut Vec<FieldError>) -> O
             })
         }
         "plane" | "cube" => {
-            let what = if raw.shape == "plane" {
-                "a plane"
-            } else {
-                "a cube"
-            };
+            let what = if raw.shape == "plane" { "a plane" } else { "a cube" };
             reject_unused(path, what, &[radius, segments, rings, major, minor], errors);
             let size = raw.size.unwrap_or(2.0);
-            Some(if raw.shape == "plane" {
-                Shape::Plane { size }
-            } else {
-                Shape::Cube { size }
-            })
+            Some(if raw.shape == "plane" { Shape::Plane { size } } else { Shape::Cube { size } })
         }
         "torus" => {
             reject_unused(path, "a torus", &[radius, size], errors);
@@ -514,12 +364,7 @@ fn convert_shape(path: &str, raw: &RawObject, errors: &mut Vec<FieldError>) -> O
             })
         }
         other => {
-            errors.push(unknown_choice(
-                format!("{path}.shape"),
-                "shape",
-                other,
-                SHAPES,
-            ));
+            errors.push(unknown_choice(format!("{path}.shape"), "shape", other, SHAPES));
             None
         }
     }

@@ -27,12 +27,7 @@ pub struct Output {
 
 impl Default for Output {
     fn default() -> Self {
-        Self {
-            width: 800,
-            height: 600,
-            msaa: 4,
-            background: DVec3::ZERO,
-        }
+        Self { width: 800, height: 600, msaa: 4, background: DVec3::ZERO }
     }
 }
 
@@ -129,11 +124,7 @@ pub struct Transform {
 
 impl Default for Transform {
     fn default() -> Self {
-        Self {
-            translate: DVec3::ZERO,
-            rotate_deg: DVec3::ZERO,
-            scale: DVec3::ONE,
-        }
+        Self { translate: DVec3::ZERO, rotate_deg: DVec3::ZERO, scale: DVec3::ONE }
     }
 }
 
@@ -182,13 +173,7 @@ pub struct NamedMaterial {
 /// The default material: grey diffuse `R_d = R_a = 0.8`, no specular, `α = 32`.
 pub fn default_material() -> lit::Material {
     let grey = DVec3::splat(0.8);
-    lit::Material {
-        ambient: grey,
-        diffuse: grey,
-        specular: DVec3::ZERO,
-        shininess: 32.0,
-        emissive: DVec3::ZERO,
-    }
+    lit::Material { ambient: grey, diffuse: grey, specular: DVec3::ZERO, shininess: 32.0, emissive: DVec3::ZERO }
 }
 
 /// A whole scene.
@@ -223,43 +208,21 @@ impl Scene {
 
     /// Adds a material and returns its index for [`Object::material`].
     pub fn add_material(&mut self, name: impl Into<String>, material: lit::Material) -> usize {
-        self.materials.push(NamedMaterial {
-            name: name.into(),
-            material,
-        });
+        self.materials.push(NamedMaterial { name: name.into(), material });
         self.materials.len() - 1
     }
 
     /// The built-in default scene: a red sphere lit by an ambient and a point light.
     pub fn default_scene() -> Self {
-        let mut scene = Self::new(
-            "default",
-            Camera::looking_at(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO),
-        );
+        let mut scene = Self::new("default", Camera::looking_at(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO));
         let red = DVec3::new(0.8, 0.1, 0.1);
-        let material = lit::Material {
-            ambient: red,
-            diffuse: red,
-            specular: DVec3::ONE,
-            shininess: 32.0,
-            emissive: DVec3::ZERO,
-        };
+        let material =
+            lit::Material { ambient: red, diffuse: red, specular: DVec3::ONE, shininess: 32.0, emissive: DVec3::ZERO };
         let red = scene.add_material("red", material);
-        scene.lights.push(Light::Ambient {
-            color: DVec3::splat(0.1),
-            intensity: 1.0,
-        });
-        scene.lights.push(Light::Point {
-            position: DVec3::new(2.0, 2.0, 2.0),
-            color: DVec3::ONE,
-            intensity: 10.0,
-        });
+        scene.lights.push(Light::Ambient { color: DVec3::splat(0.1), intensity: 1.0 });
+        scene.lights.push(Light::Point { position: DVec3::new(2.0, 2.0, 2.0), color: DVec3::ONE, intensity: 10.0 });
         scene.objects.push(Object {
-            shape: Shape::Sphere {
-                radius: 1.0,
-                segments: 64,
-                rings: 32,
-            },
+            shape: Shape::Sphere { radius: 1.0, segments: 64, rings: 32 },
             material: red,
             transform: Transform::default(),
         });
@@ -273,36 +236,21 @@ impl Scene {
         for light in &self.lights {
             match *light {
                 Light::Ambient { color, intensity } => set.ambient += color * intensity,
-                Light::Point {
-                    position,
-                    color,
-                    intensity,
-                } => set.points.push(lit::PointLight {
-                    position,
-                    radiance: color * intensity,
-                }),
-                Light::Spot {
-                    position,
-                    direction,
-                    cutoff_deg,
-                    exponent,
-                    color,
-                    intensity,
-                } => set.spots.push(lit::SpotLight {
-                    position,
-                    axis: direction.normalize(),
-                    cos_cutoff: cutoff_deg.to_radians().cos(),
-                    exponent,
-                    radiance: color * intensity,
-                }),
-                Light::Directional {
-                    direction,
-                    color,
-                    intensity,
-                } => set.directionals.push(lit::DirectionalLight {
-                    to_light: -direction.normalize(),
-                    radiance: color * intensity,
-                }),
+                Light::Point { position, color, intensity } => {
+                    set.points.push(lit::PointLight { position, radiance: color * intensity })
+                }
+                Light::Spot { position, direction, cutoff_deg, exponent, color, intensity } => {
+                    set.spots.push(lit::SpotLight {
+                        position,
+                        axis: direction.normalize(),
+                        cos_cutoff: cutoff_deg.to_radians().cos(),
+                        exponent,
+                        radiance: color * intensity,
+                    })
+                }
+                Light::Directional { direction, color, intensity } => set
+                    .directionals
+                    .push(lit::DirectionalLight { to_light: -direction.normalize(), radiance: color * intensity }),
             }
         }
         set

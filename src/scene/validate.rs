@@ -46,21 +46,14 @@ impl Checker {
             self.fail(field, "must be finite (no NaN or infinity)");
         } else if !above || x > max {
             let open = if min_inclusive { "[" } else { "(" };
-            let range = if max == f64::MAX {
-                format!("{}{min}, ∞)", open)
-            } else {
-                format!("{open}{min}, {max}]")
-            };
+            let range = if max == f64::MAX { format!("{}{min}, ∞)", open) } else { format!("{open}{min}, {max}]") };
             self.fail(field, format!("{x} is out of range {range}"));
         }
     }
 
     fn tessellation(&mut self, field: String, n: u32, min: u32) {
         if !(min..=MAX_TESSELLATION).contains(&n) {
-            self.fail(
-                field,
-                format!("{n} is out of range [{min}, {MAX_TESSELLATION}]"),
-            );
+            self.fail(field, format!("{n} is out of range [{min}, {MAX_TESSELLATION}]"));
         }
     }
 }
@@ -69,14 +62,7 @@ impl Scene {
     /// Checks every value; `Err` lists all problems, naming each field.
     pub fn validate(&self) -> Result<()> {
         let errors = self.check();
-        if errors.is_empty() {
-            Ok(())
-        } else {
-            Err(Error::InvalidScene {
-                file: format!("<{}>", self.name),
-                errors,
-            })
-        }
+        if errors.is_empty() { Ok(()) } else { Err(Error::InvalidScene { file: format!("<{}>", self.name), errors }) }
     }
 
     /// Every problem with the scene's values, in file order.
@@ -107,17 +93,11 @@ impl Scene {
         let o = &self.output;
         for (field, v) in [("output.width", o.width), ("output.height", o.height)] {
             if !(1..=MAX_IMAGE_SIDE).contains(&v) {
-                c.fail(
-                    field.into(),
-                    format!("{v} is out of range [1, {MAX_IMAGE_SIDE}]"),
-                );
+                c.fail(field.into(), format!("{v} is out of range [1, {MAX_IMAGE_SIDE}]"));
             }
         }
         if o.msaa != 1 && o.msaa != 4 {
-            c.fail(
-                "output.msaa".into(),
-                format!("{} samples are not supported: use 1 or 4", o.msaa),
-            );
+            c.fail("output.msaa".into(), format!("{} samples are not supported: use 1 or 4", o.msaa));
         }
         c.colour("output.background".into(), o.background);
     }
@@ -130,26 +110,13 @@ impl Scene {
         let view = cam.target - cam.eye;
         if eye_ok && target_ok && view.length_squared() < 1e-24 {
             c.fail("camera.target".into(), "must differ from camera.eye");
-        } else if eye_ok
-            && target_ok
-            && up_ok
-            && view.normalize().cross(cam.up.normalize_or_zero()).length() < 1e-6
-        {
-            c.fail(
-                "camera.up".into(),
-                "must not be parallel to the view direction (target - eye)",
-            );
+        } else if eye_ok && target_ok && up_ok && view.normalize().cross(cam.up.normalize_or_zero()).length() < 1e-6 {
+            c.fail("camera.up".into(), "must not be parallel to the view direction (target - eye)");
         }
         c.number("camera.fov_y".into(), cam.fov_y_deg, 0.0, false, 179.0);
         c.number("camera.near".into(), cam.near, 0.0, false, f64::MAX);
         if cam.far.is_finite() && cam.near.is_finite() && cam.far <= cam.near {
-            c.fail(
-                "camera.far".into(),
-                format!(
-                    "{} must be greater than camera.near ({})",
-                    cam.far, cam.near
-                ),
-            );
+            c.fail("camera.far".into(), format!("{} must be greater than camera.near ({})", cam.far, cam.near));
         } else {
             c.number("camera.far".into(), cam.far, 0.0, false, f64::MAX);
         }
@@ -160,17 +127,10 @@ impl Scene {
         for (kind, n, max) in [
             ("point", set.points.len(), MAX_POINT_LIGHTS),
             ("spot", set.spots.len(), MAX_SPOT_LIGHTS),
-            (
-                "directional",
-                set.directionals.len(),
-                MAX_DIRECTIONAL_LIGHTS,
-            ),
+            ("directional", set.directionals.len(), MAX_DIRECTIONAL_LIGHTS),
         ] {
             if n > max as usize {
-                c.fail(
-                    "lights".into(),
-                    format!("{n} {kind} lights exceed the capacity of {max}"),
-                );
+                c.fail("lights".into(), format!("{n} {kind} lights exceed the capacity of {max}"));
             }
         }
     }
@@ -178,24 +138,13 @@ impl Scene {
     fn check_object(&self, c: &mut Checker, index: usize, o: &super::Object) {
         let p = |f: &str| format!("objects[{index}].{f}");
         match o.shape {
-            Shape::Sphere {
-                radius,
-                segments,
-                rings,
-            } => {
+            Shape::Sphere { radius, segments, rings } => {
                 c.number(p("radius"), radius, 0.0, false, f64::MAX);
                 c.tessellation(p("segments"), segments, 3);
                 c.tessellation(p("rings"), rings, 2);
             }
-            Shape::Plane { size } | Shape::Cube { size } => {
-                c.number(p("size"), size, 0.0, false, f64::MAX)
-            }
-            Shape::Torus {
-                major,
-                minor,
-                segments,
-                rings,
-            } => {
+            Shape::Plane { size } | Shape::Cube { size } => c.number(p("size"), size, 0.0, false, f64::MAX),
+            Shape::Torus { major, minor, segments, rings } => {
                 c.number(p("major"), major, 0.0, false, f64::MAX);
                 c.number(p("minor"), minor, 0.0, false, f64::MAX);
                 c.tessellation(p("segments"), segments, 3);
@@ -203,10 +152,7 @@ impl Scene {
             }
         }
         if o.material >= self.materials.len() {
-            c.fail(
-                p("material"),
-                format!("material index {} does not exist", o.material),
-            );
+            c.fail(p("material"), format!("material index {} does not exist", o.material));
         }
         let t = &o.transform;
         c.finite_vec(p("translate"), t.translate);
@@ -221,33 +167,18 @@ fn check_light(c: &mut Checker, path: &str, light: &Light) {
     let p = |f: &str| format!("{path}.{f}");
     let (color, intensity) = match light {
         Light::Ambient { color, intensity } => (color, intensity),
-        Light::Point {
-            position,
-            color,
-            intensity,
-        } => {
+        Light::Point { position, color, intensity } => {
             c.finite_vec(p("position"), *position);
             (color, intensity)
         }
-        Light::Spot {
-            position,
-            direction,
-            cutoff_deg,
-            exponent,
-            color,
-            intensity,
-        } => {
+        Light::Spot { position, direction, cutoff_deg, exponent, color, intensity } => {
             c.finite_vec(p("position"), *position);
             c.direction(p("direction"), *direction);
             c.number(p("cutoff"), *cutoff_deg, 0.0, false, 90.0);
             c.number(p("exponent"), *exponent, 0.0, true, f64::MAX);
             (color, intensity)
         }
-        Light::Directional {
-            direction,
-            color,
-            intensity,
-        } => {
+        Light::Directional { direction, color, intensity } => {
             c.direction(p("direction"), *direction);
             (color, intensity)
         }

@@ -1,0 +1,167 @@
+//! Image comparison: error statistics in 8-bit sRGB steps and in linear light,
+//! silhouette masks, heat maps, and the side-by-side failure report of image tests.
+
+use crate::output::{Frame, encode_srgb8};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Error statistics over the compared channels (RGB of the pixels in the mask).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Stats {
+    /// Pixels compared.
+    pub pixels: usize,
+    /// Largest per-channel difference in 8-bit sRGB steps.
+    pub max_steps: u32,
+    /// Mean per-channel difference in 8-bit sRGB steps.
+    pub mean_steps: f64,
+    /// 99th percentile of the per-channel step difference.
+    pub p99_steps: u32,
+    /// 99.9th percentile of the per-channel step difference.
+    pub p999_steps: u32,
+    /// Pixels with any channel more than `threshold_steps` apart.
+    pub pixels_over_threshold: usize,
+    /// The threshold used for `pixels_over_threshold`.
+    pub threshold_steps: u32,
+    /// Largest per-channel difference in linear light.
+    pub max_linear: f64,
+    /// Mean per-channel difference in linear light.
+    pub mean_linear: f64,
+    /// Root-mean-square per-channel difference in linear light.
+    pub rmse_linear: f64,
+}
+
+impl fmt::Display for Stats {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "pixels compared        {}", self.pixels)?;
+        writeln!(f, "8-bit steps  max       {}", self.max_steps)?;
+        writeln!(f, "             mean      {:.4}", self.mean_steps)?;
+        writeln!(f, "             p99       {}", self.p99_steps)?;
+        writeln!(f, "             p99.9     {}", self.p999_steps)?;
+        writeln!(f, "             > {} steps {} pixels", self.threshold_steps, self.pixels_over_threshold)?;
+        writeln!(f, "linear       max       {:.3e}", self.max_linear)?;
+        writeln!(f, "             mean      {:.3e}", self.mean_linear)?;
+        write!(f, "             rmse      {:.3e}", self.rmse_linear)
+    }
+}
+
+/// Compares `a` and `b` over the pixels where `mask` is true (all pixels without a
+/// mask). `threshold_steps` sets what [`Stats::pixels_over_threshold`] counts.
+/// Frames must have the same size.
+pub fn compare(a: &Frame, b: &Frame, mask: Option<&[bool]>, threshold_steps: u32) -> Stats {
+    assert_eq!((a.width, a.height), (b.width, b.height), "compared frames differ in size");
+    let mut histogram = [0usize; 256];
+    let mut stats = Stats { threshold_steps, ..Default::default() };
+    let (mut sum_steps, mut sum_lin, mut sum_sq) = (0u64, 0.0f64, 0.0f64);
+    for (i, (pa, pb)) in a.pixels.iter().zip(&b.pixels).enumerate() {
+        if mask.is_some_and(|m| !m[i]) {
+            continue;
+        }
+        stats.pixels += 1;
+        let mut worst = 0;
+        for c in 0..3 {
+            let steps = encode_srgb8(pa[c]).abs_diff(encode_srgb8(pb[c])) as u32;
+            histogram[steps as usize] += 1;
+            sum_steps += steps as u64;
+            worst = worst.max(steps);
+            let lin = (pa[c] as f64 - pb[c] as f64).abs();
+            let lin = if lin.is_nan() { f64::INFINITY } else { lin };
+            stats.max_linear = stats.max_linear.max(lin);
+            sum_lin += lin;
+            sum_sq += lin * lin;
+        }
+        stats.max_steps = stats.max_steps.max(worst);
+        stats.pixels_over_threshold += (worst > threshold_steps) as usize;
+    }
+    let n = (stats.pixels * 3).max(1) as f64;
+    stats.mean_steps = sum_steps as f64 / n;
+    stats.mean_linear = sum_lin / n;
+    stats.rmse_linear = (sum_sq / n).sqrt();
+    stats.p99_steps = percentile(&histogram, 0.99);
+    stats.p999_steps = percentile(&histogram, 0.999);
+    stats
+}
+
+fn percentile(histogram: &[usize; 256], q: f64) -> u32 {
+    let total: usize = histogram.iter().sum();
+    let rank = (q * total as f64).ceil() as usize;
+    let mut seen = 0;
+    for (steps, count) in histogram.iter().enumerate() {
+        seen += count;
+        if seen >= rank.max(1) {
+            return steps as u32;
+        }
+    }
+    0
+}
+
+/// Interior mask: true where neither frame has an edge within ±`radius` pixels.
+/// A pixel is an edge where its coverage (alpha) is partial or differs from a
+/// neighbour's, or where the two frames' coverages differ.
+pub fn interior_mask(a: &Frame, b: &Frame, radius: i32) -> Vec<bool> {
+    let (w, h) = (a.width as i32, a.height as i32);
+    let coverage = |f: &Frame, x: i32, y: i32| f.pixels[(y * w + x) as usize][3];
+    (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            let centre = coverage(a, x, y);
+            if centre != 1.0 && centre != 0.0 {
+                return false;
+            }
+            for dy in -radius..=radius {
+                for dx in -radius..=radius {
+                    let (nx, ny) = ((x + dx).clamp(0, w - 1), (y + dy).clamp(0, h - 1));
+                    if coverage(a, nx, ny) != centre || coverage(b, nx, ny) != centre {
+                        return false;
+                    }
+                }
+            }
+            true
+        })
+        .collect()
+}
+
+/// Mask of covered interior pixels: [`interior_mask`] and fully covered in `a`.
+pub fn covered_interior_mask(a: &Frame, b: &Frame, radius: i32) -> Vec<bool> {
+    let mut mask = interior_mask(a, b, radius);
+    for (m, p) in mask.iter_mut().zip(&a.pixels) {
+        *m &= p[3] == 1.0;
+    }
+    mask
+}
+
+/// A heat map of the per-pixel largest channel difference in 8-bit steps:
+/// black = equal, then blue → green → yellow → red at `full_scale` steps and beyond.
+pub fn heatmap(a: &Frame, b: &Frame, full_scale: u32) -> image::RgbImage {
+    let mut img = image::RgbImage::new(a.width, a.height);
+    for (i, (pa, pb)) in a.pixels.iter().zip(&b.pixels).enumerate() {
+        let steps = (0..3).map(|c| encode_srgb8(pa[c]).abs_diff(encode_srgb8(pb[c]))).max().unwrap_or(0);
+        let x = (i as u32 % a.width, i as u32 / a.width);
+        img.put_pixel(x.0, x.1, image::Rgb(heat_colour(steps as f64 / full_scale.max(1) as f64)));
+    }
+    img
+}
+
+fn heat_colour(t: f64) -> [u8; 3] {
+    if t <= 0.0 {
+        return [0, 0, 0];
+    }
+    let stops = [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [1.0, 0.0, 0.0]];
+    let s = t.clamp(0.0, 1.0) * 3.0;
+    let k = (s.floor() as usize).min(2);
+    let f = s - k as f64;
+    let c: Vec<u8> = (0..3).map(|j| ((stops[k][j] * (1.0 - f) + stops[k + 1][j] * f) * 255.0).round() as u8).collect();
+    [c[0], c[1], c[2]]
+}
+
+/// Writes `actual.png`, `expected.png` and `diff.png` (heat map) into `dir` and returns it.
+pub fn write_report(dir: &Path, actual: &Frame, expected: &Frame) -> crate::Result<PathBuf> {
+    let io = |source| crate::Error::Io { path: dir.to_owned(), source };
+    std::fs::create_dir_all(dir).map_err(io)?;
+    actual.save(dir.join("actual.png"))?;
+    expected.save(dir.join("expected.png"))?;
+    let diff = dir.join("diff.png");
+    heatmap(actual, expected, 8)
+        .save(&diff)
+        .map_err(|e| crate::Error::Image { path: diff.clone(), message: e.to_string() })?;
+    Ok(dir.to_owned())
+}

@@ -1,0 +1,7 @@
+//! CPU references: an analytic ray-caster (ground truth) and, for GPU parity, a
+//! rasteriser that mirrors the GPU pipeline. Both shade through
+//! [`crate::lighting`], the Rust twin of the WGSL.
+
+pub mod raycast;
+
+pub use raycast::{Hit, intersect_scene, raycast};

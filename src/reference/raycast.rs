@@ -1,0 +1,222 @@
+//! Analytic ray-caster: exact ray–shape intersections in `f64`, normals from the
+//! implicit function's gradient `∇f`, shading through [`crate::lighting::f64`].
+
+use crate::lighting::f64::{self as lit, shade};
+use crate::output::Frame;
+use crate::scene::{Object, Scene, Shape};
+use glam::{DMat3, DMat4, DVec3};
+use rayon::prelude::*;
+
+/// The standard 4× MSAA sample positions (Vulkan/D3D), in pixel units from the top-left corner.
+pub const MSAA4_POSITIONS: [(f64, f64); 4] = [(0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875)];
+
+/// The nearest surface point along a ray.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Ray parameter (world units along the unit ray direction).
+    pub t: f64,
+    /// World-space point.
+    pub point: DVec3,
+    /// Unit world-space geometric normal (outward; not yet flipped towards the viewer).
+    pub normal: DVec3,
+    /// Index of the object hit.
+    pub object: usize,
+}
+
+/// An object prepared for intersection: inverse transform and normal matrix.
+struct Prepared<'a> {
+    object: &'a Object,
+    to_object: DMat4,
+    normal_matrix: DMat3,
+}
+
+fn prepare(scene: &Scene) -> Vec<Prepared<'_>> {
+    scene
+        .objects
+        .iter()
+        .map(|o| Prepared {
+            object: o,
+            to_object: o.transform.matrix().inverse(),
+            normal_matrix: o.transform.normal_matrix(),
+        })
+        .collect()
+}
+
+/// The nearest hit of the ray `origin + t·dir` (unit `dir`) with `t` in `[t_min, t_max]`.
+pub fn intersect_scene(scene: &Scene, origin: DVec3, dir: DVec3, t_min: f64, t_max: f64) -> Option<Hit> {
+    nearest(&prepare(scene), origin, dir, t_min, t_max)
+}
+
+fn nearest(objects: &[Prepared], origin: DVec3, dir: DVec3, t_min: f64, t_max: f64) -> Option<Hit> {
+    let mut best: Option<Hit> = None;
+    for (index, p) in objects.iter().enumerate() {
+        // The object-space ray keeps the world parameter t (the direction is not renormalised).
+        let o = p.to_object.transform_point3(origin);
+        let d = p.to_object.transform_vector3(dir);
+        let limit = best.map_or(t_max, |b| b.t);
+        if let Some((t, n_obj)) = intersect_shape(&p.object.shape, o, d, t_min, limit) {
+            let normal = lit::normalize_or(p.normal_matrix * n_obj, DVec3::Y);
+            best = Some(Hit { t, point: origin + dir * t, normal, object: index });
+        }
+    }
+    best
+}
+
+/// Object-space intersection: nearest `t` in `[t_min, t_max]` and the (unnormalised) gradient there.
+fn intersect_shape(shape: &Shape, o: DVec3, d: DVec3, t_min: f64, t_max: f64) -> Option<(f64, DVec3)> {
+    let in_range = |t: f64| t >= t_min && t <= t_max;
+    match *shape {
+        Shape::Sphere { radius, .. } => {
+            // |o + t d|² = r²; normal ∇(p·p − r²) = 2p.
+            let (a, b, c) = (d.dot(d), o.dot(d), o.dot(o) - radius * radius);
+            let disc = b * b - a * c;
+            if disc < 0.0 {
+                return None;
+            }
+            let root = disc.sqrt();
+            // Numerically stable pair of roots (no cancellation between b and root).
+            let q = -(b + root.copysign(b));
+            let (t0, t1) = if q == 0.0 { (0.0, 0.0) } else { (q / a, c / q) };
+            let t = [t0.min(t1), t0.max(t1)].into_iter().find(|&t| in_range(t))?;
+            Some((t, o + d * t))
+        }
+        Shape::Plane { size } => {
+            // y = 0 with |x|, |z| ≤ size/2; normal ∇y = +Y.
+            if d.y == 0.0 {
+                return None;
+            }
+            let t = -o.y / d.y;
+            let p = o + d * t;
+            let h = size / 2.0;
+            (in_range(t) && p.x.abs() <= h && p.z.abs() <= h).then_some((t, DVec3::Y))
+        }
+        Shape::Cube { size } => intersect_box(o, d, size / 2.0, t_min, t_max),
+        Shape::Torus { major, minor, .. } => intersect_torus(o, d, major, minor, t_min, t_max),
+    }
+}
+
+/// Slab test for the box `|p|∞ ≤ h`; the normal is the axis of the face hit.
+fn intersect_box(o: DVec3, d: DVec3, h: f64, t_min: f64, t_max: f64) -> Option<(f64, DVec3)> {
+    let inv = d.recip();
+    let t0 = (DVec3::splat(-h) - o) * inv;
+    let t1 = (DVec3::splat(h) - o) * inv;
+    let (near, far) = (t0.min(t1), t0.max(t1));
+    let t_enter = near.max_element();
+    let t_exit = far.min_element();
+    if t_enter > t_exit {
+        return None;
+    }
+    let t = if t_enter >= t_min { t_enter } else { t_exit };
+    if t < t_min || t > t_max {
+        return None;
+    }
+    let p = o + d * t;
+    let a = p.abs();
+    let n = if a.x >= a.y && a.x >= a.z {
+        DVec3::X * p.x.signum()
+    } else if a.y >= a.z {
+        DVec3::Y * p.y.signum()
+    } else {
+        DVec3::Z * p.z.signum()
+    };
+    Some((t, n))
+}
+
+/// Torus `f(p) = (|p|² + R² − r²)² − 4R²(x² + z²) = 0` around +Y; the quartic in t is
+/// bracketed by sampling inside the bounding sphere, then refined by bisection to
+/// full `f64` precision. `∇f = 4(|p|² + R² − r²) p − 8R² (x, 0, z)`.
+fn intersect_torus(o: DVec3, d: DVec3, major: f64, minor: f64, t_min: f64, t_max: f64) -> Option<(f64, DVec3)> {
+    let f = |t: f64| {
+        let p = o + d * t;
+        let k = p.dot(p) + major * major - minor * minor;
+        k * k - 4.0 * major * major * (p.x * p.x + p.z * p.z)
+    };
+    // Bounding sphere of radius R + r limits the search interval.
+    let bound = major + minor;
+    let (a, b, c) = (d.dot(d), o.dot(d), o.dot(o) - bound * bound);
+    let disc = b * b - a * c;
+    if disc < 0.0 {
+        return None;
+    }
+    let root = disc.sqrt();
+    let lo = ((-b - root) / a).max(t_min);
+    let hi = ((-b + root) / a).min(t_max);
+    if lo > hi {
+        return None;
+    }
+    // Steps much finer than the tube so no pair of crossings hides inside one step.
+    let steps = (((hi - lo) * a.sqrt() / minor) * 16.0).ceil().clamp(64.0, 65536.0) as usize;
+    let dt = (hi - lo) / steps as f64;
+    let mut t_prev = lo;
+    let mut f_prev = f(lo);
+    for i in 1..=steps {
+        let t = lo + dt * i as f64;
+        let f_t = f(t);
+        if f_prev.signum() != f_t.signum() || f_t == 0.0 {
+            let t_hit = bisect(&f, t_prev, t, f_prev);
+            let p = o + d * t_hit;
+            let k = p.dot(p) + major * major - minor * minor;
+            let grad = p * (4.0 * k) - DVec3::new(p.x, 0.0, p.z) * (8.0 * major * major);
+            return Some((t_hit, grad));
+        }
+        (t_prev, f_prev) = (t, f_t);
+    }
+    None
+}
+
+fn bisect(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, f_lo: f64) -> f64 {
+    let sign_lo = f_lo.signum();
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if f(mid).signum() == sign_lo {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Radiance along one camera ray, or `None` where it misses everything.
+fn trace(scene: &Scene, objects: &[Prepared], lights: &lit::LightSet, origin: DVec3, dir: DVec3) -> Option<DVec3> {
+    let forward = (scene.camera.target - scene.camera.eye).normalize();
+    let cos = dir.dot(forward);
+    // The GPU clips at the near and far planes (view depth = t · cos).
+    let hit = nearest(objects, origin, dir, scene.camera.near / cos, scene.camera.far / cos)?;
+    let v = -dir;
+    // Two-sided: the normal faces the viewer.
+    let n = if hit.normal.dot(v) < 0.0 { -hit.normal } else { hit.normal };
+    let material = &scene.materials[scene.objects[hit.object].material].material;
+    Some(shade(material, lights, hit.point, n, v, false))
+}
+
+/// Ray-casts `scene` at its output size: one ray through each pixel centre
+/// (MSAA 1) or the mean of the four standard sample positions (MSAA 4); alpha is
+/// the fraction of samples that hit.
+pub fn raycast(scene: &Scene) -> Frame {
+    let (w, h) = (scene.output.width, scene.output.height);
+    let objects = prepare(scene);
+    let lights = scene.light_set();
+    let background = scene.output.background;
+    let samples: &[(f64, f64)] = if scene.output.msaa == 4 { &MSAA4_POSITIONS } else { &[(0.5, 0.5)] };
+    let pixels = (0..w as usize * h as usize)
+        .into_par_iter()
+        .map(|i| {
+            let (x, y) = ((i % w as usize) as f64, (i / w as usize) as f64);
+            let (mut sum, mut hits) = (DVec3::ZERO, 0);
+            for &(sx, sy) in samples {
+                let (o, d) = scene.camera.ray(w, h, x + sx, y + sy);
+                let hit = trace(scene, &objects, &lights, o, d);
+                hits += hit.is_some() as u32;
+                sum += hit.unwrap_or(background);
+            }
+            let n = samples.len() as f64;
+            let c = sum / n;
+            [c.x as f32, c.y as f32, c.z as f32, (hits as f64 / n) as f32]
+        })
+        .collect();
+    Frame { width: w, height: h, pixels }
+}

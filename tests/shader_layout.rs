@@ -1,0 +1,39 @@
+//! Every Rust GPU-layout struct matches its WGSL struct (size and member offsets)
+//! as naga lays it out; no GPU needed.
+
+use shade::gpu::layout::*;
+use shade::gpu::shader;
+
+fn check<T: GpuLayout>(module: &naga::Module) {
+    let (_, ty) = module
+        .types
+        .iter()
+        .find(|(_, t)| t.name.as_deref() == Some(T::WGSL_NAME))
+        .unwrap_or_else(|| panic!("WGSL has no struct {}", T::WGSL_NAME));
+    let naga::TypeInner::Struct { members, span } = &ty.inner else {
+        panic!("{} is not a struct in WGSL", T::WGSL_NAME)
+    };
+    assert_eq!(*span as usize, std::mem::size_of::<T>(), "size of {}", T::WGSL_NAME);
+    let wgsl: Vec<(String, usize)> =
+        members.iter().map(|m| (m.name.clone().unwrap_or_default(), m.offset as usize)).collect();
+    let rust: Vec<(String, usize)> = T::members().into_iter().map(|(n, o)| (n.to_owned(), o)).collect();
+    assert_eq!(rust, wgsl, "members of {} (Rust vs WGSL)", T::WGSL_NAME);
+}
+
+#[test]
+fn rust_and_wgsl_layouts_agree() {
+    let (module, _) = shader::validate(&shader::forward_source()).expect("forward shader validates");
+    check::<CameraRaw>(&module);
+    check::<PointLightRaw>(&module);
+    check::<SpotLightRaw>(&module);
+    check::<DirectionalLightRaw>(&module);
+    check::<LightsRaw>(&module);
+    check::<MaterialRaw>(&module);
+    check::<ObjectRaw>(&module);
+}
+
+#[test]
+fn lights_fit_a_uniform_binding() {
+    // WebGPU's guaranteed minimum uniform binding size.
+    assert!(std::mem::size_of::<LightsRaw>() <= 65536);
+}

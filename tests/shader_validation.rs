@@ -1,0 +1,62 @@
+//! Every WGSL file and every specialisation parses and validates with naga; no GPU needed.
+
+use shade::gpu::FeatureSet;
+use shade::gpu::shader::{self, FORWARD_WGSL, LIGHTING_WGSL, TYPES_WGSL};
+use shade::gpu::specialize::specialized_module;
+
+#[test]
+fn library_and_forward_shaders_validate() {
+    for (name, source) in [("library", shader::library_source()), ("forward", shader::forward_source())] {
+        if let Err(e) = shader::validate(&source) {
+            panic!("{name} shader does not validate:\n{e}");
+        }
+    }
+}
+
+#[test]
+fn shader_files_are_all_included() {
+    let source = shader::forward_source();
+    for file in [TYPES_WGSL, LIGHTING_WGSL, FORWARD_WGSL] {
+        assert!(source.contains(file));
+    }
+    let files: Vec<_> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders"))
+        .expect("shaders/ exists")
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().extension().is_some_and(|x| x == "wgsl"))
+        .collect();
+    for f in files {
+        let text = std::fs::read_to_string(f.path()).expect("readable shader");
+        let used = source.contains(&text) || shade::gpu::shader::all_sources().iter().any(|(_, s)| s.contains(&text));
+        assert!(used, "{} is not part of any shader shade builds", f.path().display());
+    }
+}
+
+#[test]
+fn every_specialisation_validates() {
+    let mut errors = Vec::new();
+    for point_lights in [0, 1, 7, shade::lighting::constants::MAX_POINT_LIGHTS] {
+        for spot_lights in [0, 2, shade::lighting::constants::MAX_SPOT_LIGHTS] {
+            for directional_lights in [0, 1, shade::lighting::constants::MAX_DIRECTIONAL_LIGHTS] {
+                for blinn in [false, true] {
+                    let f = FeatureSet { point_lights, spot_lights, directional_lights, blinn, msaa: 4 };
+                    if let Err(e) = specialized_module(&f) {
+                        errors.push(format!("{f}: {e}"));
+                    }
+                }
+            }
+        }
+    }
+    assert!(errors.is_empty(), "specialisations that fail validation:\n{}", errors.join("\n"));
+}
+
+#[test]
+fn prelude_carries_the_rust_constants() {
+    let prelude = shader::prelude();
+    for (name, _, value) in shade::lighting::constants::wgsl_constants() {
+        assert!(prelude.contains(&format!("const {name}")) && prelude.contains(&value), "{name} missing");
+    }
+    // No shader file spells a constant of its own.
+    for file in [TYPES_WGSL, LIGHTING_WGSL, FORWARD_WGSL] {
+        assert!(!file.contains("const MAX_"), "a shader file defines a MAX_ constant itself");
+    }
+}
