@@ -1,7 +1,7 @@
 //! Argument parsing and the subcommands; every error is one line and a non-zero exit.
 
 use clap::{Parser, Subcommand};
-use shade::{Renderer, Scene};
+use shade::{Frame, Renderer, Scene};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -19,6 +19,8 @@ struct Cli {
 enum Command {
     /// Render a scene (default: the built-in red sphere) to an image file.
     Render(RenderArgs),
+    /// Compare two images: error in 8-bit steps and in linear light.
+    Compare(CompareArgs),
     /// Print the adapter, driver, backend and the limits that matter (and a scene's features).
     Info {
         /// A scene whose feature set to print.
@@ -42,6 +44,39 @@ struct RenderArgs {
     /// Samples per pixel, 1 or 4 (overrides the scene).
     #[arg(long)]
     msaa: Option<u32>,
+    /// Who renders: the GPU, the CPU rasteriser that mirrors it, or the analytic ray-caster.
+    #[arg(long, value_enum, default_value_t = Backend::Gpu)]
+    backend: Backend,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Backend {
+    /// wgpu on the first Vulkan adapter.
+    Gpu,
+    /// CPU rasteriser mirroring the GPU pipeline, shading in f64.
+    Cpu,
+    /// Analytic ray-caster in f64 (ground truth).
+    Raycast,
+}
+
+#[derive(clap::Args)]
+struct CompareArgs {
+    /// The image under test (.png or .exr).
+    actual: PathBuf,
+    /// The reference image.
+    expected: PathBuf,
+    /// Write a heat map of the per-pixel difference here.
+    #[arg(long)]
+    heatmap: Option<PathBuf>,
+    /// Report edge pixels (coverage differs within ±1 px; needs EXR alpha) apart from interior ones.
+    #[arg(long)]
+    silhouette: bool,
+    /// Step threshold for the count of pixels over it.
+    #[arg(long, default_value_t = 2)]
+    threshold: u32,
+    /// Print JSON instead of the table.
+    #[arg(long)]
+    json: bool,
 }
 
 /// Parses the command line, runs it and maps any error to one line on stderr.
@@ -50,6 +85,7 @@ pub fn run() -> ExitCode {
     init_logging(cli.verbose);
     let result = match cli.command {
         Command::Render(args) => render(args),
+        Command::Compare(args) => compare(args),
         Command::Info { scene } => info(scene.as_deref()),
     };
     match result {
@@ -85,9 +121,15 @@ fn render(args: RenderArgs) -> shade::Result<()> {
     scene.validate()?;
     // Refuse an unwritable output before spending time on the render.
     shade::output::FileFormat::from_path(&args.output)?;
-    let mut renderer = Renderer::headless()?;
-    log::info!("rendering {} on {}", scene.name, renderer.context().adapter.get_info().name);
-    let frame = renderer.render(&scene)?;
+    let frame = match args.backend {
+        Backend::Gpu => {
+            let mut renderer = Renderer::headless()?;
+            log::info!("rendering {} on {}", scene.name, renderer.context().adapter.get_info().name);
+            renderer.render(&scene)?
+        }
+        Backend::Cpu => shade::reference::rasterize(&scene, shade::reference::Precision::F64),
+        Backend::Raycast => shade::reference::raycast(&scene),
+    };
     frame.save(&args.output)?;
     log::info!("wrote {}", args.output.display());
     Ok(())
@@ -100,6 +142,44 @@ fn info(scene: Option<&Path>) -> shade::Result<()> {
     println!("frame format:         {:?}", renderer.color_format());
     if let Some(scene) = scene {
         println!("scene {}: {}", scene.name, shade::gpu::FeatureSet::of(&scene));
+    }
+    Ok(())
+}
+
+fn compare(args: CompareArgs) -> shade::Result<()> {
+    let actual = Frame::load(&args.actual)?;
+    let expected = Frame::load(&args.expected)?;
+    if (actual.width, actual.height) != (expected.width, expected.height) {
+        return Err(shade::Error::Unsupported(format!(
+            "{} is {}x{} but {} is {}x{}",
+            args.actual.display(),
+            actual.width,
+            actual.height,
+            args.expected.display(),
+            expected.width,
+            expected.height
+        )));
+    }
+    let mut report = vec![("all", shade::compare::compare(&actual, &expected, None, args.threshold))];
+    if args.silhouette {
+        let interior = shade::compare::interior_mask(&actual, &expected, 1);
+        let edge: Vec<bool> = interior.iter().map(|i| !i).collect();
+        report.push(("interior", shade::compare::compare(&actual, &expected, Some(&interior), args.threshold)));
+        report.push(("edge", shade::compare::compare(&actual, &expected, Some(&edge), args.threshold)));
+    }
+    if let Some(path) = &args.heatmap {
+        let map = shade::compare::heatmap(&actual, &expected, 8);
+        shade::output::write_atomically(path, |out| {
+            map.write_to(out, image::ImageFormat::Png).map_err(|e| e.to_string())
+        })?;
+    }
+    if args.json {
+        let map: std::collections::BTreeMap<_, _> = report.into_iter().collect();
+        println!("{}", serde_json::to_string_pretty(&map).unwrap_or_default());
+    } else {
+        for (name, stats) in report {
+            println!("[{name}]\n{stats}");
+        }
     }
     Ok(())
 }

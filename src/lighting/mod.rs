@@ -1,6 +1,6 @@
 //! Lights, materials and the Phong lighting maths (the Rust twin of `shaders/lighting.wgsl`).
 //!
-//! [`f64`] is what the CPU references use; [`f32`] computes exactly what the GPU
+//! [`mod@f64`] is what the CPU references use; [`mod@f32`] computes exactly what the GPU
 //! computes, for parity tests and the optional f32 reference.
 
 pub mod constants;

@@ -80,6 +80,26 @@ impl Frame {
         image::RgbImage::from_raw(self.width, self.height, bytes).unwrap_or_default()
     }
 
+    /// Reads a `.png` (decoded from sRGB to linear, alpha 1) or `.exr` (linear, alpha as stored).
+    pub fn load(path: impl AsRef<Path>) -> Result<Self> {
+        let path = path.as_ref();
+        let format = FileFormat::from_path(path)?;
+        let img = image::open(path).map_err(|e| Error::Image { path: path.to_owned(), message: e.to_string() })?;
+        let (width, height) = (img.width(), img.height());
+        let pixels = match format {
+            FileFormat::Exr => img.to_rgba32f().pixels().map(|p| p.0).collect(),
+            FileFormat::Png => img
+                .to_rgb8()
+                .pixels()
+                .map(|p| {
+                    let c = p.0.map(|v| srgb_to_linear(v as f64 / 255.0) as f32);
+                    [c[0], c[1], c[2], 1.0]
+                })
+                .collect(),
+        };
+        Ok(Self { width, height, pixels })
+    }
+
     /// Counts of NaN and infinite values over every channel.
     pub fn non_finite_counts(&self) -> (usize, usize) {
         let values = self.pixels.iter().flatten();

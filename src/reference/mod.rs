@@ -2,6 +2,8 @@
 //! rasteriser that mirrors the GPU pipeline. Both shade through
 //! [`crate::lighting`], the Rust twin of the WGSL.
 
+pub mod raster;
 pub mod raycast;
 
+pub use raster::{Precision, rasterize};
 pub use raycast::{Hit, intersect_scene, raycast};

@@ -1,0 +1,293 @@
+//! CPU rasteriser mirroring the GPU pipeline: the same vertex transform, near/far
+//! clipping, vertices snapped to the 1/256-pixel grid, exact integer edge tests
+//! with the top-left fill rule at pixel centres (or the standard 4× MSAA
+//! positions), perspective-correct interpolation, a `Less` depth test, shading once
+//! per pixel at its centre, and a box resolve. Shading goes through
+//! [`crate::lighting`] in `f64` (default) or `f32`.
+
+use super::raycast::MSAA4_POSITIONS;
+use crate::gpu::world_winding_mesh;
+use crate::lighting::{f32 as lit32, f64 as lit64};
+use crate::output::Frame;
+use crate::scene::Scene;
+use glam::{DMat4, DVec3, DVec4};
+use rayon::prelude::*;
+
+/// Sub-pixel precision of vertex positions: 8 bits, as lavapipe and most GPUs.
+const SUBPIXEL: f64 = 256.0;
+/// Rows per parallel band.
+const BAND: u32 = 8;
+
+/// Arithmetic the shading is evaluated in.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Precision {
+    /// `f64` throughout: the reference.
+    #[default]
+    F64,
+    /// `f32` lighting, as the GPU computes it.
+    F32,
+}
+
+/// One post-transform vertex: clip position and the attributes the fragment stage reads.
+#[derive(Clone, Copy, Debug)]
+struct ClipVertex {
+    clip: DVec4,
+    world: DVec3,
+    normal: DVec3,
+}
+
+impl ClipVertex {
+    fn lerp(a: &Self, b: &Self, t: f64) -> Self {
+        Self { clip: a.clip.lerp(b.clip, t), world: a.world.lerp(b.world, t), normal: a.normal.lerp(b.normal, t) }
+    }
+}
+
+/// A triangle in screen space, ready for edge tests.
+struct ScreenTriangle {
+    /// Vertices on the fixed-point grid, ordered so edge functions are positive inside.
+    fixed: [(i64, i64); 3],
+    /// Matching `(1/w, z_ndc)` and attributes per vertex.
+    inv_w: [f64; 3],
+    depth: [f64; 3],
+    world: [DVec3; 3],
+    normal: [DVec3; 3],
+    /// Twice the signed area in fixed-point units (> 0).
+    area: i64,
+    /// Counter-clockwise in normalised device coordinates (y up).
+    front: bool,
+    object: usize,
+    /// Pixel bounds (inclusive).
+    min: (i64, i64),
+    max: (i64, i64),
+}
+
+/// Clips a triangle against `0 ≤ z ≤ w` (the near and far planes in wgpu's clip space).
+fn clip_polygon(tri: [ClipVertex; 3]) -> Vec<ClipVertex> {
+    let mut poly = tri.to_vec();
+    let planes: [fn(&DVec4) -> f64; 2] = [|c| c.z, |c| c.w - c.z];
+    for plane in planes {
+        let mut out = Vec::with_capacity(poly.len() + 1);
+        for i in 0..poly.len() {
+            let (a, b) = (&poly[i], &poly[(i + 1) % poly.len()]);
+            let (da, db) = (plane(&a.clip), plane(&b.clip));
+            if da >= 0.0 {
+                out.push(*a);
+            }
+            if (da >= 0.0) != (db >= 0.0) {
+                out.push(ClipVertex::lerp(a, b, da / (da - db)));
+            }
+        }
+        poly = out;
+        if poly.len() < 3 {
+            return Vec::new();
+        }
+    }
+    poly
+}
+
+fn edge(a: (i64, i64), b: (i64, i64), p: (i64, i64)) -> i64 {
+    (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0)
+}
+
+/// Top-left rule in y-down screen space for a triangle with positive edge functions inside.
+fn is_top_left(a: (i64, i64), b: (i64, i64)) -> bool {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    (dy == 0 && dx > 0) || dy < 0
+}
+
+fn screen_triangle(v: [ClipVertex; 3], width: u32, height: u32, object: usize) -> Option<ScreenTriangle> {
+    let ndc = v.map(|c| c.clip.truncate() / c.clip.w);
+    let fixed = ndc.map(|p| {
+        let x = (p.x + 1.0) * 0.5 * width as f64;
+        let y = (1.0 - p.y) * 0.5 * height as f64;
+        ((x * SUBPIXEL).round() as i64, (y * SUBPIXEL).round() as i64)
+    });
+    let area = edge(fixed[0], fixed[1], fixed[2]);
+    if area == 0 {
+        return None;
+    }
+    // Positive area in y-down screen space is clockwise on screen, i.e. clockwise in NDC.
+    let front = area < 0;
+    let order = if area > 0 { [0, 1, 2] } else { [0, 2, 1] };
+    let pick = |i: usize| order[i];
+    let fixed = [fixed[pick(0)], fixed[pick(1)], fixed[pick(2)]];
+    let xs = fixed.map(|p| p.0);
+    let ys = fixed.map(|p| p.1);
+    let s = SUBPIXEL as i64;
+    let min = (xs.iter().min()?.div_euclid(s).max(0), ys.iter().min()?.div_euclid(s).max(0));
+    let max = (xs.iter().max()?.div_euclid(s).min(width as i64 - 1), ys.iter().max()?.div_euclid(s).min(height as i64 - 1));
+    Some(ScreenTriangle {
+        fixed,
+        inv_w: order.map(|i| 1.0 / v[i].clip.w),
+        depth: order.map(|i| ndc[i].z),
+        world: order.map(|i| v[i].world),
+        normal: order.map(|i| v[i].normal),
+        area: area.abs(),
+        front,
+        object,
+        min,
+        max,
+    })
+}
+
+/// Every object's triangles, transformed, clipped and set up for rasterisation.
+fn setup(scene: &Scene) -> Vec<ScreenTriangle> {
+    let (w, h) = (scene.output.width, scene.output.height);
+    let view_proj = scene.camera.view_projection(w, h);
+    let mut out = Vec::new();
+    for (index, object) in scene.objects.iter().enumerate() {
+        let mesh = world_winding_mesh(object);
+        let model: DMat4 = object.transform.matrix();
+        let normal_matrix = object.transform.normal_matrix();
+        let vertices: Vec<ClipVertex> = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(p, n)| {
+                let world = model.transform_point3(p.as_dvec3());
+                ClipVertex { clip: view_proj * world.extend(1.0), world, normal: normal_matrix * n.as_dvec3() }
+            })
+            .collect();
+        for tri in mesh.indices.chunks_exact(3) {
+            let poly = clip_polygon([0, 1, 2].map(|k| vertices[tri[k] as usize]));
+            for k in 1..poly.len().saturating_sub(1) {
+                out.extend(screen_triangle([poly[0], poly[k], poly[k + 1]], w, h, index));
+            }
+        }
+    }
+    out
+}
+
+/// Perspective-correct weights from screen-space barycentrics.
+fn perspective_weights(t: &ScreenTriangle, b: [f64; 3]) -> [f64; 3] {
+    let q = [b[0] * t.inv_w[0], b[1] * t.inv_w[1], b[2] * t.inv_w[2]];
+    let sum = q[0] + q[1] + q[2];
+    q.map(|x| x / sum)
+}
+
+/// Screen-space barycentrics of the fixed-point point `p` (may be outside the triangle).
+fn barycentrics(t: &ScreenTriangle, p: (i64, i64)) -> [f64; 3] {
+    let [a, b, c] = t.fixed;
+    let area = t.area as f64;
+    [edge(b, c, p) as f64 / area, edge(c, a, p) as f64 / area, edge(a, b, p) as f64 / area]
+}
+
+fn covers(t: &ScreenTriangle, p: (i64, i64)) -> bool {
+    let [a, b, c] = t.fixed;
+    [(b, c), (c, a), (a, b)].iter().all(|&(u, v)| {
+        let e = edge(u, v, p);
+        e > 0 || (e == 0 && is_top_left(u, v))
+    })
+}
+
+/// Shades the fragment of `t` at barycentrics `b` (the pixel centre).
+fn shade_fragment(scene: &Scene, lights: &Lights, t: &ScreenTriangle, b: [f64; 3], precision: Precision) -> [f32; 4] {
+    let wts = perspective_weights(t, b);
+    let world = t.world[0] * wts[0] + t.world[1] * wts[1] + t.world[2] * wts[2];
+    let normal = t.normal[0] * wts[0] + t.normal[1] * wts[1] + t.normal[2] * wts[2];
+    let material = &scene.materials[scene.objects[t.object].material].material;
+    let eye = scene.camera.eye;
+    let c = match precision {
+        Precision::F64 => {
+            let v = lit64::normalize_or(eye - world, DVec3::Z);
+            let n = lit64::normalize_or(normal, v);
+            let n = if t.front { n } else { -n };
+            lit64::shade(material, &lights.f64, world, n, v, false)
+        }
+        Precision::F32 => {
+            let (world, normal) = (world.as_vec3(), normal.as_vec3());
+            let v = lit32::normalize_or(eye.as_vec3() - world, glam::Vec3::Z);
+            let n = lit32::normalize_or(normal, v);
+            let n = if t.front { n } else { -n };
+            lit32::shade(&material.to_f32(), &lights.f32, world, n, v, false).as_dvec3()
+        }
+    };
+    [c.x as f32, c.y as f32, c.z as f32, 1.0]
+}
+
+struct Lights {
+    f64: lit64::LightSet,
+    f32: lit32::LightSet,
+}
+
+/// Rasterises `scene` at its output size and MSAA setting.
+pub fn rasterize(scene: &Scene, precision: Precision) -> Frame {
+    let (w, h) = (scene.output.width, scene.output.height);
+    let triangles = setup(scene);
+    let lights = Lights { f64: scene.light_set(), f32: scene.light_set().to_f32() };
+    let offsets: Vec<(i64, i64)> = if scene.output.msaa == 4 {
+        MSAA4_POSITIONS.iter().map(|&(x, y)| ((x * SUBPIXEL) as i64, (y * SUBPIXEL) as i64)).collect()
+    } else {
+        vec![(SUBPIXEL as i64 / 2, SUBPIXEL as i64 / 2)]
+    };
+    let bg = scene.output.background;
+    let clear = [bg.x as f32, bg.y as f32, bg.z as f32, 0.0];
+    let bands: Vec<Vec<[f32; 4]>> = (0..h.div_ceil(BAND))
+        .into_par_iter()
+        .map(|band| {
+            let (y0, y1) = (band * BAND, ((band + 1) * BAND).min(h));
+            let ctx = Band { scene, lights: &lights, offsets: &offsets, width: w, y0, y1, precision };
+            ctx.render(&triangles, clear)
+        })
+        .collect();
+    Frame { width: w, height: h, pixels: bands.concat() }
+}
+
+/// The rows `y0..y1` of the image, rendered independently of other bands.
+struct Band<'a> {
+    scene: &'a Scene,
+    lights: &'a Lights,
+    offsets: &'a [(i64, i64)],
+    width: u32,
+    y0: u32,
+    y1: u32,
+    precision: Precision,
+}
+
+impl Band<'_> {
+    fn render(&self, triangles: &[ScreenTriangle], clear: [f32; 4]) -> Vec<[f32; 4]> {
+        let n = self.offsets.len();
+        let pixels = (self.width * (self.y1 - self.y0)) as usize;
+        let mut color = vec![clear; pixels * n];
+        let mut depth = vec![1.0f64; pixels * n];
+        let s = SUBPIXEL as i64;
+        for t in triangles {
+            let (ya, yb) = (t.min.1.max(self.y0 as i64), t.max.1.min(self.y1 as i64 - 1));
+            for y in ya..=yb {
+                for x in t.min.0..=t.max.0 {
+                    let base = ((y - self.y0 as i64) * self.width as i64 + x) as usize * n;
+                    let mut shaded: Option<[f32; 4]> = None;
+                    for (k, &(ox, oy)) in self.offsets.iter().enumerate() {
+                        let p = (x * s + ox, y * s + oy);
+                        if !covers(t, p) {
+                            continue;
+                        }
+                        let b = barycentrics(t, p);
+                        let z = t.depth[0] * b[0] + t.depth[1] * b[1] + t.depth[2] * b[2];
+                        if !(z < depth[base + k]) {
+                            continue;
+                        }
+                        depth[base + k] = z;
+                        let centre = (x * s + s / 2, y * s + s / 2);
+                        let c = *shaded.get_or_insert_with(|| {
+                            shade_fragment(self.scene, self.lights, t, barycentrics(t, centre), self.precision)
+                        });
+                        color[base + k] = c;
+                    }
+                }
+            }
+        }
+        color.chunks_exact(n).map(resolve).collect()
+    }
+}
+
+/// Box resolve: the mean of a pixel's samples.
+fn resolve(samples: &[[f32; 4]]) -> [f32; 4] {
+    let mut sum = [0.0f32; 4];
+    for s in samples {
+        for c in 0..4 {
+            sum[c] += s[c];
+        }
+    }
+    sum.map(|v| v / samples.len() as f32)
+}
