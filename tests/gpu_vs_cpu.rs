@@ -10,9 +10,9 @@ mod common;
 
 use common::{Tolerance, assert_close, gpu, renderer};
 use glam::DVec3;
-use shade::compare::{covered_interior_mask, interior_mask};
+use shade::compare::{covered_interior_mask, exclude_id_edges, interior_mask};
 use shade::lighting::f64::Material;
-use shade::reference::{Precision, rasterize};
+use shade::reference::{Precision, rasterize, rasterize_with_ids};
 use shade::scene::{Camera, Light, Object, Shape, Transform};
 use shade::{Frame, Renderer, Scene};
 
@@ -35,12 +35,14 @@ fn max_relative(a: &Frame, b: &Frame, mask: &[bool]) -> f64 {
 
 fn check(renderer: &mut Renderer, name: &str, scene: &Scene) {
     let actual = gpu(renderer, scene);
-    let expected = rasterize(scene, Precision::F64);
-    let interior = interior_mask(&actual, &expected, 1);
+    let (expected, ids) = rasterize_with_ids(scene, Precision::F64);
+    let mut interior = interior_mask(&actual, &expected, 1);
+    exclude_id_edges(&mut interior, &ids, scene.output.width, 1);
     assert_close(&format!("{name}_interior"), &actual, &expected, Some(&interior), INTERIOR);
     assert_close(&format!("{name}_all"), &actual, &expected, None, ALL);
     let f32_cpu = rasterize(scene, Precision::F32);
-    let covered = covered_interior_mask(&actual, &f32_cpu, 1);
+    let mut covered = covered_interior_mask(&actual, &f32_cpu, 1);
+    exclude_id_edges(&mut covered, &ids, scene.output.width, 1);
     let rel = max_relative(&actual, &f32_cpu, &covered);
     // lavapipe interpolates attributes with ~1e-4 relative error; a specular lobe
     // max(v·r, 0)^α amplifies an error in v·r by up to α.

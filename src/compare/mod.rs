@@ -120,6 +120,25 @@ pub fn interior_mask(a: &Frame, b: &Frame, radius: i32) -> Vec<bool> {
         .collect()
 }
 
+/// Clears `mask` wherever the object ids within ±`radius` pixels differ: occlusion
+/// edges between objects, where depth precision decides which one is seen.
+pub fn exclude_id_edges(mask: &mut [bool], ids: &[u32], width: u32, radius: i32) {
+    let (w, h) = (width as i32, (ids.len() / width as usize) as i32);
+    for i in 0..w * h {
+        let (x, y) = (i % w, i / w);
+        let centre = ids[i as usize];
+        'scan: for dy in -radius..=radius {
+            for dx in -radius..=radius {
+                let (nx, ny) = ((x + dx).clamp(0, w - 1), (y + dy).clamp(0, h - 1));
+                if ids[(ny * w + nx) as usize] != centre {
+                    mask[i as usize] = false;
+                    break 'scan;
+                }
+            }
+        }
+    }
+}
+
 /// Mask of covered interior pixels: [`interior_mask`] and fully covered in `a`.
 pub fn covered_interior_mask(a: &Frame, b: &Frame, radius: i32) -> Vec<bool> {
     let mut mask = interior_mask(a, b, radius);

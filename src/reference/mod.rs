@@ -5,5 +5,5 @@
 pub mod raster;
 pub mod raycast;
 
-pub use raster::{Precision, rasterize};
+pub use raster::{NO_OBJECT, Precision, rasterize, rasterize_with_ids};
 pub use raycast::{Hit, intersect_scene, raycast};

@@ -212,6 +212,14 @@ struct Lights {
 
 /// Rasterises `scene` at its output size and MSAA setting.
 pub fn rasterize(scene: &Scene, precision: Precision) -> Frame {
+    rasterize_with_ids(scene, precision).0
+}
+
+/// Object index covering each pixel's first sample ([`NO_OBJECT`] over the background).
+pub const NO_OBJECT: u32 = u32::MAX;
+
+/// [`rasterize`], also returning per pixel the object that covers its first sample.
+pub fn rasterize_with_ids(scene: &Scene, precision: Precision) -> (Frame, Vec<u32>) {
     let (w, h) = (scene.output.width, scene.output.height);
     let triangles = setup(scene);
     let lights = Lights { f64: scene.light_set(), f32: scene.light_set().to_f32() };
@@ -222,7 +230,7 @@ pub fn rasterize(scene: &Scene, precision: Precision) -> Frame {
     };
     let bg = scene.output.background;
     let clear = [bg.x as f32, bg.y as f32, bg.z as f32, 0.0];
-    let bands: Vec<Vec<[f32; 4]>> = (0..h.div_ceil(BAND))
+    let bands: Vec<(Vec<[f32; 4]>, Vec<u32>)> = (0..h.div_ceil(BAND))
         .into_par_iter()
         .map(|band| {
             let (y0, y1) = (band * BAND, ((band + 1) * BAND).min(h));
@@ -230,7 +238,8 @@ pub fn rasterize(scene: &Scene, precision: Precision) -> Frame {
             ctx.render(&triangles, clear)
         })
         .collect();
-    Frame { width: w, height: h, pixels: bands.concat() }
+    let (pixels, ids): (Vec<_>, Vec<_>) = bands.into_iter().unzip();
+    (Frame { width: w, height: h, pixels: pixels.concat() }, ids.concat())
 }
 
 /// The rows `y0..y1` of the image, rendered independently of other bands.
@@ -245,11 +254,12 @@ struct Band<'a> {
 }
 
 impl Band<'_> {
-    fn render(&self, triangles: &[ScreenTriangle], clear: [f32; 4]) -> Vec<[f32; 4]> {
+    fn render(&self, triangles: &[ScreenTriangle], clear: [f32; 4]) -> (Vec<[f32; 4]>, Vec<u32>) {
         let n = self.offsets.len();
         let pixels = (self.width * (self.y1 - self.y0)) as usize;
         let mut color = vec![clear; pixels * n];
         let mut depth = vec![1.0f64; pixels * n];
+        let mut ids = vec![NO_OBJECT; pixels];
         let s = SUBPIXEL as i64;
         for t in triangles {
             let (ya, yb) = (t.min.1.max(self.y0 as i64), t.max.1.min(self.y1 as i64 - 1));
@@ -273,11 +283,14 @@ impl Band<'_> {
                             shade_fragment(self.scene, self.lights, t, barycentrics(t, centre), self.precision)
                         });
                         color[base + k] = c;
+                        if k == 0 {
+                            ids[base / n] = t.object as u32;
+                        }
                     }
                 }
             }
         }
-        color.chunks_exact(n).map(resolve).collect()
+        (color.chunks_exact(n).map(resolve).collect(), ids)
     }
 }
 
