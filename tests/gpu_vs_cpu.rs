@@ -80,7 +80,10 @@ fn lights() -> Vec<(&'static str, Light)> {
                 intensity: 14.0,
             },
         ),
-        ("directional", Light::Directional { direction: DVec3::new(-1.0, -1.5, -1.0), color: DVec3::ONE, intensity: 1.0 }),
+        (
+            "directional",
+            Light::Directional { direction: DVec3::new(-1.0, -1.5, -1.0), color: DVec3::ONE, intensity: 1.0 },
+        ),
     ]
 }
 
@@ -90,7 +93,11 @@ fn shapes() -> Vec<(&'static str, Shape, Transform)> {
         (
             "torus",
             Shape::Torus { major: 1.0, minor: 0.35, segments: 48, rings: 24 },
-            Transform { rotate_deg: DVec3::new(50.0, 20.0, 0.0), scale: DVec3::new(1.0, -1.0, 1.0), ..Default::default() },
+            Transform {
+                rotate_deg: DVec3::new(50.0, 20.0, 0.0),
+                scale: DVec3::new(1.0, -1.0, 1.0),
+                ..Default::default()
+            },
         ),
         (
             "cube",
@@ -121,7 +128,8 @@ fn generated_matrix_matches_the_cpu_rasteriser() {
                         scene.output.background = DVec3::new(0.05, 0.05, 0.1);
                         let colour = DVec3::new(0.7, 0.4, 0.2);
                         let specular = if specular { DVec3::splat(0.8) } else { DVec3::ZERO };
-                        let m = Material { ambient: colour, diffuse: colour, specular, shininess, emissive: DVec3::ZERO };
+                        let m =
+                            Material { ambient: colour, diffuse: colour, specular, shininess, emissive: DVec3::ZERO };
                         let m = scene.add_material("m", m);
                         scene.lights.push(Light::Ambient { color: DVec3::splat(0.03), intensity: 1.0 });
                         scene.lights.push(light.clone());

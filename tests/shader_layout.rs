@@ -30,6 +30,9 @@ fn rust_and_wgsl_layouts_agree() {
     check::<LightsRaw>(&module);
     check::<MaterialRaw>(&module);
     check::<ObjectRaw>(&module);
+    let (parity, _) = shader::validate(&shader::parity_source()).expect("parity shader validates");
+    check::<ParityInputRaw>(&parity);
+    check::<ParityOutputRaw>(&parity);
 }
 
 #[test]

@@ -6,7 +6,9 @@ use shade::gpu::specialize::specialized_module;
 
 #[test]
 fn library_and_forward_shaders_validate() {
-    for (name, source) in [("library", shader::library_source()), ("forward", shader::forward_source())] {
+    let mut sources = shader::all_sources();
+    sources.push(("library", shader::library_source()));
+    for (name, source) in sources {
         if let Err(e) = shader::validate(&source) {
             panic!("{name} shader does not validate:\n{e}");
         }

@@ -142,6 +142,82 @@ gpu_struct! {
     }
 }
 
+gpu_struct! {
+    /// One row of the lighting parity table (tests only).
+    ParityInputRaw => "ParityInput" {
+        /// Unit normal.
+        n: [f32; 3],
+        /// `α`.
+        shininess: f32,
+        /// Unit vector to the light.
+        l: [f32; 3],
+        /// Base for `safe_pow`.
+        base: f32,
+        /// Unit view vector.
+        v: [f32; 3],
+        /// Exponent for `safe_pow`, `spot_cone` and the spot light.
+        exponent: f32,
+        /// Shaded point.
+        x: [f32; 3],
+        /// Spot `cos(cutoff)`.
+        cos_cutoff: f32,
+        /// Light position.
+        light_position: [f32; 3],
+        /// `cos φ` for `spot_cone`.
+        cos_phi: f32,
+        /// Spot axis.
+        axis: [f32; 3],
+        /// `d²` for `inverse_square`.
+        dist_sq: f32,
+        /// `R_d` (also `R_a`).
+        diffuse: [f32; 3],
+        /// Padding.
+        _pad0: f32,
+        /// `R_s`.
+        specular: [f32; 3],
+        /// Padding.
+        _pad1: f32,
+    }
+}
+
+gpu_struct! {
+    /// The lighting functions' results for one parity row (tests only).
+    ParityOutputRaw => "ParityOutput" {
+        /// `safe_pow(base, exponent)`.
+        safe_pow: f32,
+        /// `phong_lobe(n, l, v, α)`.
+        phong_lobe: f32,
+        /// `blinn_lobe(n, l, v, α)`.
+        blinn_lobe: f32,
+        /// `spot_cone(cos_phi, cos_cutoff, exponent)`.
+        spot_cone: f32,
+        /// `reflectance(.., blinn = false)`.
+        reflectance_phong: [f32; 3],
+        /// `inverse_square(dist_sq)`.
+        inverse_square: f32,
+        /// `reflectance(.., blinn = true)`.
+        reflectance_blinn: [f32; 3],
+        /// Padding.
+        _pad0: f32,
+        /// `point_incident(..).l`.
+        point_l: [f32; 3],
+        /// Padding.
+        _pad1: f32,
+        /// `point_incident(..).radiance`.
+        point_radiance: [f32; 3],
+        /// Padding.
+        _pad2: f32,
+        /// `spot_incident(..).l`.
+        spot_l: [f32; 3],
+        /// Padding.
+        _pad3: f32,
+        /// `spot_incident(..).radiance`.
+        spot_radiance: [f32; 3],
+        /// Padding.
+        _pad4: f32,
+    }
+}
+
 /// One vertex as uploaded: position then normal (not a uniform; no WGSL struct).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]

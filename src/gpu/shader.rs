@@ -34,9 +34,17 @@ pub fn forward_source() -> String {
     [library_source().as_str(), FORWARD_WGSL].join("\n")
 }
 
+/// `shaders/parity.wgsl`: the compute harness of the lighting parity test.
+pub const PARITY_WGSL: &str = include_str!("../../shaders/parity.wgsl");
+
+/// The lighting parity compute shader (tests only).
+pub fn parity_source() -> String {
+    [library_source().as_str(), PARITY_WGSL].join("\n")
+}
+
 /// Every complete shader shade builds, by name (each is validated by the tests).
 pub fn all_sources() -> Vec<(&'static str, String)> {
-    vec![("forward", forward_source())]
+    vec![("forward", forward_source()), ("parity", parity_source())]
 }
 
 /// Parses and validates WGSL with naga, as wgpu would.

@@ -76,7 +76,8 @@ impl Frame {
 
     /// 8-bit sRGB RGB bytes through [`encode_srgb8`] (the background is opaque).
     pub fn to_srgb8(&self) -> image::RgbImage {
-        let bytes = self.pixels.iter().flat_map(|p| [encode_srgb8(p[0]), encode_srgb8(p[1]), encode_srgb8(p[2])]).collect();
+        let bytes =
+            self.pixels.iter().flat_map(|p| [encode_srgb8(p[0]), encode_srgb8(p[1]), encode_srgb8(p[2])]).collect();
         image::RgbImage::from_raw(self.width, self.height, bytes).unwrap_or_default()
     }
 

@@ -115,7 +115,8 @@ fn screen_triangle(v: [ClipVertex; 3], width: u32, height: u32, object: usize) -
     let ys = fixed.map(|p| p.1);
     let s = SUBPIXEL as i64;
     let min = (xs.iter().min()?.div_euclid(s).max(0), ys.iter().min()?.div_euclid(s).max(0));
-    let max = (xs.iter().max()?.div_euclid(s).min(width as i64 - 1), ys.iter().max()?.div_euclid(s).min(height as i64 - 1));
+    let max =
+        (xs.iter().max()?.div_euclid(s).min(width as i64 - 1), ys.iter().max()?.div_euclid(s).min(height as i64 - 1));
     Some(ScreenTriangle {
         fixed,
         inv_w: order.map(|i| 1.0 / v[i].clip.w),

@@ -1,0 +1,266 @@
+//! Lighting parity: every WGSL lighting function, run in a compute pass over one
+//! table of inputs (random and awkward), against its Rust twin in `f32`.
+//!
+//! Bound: |gpu − rust| ≤ 2e-6·max(1, e) · max(|rust|, 1) + 1e-30 for results that
+//! go through `pow` with exponent e (GPU pow is exp2(e·log2 x): its error grows
+//! with e), and 1e-6 · max(|rust|, 1) for the rest. Guards (0⁰ = 1, negative
+//! bases, light at the point, cone edge, l = −v) must agree exactly in kind: zero
+//! where Rust gives zero, finite everywhere.
+
+mod common;
+
+use glam::Vec3;
+use shade::gpu::layout::{ParityInputRaw, ParityOutputRaw};
+use shade::gpu::shader::parity_source;
+use shade::lighting::f32::{self as lit, Material, PointLight, SpotLight};
+use wgpu::util::DeviceExt;
+
+fn unit(v: [f32; 3]) -> [f32; 3] {
+    Vec3::from(v).normalize().into()
+}
+
+/// A deterministic generator (xorshift) so the table is the same every run.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f32 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+    fn dir(&mut self) -> [f32; 3] {
+        unit([self.next() * 2.0 - 1.0, self.next() * 2.0 - 1.0, self.next() * 2.0 - 1.0 + 1e-3])
+    }
+}
+
+fn base_row() -> ParityInputRaw {
+    ParityInputRaw {
+        n: [0.0, 1.0, 0.0],
+        shininess: 32.0,
+        l: unit([0.3, 1.0, 0.2]),
+        base: 0.5,
+        v: unit([-0.2, 1.0, 0.4]),
+        exponent: 8.0,
+        x: [0.0, 0.0, 0.0],
+        cos_cutoff: 0.9,
+        light_position: [0.5, 2.0, 0.3],
+        cos_phi: 0.95,
+        axis: unit([-0.5, -2.0, -0.3]),
+        dist_sq: 4.0,
+        diffuse: [0.8, 0.4, 0.2],
+        _pad0: 0.0,
+        specular: [1.0, 1.0, 1.0],
+        _pad1: 0.0,
+    }
+}
+
+fn table() -> Vec<ParityInputRaw> {
+    let mut rows = Vec::new();
+    // Awkward cases, each on its own row.
+    let b = base_row();
+    let cos30 = 30f32.to_radians().cos();
+    let edits: Vec<Box<dyn Fn(&mut ParityInputRaw)>> = vec![
+        Box::new(|r| r.shininess = 0.0),
+        Box::new(|r| r.shininess = 1e-4),
+        Box::new(|r| r.shininess = 1.0),
+        Box::new(|r| r.shininess = 1e4),
+        Box::new(|r| r.shininess = 1e6),
+        Box::new(|r| (r.base, r.exponent) = (0.0, 0.0)),
+        Box::new(|r| (r.base, r.exponent) = (-0.5, 2.0)),
+        Box::new(|r| (r.base, r.exponent) = (-0.5, 0.0)),
+        Box::new(|r| (r.base, r.exponent) = (0.0, 3.0)),
+        Box::new(|r| r.l = unit([0.3, -1.0, 0.2])), // light behind the surface
+        Box::new(|r| r.l = unit([1.0, 1e-7, 0.0])), // grazing n·l
+        Box::new(|r| r.v = unit([1.0, 1e-7, 0.0])), // grazing n·v
+        Box::new(|r| r.v = lit::reflect_about(Vec3::from(r.n), Vec3::from(r.l)).into()), // view along r
+        Box::new(|r| r.v = (-Vec3::from(r.l)).into()), // l = −v
+        Box::new(|r| r.light_position = r.x),       // light at the point
+        Box::new(|r| r.light_position = [1e-6, 0.0, 0.0]),
+        Box::new(move |r| (r.cos_phi, r.cos_cutoff) = (cos30, cos30)), // exactly on the cone edge
+        Box::new(move |r| (r.cos_phi, r.cos_cutoff) = (cos30 + 1e-6, cos30)),
+        Box::new(move |r| (r.cos_phi, r.cos_cutoff) = (cos30 - 1e-6, cos30)),
+        Box::new(|r| (r.cos_phi, r.cos_cutoff) = (0.0, 0.0)), // cutoff 90°
+        Box::new(|r| r.exponent = 0.0),
+        Box::new(|r| r.exponent = 1e4),
+        Box::new(|r| r.dist_sq = 0.0),
+        Box::new(|r| r.dist_sq = 1e-20),
+        Box::new(|r| r.dist_sq = 1e20),
+        Box::new(|r| r.specular = [0.0; 3]),
+    ];
+    for edit in &edits {
+        let mut r = b;
+        edit(&mut r);
+        rows.push(r);
+    }
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    for _ in 0..4000 {
+        let mut r = b;
+        r.n = rng.dir();
+        r.l = rng.dir();
+        r.v = rng.dir();
+        r.shininess = [0.0, 1.0, 8.0, 32.0, 128.0, 1000.0][(rng.next() * 6.0) as usize % 6];
+        r.base = rng.next() * 1.2 - 0.1;
+        r.exponent = rng.next() * 64.0;
+        r.x = [rng.next() * 4.0 - 2.0, rng.next() * 4.0 - 2.0, rng.next() * 4.0 - 2.0];
+        r.light_position = [rng.next() * 6.0 - 3.0, rng.next() * 6.0 - 3.0, rng.next() * 6.0 - 3.0];
+        r.axis = rng.dir();
+        r.cos_cutoff = rng.next();
+        r.cos_phi = rng.next() * 2.0 - 1.0;
+        r.dist_sq = rng.next() * 100.0;
+        rows.push(r);
+    }
+    rows
+}
+
+fn rust_row(p: &ParityInputRaw) -> ParityOutputRaw {
+    let v3 = Vec3::from;
+    let (n, l, v) = (v3(p.n), v3(p.l), v3(p.v));
+    let material = Material {
+        ambient: v3(p.diffuse),
+        diffuse: v3(p.diffuse),
+        specular: v3(p.specular),
+        shininess: p.shininess,
+        emissive: Vec3::ZERO,
+    };
+    let point =
+        lit::point_incident(&PointLight { position: v3(p.light_position), radiance: Vec3::splat(10.0) }, v3(p.x), n);
+    let spot_light = SpotLight {
+        position: v3(p.light_position),
+        axis: v3(p.axis),
+        cos_cutoff: p.cos_cutoff,
+        exponent: p.exponent,
+        radiance: Vec3::splat(10.0),
+    };
+    let spot = lit::spot_incident(&spot_light, v3(p.x));
+    ParityOutputRaw {
+        safe_pow: lit::safe_pow(p.base, p.exponent),
+        phong_lobe: lit::phong_lobe(n, l, v, p.shininess),
+        blinn_lobe: lit::blinn_lobe(n, l, v, p.shininess),
+        spot_cone: lit::spot_cone(p.cos_phi, p.cos_cutoff, p.exponent),
+        reflectance_phong: lit::reflectance(&material, n, l, v, false).into(),
+        inverse_square: lit::inverse_square(p.dist_sq),
+        reflectance_blinn: lit::reflectance(&material, n, l, v, true).into(),
+        _pad0: 0.0,
+        point_l: point.l.into(),
+        _pad1: 0.0,
+        point_radiance: point.radiance.into(),
+        _pad2: 0.0,
+        spot_l: spot.l.into(),
+        _pad3: 0.0,
+        spot_radiance: spot.radiance.into(),
+        _pad4: 0.0,
+    }
+}
+
+fn run_on_gpu(rows: &[ParityInputRaw]) -> Vec<ParityOutputRaw> {
+    let renderer = common::renderer();
+    let ctx = renderer.context();
+    let device = &ctx.device;
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("parity"),
+        source: wgpu::ShaderSource::Wgsl(parity_source().into()),
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("parity"),
+        layout: None,
+        module: &module,
+        entry_point: Some("parity_main"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let input = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("inputs"),
+        contents: bytemuck::cast_slice(rows),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    let size = (rows.len() * std::mem::size_of::<ParityOutputRaw>()) as u64;
+    let output = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("outputs"),
+        size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: None,
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[
+            wgpu::BindGroupEntry { binding: 0, resource: input.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: output.as_entire_binding() },
+        ],
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &group, &[]);
+        pass.dispatch_workgroups((rows.len() as u32).div_ceil(64), 1, 1);
+    }
+    encoder.copy_buffer_to_buffer(&output, 0, &readback, 0, size);
+    ctx.queue.submit([encoder.finish()]);
+    readback.slice(..).map_async(wgpu::MapMode::Read, |r| r.expect("readback maps"));
+    device.poll(wgpu::PollType::wait_indefinitely()).expect("device alive");
+    let view = readback.slice(..).get_mapped_range().expect("mapped");
+    bytemuck::pod_collect_to_vec(&view)
+}
+
+fn scalars(o: &ParityOutputRaw) -> Vec<(&'static str, f32)> {
+    let mut out = vec![
+        ("safe_pow", o.safe_pow),
+        ("phong_lobe", o.phong_lobe),
+        ("blinn_lobe", o.blinn_lobe),
+        ("spot_cone", o.spot_cone),
+        ("inverse_square", o.inverse_square),
+    ];
+    for (name, v) in [
+        ("reflectance_phong", o.reflectance_phong),
+        ("reflectance_blinn", o.reflectance_blinn),
+        ("point_l", o.point_l),
+        ("point_radiance", o.point_radiance),
+        ("spot_l", o.spot_l),
+        ("spot_radiance", o.spot_radiance),
+    ] {
+        out.extend(v.map(|c| (name, c)));
+    }
+    out
+}
+
+/// The exponent a result's error scales with (1 where no `pow` is involved).
+fn pow_exponent(name: &str, p: &ParityInputRaw) -> f32 {
+    match name {
+        "safe_pow" | "spot_cone" | "spot_radiance" => p.exponent,
+        "phong_lobe" | "blinn_lobe" | "reflectance_phong" | "reflectance_blinn" => p.shininess,
+        _ => 1.0,
+    }
+}
+
+#[test]
+fn wgsl_lighting_matches_rust() {
+    let rows = table();
+    let gpu = run_on_gpu(&rows);
+    let mut worst: Vec<(f64, String)> = Vec::new();
+    let mut failures = Vec::new();
+    for (i, (p, g)) in rows.iter().zip(&gpu).enumerate() {
+        let r = rust_row(p);
+        for ((name, gv), (_, rv)) in scalars(g).into_iter().zip(scalars(&r)) {
+            assert!(rv.is_finite(), "row {i} {name}: Rust gives {rv}");
+            let e = pow_exponent(name, p).max(1.0) as f64;
+            let scale = (rv.abs() as f64).max(1.0);
+            let err = (gv as f64 - rv as f64).abs();
+            let rel = err / scale;
+            let bound = if e > 1.0 { 2e-6 * e } else { 1e-6 };
+            worst.push((rel / (bound / 1e-6), format!("row {i} {name}: gpu {gv:e} rust {rv:e} rel {rel:.2e}")));
+            if !gv.is_finite() || rel > bound || (rv == 0.0 && gv != 0.0) {
+                failures.push(format!("row {i} {name}: gpu {gv:e} rust {rv:e} (rel {rel:.2e}, bound {bound:.1e})"));
+            }
+        }
+    }
+    worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+    eprintln!("closest to the bound: {}", worst[0].1);
+    assert!(failures.is_empty(), "{} mismatches:\n{}", failures.len(), failures[..failures.len().min(20)].join("\n"));
+}
