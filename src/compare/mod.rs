@@ -28,6 +28,9 @@ pub struct Stats {
     pub mean_linear: f64,
     /// Root-mean-square per-channel difference in linear light.
     pub rmse_linear: f64,
+    /// Mean FLIP error over the whole image (0 = identical, 1 = maximal), at
+    /// FLIP's default 67 pixels per degree. Not restricted to the mask.
+    pub flip_mean: f64,
 }
 
 impl fmt::Display for Stats {
@@ -40,7 +43,8 @@ impl fmt::Display for Stats {
         writeln!(f, "             > {} steps {} pixels", self.threshold_steps, self.pixels_over_threshold)?;
         writeln!(f, "linear       max       {:.3e}", self.max_linear)?;
         writeln!(f, "             mean      {:.3e}", self.mean_linear)?;
-        write!(f, "             rmse      {:.3e}", self.rmse_linear)
+        writeln!(f, "             rmse      {:.3e}", self.rmse_linear)?;
+        write!(f, "FLIP mean (whole image) {:.5}", self.flip_mean)
     }
 }
 
@@ -78,7 +82,15 @@ pub fn compare(a: &Frame, b: &Frame, mask: Option<&[bool]>, threshold_steps: u32
     stats.rmse_linear = (sum_sq / n).sqrt();
     stats.p99_steps = percentile(&histogram, 0.99);
     stats.p999_steps = percentile(&histogram, 0.999);
+    stats.flip_mean = flip_mean(a, b);
     stats
+}
+
+/// Mean FLIP error between the 8-bit sRGB encodings of `test` and `reference`.
+pub fn flip_mean(test: &Frame, reference: &Frame) -> f64 {
+    let image = |f: &Frame| nv_flip::FlipImageRgb8::with_data(f.width, f.height, f.to_srgb8().as_raw());
+    let error = nv_flip::flip(image(reference), image(test), nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    nv_flip::FlipPool::from_image(&error).mean() as f64
 }
 
 fn percentile(histogram: &[usize; 256], q: f64) -> u32 {
