@@ -32,13 +32,9 @@ fn main() -> Result<(), shade::Error> {
         intensity: 15.0,
     });
     let rotate = Transform { rotate_deg: DVec3::new(30.0, 0.0, 0.0), ..Transform::default() };
-    scene.objects.push(Object {
-        shape: Shape::Torus { major: 1.2, minor: 0.35, segments: 96, rings: 48 },
-        material: copper,
-        transform: rotate,
-    });
+    scene.objects.push(Object::new(Shape::Torus { major: 1.2, minor: 0.35, segments: 96, rings: 48 }, copper, rotate));
     let sphere = Shape::Sphere { radius: 0.6, segments: 64, rings: 32 };
-    scene.objects.push(Object { shape: sphere, material: copper, transform: Transform::default() });
+    scene.objects.push(Object::new(sphere, copper, Transform::default()));
     scene.validate()?;
 
     let mut renderer = Renderer::headless()?;

@@ -98,5 +98,17 @@ fn directional_incident(light: DirectionalLight) -> Incident {
 
 // One light's contribution: radiance ⊙ reflectance.
 fn accumulate(material: Material, incident: Incident, n: vec3<f32>, v: vec3<f32>, blinn: bool) -> vec3<f32> {
-    return incident.radiance * reflectance(material, n, incident.l, v, blinn);
+    return scale_radiance(incident.radiance, reflectance(material, n, incident.l, v, blinn));
+}
+
+// radiance ⊙ factor, exactly 0 where a factor component is 0.
+fn scale_radiance(radiance: vec3<f32>, factor: vec3<f32>) -> vec3<f32> {
+    // Guards lights so bright that radiance overflows to +inf: inf · 0 would be NaN.
+    return select(radiance * factor, vec3<f32>(0.0), factor == vec3<f32>(0.0));
+}
+
+// Clamps outgoing radiance to [0, MAX_RADIANCE] (the largest finite f16).
+fn clamp_radiance(c: vec3<f32>) -> vec3<f32> {
+    // Guards overflow (+inf) from extreme lights, and f16 targets that would store inf.
+    return min(max(c, vec3<f32>(0.0)), vec3<f32>(MAX_RADIANCE));
 }

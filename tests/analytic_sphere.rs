@@ -25,11 +25,7 @@ fn sphere_scene(name: &str, light: Light) -> Scene {
     let m = scene.add_material("blue", m);
     scene.lights.push(Light::Ambient { color: DVec3::splat(0.05), intensity: 1.0 });
     scene.lights.push(light);
-    scene.objects.push(Object {
-        shape: Shape::Sphere { radius: 1.0, segments: 128, rings: 64 },
-        material: m,
-        transform: Transform::default(),
-    });
+    scene.objects.push(Object::new(Shape::Sphere { radius: 1.0, segments: 128, rings: 64 }, m, Transform::default()));
     scene
 }
 

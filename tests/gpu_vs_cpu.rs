@@ -133,7 +133,7 @@ fn generated_matrix_matches_the_cpu_rasteriser() {
                         let m = scene.add_material("m", m);
                         scene.lights.push(Light::Ambient { color: DVec3::splat(0.03), intensity: 1.0 });
                         scene.lights.push(light.clone());
-                        scene.objects.push(Object { shape: shape.clone(), material: m, transform });
+                        scene.objects.push(Object::new(shape.clone(), m, transform));
                         check(&mut renderer, &name, &scene);
                         cases += 1;
                     }
@@ -142,4 +142,38 @@ fn generated_matrix_matches_the_cpu_rasteriser() {
         }
     }
     assert_eq!(cases, 4 * 2 * 4 * 2 * 3);
+}
+
+#[test]
+fn shading_frequencies_and_specular_models_match_the_cpu_rasteriser() {
+    use shade::scene::{Shading, SpecularModel};
+    let mut renderer = renderer();
+    for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+        for model in [SpecularModel::Phong, SpecularModel::BlinnPhong] {
+            for msaa in [1, 4] {
+                for (shape_name, shape, transform) in shapes() {
+                    let name = format!("shading_{shading:?}_{model:?}_msaa{msaa}_{shape_name}");
+                    let mut scene = Scene::new(&name, Camera::looking_at(DVec3::new(0.3, 0.8, 3.8), DVec3::ZERO));
+                    scene.output.width = 96;
+                    scene.output.height = 96;
+                    scene.output.msaa = msaa;
+                    scene.specular_model = model;
+                    let c = DVec3::new(0.3, 0.6, 0.5);
+                    let m = Material {
+                        ambient: c,
+                        diffuse: c,
+                        specular: DVec3::splat(0.7),
+                        shininess: 40.0,
+                        emissive: DVec3::ZERO,
+                    };
+                    let m = scene.add_material("m", m);
+                    scene.lights.extend(lights().into_iter().map(|(_, l)| l));
+                    let mut object = Object::new(shape, m, transform);
+                    object.shading = shading;
+                    scene.objects.push(object);
+                    check(&mut renderer, &name, &scene);
+                }
+            }
+        }
+    }
 }

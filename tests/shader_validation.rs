@@ -39,10 +39,10 @@ fn every_specialisation_validates() {
     for point_lights in [0, 1, 7, shade::lighting::constants::MAX_POINT_LIGHTS] {
         for spot_lights in [0, 2, shade::lighting::constants::MAX_SPOT_LIGHTS] {
             for directional_lights in [0, 1, shade::lighting::constants::MAX_DIRECTIONAL_LIGHTS] {
-                for blinn in [false, true] {
+                for (blinn, gouraud) in [(false, false), (true, false), (false, true), (true, true)] {
                     let f = FeatureSet { point_lights, spot_lights, directional_lights, blinn, msaa: 4 };
-                    if let Err(e) = specialized_module(&f) {
-                        errors.push(format!("{f}: {e}"));
+                    if let Err(e) = specialized_module(&f, gouraud) {
+                        errors.push(format!("{f}, gouraud {gouraud}: {e}"));
                     }
                 }
             }

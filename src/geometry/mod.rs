@@ -1,8 +1,10 @@
 //! Meshes and procedural shapes, with normals from each shape's own maths.
 
+pub mod normals;
 mod shapes;
 
-pub use shapes::mesh_for;
+pub use normals::{NormalReport, flat_mesh, plane_normal, smooth_normals};
+pub use shapes::{cube, mesh_for, plane, sphere, torus};
 
 use glam::Vec3;
 

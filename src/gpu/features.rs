@@ -26,14 +26,16 @@ impl FeatureSet {
             point_lights: set.points.len() as u32,
             spot_lights: set.spots.len() as u32,
             directional_lights: set.directionals.len() as u32,
-            blinn: false,
+            blinn: scene.blinn(),
             msaa: scene.output.msaa,
         }
     }
 
-    /// The pipeline-overridable constants of `shaders/forward.wgsl` for this set.
-    pub fn constants(&self) -> Vec<(&'static str, f64)> {
+    /// The pipeline-overridable constants of `shaders/forward.wgsl` for this set,
+    /// for one draw shaded per vertex (`gouraud`) or per pixel.
+    pub fn constants(&self, gouraud: bool) -> Vec<(&'static str, f64)> {
         vec![
+            ("GOURAUD", if gouraud { 1.0 } else { 0.0 }),
             ("POINT_LIGHTS", self.point_lights as f64),
             ("SPOT_LIGHTS", self.spot_lights as f64),
             ("DIRECTIONAL_LIGHTS", self.directional_lights as f64),

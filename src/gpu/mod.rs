@@ -11,4 +11,4 @@ pub mod specialize;
 
 pub use context::Context;
 pub use features::FeatureSet;
-pub use renderer::{Renderer, object_matrices, world_winding_mesh};
+pub use renderer::{Renderer, object_matrices, object_mesh};

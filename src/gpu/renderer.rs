@@ -7,7 +7,7 @@ use super::shader;
 use crate::error::{Error, Result};
 use crate::geometry::{CpuMesh, mesh_for};
 use crate::output::Frame;
-use crate::scene::Scene;
+use crate::scene::{Scene, Shading};
 use glam::{Mat3, Mat4};
 use std::collections::HashMap;
 use wgpu::util::DeviceExt;
@@ -21,7 +21,7 @@ pub struct Renderer {
     frame_layout: wgpu::BindGroupLayout,
     object_layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
-    pipelines: HashMap<FeatureSet, wgpu::RenderPipeline>,
+    pipelines: HashMap<(FeatureSet, bool), wgpu::RenderPipeline>,
     color_format: wgpu::TextureFormat,
 }
 
@@ -107,7 +107,11 @@ impl Renderer {
         let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = self.ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let features = FeatureSet::of(scene);
-        self.pipeline(features);
+        for gouraud in [false, true] {
+            if scene.objects.iter().any(|o| (o.shading == Shading::Gouraud) == gouraud) {
+                self.pipeline(features, gouraud);
+            }
+        }
         let frame = self.draw(scene, features);
         if let Some(e) = pollster::block_on(oom.pop()) {
             return Err(Error::Gpu(format!("out of GPU memory: {e}")));
@@ -118,10 +122,12 @@ impl Renderer {
         frame
     }
 
-    fn pipeline(&mut self, features: FeatureSet) -> &wgpu::RenderPipeline {
+    fn pipeline(&mut self, features: FeatureSet, gouraud: bool) -> &wgpu::RenderPipeline {
         let (device, module, layout, format) =
             (&self.ctx.device, &self.module, &self.pipeline_layout, self.color_format);
-        self.pipelines.entry(features).or_insert_with(|| build_pipeline(device, module, layout, format, features))
+        self.pipelines
+            .entry((features, gouraud))
+            .or_insert_with(|| build_pipeline(device, module, layout, format, features, gouraud))
     }
 
     fn draw(&self, scene: &Scene, features: FeatureSet) -> Result<Frame> {
@@ -132,7 +138,7 @@ impl Renderer {
         let camera = CameraRaw::new(view_proj, scene.camera.eye.as_vec3(), lights.ambient);
         let frame_group = self.frame_bind_group(&camera, &LightsRaw::new(&lights));
         let (object_group, stride) = self.object_bind_group(scene);
-        let meshes: Vec<GpuMesh> = scene.objects.iter().map(|o| self.upload_mesh(&world_winding_mesh(o))).collect();
+        let meshes: Vec<GpuMesh> = scene.objects.iter().map(|o| self.upload_mesh(&object_mesh(o))).collect();
 
         let targets = Targets::new(device, width, height, features.msaa, self.color_format);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
@@ -158,9 +164,10 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&self.pipelines[&features]);
             pass.set_bind_group(0, &frame_group, &[]);
             for (i, mesh) in meshes.iter().enumerate() {
+                let gouraud = scene.objects[i].shading == Shading::Gouraud;
+                pass.set_pipeline(&self.pipelines[&(features, gouraud)]);
                 pass.set_bind_group(1, &object_group, &[(i as u64 * stride) as u32]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
@@ -243,10 +250,14 @@ impl Renderer {
     }
 }
 
-/// The object's mesh with winding flipped where its transform mirrors, so front
-/// faces stay the outward ones after the transform.
-pub fn world_winding_mesh(object: &crate::scene::Object) -> CpuMesh {
+/// The object's mesh as drawn: unwelded with plane normals for flat shading, and
+/// with winding flipped where its transform mirrors, so front faces stay the
+/// outward ones after the transform.
+pub fn object_mesh(object: &crate::scene::Object) -> CpuMesh {
     let mut mesh = mesh_for(&object.shape);
+    if object.shading == Shading::Flat {
+        mesh = crate::geometry::flat_mesh(&mesh).0;
+    }
     if object.transform.mirrors() {
         mesh.flip_winding();
     }
@@ -274,8 +285,9 @@ fn build_pipeline(
     layout: &wgpu::PipelineLayout,
     format: wgpu::TextureFormat,
     features: FeatureSet,
+    gouraud: bool,
 ) -> wgpu::RenderPipeline {
-    let constants = features.constants();
+    let constants = features.constants(gouraud);
     let options = wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false };
     let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {

@@ -6,10 +6,10 @@ use super::shader;
 use crate::error::{Error, Result};
 
 /// The forward shader with `features`' override constants applied and validated.
-pub fn specialized_module(features: &FeatureSet) -> Result<(naga::Module, naga::valid::ModuleInfo)> {
+pub fn specialized_module(features: &FeatureSet, gouraud: bool) -> Result<(naga::Module, naga::valid::ModuleInfo)> {
     let (module, info) = shader::validate(&shader::forward_source())?;
     let constants: naga::back::PipelineConstants =
-        features.constants().into_iter().map(|(k, v)| (k.to_owned(), v)).collect();
+        features.constants(gouraud).into_iter().map(|(k, v)| (k.to_owned(), v)).collect();
     let (module, info) = naga::back::pipeline_constants::process_overrides(&module, &info, None, &constants)
         .map_err(|e| Error::Gpu(format!("specialising for {features}: {e}")))?;
     Ok((module.into_owned(), info.into_owned()))

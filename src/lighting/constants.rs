@@ -16,6 +16,9 @@ pub const MIN_DIST_SQ: f64 = 1e-12;
 /// Squared length below which a vector is treated as zero when normalising.
 pub const MIN_VEC_LEN_SQ: f64 = 1e-30;
 
+/// Largest outgoing radiance: the largest finite `f16`, so every float target stores it.
+pub const MAX_RADIANCE: f64 = 65504.0;
+
 /// Every constant above as `(name, WGSL type, value)`, for the WGSL prelude.
 pub fn wgsl_constants() -> Vec<(&'static str, &'static str, String)> {
     vec![
@@ -24,5 +27,6 @@ pub fn wgsl_constants() -> Vec<(&'static str, &'static str, String)> {
         ("MAX_DIRECTIONAL_LIGHTS", "u32", format!("{MAX_DIRECTIONAL_LIGHTS}u")),
         ("MIN_DIST_SQ", "f32", format!("{MIN_DIST_SQ:e}")),
         ("MIN_VEC_LEN_SQ", "f32", format!("{MIN_VEC_LEN_SQ:e}")),
+        ("MAX_RADIANCE", "f32", format!("{MAX_RADIANCE:?}")),
     ]
 }

@@ -7,7 +7,7 @@
 /// Expands to the lighting functions over one scalar type and its 3-vector.
 macro_rules! lighting_maths {
     ($real:ty, $vec3:ty) => {
-        use $crate::lighting::constants::{MIN_DIST_SQ, MIN_VEC_LEN_SQ};
+        use $crate::lighting::constants::{MAX_RADIANCE, MIN_DIST_SQ, MIN_VEC_LEN_SQ};
 
         /// The scalar type these functions compute in.
         pub type Real = $real;
@@ -184,7 +184,7 @@ macro_rules! lighting_maths {
         ///
         /// `n` and `v` are unit vectors; `n` already faces the viewer.
         pub fn shade(material: &Material, lights: &LightSet, x: Vec3, n: Vec3, v: Vec3, blinn: bool) -> Vec3 {
-            let mut sum = material.emissive + material.ambient * lights.ambient;
+            let mut sum = material.emissive + scale_radiance(lights.ambient, material.ambient);
             for light in &lights.points {
                 sum += accumulate(material, point_incident(light, x, n), n, v, blinn);
             }
@@ -194,12 +194,29 @@ macro_rules! lighting_maths {
             for light in &lights.directionals {
                 sum += accumulate(material, directional_incident(light), n, v, blinn);
             }
-            sum
+            clamp_radiance(sum)
         }
 
         /// One light's contribution: `radiance ⊙ reflectance`.
         pub fn accumulate(material: &Material, incident: Incident, n: Vec3, v: Vec3, blinn: bool) -> Vec3 {
-            incident.radiance * reflectance(material, n, incident.l, v, blinn)
+            scale_radiance(incident.radiance, reflectance(material, n, incident.l, v, blinn))
+        }
+
+        /// `radiance ⊙ factor`, exactly 0 where a factor component is 0.
+        pub fn scale_radiance(radiance: Vec3, factor: Vec3) -> Vec3 {
+            // Guards lights so bright that radiance overflows to +inf: inf · 0 would be NaN.
+            let product = radiance * factor;
+            Vec3::new(
+                if factor.x == 0.0 { 0.0 } else { product.x },
+                if factor.y == 0.0 { 0.0 } else { product.y },
+                if factor.z == 0.0 { 0.0 } else { product.z },
+            )
+        }
+
+        /// Clamps outgoing radiance to `[0, MAX_RADIANCE]` (the largest finite f16).
+        pub fn clamp_radiance(c: Vec3) -> Vec3 {
+            // Guards overflow (+inf) from extreme lights, and f16 targets that would store inf.
+            c.max(Vec3::ZERO).min(Vec3::splat(MAX_RADIANCE as Real))
         }
     };
 }

@@ -18,15 +18,22 @@ pub mod f32 {
     super::maths::lighting_maths!(f32, glam::Vec3);
 }
 
+/// `v` rounded to `f32`, clamped to the finite range (huge radiance stays finite).
+fn finite_f32(v: glam::DVec3) -> glam::Vec3 {
+    // Guards lights brighter than f32::MAX: a cast would give +inf, and inf · 0 = NaN downstream.
+    let max = glam::DVec3::splat(::core::primitive::f32::MAX.into());
+    v.clamp(-max, max).as_vec3()
+}
+
 impl f64::LightSet {
     /// The same lights rounded to `f32`.
     pub fn to_f32(&self) -> f32::LightSet {
         f32::LightSet {
-            ambient: self.ambient.as_vec3(),
+            ambient: finite_f32(self.ambient),
             points: self
                 .points
                 .iter()
-                .map(|p| f32::PointLight { position: p.position.as_vec3(), radiance: p.radiance.as_vec3() })
+                .map(|p| f32::PointLight { position: p.position.as_vec3(), radiance: finite_f32(p.radiance) })
                 .collect(),
             spots: self
                 .spots
@@ -36,13 +43,13 @@ impl f64::LightSet {
                     axis: s.axis.as_vec3(),
                     cos_cutoff: s.cos_cutoff as f32,
                     exponent: s.exponent as f32,
-                    radiance: s.radiance.as_vec3(),
+                    radiance: finite_f32(s.radiance),
                 })
                 .collect(),
             directionals: self
                 .directionals
                 .iter()
-                .map(|d| f32::DirectionalLight { to_light: d.to_light.as_vec3(), radiance: d.radiance.as_vec3() })
+                .map(|d| f32::DirectionalLight { to_light: d.to_light.as_vec3(), radiance: finite_f32(d.radiance) })
                 .collect(),
         }
     }

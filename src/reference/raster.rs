@@ -6,10 +6,11 @@
 //! [`crate::lighting`] in `f64` (default) or `f32`.
 
 use super::raycast::MSAA4_POSITIONS;
-use crate::gpu::world_winding_mesh;
+use crate::gpu::object_mesh;
 use crate::lighting::{f32 as lit32, f64 as lit64};
 use crate::output::Frame;
 use crate::scene::Scene;
+use crate::scene::Shading;
 use glam::{DMat4, DVec3, DVec4};
 use rayon::prelude::*;
 
@@ -34,11 +35,18 @@ struct ClipVertex {
     clip: DVec4,
     world: DVec3,
     normal: DVec3,
+    /// Per-vertex radiance (Gouraud shading only).
+    color: DVec3,
 }
 
 impl ClipVertex {
     fn lerp(a: &Self, b: &Self, t: f64) -> Self {
-        Self { clip: a.clip.lerp(b.clip, t), world: a.world.lerp(b.world, t), normal: a.normal.lerp(b.normal, t) }
+        Self {
+            clip: a.clip.lerp(b.clip, t),
+            world: a.world.lerp(b.world, t),
+            normal: a.normal.lerp(b.normal, t),
+            color: a.color.lerp(b.color, t),
+        }
     }
 }
 
@@ -51,6 +59,8 @@ struct ScreenTriangle {
     depth: [f64; 3],
     world: [DVec3; 3],
     normal: [DVec3; 3],
+    color: [DVec3; 3],
+    gouraud: bool,
     /// Twice the signed area in fixed-point units (> 0).
     area: i64,
     /// Counter-clockwise in normalised device coordinates (y up).
@@ -95,7 +105,13 @@ fn is_top_left(a: (i64, i64), b: (i64, i64)) -> bool {
     (dy == 0 && dx > 0) || dy < 0
 }
 
-fn screen_triangle(v: [ClipVertex; 3], width: u32, height: u32, object: usize) -> Option<ScreenTriangle> {
+fn screen_triangle(
+    v: [ClipVertex; 3],
+    width: u32,
+    height: u32,
+    object: usize,
+    gouraud: bool,
+) -> Option<ScreenTriangle> {
     let ndc = v.map(|c| c.clip.truncate() / c.clip.w);
     let fixed = ndc.map(|p| {
         let x = (p.x + 1.0) * 0.5 * width as f64;
@@ -123,6 +139,8 @@ fn screen_triangle(v: [ClipVertex; 3], width: u32, height: u32, object: usize) -
         depth: order.map(|i| ndc[i].z),
         world: order.map(|i| v[i].world),
         normal: order.map(|i| v[i].normal),
+        color: order.map(|i| v[i].color),
+        gouraud,
         area: area.abs(),
         front,
         object,
@@ -131,13 +149,45 @@ fn screen_triangle(v: [ClipVertex; 3], width: u32, height: u32, object: usize) -
     })
 }
 
+/// Radiance at `world` with interpolated normal `normal`, the normal turned towards
+/// the viewer unless `front` says which side is seen (per-pixel) — the fragment and
+/// Gouraud vertex stages of the GPU shader, in the chosen precision.
+fn shade_at(
+    scene: &Scene,
+    lights: &Lights,
+    object: usize,
+    world: DVec3,
+    normal: DVec3,
+    front: Option<bool>,
+    precision: Precision,
+) -> DVec3 {
+    let material = &scene.materials[scene.objects[object].material].material;
+    let (eye, blinn) = (scene.camera.eye, scene.blinn());
+    match precision {
+        Precision::F64 => {
+            let v = lit64::normalize_or(eye - world, DVec3::Z);
+            let n = lit64::normalize_or(normal, v);
+            let flip = front.map_or(n.dot(v) < 0.0, |f| !f);
+            lit64::shade(material, &lights.f64, world, if flip { -n } else { n }, v, blinn)
+        }
+        Precision::F32 => {
+            let (world, normal) = (world.as_vec3(), normal.as_vec3());
+            let v = lit32::normalize_or(eye.as_vec3() - world, glam::Vec3::Z);
+            let n = lit32::normalize_or(normal, v);
+            let flip = front.map_or(n.dot(v) < 0.0, |f| !f);
+            lit32::shade(&material.to_f32(), &lights.f32, world, if flip { -n } else { n }, v, blinn).as_dvec3()
+        }
+    }
+}
+
 /// Every object's triangles, transformed, clipped and set up for rasterisation.
-fn setup(scene: &Scene) -> Vec<ScreenTriangle> {
+fn setup(scene: &Scene, lights: &Lights, precision: Precision) -> Vec<ScreenTriangle> {
     let (w, h) = (scene.output.width, scene.output.height);
     let view_proj = scene.camera.view_projection(w, h);
     let mut out = Vec::new();
     for (index, object) in scene.objects.iter().enumerate() {
-        let mesh = world_winding_mesh(object);
+        let mesh = object_mesh(object);
+        let gouraud = object.shading == Shading::Gouraud;
         let model: DMat4 = object.transform.matrix();
         let normal_matrix = object.transform.normal_matrix();
         let vertices: Vec<ClipVertex> = mesh
@@ -146,13 +196,16 @@ fn setup(scene: &Scene) -> Vec<ScreenTriangle> {
             .zip(&mesh.normals)
             .map(|(p, n)| {
                 let world = model.transform_point3(p.as_dvec3());
-                ClipVertex { clip: view_proj * world.extend(1.0), world, normal: normal_matrix * n.as_dvec3() }
+                let normal = normal_matrix * n.as_dvec3();
+                let color =
+                    if gouraud { shade_at(scene, lights, index, world, normal, None, precision) } else { DVec3::ZERO };
+                ClipVertex { clip: view_proj * world.extend(1.0), world, normal, color }
             })
             .collect();
         for tri in mesh.indices.chunks_exact(3) {
             let poly = clip_polygon([0, 1, 2].map(|k| vertices[tri[k] as usize]));
             for k in 1..poly.len().saturating_sub(1) {
-                out.extend(screen_triangle([poly[0], poly[k], poly[k + 1]], w, h, index));
+                out.extend(screen_triangle([poly[0], poly[k], poly[k + 1]], w, h, index, gouraud));
             }
         }
     }
@@ -184,24 +237,11 @@ fn covers(t: &ScreenTriangle, p: (i64, i64)) -> bool {
 /// Shades the fragment of `t` at barycentrics `b` (the pixel centre).
 fn shade_fragment(scene: &Scene, lights: &Lights, t: &ScreenTriangle, b: [f64; 3], precision: Precision) -> [f32; 4] {
     let wts = perspective_weights(t, b);
-    let world = t.world[0] * wts[0] + t.world[1] * wts[1] + t.world[2] * wts[2];
-    let normal = t.normal[0] * wts[0] + t.normal[1] * wts[1] + t.normal[2] * wts[2];
-    let material = &scene.materials[scene.objects[t.object].material].material;
-    let eye = scene.camera.eye;
-    let c = match precision {
-        Precision::F64 => {
-            let v = lit64::normalize_or(eye - world, DVec3::Z);
-            let n = lit64::normalize_or(normal, v);
-            let n = if t.front { n } else { -n };
-            lit64::shade(material, &lights.f64, world, n, v, false)
-        }
-        Precision::F32 => {
-            let (world, normal) = (world.as_vec3(), normal.as_vec3());
-            let v = lit32::normalize_or(eye.as_vec3() - world, glam::Vec3::Z);
-            let n = lit32::normalize_or(normal, v);
-            let n = if t.front { n } else { -n };
-            lit32::shade(&material.to_f32(), &lights.f32, world, n, v, false).as_dvec3()
-        }
+    let mix = |a: &[DVec3; 3]| a[0] * wts[0] + a[1] * wts[1] + a[2] * wts[2];
+    let c = if t.gouraud {
+        mix(&t.color)
+    } else {
+        shade_at(scene, lights, t.object, mix(&t.world), mix(&t.normal), Some(t.front), precision)
     };
     [c.x as f32, c.y as f32, c.z as f32, 1.0]
 }
@@ -222,8 +262,8 @@ pub const NO_OBJECT: u32 = u32::MAX;
 /// [`rasterize`], also returning per pixel the object that covers its first sample.
 pub fn rasterize_with_ids(scene: &Scene, precision: Precision) -> (Frame, Vec<u32>) {
     let (w, h) = (scene.output.width, scene.output.height);
-    let triangles = setup(scene);
     let lights = Lights { f64: scene.light_set(), f32: scene.light_set().to_f32() };
+    let triangles = setup(scene, &lights, precision);
     let offsets: Vec<(i64, i64)> = if scene.output.msaa == 4 {
         MSAA4_POSITIONS.iter().map(|&(x, y)| ((x * SUBPIXEL) as i64, (y * SUBPIXEL) as i64)).collect()
     } else {

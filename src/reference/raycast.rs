@@ -78,7 +78,7 @@ fn intersect_shape(shape: &Shape, o: DVec3, d: DVec3, t_min: f64, t_max: f64) ->
             let q = -(b + root.copysign(b));
             let (t0, t1) = if q == 0.0 { (0.0, 0.0) } else { (q / a, c / q) };
             let t = [t0.min(t1), t0.max(t1)].into_iter().find(|&t| in_range(t))?;
-            Some((t, o + d * t))
+            Some((t, crate::geometry::normals::sphere_gradient(o + d * t)))
         }
         Shape::Plane { size } => {
             // y = 0 with |x|, |z| ≤ size/2; normal ∇y = +Y.
@@ -155,9 +155,7 @@ fn intersect_torus(o: DVec3, d: DVec3, major: f64, minor: f64, t_min: f64, t_max
         if f_prev.signum() != f_t.signum() || f_t == 0.0 {
             let t_hit = bisect(&f, t_prev, t, f_prev);
             let p = o + d * t_hit;
-            let k = p.dot(p) + major * major - minor * minor;
-            let grad = p * (4.0 * k) - DVec3::new(p.x, 0.0, p.z) * (8.0 * major * major);
-            return Some((t_hit, grad));
+            return Some((t_hit, crate::geometry::normals::torus_gradient(p, major, minor)));
         }
         (t_prev, f_prev) = (t, f_t);
     }
@@ -190,7 +188,7 @@ fn trace(scene: &Scene, objects: &[Prepared], lights: &lit::LightSet, origin: DV
     // Two-sided: the normal faces the viewer.
     let n = if hit.normal.dot(v) < 0.0 { -hit.normal } else { hit.normal };
     let material = &scene.materials[scene.objects[hit.object].material].material;
-    Some(shade(material, lights, hit.point, n, v, false))
+    Some(shade(material, lights, hit.point, n, v, scene.blinn()))
 }
 
 /// Ray-casts `scene` at its output size: one ray through each pixel centre

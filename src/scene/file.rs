@@ -4,7 +4,9 @@
 //! path); conversion catches kinds, references and per-kind fields; then
 //! [`Scene::validate`] checks values. Every error names the field.
 
-use super::{Camera, Light, NamedMaterial, Object, Output, Scene, Shape, Transform, default_material};
+use super::{
+    Camera, Light, NamedMaterial, Object, Output, Scene, Shading, Shape, SpecularModel, Transform, default_material,
+};
 use crate::error::{Error, FieldError, Result};
 use crate::lighting::f64 as lit;
 use glam::DVec3;
@@ -17,6 +19,8 @@ type V3 = [f64; 3];
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawScene {
+    shading: Option<String>,
+    specular_model: Option<String>,
     output: Option<RawOutput>,
     camera: Option<RawCamera>,
     #[serde(default)]
@@ -81,6 +85,7 @@ enum RawScale {
 struct RawObject {
     shape: String,
     material: Option<String>,
+    shading: Option<String>,
     radius: Option<f64>,
     segments: Option<u32>,
     rings: Option<u32>,
@@ -94,6 +99,20 @@ struct RawObject {
 
 const LIGHT_KINDS: &[&str] = &["ambient", "point", "spot", "directional"];
 const SHAPES: &[&str] = &["sphere", "plane", "cube", "torus"];
+const SHADINGS: &[&str] = &["flat", "gouraud", "phong"];
+const SPECULAR_MODELS: &[&str] = &["phong", "blinn-phong"];
+
+fn parse_shading(path: &str, word: &str, errors: &mut Vec<FieldError>) -> Option<Shading> {
+    match word {
+        "flat" => Some(Shading::Flat),
+        "gouraud" => Some(Shading::Gouraud),
+        "phong" => Some(Shading::Phong),
+        other => {
+            errors.push(unknown_choice(path.to_owned(), "shading", other, SHADINGS));
+            None
+        }
+    }
+}
 
 impl Scene {
     /// Loads and validates a TOML scene file.
@@ -172,14 +191,30 @@ fn v3(v: Option<V3>, default: DVec3) -> DVec3 {
 }
 
 fn convert(raw: RawScene, name: &str, errors: &mut Vec<FieldError>) -> Option<Scene> {
+    let shading = match raw.shading.as_deref() {
+        Some(word) => parse_shading("shading", word, errors).unwrap_or_default(),
+        None => Shading::Phong,
+    };
+    let specular_model = match raw.specular_model.as_deref() {
+        None | Some("phong") => SpecularModel::Phong,
+        Some("blinn-phong") => SpecularModel::BlinnPhong,
+        Some(other) => {
+            errors.push(unknown_choice("specular_model".into(), "specular model", other, SPECULAR_MODELS));
+            SpecularModel::Phong
+        }
+    };
     let camera = convert_camera(raw.camera, errors);
     let output = convert_output(raw.output);
     let mut materials: Vec<NamedMaterial> =
         raw.materials.into_iter().map(|(name, m)| NamedMaterial { name, material: convert_material(m) }).collect();
     let lights = raw.lights.into_iter().enumerate().filter_map(|(i, l)| convert_light(i, l, errors)).collect();
-    let objects =
-        raw.objects.into_iter().enumerate().filter_map(|(i, o)| convert_object(i, o, &mut materials, errors)).collect();
-    Some(Scene { name: name.to_owned(), output, camera: camera?, materials, lights, objects })
+    let objects = raw
+        .objects
+        .into_iter()
+        .enumerate()
+        .filter_map(|(i, o)| convert_object(i, o, shading, &mut materials, errors))
+        .collect();
+    Some(Scene { name: name.to_owned(), output, camera: camera?, materials, lights, objects, specular_model })
 }
 
 fn convert_camera(raw: Option<RawCamera>, errors: &mut Vec<FieldError>) -> Option<Camera> {
@@ -293,10 +328,15 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
 fn convert_object(
     index: usize,
     raw: RawObject,
+    default_shading: Shading,
     materials: &mut Vec<NamedMaterial>,
     errors: &mut Vec<FieldError>,
 ) -> Option<Object> {
     let path = format!("objects[{index}]");
+    let shading = match raw.shading.as_deref() {
+        Some(word) => parse_shading(&format!("{path}.shading"), word, errors)?,
+        None => default_shading,
+    };
     let material = resolve_material(&path, raw.material.as_deref(), materials, errors);
     let shape = convert_shape(&path, &raw, errors);
     let scale = match raw.scale {
@@ -306,7 +346,7 @@ fn convert_object(
     };
     let transform =
         Transform { translate: v3(raw.translate, DVec3::ZERO), rotate_deg: v3(raw.rotate, DVec3::ZERO), scale };
-    Some(Object { shape: shape?, material: material?, transform })
+    Some(Object { shape: shape?, material: material?, transform, shading })
 }
 
 fn resolve_material(

@@ -150,6 +150,28 @@ impl Transform {
     }
 }
 
+/// How often the lighting model is evaluated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Shading {
+    /// Per pixel with each triangle's plane normal (faceted).
+    Flat,
+    /// Per vertex, colour interpolated across the triangle.
+    Gouraud,
+    /// Per pixel with interpolated vertex normals (the default).
+    #[default]
+    Phong,
+}
+
+/// Which specular lobe the scene uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum SpecularModel {
+    /// Phong `max(v·r, 0)^α` (the default).
+    #[default]
+    Phong,
+    /// Blinn-Phong `max(n·h, 0)^α`.
+    BlinnPhong,
+}
+
 /// A drawable object: a shape, its material and its placement.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Object {
@@ -159,6 +181,15 @@ pub struct Object {
     pub material: usize,
     /// Placement in the world.
     pub transform: Transform,
+    /// Shading frequency.
+    pub shading: Shading,
+}
+
+impl Object {
+    /// An object with the default (per-pixel Phong) shading.
+    pub fn new(shape: Shape, material: usize, transform: Transform) -> Self {
+        Self { shape, material, transform, shading: Shading::Phong }
+    }
 }
 
 /// A named material.
@@ -191,6 +222,8 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// Objects, in file order.
     pub objects: Vec<Object>,
+    /// The specular lobe every material uses.
+    pub specular_model: SpecularModel,
 }
 
 impl Scene {
@@ -203,6 +236,7 @@ impl Scene {
             materials: vec![],
             lights: vec![],
             objects: vec![],
+            specular_model: SpecularModel::Phong,
         }
     }
 
@@ -221,12 +255,17 @@ impl Scene {
         let red = scene.add_material("red", material);
         scene.lights.push(Light::Ambient { color: DVec3::splat(0.1), intensity: 1.0 });
         scene.lights.push(Light::Point { position: DVec3::new(2.0, 2.0, 2.0), color: DVec3::ONE, intensity: 10.0 });
-        scene.objects.push(Object {
-            shape: Shape::Sphere { radius: 1.0, segments: 64, rings: 32 },
-            material: red,
-            transform: Transform::default(),
-        });
+        scene.objects.push(Object::new(
+            Shape::Sphere { radius: 1.0, segments: 64, rings: 32 },
+            red,
+            Transform::default(),
+        ));
         scene
+    }
+
+    /// Whether the scene uses the Blinn-Phong lobe.
+    pub fn blinn(&self) -> bool {
+        self.specular_model == SpecularModel::BlinnPhong
     }
 
     /// The lights grouped by kind for the lighting maths (ambient summed, axes normalised,
