@@ -212,7 +212,8 @@ pub fn parametric_normal(p: impl Fn(f64, f64) -> DVec3, u: f64, v: f64, h: f64) 
 /// the limit `±Y` at the poles, where `sin θ = 0` and the cross product vanishes.
 pub fn sphere_parametric_normal(phi: f64, theta: f64) -> DVec3 {
     let (sin_t, cos_t) = theta.sin_cos();
-    if sin_t.abs() < 1e-300 {
+    // Guards the poles, where sin θ is 0 up to rounding (sin π ≈ 1.2e-16).
+    if sin_t.abs() < 4.0 * f64::EPSILON {
         return DVec3::Y * cos_t.signum();
     }
     let (sin_p, cos_p) = phi.sin_cos();

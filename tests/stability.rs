@@ -1,0 +1,323 @@
+//! Hard cases stay numerically stable: the lighting functions (f32 and f64), the
+//! GPU and both CPU renderers, on every case of the list in the issue. Each test
+//! checks the float result (not only the PNG): no NaN, no Inf, values within
+//! [0, MAX_RADIANCE], and continuity where the maths is continuous.
+
+mod common;
+
+use glam::{DVec3, Vec3};
+use shade::Frame;
+use shade::lighting::constants::{MAX_RADIANCE, MIN_DIST_SQ};
+use shade::lighting::f32 as lit32;
+use shade::lighting::f64::{self as lit, DirectionalLight, LightSet, Material, PointLight, SpotLight};
+use shade::reference::{Precision, rasterize, raycast};
+use shade::scene::{Camera, Light, Object, Shape, Transform};
+use shade::{Renderer, Scene};
+
+fn material(shininess: f64) -> Material {
+    let c = DVec3::new(0.6, 0.3, 0.0); // a zero blue channel on purpose (inf · 0 hazards)
+    Material { ambient: c, diffuse: c, specular: DVec3::new(0.8, 0.8, 0.0), shininess, emissive: DVec3::ZERO }
+}
+
+fn point_set(position: DVec3, radiance: DVec3) -> LightSet {
+    LightSet { points: vec![PointLight { position, radiance }], ..Default::default() }
+}
+
+fn assert_sane(what: &str, c: DVec3) {
+    assert!(c.is_finite(), "{what}: non-finite {c}");
+    assert!(c.min_element() >= 0.0 && c.max_element() <= MAX_RADIANCE, "{what}: {c} outside [0, MAX_RADIANCE]");
+}
+
+/// Shades in f64 and in f32 and checks both.
+fn shade_both(what: &str, m: &Material, lights: &LightSet, x: DVec3, n: DVec3, v: DVec3) -> DVec3 {
+    let c64 = lit::shade(m, lights, x, n, v, false);
+    let c32 = lit32::shade(&m.to_f32(), &lights.to_f32(), x.as_vec3(), n.as_vec3(), v.as_vec3(), false);
+    assert_sane(&format!("{what} (f64)"), c64);
+    assert_sane(&format!("{what} (f32)"), c32.as_dvec3());
+    c64
+}
+
+const N: DVec3 = DVec3::Y;
+
+#[test]
+fn light_at_and_next_to_the_shaded_point() {
+    let v = DVec3::new(0.0, 1.0, 1.0).normalize();
+    let at = shade_both("light at the point", &material(32.0), &point_set(DVec3::ZERO, DVec3::ONE), DVec3::ZERO, N, v);
+    let near = DVec3::new(0.0, 1e-6, 0.0);
+    let next = shade_both("light 1e-6 away", &material(32.0), &point_set(near, DVec3::ONE), DVec3::ZERO, N, v);
+    // d² = 1e-12 is exactly the MIN_DIST_SQ cap: the two cases meet continuously.
+    assert_eq!(MIN_DIST_SQ, 1e-12);
+    assert!((at - next).abs().max_element() <= 1e-9 * at.max_element().max(1.0), "{at} vs {next}");
+    assert!(at.x > 0.0, "a light at the point lights it (head-on)");
+    // A faint light at the point: finite and unclamped, L / MIN_DIST_SQ.
+    assert_eq!(lit::inverse_square(0.0), 1.0 / MIN_DIST_SQ);
+    let faint = point_set(DVec3::ZERO, DVec3::splat(1e-13));
+    let c = shade_both("faint light at the point", &material(32.0), &faint, DVec3::ZERO, N, v);
+    assert!(c.x < 1.0 && c.x > 0.01, "faint light at the point: {c} (1/d² must be capped, not infinite)");
+}
+
+#[test]
+fn light_behind_the_surface_gives_no_specular() {
+    let m = material(32.0);
+    let l = DVec3::new(0.3, -1.0, 0.1).normalize();
+    let v = lit::reflect_about(N, l); // the view where a lobe would peak
+    assert_eq!(lit::reflectance(&m, N, l, v, false), DVec3::ZERO);
+    assert_eq!(lit::reflectance(&m, N, l, v, true), DVec3::ZERO);
+    assert_eq!(lit32::reflectance(&m.to_f32(), Vec3::Y, l.as_vec3(), v.as_vec3(), false), Vec3::ZERO);
+}
+
+#[test]
+fn shininess_extremes() {
+    let l = DVec3::new(0.2, 1.0, 0.0).normalize();
+    let v_off = DVec3::new(-0.9, 0.1, 0.4).normalize(); // v·r < 0
+    let v_on = DVec3::new(-0.5, 1.0, 0.3).normalize();
+    // 0^0 = 1: shininess 0 gives a lobe of exactly 1, also where v·r ≤ 0.
+    assert_eq!(lit::phong_lobe(N, l, v_off, 0.0), 1.0);
+    assert_eq!(lit32::phong_lobe(Vec3::Y, l.as_vec3(), v_off.as_vec3(), 0.0), 1.0);
+    // Continuity at 0 from above where v·r > 0.
+    let tiny = lit::phong_lobe(N, l, v_on, 1e-4);
+    assert!((tiny - 1.0).abs() < 1e-3, "α = 1e-4 lobe {tiny}");
+    for alpha in [0.0, 1e-4, 1.0, 1e4, 1e6] {
+        for v in [v_on, v_off, lit::reflect_about(N, l)] {
+            for blinn in [false, true] {
+                let c = lit::reflectance(&material(alpha), N, l, v, blinn);
+                assert_sane(&format!("α = {alpha}"), c);
+            }
+        }
+        // The view exactly along r: the lobe peaks at exactly 1 for any α.
+        let r = lit::reflect_about(N, l);
+        assert!((lit::phong_lobe(N, l, r, alpha) - 1.0).abs() < 1e-9 * alpha.max(1.0));
+    }
+}
+
+#[test]
+fn pow_of_a_negative_base_is_never_taken() {
+    assert_eq!(lit::safe_pow(-0.5, 2.0), 0.0);
+    assert_eq!(lit::safe_pow(-0.5, 0.0), 1.0);
+    assert_eq!(lit32::safe_pow(-0.5, 3.0), 0.0);
+    assert_eq!(lit32::safe_pow(0.0, 0.0), 1.0);
+    assert_eq!(lit32::safe_pow(0.0, 1e-4), 0.0);
+}
+
+#[test]
+fn spot_exponent_extremes_and_the_cone_edge() {
+    let cos30 = 30f64.to_radians().cos();
+    assert_eq!(lit::spot_cone(0.99, cos30, 0.0), 1.0);
+    let sharp = lit::spot_cone(0.999, cos30, 1e4);
+    assert!(sharp.is_finite() && (0.0..=1.0).contains(&sharp));
+    assert!(lit::spot_cone(cos30, cos30, 8.0) > 0.0, "exactly on the edge is inside (closed cone)");
+    assert!(lit::spot_cone(cos30 + 1e-12, cos30, 8.0) > 0.0, "just inside");
+    assert_eq!(lit::spot_cone(cos30 - 1e-12, cos30, 8.0), 0.0, "just outside");
+    // Cutoff 90°: the whole half-space in front of the light.
+    let cos90 = 90f64.to_radians().cos();
+    assert!(lit::spot_cone(1e-3, cos90, 2.0) > 0.0);
+    assert_eq!(lit::spot_cone(-1e-3, cos90, 2.0), 0.0);
+    // A spot light at the shaded point: finite.
+    let spot = SpotLight { position: DVec3::ZERO, axis: -N, cos_cutoff: cos30, exponent: 1e4, radiance: DVec3::ONE };
+    let set = LightSet { spots: vec![spot], ..Default::default() };
+    shade_both("spot at the point", &material(32.0), &set, DVec3::ZERO, N, N);
+}
+
+#[test]
+fn grazing_angles() {
+    for eps in [1e-7, 1e-12, 0.0] {
+        let l = DVec3::new(1.0, eps, 0.0).normalize();
+        let v = DVec3::new(-1.0, eps, 0.3).normalize();
+        let set = LightSet {
+            directionals: vec![DirectionalLight { to_light: l, radiance: DVec3::ONE }],
+            ..Default::default()
+        };
+        let c = shade_both(&format!("grazing {eps:e}"), &material(32.0), &set, DVec3::ZERO, N, v);
+        assert!(c.x <= 1.0 * 0.6 * eps + 0.8 + 1e-12, "grazing light stays bounded: {c}");
+    }
+}
+
+#[test]
+fn zero_and_overflowing_lights() {
+    let v = DVec3::new(0.1, 1.0, 0.2).normalize();
+    let m = material(32.0);
+    for radiance in [DVec3::ZERO, DVec3::new(0.0, 1.0, 0.0)] {
+        let c =
+            shade_both("intensity or colour 0", &m, &point_set(DVec3::new(0.0, 2.0, 0.0), radiance), DVec3::ZERO, N, v);
+        assert_eq!(c.z, 0.0);
+    }
+    // An infinite incident radiance against a zero reflectance channel: 0, not NaN.
+    let incident = lit::Incident { l: N, radiance: DVec3::INFINITY };
+    let c = lit::accumulate(&m, incident, N, v, false);
+    assert!(!c.is_nan() && c.z == 0.0, "inf · 0 guarded: {c}");
+    let c32 = lit32::accumulate(
+        &m.to_f32(),
+        lit32::Incident { l: Vec3::Y, radiance: Vec3::INFINITY },
+        Vec3::Y,
+        v.as_vec3(),
+        false,
+    );
+    assert!(!c32.is_nan() && c32.z == 0.0, "inf · 0 guarded (f32): {c32}");
+    for big in [1e30, 3.4e38, 1e300] {
+        let set = point_set(DVec3::new(0.0, 1e-7, 0.0), DVec3::splat(big));
+        let c = shade_both(&format!("radiance {big:e}"), &m, &set, DVec3::ZERO, N, v);
+        assert_eq!(c.x, MAX_RADIANCE, "overflow clamps to the largest f16");
+        assert_eq!(c.z, 0.0, "a zero reflectance stays zero, not inf · 0 = NaN");
+    }
+}
+
+// ---------------------------------------------------------------- whole renders
+
+fn scene_with(name: &str, lights: Vec<Light>, shininess: f64, shape: Shape, transform: Transform) -> Scene {
+    let mut scene = Scene::new(name, Camera::looking_at(DVec3::new(0.4, 1.2, 3.5), DVec3::ZERO));
+    scene.output.width = 128;
+    scene.output.height = 128;
+    let m = scene.add_material("m", material(shininess));
+    scene.lights = lights;
+    scene.objects.push(Object::new(shape, m, transform));
+    scene
+}
+
+fn check_frame(what: &str, f: &Frame) {
+    assert_eq!(f.non_finite_counts(), (0, 0), "{what}: NaN or Inf in the float frame");
+    let max = f.pixels.iter().flat_map(|p| p[..3].iter()).fold(0.0f32, |a, &b| a.max(b));
+    assert!(max as f64 <= MAX_RADIANCE, "{what}: {max} above MAX_RADIANCE");
+    assert!(f.pixels.iter().all(|p| p[..3].iter().all(|&c| c >= 0.0)), "{what}: negative radiance");
+}
+
+/// Renders on the GPU, the CPU rasteriser and the ray-caster; checks all three;
+/// saves the GPU image under target/test-output/stability/ for a look.
+fn render_all(renderer: &mut Renderer, scene: &Scene) -> Frame {
+    let gpu = common::gpu(renderer, scene);
+    check_frame(&format!("{} (gpu)", scene.name), &gpu);
+    check_frame(&format!("{} (cpu)", scene.name), &rasterize(scene, Precision::F64));
+    check_frame(&format!("{} (cpu f32)", scene.name), &rasterize(scene, Precision::F32));
+    check_frame(&format!("{} (raycast)", scene.name), &raycast(scene));
+    let dir = common::output_dir("stability");
+    let _ = std::fs::create_dir_all(&dir);
+    let _ = gpu.save(dir.join(format!("{}.png", scene.name)));
+    gpu
+}
+
+fn sphere(segments: u32) -> Shape {
+    Shape::Sphere { radius: 1.0, segments, rings: (segments / 2).max(2) }
+}
+
+#[test]
+fn hard_scenes_render_without_nan_or_inf_on_every_path() {
+    let mut r = common::renderer();
+    let id = Transform::default();
+    let point = |p: DVec3, i: f64| Light::Point { position: p, color: DVec3::ONE, intensity: i };
+    let spot = |e: f64, cutoff: f64| Light::Spot {
+        position: DVec3::new(0.0, 3.0, 0.0),
+        direction: DVec3::NEG_Y,
+        cutoff_deg: cutoff,
+        exponent: e,
+        color: DVec3::ONE,
+        intensity: 10.0,
+    };
+    let plane = Shape::Plane { size: 4.0 };
+    let cases: Vec<(&str, Vec<Light>, f64, Shape)> = vec![
+        ("light_on_surface", vec![point(DVec3::ZERO, 1.0)], 32.0, plane.clone()),
+        ("light_1e-6_above", vec![point(DVec3::new(0.0, 1e-6, 0.0), 1.0)], 32.0, plane.clone()),
+        ("shininess_0", vec![point(DVec3::new(1.0, 2.0, 2.0), 8.0)], 0.0, sphere(64)),
+        ("shininess_1e-4", vec![point(DVec3::new(1.0, 2.0, 2.0), 8.0)], 1e-4, sphere(64)),
+        ("shininess_1e4", vec![point(DVec3::new(1.0, 2.0, 2.0), 8.0)], 1e4, sphere(64)),
+        ("shininess_1e6", vec![point(DVec3::new(1.0, 2.0, 2.0), 8.0)], 1e6, sphere(64)),
+        ("spot_exponent_0", vec![spot(0.0, 30.0)], 32.0, plane.clone()),
+        ("spot_exponent_1e4", vec![spot(1e4, 30.0)], 32.0, plane.clone()),
+        ("spot_cutoff_90", vec![spot(2.0, 90.0)], 32.0, plane.clone()),
+        (
+            "grazing",
+            vec![Light::Directional { direction: DVec3::new(-1.0, -1e-7, 0.0), color: DVec3::ONE, intensity: 1.0 }],
+            32.0,
+            plane.clone(),
+        ),
+        ("intensity_0", vec![point(DVec3::new(1.0, 2.0, 2.0), 0.0)], 32.0, sphere(32)),
+        ("overflow_1e30", vec![point(DVec3::new(1.0, 2.0, 2.0), 1e30)], 32.0, sphere(32)),
+        ("overflow_1e300", vec![point(DVec3::new(0.0, 1.0 + 1e-7, 0.0), 1e300)], 32.0, sphere(32)),
+        (
+            "poles_low",
+            vec![point(DVec3::new(0.5, 3.0, 1.0), 8.0)],
+            32.0,
+            Shape::Sphere { radius: 1.0, segments: 3, rings: 2 },
+        ),
+        ("poles_high", vec![point(DVec3::new(0.5, 3.0, 1.0), 8.0)], 32.0, sphere(1024)),
+        ("poles_mid", vec![point(DVec3::new(0.5, 3.0, 1.0), 8.0)], 32.0, sphere(16)),
+    ];
+    for (name, lights, shininess, shape) in cases {
+        let mut scene = scene_with(name, lights, shininess, shape, id);
+        if name.starts_with("poles") {
+            // Look straight down at the north pole, where ∂p/∂φ = 0.
+            scene.camera = Camera { up: DVec3::Z, ..Camera::looking_at(DVec3::new(0.0, 3.5, 0.0), DVec3::ZERO) };
+        }
+        render_all(&mut r, &scene);
+    }
+}
+
+#[test]
+fn extreme_and_mirroring_scales_match_the_cpu_rasteriser() {
+    let mut r = common::renderer();
+    let lights = vec![Light::Point { position: DVec3::new(1.0, 2.0, 3.0), color: DVec3::ONE, intensity: 10.0 }];
+    let mut scales = vec![("nonuniform", DVec3::new(1000.0, 1.0, 0.001) * 0.001)];
+    scales.push(("flat_1000_1_0.001", DVec3::new(1.0, 1e-3, 1e-6) * 1.0));
+    for (axis, s) in
+        [("x", DVec3::new(-1.0, 1.0, 1.0)), ("y", DVec3::new(1.0, -1.0, 1.0)), ("z", DVec3::new(1.0, 1.0, -1.0))]
+    {
+        scales.push((
+            if axis == "x" {
+                "mirror_x"
+            } else if axis == "y" {
+                "mirror_y"
+            } else {
+                "mirror_z"
+            },
+            s,
+        ));
+    }
+    for (name, scale) in scales {
+        let t = Transform { scale, rotate_deg: DVec3::new(20.0, 30.0, 0.0), ..Default::default() };
+        let scene =
+            scene_with(name, lights.clone(), 32.0, Shape::Torus { major: 1.0, minor: 0.4, segments: 64, rings: 32 }, t);
+        let gpu = render_all(&mut r, &scene);
+        let (cpu, ids) = shade::reference::rasterize_with_ids(&scene, Precision::F64);
+        let mut mask = shade::compare::interior_mask(&gpu, &cpu, 1);
+        shade::compare::exclude_id_edges(&mut mask, &ids, scene.output.width, 1);
+        let tol = common::Tolerance { mean_steps: 1.0, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
+        common::assert_close(&format!("stability_{name}"), &gpu, &cpu, Some(&mask), tol);
+    }
+}
+
+/// Camera, objects and lights scaled by `s` together (point intensities by s², so
+/// the irradiance 1/d² is unchanged) give the same image.
+fn scaled(s: f64) -> Scene {
+    let mut scene = Scene::new(format!("scale_{s:e}"), Camera::looking_at(DVec3::new(0.4, 1.2, 3.5) * s, DVec3::ZERO));
+    scene.camera.near = 0.1 * s;
+    scene.camera.far = 100.0 * s;
+    scene.output.width = 128;
+    scene.output.height = 128;
+    let m = scene.add_material("m", material(32.0));
+    scene.lights.push(Light::Point {
+        position: DVec3::new(1.0, 2.0, 2.0) * s,
+        color: DVec3::ONE,
+        intensity: 8.0 * s * s,
+    });
+    scene.lights.push(Light::Spot {
+        position: DVec3::new(0.0, 3.0, 0.0) * s,
+        direction: DVec3::NEG_Y,
+        cutoff_deg: 40.0,
+        exponent: 4.0,
+        color: DVec3::new(0.3, 0.3, 1.0),
+        intensity: 10.0 * s * s,
+    });
+    scene.objects.push(Object::new(sphere(64), m, Transform { scale: DVec3::splat(s), ..Default::default() }));
+    scene
+}
+
+#[test]
+fn scene_scale_does_not_change_the_image() {
+    let mut r = common::renderer();
+    let base = common::gpu(&mut r, &scaled(1.0));
+    for s in [1e-4, 1e5] {
+        let scene = scaled(s);
+        let frame = render_all(&mut r, &scene);
+        let mask = shade::compare::interior_mask(&frame, &base, 1);
+        let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
+        common::assert_close(&format!("stability_scale_{s:e}"), &frame, &base, Some(&mask), tol);
+    }
+}
