@@ -22,7 +22,12 @@ fn main() -> Result<(), shade::Error> {
         },
     );
     scene.lights.push(Light::Ambient { color: DVec3::splat(0.05), intensity: 1.0 });
-    scene.lights.push(Light::Point { position: DVec3::new(-2.0, 3.0, 2.0), color: DVec3::ONE, intensity: 12.0 });
+    scene.lights.push(Light::Point {
+        position: DVec3::new(-2.0, 3.0, 2.0),
+        color: DVec3::ONE,
+        intensity: 12.0,
+        range: None,
+    });
     scene.lights.push(Light::Spot {
         position: DVec3::new(0.0, 4.0, 0.0),
         direction: DVec3::NEG_Y,
@@ -30,6 +35,7 @@ fn main() -> Result<(), shade::Error> {
         exponent: 4.0,
         color: DVec3::new(0.5, 0.7, 1.0),
         intensity: 15.0,
+        range: None,
     });
     let rotate = Transform { rotate_deg: DVec3::new(30.0, 0.0, 0.0), ..Transform::default() };
     scene.objects.push(Object::new(Shape::Torus { major: 1.2, minor: 0.35, segments: 96, rings: 48 }, copper, rotate));

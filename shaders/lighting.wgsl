@@ -64,6 +64,17 @@ fn inverse_square(dist_sq: f32) -> f32 {
     return 1.0 / max(dist_sq, MIN_DIST_SQ);
 }
 
+// Smooth range window clamp(1 − (d²/range²)², 0, 1)²: exactly 0 from d = range on;
+// 1 everywhere for range = 0 (unlimited).
+fn range_window(dist_sq: f32, range: f32) -> f32 {
+    if range <= 0.0 {
+        return 1.0;
+    }
+    let q = dist_sq / (range * range);
+    let w = clamp(1.0 - q * q, 0.0, 1.0);
+    return w * w;
+}
+
 // cos^e φ where cos φ ≥ cos_cutoff (the cone is closed), else 0.
 fn spot_cone(cos_phi: f32, cos_cutoff: f32, exponent: f32) -> f32 {
     if cos_phi < cos_cutoff {
@@ -72,23 +83,24 @@ fn spot_cone(cos_phi: f32, cos_cutoff: f32, exponent: f32) -> f32 {
     return safe_pow(cos_phi, exponent);
 }
 
-// l(x) = L / d²
+// l(x) = w(d) L / d²
 fn point_incident(light: PointLight, x: vec3<f32>, n: vec3<f32>) -> Incident {
     let to_light = light.position - x;
     let dist_sq = dot(to_light, to_light);
     // Guards a light at the shaded point: l falls back to n.
     let l = normalize_or(to_light, n);
-    return Incident(l, light.radiance * inverse_square(dist_sq));
+    return Incident(l, light.radiance * (range_window(dist_sq, light.range) * inverse_square(dist_sq)));
 }
 
-// l(x) = cos^e(φ) L / d² inside the cone, 0 outside.
+// l(x) = w(d) cos^e(φ) L / d² inside the cone, 0 outside.
 fn spot_incident(light: SpotLight, x: vec3<f32>) -> Incident {
     let to_light = light.position - x;
     let dist_sq = dot(to_light, to_light);
     // Guards a light at the shaded point: l falls back to the axis.
     let l = normalize_or(to_light, -light.axis);
     let cone = spot_cone(-dot(l, light.axis), light.cos_cutoff, light.exponent);
-    return Incident(l, light.radiance * (cone * inverse_square(dist_sq)));
+    let falloff = cone * range_window(dist_sq, light.range) * inverse_square(dist_sq);
+    return Incident(l, light.radiance * falloff);
 }
 
 // l(x) = L, no falloff.

@@ -15,7 +15,7 @@ struct ParityInput {
     axis: vec3<f32>,
     dist_sq: f32,
     diffuse: vec3<f32>,
-    _pad0: f32,
+    range: f32,
     specular: vec3<f32>,
     _pad1: f32,
 }
@@ -28,7 +28,7 @@ struct ParityOutput {
     reflectance_phong: vec3<f32>,
     inverse_square: f32,
     reflectance_blinn: vec3<f32>,
-    _pad0: f32,
+    range_window: f32,
     point_l: vec3<f32>,
     _pad1: f32,
     point_radiance: vec3<f32>,
@@ -58,10 +58,11 @@ fn parity_main(@builtin(global_invocation_id) id: vec3<u32>) {
     o.reflectance_phong = reflectance(material, p.n, p.l, p.v, false);
     o.reflectance_blinn = reflectance(material, p.n, p.l, p.v, true);
     o.inverse_square = inverse_square(p.dist_sq);
-    let point = point_incident(PointLight(p.light_position, 0.0, vec3<f32>(10.0), 0.0), p.x, p.n);
+    o.range_window = range_window(p.dist_sq, p.range);
+    let point = point_incident(PointLight(p.light_position, p.range, vec3<f32>(10.0), 0.0), p.x, p.n);
     o.point_l = point.l;
     o.point_radiance = point.radiance;
-    let spot = spot_incident(SpotLight(p.light_position, p.cos_cutoff, p.axis, p.exponent, vec3<f32>(10.0), 0.0), p.x);
+    let spot = spot_incident(SpotLight(p.light_position, p.cos_cutoff, p.axis, p.exponent, vec3<f32>(10.0), p.range), p.x);
     o.spot_l = spot.l;
     o.spot_radiance = spot.radiance;
     outputs[i] = o;

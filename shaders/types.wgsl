@@ -11,9 +11,9 @@ struct Camera {
 
 struct PointLight {
     position: vec3<f32>,
-    _pad0: f32,
+    range: f32,           // 0 = unlimited
     radiance: vec3<f32>,  // L = colour · intensity
-    _pad1: f32,
+    _pad0: f32,
 }
 
 struct SpotLight {
@@ -22,7 +22,7 @@ struct SpotLight {
     axis: vec3<f32>,      // unit, pointing away from the light
     exponent: f32,
     radiance: vec3<f32>,
-    _pad0: f32,
+    range: f32,           // 0 = unlimited
 }
 
 struct DirectionalLight {

@@ -42,7 +42,10 @@ fn check(name: &str, light: Light) {
 
 #[test]
 fn point_light_matches_analytic() {
-    check("analytic_point", Light::Point { position: DVec3::new(2.0, 2.0, 2.0), color: DVec3::ONE, intensity: 12.0 });
+    check(
+        "analytic_point",
+        Light::Point { position: DVec3::new(2.0, 2.0, 2.0), color: DVec3::ONE, intensity: 12.0, range: None },
+    );
 }
 
 #[test]
@@ -54,6 +57,7 @@ fn spot_light_matches_analytic() {
         exponent: 8.0,
         color: DVec3::ONE,
         intensity: 20.0,
+        range: None,
     };
     check("analytic_spot", light);
 }

@@ -68,7 +68,7 @@ fn example_scenes_match_the_cpu_rasteriser() {
 fn lights() -> Vec<(&'static str, Light)> {
     vec![
         ("ambient", Light::Ambient { color: DVec3::new(0.4, 0.5, 0.6), intensity: 1.0 }),
-        ("point", Light::Point { position: DVec3::new(1.5, 2.0, 2.5), color: DVec3::ONE, intensity: 9.0 }),
+        ("point", Light::Point { position: DVec3::new(1.5, 2.0, 2.5), color: DVec3::ONE, intensity: 9.0, range: None }),
         (
             "spot",
             Light::Spot {
@@ -78,6 +78,7 @@ fn lights() -> Vec<(&'static str, Light)> {
                 exponent: 6.0,
                 color: DVec3::ONE,
                 intensity: 14.0,
+                range: None,
             },
         ),
         (

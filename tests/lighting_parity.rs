@@ -48,7 +48,7 @@ fn base_row() -> ParityInputRaw {
         axis: unit([-0.5, -2.0, -0.3]),
         dist_sq: 4.0,
         diffuse: [0.8, 0.4, 0.2],
-        _pad0: 0.0,
+        range: 0.0,
         specular: [1.0, 1.0, 1.0],
         _pad1: 0.0,
     }
@@ -86,6 +86,10 @@ fn table() -> Vec<ParityInputRaw> {
         Box::new(|r| r.dist_sq = 1e-20),
         Box::new(|r| r.dist_sq = 1e20),
         Box::new(|r| r.specular = [0.0; 3]),
+        Box::new(|r| (r.dist_sq, r.range) = (4.0, 2.0)), // exactly at the range: 0
+        Box::new(|r| (r.dist_sq, r.range) = (4.0, 2.0001)),
+        Box::new(|r| (r.dist_sq, r.range) = (9.0, 2.0)), // beyond the range
+        Box::new(|r| (r.dist_sq, r.range) = (0.0, 1e-3)),
     ];
     for edit in &edits {
         let mut r = b;
@@ -107,6 +111,7 @@ fn table() -> Vec<ParityInputRaw> {
         r.cos_cutoff = rng.next();
         r.cos_phi = rng.next() * 2.0 - 1.0;
         r.dist_sq = rng.next() * 100.0;
+        r.range = if rng.next() < 0.5 { 0.0 } else { rng.next() * 8.0 };
         rows.push(r);
     }
     rows
@@ -122,14 +127,18 @@ fn rust_row(p: &ParityInputRaw) -> ParityOutputRaw {
         shininess: p.shininess,
         emissive: Vec3::ZERO,
     };
-    let point =
-        lit::point_incident(&PointLight { position: v3(p.light_position), radiance: Vec3::splat(10.0) }, v3(p.x), n);
+    let point = lit::point_incident(
+        &PointLight { position: v3(p.light_position), radiance: Vec3::splat(10.0), range: p.range },
+        v3(p.x),
+        n,
+    );
     let spot_light = SpotLight {
         position: v3(p.light_position),
         axis: v3(p.axis),
         cos_cutoff: p.cos_cutoff,
         exponent: p.exponent,
         radiance: Vec3::splat(10.0),
+        range: p.range,
     };
     let spot = lit::spot_incident(&spot_light, v3(p.x));
     ParityOutputRaw {
@@ -140,7 +149,7 @@ fn rust_row(p: &ParityInputRaw) -> ParityOutputRaw {
         reflectance_phong: lit::reflectance(&material, n, l, v, false).into(),
         inverse_square: lit::inverse_square(p.dist_sq),
         reflectance_blinn: lit::reflectance(&material, n, l, v, true).into(),
-        _pad0: 0.0,
+        range_window: lit::range_window(p.dist_sq, p.range),
         point_l: point.l.into(),
         _pad1: 0.0,
         point_radiance: point.radiance.into(),
@@ -216,6 +225,7 @@ fn scalars(o: &ParityOutputRaw) -> Vec<(&'static str, f32)> {
         ("blinn_lobe", o.blinn_lobe),
         ("spot_cone", o.spot_cone),
         ("inverse_square", o.inverse_square),
+        ("range_window", o.range_window),
     ];
     for (name, v) in [
         ("reflectance_phong", o.reflectance_phong),

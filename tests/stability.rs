@@ -20,7 +20,7 @@ fn material(shininess: f64) -> Material {
 }
 
 fn point_set(position: DVec3, radiance: DVec3) -> LightSet {
-    LightSet { points: vec![PointLight { position, radiance }], ..Default::default() }
+    LightSet { points: vec![PointLight { position, radiance, range: 0.0 }], ..Default::default() }
 }
 
 fn assert_sane(what: &str, c: DVec3) {
@@ -113,7 +113,14 @@ fn spot_exponent_extremes_and_the_cone_edge() {
     assert!(lit::spot_cone(1e-3, cos90, 2.0) > 0.0);
     assert_eq!(lit::spot_cone(-1e-3, cos90, 2.0), 0.0);
     // A spot light at the shaded point: finite.
-    let spot = SpotLight { position: DVec3::ZERO, axis: -N, cos_cutoff: cos30, exponent: 1e4, radiance: DVec3::ONE };
+    let spot = SpotLight {
+        position: DVec3::ZERO,
+        axis: -N,
+        cos_cutoff: cos30,
+        exponent: 1e4,
+        radiance: DVec3::ONE,
+        range: 0.0,
+    };
     let set = LightSet { spots: vec![spot], ..Default::default() };
     shade_both("spot at the point", &material(32.0), &set, DVec3::ZERO, N, N);
 }
@@ -202,7 +209,7 @@ fn sphere(segments: u32) -> Shape {
 fn hard_scenes_render_without_nan_or_inf_on_every_path() {
     let mut r = common::renderer();
     let id = Transform::default();
-    let point = |p: DVec3, i: f64| Light::Point { position: p, color: DVec3::ONE, intensity: i };
+    let point = |p: DVec3, i: f64| Light::Point { position: p, color: DVec3::ONE, intensity: i, range: None };
     let spot = |e: f64, cutoff: f64| Light::Spot {
         position: DVec3::new(0.0, 3.0, 0.0),
         direction: DVec3::NEG_Y,
@@ -210,6 +217,7 @@ fn hard_scenes_render_without_nan_or_inf_on_every_path() {
         exponent: e,
         color: DVec3::ONE,
         intensity: 10.0,
+        range: None,
     };
     let plane = Shape::Plane { size: 4.0 };
     let cases: Vec<(&str, Vec<Light>, f64, Shape)> = vec![
@@ -253,7 +261,8 @@ fn hard_scenes_render_without_nan_or_inf_on_every_path() {
 #[test]
 fn extreme_and_mirroring_scales_match_the_cpu_rasteriser() {
     let mut r = common::renderer();
-    let lights = vec![Light::Point { position: DVec3::new(1.0, 2.0, 3.0), color: DVec3::ONE, intensity: 10.0 }];
+    let lights =
+        vec![Light::Point { position: DVec3::new(1.0, 2.0, 3.0), color: DVec3::ONE, intensity: 10.0, range: None }];
     let mut scales = vec![("nonuniform", DVec3::new(1000.0, 1.0, 0.001) * 0.001)];
     scales.push(("flat_1000_1_0.001", DVec3::new(1.0, 1e-3, 1e-6) * 1.0));
     for (axis, s) in
@@ -296,6 +305,7 @@ fn scaled(s: f64) -> Scene {
         position: DVec3::new(1.0, 2.0, 2.0) * s,
         color: DVec3::ONE,
         intensity: 8.0 * s * s,
+        range: None,
     });
     scene.lights.push(Light::Spot {
         position: DVec3::new(0.0, 3.0, 0.0) * s,
@@ -304,6 +314,7 @@ fn scaled(s: f64) -> Scene {
         exponent: 4.0,
         color: DVec3::new(0.3, 0.3, 1.0),
         intensity: 10.0 * s * s,
+        range: None,
     });
     scene.objects.push(Object::new(sphere(64), m, Transform { scale: DVec3::splat(s), ..Default::default() }));
     scene

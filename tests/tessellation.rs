@@ -25,7 +25,12 @@ fn scene(segments: u32) -> Scene {
         "m",
         Material { ambient: c, diffuse: c, specular: DVec3::splat(0.5), shininess: 20.0, emissive: DVec3::ZERO },
     );
-    scene.lights.push(Light::Point { position: DVec3::new(2.0, 2.0, 3.0), color: DVec3::ONE, intensity: 14.0 });
+    scene.lights.push(Light::Point {
+        position: DVec3::new(2.0, 2.0, 3.0),
+        color: DVec3::ONE,
+        intensity: 14.0,
+        range: None,
+    });
     scene.objects.push(Object::new(
         Shape::Sphere { radius: 1.0, segments, rings: segments / 2 },
         m,

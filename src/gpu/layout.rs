@@ -55,12 +55,12 @@ gpu_struct! {
     PointLightRaw => "PointLight" {
         /// Position.
         position: [f32; 3],
-        /// Padding.
-        _pad0: f32,
+        /// Range of influence, 0 = unlimited.
+        range: f32,
         /// `L`.
         radiance: [f32; 3],
         /// Padding.
-        _pad1: f32,
+        _pad0: f32,
     }
 }
 
@@ -77,8 +77,8 @@ gpu_struct! {
         exponent: f32,
         /// `L`.
         radiance: [f32; 3],
-        /// Padding.
-        _pad0: f32,
+        /// Range of influence, 0 = unlimited.
+        range: f32,
     }
 }
 
@@ -171,8 +171,8 @@ gpu_struct! {
         dist_sq: f32,
         /// `R_d` (also `R_a`).
         diffuse: [f32; 3],
-        /// Padding.
-        _pad0: f32,
+        /// Light range (0 = unlimited).
+        range: f32,
         /// `R_s`.
         specular: [f32; 3],
         /// Padding.
@@ -197,8 +197,8 @@ gpu_struct! {
         inverse_square: f32,
         /// `reflectance(.., blinn = true)`.
         reflectance_blinn: [f32; 3],
-        /// Padding.
-        _pad0: f32,
+        /// `range_window(dist_sq, range)`.
+        range_window: f32,
         /// `point_incident(..).l`.
         point_l: [f32; 3],
         /// Padding.
@@ -246,7 +246,8 @@ impl LightsRaw {
     pub fn new(set: &lit::LightSet) -> Self {
         let mut raw = Self::zeroed();
         for (slot, p) in raw.points.iter_mut().zip(&set.points) {
-            *slot = PointLightRaw { position: p.position.into(), _pad0: 0.0, radiance: p.radiance.into(), _pad1: 0.0 };
+            *slot =
+                PointLightRaw { position: p.position.into(), range: p.range, radiance: p.radiance.into(), _pad0: 0.0 };
         }
         for (slot, s) in raw.spots.iter_mut().zip(&set.spots) {
             *slot = SpotLightRaw {
@@ -255,7 +256,7 @@ impl LightsRaw {
                 axis: s.axis.into(),
                 exponent: s.exponent,
                 radiance: s.radiance.into(),
-                _pad0: 0.0,
+                range: s.range,
             };
         }
         for (slot, d) in raw.directionals.iter_mut().zip(&set.directionals) {

@@ -46,6 +46,8 @@ macro_rules! lighting_maths {
             pub position: Vec3,
             /// `L = colour · intensity`.
             pub radiance: Vec3,
+            /// Range of influence (0 = unlimited): see [`range_window`].
+            pub range: Real,
         }
 
         /// A spot light: a point light limited to a cone around `axis`.
@@ -61,6 +63,8 @@ macro_rules! lighting_maths {
             pub exponent: Real,
             /// `L = colour · intensity`.
             pub radiance: Vec3,
+            /// Range of influence (0 = unlimited): see [`range_window`].
+            pub range: Real,
         }
 
         /// A directional light: radiance `L` from direction `to_light`, no falloff.
@@ -146,6 +150,18 @@ macro_rules! lighting_maths {
             1.0 / dist_sq.max(MIN_DIST_SQ as Real)
         }
 
+        /// Smooth range window `w = clamp(1 − (d²/range²)², 0, 1)²`: 1 at the light,
+        /// exactly 0 from `d = range` on, with zero slope there; 1 everywhere for
+        /// `range = 0` (unlimited).
+        pub fn range_window(dist_sq: Real, range: Real) -> Real {
+            if range <= 0.0 {
+                return 1.0;
+            }
+            let q = dist_sq / (range * range);
+            let w = (1.0 - q * q).clamp(0.0, 1.0);
+            w * w
+        }
+
         /// Spot cone factor: `cos^e φ` where `cos φ ≥ cos_cutoff`, else 0.
         pub fn spot_cone(cos_phi: Real, cos_cutoff: Real, exponent: Real) -> Real {
             // Points exactly on the cone's edge count as inside (closed cone).
@@ -155,23 +171,24 @@ macro_rules! lighting_maths {
             safe_pow(cos_phi, exponent)
         }
 
-        /// Incident light at `x` (unit normal `n`) from a point light: `l(x) = L / d²`.
+        /// Incident light at `x` (unit normal `n`) from a point light: `l(x) = w(d) L / d²`.
         pub fn point_incident(light: &PointLight, x: Vec3, n: Vec3) -> Incident {
             let to_light = light.position - x;
             let dist_sq = to_light.dot(to_light);
             // Guards a light at the shaded point: l falls back to n (light head-on).
             let l = normalize_or(to_light, n);
-            Incident { l, radiance: light.radiance * inverse_square(dist_sq) }
+            Incident { l, radiance: light.radiance * (range_window(dist_sq, light.range) * inverse_square(dist_sq)) }
         }
 
-        /// Incident light at `x` from a spot light: `l(x) = cos^e(φ) L / d²` inside the cone.
+        /// Incident light at `x` from a spot light: `l(x) = w(d) cos^e(φ) L / d²` inside the cone.
         pub fn spot_incident(light: &SpotLight, x: Vec3) -> Incident {
             let to_light = light.position - x;
             let dist_sq = to_light.dot(to_light);
             // Guards a light at the shaded point: l falls back to the axis (on-axis, lit).
             let l = normalize_or(to_light, -light.axis);
             let cone = spot_cone(-l.dot(light.axis), light.cos_cutoff, light.exponent);
-            Incident { l, radiance: light.radiance * (cone * inverse_square(dist_sq)) }
+            let falloff = cone * range_window(dist_sq, light.range) * inverse_square(dist_sq);
+            Incident { l, radiance: light.radiance * falloff }
         }
 
         /// Incident light from a directional light: `l(x) = L`, no falloff.

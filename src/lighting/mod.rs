@@ -33,7 +33,11 @@ impl f64::LightSet {
             points: self
                 .points
                 .iter()
-                .map(|p| f32::PointLight { position: p.position.as_vec3(), radiance: finite_f32(p.radiance) })
+                .map(|p| f32::PointLight {
+                    position: p.position.as_vec3(),
+                    radiance: finite_f32(p.radiance),
+                    range: p.range as f32,
+                })
                 .collect(),
             spots: self
                 .spots
@@ -44,6 +48,7 @@ impl f64::LightSet {
                     cos_cutoff: s.cos_cutoff as f32,
                     exponent: s.exponent as f32,
                     radiance: finite_f32(s.radiance),
+                    range: s.range as f32,
                 })
                 .collect(),
             directionals: self

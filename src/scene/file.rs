@@ -71,6 +71,7 @@ struct RawLight {
     exponent: Option<f64>,
     color: Option<V3>,
     intensity: Option<f64>,
+    range: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -286,17 +287,23 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
     let color = v3(raw.color, DVec3::ONE);
     let intensity = raw.intensity.unwrap_or(1.0);
     let spot_fields = [("cutoff", raw.cutoff.is_some()), ("exponent", raw.exponent.is_some())];
+    let range_field = [("range", raw.range.is_some())];
     match raw.kind.as_str() {
         "ambient" => {
             let unused = [("position", raw.position.is_some()), ("direction", raw.direction.is_some())];
-            reject_unused(&path, "an ambient light", &[&unused[..], &spot_fields[..]].concat(), errors);
+            reject_unused(
+                &path,
+                "an ambient light",
+                &[&unused[..], &spot_fields[..], &range_field[..]].concat(),
+                errors,
+            );
             Some(Light::Ambient { color, intensity })
         }
         "point" => {
             let unused = [("direction", raw.direction.is_some())];
             reject_unused(&path, "a point light", &[&unused[..], &spot_fields[..]].concat(), errors);
             let position = required(raw.position, &path, "position", "a point light needs a position", errors)?;
-            Some(Light::Point { position: DVec3::from_array(position), color, intensity })
+            Some(Light::Point { position: DVec3::from_array(position), color, intensity, range: raw.range })
         }
         "spot" => {
             let position = required(raw.position, &path, "position", "a spot light needs a position", errors);
@@ -309,11 +316,17 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
                 exponent: raw.exponent.unwrap_or(0.0),
                 color,
                 intensity,
+                range: raw.range,
             })
         }
         "directional" => {
             let unused = [("position", raw.position.is_some())];
-            reject_unused(&path, "a directional light", &[&unused[..], &spot_fields[..]].concat(), errors);
+            reject_unused(
+                &path,
+                "a directional light",
+                &[&unused[..], &spot_fields[..], &range_field[..]].concat(),
+                errors,
+            );
             let why = "a directional light needs the direction it travels";
             let direction = required(raw.direction, &path, "direction", why, errors)?;
             Some(Light::Directional { direction: DVec3::from_array(direction), color, intensity })

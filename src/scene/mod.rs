@@ -49,6 +49,8 @@ pub enum Light {
         color: DVec3,
         /// Scale on `color`.
         intensity: f64,
+        /// Range of influence: the smooth window `w(d)` reaches 0 at this distance.
+        range: Option<f64>,
     },
     /// Spot light: `cos^e(φ) L / d²` inside the cone, 0 outside.
     Spot {
@@ -64,6 +66,8 @@ pub enum Light {
         color: DVec3,
         /// Scale on `color`.
         intensity: f64,
+        /// Range of influence: the smooth window `w(d)` reaches 0 at this distance.
+        range: Option<f64>,
     },
     /// Directional light: no falloff.
     Directional {
@@ -254,7 +258,12 @@ impl Scene {
             lit::Material { ambient: red, diffuse: red, specular: DVec3::ONE, shininess: 32.0, emissive: DVec3::ZERO };
         let red = scene.add_material("red", material);
         scene.lights.push(Light::Ambient { color: DVec3::splat(0.1), intensity: 1.0 });
-        scene.lights.push(Light::Point { position: DVec3::new(2.0, 2.0, 2.0), color: DVec3::ONE, intensity: 10.0 });
+        scene.lights.push(Light::Point {
+            position: DVec3::new(2.0, 2.0, 2.0),
+            color: DVec3::ONE,
+            intensity: 10.0,
+            range: None,
+        });
         scene.objects.push(Object::new(
             Shape::Sphere { radius: 1.0, segments: 64, rings: 32 },
             red,
@@ -275,16 +284,19 @@ impl Scene {
         for light in &self.lights {
             match *light {
                 Light::Ambient { color, intensity } => set.ambient += color * intensity,
-                Light::Point { position, color, intensity } => {
-                    set.points.push(lit::PointLight { position, radiance: color * intensity })
-                }
-                Light::Spot { position, direction, cutoff_deg, exponent, color, intensity } => {
+                Light::Point { position, color, intensity, range } => set.points.push(lit::PointLight {
+                    position,
+                    radiance: color * intensity,
+                    range: range.unwrap_or(0.0),
+                }),
+                Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range } => {
                     set.spots.push(lit::SpotLight {
                         position,
                         axis: direction.normalize(),
                         cos_cutoff: cutoff_deg.to_radians().cos(),
                         exponent,
                         radiance: color * intensity,
+                        range: range.unwrap_or(0.0),
                     })
                 }
                 Light::Directional { direction, color, intensity } => set

@@ -167,12 +167,18 @@ fn check_light(c: &mut Checker, path: &str, light: &Light) {
     let p = |f: &str| format!("{path}.{f}");
     let (color, intensity) = match light {
         Light::Ambient { color, intensity } => (color, intensity),
-        Light::Point { position, color, intensity } => {
+        Light::Point { position, color, intensity, range } => {
             c.finite_vec(p("position"), *position);
+            if let Some(r) = range {
+                c.number(p("range"), *r, 0.0, false, f64::MAX);
+            }
             (color, intensity)
         }
-        Light::Spot { position, direction, cutoff_deg, exponent, color, intensity } => {
+        Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range } => {
             c.finite_vec(p("position"), *position);
+            if let Some(r) = range {
+                c.number(p("range"), *r, 0.0, false, f64::MAX);
+            }
             c.direction(p("direction"), *direction);
             c.number(p("cutoff"), *cutoff_deg, 0.0, false, 90.0);
             c.number(p("exponent"), *exponent, 0.0, true, f64::MAX);
