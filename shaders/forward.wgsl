@@ -1,13 +1,6 @@
-// Forward pass: bindings, the light loops and the entry points.
-// Light counts and switches are pipeline-overridable constants set per feature set,
-// so loops run exactly over the lights the scene has.
-
-override POINT_LIGHTS: u32 = 0u;
-override SPOT_LIGHTS: u32 = 0u;
-override DIRECTIONAL_LIGHTS: u32 = 0u;
-override BLINN: bool = false;
-// Gouraud: evaluate the model per vertex and interpolate colour.
-override GOURAUD: bool = false;
+// Forward pass: bindings and entry points. The feature constants (BLINN, GOURAUD,
+// light counts) and `shade` itself are generated per feature set by
+// src/gpu/specialize.rs, so the shader holds code only for what the scene uses.
 
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(0) @binding(1) var<uniform> lights: Lights;
@@ -43,21 +36,6 @@ fn vs_main(in: VertexIn) -> VertexOut {
         out.color = shade(object.material, out.world_pos, n, v);
     }
     return out;
-}
-
-// I = E + R_a Σ L_a + Σ_lights att L (R_d max(n·l,0) + [n·l>0] R_s lobe); twin of `shade` in Rust.
-fn shade(material: Material, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
-    var sum = material.emissive + scale_radiance(camera.ambient, material.ambient);
-    for (var i = 0u; i < POINT_LIGHTS; i++) {
-        sum += accumulate(material, point_incident(lights.points[i], x, n), n, v, BLINN);
-    }
-    for (var i = 0u; i < SPOT_LIGHTS; i++) {
-        sum += accumulate(material, spot_incident(lights.spots[i], x), n, v, BLINN);
-    }
-    for (var i = 0u; i < DIRECTIONAL_LIGHTS; i++) {
-        sum += accumulate(material, directional_incident(lights.directionals[i]), n, v, BLINN);
-    }
-    return clamp_radiance(sum);
 }
 
 @fragment

@@ -58,6 +58,16 @@ fn reflectance(material: Material, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, bli
     return material.diffuse * n_dot_l + material.specular * lobe;
 }
 
+// Lambert term alone, for materials without specular: R_d max(n·l, 0).
+fn lambert(material: Material, n: vec3<f32>, l: vec3<f32>) -> vec3<f32> {
+    let n_dot_l = dot(n, l);
+    // Guards light behind the surface (and NaN): exactly 0, as in `reflectance`.
+    if !(n_dot_l > 0.0) {
+        return vec3<f32>(0.0);
+    }
+    return material.diffuse * n_dot_l;
+}
+
 // 1 / max(d², MIN_DIST_SQ)
 fn inverse_square(dist_sq: f32) -> f32 {
     // Guards a light at the shaded point: d² → 0 would give +inf.
@@ -111,6 +121,11 @@ fn directional_incident(light: DirectionalLight) -> Incident {
 // One light's contribution: radiance ⊙ reflectance.
 fn accumulate(material: Material, incident: Incident, n: vec3<f32>, v: vec3<f32>, blinn: bool) -> vec3<f32> {
     return scale_radiance(incident.radiance, reflectance(material, n, incident.l, v, blinn));
+}
+
+// One light's diffuse-only contribution: radiance ⊙ lambert.
+fn accumulate_diffuse(material: Material, incident: Incident, n: vec3<f32>) -> vec3<f32> {
+    return scale_radiance(incident.radiance, lambert(material, n, incident.l));
 }
 
 // radiance ⊙ factor, exactly 0 where a factor component is 0.

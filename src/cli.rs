@@ -21,10 +21,34 @@ enum Command {
     Render(RenderArgs),
     /// Compare two images: error in 8-bit steps and in linear light.
     Compare(CompareArgs),
+    /// Measure trade-offs, side by side in one run.
+    Bench {
+        #[command(subcommand)]
+        which: BenchCommand,
+    },
     /// Print the adapter, driver, backend and the limits that matter (and a scene's features).
     Info {
         /// A scene whose feature set to print.
         scene: Option<PathBuf>,
+    },
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// Specialised pipelines and light culling against the all-features shader.
+    Specialize {
+        /// Frame width.
+        #[arg(long, default_value_t = 1280)]
+        width: u32,
+        /// Frame height.
+        #[arg(long, default_value_t = 720)]
+        height: u32,
+        /// Timed repetitions per configuration (median reported).
+        #[arg(long, default_value_t = 9)]
+        reps: usize,
+        /// Print JSON instead of the table.
+        #[arg(long)]
+        json: bool,
     },
 }
 
@@ -86,6 +110,7 @@ pub fn run() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render(args),
         Command::Compare(args) => compare(args),
+        Command::Bench { which } => bench(which),
         Command::Info { scene } => info(scene.as_deref()),
     };
     match result {
@@ -182,4 +207,21 @@ fn compare(args: CompareArgs) -> shade::Result<()> {
         }
     }
     Ok(())
+}
+
+fn bench(which: BenchCommand) -> shade::Result<()> {
+    match which {
+        BenchCommand::Specialize { width, height, reps, json } => {
+            let mut renderer = Renderer::headless()?;
+            let info = renderer.context().adapter.get_info();
+            let adapter = format!("{} ({})", info.name, info.driver_info);
+            let rows = shade::bench::specialize(&mut renderer, width, height, reps)?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&rows).unwrap_or_default());
+            } else {
+                print!("{}", shade::bench::specialize_report(&rows, &adapter));
+            }
+            Ok(())
+        }
+    }
 }

@@ -10,7 +10,9 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod bench;
 pub mod compare;
+pub mod culling;
 pub mod error;
 pub mod geometry;
 pub mod gpu;

@@ -22,7 +22,7 @@ fn check<T: GpuLayout>(module: &naga::Module) {
 
 #[test]
 fn rust_and_wgsl_layouts_agree() {
-    let (module, _) = shader::validate(&shader::forward_source()).expect("forward shader validates");
+    let (module, _) = shader::validate(&shader::forward_source_example()).expect("forward shader validates");
     check::<CameraRaw>(&module);
     check::<PointLightRaw>(&module);
     check::<SpotLightRaw>(&module);

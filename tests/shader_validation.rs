@@ -17,7 +17,7 @@ fn library_and_forward_shaders_validate() {
 
 #[test]
 fn shader_files_are_all_included() {
-    let source = shader::forward_source();
+    let source = shader::forward_source_example();
     for file in [TYPES_WGSL, LIGHTING_WGSL, FORWARD_WGSL] {
         assert!(source.contains(file));
     }
@@ -36,11 +36,26 @@ fn shader_files_are_all_included() {
 #[test]
 fn every_specialisation_validates() {
     let mut errors = Vec::new();
+    let mut count = 0;
     for point_lights in [0, 1, 7, shade::lighting::constants::MAX_POINT_LIGHTS] {
         for spot_lights in [0, 2, shade::lighting::constants::MAX_SPOT_LIGHTS] {
             for directional_lights in [0, 1, shade::lighting::constants::MAX_DIRECTIONAL_LIGHTS] {
-                for (blinn, gouraud) in [(false, false), (true, false), (false, true), (true, true)] {
-                    let f = FeatureSet { point_lights, spot_lights, directional_lights, blinn, msaa: 4 };
+                for bits in 0..32u32 {
+                    let on = |k: u32| bits & (1 << k) != 0;
+                    let f = FeatureSet {
+                        point_lights,
+                        spot_lights,
+                        directional_lights,
+                        ambient: on(0),
+                        specular: on(1),
+                        emission: on(2),
+                        blinn: on(3),
+                        gouraud: false,
+                        flat: false,
+                        msaa: 4,
+                    };
+                    let gouraud = on(4);
+                    count += 1;
                     if let Err(e) = specialized_module(&f, gouraud) {
                         errors.push(format!("{f}, gouraud {gouraud}: {e}"));
                     }
@@ -48,7 +63,7 @@ fn every_specialisation_validates() {
             }
         }
     }
-    assert!(errors.is_empty(), "specialisations that fail validation:\n{}", errors.join("\n"));
+    assert!(errors.is_empty(), "{} of {count} specialisations fail validation:\n{}", errors.len(), errors.join("\n"));
 }
 
 #[test]

@@ -3,6 +3,7 @@
 //! Each is `#[repr(C)]`, `Pod`, and lists its members with their byte offsets so
 //! `tests/shader_layout.rs` can compare them with naga's layout of the WGSL.
 
+use crate::culling::LightList;
 use crate::lighting::constants::{MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS};
 use crate::lighting::f32 as lit;
 use bytemuck::{Pod, Zeroable};
@@ -139,6 +140,12 @@ gpu_struct! {
         normal_matrix: [[f32; 4]; 3],
         /// The object's material.
         material: MaterialRaw,
+        /// `[point count, spot count, 0, 0]` of the object's light lists.
+        light_counts: [u32; 4],
+        /// Indices of the point lights the object evaluates, four a slot.
+        point_lights: [[u32; 4]; MAX_POINT_LIGHTS as usize / 4],
+        /// Indices of the spot lights the object evaluates, four a slot.
+        spot_lights: [[u32; 4]; MAX_SPOT_LIGHTS as usize / 4],
     }
 }
 
@@ -288,13 +295,23 @@ impl MaterialRaw {
 }
 
 impl ObjectRaw {
-    /// Packs a model matrix, its normal matrix and a material.
-    pub fn new(model: Mat4, normal_matrix: Mat3, material: &lit::Material) -> Self {
+    /// Packs a model matrix, its normal matrix, a material and the object's light lists.
+    pub fn new(model: Mat4, normal_matrix: Mat3, material: &lit::Material, lights: &LightList) -> Self {
         let c = normal_matrix.to_cols_array_2d();
-        Self {
+        let mut raw = Self {
             model: model.to_cols_array_2d(),
             normal_matrix: c.map(|col| [col[0], col[1], col[2], 0.0]),
             material: MaterialRaw::new(material),
+            light_counts: [lights.points.len() as u32, lights.spots.len() as u32, 0, 0],
+            point_lights: Zeroable::zeroed(),
+            spot_lights: Zeroable::zeroed(),
+        };
+        for (k, &i) in lights.points.iter().enumerate().take(MAX_POINT_LIGHTS as usize) {
+            raw.point_lights[k / 4][k % 4] = i;
         }
+        for (k, &i) in lights.spots.iter().enumerate().take(MAX_SPOT_LIGHTS as usize) {
+            raw.spot_lights[k / 4][k % 4] = i;
+        }
+        raw
     }
 }

@@ -8,7 +8,8 @@ mod readback;
 mod renderer;
 pub mod shader;
 pub mod specialize;
+mod timing;
 
 pub use context::Context;
 pub use features::FeatureSet;
-pub use renderer::{Renderer, object_matrices, object_mesh};
+pub use renderer::{RenderOptions, Rendered, Renderer, light_lists, object_matrices, object_mesh};

@@ -4,8 +4,10 @@ use super::context::Context;
 use super::features::FeatureSet;
 use super::layout::{CameraRaw, LightsRaw, ObjectRaw, VertexRaw};
 use super::shader;
+use crate::culling::{LightList, bounding_sphere};
 use crate::error::{Error, Result};
 use crate::geometry::{CpuMesh, mesh_for};
+use crate::lighting::constants::{MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS};
 use crate::output::Frame;
 use crate::scene::{Scene, Shading};
 use glam::{Mat3, Mat4};
@@ -14,10 +16,40 @@ use wgpu::util::DeviceExt;
 
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
-/// Renders scenes on the GPU. Pipelines are compiled once per [`FeatureSet`] and cached.
+/// How to render: the switches the benchmarks and tests turn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RenderOptions {
+    /// Evaluate for each object only the lights that can reach it (default on).
+    pub cull_lights: bool,
+    /// Use the unspecialised shader: every feature on, every light array looped to
+    /// capacity (for measuring what specialisation saves; the image is the same).
+    pub everything: bool,
+    /// Measure the forward pass with GPU timestamp queries where the adapter has them.
+    pub timestamps: bool,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self { cull_lights: true, everything: false, timestamps: false }
+    }
+}
+
+/// A rendered frame and what it cost.
+#[derive(Clone, Debug)]
+pub struct Rendered {
+    /// The linear float frame.
+    pub frame: Frame,
+    /// GPU time of the forward pass in milliseconds (with `timestamps`, where supported).
+    pub gpu_ms: Option<f64>,
+    /// The feature set the pipeline was specialised for.
+    pub features: FeatureSet,
+}
+
+/// Renders scenes on the GPU. Shaders and pipelines are generated once per
+/// [`FeatureSet`] (and shading frequency) and cached, so changing a value never
+/// recompiles and a new combination of features compiles once.
 pub struct Renderer {
     ctx: Context,
-    module: wgpu::ShaderModule,
     frame_layout: wgpu::BindGroupLayout,
     object_layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
@@ -54,13 +86,6 @@ impl Renderer {
     /// A renderer on an existing context.
     pub fn new(ctx: Context) -> Result<Self> {
         let device = &ctx.device;
-        let source = shader::forward_source();
-        // Validate with naga first, for a readable error instead of a device panic.
-        shader::validate(&source)?;
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("forward.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(source.into()),
-        });
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
             entries: &[uniform_entry(0, false), uniform_entry(1, false)],
@@ -75,7 +100,7 @@ impl Renderer {
             immediate_size: 0,
         });
         let color_format = pick_color_format(&ctx.adapter);
-        Ok(Self { ctx, module, frame_layout, object_layout, pipeline_layout, pipelines: HashMap::new(), color_format })
+        Ok(Self { ctx, frame_layout, object_layout, pipeline_layout, pipelines: HashMap::new(), color_format })
     }
 
     /// The context this renderer draws with.
@@ -96,6 +121,11 @@ impl Renderer {
 
     /// Renders `scene` at its own output size into a linear float frame.
     pub fn render(&mut self, scene: &Scene) -> Result<Frame> {
+        Ok(self.render_with(scene, &RenderOptions::default())?.frame)
+    }
+
+    /// Renders `scene` with explicit options.
+    pub fn render_with(&mut self, scene: &Scene, options: &RenderOptions) -> Result<Rendered> {
         scene.validate()?;
         let (width, height) = (scene.output.width, scene.output.height);
         let max = self.ctx.device.limits().max_texture_dimension_2d;
@@ -106,40 +136,56 @@ impl Renderer {
         }
         let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = self.ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let features = FeatureSet::of(scene);
+        let specialised = FeatureSet::of(scene);
+        let features = if options.everything { specialised.everything() } else { specialised };
         for gouraud in [false, true] {
             if scene.objects.iter().any(|o| (o.shading == Shading::Gouraud) == gouraud) {
-                self.pipeline(features, gouraud);
+                self.pipeline(features, gouraud)?;
             }
         }
-        let frame = self.draw(scene, features);
+        let rendered = self.draw(scene, features, options);
         if let Some(e) = pollster::block_on(oom.pop()) {
             return Err(Error::Gpu(format!("out of GPU memory: {e}")));
         }
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(Error::Gpu(e.to_string()));
         }
-        frame
+        rendered
     }
 
-    fn pipeline(&mut self, features: FeatureSet, gouraud: bool) -> &wgpu::RenderPipeline {
-        let (device, module, layout, format) =
-            (&self.ctx.device, &self.module, &self.pipeline_layout, self.color_format);
-        self.pipelines
-            .entry((features, gouraud))
-            .or_insert_with(|| build_pipeline(device, module, layout, format, features, gouraud))
+    fn pipeline(&mut self, features: FeatureSet, gouraud: bool) -> Result<&wgpu::RenderPipeline> {
+        if !self.pipelines.contains_key(&(features, gouraud)) {
+            let source = shader::forward_source(&features, gouraud);
+            // Validate with naga first, for a readable error instead of a device panic.
+            shader::validate(&source)?;
+            let device = &self.ctx.device;
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("forward.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            });
+            let pipeline = build_pipeline(device, &module, &self.pipeline_layout, self.color_format, features.msaa);
+            self.pipelines.insert((features, gouraud), pipeline);
+        }
+        Ok(&self.pipelines[&(features, gouraud)])
     }
 
-    fn draw(&self, scene: &Scene, features: FeatureSet) -> Result<Frame> {
+    fn draw(&self, scene: &Scene, features: FeatureSet, options: &RenderOptions) -> Result<Rendered> {
         let device = &self.ctx.device;
         let (width, height) = (scene.output.width, scene.output.height);
-        let lights = scene.light_set().to_f32();
+        let set = scene.light_set();
+        let lights = set.to_f32();
         let view_proj = scene.camera.view_projection(width, height).as_mat4();
         let camera = CameraRaw::new(view_proj, scene.camera.eye.as_vec3(), lights.ambient);
         let frame_group = self.frame_bind_group(&camera, &LightsRaw::new(&lights));
-        let (object_group, stride) = self.object_bind_group(scene);
-        let meshes: Vec<GpuMesh> = scene.objects.iter().map(|o| self.upload_mesh(&object_mesh(o))).collect();
+        let meshes: Vec<CpuMesh> = scene.objects.iter().map(object_mesh).collect();
+        let lists = light_lists(scene, &meshes, options.cull_lights && !options.everything);
+        let lists: Vec<LightList> =
+            if options.everything { lists.iter().map(|_| everything_list()).collect() } else { lists };
+        let (object_group, stride) = self.object_bind_group(scene, &lists);
+        let gpu_meshes: Vec<GpuMesh> = meshes.iter().map(|m| self.upload_mesh(m)).collect();
 
+        let timer = (options.timestamps && device.features().contains(wgpu::Features::TIMESTAMP_QUERY))
+            .then(|| super::timing::PassTimer::new(device));
         let targets = Targets::new(device, width, height, features.msaa, self.color_format);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         {
@@ -160,12 +206,12 @@ impl Renderer {
                     depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: None,
+                timestamp_writes: timer.as_ref().map(|t| t.writes()),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
             pass.set_bind_group(0, &frame_group, &[]);
-            for (i, mesh) in meshes.iter().enumerate() {
+            for (i, mesh) in gpu_meshes.iter().enumerate() {
                 let gouraud = scene.objects[i].shading == Shading::Gouraud;
                 pass.set_pipeline(&self.pipelines[&(features, gouraud)]);
                 pass.set_bind_group(1, &object_group, &[(i as u64 * stride) as u32]);
@@ -174,7 +220,16 @@ impl Renderer {
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
             }
         }
-        super::readback::read_frame(&self.ctx, encoder, &targets.readable, width, height, self.color_format)
+        if let Some(t) = &timer {
+            t.resolve(&mut encoder);
+        }
+        let frame =
+            super::readback::read_frame(&self.ctx, encoder, &targets.readable, width, height, self.color_format)?;
+        let gpu_ms = match &timer {
+            Some(t) => Some(t.read_ms(&self.ctx)?),
+            None => None,
+        };
+        Ok(Rendered { frame, gpu_ms, features })
     }
 
     fn frame_bind_group(&self, camera: &CameraRaw, lights: &LightsRaw) -> wgpu::BindGroup {
@@ -199,15 +254,16 @@ impl Renderer {
     }
 
     /// All objects' uniforms in one buffer, bound with a dynamic offset per draw.
-    fn object_bind_group(&self, scene: &Scene) -> (wgpu::BindGroup, u64) {
+    fn object_bind_group(&self, scene: &Scene, lists: &[LightList]) -> (wgpu::BindGroup, u64) {
         let device = &self.ctx.device;
         let size = std::mem::size_of::<ObjectRaw>() as u64;
         let align = device.limits().min_uniform_buffer_offset_alignment as u64;
         let stride = size.div_ceil(align) * align;
         let mut bytes = vec![0u8; (stride * scene.objects.len().max(1) as u64) as usize];
-        for (i, o) in scene.objects.iter().enumerate() {
+        for (i, (o, list)) in scene.objects.iter().zip(lists).enumerate() {
             let material = scene.materials[o.material].material.to_f32();
-            let raw = ObjectRaw::new(o.transform.matrix().as_mat4(), o.transform.normal_matrix().as_mat3(), &material);
+            let (model, normal) = object_matrices(o);
+            let raw = ObjectRaw::new(model, normal, &material, list);
             let at = i * stride as usize;
             bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(&raw));
         }
@@ -250,6 +306,28 @@ impl Renderer {
     }
 }
 
+/// A list naming every slot of the light arrays (the unspecialised shader's view).
+fn everything_list() -> LightList {
+    LightList { points: (0..MAX_POINT_LIGHTS).collect(), spots: (0..MAX_SPOT_LIGHTS).collect() }
+}
+
+/// Per object, the lights it evaluates: those that can reach its bounds (`cull`), or all.
+pub fn light_lists(scene: &Scene, meshes: &[CpuMesh], cull: bool) -> Vec<LightList> {
+    let set = scene.light_set();
+    scene
+        .objects
+        .iter()
+        .zip(meshes)
+        .map(|(o, mesh)| {
+            if !cull {
+                return LightList::all(&set);
+            }
+            let (centre, radius) = bounding_sphere(mesh, o.transform.matrix());
+            LightList::reaching(&set, centre, radius)
+        })
+        .collect()
+}
+
 /// The object's mesh as drawn: unwelded with plane normals for flat shading, and
 /// with winding flipped where its transform mirrors, so front faces stay the
 /// outward ones after the transform.
@@ -284,11 +362,9 @@ fn build_pipeline(
     module: &wgpu::ShaderModule,
     layout: &wgpu::PipelineLayout,
     format: wgpu::TextureFormat,
-    features: FeatureSet,
-    gouraud: bool,
+    samples: u32,
 ) -> wgpu::RenderPipeline {
-    let constants = features.constants(gouraud);
-    let options = wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false };
+    let options = wgpu::PipelineCompilationOptions::default();
     let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("forward"),
@@ -316,7 +392,7 @@ fn build_pipeline(
             stencil: Default::default(),
             bias: Default::default(),
         }),
-        multisample: wgpu::MultisampleState { count: features.msaa, mask: !0, alpha_to_coverage_enabled: false },
+        multisample: wgpu::MultisampleState { count: samples, mask: !0, alpha_to_coverage_enabled: false },
         fragment: Some(wgpu::FragmentState {
             module,
             entry_point: Some("fs_main"),

@@ -29,9 +29,29 @@ pub fn library_source() -> String {
     [prelude().as_str(), TYPES_WGSL, LIGHTING_WGSL].join("\n")
 }
 
-/// The complete forward-pass shader.
-pub fn forward_source() -> String {
-    [library_source().as_str(), FORWARD_WGSL].join("\n")
+/// The complete forward-pass shader specialised for `features`, drawn per vertex
+/// (`gouraud`) or per pixel.
+pub fn forward_source(features: &super::FeatureSet, gouraud: bool) -> String {
+    let generated = super::specialize::features_wgsl(features, gouraud);
+    [library_source().as_str(), generated.as_str(), FORWARD_WGSL].join("\n")
+}
+
+/// The forward shader for a representative feature set (every light kind, specular,
+/// per pixel): for tests and tools that need one module.
+pub fn forward_source_example() -> String {
+    let f = super::FeatureSet {
+        point_lights: 2,
+        spot_lights: 2,
+        directional_lights: 1,
+        ambient: true,
+        specular: true,
+        emission: true,
+        blinn: false,
+        gouraud: false,
+        flat: false,
+        msaa: 4,
+    };
+    forward_source(&f, false)
 }
 
 /// `shaders/parity.wgsl`: the compute harness of the lighting parity test.
@@ -44,7 +64,7 @@ pub fn parity_source() -> String {
 
 /// Every complete shader shade builds, by name (each is validated by the tests).
 pub fn all_sources() -> Vec<(&'static str, String)> {
-    vec![("forward", forward_source()), ("parity", parity_source())]
+    vec![("forward", forward_source_example()), ("parity", parity_source())]
 }
 
 /// Parses and validates WGSL with naga, as wgpu would.

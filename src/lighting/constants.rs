@@ -25,6 +25,8 @@ pub fn wgsl_constants() -> Vec<(&'static str, &'static str, String)> {
         ("MAX_POINT_LIGHTS", "u32", format!("{MAX_POINT_LIGHTS}u")),
         ("MAX_SPOT_LIGHTS", "u32", format!("{MAX_SPOT_LIGHTS}u")),
         ("MAX_DIRECTIONAL_LIGHTS", "u32", format!("{MAX_DIRECTIONAL_LIGHTS}u")),
+        ("POINT_LIST_VEC4S", "u32", format!("{}u", MAX_POINT_LIGHTS / 4)),
+        ("SPOT_LIST_VEC4S", "u32", format!("{}u", MAX_SPOT_LIGHTS / 4)),
         ("MIN_DIST_SQ", "f32", format!("{MIN_DIST_SQ:e}")),
         ("MIN_VEC_LEN_SQ", "f32", format!("{MIN_VEC_LEN_SQ:e}")),
         ("MAX_RADIANCE", "f32", format!("{MAX_RADIANCE:?}")),

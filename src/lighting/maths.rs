@@ -144,6 +144,16 @@ macro_rules! lighting_maths {
             material.diffuse * n_dot_l + material.specular * lobe
         }
 
+        /// Lambert term alone, for materials without specular: `R_d max(n·l, 0)`.
+        pub fn lambert(material: &Material, n: Vec3, l: Vec3) -> Vec3 {
+            let n_dot_l = n.dot(l);
+            // Guards light behind the surface (and NaN): exactly 0, as in `reflectance`.
+            if !(n_dot_l > 0.0) {
+                return Vec3::ZERO;
+            }
+            material.diffuse * n_dot_l
+        }
+
         /// Inverse-square falloff `1 / max(d², MIN_DIST_SQ)` (units: 1/length²).
         pub fn inverse_square(dist_sq: Real) -> Real {
             // Guards a light at the shaded point: d² → 0 would give +inf.
@@ -200,16 +210,26 @@ macro_rules! lighting_maths {
         /// `I = E + R_a Σ L_a + Σ_lights att L (R_d max(n·l,0) + [n·l>0] R_s lobe)`.
         ///
         /// `n` and `v` are unit vectors; `n` already faces the viewer.
+        /// Like the specialised GPU shader, a material without specular skips the lobe
+        /// (`accumulate_diffuse`); the result is the same to the bit.
         pub fn shade(material: &Material, lights: &LightSet, x: Vec3, n: Vec3, v: Vec3, blinn: bool) -> Vec3 {
+            let specular = material.specular != Vec3::ZERO;
+            let add = |incident: Incident| {
+                if specular {
+                    accumulate(material, incident, n, v, blinn)
+                } else {
+                    accumulate_diffuse(material, incident, n)
+                }
+            };
             let mut sum = material.emissive + scale_radiance(lights.ambient, material.ambient);
             for light in &lights.points {
-                sum += accumulate(material, point_incident(light, x, n), n, v, blinn);
+                sum += add(point_incident(light, x, n));
             }
             for light in &lights.spots {
-                sum += accumulate(material, spot_incident(light, x), n, v, blinn);
+                sum += add(spot_incident(light, x));
             }
             for light in &lights.directionals {
-                sum += accumulate(material, directional_incident(light), n, v, blinn);
+                sum += add(directional_incident(light));
             }
             clamp_radiance(sum)
         }
@@ -217,6 +237,11 @@ macro_rules! lighting_maths {
         /// One light's contribution: `radiance ⊙ reflectance`.
         pub fn accumulate(material: &Material, incident: Incident, n: Vec3, v: Vec3, blinn: bool) -> Vec3 {
             scale_radiance(incident.radiance, reflectance(material, n, incident.l, v, blinn))
+        }
+
+        /// One light's diffuse-only contribution: `radiance ⊙ lambert`.
+        pub fn accumulate_diffuse(material: &Material, incident: Incident, n: Vec3) -> Vec3 {
+            scale_radiance(incident.radiance, lambert(material, n, incident.l))
         }
 
         /// `radiance ⊙ factor`, exactly 0 where a factor component is 0.

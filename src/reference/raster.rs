@@ -6,7 +6,8 @@
 //! [`crate::lighting`] in `f64` (default) or `f32`.
 
 use super::raycast::MSAA4_POSITIONS;
-use crate::gpu::object_mesh;
+use crate::geometry::CpuMesh;
+use crate::gpu::{light_lists, object_mesh};
 use crate::lighting::{f32 as lit32, f64 as lit64};
 use crate::output::Frame;
 use crate::scene::Scene;
@@ -154,7 +155,7 @@ fn screen_triangle(
 /// Gouraud vertex stages of the GPU shader, in the chosen precision.
 fn shade_at(
     scene: &Scene,
-    lights: &Lights,
+    lights: &[Lights],
     object: usize,
     world: DVec3,
     normal: DVec3,
@@ -168,25 +169,24 @@ fn shade_at(
             let v = lit64::normalize_or(eye - world, DVec3::Z);
             let n = lit64::normalize_or(normal, v);
             let flip = front.map_or(n.dot(v) < 0.0, |f| !f);
-            lit64::shade(material, &lights.f64, world, if flip { -n } else { n }, v, blinn)
+            lit64::shade(material, &lights[object].f64, world, if flip { -n } else { n }, v, blinn)
         }
         Precision::F32 => {
             let (world, normal) = (world.as_vec3(), normal.as_vec3());
             let v = lit32::normalize_or(eye.as_vec3() - world, glam::Vec3::Z);
             let n = lit32::normalize_or(normal, v);
             let flip = front.map_or(n.dot(v) < 0.0, |f| !f);
-            lit32::shade(&material.to_f32(), &lights.f32, world, if flip { -n } else { n }, v, blinn).as_dvec3()
+            lit32::shade(&material.to_f32(), &lights[object].f32, world, if flip { -n } else { n }, v, blinn).as_dvec3()
         }
     }
 }
 
 /// Every object's triangles, transformed, clipped and set up for rasterisation.
-fn setup(scene: &Scene, lights: &Lights, precision: Precision) -> Vec<ScreenTriangle> {
+fn setup(scene: &Scene, meshes: &[CpuMesh], lights: &[Lights], precision: Precision) -> Vec<ScreenTriangle> {
     let (w, h) = (scene.output.width, scene.output.height);
     let view_proj = scene.camera.view_projection(w, h);
     let mut out = Vec::new();
-    for (index, object) in scene.objects.iter().enumerate() {
-        let mesh = object_mesh(object);
+    for (index, (object, mesh)) in scene.objects.iter().zip(meshes).enumerate() {
         let gouraud = object.shading == Shading::Gouraud;
         let model: DMat4 = object.transform.matrix();
         let normal_matrix = object.transform.normal_matrix();
@@ -235,7 +235,7 @@ fn covers(t: &ScreenTriangle, p: (i64, i64)) -> bool {
 }
 
 /// Shades the fragment of `t` at barycentrics `b` (the pixel centre).
-fn shade_fragment(scene: &Scene, lights: &Lights, t: &ScreenTriangle, b: [f64; 3], precision: Precision) -> [f32; 4] {
+fn shade_fragment(scene: &Scene, lights: &[Lights], t: &ScreenTriangle, b: [f64; 3], precision: Precision) -> [f32; 4] {
     let wts = perspective_weights(t, b);
     let mix = |a: &[DVec3; 3]| a[0] * wts[0] + a[1] * wts[1] + a[2] * wts[2];
     let c = if t.gouraud {
@@ -262,8 +262,17 @@ pub const NO_OBJECT: u32 = u32::MAX;
 /// [`rasterize`], also returning per pixel the object that covers its first sample.
 pub fn rasterize_with_ids(scene: &Scene, precision: Precision) -> (Frame, Vec<u32>) {
     let (w, h) = (scene.output.width, scene.output.height);
-    let lights = Lights { f64: scene.light_set(), f32: scene.light_set().to_f32() };
-    let triangles = setup(scene, &lights, precision);
+    // The CPU reference prunes lights per object exactly as the GPU does.
+    let meshes: Vec<CpuMesh> = scene.objects.iter().map(object_mesh).collect();
+    let set = scene.light_set();
+    let lights: Vec<Lights> = light_lists(scene, &meshes, true)
+        .iter()
+        .map(|list| {
+            let f64 = list.select(&set);
+            Lights { f32: f64.to_f32(), f64 }
+        })
+        .collect();
+    let triangles = setup(scene, &meshes, &lights, precision);
     let offsets: Vec<(i64, i64)> = if scene.output.msaa == 4 {
         MSAA4_POSITIONS.iter().map(|&(x, y)| ((x * SUBPIXEL) as i64, (y * SUBPIXEL) as i64)).collect()
     } else {
@@ -286,7 +295,7 @@ pub fn rasterize_with_ids(scene: &Scene, precision: Precision) -> (Frame, Vec<u3
 /// The rows `y0..y1` of the image, rendered independently of other bands.
 struct Band<'a> {
     scene: &'a Scene,
-    lights: &'a Lights,
+    lights: &'a [Lights],
     offsets: &'a [(i64, i64)],
     width: u32,
     y0: u32,

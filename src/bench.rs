@@ -1,0 +1,189 @@
+//! Benchmarks that print ratios measured side by side in one run (`shade bench`).
+
+use crate::error::Result;
+use crate::gpu::{RenderOptions, Renderer};
+use crate::lighting::f64::Material;
+use crate::scene::{Camera, Light, Object, Scene, Shape, Transform};
+use glam::DVec3;
+use std::time::Instant;
+
+/// The scenes `shade bench specialize` measures, at `width × height`.
+pub fn specialize_scenes(width: u32, height: u32) -> Vec<Scene> {
+    let mut scenes = vec![directional_only(), point_only(), all_kinds(), many_lights_with_range(16, 96)];
+    for s in &mut scenes {
+        s.output.width = width;
+        s.output.height = height;
+        s.output.msaa = 1;
+    }
+    scenes
+}
+
+fn base(name: &str) -> (Scene, usize) {
+    let mut scene = Scene::new(name, Camera::looking_at(DVec3::new(0.0, 3.0, 6.0), DVec3::new(0.0, 0.5, 0.0)));
+    let c = DVec3::new(0.6, 0.55, 0.5);
+    let m = scene.add_material(
+        "m",
+        Material { ambient: c, diffuse: c, specular: DVec3::ZERO, shininess: 32.0, emissive: DVec3::ZERO },
+    );
+    scene.objects.push(Object::new(Shape::Plane { size: 8.0 }, m, Transform::default()));
+    let sphere = Shape::Sphere { radius: 1.0, segments: 64, rings: 32 };
+    scene.objects.push(Object::new(sphere, m, Transform { translate: DVec3::Y, ..Default::default() }));
+    (scene, m)
+}
+
+/// One directional light, diffuse materials.
+pub fn directional_only() -> Scene {
+    let (mut scene, _) = base("directional_only");
+    scene.lights.push(Light::Directional {
+        direction: DVec3::new(-1.0, -2.0, -1.0),
+        color: DVec3::ONE,
+        intensity: 1.0,
+    });
+    scene
+}
+
+/// One point light, diffuse materials.
+pub fn point_only() -> Scene {
+    let (mut scene, _) = base("point_only");
+    scene.lights.push(Light::Point {
+        position: DVec3::new(1.0, 3.0, 2.0),
+        color: DVec3::ONE,
+        intensity: 15.0,
+        range: None,
+    });
+    scene
+}
+
+/// Every light kind and a specular, emissive material.
+pub fn all_kinds() -> Scene {
+    let (mut scene, m) = base("all_kinds");
+    let mat = &mut scene.materials[m].material;
+    mat.specular = DVec3::splat(0.5);
+    mat.emissive = DVec3::splat(0.01);
+    scene.lights.push(Light::Ambient { color: DVec3::splat(0.05), intensity: 1.0 });
+    scene.lights.push(Light::Point {
+        position: DVec3::new(1.0, 3.0, 2.0),
+        color: DVec3::ONE,
+        intensity: 15.0,
+        range: None,
+    });
+    scene.lights.push(Light::Spot {
+        position: DVec3::new(-1.0, 4.0, 0.0),
+        direction: DVec3::new(0.3, -1.0, 0.0),
+        cutoff_deg: 30.0,
+        exponent: 8.0,
+        color: DVec3::ONE,
+        intensity: 20.0,
+        range: None,
+    });
+    scene.lights.push(Light::Directional {
+        direction: DVec3::new(-1.0, -2.0, -1.0),
+        color: DVec3::ONE,
+        intensity: 0.5,
+    });
+    scene
+}
+
+/// `lights` small point lights of range 1 spread over a floor of `tiles × tiles`
+/// tiles, seen from above: each tile is reached by only a few lights.
+pub fn many_lights_with_range(tiles: u32, lights: u32) -> Scene {
+    let mut scene = Scene::new("many_lights_range", Camera::looking_at(DVec3::new(0.0, 9.0, 6.0), DVec3::ZERO));
+    let c = DVec3::splat(0.7);
+    let m = scene.add_material(
+        "floor",
+        Material { ambient: c, diffuse: c, specular: DVec3::splat(0.3), shininess: 16.0, emissive: DVec3::ZERO },
+    );
+    let side = 12.0;
+    let tile = side / tiles as f64;
+    for i in 0..tiles {
+        for j in 0..tiles {
+            let centre = DVec3::new((i as f64 + 0.5) * tile - side / 2.0, 0.0, (j as f64 + 0.5) * tile - side / 2.0);
+            let t = Transform { translate: centre, ..Default::default() };
+            scene.objects.push(Object::new(Shape::Plane { size: tile }, m, t));
+        }
+    }
+    // A deterministic spread (golden-angle spiral) of coloured lights just above the floor.
+    for k in 0..lights {
+        let r = side * 0.48 * ((k as f64 + 0.5) / lights as f64).sqrt();
+        let a = k as f64 * 2.399_963;
+        let colour = DVec3::new(0.5 + 0.5 * a.sin(), 0.5 + 0.5 * (a + 2.1).sin(), 0.5 + 0.5 * (a + 4.2).sin());
+        scene.lights.push(Light::Point {
+            position: DVec3::new(r * a.cos(), 0.3, r * a.sin()),
+            color: colour,
+            intensity: 0.6,
+            range: Some(1.0),
+        });
+    }
+    scene
+}
+
+/// Median of `reps` renders' GPU time (timestamps) or wall time, in milliseconds,
+/// after one warm-up render (which compiles the pipeline).
+pub fn median_ms(renderer: &mut Renderer, scene: &Scene, options: RenderOptions, reps: usize) -> Result<(f64, bool)> {
+    let options = RenderOptions { timestamps: true, ..options };
+    renderer.render_with(scene, &options)?;
+    let mut times = Vec::with_capacity(reps);
+    let mut gpu = false;
+    for _ in 0..reps.max(1) {
+        let start = Instant::now();
+        let r = renderer.render_with(scene, &options)?;
+        gpu = r.gpu_ms.is_some();
+        times.push(r.gpu_ms.unwrap_or_else(|| start.elapsed().as_secs_f64() * 1e3));
+    }
+    times.sort_by(f64::total_cmp);
+    Ok((times[times.len() / 2], gpu))
+}
+
+/// One row of `shade bench specialize`.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SpecializeRow {
+    /// Scene name.
+    pub scene: String,
+    /// Median ms with the unspecialised, uncull shader (every feature, full light arrays).
+    pub everything_ms: f64,
+    /// Median ms specialised to the scene's features, without culling.
+    pub specialised_ms: f64,
+    /// Median ms specialised and with per-object light culling.
+    pub culled_ms: f64,
+    /// Whether the times are GPU timestamps (else wall time).
+    pub gpu_timestamps: bool,
+}
+
+/// Runs the specialisation benchmark: every scene three ways, side by side.
+pub fn specialize(renderer: &mut Renderer, width: u32, height: u32, reps: usize) -> Result<Vec<SpecializeRow>> {
+    let mut rows = Vec::new();
+    for scene in specialize_scenes(width, height) {
+        let everything = RenderOptions { everything: true, cull_lights: false, ..Default::default() };
+        let specialised = RenderOptions { cull_lights: false, ..Default::default() };
+        let culled = RenderOptions::default();
+        let (everything_ms, gpu) = median_ms(renderer, &scene, everything, reps)?;
+        let (specialised_ms, _) = median_ms(renderer, &scene, specialised, reps)?;
+        let (culled_ms, _) = median_ms(renderer, &scene, culled, reps)?;
+        rows.push(SpecializeRow {
+            scene: scene.name.clone(),
+            everything_ms,
+            specialised_ms,
+            culled_ms,
+            gpu_timestamps: gpu,
+        });
+    }
+    Ok(rows)
+}
+
+/// The table and the `speedup <scene>: <ratio>x` lines.
+pub fn specialize_report(rows: &[SpecializeRow], adapter: &str) -> String {
+    let mut out = format!("adapter: {adapter}\n");
+    let clock = if rows.first().is_some_and(|r| r.gpu_timestamps) { "GPU timestamps" } else { "wall time" };
+    out += &format!("median ms per frame ({clock})\n");
+    out += &format!("{:<20} {:>12} {:>12} {:>12}\n", "scene", "everything", "specialised", "+ culling");
+    for r in rows {
+        out += &format!("{:<20} {:>12.3} {:>12.3} {:>12.3}\n", r.scene, r.everything_ms, r.specialised_ms, r.culled_ms);
+    }
+    for r in rows {
+        out += &format!("speedup {}: {:.2}x\n", r.scene, r.everything_ms / r.culled_ms);
+    }
+    for r in rows {
+        out += &format!("culling speedup {}: {:.2}x\n", r.scene, r.specialised_ms / r.culled_ms);
+    }
+    out
+}

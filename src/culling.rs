@@ -1,0 +1,82 @@
+//! Light culling: which point and spot lights can reach which object.
+//!
+//! A light is evaluated for an object only if its influence can reach the
+//! object's bounding sphere: within `range` (where the smooth window is exactly 0
+//! beyond it) and, for spot lights, inside the cone. Culled lights contribute
+//! exactly zero, and the lists keep scene order, so culling never changes a pixel.
+
+use crate::geometry::CpuMesh;
+use crate::lighting::f64::{LightSet, PointLight, SpotLight};
+use glam::{DMat4, DVec3};
+
+/// The lights one object evaluates, as indices into the scene's light set, in order.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct LightList {
+    /// Indices into [`LightSet::points`].
+    pub points: Vec<u32>,
+    /// Indices into [`LightSet::spots`].
+    pub spots: Vec<u32>,
+}
+
+impl LightList {
+    /// Every light of `set` (no culling).
+    pub fn all(set: &LightSet) -> Self {
+        Self { points: (0..set.points.len() as u32).collect(), spots: (0..set.spots.len() as u32).collect() }
+    }
+
+    /// The lights of `set` whose influence can reach the sphere `(centre, radius)`.
+    pub fn reaching(set: &LightSet, centre: DVec3, radius: f64) -> Self {
+        let points = set.points.iter().enumerate().filter(|(_, l)| point_reaches(l, centre, radius));
+        let spots = set.spots.iter().enumerate().filter(|(_, l)| spot_reaches(l, centre, radius));
+        Self { points: points.map(|(i, _)| i as u32).collect(), spots: spots.map(|(i, _)| i as u32).collect() }
+    }
+
+    /// The subset of `set` in this list, in order (what the CPU reference evaluates).
+    pub fn select(&self, set: &LightSet) -> LightSet {
+        LightSet {
+            ambient: set.ambient,
+            points: self.points.iter().map(|&i| set.points[i as usize]).collect(),
+            spots: self.spots.iter().map(|&i| set.spots[i as usize]).collect(),
+            directionals: set.directionals.clone(),
+        }
+    }
+}
+
+/// Relative margin on distances and angles, so f32 rounding on the GPU never puts
+/// a shaded point outside the bounds used here.
+const MARGIN: f64 = 1e-4;
+
+fn within_range(position: DVec3, range: f64, centre: DVec3, radius: f64) -> bool {
+    range <= 0.0 || (position - centre).length() - radius * (1.0 + MARGIN) < range * (1.0 + MARGIN)
+}
+
+fn point_reaches(light: &PointLight, centre: DVec3, radius: f64) -> bool {
+    within_range(light.position, light.range, centre, radius)
+}
+
+/// Sphere against cone: the angle from the axis to the centre, less the sphere's
+/// angular radius, must be within the cutoff.
+fn spot_reaches(light: &SpotLight, centre: DVec3, radius: f64) -> bool {
+    if !within_range(light.position, light.range, centre, radius) {
+        return false;
+    }
+    let to_centre = centre - light.position;
+    let d = to_centre.length();
+    let r = radius * (1.0 + MARGIN);
+    if d <= r {
+        return true;
+    }
+    let angle_to_centre = (to_centre / d).dot(light.axis).clamp(-1.0, 1.0).acos();
+    let cutoff = light.cos_cutoff.clamp(-1.0, 1.0).acos();
+    angle_to_centre - (r / d).asin() <= cutoff * (1.0 + MARGIN) + MARGIN
+}
+
+/// World-space bounding sphere of a mesh under `model`: the centre of the bounding box
+/// and the largest distance from it to a vertex.
+pub fn bounding_sphere(mesh: &CpuMesh, model: DMat4) -> (DVec3, f64) {
+    let world: Vec<DVec3> = mesh.positions.iter().map(|p| model.transform_point3(p.as_dvec3())).collect();
+    let (lo, hi) = world.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let centre = (lo + hi) * 0.5;
+    let radius = world.iter().map(|p| (*p - centre).length()).fold(0.0, f64::max);
+    (centre, radius)
+}

@@ -1,0 +1,117 @@
+//! Simulate only the effects a scene calls for: specialised shaders contain no
+//! code for unused features (checked through naga), culling and specialisation
+//! leave every pixel unchanged (bit-exact), and pipelines are cached per feature set.
+
+mod common;
+
+use glam::DVec3;
+use shade::bench::{all_kinds, directional_only, many_lights_with_range, point_only};
+use shade::gpu::specialize::{reachable_functions, specialized_module};
+use shade::gpu::{FeatureSet, RenderOptions};
+use shade::scene::Light;
+use shade::{Frame, Scene};
+
+fn reachable(scene: &Scene) -> std::collections::BTreeSet<String> {
+    let (module, _) = specialized_module(&FeatureSet::of(scene), false).expect("validates");
+    reachable_functions(&module, "fs_main")
+}
+
+const SPOT_WORK: [&str; 2] = ["spot_incident", "spot_cone"];
+const POINT_WORK: [&str; 1] = ["point_incident"];
+const SPECULAR_WORK: [&str; 4] = ["phong_lobe", "blinn_lobe", "reflectance", "accumulate"];
+
+fn assert_absent(scene: &Scene, work: &[&str]) {
+    let reach = reachable(scene);
+    for f in work {
+        assert!(!reach.contains(*f), "{}: the specialised shader still reaches {f}: {reach:?}", scene.name);
+    }
+}
+
+fn assert_present(scene: &Scene, work: &[&str]) {
+    let reach = reachable(scene);
+    for f in work {
+        assert!(reach.contains(*f), "{}: the specialised shader lost {f}: {reach:?}", scene.name);
+    }
+}
+
+#[test]
+fn specialised_shaders_contain_only_the_features_used() {
+    let directional = directional_only();
+    assert_absent(&directional, &SPOT_WORK);
+    assert_absent(&directional, &POINT_WORK);
+    assert_absent(&directional, &SPECULAR_WORK);
+    assert_present(&directional, &["directional_incident", "accumulate_diffuse", "lambert"]);
+    let point = point_only();
+    assert_absent(&point, &SPOT_WORK);
+    assert_absent(&point, &["directional_incident"]);
+    assert_present(&point, &POINT_WORK);
+    let all = all_kinds();
+    assert_present(&all, &SPOT_WORK);
+    assert_present(&all, &POINT_WORK);
+    assert_present(&all, &["phong_lobe", "reflectance", "directional_incident"]);
+    // The generated source says so too: no spot loop at all without spot lights.
+    let source = shade::gpu::shader::forward_source(&FeatureSet::of(&directional), false);
+    assert!(!source.contains("lights.spots[") && !source.contains("lights.points["));
+}
+
+fn render(scene: &Scene, options: RenderOptions) -> Frame {
+    let mut r = common::renderer();
+    r.render_with(scene, &options).unwrap_or_else(|e| panic!("{}: {e}", scene.name)).frame
+}
+
+fn assert_bit_exact(what: &str, a: &Frame, b: &Frame) {
+    let differing = a.pixels.iter().zip(&b.pixels).filter(|(x, y)| x != y).count();
+    assert_eq!(differing, 0, "{what}: {differing} pixels differ");
+}
+
+#[test]
+fn specialisation_and_culling_leave_the_image_unchanged() {
+    let mut scenes = vec![directional_only(), point_only(), all_kinds(), many_lights_with_range(8, 40)];
+    for s in &mut scenes {
+        s.output.width = 160;
+        s.output.height = 120;
+    }
+    for scene in &scenes {
+        let culled = render(scene, RenderOptions::default());
+        let unculled = render(scene, RenderOptions { cull_lights: false, ..Default::default() });
+        let everything = render(scene, RenderOptions { everything: true, cull_lights: false, ..Default::default() });
+        assert_bit_exact(&format!("{}: culled vs not", scene.name), &culled, &unculled);
+        assert_bit_exact(&format!("{}: specialised vs everything", scene.name), &culled, &everything);
+    }
+}
+
+#[test]
+fn culling_really_drops_lights() {
+    let scene = many_lights_with_range(8, 40);
+    let meshes: Vec<_> = scene.objects.iter().map(shade::gpu::object_mesh).collect();
+    let lists = shade::gpu::light_lists(&scene, &meshes, true);
+    let mean = lists.iter().map(|l| l.points.len()).sum::<usize>() as f64 / lists.len() as f64;
+    assert!(mean < 8.0, "each tile should see a few of the 40 lights, sees {mean:.1} on average");
+    assert!(lists.iter().any(|l| !l.points.is_empty()));
+}
+
+#[test]
+fn pipelines_are_cached_per_feature_set() {
+    let mut r = common::renderer();
+    let mut scene = all_kinds();
+    scene.output.width = 64;
+    scene.output.height = 48;
+    r.render(&scene).expect("renders");
+    assert_eq!(r.pipelines_compiled(), 1);
+    // Changing values (a slider) never recompiles.
+    if let Light::Point { intensity, .. } = &mut scene.lights[1] {
+        *intensity = 3.0;
+    }
+    scene.materials[0].material.shininess = 200.0;
+    scene.camera.eye = DVec3::new(1.0, 2.0, 5.0);
+    r.render(&scene).expect("renders");
+    assert_eq!(r.pipelines_compiled(), 1, "a value change recompiled");
+    // A new feature compiles once, and going back costs nothing.
+    scene.lights.push(Light::Point { position: DVec3::Y * 3.0, color: DVec3::ONE, intensity: 1.0, range: None });
+    r.render(&scene).expect("renders");
+    r.render(&scene).expect("renders");
+    assert_eq!(r.pipelines_compiled(), 2);
+    scene.lights.pop();
+    r.render(&scene).expect("renders");
+    assert_eq!(r.pipelines_compiled(), 2);
+}
