@@ -116,7 +116,10 @@ pub fn run() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            // One line per problem (a scene may have several).
+            for line in e.to_string().lines() {
+                eprintln!("error: {line}");
+            }
             ExitCode::FAILURE
         }
     }
@@ -145,7 +148,7 @@ fn render(args: RenderArgs) -> shade::Result<()> {
     out.msaa = args.msaa.unwrap_or(out.msaa);
     scene.validate()?;
     // Refuse an unwritable output before spending time on the render.
-    shade::output::FileFormat::from_path(&args.output)?;
+    shade::output::check_destination(&args.output)?;
     let frame = match args.backend {
         Backend::Gpu => {
             let mut renderer = Renderer::headless()?;

@@ -129,6 +129,19 @@ impl Frame {
     }
 }
 
+/// Checks before any rendering that `path` names a supported format in an existing folder.
+pub fn check_destination(path: &Path) -> Result<FileFormat> {
+    let format = FileFormat::from_path(path)?;
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    match std::fs::metadata(parent) {
+        Ok(m) if m.is_dir() => Ok(format),
+        Ok(_) => {
+            Err(Error::Io { path: path.to_owned(), source: std::io::Error::from(std::io::ErrorKind::NotADirectory) })
+        }
+        Err(source) => Err(Error::Io { path: path.to_owned(), source }),
+    }
+}
+
 /// Writes through `write` into a temporary file beside `path`, then renames it
 /// into place; on any failure the temporary file is removed and `path` untouched.
 pub fn write_atomically(

@@ -75,7 +75,7 @@ struct RawLight {
 }
 
 #[derive(Deserialize)]
-#[serde(untagged)]
+#[serde(untagged, expecting = "expected a number or an array of 3 numbers")]
 enum RawScale {
     Uniform(f64),
     Axes(V3),
@@ -376,13 +376,14 @@ fn resolve_material(
         materials.push(NamedMaterial { name: "default".into(), material: default_material() });
         return Some(materials.len() - 1);
     };
-    let found = materials.iter().position(|m| m.name == name);
-    if found.is_none() {
-        let names: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
-        let hint = did_you_mean(name, &names).map(|c| format!(" (did you mean \"{c}\"?)")).unwrap_or_default();
-        errors.push(FieldError::new(format!("{path}.material"), format!("no material named \"{name}\"{hint}")));
+    if let Some(found) = materials.iter().position(|m| m.name == name) {
+        return Some(found);
     }
-    found
+    let names: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+    let hint = did_you_mean(name, &names).map(|c| format!(" (did you mean \"{c}\"?)")).unwrap_or_default();
+    errors.push(FieldError::new(format!("{path}.material"), format!("no material named \"{name}\"{hint}")));
+    // Carry on with the default material so the object's other fields are checked too.
+    resolve_material(path, None, materials, errors)
 }
 
 fn convert_shape(path: &str, raw: &RawObject, errors: &mut Vec<FieldError>) -> Option<Shape> {

@@ -108,7 +108,9 @@ impl Scene {
         let target_ok = c.finite_vec("camera.target".into(), cam.target);
         let up_ok = c.finite_vec("camera.up".into(), cam.up);
         let view = cam.target - cam.eye;
-        if eye_ok && target_ok && view.length_squared() < 1e-24 {
+        if up_ok && cam.up.length_squared() < 1e-24 {
+            c.fail("camera.up".into(), "must not be the zero vector");
+        } else if eye_ok && target_ok && view.length_squared() < 1e-24 {
             c.fail("camera.target".into(), "must differ from camera.eye");
         } else if eye_ok && target_ok && up_ok && view.normalize().cross(cam.up.normalize_or_zero()).length() < 1e-6 {
             c.fail("camera.up".into(), "must not be parallel to the view direction (target - eye)");

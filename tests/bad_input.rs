@@ -1,0 +1,540 @@
+//! The bad-input catalogue: malformed scene files, each with the exact error it
+//! must give (file, line:column or field, what is wrong), and the CLI's behaviour
+//! on them (one line per problem, non-zero exit, never a panic).
+
+use std::process::Command;
+
+/// (name, scene file text, the exact error message).
+const CATALOGUE: &[(&str, &str, &str)] = &[
+    (
+        r#"toml_unclosed_table"#,
+        r#"[camera
+eye = [0,0,5]"#,
+        r#"s.toml:1:8: unclosed table, expected `]`"#,
+    ),
+    (
+        r#"toml_bad_value"#,
+        r#"[camera]
+eye = [0, 0, 5"#,
+        r#"s.toml:2:15: unclosed array, expected `]`"#,
+    ),
+    (
+        r#"toml_duplicate_key"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+eye = [1.0, 0.0, 5.0]"#,
+        r#"s.toml:3:1: duplicate key"#,
+    ),
+    (r#"toml_garbage"#, r#"this is not toml"#, r#"s.toml:1:6: key with no value, expected `=`"#),
+    (
+        r#"eye_wrong_type"#,
+        r#"[camera]
+eye = "up""#,
+        r#"s.toml:2:7: camera.eye: invalid type: string "up", expected an array of length 3"#,
+    ),
+    (
+        r#"eye_wrong_length"#,
+        r#"[camera]
+eye = [0, 0]"#,
+        r#"s.toml:2:7: camera.eye: invalid length 2, expected an array of length 3"#,
+    ),
+    (
+        r#"width_negative"#,
+        r#"[output]
+width = -5
+[camera]
+eye = [0.0, 0.0, 5.0]"#,
+        r#"s.toml:2:9: output.width: invalid value: integer `-5`, expected u32"#,
+    ),
+    (
+        r#"width_float"#,
+        r#"[output]
+width = 800.5
+[camera]
+eye = [0.0, 0.0, 5.0]"#,
+        r#"s.toml:2:9: output.width: invalid type: floating point `800.5`, expected u32"#,
+    ),
+    (
+        r#"width_zero"#,
+        r#"[output]
+width = 0
+[camera]
+eye = [0.0, 0.0, 5.0]"#,
+        r#"s.toml: output.width: 0 is out of range [1, 8192]"#,
+    ),
+    (
+        r#"width_huge"#,
+        r#"[output]
+width = 100000
+height = 100000
+[camera]
+eye = [0.0, 0.0, 5.0]"#,
+        r#"s.toml: output.width: 100000 is out of range [1, 8192]
+s.toml: output.height: 100000 is out of range [1, 8192]"#,
+    ),
+    (
+        r#"msaa_8"#,
+        r#"[output]
+msaa = 8
+[camera]
+eye = [0.0, 0.0, 5.0]"#,
+        r#"s.toml: output.msaa: 8 samples are not supported: use 1 or 4"#,
+    ),
+    (
+        r#"background_negative"#,
+        r#"[output]
+background = [-1.0, 0.0, 0.0]
+[camera]
+eye = [0.0, 0.0, 5.0]"#,
+        r#"s.toml: output.background: colour components must be >= 0"#,
+    ),
+    (
+        r#"unknown_table"#,
+        r#"[outptu]
+width = 10
+[camera]
+eye = [0.0, 0.0, 5.0]"#,
+        r#"s.toml:1:2: outptu: unknown field `outptu`, expected one of `shading`, `specular_model`, `output`, `camera`, `materials`, `lights`, `objects` (did you mean `output`?)"#,
+    ),
+    (
+        r#"unknown_camera_field"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+fov = 40"#,
+        r#"s.toml:3:1: camera.fov: unknown field `fov`, expected one of `eye`, `target`, `up`, `fov_y`, `near`, `far` (did you mean `fov_y`?)"#,
+    ),
+    (
+        r#"camera_missing"#,
+        r#"[output]
+width = 10"#,
+        r#"s.toml: camera: missing: a scene needs a [camera] table with an `eye`"#,
+    ),
+    (
+        r#"eye_missing"#,
+        r#"[camera]
+target = [0.0, 0.0, 0.0]"#,
+        r#"s.toml: camera.eye: missing: the camera needs an eye position"#,
+    ),
+    (
+        r#"eye_nan"#,
+        r#"[camera]
+eye = [nan, 0.0, 5.0]"#,
+        r#"s.toml: camera.eye: must be finite (no NaN or infinity)"#,
+    ),
+    (
+        r#"eye_inf"#,
+        r#"[camera]
+eye = [inf, 0.0, 5.0]"#,
+        r#"s.toml: camera.eye: must be finite (no NaN or infinity)"#,
+    ),
+    (
+        r#"eye_equals_target"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+target = [0.0, 0.0, 5.0]"#,
+        r#"s.toml: camera.target: must differ from camera.eye"#,
+    ),
+    (
+        r#"up_parallel"#,
+        r#"[camera]
+eye = [0.0, 5.0, 0.0]"#,
+        r#"s.toml: camera.up: must not be parallel to the view direction (target - eye)"#,
+    ),
+    (
+        r#"up_zero"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+up = [0.0, 0.0, 0.0]"#,
+        r#"s.toml: camera.up: must not be the zero vector"#,
+    ),
+    (
+        r#"near_after_far"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+near = 10.0
+far = 1.0"#,
+        r#"s.toml: camera.far: 1 must be greater than camera.near (10)"#,
+    ),
+    (
+        r#"near_zero"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+near = 0.0"#,
+        r#"s.toml: camera.near: 0 is out of range (0, ∞)"#,
+    ),
+    (
+        r#"fov_zero"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+fov_y = 0.0"#,
+        r#"s.toml: camera.fov_y: 0 is out of range (0, 179]"#,
+    ),
+    (
+        r#"fov_180"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+fov_y = 180.0"#,
+        r#"s.toml: camera.fov_y: 180 is out of range (0, 179]"#,
+    ),
+    (
+        r#"light_kind_typo"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "spto""#,
+        r#"s.toml: lights[0].kind: unknown light kind "spto" (did you mean "spot"?); expected one of ambient, point, spot, directional"#,
+    ),
+    (
+        r#"light_kind_missing"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+color = [1.0, 1.0, 1.0]"#,
+        r#"s.toml:3:1: lights[0]: missing field `kind`"#,
+    ),
+    (
+        r#"point_without_position"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "point""#,
+        r#"s.toml: lights[0].position: missing: a point light needs a position"#,
+    ),
+    (
+        r#"point_with_cutoff"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "point"
+position = [1.0, 1.0, 1.0]
+cutoff = 20.0"#,
+        r#"s.toml: lights[0].cutoff: not used by a point light"#,
+    ),
+    (
+        r#"spot_without_anything"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "spot""#,
+        r#"s.toml: lights[0].position: missing: a spot light needs a position
+s.toml: lights[0].direction: missing: a spot light needs a direction
+s.toml: lights[0].cutoff: missing: a spot light needs a cutoff angle"#,
+    ),
+    (
+        r#"spot_cutoff_95_zero_direction"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "spot"
+position = [0.0, 4.0, 0.0]
+direction = [0.0, 0.0, 0.0]
+cutoff = 95.0"#,
+        r#"s.toml: lights[0].direction: must not be the zero vector
+s.toml: lights[0].cutoff: 95 is out of range (0, 90]"#,
+    ),
+    (
+        r#"spot_cutoff_zero"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "spot"
+position = [0.0, 4.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+cutoff = 0.0"#,
+        r#"s.toml: lights[0].cutoff: 0 is out of range (0, 90]"#,
+    ),
+    (
+        r#"spot_negative_exponent"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "spot"
+position = [0.0, 4.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+cutoff = 30.0
+exponent = -2.0"#,
+        r#"s.toml: lights[0].exponent: -2 is out of range [0, ∞)"#,
+    ),
+    (
+        r#"light_negative_intensity"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "directional"
+direction = [0.0, -1.0, 0.0]
+intensity = -1.0"#,
+        r#"s.toml: lights[0].intensity: -1 is out of range [0, ∞)"#,
+    ),
+    (
+        r#"light_nan_colour"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "ambient"
+color = [nan, 0.0, 0.0]"#,
+        r#"s.toml: lights[0].color: must be finite (no NaN or infinity)"#,
+    ),
+    (
+        r#"range_on_ambient"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "ambient"
+range = 3.0"#,
+        r#"s.toml: lights[0].range: not used by an ambient light"#,
+    ),
+    (
+        r#"range_negative"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "point"
+position = [0.0, 1.0, 0.0]
+range = -1.0"#,
+        r#"s.toml: lights[0].range: -1 is out of range (0, ∞)"#,
+    ),
+    (
+        r#"directional_zero"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "directional"
+direction = [0.0, 0.0, 0.0]"#,
+        r#"s.toml: lights[0].direction: must not be the zero vector"#,
+    ),
+    (
+        r#"unknown_light_field"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "point"
+positon = [0.0, 1.0, 0.0]"#,
+        r#"s.toml:5:1: lights[0].positon: unknown field `positon`, expected one of `kind`, `position`, `direction`, `cutoff`, `exponent`, `color`, `intensity`, `range` (did you mean `position`?)"#,
+    ),
+    (
+        r#"shininess_negative"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[materials.red]
+shininess = -1.0"#,
+        r#"s.toml: materials.red.shininess: -1 is out of range [0, ∞)"#,
+    ),
+    (
+        r#"material_field_typo"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[materials.red]
+difuse = [1.0, 0.0, 0.0]"#,
+        r#"s.toml:4:1: materials.red.difuse: unknown field `difuse`, expected one of `ambient`, `diffuse`, `specular`, `shininess`, `emissive` (did you mean `diffuse`?)"#,
+    ),
+    (
+        r#"material_nan"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[materials.red]
+specular = [1.0, nan, 0.0]"#,
+        r#"s.toml: materials.red.specular: must be finite (no NaN or infinity)"#,
+    ),
+    (
+        r#"shape_typo"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[objects]]
+shape = "sphree""#,
+        r#"s.toml: objects[0].shape: unknown shape "sphree" (did you mean "sphere"?); expected one of sphere, plane, cube, torus"#,
+    ),
+    (
+        r#"shape_missing"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[objects]]
+radius = 1.0"#,
+        r#"s.toml:3:1: objects[0]: missing field `shape`"#,
+    ),
+    (
+        r#"radius_negative"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[objects]]
+shape = "sphere"
+radius = -1.0"#,
+        r#"s.toml: objects[0].radius: -1 is out of range (0, ∞)"#,
+    ),
+    (
+        r#"radius_nan_and_unknown_material"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[objects]]
+shape = "sphere"
+radius = nan
+material = "nope""#,
+        r#"s.toml: objects[0].material: no material named "nope"
+s.toml: objects[0].radius: must be finite (no NaN or infinity)"#,
+    ),
+    (
+        r#"unknown_material_hint"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[materials.red]
+diffuse = [1.0, 0.0, 0.0]
+[[objects]]
+shape = "sphere"
+material = "rde""#,
+        r#"s.toml: objects[0].material: no material named "rde" (did you mean "red"?)"#,
+    ),
+    (
+        r#"segments_millions"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[objects]]
+shape = "sphere"
+segments = 3000000"#,
+        r#"s.toml: objects[0].segments: 3000000 is out of range [3, 4096]"#,
+    ),
+    (
+        r#"segments_too_few"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[objects]]
+shape = "torus"
+rings = 2"#,
+        r#"s.toml: objects[0].rings: 2 is out of range [3, 4096]"#,
+    ),
+    (
+        r#"size_on_sphere"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[objects]]
+shape = "sphere"
+size = 2.0"#,
+        r#"s.toml: objects[0].size: not used by a sphere"#,
+    ),
+    (
+        r#"scale_zero"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[objects]]
+shape = "cube"
+scale = [1.0, 0.0, 1.0]"#,
+        r#"s.toml: objects[0].scale: must not be zero on any axis"#,
+    ),
+    (
+        r#"scale_wrong_type"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[objects]]
+shape = "cube"
+scale = "big""#,
+        r#"s.toml:5:9: objects[0].scale: expected a number or an array of 3 numbers"#,
+    ),
+    (
+        r#"translate_inf"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[objects]]
+shape = "plane"
+translate = [inf, 0.0, 0.0]"#,
+        r#"s.toml: objects[0].translate: must be finite (no NaN or infinity)"#,
+    ),
+    (
+        r#"shading_typo"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[objects]]
+shape = "plane"
+shading = "gourad""#,
+        r#"s.toml: objects[0].shading: unknown shading "gourad" (did you mean "gouraud"?); expected one of flat, gouraud, phong"#,
+    ),
+    (
+        r#"specular_model_typo"#,
+        r#"specular_model = "blin-phong"
+[camera]
+eye = [0.0, 0.0, 5.0]"#,
+        r#"s.toml: specular_model: unknown specular model "blin-phong" (did you mean "blinn-phong"?); expected one of phong, blinn-phong"#,
+    ),
+    (
+        r#"several_errors_together"#,
+        r#"[output]
+msaa = 2
+[camera]
+eye = [0.0, 0.0, 5.0]
+near = -1.0
+[[lights]]
+kind = "spot"
+position = [0.0, 4.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+cutoff = 120.0
+[[objects]]
+shape = "sphere"
+radius = 0.0"#,
+        r#"s.toml: output.msaa: 2 samples are not supported: use 1 or 4
+s.toml: camera.near: -1 is out of range (0, ∞)
+s.toml: lights[0].cutoff: 120 is out of range (0, 90]
+s.toml: objects[0].radius: 0 is out of range (0, ∞)"#,
+    ),
+];
+
+#[test]
+fn every_malformed_scene_gives_its_exact_error() {
+    assert!(CATALOGUE.len() >= 40);
+    let mut wrong = Vec::new();
+    for (name, text, expected) in CATALOGUE {
+        match shade::Scene::from_toml_str(text, "s.toml", name) {
+            Ok(_) => wrong.push(format!("{name}: accepted, expected: {expected}")),
+            Err(e) if e.to_string() != *expected => {
+                wrong.push(format!("{name}:\n  got:      {e}\n  expected: {expected}"))
+            }
+            Err(_) => {}
+        }
+    }
+    assert!(wrong.is_empty(), "{} of {} cases wrong:\n{}", wrong.len(), CATALOGUE.len(), wrong.join("\n"));
+}
+
+fn shade_cli(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_shade")).args(args).output().expect("the shade binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+#[test]
+fn the_cli_prints_one_line_per_problem_and_exits_non_zero() {
+    let dir = std::env::temp_dir().join(format!("shade-bad-input-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    for (name, text, expected) in CATALOGUE.iter().step_by(5) {
+        let path = dir.join(format!("{name}.toml"));
+        std::fs::write(&path, text).expect("case written");
+        let out = dir.join(format!("{name}.png"));
+        let (code, _, stderr) =
+            shade_cli(&["render", path.to_str().unwrap_or_default(), "-o", out.to_str().unwrap_or_default()]);
+        assert_eq!(code, 1, "{name}: exit code");
+        assert!(!stderr.contains("panicked"), "{name}: panicked: {stderr}");
+        let expected = expected.replace("s.toml", &path.display().to_string());
+        let lines: Vec<String> = expected.lines().map(|l| format!("error: {l}")).collect();
+        assert_eq!(stderr.trim_end(), lines.join("\n"), "{name}");
+        assert!(!out.exists(), "{name}: no image is written for a bad scene");
+    }
+}
+
+#[test]
+fn file_and_output_errors_are_one_clear_line() {
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["render", "/nonexistent/scene.toml"],
+            "error: /nonexistent/scene.toml: No such file or directory (os error 2)",
+        ),
+        (
+            &["render", "-o", "/nonexistent-dir/out.png"],
+            "error: /nonexistent-dir/out.png: No such file or directory (os error 2)",
+        ),
+        (&["render", "-o", "out.jpg"], "error: out.jpg: unsupported output format: use a .png or .exr file name"),
+        (&["render", "--width", "0"], "error: <default>: output.width: 0 is out of range [1, 8192]"),
+    ];
+    for (args, expected) in cases {
+        let (code, _, stderr) = shade_cli(args);
+        assert_eq!(code, 1, "{args:?}");
+        assert_eq!(stderr.trim_end(), expected, "{args:?}");
+    }
+}
