@@ -35,6 +35,21 @@ enum Command {
 
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// Batch rendering (encode and write overlapped) against rendering alone.
+    Batch {
+        /// Orbit frames.
+        #[arg(long, default_value_t = 100)]
+        frames: u32,
+        /// Frame width.
+        #[arg(long, default_value_t = 1280)]
+        width: u32,
+        /// Frame height.
+        #[arg(long, default_value_t = 720)]
+        height: u32,
+        /// Folder for the frames (default: a temporary folder, removed afterwards).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Specialised pipelines and light culling against the all-features shader.
     Specialize {
         /// Frame width.
@@ -54,11 +69,21 @@ enum BenchCommand {
 
 #[derive(clap::Args)]
 struct RenderArgs {
-    /// Scene file (TOML); omitted: the built-in default scene.
-    scene: Option<PathBuf>,
-    /// Output image: .png (8-bit sRGB) or .exr (linear float).
-    #[arg(short, long, default_value = "shade.png")]
-    output: PathBuf,
+    /// Scene files (TOML); none: the built-in default scene.
+    scenes: Vec<PathBuf>,
+    /// Output image (.png: 8-bit sRGB, .exr: linear float); a folder for several
+    /// scenes or an orbit. Default: shade.png, or the current folder.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Render a turntable of N frames around the camera target into OUTPUT/frame_0001.png …
+    #[arg(long, value_name = "N")]
+    orbit: Option<u32>,
+    /// Image format of batch frames.
+    #[arg(long, value_enum, default_value_t = Format::Png)]
+    format: Format,
+    /// Stop a batch at the first failed frame (default: report it and carry on).
+    #[arg(long)]
+    fail_fast: bool,
     /// Image width in pixels (overrides the scene).
     #[arg(long)]
     width: Option<u32>,
@@ -71,6 +96,30 @@ struct RenderArgs {
     /// Who renders: the GPU, the CPU rasteriser that mirrors it, or the analytic ray-caster.
     #[arg(long, value_enum, default_value_t = Backend::Gpu)]
     backend: Backend,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Format {
+    /// 8-bit sRGB PNG.
+    Png,
+    /// Linear 32-bit float OpenEXR.
+    Exr,
+}
+
+impl Format {
+    fn file_format(self) -> shade::output::FileFormat {
+        match self {
+            Format::Png => shade::output::FileFormat::Png,
+            Format::Exr => shade::output::FileFormat::Exr,
+        }
+    }
+
+    fn extension(self) -> &'static str {
+        match self {
+            Format::Png => "png",
+            Format::Exr => "exr",
+        }
+    }
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -133,34 +182,97 @@ fn init_logging(verbose: bool) {
     }
 }
 
-fn load_scene(path: Option<&Path>) -> shade::Result<Scene> {
-    match path {
-        Some(path) => Scene::load(path),
-        None => Ok(Scene::default_scene()),
-    }
-}
-
-fn render(args: RenderArgs) -> shade::Result<()> {
-    let mut scene = load_scene(args.scene.as_deref())?;
+fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {
     let out = &mut scene.output;
     out.width = args.width.unwrap_or(out.width);
     out.height = args.height.unwrap_or(out.height);
     out.msaa = args.msaa.unwrap_or(out.msaa);
-    scene.validate()?;
+}
+
+fn render(args: RenderArgs) -> shade::Result<()> {
+    let mut scenes = Vec::new();
+    if args.scenes.is_empty() {
+        scenes.push(Scene::default_scene());
+    }
+    for path in &args.scenes {
+        scenes.push(Scene::load(path)?);
+    }
+    for scene in &mut scenes {
+        apply_overrides(scene, &args);
+        scene.validate()?;
+    }
+    if scenes.len() == 1 && args.orbit.is_none() {
+        let output = args.output.clone().unwrap_or_else(|| PathBuf::from("shade.png"));
+        return render_one(&scenes[0], &output, args.backend);
+    }
+    if !matches!(args.backend, Backend::Gpu) {
+        return Err(shade::Error::Unsupported("batches render on the GPU backend only".into()));
+    }
+    render_batch(&scenes, &args)
+}
+
+fn render_one(scene: &Scene, output: &Path, backend: Backend) -> shade::Result<()> {
     // Refuse an unwritable output before spending time on the render.
-    shade::output::check_destination(&args.output)?;
-    let frame = match args.backend {
+    shade::output::check_destination(output)?;
+    let frame = match backend {
         Backend::Gpu => {
             let mut renderer = Renderer::headless()?;
             log::info!("rendering {} on {}", scene.name, renderer.context().adapter.get_info().name);
-            renderer.render(&scene)?
+            renderer.render(scene)?
         }
-        Backend::Cpu => shade::reference::rasterize(&scene, shade::reference::Precision::F64),
-        Backend::Raycast => shade::reference::raycast(&scene),
+        Backend::Cpu => shade::reference::rasterize(scene, shade::reference::Precision::F64),
+        Backend::Raycast => shade::reference::raycast(scene),
     };
-    frame.save(&args.output)?;
-    log::info!("wrote {}", args.output.display());
+    frame.save(output)?;
+    log::info!("wrote {}", output.display());
     Ok(())
+}
+
+fn render_batch(scenes: &[Scene], args: &RenderArgs) -> shade::Result<()> {
+    let dir = args.output.clone().unwrap_or_else(|| PathBuf::from("."));
+    std::fs::create_dir_all(&dir).map_err(|source| shade::Error::Io { path: dir.clone(), source })?;
+    let mut jobs = Vec::new();
+    for scene in scenes {
+        match args.orbit {
+            Some(n) => {
+                shade::batch::check_orbit(scene)?;
+                let sub = if scenes.len() > 1 { dir.join(&scene.name) } else { dir.clone() };
+                std::fs::create_dir_all(&sub).map_err(|source| shade::Error::Io { path: sub.clone(), source })?;
+                jobs.extend(shade::batch::orbit_jobs(scene, n, &sub, args.format.file_format()));
+            }
+            None => jobs.push(shade::batch::Job {
+                scene: scene.clone(),
+                path: dir.join(format!("{}.{}", scene.name, args.format.extension())),
+            }),
+        }
+    }
+    let mut renderer = Renderer::headless()?;
+    let bar = indicatif::ProgressBar::new(jobs.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames {per_sec} eta {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let workers = std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(1, 4);
+    let report = shade::batch::run(&mut renderer, &jobs, workers, args.fail_fast, |r| {
+        bar.set_position((r.written + r.failed.len()) as u64)
+    });
+    bar.finish_and_clear();
+    for (path, error) in &report.failed {
+        eprintln!("error: frame {}: {error}", path.display());
+    }
+    eprintln!(
+        "{} of {} frames written to {} in {:.2} s ({:.1} frames/s)",
+        report.written,
+        jobs.len(),
+        dir.display(),
+        report.seconds,
+        report.written as f64 / report.seconds.max(1e-9)
+    );
+    if report.failed.is_empty() {
+        Ok(())
+    } else {
+        Err(shade::Error::Unsupported(format!("{} of {} frames failed", report.failed.len(), jobs.len())))
+    }
 }
 
 fn info(scene: Option<&Path>) -> shade::Result<()> {
@@ -214,6 +326,27 @@ fn compare(args: CompareArgs) -> shade::Result<()> {
 
 fn bench(which: BenchCommand) -> shade::Result<()> {
     match which {
+        BenchCommand::Batch { frames, width, height, out } => {
+            let mut scene = Scene::default_scene();
+            scene.output.width = width;
+            scene.output.height = height;
+            let temp = std::env::temp_dir().join(format!("shade-bench-batch-{}", std::process::id()));
+            let dir = out.unwrap_or_else(|| temp.clone());
+            std::fs::create_dir_all(&dir).map_err(|source| shade::Error::Io { path: dir.clone(), source })?;
+            let jobs = shade::batch::orbit_jobs(&scene, frames, &dir, shade::output::FileFormat::Png);
+            let mut renderer = Renderer::headless()?;
+            renderer.render(&scene)?; // warm-up: compile the pipeline
+            let alone = shade::batch::render_only_seconds(&mut renderer, &jobs)?;
+            let workers = std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(1, 4);
+            let report = shade::batch::run(&mut renderer, &jobs, workers, false, |_| {});
+            let _ = std::fs::remove_dir_all(&temp);
+            let (r_alone, r_batch) = (frames as f64 / alone, report.written as f64 / report.seconds);
+            println!("{frames} frames {width}x{height}, {workers} encoder threads");
+            println!("rendering alone:               {alone:.2} s ({r_alone:.2} frames/s)");
+            println!("render + encode + write batch: {:.2} s ({r_batch:.2} frames/s)", report.seconds);
+            println!("batch rate / rendering rate: {:.2}x", r_batch / r_alone);
+            Ok(())
+        }
         BenchCommand::Specialize { width, height, reps, json } => {
             let mut renderer = Renderer::headless()?;
             let info = renderer.context().adapter.get_info();

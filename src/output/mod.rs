@@ -32,11 +32,39 @@ pub fn srgb_to_linear(s: f64) -> f64 {
     if s <= 0.04045 { s / 12.92 } else { ((s + 0.055) / 1.055).powf(2.4) }
 }
 
-/// Linear value → 8-bit sRGB: clamped to [0, 1] (NaN → 0), encoded, rounded to nearest.
-pub fn encode_srgb8(linear: f32) -> u8 {
+/// Linear value → 8-bit sRGB: clamped to [0, 1] (NaN → 0), encoded, rounded to
+/// nearest. The reference definition; [`encode_srgb8`] gives the same result faster.
+pub fn encode_srgb8_exact(linear: f32) -> u8 {
     // Guards NaN from a broken shader: encode as black rather than garbage.
     let c = if linear.is_nan() { 0.0 } else { (linear as f64).clamp(0.0, 1.0) };
     (linear_to_srgb(c) * 255.0).round() as u8
+}
+
+/// For each code k in 1..=255, the smallest `f32` that [`encode_srgb8_exact`] maps to
+/// at least k (found by bisection over the ordered `f32` bit patterns).
+fn srgb8_thresholds() -> &'static [f32; 255] {
+    static TABLE: std::sync::OnceLock<[f32; 255]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        std::array::from_fn(|k| {
+            let code = k as u8 + 1;
+            let (mut lo, mut hi) = (0u32, 1.0f32.to_bits()); // non-negative floats order as their bits
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if encode_srgb8_exact(f32::from_bits(mid)) >= code { hi = mid } else { lo = mid + 1 }
+            }
+            f32::from_bits(lo)
+        })
+    })
+}
+
+/// Linear value → 8-bit sRGB, equal to [`encode_srgb8_exact`] for every `f32`
+/// (tested over all of them), by binary search in a table of 255 thresholds.
+pub fn encode_srgb8(linear: f32) -> u8 {
+    // Guards NaN (and negatives) from a broken shader: black.
+    if !(linear > 0.0) {
+        return 0;
+    }
+    srgb8_thresholds().partition_point(|&t| t <= linear) as u8
 }
 
 /// Image formats shade writes, chosen by the file extension.
@@ -119,7 +147,15 @@ impl Frame {
     /// Encodes the frame in `format` into a seekable writer.
     pub fn encode<W: Write + std::io::Seek>(&self, format: FileFormat, out: &mut W) -> image::ImageResult<()> {
         match format {
-            FileFormat::Png => self.to_srgb8().write_to(out, image::ImageFormat::Png),
+            FileFormat::Png => {
+                // Fast deflate: batch writing keeps up with rendering; the file is still lossless.
+                let encoder = image::codecs::png::PngEncoder::new_with_quality(
+                    out,
+                    image::codecs::png::CompressionType::Fast,
+                    image::codecs::png::FilterType::Adaptive,
+                );
+                self.to_srgb8().write_with_encoder(encoder)
+            }
             FileFormat::Exr => {
                 let floats: Vec<f32> = self.pixels.iter().flatten().copied().collect();
                 let img = image::Rgba32FImage::from_raw(self.width, self.height, floats).unwrap_or_default();
