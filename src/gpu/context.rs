@@ -12,6 +12,8 @@ pub struct Context {
     pub device: wgpu::Device,
     /// Its queue.
     pub queue: wgpu::Queue,
+    /// Set by wgpu when the device is lost (driver reset, `destroy`, …).
+    lost: std::sync::Arc<std::sync::atomic::AtomicBool>,
 }
 
 /// Optional features shade uses where the adapter has them.
@@ -44,7 +46,21 @@ impl Context {
         };
         let (device, queue) =
             pollster::block_on(adapter.request_device(&desc)).map_err(|e| Error::Gpu(format!("no device: {e}")))?;
-        Ok(Self { instance, adapter, device, queue })
+        let lost = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let flag = lost.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            log::error!("GPU device lost ({reason:?}): {message}");
+            flag.store(true, std::sync::atomic::Ordering::SeqCst);
+        });
+        Ok(Self { instance, adapter, device, queue, lost })
+    }
+
+    /// `Err` once the device has been lost: every later GPU call would fail.
+    pub fn check_alive(&self) -> Result<()> {
+        if self.lost.load(std::sync::atomic::Ordering::SeqCst) {
+            return Err(Error::Gpu("the GPU device was lost; create a new renderer".into()));
+        }
+        Ok(())
     }
 
     /// A one-paragraph description of the adapter for `shade info`.

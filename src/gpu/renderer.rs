@@ -12,7 +12,6 @@ use crate::output::Frame;
 use crate::scene::{Scene, Shading};
 use glam::{Mat3, Mat4};
 use std::collections::HashMap;
-use wgpu::util::DeviceExt;
 
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -127,6 +126,7 @@ impl Renderer {
     /// Renders `scene` with explicit options.
     pub fn render_with(&mut self, scene: &Scene, options: &RenderOptions) -> Result<Rendered> {
         scene.validate()?;
+        self.ctx.check_alive()?;
         let (width, height) = (scene.output.width, scene.output.height);
         let max = self.ctx.device.limits().max_texture_dimension_2d;
         if width > max || height > max {
@@ -234,15 +234,8 @@ impl Renderer {
 
     fn frame_bind_group(&self, camera: &CameraRaw, lights: &LightsRaw) -> wgpu::BindGroup {
         let device = &self.ctx.device;
-        let uniform = |label, bytes: &[u8]| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents: bytes,
-                usage: wgpu::BufferUsages::UNIFORM,
-            })
-        };
-        let camera = uniform("camera", bytemuck::bytes_of(camera));
-        let lights = uniform("lights", bytemuck::bytes_of(lights));
+        let camera = self.upload("camera", bytemuck::bytes_of(camera), wgpu::BufferUsages::UNIFORM);
+        let lights = self.upload("lights", bytemuck::bytes_of(lights), wgpu::BufferUsages::UNIFORM);
         device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("frame"),
             layout: &self.frame_layout,
@@ -267,11 +260,7 @@ impl Renderer {
             let at = i * stride as usize;
             bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(&raw));
         }
-        let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("objects"),
-            contents: &bytes,
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
+        let buffer = self.upload("objects", &bytes, wgpu::BufferUsages::UNIFORM);
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("objects"),
             layout: &self.object_layout,
@@ -288,21 +277,31 @@ impl Renderer {
     }
 
     fn upload_mesh(&self, mesh: &CpuMesh) -> GpuMesh {
-        let device = &self.ctx.device;
         let vertices: Vec<VertexRaw> = mesh
             .positions
             .iter()
             .zip(&mesh.normals)
             .map(|(p, n)| VertexRaw { position: (*p).into(), normal: (*n).into() })
             .collect();
-        let init = |label, contents, usage| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
-        };
         GpuMesh {
-            vertices: init("vertices", bytemuck::cast_slice(&vertices), wgpu::BufferUsages::VERTEX),
-            indices: init("indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX),
+            vertices: self.upload("vertices", bytemuck::cast_slice(&vertices), wgpu::BufferUsages::VERTEX),
+            indices: self.upload("indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX),
             index_count: mesh.indices.len() as u32,
         }
+    }
+
+    /// A buffer holding `bytes`, written through the queue (unlike mapping at
+    /// creation, this cannot panic when the device has been lost).
+    fn upload(&self, label: &str, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
+        let size = (bytes.len() as u64).max(4).div_ceil(wgpu::COPY_BUFFER_ALIGNMENT) * wgpu::COPY_BUFFER_ALIGNMENT;
+        let buffer = self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        self.ctx.queue.write_buffer(&buffer, 0, bytes);
+        buffer
     }
 }
 
