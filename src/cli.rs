@@ -84,6 +84,15 @@ struct RenderArgs {
     /// Stop a batch at the first failed frame (default: report it and carry on).
     #[arg(long)]
     fail_fast: bool,
+    /// glTF: which scene of the file.
+    #[arg(long, value_name = "N")]
+    scene: Option<usize>,
+    /// glTF: which camera.
+    #[arg(long, value_name = "N")]
+    camera: Option<usize>,
+    /// glTF: scale on every light's intensity.
+    #[arg(long, default_value_t = 1.0)]
+    exposure: f64,
     /// Image width in pixels (overrides the scene).
     #[arg(long)]
     width: Option<u32>,
@@ -182,6 +191,16 @@ fn init_logging(verbose: bool) {
     }
 }
 
+fn load(path: &Path, args: &RenderArgs) -> shade::Result<Scene> {
+    let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+    if matches!(ext.as_deref(), Some("gltf" | "glb")) {
+        let options =
+            shade::scene::gltf::GltfOptions { scene: args.scene, camera: args.camera, exposure: args.exposure };
+        return Scene::load_gltf(path, &options);
+    }
+    Scene::load(path)
+}
+
 fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {
     let out = &mut scene.output;
     out.width = args.width.unwrap_or(out.width);
@@ -195,7 +214,7 @@ fn render(args: RenderArgs) -> shade::Result<()> {
         scenes.push(Scene::default_scene());
     }
     for path in &args.scenes {
-        scenes.push(Scene::load(path)?);
+        scenes.push(load(path, &args)?);
     }
     for scene in &mut scenes {
         apply_overrides(scene, &args);

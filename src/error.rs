@@ -68,6 +68,14 @@ pub enum Error {
         /// What went wrong.
         message: String,
     },
+    /// A glTF file that cannot be imported.
+    #[error("{}: {message}", path.display())]
+    Gltf {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// No GPU adapter could be found.
     #[error(
         "no GPU adapter found (Vulkan): install a Vulkan driver, e.g. `apt-get install mesa-vulkan-drivers` for the CPU driver lavapipe"

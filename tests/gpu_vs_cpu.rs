@@ -107,6 +107,7 @@ fn shapes() -> Vec<(&'static str, Shape, Transform)> {
                 rotate_deg: DVec3::new(25.0, 40.0, 10.0),
                 scale: DVec3::new(1.2, 0.8, 1.0),
                 translate: DVec3::new(0.1, 0.0, 0.0),
+                ..Default::default()
             },
         ),
     ]

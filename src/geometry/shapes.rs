@@ -12,6 +12,7 @@ pub fn mesh_for(shape: &Shape) -> CpuMesh {
         Shape::Plane { size } => plane(size),
         Shape::Cube { size } => cube(size),
         Shape::Torus { major, minor, segments, rings } => torus(major, minor, segments, rings),
+        Shape::Mesh { ref mesh, .. } => (**mesh).clone(),
     }
 }
 

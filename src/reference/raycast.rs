@@ -92,7 +92,34 @@ fn intersect_shape(shape: &Shape, o: DVec3, d: DVec3, t_min: f64, t_max: f64) ->
         }
         Shape::Cube { size } => intersect_box(o, d, size / 2.0, t_min, t_max),
         Shape::Torus { major, minor, .. } => intersect_torus(o, d, major, minor, t_min, t_max),
+        Shape::Mesh { ref mesh, .. } => intersect_mesh(mesh, o, d, t_min, t_max),
     }
+}
+
+/// Nearest triangle hit (Möller–Trumbore in f64, every triangle: the mesh is its own
+/// ground truth), with the vertex normals interpolated at the hit.
+fn intersect_mesh(mesh: &crate::geometry::CpuMesh, o: DVec3, d: DVec3, t_min: f64, t_max: f64) -> Option<(f64, DVec3)> {
+    let mut best: Option<(f64, DVec3)> = None;
+    for tri in mesh.indices.chunks_exact(3) {
+        let [a, b, c] = [0, 1, 2].map(|k| mesh.positions[tri[k] as usize].as_dvec3());
+        let (e1, e2) = (b - a, c - a);
+        let p = d.cross(e2);
+        let det = e1.dot(p);
+        if det.abs() < 1e-300 {
+            continue;
+        }
+        let s = o - a;
+        let u = s.dot(p) / det;
+        let q = s.cross(e1);
+        let v = d.dot(q) / det;
+        let t = e2.dot(q) / det;
+        if u < 0.0 || v < 0.0 || u + v > 1.0 || t < t_min || t > best.map_or(t_max, |b| b.0) {
+            continue;
+        }
+        let [na, nb, nc] = [0, 1, 2].map(|k| mesh.normals[tri[k] as usize].as_dvec3());
+        best = Some((t, na * (1.0 - u - v) + nb * u + nc * v));
+    }
+    best
 }
 
 /// Slab test for the box `|p|∞ ≤ h`; the normal is the axis of the face hit.

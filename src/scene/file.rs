@@ -116,9 +116,14 @@ fn parse_shading(path: &str, word: &str, errors: &mut Vec<FieldError>) -> Option
 }
 
 impl Scene {
-    /// Loads and validates a TOML scene file.
+    /// Loads and validates a scene file: TOML, or glTF (`.gltf`, `.glb`) with default
+    /// import options.
     pub fn load(path: impl AsRef<Path>) -> Result<Scene> {
         let path = path.as_ref();
+        let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+        if matches!(ext.as_deref(), Some("gltf" | "glb")) {
+            return Scene::load_gltf(path, &super::gltf::GltfOptions::default());
+        }
         let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_owned(), source })?;
         let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         Self::from_toml_str(&text, &path.display().to_string(), &name)
@@ -357,8 +362,12 @@ fn convert_object(
         Some(RawScale::Uniform(s)) => DVec3::splat(s),
         Some(RawScale::Axes(a)) => DVec3::from_array(a),
     };
-    let transform =
-        Transform { translate: v3(raw.translate, DVec3::ZERO), rotate_deg: v3(raw.rotate, DVec3::ZERO), scale };
+    let transform = Transform {
+        translate: v3(raw.translate, DVec3::ZERO),
+        rotate_deg: v3(raw.rotate, DVec3::ZERO),
+        scale,
+        ..Default::default()
+    };
     Some(Object { shape: shape?, material: material?, transform, shading })
 }
 

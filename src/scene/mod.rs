@@ -5,6 +5,7 @@
 
 mod camera;
 mod file;
+pub mod gltf;
 mod validate;
 
 pub use camera::Camera;
@@ -102,6 +103,13 @@ pub enum Shape {
         /// Side length.
         size: f64,
     },
+    /// A triangle mesh (from a glTF file), in its own object space.
+    Mesh {
+        /// Where it came from, for messages.
+        name: String,
+        /// The triangles, with unit normals.
+        mesh: std::sync::Arc<crate::geometry::CpuMesh>,
+    },
     /// Torus around the Y axis.
     Torus {
         /// Distance from the centre to the tube's centre.
@@ -115,7 +123,8 @@ pub enum Shape {
     },
 }
 
-/// Translate, rotate (degrees, X then Y then Z) and scale.
+/// Translate, rotate (degrees, X then Y then Z) and scale, applied after a base
+/// matrix (identity, or a glTF node's world matrix).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Transform {
     /// Translation.
@@ -124,16 +133,18 @@ pub struct Transform {
     pub rotate_deg: DVec3,
     /// Scale per axis.
     pub scale: DVec3,
+    /// Applied first (to object space): identity for procedural shapes.
+    pub base: DMat4,
 }
 
 impl Default for Transform {
     fn default() -> Self {
-        Self { translate: DVec3::ZERO, rotate_deg: DVec3::ZERO, scale: DVec3::ONE }
+        Self { translate: DVec3::ZERO, rotate_deg: DVec3::ZERO, scale: DVec3::ONE, base: DMat4::IDENTITY }
     }
 }
 
 impl Transform {
-    /// Object-to-world matrix `M = T · Rz · Ry · Rx · S`.
+    /// Object-to-world matrix `M = T · Rz · Ry · Rx · S · B` (B the base matrix).
     pub fn matrix(&self) -> DMat4 {
         let r = self.rotate_deg * (std::f64::consts::PI / 180.0);
         DMat4::from_translation(self.translate)
@@ -141,6 +152,7 @@ impl Transform {
             * DMat4::from_rotation_y(r.y)
             * DMat4::from_rotation_x(r.x)
             * DMat4::from_scale(self.scale)
+            * self.base
     }
 
     /// Normal matrix: the inverse transpose of the upper 3×3 of [`Self::matrix`].
@@ -150,7 +162,7 @@ impl Transform {
 
     /// Whether the transform mirrors (negative determinant), which flips winding.
     pub fn mirrors(&self) -> bool {
-        self.scale.x * self.scale.y * self.scale.z < 0.0
+        self.matrix().determinant() < 0.0
     }
 }
 

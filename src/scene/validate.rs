@@ -146,6 +146,7 @@ impl Scene {
                 c.tessellation(p("rings"), rings, 2);
             }
             Shape::Plane { size } | Shape::Cube { size } => c.number(p("size"), size, 0.0, false, f64::MAX),
+            Shape::Mesh { .. } => {}
             Shape::Torus { major, minor, segments, rings } => {
                 c.number(p("major"), major, 0.0, false, f64::MAX);
                 c.number(p("minor"), minor, 0.0, false, f64::MAX);

@@ -1,0 +1,475 @@
+//! glTF 2.0 import (`.gltf` with external or base64 buffers, and `.glb`).
+//!
+//! What is read, and how it maps onto shade's model:
+//! - the default scene (or `scene`), its node hierarchy with matrix or TRS
+//!   transforms, every triangle primitive (strips and fans converted; points and
+//!   lines skipped with one warning), indexed or not, sparse accessors and
+//!   normalised integer attributes (through the `gltf` crate's reader);
+//! - normals: used as given, renormalised, zero/NaN ones repaired and counted;
+//!   missing normals give flat normals, as the glTF specification requires;
+//! - materials, metallic-roughness → Phong: `R_d = R_a = base · (1 − metallic)`,
+//!   `R_s = mix(0.04, base, metallic)`, `α = 2/r⁴ − 2` (the Blinn-Phong exponent
+//!   matching a GGX roughness r), clamped to [1, 10 000]; emission = emissive factor;
+//! - `KHR_lights_punctual`: point and spot intensity (candela) and directional
+//!   intensity (lux) become `L = colour · intensity · exposure`; `range` is kept;
+//!   a spot's outer cone angle becomes the cutoff and its inner angle sets the spot
+//!   exponent so that cos^e reaches ½ halfway between the two; with no lights, a
+//!   default rig (ambient 0.15 and a key light from the camera's upper left);
+//! - cameras: perspective ones (`camera`); with none, a camera framing the bounds.
+//!
+//! Security: external URIs resolve only inside the model's folder (absolute paths,
+//! `..` and schemes are refused); data URIs and files are bounded in size; every
+//! accessor must lie inside its buffer; indices must be in range; positions finite.
+//! Not yet supported (reported, not silently wrong): textures and vertex colours
+//! are ignored (base colour factor only), alpha modes are drawn opaque.
+
+use super::{Camera, Light, NamedMaterial, Object, Scene, Shape, Transform, default_material};
+use crate::error::{Error, Result};
+use crate::geometry::{CpuMesh, NormalReport, flat_mesh, normals::repair_normals};
+use crate::lighting::f64::Material;
+use glam::{DMat4, DVec3, Vec3};
+use std::path::{Component, Path};
+use std::sync::Arc;
+
+/// Largest model file, buffer or data URI accepted (bytes).
+pub const MAX_BYTES: usize = 512 << 20;
+/// Extensions shade understands; a file requiring any other is refused.
+const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_lights_punctual"];
+
+/// How to import a glTF file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GltfOptions {
+    /// Which glTF scene (default: the file's default scene, else the first).
+    pub scene: Option<usize>,
+    /// Which camera (default: the first camera in the scene, else one framing the bounds).
+    pub camera: Option<usize>,
+    /// Scale on every light's intensity.
+    pub exposure: f64,
+}
+
+impl Default for GltfOptions {
+    fn default() -> Self {
+        Self { scene: None, camera: None, exposure: 1.0 }
+    }
+}
+
+/// What the import did that a user should know.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ImportReport {
+    /// Primitives skipped because they are points or lines.
+    pub skipped_primitives: usize,
+    /// Normal repairs over all primitives.
+    pub normals: NormalReport,
+    /// Materials whose texture was ignored.
+    pub ignored_textures: usize,
+}
+
+fn fail(path: &Path, message: impl Into<String>) -> Error {
+    Error::Gltf { path: path.to_owned(), message: message.into() }
+}
+
+impl Scene {
+    /// Loads a `.gltf` or `.glb` file as a scene (camera, lights and objects).
+    pub fn load_gltf(path: impl AsRef<Path>, options: &GltfOptions) -> Result<Scene> {
+        Ok(import(path.as_ref(), options)?.0)
+    }
+}
+
+/// Imports a glTF file, returning the scene and what was skipped or repaired.
+pub fn import(path: &Path, options: &GltfOptions) -> Result<(Scene, ImportReport)> {
+    let (document, buffers) = read_document(path)?;
+    let mut report = ImportReport::default();
+    let gltf_scene = match options.scene {
+        Some(i) => document
+            .scenes()
+            .nth(i)
+            .ok_or_else(|| fail(path, format!("--scene {i}: the file has {} scenes", document.scenes().len())))?,
+        None => document
+            .default_scene()
+            .or_else(|| document.scenes().next())
+            .ok_or_else(|| fail(path, "the file has no scene"))?,
+    };
+    let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let mut scene = Scene::new(name, Camera::looking_at(DVec3::Z * 5.0, DVec3::ZERO));
+    let materials = import_materials(&document, &mut scene, &mut report);
+    let mut cameras = Vec::new();
+    {
+        let mut walk = Walk {
+            path,
+            buffers: &buffers,
+            scene: &mut scene,
+            materials: &materials,
+            cameras: &mut cameras,
+            report: &mut report,
+            options,
+        };
+        for node in gltf_scene.nodes() {
+            walk.node(&node, DMat4::IDENTITY, 0)?;
+        }
+    }
+    if scene.objects.is_empty() {
+        return Err(fail(path, "the scene has no triangles to draw"));
+    }
+    place_camera(path, &mut scene, &cameras, options)?;
+    if !scene.lights.iter().any(|l| !matches!(l, Light::Ambient { .. })) {
+        add_default_rig(&mut scene);
+    }
+    if report.skipped_primitives > 0 {
+        log::warn!("{}: skipped {} point or line primitives", path.display(), report.skipped_primitives);
+    }
+    Ok((scene, report))
+}
+
+fn read_document(path: &Path) -> Result<(gltf::Document, Vec<Vec<u8>>)> {
+    let bytes = read_bounded(path, path)?;
+    // Required extensions first, so an unsupported one gets its own clear message.
+    let unchecked = gltf::Gltf::from_slice_without_validation(&bytes)
+        .map_err(|e| fail(path, format!("not a valid glTF file: {e}")))?;
+    for ext in unchecked.document.extensions_required() {
+        if !SUPPORTED_EXTENSIONS.contains(&ext) {
+            return Err(fail(path, format!("requires the unsupported extension {ext}")));
+        }
+    }
+    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| fail(path, format!("not a valid glTF file: {e}")))?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut buffers = Vec::new();
+    for buffer in gltf.document.buffers() {
+        let data = match buffer.source() {
+            gltf::buffer::Source::Bin => gltf
+                .blob
+                .clone()
+                .ok_or_else(|| fail(path, format!("buffer {} refers to a missing GLB binary chunk", buffer.index())))?,
+            gltf::buffer::Source::Uri(uri) => read_uri(path, dir, uri)?,
+        };
+        if data.len() < buffer.length() {
+            return Err(fail(
+                path,
+                format!("buffer {} holds {} bytes but declares {}", buffer.index(), data.len(), buffer.length()),
+            ));
+        }
+        buffers.push(data);
+    }
+    Ok((gltf.document, buffers))
+}
+
+fn read_bounded(path: &Path, shown: &Path) -> Result<Vec<u8>> {
+    let len = std::fs::metadata(path).map_err(|source| Error::Io { path: shown.to_owned(), source })?.len();
+    if len as usize > MAX_BYTES {
+        return Err(fail(shown, format!("{len} bytes exceed the limit of {MAX_BYTES}")));
+    }
+    std::fs::read(path).map_err(|source| Error::Io { path: shown.to_owned(), source })
+}
+
+/// A buffer URI: a base64 data URI, or a relative path inside the model's folder.
+fn read_uri(model: &Path, dir: &Path, uri: &str) -> Result<Vec<u8>> {
+    if let Some(rest) = uri.strip_prefix("data:") {
+        let (_, payload) =
+            rest.split_once(";base64,").ok_or_else(|| fail(model, "a data URI must be base64-encoded"))?;
+        if payload.len() / 4 * 3 > MAX_BYTES {
+            return Err(fail(model, format!("a data URI exceeds the limit of {MAX_BYTES} bytes")));
+        }
+        use base64::Engine;
+        return base64::engine::general_purpose::STANDARD
+            .decode(payload)
+            .map_err(|e| fail(model, format!("a data URI is not valid base64: {e}")));
+    }
+    let decoded = percent_decode(uri);
+    let relative = Path::new(&decoded);
+    let has_scheme = uri
+        .split_once(':')
+        .is_some_and(|(s, _)| !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || "+-.".contains(c)));
+    let escapes = relative.components().any(|c| !matches!(c, Component::Normal(_) | Component::CurDir));
+    if has_scheme || relative.is_absolute() || escapes {
+        return Err(fail(
+            model,
+            format!("refusing URI \"{uri}\": only relative paths inside the model's folder are allowed"),
+        ));
+    }
+    read_bounded(&dir.join(relative), &dir.join(relative))
+}
+
+fn percent_decode(s: &str) -> String {
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' && i + 2 < bytes.len() {
+            if let Some(v) = std::str::from_utf8(&bytes[i + 1..i + 3]).ok().and_then(|h| u8::from_str_radix(h, 16).ok())
+            {
+                out.push(v);
+                i += 3;
+                continue;
+            }
+        }
+        out.push(bytes[i]);
+        i += 1;
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+fn import_materials(document: &gltf::Document, scene: &mut Scene, report: &mut ImportReport) -> Vec<usize> {
+    let mut indices = Vec::new();
+    for m in document.materials() {
+        let pbr = m.pbr_metallic_roughness();
+        report.ignored_textures += pbr.base_color_texture().is_some() as usize;
+        let [r, g, b, _] = pbr.base_color_factor();
+        let base = DVec3::new(r as f64, g as f64, b as f64);
+        let metallic = pbr.metallic_factor() as f64;
+        let rough = (pbr.roughness_factor() as f64).clamp(0.01, 1.0);
+        let diffuse = base * (1.0 - metallic);
+        let material = Material {
+            ambient: diffuse,
+            diffuse,
+            specular: DVec3::splat(0.04).lerp(base, metallic),
+            shininess: (2.0 / rough.powi(4) - 2.0).clamp(1.0, 10_000.0),
+            emissive: DVec3::from_array(m.emissive_factor().map(|v| v as f64)),
+        };
+        let name = m.name().map(str::to_owned).unwrap_or_else(|| format!("material{}", m.index().unwrap_or(0)));
+        indices.push(scene.add_material(name, material));
+    }
+    indices
+}
+
+/// A perspective camera found on a node.
+struct CameraNode {
+    index: usize,
+    world: DMat4,
+    yfov: f64,
+    znear: f64,
+    zfar: Option<f64>,
+}
+
+struct Walk<'a> {
+    path: &'a Path,
+    buffers: &'a [Vec<u8>],
+    scene: &'a mut Scene,
+    materials: &'a [usize],
+    cameras: &'a mut Vec<CameraNode>,
+    report: &'a mut ImportReport,
+    options: &'a GltfOptions,
+}
+
+impl Walk<'_> {
+    fn node(&mut self, node: &gltf::Node<'_>, parent: DMat4, depth: usize) -> Result<()> {
+        if depth > 256 {
+            return Err(fail(self.path, "the node hierarchy is deeper than 256 (a cycle?)"));
+        }
+        let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(|v| v as f64)));
+        let world = parent * local;
+        if !world.is_finite() {
+            return Err(fail(self.path, format!("node {} has a non-finite transform", node.index())));
+        }
+        if let Some(mesh) = node.mesh() {
+            self.mesh(&mesh, world)?;
+        }
+        if let Some(camera) = node.camera()
+            && let gltf::camera::Projection::Perspective(p) = camera.projection()
+        {
+            self.cameras.push(CameraNode {
+                index: camera.index(),
+                world,
+                yfov: p.yfov() as f64,
+                znear: p.znear() as f64,
+                zfar: p.zfar().map(|f| f as f64),
+            });
+        }
+        if let Some(light) = node.light() {
+            self.light(&light, world);
+        }
+        for child in node.children() {
+            self.node(&child, world, depth + 1)?;
+        }
+        Ok(())
+    }
+
+    fn mesh(&mut self, mesh: &gltf::Mesh<'_>, world: DMat4) -> Result<()> {
+        for primitive in mesh.primitives() {
+            let what = format!("mesh {} primitive {}", mesh.index(), primitive.index());
+            let Some(cpu) = self.primitive(&primitive, &what)? else { continue };
+            let material = match primitive.material().index() {
+                Some(i) => self.materials[i],
+                None => self.default_material(),
+            };
+            let shape = Shape::Mesh { name: what, mesh: Arc::new(cpu) };
+            self.scene.objects.push(Object::new(shape, material, Transform { base: world, ..Default::default() }));
+        }
+        Ok(())
+    }
+
+    fn default_material(&mut self) -> usize {
+        if let Some(i) = self.scene.materials.iter().position(|m| m.name == "gltf default") {
+            return i;
+        }
+        self.scene.materials.push(NamedMaterial { name: "gltf default".into(), material: default_material() });
+        self.scene.materials.len() - 1
+    }
+
+    fn primitive(&mut self, primitive: &gltf::Primitive<'_>, what: &str) -> Result<Option<CpuMesh>> {
+        use gltf::mesh::Mode;
+        let mode = primitive.mode();
+        if matches!(mode, Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip) {
+            self.report.skipped_primitives += 1;
+            return Ok(None);
+        }
+        let buffers = self.buffers;
+        let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| d.as_slice()));
+        let positions_acc = primitive
+            .get(&gltf::Semantic::Positions)
+            .ok_or_else(|| fail(self.path, format!("{what} has no POSITION")))?;
+        let count = positions_acc.count();
+        let positions: Vec<Vec3> = reader
+            .read_positions()
+            .filter(|_| count > 0)
+            .ok_or_else(|| fail(self.path, format!("{what}: POSITION lies outside its buffer")))?
+            .map(Vec3::from)
+            .collect();
+        if positions.len() != count {
+            return Err(fail(self.path, format!("{what}: POSITION lies outside its buffer")));
+        }
+        if let Some(k) = positions.iter().position(|p| !p.is_finite()) {
+            return Err(fail(self.path, format!("{what}: vertex {k} has a non-finite position")));
+        }
+        let indices: Vec<u32> = match primitive.indices() {
+            Some(acc) => {
+                let read: Vec<u32> = reader
+                    .read_indices()
+                    .filter(|_| acc.count() > 0)
+                    .ok_or_else(|| fail(self.path, format!("{what}: indices lie outside their buffer")))?
+                    .into_u32()
+                    .collect();
+                if read.len() != acc.count() {
+                    return Err(fail(self.path, format!("{what}: indices lie outside their buffer")));
+                }
+                if let Some(bad) = read.iter().find(|&&i| i as usize >= count) {
+                    return Err(fail(self.path, format!("{what}: index {bad} is out of range for {count} vertices")));
+                }
+                read
+            }
+            None => (0..count as u32).collect(),
+        };
+        let indices = triangle_list(mode, &indices);
+        let normals: Option<Vec<Vec3>> = match primitive.get(&gltf::Semantic::Normals) {
+            Some(acc) => {
+                let read: Vec<Vec3> = reader.read_normals().map(|n| n.map(Vec3::from).collect()).unwrap_or_default();
+                if read.len() != acc.count() || read.len() != count {
+                    return Err(fail(
+                        self.path,
+                        format!("{what}: NORMAL lies outside its buffer or has the wrong count"),
+                    ));
+                }
+                Some(read)
+            }
+            None => None,
+        };
+        let mesh = match normals {
+            Some(mut normals) => {
+                // Repaired normals fall back to +Y; counted in the report.
+                self.report.normals += repair_normals(&mut normals, |_| Vec3::Y);
+                let mut mesh = CpuMesh { positions, normals, indices: Vec::new() };
+                for t in indices.chunks_exact(3) {
+                    mesh.indices.extend_from_slice(t);
+                }
+                mesh
+            }
+            None => {
+                let (mesh, r) = flat_mesh(&CpuMesh { positions, normals: vec![Vec3::Y; count], indices });
+                self.report.normals += r;
+                mesh
+            }
+        };
+        Ok((!mesh.indices.is_empty()).then_some(mesh))
+    }
+
+    fn light(&mut self, light: &gltf::khr_lights_punctual::Light<'_>, world: DMat4) {
+        use gltf::khr_lights_punctual::Kind;
+        let color = DVec3::from_array(light.color().map(|v| v as f64));
+        let intensity = light.intensity() as f64 * self.options.exposure;
+        let position = world.transform_point3(DVec3::ZERO);
+        let direction = world.transform_vector3(DVec3::NEG_Z).normalize_or(DVec3::NEG_Z);
+        let range = light.range().map(|r| r as f64);
+        self.scene.lights.push(match light.kind() {
+            Kind::Directional => Light::Directional { direction, color, intensity },
+            Kind::Point => Light::Point { position, color, intensity, range },
+            Kind::Spot { inner_cone_angle, outer_cone_angle } => {
+                let outer = (outer_cone_angle as f64).clamp(1e-3, std::f64::consts::FRAC_PI_2);
+                let inner = (inner_cone_angle as f64).clamp(0.0, outer);
+                // cos^e reaches ½ halfway between the inner and outer angles.
+                let half = 0.5 * (inner + outer);
+                let exponent = (0.5f64.ln() / half.cos().ln()).clamp(0.0, 1e4);
+                Light::Spot { position, direction, cutoff_deg: outer.to_degrees(), exponent, color, intensity, range }
+            }
+        });
+    }
+}
+
+/// Triangle-list indices for a triangle, strip or fan primitive.
+fn triangle_list(mode: gltf::mesh::Mode, idx: &[u32]) -> Vec<u32> {
+    use gltf::mesh::Mode;
+    match mode {
+        Mode::TriangleStrip => (2..idx.len())
+            .flat_map(|i| if i % 2 == 0 { [idx[i - 2], idx[i - 1], idx[i]] } else { [idx[i - 1], idx[i - 2], idx[i]] })
+            .collect(),
+        Mode::TriangleFan => (2..idx.len()).flat_map(|i| [idx[0], idx[i - 1], idx[i]]).collect(),
+        _ => idx[..idx.len() / 3 * 3].to_vec(),
+    }
+}
+
+/// World bounds of every object: (centre, radius).
+fn scene_bounds(scene: &Scene) -> (DVec3, f64) {
+    let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+    for o in &scene.objects {
+        if let Shape::Mesh { mesh, .. } = &o.shape {
+            let m = o.transform.matrix();
+            for p in &mesh.positions {
+                let w = m.transform_point3(p.as_dvec3());
+                lo = lo.min(w);
+                hi = hi.max(w);
+            }
+        }
+    }
+    let centre = (lo + hi) * 0.5;
+    (centre, ((hi - lo).length() * 0.5).max(1e-6))
+}
+
+fn place_camera(path: &Path, scene: &mut Scene, cameras: &[CameraNode], options: &GltfOptions) -> Result<()> {
+    let (centre, radius) = scene_bounds(scene);
+    let chosen = match options.camera {
+        Some(i) => Some(cameras.iter().find(|c| c.index == i).ok_or_else(|| {
+            fail(path, format!("--camera {i}: the scene has no perspective camera {i} ({} in it)", cameras.len()))
+        })?),
+        None => cameras.first(),
+    };
+    if let Some(c) = chosen {
+        let eye = c.world.transform_point3(DVec3::ZERO);
+        let forward = c.world.transform_vector3(DVec3::NEG_Z).normalize_or(DVec3::NEG_Z);
+        let up = c.world.transform_vector3(DVec3::Y).normalize_or(DVec3::Y);
+        let distance = (centre - eye).length().max(1e-3);
+        scene.camera = Camera {
+            eye,
+            target: eye + forward * distance,
+            up,
+            fov_y_deg: c.yfov.to_degrees().clamp(1.0, 179.0),
+            near: c.znear.max(1e-6),
+            far: c.zfar.unwrap_or(c.znear * 1e4).max(c.znear * 2.0),
+        };
+        return Ok(());
+    }
+    // Frame the bounds: the bounding sphere fills the vertical field of view.
+    let fov = 45f64;
+    let distance = radius / (fov.to_radians() / 2.0).sin() * 1.1;
+    let eye = centre + DVec3::new(0.35, 0.45, 1.0).normalize() * distance;
+    scene.camera =
+        Camera { eye, target: centre, up: DVec3::Y, fov_y_deg: fov, near: distance * 0.01, far: distance * 10.0 };
+    Ok(())
+}
+
+/// Ambient 0.15 and a key light from the camera's upper left, so a bare model is visible.
+fn add_default_rig(scene: &mut Scene) {
+    let cam = scene.camera;
+    let view = (cam.target - cam.eye).normalize_or(DVec3::NEG_Z);
+    let right = view.cross(cam.up).normalize_or(DVec3::X);
+    let up = right.cross(view);
+    scene.lights.push(Light::Ambient { color: DVec3::splat(0.15), intensity: 1.0 });
+    let direction = (view - right * 0.5 - up * 0.6).normalize();
+    scene.lights.push(Light::Directional { direction, color: DVec3::ONE, intensity: 1.0 });
+}
