@@ -341,7 +341,7 @@ specular = [1.0, nan, 0.0]"#,
 eye = [0.0, 0.0, 5.0]
 [[objects]]
 shape = "sphree""#,
-        r#"s.toml: objects[0].shape: unknown shape "sphree" (did you mean "sphere"?); expected one of sphere, plane, cube, torus"#,
+        r#"s.toml: objects[0].shape: unknown shape "sphree" (did you mean "sphere"?); expected one of sphere, plane, cube, torus, gltf"#,
     ),
     (
         r#"shape_missing"#,

@@ -264,3 +264,43 @@ fn every_shared_sample_model_renders_on_gpu_and_cpu() {
         common::assert_close(&format!("gltf_{name}_all"), &gpu, &cpu, None, all);
     }
 }
+
+#[test]
+fn scene_files_place_gltf_models_with_a_transform_and_material_override() {
+    let d = dir("placed");
+    write(&d, "tri.gltf", &triangle_gltf("", false, "", "", 4, Some(&[0, 1, 2])));
+    let toml = r#"
+[camera]
+eye = [0.0, 0.0, 5.0]
+
+[materials.gold]
+diffuse = [0.8, 0.6, 0.2]
+
+[[lights]]
+kind = "directional"
+direction = [0.0, 0.0, -1.0]
+
+[[objects]]
+shape = "gltf"
+path = "tri.gltf"
+material = "gold"
+translate = [1.0, 0.0, 0.0]
+scale = 2.0
+
+[[objects]]
+shape = "gltf"
+path = "tri.gltf"
+"#;
+    let p = write(&d, "scene.toml", toml);
+    let scene = Scene::load(&p).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.objects.len(), 2);
+    assert_eq!(scene.materials[scene.objects[0].material].name, "gold");
+    let m = scene.objects[0].transform.matrix();
+    assert_eq!(m.transform_point3(DVec3::new(1.0, 0.0, 0.0)), DVec3::new(3.0, 0.0, 0.0));
+    assert_eq!(scene.lights.len(), 1, "the model's default rig is not imported into a placed scene");
+    common::gpu(&mut common::renderer(), &scene);
+    let bad =
+        write(&d, "bad.toml", &toml.replace("path = \"tri.gltf\"\nmaterial", "path = \"../../etc.gltf\"\nmaterial"));
+    let e = Scene::load(&bad).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(e.starts_with(&format!("{}: objects[0].path: ", bad.display())), "{e}");
+}

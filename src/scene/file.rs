@@ -87,6 +87,7 @@ struct RawObject {
     shape: String,
     material: Option<String>,
     shading: Option<String>,
+    path: Option<String>,
     radius: Option<f64>,
     segments: Option<u32>,
     rings: Option<u32>,
@@ -99,7 +100,7 @@ struct RawObject {
 }
 
 const LIGHT_KINDS: &[&str] = &["ambient", "point", "spot", "directional"];
-const SHAPES: &[&str] = &["sphere", "plane", "cube", "torus"];
+const SHAPES: &[&str] = &["sphere", "plane", "cube", "torus", "gltf"];
 const SHADINGS: &[&str] = &["flat", "gouraud", "phong"];
 const SPECULAR_MODELS: &[&str] = &["phong", "blinn-phong"];
 
@@ -126,14 +127,21 @@ impl Scene {
         }
         let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_owned(), source })?;
         let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        Self::from_toml_str(&text, &path.display().to_string(), &name)
+        let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        Self::from_toml_str_in(&text, &path.display().to_string(), &name, dir)
     }
 
-    /// Parses and validates a TOML scene; `source` names it in errors.
+    /// Parses and validates a TOML scene; `source` names it in errors, and glTF
+    /// models it places are found relative to the current folder.
     pub fn from_toml_str(text: &str, source: &str, name: &str) -> Result<Scene> {
+        Self::from_toml_str_in(text, source, name, Path::new("."))
+    }
+
+    /// [`Scene::from_toml_str`] with glTF model paths relative to `dir`.
+    pub fn from_toml_str_in(text: &str, source: &str, name: &str, dir: &Path) -> Result<Scene> {
         let raw = parse(text, source)?;
         let mut errors = Vec::new();
-        let scene = convert(raw, name, &mut errors);
+        let scene = convert(raw, name, dir, &mut errors);
         if let Some(scene) = &scene {
             errors.extend(scene.check());
         }
@@ -196,7 +204,7 @@ fn v3(v: Option<V3>, default: DVec3) -> DVec3 {
     v.map_or(default, DVec3::from_array)
 }
 
-fn convert(raw: RawScene, name: &str, errors: &mut Vec<FieldError>) -> Option<Scene> {
+fn convert(raw: RawScene, name: &str, dir: &Path, errors: &mut Vec<FieldError>) -> Option<Scene> {
     let shading = match raw.shading.as_deref() {
         Some(word) => parse_shading("shading", word, errors).unwrap_or_default(),
         None => Shading::Phong,
@@ -218,7 +226,7 @@ fn convert(raw: RawScene, name: &str, errors: &mut Vec<FieldError>) -> Option<Sc
         .objects
         .into_iter()
         .enumerate()
-        .filter_map(|(i, o)| convert_object(i, o, shading, &mut materials, errors))
+        .flat_map(|(i, o)| convert_object(i, o, shading, dir, &mut materials, errors))
         .collect();
     Some(Scene { name: name.to_owned(), output, camera: camera?, materials, lights, objects, specular_model })
 }
@@ -347,16 +355,18 @@ fn convert_object(
     index: usize,
     raw: RawObject,
     default_shading: Shading,
+    dir: &Path,
     materials: &mut Vec<NamedMaterial>,
     errors: &mut Vec<FieldError>,
-) -> Option<Object> {
+) -> Vec<Object> {
     let path = format!("objects[{index}]");
     let shading = match raw.shading.as_deref() {
-        Some(word) => parse_shading(&format!("{path}.shading"), word, errors)?,
+        Some(word) => match parse_shading(&format!("{path}.shading"), word, errors) {
+            Some(s) => s,
+            None => return vec![],
+        },
         None => default_shading,
     };
-    let material = resolve_material(&path, raw.material.as_deref(), materials, errors);
-    let shape = convert_shape(&path, &raw, errors);
     let scale = match raw.scale {
         None => DVec3::ONE,
         Some(RawScale::Uniform(s)) => DVec3::splat(s),
@@ -368,7 +378,70 @@ fn convert_object(
         scale,
         ..Default::default()
     };
-    Some(Object { shape: shape?, material: material?, transform, shading })
+    if raw.shape == "gltf" {
+        return place_gltf(&path, &raw, dir, transform, shading, materials, errors);
+    }
+    reject_unused(&path, "a procedural shape", &[("path", raw.path.is_some())], errors);
+    let material = resolve_material(&path, raw.material.as_deref(), materials, errors);
+    let shape = convert_shape(&path, &raw, errors);
+    match (shape, material) {
+        (Some(shape), Some(material)) => vec![Object { shape, material, transform, shading }],
+        _ => vec![],
+    }
+}
+
+/// The meshes of a glTF model placed by a scene file: each keeps its node matrix,
+/// then the object's transform applies; `material` (if given) overrides the model's.
+/// The model's own lights and cameras are not imported.
+fn place_gltf(
+    path: &str,
+    raw: &RawObject,
+    dir: &Path,
+    transform: Transform,
+    shading: Shading,
+    materials: &mut Vec<NamedMaterial>,
+    errors: &mut Vec<FieldError>,
+) -> Vec<Object> {
+    let unused =
+        [("radius", raw.radius.is_some()), ("segments", raw.segments.is_some()), ("rings", raw.rings.is_some())];
+    reject_unused(path, "a glTF model", &unused, errors);
+    reject_unused(
+        path,
+        "a glTF model",
+        &[("size", raw.size.is_some()), ("major", raw.major.is_some()), ("minor", raw.minor.is_some())],
+        errors,
+    );
+    let Some(file) = raw.path.as_deref() else {
+        errors.push(FieldError::new(format!("{path}.path"), "missing: a glTF object needs the model's path"));
+        return vec![];
+    };
+    let model = match Scene::load_gltf(dir.join(file), &super::gltf::GltfOptions::default()) {
+        Ok(m) => m,
+        Err(e) => {
+            errors.push(FieldError::new(format!("{path}.path"), e.to_string()));
+            return vec![];
+        }
+    };
+    let override_material = match raw.material.as_deref() {
+        Some(name) => resolve_material(path, Some(name), materials, errors),
+        None => None,
+    };
+    let offset = materials.len();
+    if override_material.is_none() {
+        materials.extend(
+            model.materials.iter().map(|m| NamedMaterial { name: format!("{file}:{}", m.name), material: m.material }),
+        );
+    }
+    model
+        .objects
+        .into_iter()
+        .map(|o| Object {
+            material: override_material.unwrap_or(offset + o.material),
+            transform: Transform { base: o.transform.matrix(), ..transform },
+            shading,
+            shape: o.shape,
+        })
+        .collect()
 }
 
 fn resolve_material(
