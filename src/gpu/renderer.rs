@@ -143,7 +143,15 @@ impl Renderer {
                 self.pipeline(features, gouraud)?;
             }
         }
-        let rendered = self.draw(scene, features, options);
+        let rendered = self.encode(scene, features, options).and_then(|(encoder, targets, timer)| {
+            let frame =
+                super::readback::read_frame(&self.ctx, encoder, &targets.readable, width, height, self.color_format)?;
+            let gpu_ms = match &timer {
+                Some(t) => Some(t.read_ms(&self.ctx)?),
+                None => None,
+            };
+            Ok(Rendered { frame, gpu_ms, features })
+        });
         if let Some(e) = pollster::block_on(oom.pop()) {
             return Err(Error::Gpu(format!("out of GPU memory: {e}")));
         }
@@ -169,7 +177,34 @@ impl Renderer {
         Ok(&self.pipelines[&(features, gouraud)])
     }
 
-    fn draw(&self, scene: &Scene, features: FeatureSet, options: &RenderOptions) -> Result<Rendered> {
+    /// Renders `scene` into a float texture on the GPU (no readback), for display:
+    /// the same pipelines and passes as [`Renderer::render`].
+    pub fn render_texture(&mut self, scene: &Scene, options: &RenderOptions) -> Result<(wgpu::Texture, FeatureSet)> {
+        scene.validate()?;
+        self.ctx.check_alive()?;
+        let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let specialised = FeatureSet::of(scene);
+        let features = if options.everything { specialised.everything() } else { specialised };
+        for gouraud in [false, true] {
+            if scene.objects.iter().any(|o| (o.shading == Shading::Gouraud) == gouraud) {
+                self.pipeline(features, gouraud)?;
+            }
+        }
+        let (encoder, targets, _) = self.encode(scene, features, options)?;
+        self.ctx.queue.submit([encoder.finish()]);
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(Error::Gpu(e.to_string()));
+        }
+        Ok((targets.readable, features))
+    }
+
+    /// Records the forward pass (pipelines must exist) and returns the encoder to submit.
+    fn encode(
+        &self,
+        scene: &Scene,
+        features: FeatureSet,
+        options: &RenderOptions,
+    ) -> Result<(wgpu::CommandEncoder, Targets, Option<super::timing::PassTimer>)> {
         let device = &self.ctx.device;
         let (width, height) = (scene.output.width, scene.output.height);
         let set = scene.light_set();
@@ -223,13 +258,7 @@ impl Renderer {
         if let Some(t) = &timer {
             t.resolve(&mut encoder);
         }
-        let frame =
-            super::readback::read_frame(&self.ctx, encoder, &targets.readable, width, height, self.color_format)?;
-        let gpu_ms = match &timer {
-            Some(t) => Some(t.read_ms(&self.ctx)?),
-            None => None,
-        };
-        Ok(Rendered { frame, gpu_ms, features })
+        Ok((encoder, targets, timer))
     }
 
     fn frame_bind_group(&self, camera: &CameraRaw, lights: &LightsRaw) -> wgpu::BindGroup {
@@ -428,7 +457,8 @@ impl Targets {
             })
         };
         let usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        let readable = texture("color", format, 1, usage | wgpu::TextureUsages::COPY_SRC);
+        let readable =
+            texture("color", format, 1, usage | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING);
         let depth_view = texture("depth", DEPTH_FORMAT, samples, usage).create_view(&Default::default());
         let single_view = readable.create_view(&Default::default());
         let (color_view, resolve_view) = if samples == 1 {
