@@ -4,6 +4,7 @@
 //! (or [`Scene::from_toml_str`]), or build one in code and call [`Scene::validate`].
 
 mod camera;
+pub mod edit;
 mod file;
 pub mod gltf;
 mod validate;

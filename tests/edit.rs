@@ -1,0 +1,51 @@
+//! Editing by field path (what the viewer's sliders and `--set` use) and saving
+//! scenes as TOML that load back to the same image.
+
+mod common;
+
+use shade::Scene;
+use shade::scene::edit::{set, to_toml};
+
+#[test]
+fn set_changes_the_named_field_and_validates() {
+    let mut scene = Scene::default_scene();
+    set(&mut scene, "materials.red.shininess", "200").expect("valid");
+    assert_eq!(scene.materials[0].material.shininess, 200.0);
+    set(&mut scene, "lights[1].intensity", "3.5").expect("valid");
+    set(&mut scene, "materials.red.diffuse", "[0.1, 0.2, 0.3]").expect("valid");
+    set(&mut scene, "camera.fov_y", "30").expect("valid");
+    set(&mut scene, "specular_model", "\"blinn-phong\"").expect("valid");
+    assert!(scene.blinn());
+    let cases = [
+        ("materials.red.shininess", "-1", "--set: materials.red.shininess: -1 is out of range [0, ∞)"),
+        ("materials.blue.shininess", "1", "--set: materials.blue.shininess: no material named \"blue\""),
+        ("lights[7].intensity", "1", "--set: lights[7].intensity: there are 2 lights"),
+        ("lights[1].exponent", "1", "--set: lights[1].exponent: this light has no such field"),
+        ("camera.eye", "5", "--set: camera.eye: expected [x, y, z]"),
+        ("nothing.here", "5", "--set: nothing.here: no such field"),
+        ("camera.near", "[1,", "--set: camera.near: \"[1,\" is not a TOML value"),
+    ];
+    for (path, value, expected) in cases {
+        let mut s = Scene::default_scene();
+        let e = set(&mut s, path, value).err().map(|e| e.to_string());
+        let e = e.map(|e| e.replace("<default>", "--set"));
+        assert_eq!(e.as_deref(), Some(expected), "{path} = {value}");
+    }
+}
+
+#[test]
+fn saved_scenes_load_back_to_the_same_image() {
+    let mut renderer = common::renderer();
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes");
+    let mut files: Vec<_> = std::fs::read_dir(dir).expect("scenes").filter_map(|e| e.ok().map(|e| e.path())).collect();
+    files.sort();
+    for path in files {
+        let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        scene.output.width = 96;
+        scene.output.height = 64;
+        let text = to_toml(&scene).expect("procedural scenes can be saved");
+        let back = Scene::from_toml_str(&text, "saved.toml", &scene.name).unwrap_or_else(|e| panic!("{e}\n{text}"));
+        let (a, b) = (common::gpu(&mut renderer, &scene), common::gpu(&mut renderer, &back));
+        assert!(a.pixels == b.pixels, "{}: the saved scene renders differently", path.display());
+    }
+}
