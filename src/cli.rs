@@ -19,6 +19,8 @@ struct Cli {
 enum Command {
     /// Render a scene (default: the built-in red sphere) to an image file.
     Render(RenderArgs),
+    /// Open the interactive viewer (default: the built-in scene).
+    View(ViewArgs),
     /// Compare two images: error in 8-bit steps and in linear light.
     Compare(CompareArgs),
     /// Measure trade-offs, side by side in one run.
@@ -31,6 +33,27 @@ enum Command {
         /// A scene whose feature set to print.
         scene: Option<PathBuf>,
     },
+}
+
+#[derive(clap::Args)]
+struct ViewArgs {
+    /// Scene file (TOML, .gltf or .glb).
+    scene: Option<PathBuf>,
+    /// Draw this many frames, then exit (automated runs).
+    #[arg(long, value_name = "N")]
+    frames: Option<u32>,
+    /// Save the window (scene and panel) as PNG after the last frame.
+    #[arg(long, value_name = "OUT.png")]
+    screenshot: Option<PathBuf>,
+    /// Set a field before the first frame, as a slider would: `materials.red.shininess=200`.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    sets: Vec<String>,
+    /// Window width.
+    #[arg(long, default_value_t = 1280)]
+    width: u32,
+    /// Window height.
+    #[arg(long, default_value_t = 720)]
+    height: u32,
 }
 
 #[derive(Subcommand)]
@@ -167,6 +190,7 @@ pub fn run() -> ExitCode {
     init_logging(cli.verbose);
     let result = match cli.command {
         Command::Render(args) => render(args),
+        Command::View(args) => view(args),
         Command::Compare(args) => compare(args),
         Command::Bench { which } => bench(which),
         Command::Info { scene } => info(scene.as_deref()),
@@ -379,4 +403,21 @@ fn bench(which: BenchCommand) -> shade::Result<()> {
             Ok(())
         }
     }
+}
+
+fn view(args: ViewArgs) -> shade::Result<()> {
+    let mut sets = Vec::new();
+    for s in &args.sets {
+        let (path, value) = s.split_once('=').ok_or_else(|| {
+            shade::Error::Unsupported(format!("--set {s}: expected PATH=VALUE, e.g. materials.red.shininess=200"))
+        })?;
+        sets.push((path.trim().to_owned(), value.trim().to_owned()));
+    }
+    shade::viewer::run(shade::viewer::ViewerOptions {
+        scene: args.scene,
+        frames: args.frames,
+        screenshot: args.screenshot,
+        sets,
+        size: (args.width, args.height),
+    })
 }

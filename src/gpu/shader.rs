@@ -62,9 +62,12 @@ pub fn parity_source() -> String {
     [library_source().as_str(), PARITY_WGSL].join("\n")
 }
 
+/// `shaders/present.wgsl`: the viewer's sRGB present pass (standalone).
+pub const PRESENT_WGSL: &str = include_str!("../../shaders/present.wgsl");
+
 /// Every complete shader shade builds, by name (each is validated by the tests).
 pub fn all_sources() -> Vec<(&'static str, String)> {
-    vec![("forward", forward_source_example()), ("parity", parity_source())]
+    vec![("forward", forward_source_example()), ("parity", parity_source()), ("present", PRESENT_WGSL.to_owned())]
 }
 
 /// Parses and validates WGSL with naga, as wgpu would.

@@ -165,6 +165,11 @@ impl Frame {
     }
 }
 
+/// Writes an 8-bit RGB image as PNG, atomically (screenshots).
+pub fn save_rgb8(path: &Path, image: &image::RgbImage) -> Result<()> {
+    write_atomically(path, |out| image.write_to(out, image::ImageFormat::Png).map_err(|e| e.to_string()))
+}
+
 /// Checks before any rendering that `path` names a supported format in an existing folder.
 pub fn check_destination(path: &Path) -> Result<FileFormat> {
     let format = FileFormat::from_path(path)?;
