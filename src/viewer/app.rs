@@ -45,6 +45,8 @@ pub struct App {
     frames: u32,
     drag: Drag,
     fps_window: (Instant, u32),
+    /// Sum of CPU frame times (ms), for the summary of automated runs.
+    total_ms: f64,
 }
 
 impl App {
@@ -69,6 +71,7 @@ impl App {
             frames: 0,
             drag: Drag::default(),
             fps_window: (Instant::now(), 0),
+            total_ms: 0.0,
         })
     }
 
@@ -254,6 +257,7 @@ impl App {
             }
         }
         self.model.frame_ms = start.elapsed().as_secs_f64() * 1e3;
+        self.total_ms += self.model.frame_ms;
         self.fps_window.1 += 1;
         let elapsed = self.fps_window.0.elapsed().as_secs_f64();
         if elapsed >= 1.0 {
@@ -262,6 +266,9 @@ impl App {
         }
         self.frames += 1;
         if last {
+            // For automated runs: where the scene sits in the window.
+            println!("viewport {panel_px} 0 {} {height}", width - panel_px);
+            println!("frames {} mean frame time {:.1} ms", self.frames, self.total_ms / self.frames as f64);
             event_loop.exit();
         } else {
             gpu.window.request_redraw();

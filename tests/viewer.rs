@@ -1,0 +1,124 @@
+//! The viewer through its real window and surface, under Xvfb with lavapipe:
+//! `shade view --frames N --screenshot OUT.png --set …` applies settings through the
+//! sliders' code path and saves the window. Skipped with a notice where `xvfb-run`
+//! is missing (`.ci/test` installs it).
+
+mod common;
+
+use shade::Scene;
+use shade::scene::edit::set;
+use std::process::Command;
+
+fn have_xvfb() -> bool {
+    Command::new("sh").args(["-c", "command -v xvfb-run"]).output().is_ok_and(|o| o.status.success())
+}
+
+/// Runs the viewer; returns the screenshot and the scene viewport `(x, y, w, h)`.
+fn view(name: &str, scene: Option<&str>, sets: &[&str]) -> (image::RgbImage, (u32, u32, u32, u32)) {
+    let dir = common::output_dir("viewer");
+    std::fs::create_dir_all(&dir).expect("output folder");
+    let shot = dir.join(format!("{name}.png"));
+    let mut cmd = Command::new("xvfb-run");
+    cmd.args([
+        "-a",
+        "-s",
+        "-screen 0 1400x900x24",
+        env!("CARGO_BIN_EXE_shade"),
+        "view",
+        "--frames",
+        "3",
+        "--width",
+        "960",
+        "--height",
+        "540",
+        "--screenshot",
+    ]);
+    cmd.arg(&shot);
+    if let Some(s) = scene {
+        cmd.arg(s);
+    }
+    for s in sets {
+        cmd.args(["--set", s]);
+    }
+    let out = cmd.output().expect("xvfb-run runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{name}: viewer failed: {}\n{stdout}", String::from_utf8_lossy(&out.stderr));
+    let viewport: Vec<u32> = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("viewport "))
+        .map(|l| l.split_whitespace().filter_map(|v| v.parse().ok()).collect())
+        .unwrap_or_default();
+    assert_eq!(viewport.len(), 4, "{name}: no viewport line in {stdout}");
+    let img = image::open(&shot).expect("screenshot decodes").to_rgb8();
+    (img, (viewport[0], viewport[1], viewport[2], viewport[3]))
+}
+
+fn scene_part(img: &image::RgbImage, v: (u32, u32, u32, u32)) -> image::RgbImage {
+    image::imageops::crop_imm(img, v.0, v.1, v.2, v.3).to_image()
+}
+
+fn count(img: &image::RgbImage, f: impl Fn(&image::Rgb<u8>) -> bool) -> usize {
+    img.pixels().filter(|p| f(p)).count()
+}
+
+fn scene_path(name: &str) -> String {
+    format!("{}/assets/scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn the_viewer_shows_the_panel_and_follows_the_sliders() {
+    if !have_xvfb() {
+        eprintln!("notice: xvfb-run not found; the viewer test is skipped");
+        return;
+    }
+    // The panel is in the screenshot: a dark-grey column left of the scene, with text.
+    let (img, v) = view("default", None, &[]);
+    assert!(v.0 >= 150 && v.0 < 600 && v.2 + v.0 == img.width(), "viewport {v:?}");
+    let panel = image::imageops::crop_imm(&img, 0, 0, v.0, img.height()).to_image();
+    let grey = count(&panel, |p| p[0] == p[1] && p[1] == p[2] && (20..=40).contains(&p[0]));
+    let text = count(&panel, |p| p[0] > 150 && p[1] > 150 && p[2] > 150);
+    assert!(grey > panel.len() / 3 / 2 && text > 200, "panel: {grey} grey, {text} text pixels");
+
+    // The scene part equals the headless render of the same (edited) scene.
+    let sets = ["materials.red.shininess=200", "lights[1].intensity=14"];
+    let (img, v) = view("edited", None, &sets);
+    let mut scene = Scene::default_scene();
+    for s in sets {
+        let (p, value) = s.split_once('=').expect("PATH=VALUE");
+        set(&mut scene, p, value).expect("valid edit");
+    }
+    scene.output.width = v.2;
+    scene.output.height = v.3;
+    let headless = common::gpu(&mut common::renderer(), &scene);
+    let window = scene_part(&img, v);
+    let window_frame = frame_of(&window);
+    let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
+    let stats = common::assert_close("viewer_vs_headless", &window_frame, &headless, None, tol);
+    eprintln!("window vs headless: mean {:.4} max {}", stats.mean_steps, stats.max_steps);
+
+    // Raising shininess shrinks the highlight.
+    let highlight = |shininess: &str| {
+        let (img, v) = view(&format!("shininess{shininess}"), None, &[&format!("materials.red.shininess={shininess}")]);
+        count(&scene_part(&img, v), |p| p[1] > 200 && p[2] > 200)
+    };
+    let (wide, tight) = (highlight("8"), highlight("256"));
+    assert!(tight * 2 < wide && tight > 0, "highlight area: α=8 → {wide} px, α=256 → {tight} px");
+
+    // Raising the spotlight exponent narrows the lit spot.
+    let spot = |e: &str| {
+        let (img, v) = view(&format!("exponent{e}"), Some(&scene_path("spot")), &[&format!("lights[1].exponent={e}")]);
+        count(&scene_part(&img, v), |p| (p[0] as u32 + p[1] as u32 + p[2] as u32) > 300)
+    };
+    let (broad, narrow) = (spot("1"), spot("100"));
+    assert!(narrow * 2 < broad && narrow > 0, "lit spot: e=1 → {broad} px, e=100 → {narrow} px");
+}
+
+/// An 8-bit sRGB image as a linear frame (alpha 1), for the comparison tools.
+fn frame_of(img: &image::RgbImage) -> shade::Frame {
+    let lin = |v: u8| shade::output::srgb_to_linear(v as f64 / 255.0) as f32;
+    shade::Frame {
+        width: img.width(),
+        height: img.height(),
+        pixels: img.pixels().map(|p| [lin(p[0]), lin(p[1]), lin(p[2]), 1.0]).collect(),
+    }
+}
