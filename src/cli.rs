@@ -58,6 +58,18 @@ struct ViewArgs {
 
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// Accuracy against time: tessellation, shading, specular model, MSAA vs the ray-caster.
+    Accuracy {
+        /// Fewer configurations and a smaller image (under a minute).
+        #[arg(long)]
+        quick: bool,
+        /// Output folder for accuracy.csv, accuracy.md and accuracy.png.
+        #[arg(long, default_value = "accuracy")]
+        out: PathBuf,
+        /// Timed repetitions per configuration.
+        #[arg(long, default_value_t = 5)]
+        reps: usize,
+    },
     /// Batch rendering (encode and write overlapped) against rendering alone.
     Batch {
         /// Orbit frames.
@@ -369,6 +381,18 @@ fn compare(args: CompareArgs) -> shade::Result<()> {
 
 fn bench(which: BenchCommand) -> shade::Result<()> {
     match which {
+        BenchCommand::Accuracy { quick, out, reps } => {
+            let mut renderer = Renderer::headless()?;
+            let info = renderer.context().adapter.get_info();
+            let adapter = format!("{} ({})", info.name, info.driver_info);
+            let reps = if quick { reps.min(3) } else { reps };
+            let (rows, cpu) =
+                shade::bench::accuracy::run(&mut renderer, shade::bench::accuracy::Settings { quick, reps })?;
+            shade::bench::accuracy::write(&out, &rows, &cpu, &adapter)?;
+            println!("{} configurations measured on {adapter}", rows.len());
+            println!("wrote {0}/accuracy.csv, {0}/accuracy.md, {0}/accuracy.png", out.display());
+            Ok(())
+        }
         BenchCommand::Batch { frames, width, height, out } => {
             let mut scene = Scene::default_scene();
             scene.output.width = width;

@@ -39,7 +39,7 @@ pub fn run(options: ViewerOptions) -> Result<()> {
 }
 
 /// The panel's font, loaded from the system (egui's own fonts are not on crates.io here).
-fn load_font() -> Result<Vec<u8>> {
+pub(crate) fn load_font() -> Result<Vec<u8>> {
     const CANDIDATES: [&str; 3] = [
         "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
         "/usr/share/fonts/TTF/DejaVuSans.ttf",

@@ -1,5 +1,7 @@
 //! Benchmarks that print ratios measured side by side in one run (`shade bench`).
 
+pub mod accuracy;
+
 use crate::error::Result;
 use crate::gpu::{RenderOptions, Renderer};
 use crate::lighting::f64::Material;

@@ -1,0 +1,293 @@
+//! `shade bench accuracy`: what each accuracy choice buys and what it costs, on
+//! this machine. Every combination of tessellation, shading frequency, specular
+//! model and MSAA is rendered on the GPU (median GPU time over repetitions) and
+//! compared with the analytic f64 ray-caster; the CPU reference's time is measured
+//! on the same scenes. Output: CSV, a Markdown table and a plot of error against
+//! time with the Pareto front marked.
+
+use crate::compare::{compare, flip_mean};
+use crate::error::{Error, Result};
+use crate::gpu::{RenderOptions, Renderer};
+use crate::lighting::f64::Material;
+use crate::reference::{Precision, rasterize, raycast};
+use crate::scene::{Camera, Light, Object, Scene, Shading, Shape, SpecularModel, Transform};
+use glam::DVec3;
+use std::fmt::Write;
+use std::path::Path;
+use std::time::Instant;
+
+/// One measured configuration.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Row {
+    /// Reference scene.
+    pub scene: String,
+    /// Segments of the sphere/torus (rings = segments / 2).
+    pub segments: u32,
+    /// Shading frequency.
+    pub shading: String,
+    /// Specular model.
+    pub specular: String,
+    /// Samples per pixel.
+    pub msaa: u32,
+    /// Median GPU milliseconds per frame.
+    pub gpu_ms: f64,
+    /// RMSE in linear light against the ray-caster.
+    pub rmse: f64,
+    /// Largest error in 8-bit steps.
+    pub max_steps: u32,
+    /// 99th-percentile error in 8-bit steps.
+    pub p99_steps: u32,
+    /// Mean FLIP error.
+    pub flip: f64,
+}
+
+/// The reference scenes at tessellation `segments`.
+pub fn scenes(segments: u32, width: u32, height: u32) -> Vec<Scene> {
+    let rings = (segments / 2).max(2);
+    let sphere = Shape::Sphere { radius: 1.0, segments, rings };
+    let torus = Shape::Torus { major: 1.0, minor: 0.4, segments, rings };
+    let glossy = Material {
+        ambient: DVec3::new(0.7, 0.2, 0.15),
+        diffuse: DVec3::new(0.7, 0.2, 0.15),
+        specular: DVec3::splat(0.9),
+        shininess: 200.0,
+        emissive: DVec3::ZERO,
+    };
+    let matte = Material { specular: DVec3::splat(0.2), shininess: 16.0, ..glossy };
+    let point = Light::Point { position: DVec3::new(2.0, 2.5, 3.0), color: DVec3::ONE, intensity: 15.0, range: None };
+    let mut a = Scene::new("tight_highlight", Camera::looking_at(DVec3::new(0.0, 0.4, 3.4), DVec3::ZERO));
+    let m = a.add_material("glossy", glossy);
+    a.lights = vec![Light::Ambient { color: DVec3::splat(0.03), intensity: 1.0 }, point.clone()];
+    a.objects.push(Object::new(sphere.clone(), m, Transform::default()));
+
+    let mut b = Scene::new("spot_on_plane", Camera::looking_at(DVec3::new(0.0, 3.0, 4.0), DVec3::new(0.0, 0.3, 0.0)));
+    let m = b.add_material("matte", matte);
+    b.lights = vec![Light::Spot {
+        position: DVec3::new(0.5, 3.5, 0.5),
+        direction: DVec3::new(-0.2, -1.0, -0.1),
+        cutoff_deg: 28.0,
+        exponent: 10.0,
+        color: DVec3::ONE,
+        intensity: 25.0,
+        range: None,
+    }];
+    b.objects.push(Object::new(Shape::Plane { size: 6.0 }, m, Transform::default()));
+    b.objects.push(Object::new(
+        sphere,
+        m,
+        Transform { translate: DVec3::Y * 0.6, scale: DVec3::splat(0.6), ..Default::default() },
+    ));
+
+    let mut c = Scene::new("torus_all_lights", Camera::looking_at(DVec3::new(0.0, 2.0, 3.5), DVec3::ZERO));
+    let m = c.add_material("glossy", Material { shininess: 60.0, ..glossy });
+    c.lights = vec![
+        Light::Ambient { color: DVec3::splat(0.04), intensity: 1.0 },
+        point,
+        Light::Spot {
+            position: DVec3::new(-2.0, 3.0, 1.0),
+            direction: DVec3::new(2.0, -3.0, -1.0),
+            cutoff_deg: 25.0,
+            exponent: 6.0,
+            color: DVec3::new(0.5, 0.7, 1.0),
+            intensity: 20.0,
+            range: None,
+        },
+        Light::Directional { direction: DVec3::new(1.0, -1.0, -0.5), color: DVec3::splat(0.4), intensity: 1.0 },
+    ];
+    c.objects.push(Object::new(torus, m, Transform { rotate_deg: DVec3::new(55.0, 0.0, 0.0), ..Default::default() }));
+    for s in [&mut a, &mut b, &mut c] {
+        s.output.width = width;
+        s.output.height = height;
+    }
+    vec![a, b, c]
+}
+
+/// Settings of one run.
+#[derive(Clone, Copy, Debug)]
+pub struct Settings {
+    /// Fewer tessellations and a smaller image (under a minute).
+    pub quick: bool,
+    /// Timed repetitions per configuration.
+    pub reps: usize,
+}
+
+fn name<T: std::fmt::Debug>(v: T) -> String {
+    format!("{v:?}").to_lowercase()
+}
+
+/// Measures every combination; returns the rows and a CPU-vs-GPU timing summary.
+pub fn run(renderer: &mut Renderer, settings: Settings) -> Result<(Vec<Row>, String)> {
+    let (w, h) = if settings.quick { (256, 192) } else { (640, 480) };
+    let segments: &[u32] = if settings.quick { &[8, 32, 128] } else { &[8, 16, 32, 64, 128, 256, 512] };
+    let mut rows = Vec::new();
+    let mut cpu = String::new();
+    for (k, base) in scenes(8, w, h).iter().enumerate() {
+        for msaa in [1, 4] {
+            let mut truth_scene = scenes(8, w, h).swap_remove(k);
+            truth_scene.output.msaa = msaa;
+            let truth = raycast(&truth_scene);
+            for &n in segments {
+                for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+                    for model in [SpecularModel::Phong, SpecularModel::BlinnPhong] {
+                        let mut scene = scenes(n, w, h).swap_remove(k);
+                        scene.output.msaa = msaa;
+                        scene.specular_model = model;
+                        // The ground truth is Phong; Blinn-Phong is measured against its own truth.
+                        let truth_b;
+                        let reference = if model == SpecularModel::BlinnPhong {
+                            truth_scene.specular_model = model;
+                            truth_b = raycast(&truth_scene);
+                            truth_scene.specular_model = SpecularModel::Phong;
+                            &truth_b
+                        } else {
+                            &truth
+                        };
+                        scene.objects.iter_mut().for_each(|o| o.shading = shading);
+                        let (gpu_ms, _) = super::median_ms(renderer, &scene, RenderOptions::default(), settings.reps)?;
+                        let frame = renderer.render(&scene)?;
+                        let stats = compare(&frame, reference, None, 2);
+                        rows.push(Row {
+                            scene: base.name.clone(),
+                            segments: n,
+                            shading: name(shading),
+                            specular: name(model),
+                            msaa,
+                            gpu_ms,
+                            rmse: stats.rmse_linear,
+                            max_steps: stats.max_steps,
+                            p99_steps: stats.p99_steps,
+                            flip: flip_mean(&frame, reference),
+                        });
+                    }
+                }
+            }
+        }
+        let mut scene = scenes(128, w, h).swap_remove(k);
+        scene.output.msaa = 1;
+        let t = Instant::now();
+        rasterize(&scene, Precision::F64);
+        let raster_ms = t.elapsed().as_secs_f64() * 1e3;
+        let t = Instant::now();
+        raycast(&scene);
+        let ray_ms = t.elapsed().as_secs_f64() * 1e3;
+        let (gpu_ms, _) = super::median_ms(renderer, &scene, RenderOptions::default(), settings.reps)?;
+        let _ = writeln!(
+            cpu,
+            "| {} | {gpu_ms:.2} | {raster_ms:.1} | {ray_ms:.1} | {:.0}× |",
+            base.name,
+            raster_ms / gpu_ms.max(1e-9)
+        );
+    }
+    Ok((rows, cpu))
+}
+
+/// Indices of the rows on the Pareto front of (time, error), per scene.
+pub fn pareto(rows: &[Row]) -> Vec<usize> {
+    (0..rows.len())
+        .filter(|&i| {
+            !rows.iter().any(|r| {
+                r.scene == rows[i].scene
+                    && r.gpu_ms <= rows[i].gpu_ms
+                    && r.rmse <= rows[i].rmse
+                    && (r.gpu_ms < rows[i].gpu_ms || r.rmse < rows[i].rmse)
+            })
+        })
+        .collect()
+}
+
+/// Writes `accuracy.csv`, `accuracy.md` and `accuracy.png` into `dir`.
+pub fn write(dir: &Path, rows: &[Row], cpu: &str, adapter: &str) -> Result<()> {
+    let io = |source| Error::Io { path: dir.to_owned(), source };
+    std::fs::create_dir_all(dir).map_err(io)?;
+    let front = pareto(rows);
+    let mut csv = String::from("scene,segments,shading,specular,msaa,gpu_ms,rmse,max_steps,p99_steps,flip,pareto\n");
+    let mut md = format!(
+        "Adapter: {adapter}. Error against the analytic f64 ray-caster; time = median GPU time per frame.\n\n\
+         | scene | segments | shading | specular | MSAA | GPU ms | RMSE | max steps | p99 steps | FLIP | Pareto |\n\
+         |---|---:|---|---|---:|---:|---:|---:|---:|---:|---|\n"
+    );
+    for (i, r) in rows.iter().enumerate() {
+        let p = front.contains(&i);
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{:.4},{:.6e},{},{},{:.5},{}",
+            r.scene, r.segments, r.shading, r.specular, r.msaa, r.gpu_ms, r.rmse, r.max_steps, r.p99_steps, r.flip, p
+        );
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {:.2} | {:.2e} | {} | {} | {:.4} | {} |",
+            r.scene,
+            r.segments,
+            r.shading,
+            r.specular,
+            r.msaa,
+            r.gpu_ms,
+            r.rmse,
+            r.max_steps,
+            r.p99_steps,
+            r.flip,
+            if p { "★" } else { "" }
+        );
+    }
+    md += "\nCPU reference against the GPU (128 segments, per-pixel Phong, MSAA 1):\n\n| scene | GPU ms | CPU rasteriser ms | ray-caster ms | rasteriser / GPU |\n|---|---:|---:|---:|---:|\n";
+    md += cpu;
+    let write_text = |name: &str, text: &str| {
+        std::fs::write(dir.join(name), text).map_err(|source| Error::Io { path: dir.join(name), source })
+    };
+    write_text("accuracy.csv", &csv)?;
+    write_text("accuracy.md", &md)?;
+    plot(&dir.join("accuracy.png"), rows, &front)
+}
+
+fn plot(path: &Path, rows: &[Row], front: &[usize]) -> Result<()> {
+    use plotters::prelude::*;
+    let fail = |e: String| Error::Image { path: path.to_owned(), message: e };
+    if let Ok(font) = crate::viewer::load_font() {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, Box::leak(font.into_boxed_slice()));
+    }
+    let (t0, t1) = rows.iter().fold((f64::MAX, 0.0f64), |(a, b), r| (a.min(r.gpu_ms), b.max(r.gpu_ms)));
+    let (e0, e1) = rows.iter().fold((f64::MAX, 0.0f64), |(a, b), r| (a.min(r.rmse), b.max(r.rmse)));
+    let root = BitMapBackend::new(path, (1200, 800)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption("error against time (log-log); ★ line = Pareto front per scene", ("sans-serif", 24))
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d((t0 * 0.8..t1 * 1.25).log_scale(), (e0.max(1e-7) * 0.5..e1 * 2.0).log_scale())
+        .map_err(|e| fail(e.to_string()))?;
+    chart
+        .configure_mesh()
+        .x_desc("median GPU ms per frame")
+        .y_desc("RMSE vs analytic ray-caster (linear)")
+        .draw()
+        .map_err(|e| fail(e.to_string()))?;
+    let colour = |shading: &str| match shading {
+        "flat" => RGBColor(220, 60, 40),
+        "gouraud" => RGBColor(40, 120, 220),
+        _ => RGBColor(30, 160, 60),
+    };
+    for shading in ["flat", "gouraud", "phong"] {
+        let pts: Vec<(f64, f64)> =
+            rows.iter().filter(|r| r.shading == shading).map(|r| (r.gpu_ms, r.rmse.max(1e-7))).collect();
+        chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour(shading).filled())))
+            .map_err(|e| fail(e.to_string()))?
+            .label(shading)
+            .legend(move |(x, y)| Circle::new((x, y), 4, colour(shading).filled()));
+    }
+    let mut scenes: Vec<&str> = rows.iter().map(|r| r.scene.as_str()).collect();
+    scenes.dedup();
+    for scene in scenes {
+        let mut pts: Vec<(f64, f64)> = front
+            .iter()
+            .map(|&i| &rows[i])
+            .filter(|r| r.scene == scene)
+            .map(|r| (r.gpu_ms, r.rmse.max(1e-7)))
+            .collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart.draw_series(LineSeries::new(pts, BLACK.stroke_width(2))).map_err(|e| fail(e.to_string()))?;
+    }
+    chart.configure_series_labels().border_style(BLACK).draw().map_err(|e| fail(e.to_string()))?;
+    root.present().map_err(|e| fail(e.to_string()))
+}
