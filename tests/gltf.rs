@@ -304,3 +304,15 @@ path = "tri.gltf"
     let e = Scene::load(&bad).err().map(|e| e.to_string()).unwrap_or_default();
     assert!(e.starts_with(&format!("{}: objects[0].path: ", bad.display())), "{e}");
 }
+
+/// Found by the mutation corpus (tests/fuzz_corpus.rs): gltf-json's validation
+/// indexed a primitive's POSITION accessor before checking it exists, and panicked.
+#[test]
+fn fuzz_regression_missing_position_accessor() {
+    let d = dir("fuzz_regression");
+    let text = r#"{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+        "meshes":[{"primitives":[{"attributes":{"POSITION":5}}]}],
+        "accessors":[{"componentType":5126,"count":3,"type":"VEC3"}]}"#;
+    let p = write(&d, "m.gltf", text);
+    assert_eq!(error_of(&p), format!("{}: mesh 0 primitive 0 names accessor 5, but there are 1", p.display()));
+}

@@ -77,7 +77,13 @@ impl Scene {
 
 /// Imports a glTF file, returning the scene and what was skipped or repaired.
 pub fn import(path: &Path, options: &GltfOptions) -> Result<(Scene, ImportReport)> {
-    let (document, buffers) = read_document(path)?;
+    let bytes = read_bounded(path, path)?;
+    import_bytes(&bytes, path, options)
+}
+
+/// Imports glTF or GLB bytes as if read from `path` (external URIs resolve beside it).
+pub fn import_bytes(bytes: &[u8], path: &Path, options: &GltfOptions) -> Result<(Scene, ImportReport)> {
+    let (document, buffers) = read_document(bytes, path)?;
     let mut report = ImportReport::default();
     let gltf_scene = match options.scene {
         Some(i) => document
@@ -120,17 +126,21 @@ pub fn import(path: &Path, options: &GltfOptions) -> Result<(Scene, ImportReport
     Ok((scene, report))
 }
 
-fn read_document(path: &Path) -> Result<(gltf::Document, Vec<Vec<u8>>)> {
-    let bytes = read_bounded(path, path)?;
+fn read_document(bytes: &[u8], path: &Path) -> Result<(gltf::Document, Vec<Vec<u8>>)> {
     // Required extensions first, so an unsupported one gets its own clear message.
-    let unchecked = gltf::Gltf::from_slice_without_validation(&bytes)
+    let unchecked = gltf::Gltf::from_slice_without_validation(bytes)
         .map_err(|e| fail(path, format!("not a valid glTF file: {e}")))?;
     for ext in unchecked.document.extensions_required() {
         if !SUPPORTED_EXTENSIONS.contains(&ext) {
             return Err(fail(path, format!("requires the unsupported extension {ext}")));
         }
     }
-    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| fail(path, format!("not a valid glTF file: {e}")))?;
+    check_primitive_references(path, unchecked.document.as_json())?;
+    // gltf-json's validation indexes some arrays before checking them; the check above
+    // covers the case known to panic, and catching keeps any other one from crashing us.
+    let parsed = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| gltf::Gltf::from_slice(bytes)))
+        .map_err(|_| fail(path, "not a valid glTF file: the glTF parser failed on it"))?;
+    let gltf = parsed.map_err(|e| fail(path, format!("not a valid glTF file: {e}")))?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let mut buffers = Vec::new();
     for buffer in gltf.document.buffers() {
@@ -150,6 +160,24 @@ fn read_document(path: &Path) -> Result<(gltf::Document, Vec<Vec<u8>>)> {
         buffers.push(data);
     }
     Ok((gltf.document, buffers))
+}
+
+/// Every accessor a primitive names must exist (checked before gltf-json's own
+/// validation, which indexes the POSITION accessor unchecked).
+fn check_primitive_references(path: &Path, root: &gltf::json::Root) -> Result<()> {
+    let accessors = root.accessors.len();
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let named = primitive.attributes.values().chain(primitive.indices.as_ref());
+            if let Some(bad) = named.map(|i| i.value()).find(|&i| i >= accessors) {
+                return Err(fail(
+                    path,
+                    format!("mesh {m} primitive {p} names accessor {bad}, but there are {accessors}"),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn read_bounded(path: &Path, shown: &Path) -> Result<Vec<u8>> {
