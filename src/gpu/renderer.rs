@@ -179,7 +179,12 @@ impl Renderer {
 
     /// Renders `scene` into a float texture on the GPU (no readback), for display:
     /// the same pipelines and passes as [`Renderer::render`].
-    pub fn render_texture(&mut self, scene: &Scene, options: &RenderOptions) -> Result<(wgpu::Texture, FeatureSet)> {
+    /// With `options.timestamps` (and adapter support) the pass's GPU time in ms comes back too.
+    pub fn render_texture(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+    ) -> Result<(wgpu::Texture, FeatureSet, Option<f64>)> {
         scene.validate()?;
         self.ctx.check_alive()?;
         let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -190,12 +195,16 @@ impl Renderer {
                 self.pipeline(features, gouraud)?;
             }
         }
-        let (encoder, targets, _) = self.encode(scene, features, options)?;
+        let (encoder, targets, timer) = self.encode(scene, features, options)?;
         self.ctx.queue.submit([encoder.finish()]);
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(Error::Gpu(e.to_string()));
         }
-        Ok((targets.readable, features))
+        let gpu_ms = match &timer {
+            Some(t) => Some(t.read_ms(&self.ctx)?),
+            None => None,
+        };
+        Ok((targets.readable, features, gpu_ms))
     }
 
     /// Records the forward pass (pipelines must exist) and returns the encoder to submit.

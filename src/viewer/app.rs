@@ -185,8 +185,12 @@ impl App {
         scene.output.width = width - panel_px;
         scene.output.height = height;
         let frame = if scene.output.width > 0 {
-            match gpu.renderer.render_texture(&scene, &RenderOptions::default()) {
-                Ok((texture, _)) => Some(texture),
+            let options = RenderOptions { timestamps: true, ..Default::default() };
+            match gpu.renderer.render_texture(&scene, &options) {
+                Ok((texture, _, gpu_ms)) => {
+                    self.model.gpu_ms = gpu_ms;
+                    Some(texture)
+                }
                 Err(e) => {
                     self.model.error = Some(e.to_string());
                     None

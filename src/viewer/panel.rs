@@ -21,6 +21,8 @@ pub struct Model {
     pub frame_ms: f64,
     /// Frames per second over the last second.
     pub fps: f64,
+    /// GPU time of the scene pass (timestamp queries), where the adapter has them.
+    pub gpu_ms: Option<f64>,
     /// Set by the panel: save a screenshot after this frame.
     pub screenshot_requested: bool,
     /// Set by the panel: save the scene as TOML.
@@ -44,6 +46,7 @@ impl Model {
             status: None,
             frame_ms: 0.0,
             fps: 0.0,
+            gpu_ms: None,
             screenshot_requested: false,
             save_requested: false,
         }
@@ -71,7 +74,7 @@ impl Model {
 
     /// Replaces the scene (a dropped file).
     pub fn open(&mut self, scene: Scene) {
-        *self = Self { fps: self.fps, frame_ms: self.frame_ms, ..Self::new(scene) };
+        *self = Self { fps: self.fps, frame_ms: self.frame_ms, gpu_ms: self.gpu_ms, ..Self::new(scene) };
     }
 }
 
@@ -105,7 +108,8 @@ fn xyz(ui: &mut egui::Ui, label: &str, value: DVec3, speed: f64) -> Option<DVec3
 /// Draws the panel; edits are applied to `model` immediately.
 pub fn show(ui: &mut egui::Ui, model: &mut Model) {
     ui.heading(format!("shade — {}", model.scene.name));
-    ui.label(format!("frame {:.1} ms CPU, {:.1} fps", model.frame_ms, model.fps));
+    let gpu = model.gpu_ms.map(|g| format!(", scene {g:.1} ms GPU")).unwrap_or_default();
+    ui.label(format!("frame {:.1} ms CPU{gpu}, {:.1} fps", model.frame_ms, model.fps));
     if let Some(e) = &model.error {
         ui.colored_label(egui::Color32::from_rgb(255, 110, 90), e);
     }
