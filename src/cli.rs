@@ -54,6 +54,9 @@ struct ViewArgs {
     /// Window height.
     #[arg(long, default_value_t = 720)]
     height: u32,
+    /// Start with the normals overlay on.
+    #[arg(long)]
+    normals: bool,
 }
 
 #[derive(Subcommand)]
@@ -443,5 +446,6 @@ fn view(args: ViewArgs) -> shade::Result<()> {
         screenshot: args.screenshot,
         sets,
         size: (args.width, args.height),
+        normals: args.normals,
     })
 }

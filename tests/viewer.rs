@@ -15,6 +15,15 @@ fn have_xvfb() -> bool {
 
 /// Runs the viewer; returns the screenshot and the scene viewport `(x, y, w, h)`.
 fn view(name: &str, scene: Option<&str>, sets: &[&str]) -> (image::RgbImage, (u32, u32, u32, u32)) {
+    view_with(name, scene, sets, &[])
+}
+
+fn view_with(
+    name: &str,
+    scene: Option<&str>,
+    sets: &[&str],
+    flags: &[&str],
+) -> (image::RgbImage, (u32, u32, u32, u32)) {
     let dir = common::output_dir("viewer");
     std::fs::create_dir_all(&dir).expect("output folder");
     let shot = dir.join(format!("{name}.png"));
@@ -40,6 +49,7 @@ fn view(name: &str, scene: Option<&str>, sets: &[&str]) -> (image::RgbImage, (u3
     for s in sets {
         cmd.args(["--set", s]);
     }
+    cmd.args(flags);
     let out = cmd.output().expect("xvfb-run runs");
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{name}: viewer failed: {}\n{stdout}", String::from_utf8_lossy(&out.stderr));
@@ -95,6 +105,13 @@ fn the_viewer_shows_the_panel_and_follows_the_sliders() {
     let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
     let stats = common::assert_close("viewer_vs_headless", &window_frame, &headless, None, tol);
     eprintln!("window vs headless: mean {:.4} max {}", stats.mean_steps, stats.max_steps);
+
+    // The normals overlay draws yellow segments over the scene.
+    let yellow = |p: &image::Rgb<u8>| p[0] > 230 && p[1] > 190 && p[1] < 240 && p[2] < 60;
+    let (plain, v1) = view("no_normals", None, &[]);
+    let (with, v2) = view_with("normals", None, &[], &["--normals"]);
+    let (a, b) = (count(&scene_part(&plain, v1), yellow), count(&scene_part(&with, v2), yellow));
+    assert!(b > a + 200, "normals overlay: {a} → {b} yellow pixels");
 
     // Raising shininess shrinks the highlight.
     let highlight = |shininess: &str| {

@@ -65,9 +65,17 @@ pub fn parity_source() -> String {
 /// `shaders/present.wgsl`: the viewer's sRGB present pass (standalone).
 pub const PRESENT_WGSL: &str = include_str!("../../shaders/present.wgsl");
 
+/// `shaders/lines.wgsl`: the viewer's normals overlay (standalone).
+pub const LINES_WGSL: &str = include_str!("../../shaders/lines.wgsl");
+
 /// Every complete shader shade builds, by name (each is validated by the tests).
 pub fn all_sources() -> Vec<(&'static str, String)> {
-    vec![("forward", forward_source_example()), ("parity", parity_source()), ("present", PRESENT_WGSL.to_owned())]
+    vec![
+        ("forward", forward_source_example()),
+        ("parity", parity_source()),
+        ("present", PRESENT_WGSL.to_owned()),
+        ("lines", LINES_WGSL.to_owned()),
+    ]
 }
 
 /// Parses and validates WGSL with naga, as wgpu would.

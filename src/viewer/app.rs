@@ -1,7 +1,7 @@
 //! The winit application: window, surface, egui, input and the frame loop.
 
 use super::panel::{self, Model};
-use super::present::Present;
+use super::present::{NormalsOverlay, Present, normal_segments};
 use super::{ViewerOptions, load_font, orbit};
 use crate::error::{Error, Result};
 use crate::gpu::{Context, RenderOptions, Renderer};
@@ -20,6 +20,7 @@ struct Gpu {
     config: wgpu::SurfaceConfiguration,
     renderer: Renderer,
     present: Present,
+    normals: NormalsOverlay,
     egui_ctx: egui::Context,
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
@@ -57,6 +58,7 @@ impl App {
             None => Scene::default_scene(),
         };
         let mut model = Model::new(scene);
+        model.show_normals = options.normals;
         for (path, value) in &options.sets {
             model.apply(path, value);
             if let Some(e) = model.error.take() {
@@ -131,6 +133,7 @@ impl App {
         let ctx = Context::with_adapter(instance, adapter)?;
         surface.configure(&ctx.device, &config);
         let present = Present::new(&ctx.device, format)?;
+        let normals = NormalsOverlay::new(&ctx.device, format)?;
         let egui_renderer = egui_wgpu::Renderer::new(&ctx.device, format, egui_wgpu::RendererOptions::PREDICTABLE);
         let renderer = Renderer::new(ctx)?;
         let egui_ctx = egui::Context::default();
@@ -155,6 +158,7 @@ impl App {
             config,
             renderer,
             present,
+            normals,
             egui_ctx,
             egui_state,
             egui_renderer,
@@ -200,6 +204,9 @@ impl App {
             None
         };
         let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [width, height], pixels_per_point: ppp };
+        let overlay = (self.model.show_normals && scene.output.width > 0).then(|| {
+            (scene.camera.view_projection(scene.output.width, scene.output.height).as_mat4(), normal_segments(&scene))
+        });
         let device = gpu.renderer.context().device.clone();
         let queue = gpu.renderer.context().queue.clone();
         for (id, deltas) in &full.textures_delta.set {
@@ -218,7 +225,17 @@ impl App {
                 .clone()
                 .filter(|_| last)
                 .unwrap_or_else(|| format!("{}-screenshot.png", self.model.scene.name).into());
-            let result = screenshot(gpu, &device, &queue, frame.as_ref(), panel_px, &paint_jobs, &screen, &path);
+            let result = screenshot(
+                gpu,
+                &device,
+                &queue,
+                frame.as_ref(),
+                overlay.as_ref(),
+                panel_px,
+                &paint_jobs,
+                &screen,
+                &path,
+            );
             match result {
                 Ok(()) => self.model.status = Some(format!("saved {}", path.display())),
                 Err(e) => {
@@ -244,7 +261,7 @@ impl App {
             }
         };
         let view = surface_texture.texture.create_view(&Default::default());
-        compose(gpu, &device, &queue, &view, frame.as_ref(), panel_px, &paint_jobs, &screen);
+        compose(gpu, &device, &queue, &view, frame.as_ref(), overlay.as_ref(), panel_px, &paint_jobs, &screen);
         queue.present(surface_texture);
         for id in std::mem::take(&mut gpu.pending_free) {
             gpu.egui_renderer.free_texture(&id);
@@ -288,6 +305,7 @@ fn compose(
     queue: &wgpu::Queue,
     target: &wgpu::TextureView,
     frame: Option<&wgpu::Texture>,
+    overlay: Option<&(glam::Mat4, Vec<[f32; 3]>)>,
     panel_px: u32,
     paint_jobs: &[egui::ClippedPrimitive],
     screen: &egui_wgpu::ScreenDescriptor,
@@ -315,6 +333,9 @@ fn compose(
             .forget_lifetime();
         if let Some(frame) = frame {
             gpu.present.draw(device, queue, &mut pass, frame, (panel_px, 0));
+            if let Some((view_proj, segments)) = overlay {
+                gpu.normals.draw(device, queue, &mut pass, *view_proj, segments);
+            }
         }
         let [w, h] = screen.size_in_pixels;
         pass.set_viewport(0.0, 0.0, w as f32, h as f32, 0.0, 1.0);
@@ -330,6 +351,7 @@ fn screenshot(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     frame: Option<&wgpu::Texture>,
+    overlay: Option<&(glam::Mat4, Vec<[f32; 3]>)>,
     panel_px: u32,
     paint_jobs: &[egui::ClippedPrimitive],
     screen: &egui_wgpu::ScreenDescriptor,
@@ -346,7 +368,17 @@ fn screenshot(
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         view_formats: &[],
     });
-    compose(gpu, device, queue, &texture.create_view(&Default::default()), frame, panel_px, paint_jobs, screen);
+    compose(
+        gpu,
+        device,
+        queue,
+        &texture.create_view(&Default::default()),
+        frame,
+        overlay,
+        panel_px,
+        paint_jobs,
+        screen,
+    );
     let bgra = gpu.config.format == wgpu::TextureFormat::Bgra8Unorm;
     let bytes = read_rgba8(gpu.renderer.context(), &texture)?;
     let rgb: Vec<u8> =

@@ -26,6 +26,8 @@ pub struct ViewerOptions {
     pub sets: Vec<(String, String)>,
     /// Initial window size in pixels.
     pub size: (u32, u32),
+    /// Start with the normals overlay on.
+    pub normals: bool,
 }
 
 /// Opens the window and runs until it is closed (or `frames` have been drawn).

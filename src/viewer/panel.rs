@@ -27,6 +27,8 @@ pub struct Model {
     pub screenshot_requested: bool,
     /// Set by the panel: save the scene as TOML.
     pub save_requested: bool,
+    /// Draw each vertex normal as a short line over the scene.
+    pub show_normals: bool,
 }
 
 fn vec3_text(v: DVec3) -> String {
@@ -49,6 +51,7 @@ impl Model {
             gpu_ms: None,
             screenshot_requested: false,
             save_requested: false,
+            show_normals: false,
         }
     }
 
@@ -149,6 +152,7 @@ fn render_settings(ui: &mut egui::Ui, model: &mut Model) {
                 model.apply("specular_model", "\"blinn-phong\"");
             }
         });
+        ui.checkbox(&mut model.show_normals, "normals overlay");
         ui.horizontal(|ui| {
             ui.label("MSAA");
             for n in [1, 4] {

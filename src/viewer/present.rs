@@ -101,3 +101,118 @@ impl Present {
         pass.draw(0..3, 0..1);
     }
 }
+
+/// The normals overlay: line segments from each vertex along its normal.
+pub struct NormalsOverlay {
+    pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+}
+
+/// World-space segments `p → p + n · length` for every vertex of every object,
+/// `length` 5 % of the scene's camera distance.
+pub fn normal_segments(scene: &crate::scene::Scene) -> Vec<[f32; 3]> {
+    let length = (scene.camera.eye - scene.camera.target).length() * 0.05;
+    let mut out = Vec::new();
+    for object in &scene.objects {
+        let mesh = crate::gpu::object_mesh(object);
+        let (model, normal) = (object.transform.matrix(), object.transform.normal_matrix());
+        for (p, n) in mesh.positions.iter().zip(&mesh.normals) {
+            let p = model.transform_point3(p.as_dvec3());
+            let n = (normal * n.as_dvec3()).normalize_or_zero();
+            out.push(p.as_vec3().to_array());
+            out.push((p + n * length).as_vec3().to_array());
+        }
+    }
+    out
+}
+
+impl NormalsOverlay {
+    /// Builds the line pipeline for `format`.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Result<Self> {
+        crate::gpu::shader::validate(crate::gpu::shader::LINES_WGSL)?;
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("lines.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(crate::gpu::shader::LINES_WGSL.into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("lines"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("lines"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let attributes = wgpu::vertex_attr_array![0 => Float32x3];
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("lines"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_line"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: 12,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_line"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Ok(Self { pipeline, layout })
+    }
+
+    /// Draws `segments` with the scene camera into the current viewport.
+    pub fn draw(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        pass: &mut wgpu::RenderPass<'_>,
+        view_proj: glam::Mat4,
+        segments: &[[f32; 3]],
+    ) {
+        if segments.is_empty() {
+            return;
+        }
+        let make = |label, size: u64, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: usage | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        let uniform = make("lines camera", 64, wgpu::BufferUsages::UNIFORM);
+        queue.write_buffer(&uniform, 0, bytemuck::cast_slice(&view_proj.to_cols_array()));
+        let vertices = make("normal segments", (segments.len() * 12) as u64, wgpu::BufferUsages::VERTEX);
+        queue.write_buffer(&vertices, 0, bytemuck::cast_slice(segments));
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("lines"),
+            layout: &self.layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() }],
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &group, &[]);
+        pass.set_vertex_buffer(0, vertices.slice(..));
+        pass.draw(0..segments.len() as u32, 0..1);
+    }
+}
