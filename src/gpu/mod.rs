@@ -4,7 +4,7 @@
 mod context;
 mod features;
 pub mod layout;
-mod readback;
+pub mod readback;
 mod renderer;
 pub mod shader;
 pub mod specialize;

@@ -38,16 +38,7 @@ pub fn read_frame(
         wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
     );
     ctx.queue.submit([encoder.finish()]);
-    let slice = buffer.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| Error::Gpu(format!("device lost: {e}")))?;
-    rx.recv()
-        .map_err(|_| Error::Gpu("readback was never mapped".into()))?
-        .map_err(|e| Error::Gpu(format!("readback failed: {e}")))?;
-    let view = slice.get_mapped_range().map_err(|e| Error::Gpu(format!("readback failed: {e}")))?;
+    let view = map_read(ctx, &buffer)?;
     let mut pixels = Vec::with_capacity(width as usize * height as usize);
     for y in 0..height as usize {
         let start = y * row as usize;
@@ -59,7 +50,21 @@ pub fn read_frame(
             pixels.extend(halves.iter().map(|h| h.map(f32::from)));
         }
     }
-    drop(view);
-    buffer.unmap();
     Ok(Frame { width, height, pixels })
+}
+
+/// Maps a `MAP_READ` buffer once the queued work is done and copies its bytes out.
+pub fn map_read(ctx: &Context, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
+    let slice = buffer.slice(..);
+    let (tx, rx) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| Error::Gpu(format!("device lost: {e}")))?;
+    rx.recv()
+        .map_err(|_| Error::Gpu("readback was never mapped".into()))?
+        .map_err(|e| Error::Gpu(format!("readback failed: {e}")))?;
+    let bytes = slice.get_mapped_range().map_err(|e| Error::Gpu(format!("readback failed: {e}")))?.to_vec();
+    buffer.unmap();
+    Ok(bytes)
 }

@@ -136,13 +136,7 @@ impl Renderer {
         }
         let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = self.ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let specialised = FeatureSet::of(scene);
-        let features = if options.everything { specialised.everything() } else { specialised };
-        for gouraud in [false, true] {
-            if scene.objects.iter().any(|o| (o.shading == Shading::Gouraud) == gouraud) {
-                self.pipeline(features, gouraud)?;
-            }
-        }
+        let features = self.prepare(scene, options)?;
         let rendered = self.encode(scene, features, options).and_then(|(encoder, targets, timer)| {
             let frame =
                 super::readback::read_frame(&self.ctx, encoder, &targets.readable, width, height, self.color_format)?;
@@ -159,6 +153,18 @@ impl Renderer {
             return Err(Error::Gpu(e.to_string()));
         }
         rendered
+    }
+
+    /// The feature set to draw `scene` with, its pipelines compiled (or found in the cache).
+    fn prepare(&mut self, scene: &Scene, options: &RenderOptions) -> Result<FeatureSet> {
+        let specialised = FeatureSet::of(scene);
+        let features = if options.everything { specialised.everything() } else { specialised };
+        for gouraud in [false, true] {
+            if scene.objects.iter().any(|o| (o.shading == Shading::Gouraud) == gouraud) {
+                self.pipeline(features, gouraud)?;
+            }
+        }
+        Ok(features)
     }
 
     fn pipeline(&mut self, features: FeatureSet, gouraud: bool) -> Result<&wgpu::RenderPipeline> {
@@ -188,13 +194,7 @@ impl Renderer {
         scene.validate()?;
         self.ctx.check_alive()?;
         let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let specialised = FeatureSet::of(scene);
-        let features = if options.everything { specialised.everything() } else { specialised };
-        for gouraud in [false, true] {
-            if scene.objects.iter().any(|o| (o.shading == Shading::Gouraud) == gouraud) {
-                self.pipeline(features, gouraud)?;
-            }
-        }
+        let features = self.prepare(scene, options)?;
         let (encoder, targets, timer) = self.encode(scene, features, options)?;
         self.ctx.queue.submit([encoder.finish()]);
         if let Some(e) = pollster::block_on(scope.pop()) {

@@ -1,7 +1,7 @@
 //! GPU timing of one render pass with timestamp queries.
 
 use super::context::Context;
-use crate::error::{Error, Result};
+use crate::error::Result;
 
 /// Two timestamps around a pass, resolved into a readable buffer.
 pub struct PassTimer {
@@ -48,19 +48,7 @@ impl PassTimer {
 
     /// The pass time in milliseconds, once the submission has completed.
     pub fn read_ms(&self, ctx: &Context) -> Result<f64> {
-        let slice = self.readback.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| Error::Gpu(format!("device lost: {e}")))?;
-        rx.recv()
-            .map_err(|_| Error::Gpu("timestamps were never mapped".into()))?
-            .map_err(|e| Error::Gpu(format!("timestamps: {e}")))?;
-        let view = slice.get_mapped_range().map_err(|e| Error::Gpu(format!("timestamps: {e}")))?;
-        let ticks: Vec<u64> = bytemuck::pod_collect_to_vec(&view);
-        drop(view);
-        self.readback.unmap();
+        let ticks: Vec<u64> = bytemuck::pod_collect_to_vec(&super::readback::map_read(ctx, &self.readback)?);
         let period_ns = ctx.queue.get_timestamp_period() as f64;
         Ok(ticks[1].saturating_sub(ticks[0]) as f64 * period_ns / 1e6)
     }

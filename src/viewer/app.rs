@@ -407,10 +407,7 @@ fn read_rgba8(ctx: &Context, texture: &wgpu::Texture) -> Result<Vec<u8>> {
         wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
     );
     ctx.queue.submit([encoder.finish()]);
-    let slice = buffer.slice(..);
-    slice.map_async(wgpu::MapMode::Read, |_| {});
-    ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| Error::Gpu(format!("device lost: {e}")))?;
-    let view = slice.get_mapped_range().map_err(|e| Error::Gpu(format!("screenshot readback failed: {e}")))?;
+    let view = crate::gpu::readback::map_read(ctx, &buffer)?;
     let mut out = Vec::with_capacity((w * h * 4) as usize);
     for y in 0..h as usize {
         out.extend_from_slice(&view[y * row as usize..y * row as usize + (w * 4) as usize]);
