@@ -57,6 +57,9 @@ struct ViewArgs {
     /// Start with the normals overlay on.
     #[arg(long)]
     normals: bool,
+    /// Resize the window every N frames (soak tests).
+    #[arg(long, value_name = "N")]
+    resize_every: Option<u32>,
 }
 
 #[derive(Subcommand)]
@@ -447,5 +450,6 @@ fn view(args: ViewArgs) -> shade::Result<()> {
         sets,
         size: (args.width, args.height),
         normals: args.normals,
+        resize_every: args.resize_every,
     })
 }

@@ -139,3 +139,27 @@ fn frame_of(img: &image::RgbImage) -> shade::Frame {
         pixels: img.pixels().map(|p| [lin(p[0]), lin(p[1]), lin(p[2]), 1.0]).collect(),
     }
 }
+
+/// A few thousand frames through the real window with resizes: no error, and
+/// resident memory after warm-up grows by less than 5 MiB.
+#[test]
+fn the_viewer_survives_a_soak_with_resizes() {
+    if !have_xvfb() {
+        eprintln!("notice: xvfb-run not found; the viewer soak is skipped");
+        return;
+    }
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1400x900x24", env!("CARGO_BIN_EXE_shade"), "view", "--frames", "2000"])
+        .args(["--width", "360", "--height", "240", "--resize-every", "100", "--set", "output.msaa=1"])
+        .output()
+        .expect("xvfb-run runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "viewer soak failed: {}", String::from_utf8_lossy(&out.stderr));
+    let growth: u64 = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("resident growth after warm-up "))
+        .and_then(|l| l.trim_end_matches(" KiB").parse().ok())
+        .unwrap_or(u64::MAX);
+    eprintln!("viewer soak: 2000 frames with resizes, resident growth {growth} KiB");
+    assert!(growth < 5 * 1024, "resident memory grew by {growth} KiB");
+}

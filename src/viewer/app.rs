@@ -48,6 +48,14 @@ pub struct App {
     fps_window: (Instant, u32),
     /// Sum of CPU frame times (ms), for the summary of automated runs.
     total_ms: f64,
+    /// Resident memory after 50 frames (soak reporting).
+    rss_after_warmup: u64,
+}
+
+/// Resident set size of this process in bytes (Linux; 0 elsewhere).
+fn resident_bytes() -> u64 {
+    let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
+    statm.split_whitespace().nth(1).and_then(|v| v.parse::<u64>().ok()).unwrap_or(0) * 4096
 }
 
 impl App {
@@ -74,6 +82,7 @@ impl App {
             drag: Drag::default(),
             fps_window: (Instant::now(), 0),
             total_ms: 0.0,
+            rss_after_warmup: 0,
         })
     }
 
@@ -286,7 +295,26 @@ impl App {
             self.fps_window = (Instant::now(), 0);
         }
         self.frames += 1;
+        if let Some(k) = self.options.resize_every.filter(|&k| k > 0 && self.frames % k == 0) {
+            // Soak: alternate between three sizes, one of them tiny.
+            let sizes = [
+                (self.options.size.0, self.options.size.1),
+                (200, 150),
+                (self.options.size.0 / 2 + 7, self.options.size.1 / 2 + 3),
+            ];
+            let (w, h) = sizes[(self.frames / k) as usize % sizes.len()];
+            let _ = gpu.window.request_inner_size(winit::dpi::PhysicalSize::new(w, h));
+        }
+        if self.frames == 50 {
+            self.rss_after_warmup = resident_bytes();
+        }
         if last {
+            if self.frames > 50 {
+                println!(
+                    "resident growth after warm-up {} KiB",
+                    resident_bytes().saturating_sub(self.rss_after_warmup) / 1024
+                );
+            }
             // For automated runs: where the scene sits in the window.
             println!("viewport {panel_px} 0 {} {height}", width - panel_px);
             println!("frames {} mean frame time {:.1} ms", self.frames, self.total_ms / self.frames as f64);

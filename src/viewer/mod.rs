@@ -28,6 +28,8 @@ pub struct ViewerOptions {
     pub size: (u32, u32),
     /// Start with the normals overlay on.
     pub normals: bool,
+    /// Automated runs: resize the window every this many frames (soak tests).
+    pub resize_every: Option<u32>,
 }
 
 /// Opens the window and runs until it is closed (or `frames` have been drawn).
