@@ -316,3 +316,13 @@ fn fuzz_regression_missing_position_accessor() {
     let p = write(&d, "m.gltf", text);
     assert_eq!(error_of(&p), format!("{}: mesh 0 primitive 0 names accessor 5, but there are 1", p.display()));
 }
+
+/// Found by cargo-fuzz (gltf_import): float indices made the `gltf` reader hit `unreachable!`.
+#[test]
+fn fuzz_regression_float_indices() {
+    let d = dir("fuzz_regression_indices");
+    let text = triangle_gltf("", false, "", "", 4, Some(&[0, 1, 2]))
+        .replace(r#""componentType": 5123, "count": 3"#, r#""componentType": 5126, "count": 1"#);
+    let p = write(&d, "m.gltf", &text);
+    assert_eq!(error_of(&p), format!("{}: mesh 0 primitive 0: indices must be unsigned integer scalars", p.display()));
+}

@@ -344,6 +344,7 @@ impl Walk<'_> {
         let positions_acc = primitive
             .get(&gltf::Semantic::Positions)
             .ok_or_else(|| fail(self.path, format!("{what} has no POSITION")))?;
+        self.check_types(primitive, what)?;
         let count = positions_acc.count();
         let positions: Vec<Vec3> = reader
             .read_positions()
@@ -406,6 +407,26 @@ impl Walk<'_> {
             }
         };
         Ok((!mesh.indices.is_empty()).then_some(mesh))
+    }
+
+    /// Accessor types the reader relies on: float VEC3 positions and normals, unsigned
+    /// integer scalar indices (the `gltf` reader reaches `unreachable!` on float indices).
+    fn check_types(&self, primitive: &gltf::Primitive<'_>, what: &str) -> Result<()> {
+        use gltf::accessor::{DataType, Dimensions};
+        for (semantic, name) in [(gltf::Semantic::Positions, "POSITION"), (gltf::Semantic::Normals, "NORMAL")] {
+            if let Some(acc) = primitive.get(&semantic)
+                && (acc.data_type() != DataType::F32 || acc.dimensions() != Dimensions::Vec3)
+            {
+                return Err(fail(self.path, format!("{what}: {name} must be float VEC3")));
+            }
+        }
+        if let Some(acc) = primitive.indices()
+            && (!matches!(acc.data_type(), DataType::U8 | DataType::U16 | DataType::U32)
+                || acc.dimensions() != Dimensions::Scalar)
+        {
+            return Err(fail(self.path, format!("{what}: indices must be unsigned integer scalars")));
+        }
+        Ok(())
     }
 
     fn light(&mut self, light: &gltf::khr_lights_punctual::Light<'_>, world: DMat4) {
