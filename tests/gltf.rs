@@ -326,3 +326,19 @@ fn fuzz_regression_float_indices() {
     let p = write(&d, "m.gltf", &text);
     assert_eq!(error_of(&p), format!("{}: mesh 0 primitive 0: indices must be unsigned integer scalars", p.display()));
 }
+
+/// Found by cargo-fuzz (gltf_import): a byteStride smaller than the element made the
+/// `gltf` reader assert.
+#[test]
+fn fuzz_regression_short_stride() {
+    let d = dir("fuzz_regression_stride");
+    let text = triangle_gltf("", false, "", "", 4, Some(&[0, 1, 2])).replace(
+        r#"{ "buffer": 0, "byteOffset": 0, "byteLength": 48 }"#,
+        r#"{ "buffer": 0, "byteOffset": 0, "byteLength": 48, "byteStride": 4 }"#,
+    );
+    let p = write(&d, "m.gltf", &text);
+    assert_eq!(
+        error_of(&p),
+        format!("{}: mesh 0 primitive 0: accessor 0 has a byteStride of 4, below its 12-byte elements", p.display())
+    );
+}

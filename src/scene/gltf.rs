@@ -426,6 +426,23 @@ impl Walk<'_> {
         {
             return Err(fail(self.path, format!("{what}: indices must be unsigned integer scalars")));
         }
+        // A byteStride below the element size makes the reader split elements apart (it asserts).
+        let read =
+            [primitive.get(&gltf::Semantic::Positions), primitive.get(&gltf::Semantic::Normals), primitive.indices()];
+        for acc in read.into_iter().flatten() {
+            if let Some(stride) = acc.view().and_then(|v| v.stride())
+                && stride < acc.size()
+            {
+                return Err(fail(
+                    self.path,
+                    format!(
+                        "{what}: accessor {} has a byteStride of {stride}, below its {}-byte elements",
+                        acc.index(),
+                        acc.size()
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
 
