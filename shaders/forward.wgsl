@@ -1,21 +1,18 @@
-// Forward pass: bindings and entry points. The feature constants (BLINN, GOURAUD,
-// light counts) and `shade` itself are generated per feature set by
-// src/gpu/specialize.rs, so the shader holds code only for what the scene uses.
+// Forward pass: bindings and entry points. The feature constants (GOURAUD, ALPHA_*,
+// light counts), the vertex interface, `surface`, `vertex_material` and `shade` are
+// generated per feature set and variant by src/gpu/specialize.rs, so the shader holds
+// code only for what the scene and the object use.
 
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(0) @binding(1) var<uniform> lights: Lights;
 @group(1) @binding(0) var<uniform> object: Object;
 
-struct VertexIn {
-    @location(0) position: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-}
-
-struct VertexOut {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) world_pos: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) color: vec3<f32>,
+// The material at a fragment after texturing, its alpha, and (Gouraud) the factor
+// on the interpolated colour.
+struct Surface {
+    material: Material,
+    alpha: f32,
+    factor: vec3<f32>,
 }
 
 @vertex
@@ -26,6 +23,7 @@ fn vs_main(in: VertexIn) -> VertexOut {
     out.world_pos = world.xyz;
     out.normal = object.normal_matrix * in.normal;
     out.color = vec3<f32>(0.0);
+    pass_attributes(in, &out);
     if GOURAUD {
         let v = normalize_or(camera.eye - out.world_pos, vec3<f32>(0.0, 0.0, 1.0));
         var n = normalize_or(out.normal, v);
@@ -33,15 +31,21 @@ fn vs_main(in: VertexIn) -> VertexOut {
         if dot(n, v) < 0.0 {
             n = -n;
         }
-        out.color = shade(object.material, out.world_pos, n, v);
+        out.color = shade(vertex_material(in), out.world_pos, n, v);
     }
     return out;
 }
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    let s = surface(in);
+    if ALPHA_MASK && s.alpha < object.surface.y {
+        discard;
+    }
+    // Opaque and masked surfaces cover fully; blended ones carry their alpha to the blender.
+    let alpha = select(1.0, s.alpha, ALPHA_BLEND);
     if GOURAUD {
-        return vec4<f32>(in.color, 1.0);
+        return vec4<f32>(in.color * s.factor, alpha);
     }
     let v = normalize_or(camera.eye - in.world_pos, vec3<f32>(0.0, 0.0, 1.0));
     // Guards zero or NaN interpolated normals: fall back to facing the viewer.
@@ -50,5 +54,5 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     if !front {
         n = -n;
     }
-    return vec4<f32>(shade(object.material, in.world_pos, n, v), 1.0);
+    return vec4<f32>(shade(s.material, in.world_pos, n, v), alpha);
 }

@@ -53,6 +53,7 @@ struct Object {
     model: mat4x4<f32>,
     normal_matrix: mat3x3<f32>,  // inverse transpose of model's upper 3×3
     material: Material,
+    surface: vec4<f32>,          // x: opacity, y: alpha cutoff
     light_counts: vec4<u32>,     // x: point lights, y: spot lights this object evaluates
     point_lights: array<vec4<u32>, POINT_LIST_VEC4S>,  // indices into lights.points, 4 a slot
     spot_lights: array<vec4<u32>, SPOT_LIST_VEC4S>,    // indices into lights.spots

@@ -21,6 +21,7 @@ pub mod lighting;
 pub mod output;
 pub mod reference;
 pub mod scene;
+pub mod texture;
 pub mod viewer;
 
 pub use error::{Error, FieldError, Result};

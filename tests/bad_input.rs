@@ -325,7 +325,48 @@ shininess = -1.0"#,
 eye = [0.0, 0.0, 5.0]
 [materials.red]
 difuse = [1.0, 0.0, 0.0]"#,
-        r#"s.toml:4:1: materials.red.difuse: unknown field `difuse`, expected one of `ambient`, `diffuse`, `specular`, `shininess`, `emissive` (did you mean `diffuse`?)"#,
+        r#"s.toml:4:1: materials.red.difuse: unknown field `difuse`, expected one of `ambient`, `diffuse`, `specular`, `shininess`, `emissive`, `texture`, `emissive_texture`, `texture_wrap`, `texture_filter`, `opacity`, `alpha`, `alpha_cutoff`, `double_sided` (did you mean `diffuse`?)"#,
+    ),
+    (
+        r#"texture_missing"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[materials.red]
+texture = "no-such-texture.png""#,
+        r#"s.toml: materials.red.texture: cannot read "no-such-texture.png": No such file or directory (os error 2)"#,
+    ),
+    (
+        r#"alpha_mode_typo"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[materials.red]
+alpha = "blnd""#,
+        r#"s.toml: materials.red.alpha: unknown alpha mode "blnd" (did you mean "blend"?); expected one of opaque, mask, blend"#,
+    ),
+    (
+        r#"opacity_out_of_range"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[materials.red]
+opacity = 1.5"#,
+        r#"s.toml: materials.red.opacity: 1.5 is out of range [0, 1]"#,
+    ),
+    (
+        r#"alpha_cutoff_without_mask"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[materials.red]
+alpha = "blend"
+alpha_cutoff = 0.3"#,
+        r#"s.toml: materials.red.alpha_cutoff: only used with alpha = "mask""#,
+    ),
+    (
+        r#"texture_wrap_typo"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[materials.red]
+texture_wrap = "clmap""#,
+        r#"s.toml: materials.red.texture_wrap: unknown texture wrap "clmap" (did you mean "clamp"?); expected one of repeat, mirror, clamp"#,
     ),
     (
         r#"material_nan"#,

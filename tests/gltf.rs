@@ -4,7 +4,7 @@
 
 mod common;
 
-use base64::Engine;
+use common::{b64, f32s};
 use glam::DVec3;
 use shade::Scene;
 use shade::scene::gltf::{GltfOptions, import};
@@ -16,14 +16,6 @@ fn dir(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("folder");
     d
-}
-
-fn b64(bytes: &[u8]) -> String {
-    format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(bytes))
-}
-
-fn f32s(v: &[f32]) -> Vec<u8> {
-    v.iter().flat_map(|x| x.to_le_bytes()).collect()
 }
 
 /// A glTF with one triangle (positions, optional normals, optional u16 indices).
@@ -256,9 +248,17 @@ fn every_shared_sample_model_renders_on_gpu_and_cpu() {
         let (cpu, ids) = shade::reference::rasterize_with_ids(&scene, shade::reference::Precision::F64);
         let mut mask = shade::compare::interior_mask(&gpu, &cpu, 1);
         shade::compare::exclude_id_edges(&mut mask, &ids, scene.output.width, 1);
-        let interior =
-            common::Tolerance { mean_steps: 1.0, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
-        common::assert_close(&format!("gltf_{name}_interior"), &gpu, &cpu, Some(&mask), interior);
+        // Textured models: a nearest-filtered texel edge may fall either side of a pixel
+        // centre at the GPU's sub-texel precision, so single pixels can differ by a texel step.
+        let textured = shade::gpu::FeatureSet::of(&scene).textures;
+        let interior = if textured {
+            common::Tolerance { mean_steps: 0.25, p99_steps: 2, max_steps: 255, over_fraction: 0.005, threshold: 3 }
+        } else {
+            common::Tolerance { mean_steps: 1.0, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 }
+        };
+        let stats = common::assert_close(&format!("gltf_{name}_interior"), &gpu, &cpu, Some(&mask), interior);
+        println!("{name}: interior mean {:.4} p99 {} max {}", stats.mean_steps, stats.p99_steps, stats.max_steps);
+        gpu.save(common::output_dir("gltf_samples").join(format!("{name}.png"))).expect("saves");
         let all =
             common::Tolerance { mean_steps: 1.0, p99_steps: 2, max_steps: 255, over_fraction: 0.002, threshold: 2 };
         common::assert_close(&format!("gltf_{name}_all"), &gpu, &cpu, None, all);

@@ -29,6 +29,7 @@ fn degenerate_triangles_are_reported_not_nan() {
         positions: positions.clone(),
         normals: vec![Vec3::Y; 5],
         indices: indices.clone(),
+        ..Default::default()
     });
     assert_eq!(report.degenerate_triangles, 2);
     assert_eq!(flat.triangle_count(), 1);

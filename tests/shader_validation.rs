@@ -3,6 +3,7 @@
 use shade::gpu::FeatureSet;
 use shade::gpu::shader::{self, FORWARD_WGSL, LIGHTING_WGSL, TYPES_WGSL};
 use shade::gpu::specialize::specialized_module;
+use shade::gpu::{Alpha, Variant};
 
 #[test]
 fn library_and_forward_shaders_validate() {
@@ -52,12 +53,16 @@ fn every_specialisation_validates() {
                         blinn: on(3),
                         gouraud: false,
                         flat: false,
+                        textures: false,
+                        vertex_colors: false,
+                        alpha_mask: false,
+                        alpha_blend: false,
                         msaa: 4,
                     };
-                    let gouraud = on(4);
+                    let variant = if on(4) { Variant::gouraud() } else { Variant::default() };
                     count += 1;
-                    if let Err(e) = specialized_module(&f, gouraud) {
-                        errors.push(format!("{f}, gouraud {gouraud}: {e}"));
+                    if let Err(e) = specialized_module(&f, &variant) {
+                        errors.push(format!("{f}, {variant:?}: {e}"));
                     }
                 }
             }
@@ -76,4 +81,27 @@ fn prelude_carries_the_rust_constants() {
     for file in [TYPES_WGSL, LIGHTING_WGSL, FORWARD_WGSL] {
         assert!(!file.contains("const MAX_"), "a shader file defines a MAX_ constant itself");
     }
+}
+
+#[test]
+fn every_draw_variant_validates() {
+    let f = FeatureSet::of(&shade::Scene::default_scene());
+    let mut errors = Vec::new();
+    for bits in 0..32u32 {
+        let on = |k: u32| bits & (1 << k) != 0;
+        for alpha in [Alpha::Opaque, Alpha::Mask, Alpha::Blend] {
+            let variant = Variant {
+                gouraud: on(0),
+                base_texture: on(1),
+                emissive_texture: on(2),
+                vertex_colors: on(3),
+                alpha,
+                cull_back: on(4),
+            };
+            if let Err(e) = specialized_module(&f, &variant) {
+                errors.push(format!("{variant:?}: {e}"));
+            }
+        }
+    }
+    assert!(errors.is_empty(), "{} of 96 variants fail validation:\n{}", errors.len(), errors.join("\n"));
 }

@@ -7,12 +7,12 @@ mod common;
 use glam::DVec3;
 use shade::bench::{all_kinds, directional_only, many_lights_with_range, point_only};
 use shade::gpu::specialize::{reachable_functions, specialized_module};
-use shade::gpu::{FeatureSet, RenderOptions};
+use shade::gpu::{FeatureSet, RenderOptions, Variant};
 use shade::scene::Light;
 use shade::{Frame, Scene};
 
 fn reachable(scene: &Scene) -> std::collections::BTreeSet<String> {
-    let (module, _) = specialized_module(&FeatureSet::of(scene), false).expect("validates");
+    let (module, _) = specialized_module(&FeatureSet::of(scene), &Variant::default()).expect("validates");
     reachable_functions(&module, "fs_main")
 }
 
@@ -50,8 +50,46 @@ fn specialised_shaders_contain_only_the_features_used() {
     assert_present(&all, &POINT_WORK);
     assert_present(&all, &["phong_lobe", "reflectance", "directional_incident"]);
     // The generated source says so too: no spot loop at all without spot lights.
-    let source = shade::gpu::shader::forward_source(&FeatureSet::of(&directional), false);
+    let source = shade::gpu::shader::forward_source(&FeatureSet::of(&directional), &Variant::default());
     assert!(!source.contains("lights.spots[") && !source.contains("lights.points["));
+}
+
+/// Texture bindings and samples the specialised module holds.
+fn texture_work(variant: &Variant) -> (usize, usize) {
+    let (module, _) = specialized_module(&FeatureSet::of(&Scene::default_scene()), variant).expect("validates");
+    let images = module
+        .global_variables
+        .iter()
+        .filter(|(_, g)| matches!(module.types[g.ty].inner, naga::TypeInner::Image { .. }))
+        .count();
+    let samples = module
+        .functions
+        .iter()
+        .flat_map(|(_, f)| f.expressions.iter())
+        .filter(|(_, e)| matches!(e, naga::Expression::ImageSample { .. }))
+        .count();
+    (images, samples)
+}
+
+#[test]
+fn untextured_draws_bind_and_sample_no_texture() {
+    assert_eq!(texture_work(&Variant::default()), (0, 0), "plain variant");
+    assert_eq!(texture_work(&Variant::gouraud()), (0, 0), "Gouraud variant");
+    let colours = Variant { vertex_colors: true, ..Default::default() };
+    assert_eq!(texture_work(&colours), (0, 0), "vertex colours alone sample nothing");
+    let base = Variant { base_texture: true, ..Default::default() };
+    assert_eq!(texture_work(&base), (1, 1), "base colour texture");
+    let both = Variant { base_texture: true, emissive_texture: true, ..Default::default() };
+    assert_eq!(texture_work(&both), (2, 2), "base and emissive textures");
+    // Without vertex colours or textures, the vertex stage passes no extra attributes.
+    let source = shade::gpu::shader::forward_source(&FeatureSet::of(&Scene::default_scene()), &Variant::default());
+    assert!(!source.contains("@location(2) uv") && !source.contains("@location(3) color"));
+    assert!(
+        !source.contains(
+            "discard;
+"
+        ) || source.contains("const ALPHA_MASK: bool = false;")
+    );
 }
 
 fn render(scene: &Scene, options: RenderOptions) -> Frame {

@@ -6,7 +6,7 @@ mod shapes;
 pub use normals::{NormalReport, flat_mesh, plane_normal, smooth_normals};
 pub use shapes::{cube, mesh_for, plane, sphere, torus};
 
-use glam::Vec3;
+use glam::{Vec2, Vec3, Vec4};
 
 /// A triangle mesh on the CPU, in object space: what is uploaded to the GPU and
 /// what the CPU rasteriser reads. Triangles wind counter-clockwise seen from the
@@ -19,6 +19,10 @@ pub struct CpuMesh {
     pub normals: Vec<Vec3>,
     /// Triangle list, three indices a triangle.
     pub indices: Vec<u32>,
+    /// Texture coordinates (u right, v down), one per position; empty when the mesh has none.
+    pub uvs: Vec<Vec2>,
+    /// Linear RGBA vertex colours, one per position; empty when the mesh has none.
+    pub colors: Vec<Vec4>,
 }
 
 impl CpuMesh {
@@ -32,6 +36,35 @@ impl CpuMesh {
         self.positions.push(position);
         self.normals.push(normal);
         (self.positions.len() - 1) as u32
+    }
+
+    /// Appends a vertex with texture coordinates (for meshes that have them) and returns its index.
+    pub fn push_vertex_uv(&mut self, position: Vec3, normal: Vec3, uv: Vec2) -> u32 {
+        self.uvs.push(uv);
+        self.push_vertex(position, normal)
+    }
+
+    /// Appends a copy of `from`'s vertex `i` with a new normal, carrying its texture
+    /// coordinates and colour where `from` has them; returns the new index.
+    pub fn copy_vertex(&mut self, from: &CpuMesh, i: u32, normal: Vec3) -> u32 {
+        let i = i as usize;
+        if let Some(&uv) = from.uvs.get(i) {
+            self.uvs.push(uv);
+        }
+        if let Some(&c) = from.colors.get(i) {
+            self.colors.push(c);
+        }
+        self.push_vertex(from.positions[i], normal)
+    }
+
+    /// Texture coordinates of vertex `i` ((0, 0) for a mesh without them).
+    pub fn uv(&self, i: usize) -> Vec2 {
+        self.uvs.get(i).copied().unwrap_or(Vec2::ZERO)
+    }
+
+    /// Colour of vertex `i` (opaque white for a mesh without colours).
+    pub fn color(&self, i: usize) -> Vec4 {
+        self.colors.get(i).copied().unwrap_or(Vec4::ONE)
     }
 
     /// Appends triangle `(a, b, c)` wound counter-clockwise about its vertices'

@@ -55,7 +55,7 @@ pub fn flat_mesh(mesh: &CpuMesh) -> (CpuMesh, NormalReport) {
             report.degenerate_triangles += 1;
             continue;
         };
-        let idx = p.map(|q| out.push_vertex(q.as_vec3(), n.as_vec3()));
+        let idx = [0, 1, 2].map(|k| out.copy_vertex(mesh, tri[k], n.as_vec3()));
         out.indices.extend_from_slice(&idx);
     }
     (out, report)
@@ -98,7 +98,7 @@ pub fn smooth_normals(positions: &[Vec3], indices: &[u32], crease_deg: Option<f6
         }
     }
     let cos_crease = crease_deg.map(|d| d.to_radians().cos());
-    let mut out = CpuMesh { positions: Vec::new(), normals: Vec::new(), indices: Vec::with_capacity(indices.len()) };
+    let mut out = CpuMesh { indices: Vec::with_capacity(indices.len()), ..Default::default() };
     // Per (vertex, face): the output vertex index.
     let mut corner_vertex = vec![u32::MAX; indices.len()];
     for (v, list) in incident.iter().enumerate() {

@@ -2,7 +2,7 @@
 
 use super::CpuMesh;
 use crate::scene::Shape;
-use glam::{DVec3, Vec3, Vec3Swizzles};
+use glam::{DVec3, Vec2, Vec3, Vec3Swizzles};
 use std::f64::consts::{PI, TAU};
 
 /// The object-space mesh of a shape.
@@ -17,13 +17,15 @@ pub fn mesh_for(shape: &Shape) -> CpuMesh {
 }
 
 /// A `(rows + 1) × (cols + 1)` vertex grid over `(u, v) ∈ [0,1]²` from a surface
-/// function returning position and unit normal, two triangles a cell.
+/// function returning position and unit normal, two triangles a cell. Texture
+/// coordinates are `(j / cols, i / rows)`: u around, v from the first row down.
 fn grid(rows: u32, cols: u32, surface: impl Fn(u32, u32) -> (DVec3, DVec3)) -> CpuMesh {
     let mut mesh = CpuMesh::default();
     for i in 0..=rows {
         for j in 0..=cols {
             let (p, n) = surface(i, j);
-            mesh.push_vertex(p.as_vec3(), n.as_vec3());
+            let uv = Vec2::new(j as f32 / cols as f32, i as f32 / rows as f32);
+            mesh.push_vertex_uv(p.as_vec3(), n.as_vec3(), uv);
         }
     }
     let at = |i: u32, j: u32| i * (cols + 1) + j;
@@ -87,10 +89,14 @@ pub fn cube(size: f64) -> CpuMesh {
     mesh
 }
 
-/// Adds the square `centre ± half·u ± half·v` with normal `n`.
+/// Adds the square `centre ± half·u ± half·v` with normal `n`, texture coordinates
+/// running from (0, 0) at `−u −v` to (1, 1) at `+u +v`.
 fn quad(mesh: &mut CpuMesh, centre: Vec3, u: Vec3, v: Vec3, n: Vec3, half: f32) {
     let corners = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
-    let [a, b, c, d] = corners.map(|(su, sv)| mesh.push_vertex(centre + (u * su + v * sv) * half, n));
+    let [a, b, c, d] = corners.map(|(su, sv): (f32, f32)| {
+        let uv = Vec2::new((su + 1.0) / 2.0, (sv + 1.0) / 2.0);
+        mesh.push_vertex_uv(centre + (u * su + v * sv) * half, n, uv)
+    });
     mesh.push_triangle(a, b, c);
     mesh.push_triangle(a, c, d);
 }

@@ -1,7 +1,7 @@
 //! The feature set a scene calls for: what the specialised pipeline must do.
 
 use crate::lighting::constants::{MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS};
-use crate::scene::{Scene, Shading};
+use crate::scene::{AlphaMode, Object, Scene, Shading, Shape};
 use glam::DVec3;
 use std::fmt;
 
@@ -27,8 +27,76 @@ pub struct FeatureSet {
     pub gouraud: bool,
     /// Any object shaded flat.
     pub flat: bool,
+    /// Any drawn material with a base colour or emissive texture.
+    pub textures: bool,
+    /// Any drawn mesh with vertex colours.
+    pub vertex_colors: bool,
+    /// Any material with alpha masking.
+    pub alpha_mask: bool,
+    /// Any material with alpha blending (a second, sorted pass of blended draws).
+    pub alpha_blend: bool,
     /// Samples per pixel.
     pub msaa: u32,
+}
+
+/// How a draw treats alpha: its pipeline's blend state and whether fragments may be discarded.
+#[derive(Clone, Copy, Debug, Default, Hash, PartialEq, Eq)]
+pub enum Alpha {
+    /// Alpha ignored.
+    #[default]
+    Opaque,
+    /// Fragments below the cutoff discarded.
+    Mask,
+    /// Blended over the frame, no depth writes.
+    Blend,
+}
+
+/// What one object's draw needs beyond the scene's [`FeatureSet`]: each variant is its
+/// own generated shader and pipeline, so an untextured object samples nothing even in
+/// a scene where others are textured.
+#[derive(Clone, Copy, Debug, Default, Hash, PartialEq, Eq)]
+pub struct Variant {
+    /// Lit per vertex (Gouraud) rather than per pixel.
+    pub gouraud: bool,
+    /// Samples a base colour texture.
+    pub base_texture: bool,
+    /// Samples an emissive texture.
+    pub emissive_texture: bool,
+    /// Reads vertex colours.
+    pub vertex_colors: bool,
+    /// Alpha treatment.
+    pub alpha: Alpha,
+    /// Back faces culled (single-sided material).
+    pub cull_back: bool,
+}
+
+impl Variant {
+    /// The variant `object` of `scene` is drawn with.
+    pub fn of(scene: &Scene, object: &Object) -> Self {
+        let m = &scene.materials[object.material];
+        Self {
+            gouraud: object.shading == Shading::Gouraud,
+            base_texture: m.maps.base_color.is_some(),
+            emissive_texture: m.maps.emissive.is_some(),
+            vertex_colors: matches!(&object.shape, Shape::Mesh { mesh, .. } if !mesh.colors.is_empty()),
+            alpha: match m.alpha {
+                AlphaMode::Opaque => Alpha::Opaque,
+                AlphaMode::Mask { .. } => Alpha::Mask,
+                AlphaMode::Blend => Alpha::Blend,
+            },
+            cull_back: !m.double_sided,
+        }
+    }
+
+    /// Per-vertex lighting, nothing else.
+    pub fn gouraud() -> Self {
+        Self { gouraud: true, ..Self::default() }
+    }
+
+    /// Whether the draw binds textures (group 2).
+    pub fn textured(&self) -> bool {
+        self.base_texture || self.emissive_texture
+    }
 }
 
 impl FeatureSet {
@@ -36,6 +104,7 @@ impl FeatureSet {
     pub fn of(scene: &Scene) -> Self {
         let set = scene.light_set();
         let used = || scene.objects.iter().map(|o| &scene.materials[o.material].material);
+        let variants = || scene.objects.iter().map(|o| Variant::of(scene, o));
         Self {
             point_lights: set.points.len() as u32,
             spot_lights: set.spots.len() as u32,
@@ -46,6 +115,10 @@ impl FeatureSet {
             blinn: scene.blinn(),
             gouraud: scene.objects.iter().any(|o| o.shading == Shading::Gouraud),
             flat: scene.objects.iter().any(|o| o.shading == Shading::Flat),
+            textures: variants().any(|v| v.textured()),
+            vertex_colors: variants().any(|v| v.vertex_colors),
+            alpha_mask: variants().any(|v| v.alpha == Alpha::Mask),
+            alpha_blend: variants().any(|v| v.alpha == Alpha::Blend),
             msaa: scene.output.msaa,
         }
     }
@@ -71,7 +144,7 @@ impl fmt::Display for FeatureSet {
         write!(
             f,
             "point lights {}, spot lights {}, directional lights {}, ambient {}, specular {} ({}), emission {}, \
-             shading {}{}per-pixel, MSAA {}x",
+             shading {}{}per-pixel, textures {}, vertex colours {}, alpha {}, MSAA {}x",
             self.point_lights,
             self.spot_lights,
             self.directional_lights,
@@ -81,6 +154,14 @@ impl fmt::Display for FeatureSet {
             on(self.emission),
             if self.flat { "flat, " } else { "" },
             if self.gouraud { "Gouraud, " } else { "" },
+            on(self.textures),
+            on(self.vertex_colors),
+            match (self.alpha_mask, self.alpha_blend) {
+                (false, false) => "opaque",
+                (true, false) => "mask",
+                (false, true) => "blend",
+                (true, true) => "mask and blend",
+            },
             self.msaa
         )
     }

@@ -140,6 +140,8 @@ gpu_struct! {
         normal_matrix: [[f32; 4]; 3],
         /// The object's material.
         material: MaterialRaw,
+        /// `[opacity, alpha cutoff, 0, 0]` of the object's material.
+        surface: [f32; 4],
         /// `[point count, spot count, 0, 0]` of the object's light lists.
         light_counts: [u32; 4],
         /// Indices of the point lights the object evaluates, four a slot.
@@ -233,6 +235,10 @@ pub struct VertexRaw {
     pub position: [f32; 3],
     /// Object-space normal.
     pub normal: [f32; 3],
+    /// Texture coordinates.
+    pub uv: [f32; 2],
+    /// Linear RGBA vertex colour (white where the mesh has none).
+    pub color: [f32; 4],
 }
 
 impl CameraRaw {
@@ -295,13 +301,21 @@ impl MaterialRaw {
 }
 
 impl ObjectRaw {
-    /// Packs a model matrix, its normal matrix, a material and the object's light lists.
-    pub fn new(model: Mat4, normal_matrix: Mat3, material: &lit::Material, lights: &LightList) -> Self {
+    /// Packs a model matrix, its normal matrix, a material, its `[opacity, alpha cutoff]`
+    /// and the object's light lists.
+    pub fn new(
+        model: Mat4,
+        normal_matrix: Mat3,
+        material: &lit::Material,
+        alpha: [f32; 2],
+        lights: &LightList,
+    ) -> Self {
         let c = normal_matrix.to_cols_array_2d();
         let mut raw = Self {
             model: model.to_cols_array_2d(),
             normal_matrix: c.map(|col| [col[0], col[1], col[2], 0.0]),
             material: MaterialRaw::new(material),
+            surface: [alpha[0], alpha[1], 0.0, 0.0],
             light_counts: [lights.points.len() as u32, lights.spots.len() as u32, 0, 0],
             point_lights: Zeroable::zeroed(),
             spot_lights: Zeroable::zeroed(),

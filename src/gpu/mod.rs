@@ -8,8 +8,11 @@ pub mod readback;
 mod renderer;
 pub mod shader;
 pub mod specialize;
+mod textures;
 mod timing;
 
 pub use context::Context;
-pub use features::FeatureSet;
-pub use renderer::{RenderOptions, Rendered, Renderer, light_lists, object_matrices, object_mesh};
+pub use features::{Alpha, FeatureSet, Variant};
+pub use renderer::{
+    RenderOptions, Rendered, Renderer, draw_order, light_lists, object_matrices, object_mesh, surface_alpha,
+};

@@ -1,9 +1,10 @@
 //! The headless forward renderer: scene in, linear float frame out.
 
 use super::context::Context;
-use super::features::FeatureSet;
+use super::features::{Alpha, FeatureSet, Variant};
 use super::layout::{CameraRaw, LightsRaw, ObjectRaw, VertexRaw};
 use super::shader;
+use super::textures::TextureCache;
 use crate::culling::{LightList, bounding_sphere};
 use crate::error::{Error, Result};
 use crate::geometry::{CpuMesh, mesh_for};
@@ -52,7 +53,10 @@ pub struct Renderer {
     frame_layout: wgpu::BindGroupLayout,
     object_layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
-    pipelines: HashMap<(FeatureSet, bool), wgpu::RenderPipeline>,
+    /// With the texture group: for variants that sample maps.
+    textured_layout: wgpu::PipelineLayout,
+    pipelines: HashMap<(FeatureSet, Variant), wgpu::RenderPipeline>,
+    textures: TextureCache,
     color_format: wgpu::TextureFormat,
 }
 
@@ -98,8 +102,23 @@ impl Renderer {
             bind_group_layouts: &[Some(&frame_layout), Some(&object_layout)],
             immediate_size: 0,
         });
-        let color_format = pick_color_format(&ctx.adapter);
-        Ok(Self { ctx, frame_layout, object_layout, pipeline_layout, pipelines: HashMap::new(), color_format })
+        let textures = TextureCache::new(device);
+        let textured_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("forward-textured"),
+            bind_group_layouts: &[Some(&frame_layout), Some(&object_layout), Some(&textures.layout)],
+            immediate_size: 0,
+        });
+        let color_format = pick_color_format(&ctx.adapter, device.features());
+        Ok(Self {
+            ctx,
+            frame_layout,
+            object_layout,
+            pipeline_layout,
+            textured_layout,
+            pipelines: HashMap::new(),
+            textures,
+            color_format,
+        })
     }
 
     /// The context this renderer draws with.
@@ -111,6 +130,18 @@ impl Renderer {
     /// can multisample and resolve it, else `Rgba16Float`).
     pub fn color_format(&self) -> wgpu::TextureFormat {
         self.color_format
+    }
+
+    /// Caps the texture memory this renderer keeps on the GPU (bytes, every mip level
+    /// counted); a scene whose textures would pass it fails with an out-of-memory error
+    /// before anything is allocated. `None` (the default) leaves the device to refuse.
+    pub fn set_texture_budget(&mut self, bytes: Option<u64>) {
+        self.textures.budget = bytes;
+    }
+
+    /// Bytes of texture memory resident on the GPU now.
+    pub fn texture_bytes(&self) -> u64 {
+        self.textures.resident_bytes()
     }
 
     /// How many pipelines have been compiled so far.
@@ -155,21 +186,22 @@ impl Renderer {
         rendered
     }
 
-    /// The feature set to draw `scene` with, its pipelines compiled (or found in the cache).
+    /// The feature set to draw `scene` with, its pipelines compiled (or found in the
+    /// cache) and its textures resident.
     fn prepare(&mut self, scene: &Scene, options: &RenderOptions) -> Result<FeatureSet> {
         let specialised = FeatureSet::of(scene);
         let features = if options.everything { specialised.everything() } else { specialised };
-        for gouraud in [false, true] {
-            if scene.objects.iter().any(|o| (o.shading == Shading::Gouraud) == gouraud) {
-                self.pipeline(features, gouraud)?;
-            }
+        for object in &scene.objects {
+            self.pipeline(features, Variant::of(scene, object))?;
         }
+        let drawn = scene.objects.iter().map(|o| &scene.materials[o.material]);
+        self.textures.prepare(&self.ctx.device, &self.ctx.queue, drawn)?;
         Ok(features)
     }
 
-    fn pipeline(&mut self, features: FeatureSet, gouraud: bool) -> Result<&wgpu::RenderPipeline> {
-        if !self.pipelines.contains_key(&(features, gouraud)) {
-            let source = shader::forward_source(&features, gouraud);
+    fn pipeline(&mut self, features: FeatureSet, variant: Variant) -> Result<&wgpu::RenderPipeline> {
+        if !self.pipelines.contains_key(&(features, variant)) {
+            let source = shader::forward_source(&features, &variant);
             // Validate with naga first, for a readable error instead of a device panic.
             shader::validate(&source)?;
             let device = &self.ctx.device;
@@ -177,10 +209,12 @@ impl Renderer {
                 label: Some("forward.wgsl"),
                 source: wgpu::ShaderSource::Wgsl(source.into()),
             });
-            let pipeline = build_pipeline(device, &module, &self.pipeline_layout, self.color_format, features.msaa);
-            self.pipelines.insert((features, gouraud), pipeline);
+            let layout = if variant.textured() { &self.textured_layout } else { &self.pipeline_layout };
+            let target = Target { format: self.color_format, samples: features.msaa };
+            let pipeline = build_pipeline(device, &module, layout, target, &variant);
+            self.pipelines.insert((features, variant), pipeline);
         }
-        Ok(&self.pipelines[&(features, gouraud)])
+        Ok(&self.pipelines[&(features, variant)])
     }
 
     /// Renders `scene` into a float texture on the GPU (no readback), for display:
@@ -209,12 +243,11 @@ impl Renderer {
 
     /// Records the forward pass (pipelines must exist) and returns the encoder to submit.
     fn encode(
-        &self,
+        &mut self,
         scene: &Scene,
         features: FeatureSet,
         options: &RenderOptions,
     ) -> Result<(wgpu::CommandEncoder, Targets, Option<super::timing::PassTimer>)> {
-        let device = &self.ctx.device;
         let (width, height) = (scene.output.width, scene.output.height);
         let set = scene.light_set();
         let lights = set.to_f32();
@@ -227,6 +260,16 @@ impl Renderer {
             if options.everything { lists.iter().map(|_| everything_list()).collect() } else { lists };
         let (object_group, stride) = self.object_bind_group(scene, &lists);
         let gpu_meshes: Vec<GpuMesh> = meshes.iter().map(|m| self.upload_mesh(m)).collect();
+        let order = draw_order(scene, &meshes);
+        let map_groups = scene
+            .objects
+            .iter()
+            .map(|o| {
+                let textured = Variant::of(scene, o).textured();
+                textured.then(|| self.textures.bind_group(&self.ctx.device, &scene.materials[o.material])).transpose()
+            })
+            .collect::<Result<Vec<Option<wgpu::BindGroup>>>>()?;
+        let device = &self.ctx.device;
 
         let timer = (options.timestamps && device.features().contains(wgpu::Features::TIMESTAMP_QUERY))
             .then(|| super::timing::PassTimer::new(device));
@@ -255,10 +298,13 @@ impl Renderer {
                 multiview_mask: None,
             });
             pass.set_bind_group(0, &frame_group, &[]);
-            for (i, mesh) in gpu_meshes.iter().enumerate() {
-                let gouraud = scene.objects[i].shading == Shading::Gouraud;
-                pass.set_pipeline(&self.pipelines[&(features, gouraud)]);
+            for &i in &order {
+                let mesh = &gpu_meshes[i];
+                pass.set_pipeline(&self.pipelines[&(features, Variant::of(scene, &scene.objects[i]))]);
                 pass.set_bind_group(1, &object_group, &[(i as u64 * stride) as u32]);
+                if let Some(group) = &map_groups[i] {
+                    pass.set_bind_group(2, group, &[]);
+                }
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
@@ -292,9 +338,9 @@ impl Renderer {
         let stride = size.div_ceil(align) * align;
         let mut bytes = vec![0u8; (stride * scene.objects.len().max(1) as u64) as usize];
         for (i, (o, list)) in scene.objects.iter().zip(lists).enumerate() {
-            let material = scene.materials[o.material].material.to_f32();
+            let named = &scene.materials[o.material];
             let (model, normal) = object_matrices(o);
-            let raw = ObjectRaw::new(model, normal, &material, list);
+            let raw = ObjectRaw::new(model, normal, &named.material.to_f32(), surface_alpha(named), list);
             let at = i * stride as usize;
             bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(&raw));
         }
@@ -315,11 +361,13 @@ impl Renderer {
     }
 
     fn upload_mesh(&self, mesh: &CpuMesh) -> GpuMesh {
-        let vertices: Vec<VertexRaw> = mesh
-            .positions
-            .iter()
-            .zip(&mesh.normals)
-            .map(|(p, n)| VertexRaw { position: (*p).into(), normal: (*n).into() })
+        let vertices: Vec<VertexRaw> = (0..mesh.positions.len())
+            .map(|i| VertexRaw {
+                position: mesh.positions[i].into(),
+                normal: mesh.normals[i].into(),
+                uv: mesh.uv(i).into(),
+                color: mesh.color(i).into(),
+            })
             .collect();
         GpuMesh {
             vertices: self.upload("vertices", bytemuck::cast_slice(&vertices), wgpu::BufferUsages::VERTEX),
@@ -341,6 +389,33 @@ impl Renderer {
         self.ctx.queue.write_buffer(&buffer, 0, bytes);
         buffer
     }
+}
+
+/// `[opacity, alpha cutoff]` of a material, as the GPU receives them.
+pub fn surface_alpha(m: &crate::scene::NamedMaterial) -> [f32; 2] {
+    let cutoff = match m.alpha {
+        crate::scene::AlphaMode::Mask { cutoff } => cutoff as f32,
+        _ => 0.0,
+    };
+    [m.opacity as f32, cutoff]
+}
+
+/// The order objects are drawn in: opaque and masked ones in scene order, then blended
+/// ones from the farthest to the nearest (distance from the eye to their bounding
+/// sphere's centre; ties keep scene order), so each blends over what is behind it.
+pub fn draw_order(scene: &Scene, meshes: &[CpuMesh]) -> Vec<usize> {
+    let blends = |i: usize| scene.materials[scene.objects[i].material].blends();
+    let mut order: Vec<usize> = (0..scene.objects.len()).filter(|&i| !blends(i)).collect();
+    let mut blended: Vec<(f64, usize)> = (0..scene.objects.len())
+        .filter(|&i| blends(i))
+        .map(|i| {
+            let (centre, _) = bounding_sphere(&meshes[i], scene.objects[i].transform.matrix());
+            (centre.distance_squared(scene.camera.eye), i)
+        })
+        .collect();
+    blended.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    order.extend(blended.into_iter().map(|(_, i)| i));
+    order
 }
 
 /// A list naming every slot of the light arrays (the unspecialised shader's view).
@@ -384,25 +459,39 @@ pub fn object_matrices(object: &crate::scene::Object) -> (Mat4, Mat3) {
     (object.transform.matrix().as_mat4(), object.transform.normal_matrix().as_mat3())
 }
 
-fn pick_color_format(adapter: &wgpu::Adapter) -> wgpu::TextureFormat {
+fn pick_color_format(adapter: &wgpu::Adapter, features: wgpu::Features) -> wgpu::TextureFormat {
     use wgpu::TextureFormatFeatureFlags as F;
     let f = adapter.get_texture_format_features(wgpu::TextureFormat::Rgba32Float).flags;
-    if f.contains(F::MULTISAMPLE_X4 | F::MULTISAMPLE_RESOLVE) {
+    // Blended materials need a blendable target.
+    if f.contains(F::MULTISAMPLE_X4 | F::MULTISAMPLE_RESOLVE) && features.contains(wgpu::Features::FLOAT32_BLENDABLE) {
         wgpu::TextureFormat::Rgba32Float
     } else {
         wgpu::TextureFormat::Rgba16Float
     }
 }
 
+/// The colour target a pipeline draws into.
+#[derive(Clone, Copy)]
+struct Target {
+    format: wgpu::TextureFormat,
+    samples: u32,
+}
+
 fn build_pipeline(
     device: &wgpu::Device,
     module: &wgpu::ShaderModule,
     layout: &wgpu::PipelineLayout,
-    format: wgpu::TextureFormat,
-    samples: u32,
+    target: Target,
+    variant: &Variant,
 ) -> wgpu::RenderPipeline {
     let options = wgpu::PipelineCompilationOptions::default();
-    let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+    let all = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4];
+    // Only the attributes the variant's shader reads are fetched.
+    let wanted = [true, true, variant.textured(), variant.vertex_colors];
+    let attributes: Vec<wgpu::VertexAttribute> = all.iter().zip(wanted).filter(|(_, w)| *w).map(|(a, _)| *a).collect();
+    let blending = variant.alpha == Alpha::Blend;
+    // c = α c_src + (1 − α) c_dst; the alpha channel accumulates coverage the same way.
+    let blend = blending.then_some(wgpu::BlendState::ALPHA_BLENDING);
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("forward"),
         layout: Some(layout),
@@ -419,22 +508,26 @@ fn build_pipeline(
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::TriangleList,
             front_face: wgpu::FrontFace::Ccw,
-            cull_mode: None,
+            cull_mode: variant.cull_back.then_some(wgpu::Face::Back),
             ..Default::default()
         },
         depth_stencil: Some(wgpu::DepthStencilState {
             format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
+            depth_write_enabled: Some(!blending),
             depth_compare: Some(wgpu::CompareFunction::Less),
             stencil: Default::default(),
             bias: Default::default(),
         }),
-        multisample: wgpu::MultisampleState { count: samples, mask: !0, alpha_to_coverage_enabled: false },
+        multisample: wgpu::MultisampleState { count: target.samples, mask: !0, alpha_to_coverage_enabled: false },
         fragment: Some(wgpu::FragmentState {
             module,
             entry_point: Some("fs_main"),
             compilation_options: options,
-            targets: &[Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+            targets: &[Some(wgpu::ColorTargetState {
+                format: target.format,
+                blend,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
         }),
         multiview_mask: None,
         cache: None,

@@ -29,15 +29,14 @@ pub fn library_source() -> String {
     [prelude().as_str(), TYPES_WGSL, LIGHTING_WGSL].join("\n")
 }
 
-/// The complete forward-pass shader specialised for `features`, drawn per vertex
-/// (`gouraud`) or per pixel.
-pub fn forward_source(features: &super::FeatureSet, gouraud: bool) -> String {
-    let generated = super::specialize::features_wgsl(features, gouraud);
+/// The complete forward-pass shader specialised for `features`, drawn as `variant`.
+pub fn forward_source(features: &super::FeatureSet, variant: &super::Variant) -> String {
+    let generated = super::specialize::features_wgsl(features, variant);
     [library_source().as_str(), generated.as_str(), FORWARD_WGSL].join("\n")
 }
 
 /// The forward shader for a representative feature set (every light kind, specular,
-/// per pixel): for tests and tools that need one module.
+/// textures, vertex colours, alpha mask, per pixel): for tests and tools that need one module.
 pub fn forward_source_example() -> String {
     let f = super::FeatureSet {
         point_lights: 2,
@@ -49,9 +48,20 @@ pub fn forward_source_example() -> String {
         blinn: false,
         gouraud: false,
         flat: false,
+        textures: true,
+        vertex_colors: true,
+        alpha_mask: true,
+        alpha_blend: false,
         msaa: 4,
     };
-    forward_source(&f, false)
+    let variant = super::Variant {
+        base_texture: true,
+        emissive_texture: true,
+        vertex_colors: true,
+        alpha: super::Alpha::Mask,
+        ..Default::default()
+    };
+    forward_source(&f, &variant)
 }
 
 /// `shaders/parity.wgsl`: the compute harness of the lighting parity test.

@@ -3,16 +3,21 @@
 //! with the top-left fill rule at pixel centres (or the standard 4× MSAA
 //! positions), perspective-correct interpolation, a `Less` depth test, shading once
 //! per pixel at its centre, and a box resolve. Shading goes through
-//! [`crate::lighting`] in `f64` (default) or `f32`.
+//! [`crate::lighting`] in `f64` (default) or `f32`. Textures are read through
+//! [`crate::texture::Texture::sample`] with the level of detail from the pixel quad's
+//! differences (coarse derivatives, as the GPU's), masked fragments are discarded,
+//! single-sided materials cull back faces, and blended objects are composited in the
+//! GPU's draw order ([`crate::gpu::draw_order`]) with `c = α c_src + (1 − α) c_dst`.
 
 use super::raycast::MSAA4_POSITIONS;
 use crate::geometry::CpuMesh;
-use crate::gpu::{light_lists, object_mesh};
+use crate::gpu::{draw_order, light_lists, object_mesh};
 use crate::lighting::{f32 as lit32, f64 as lit64};
 use crate::output::Frame;
 use crate::scene::Scene;
 use crate::scene::Shading;
-use glam::{DMat4, DVec3, DVec4};
+use crate::scene::{AlphaMode, NamedMaterial};
+use glam::{DMat4, DVec2, DVec3, DVec4, Vec2};
 use rayon::prelude::*;
 
 /// Sub-pixel precision of vertex positions: 8 bits, as lavapipe and most GPUs.
@@ -38,6 +43,9 @@ struct ClipVertex {
     normal: DVec3,
     /// Per-vertex radiance (Gouraud shading only).
     color: DVec3,
+    uv: DVec2,
+    /// Vertex colour (white without).
+    tint: DVec4,
 }
 
 impl ClipVertex {
@@ -47,6 +55,8 @@ impl ClipVertex {
             world: a.world.lerp(b.world, t),
             normal: a.normal.lerp(b.normal, t),
             color: a.color.lerp(b.color, t),
+            uv: a.uv.lerp(b.uv, t),
+            tint: a.tint.lerp(b.tint, t),
         }
     }
 }
@@ -61,7 +71,11 @@ struct ScreenTriangle {
     world: [DVec3; 3],
     normal: [DVec3; 3],
     color: [DVec3; 3],
+    uv: [DVec2; 3],
+    tint: [DVec4; 3],
     gouraud: bool,
+    /// Blended over the frame (no depth write).
+    blend: bool,
     /// Twice the signed area in fixed-point units (> 0).
     area: i64,
     /// Counter-clockwise in normalised device coordinates (y up).
@@ -106,12 +120,20 @@ fn is_top_left(a: (i64, i64), b: (i64, i64)) -> bool {
     (dy == 0 && dx > 0) || dy < 0
 }
 
+/// How an object's triangles are drawn.
+#[derive(Clone, Copy)]
+struct DrawMode {
+    gouraud: bool,
+    blend: bool,
+    cull_back: bool,
+}
+
 fn screen_triangle(
     v: [ClipVertex; 3],
     width: u32,
     height: u32,
     object: usize,
-    gouraud: bool,
+    mode: DrawMode,
 ) -> Option<ScreenTriangle> {
     let ndc = v.map(|c| c.clip.truncate() / c.clip.w);
     let fixed = ndc.map(|p| {
@@ -125,6 +147,9 @@ fn screen_triangle(
     }
     // Positive area in y-down screen space is clockwise on screen, i.e. clockwise in NDC.
     let front = area < 0;
+    if mode.cull_back && !front {
+        return None;
+    }
     let order = if area > 0 { [0, 1, 2] } else { [0, 2, 1] };
     let pick = |i: usize| order[i];
     let fixed = [fixed[pick(0)], fixed[pick(1)], fixed[pick(2)]];
@@ -141,7 +166,10 @@ fn screen_triangle(
         world: order.map(|i| v[i].world),
         normal: order.map(|i| v[i].normal),
         color: order.map(|i| v[i].color),
-        gouraud,
+        uv: order.map(|i| v[i].uv),
+        tint: order.map(|i| v[i].tint),
+        gouraud: mode.gouraud,
+        blend: mode.blend,
         area: area.abs(),
         front,
         object,
@@ -157,12 +185,12 @@ fn shade_at(
     scene: &Scene,
     lights: &[Lights],
     object: usize,
+    material: &lit64::Material,
     world: DVec3,
     normal: DVec3,
     front: Option<bool>,
     precision: Precision,
 ) -> DVec3 {
-    let material = &scene.materials[scene.objects[object].material].material;
     let (eye, blinn) = (scene.camera.eye, scene.blinn());
     match precision {
         Precision::F64 => {
@@ -181,31 +209,45 @@ fn shade_at(
     }
 }
 
-/// Every object's triangles, transformed, clipped and set up for rasterisation.
+/// `m` with `R_d` and `R_a` multiplied by `rgb` (a texel or vertex colour).
+fn tinted(m: &lit64::Material, rgb: DVec3) -> lit64::Material {
+    lit64::Material { diffuse: m.diffuse * rgb, ambient: m.ambient * rgb, ..*m }
+}
+
+/// Every object's triangles, transformed, clipped and set up for rasterisation, in draw order.
 fn setup(scene: &Scene, meshes: &[CpuMesh], lights: &[Lights], precision: Precision) -> Vec<ScreenTriangle> {
     let (w, h) = (scene.output.width, scene.output.height);
     let view_proj = scene.camera.view_projection(w, h);
     let mut out = Vec::new();
-    for (index, (object, mesh)) in scene.objects.iter().zip(meshes).enumerate() {
-        let gouraud = object.shading == Shading::Gouraud;
+    for index in draw_order(scene, meshes) {
+        let (object, mesh) = (&scene.objects[index], &meshes[index]);
+        let named = &scene.materials[object.material];
+        let mode = DrawMode {
+            gouraud: object.shading == Shading::Gouraud,
+            blend: named.blends(),
+            cull_back: !named.double_sided,
+        };
         let model: DMat4 = object.transform.matrix();
         let normal_matrix = object.transform.normal_matrix();
-        let vertices: Vec<ClipVertex> = mesh
-            .positions
-            .iter()
-            .zip(&mesh.normals)
-            .map(|(p, n)| {
-                let world = model.transform_point3(p.as_dvec3());
-                let normal = normal_matrix * n.as_dvec3();
-                let color =
-                    if gouraud { shade_at(scene, lights, index, world, normal, None, precision) } else { DVec3::ZERO };
-                ClipVertex { clip: view_proj * world.extend(1.0), world, normal, color }
+        let vertices: Vec<ClipVertex> = (0..mesh.positions.len())
+            .map(|i| {
+                let world = model.transform_point3(mesh.positions[i].as_dvec3());
+                let normal = normal_matrix * mesh.normals[i].as_dvec3();
+                let tint = mesh.color(i).as_dvec4();
+                let color = if mode.gouraud {
+                    let material = tinted(&named.material, tint.truncate());
+                    shade_at(scene, lights, index, &material, world, normal, None, precision)
+                } else {
+                    DVec3::ZERO
+                };
+                let uv = mesh.uv(i).as_dvec2();
+                ClipVertex { clip: view_proj * world.extend(1.0), world, normal, color, uv, tint }
             })
             .collect();
         for tri in mesh.indices.chunks_exact(3) {
             let poly = clip_polygon([0, 1, 2].map(|k| vertices[tri[k] as usize]));
             for k in 1..poly.len().saturating_sub(1) {
-                out.extend(screen_triangle([poly[0], poly[k], poly[k + 1]], w, h, index, gouraud));
+                out.extend(screen_triangle([poly[0], poly[k], poly[k + 1]], w, h, index, mode));
             }
         }
     }
@@ -234,16 +276,65 @@ fn covers(t: &ScreenTriangle, p: (i64, i64)) -> bool {
     })
 }
 
-/// Shades the fragment of `t` at barycentrics `b` (the pixel centre).
-fn shade_fragment(scene: &Scene, lights: &[Lights], t: &ScreenTriangle, b: [f64; 3], precision: Precision) -> [f32; 4] {
+/// Perspective-correct texture coordinates of `t` at the centre of pixel `(x, y)`
+/// (extrapolated outside the triangle, as the GPU's helper lanes are), in `f32`.
+fn uv_at(t: &ScreenTriangle, x: i64, y: i64) -> Vec2 {
+    let s = SUBPIXEL as i64;
+    let w = perspective_weights(t, barycentrics(t, (x * s + s / 2, y * s + s / 2)));
+    (t.uv[0] * w[0] + t.uv[1] * w[1] + t.uv[2] * w[2]).as_vec2()
+}
+
+/// A texture map read at pixel `(x, y)`: coordinates at its centre, the level of
+/// detail from its 2×2 quad's coarse differences (top-left to top-right and bottom-left).
+fn sample_map(map: &crate::texture::TextureMap, t: &ScreenTriangle, x: i64, y: i64) -> DVec4 {
+    let (qx, qy) = (x - x.rem_euclid(2), y - y.rem_euclid(2));
+    let origin = uv_at(t, qx, qy);
+    let (ddx, ddy) = (uv_at(t, qx + 1, qy) - origin, uv_at(t, qx, qy + 1) - origin);
+    map.texture.sample(&map.sampler, uv_at(t, x, y), ddx, ddy).as_dvec4()
+}
+
+/// Shades the fragment of `t` at pixel `(x, y)` (barycentrics `b` at its centre):
+/// RGBA, or `None` where an alpha mask discards it.
+fn shade_fragment(
+    scene: &Scene,
+    lights: &[Lights],
+    t: &ScreenTriangle,
+    (x, y): (i64, i64),
+    b: [f64; 3],
+    precision: Precision,
+) -> Option<[f32; 4]> {
     let wts = perspective_weights(t, b);
     let mix = |a: &[DVec3; 3]| a[0] * wts[0] + a[1] * wts[1] + a[2] * wts[2];
+    let named: &NamedMaterial = &scene.materials[scene.objects[t.object].material];
+    let tint = t.tint[0] * wts[0] + t.tint[1] * wts[1] + t.tint[2] * wts[2];
+    let base = named.maps.base_color.as_ref().map_or(DVec4::ONE, |m| sample_map(m, t, x, y));
+    // The GPU's order: opacity × texture alpha × vertex alpha, in f32.
+    let alpha = (named.opacity as f32 * base.w as f32) * tint.w as f32;
+    if let AlphaMode::Mask { cutoff } = named.alpha
+        && alpha < cutoff as f32
+    {
+        return None;
+    }
+    let alpha = if named.blends() { alpha } else { 1.0 };
     let c = if t.gouraud {
-        mix(&t.color)
+        mix(&t.color) * base.truncate()
     } else {
-        shade_at(scene, lights, t.object, mix(&t.world), mix(&t.normal), Some(t.front), precision)
+        let mut m = tinted(&tinted(&named.material, base.truncate()), tint.truncate());
+        if let Some(map) = &named.maps.emissive {
+            m.emissive *= sample_map(map, t, x, y).truncate();
+        }
+        shade_at(scene, lights, t.object, &m, mix(&t.world), mix(&t.normal), Some(t.front), precision)
     };
-    [c.x as f32, c.y as f32, c.z as f32, 1.0]
+    Some([c.x as f32, c.y as f32, c.z as f32, alpha])
+}
+
+/// `src` over `dst` in f32, as the GPU's blender: `c = α c_src + (1 − α) c_dst`,
+/// `α_out = α + (1 − α) α_dst`.
+fn blend(src: [f32; 4], dst: [f32; 4]) -> [f32; 4] {
+    let a = src[3];
+    let mut out: [f32; 4] = std::array::from_fn(|c| src[c] * a + dst[c] * (1.0 - a));
+    out[3] = a + dst[3] * (1.0 - a);
+    out
 }
 
 struct Lights {
@@ -316,7 +407,8 @@ impl Band<'_> {
             for y in ya..=yb {
                 for x in t.min.0..=t.max.0 {
                     let base = ((y - self.y0 as i64) * self.width as i64 + x) as usize * n;
-                    let mut shaded: Option<[f32; 4]> = None;
+                    // Shaded once per pixel, on the first sample that passes; None: discarded.
+                    let mut shaded: Option<Option<[f32; 4]>> = None;
                     for (k, &(ox, oy)) in self.offsets.iter().enumerate() {
                         let p = (x * s + ox, y * s + oy);
                         if !covers(t, p) {
@@ -327,11 +419,16 @@ impl Band<'_> {
                         if !(z < depth[base + k]) {
                             continue;
                         }
-                        depth[base + k] = z;
                         let centre = (x * s + s / 2, y * s + s / 2);
-                        let c = *shaded.get_or_insert_with(|| {
-                            shade_fragment(self.scene, self.lights, t, barycentrics(t, centre), self.precision)
+                        let fragment = *shaded.get_or_insert_with(|| {
+                            shade_fragment(self.scene, self.lights, t, (x, y), barycentrics(t, centre), self.precision)
                         });
+                        let Some(c) = fragment else { break };
+                        if t.blend {
+                            color[base + k] = blend(c, color[base + k]);
+                            continue;
+                        }
+                        depth[base + k] = z;
                         color[base + k] = c;
                         if k == 0 {
                             ids[base / n] = t.object as u32;

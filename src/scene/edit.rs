@@ -66,12 +66,16 @@ pub fn set(scene: &mut Scene, path: &str, text: &str) -> Result<()> {
     let unknown = || invalid(path, "no such field");
     match parts.as_slice() {
         ["materials", name, field] => {
-            let m = &mut scene
+            let named = scene
                 .materials
                 .iter_mut()
                 .find(|m| m.name == *name)
-                .ok_or_else(|| invalid(path, format!("no material named \"{name}\"")))?
-                .material;
+                .ok_or_else(|| invalid(path, format!("no material named \"{name}\"")))?;
+            if *field == "opacity" {
+                named.opacity = number(path, &value)?;
+                return scene.validate();
+            }
+            let m = &mut named.material;
             match *field {
                 "ambient" => m.ambient = vector(path, &value)?,
                 "diffuse" => m.diffuse = vector(path, &value)?,
@@ -200,18 +204,20 @@ pub fn to_toml(scene: &Scene) -> Result<String> {
         c.near,
         c.far
     );
-    for m in &scene.materials {
-        let name = toml::Value::String(m.name.clone()).to_string();
-        let m = &m.material;
+    for named in &scene.materials {
+        let name = toml::Value::String(named.name.clone()).to_string();
+        let m = &named.material;
         let _ = writeln!(
             s,
-            "[materials.{name}]\nambient = {}\ndiffuse = {}\nspecular = {}\nshininess = {:?}\nemissive = {}\n",
+            "[materials.{name}]\nambient = {}\ndiffuse = {}\nspecular = {}\nshininess = {:?}\nemissive = {}",
             v(m.ambient),
             v(m.diffuse),
             v(m.specular),
             m.shininess,
             v(m.emissive)
         );
+        write_surface(&mut s, named)?;
+        s.push('\n');
     }
     for light in &scene.lights {
         s.push_str("[[lights]]\n");
@@ -298,4 +304,43 @@ pub fn to_toml(scene: &Scene) -> Result<String> {
         );
     }
     Ok(s)
+}
+
+/// The texture, alpha and sidedness fields of a material (only those that differ from the defaults).
+fn write_surface(s: &mut String, m: &super::NamedMaterial) -> Result<()> {
+    use crate::texture::{Filter, Wrap};
+    let maps = [("texture", &m.maps.base_color), ("emissive_texture", &m.maps.emissive)];
+    for (field, map) in maps {
+        let Some(map) = map else { continue };
+        let Some(source) = &map.texture.source else {
+            return Err(Error::Unsupported(format!(
+                "materials.{}.{field} is the embedded image {}; it cannot be saved as TOML",
+                m.name, map.texture.name
+            )));
+        };
+        let _ = writeln!(s, "{field} = {}", toml::Value::String(source.display().to_string()));
+    }
+    // One sampler serves both maps in a TOML scene.
+    if let Some(map) = m.maps.base_color.as_ref().or(m.maps.emissive.as_ref()) {
+        let wrap = match map.sampler.wrap_u {
+            Wrap::Repeat => "repeat",
+            Wrap::MirroredRepeat => "mirror",
+            Wrap::ClampToEdge => "clamp",
+        };
+        let filter = match (map.sampler.min, map.sampler.mipmap) {
+            (Filter::Nearest, _) => "nearest",
+            (_, Some(Filter::Linear)) => "trilinear",
+            _ => "bilinear",
+        };
+        let _ = writeln!(s, "texture_wrap = \"{wrap}\"\ntexture_filter = \"{filter}\"");
+    }
+    match m.alpha {
+        super::AlphaMode::Opaque => {}
+        super::AlphaMode::Mask { cutoff } => {
+            let _ = writeln!(s, "alpha = \"mask\"\nalpha_cutoff = {cutoff:?}");
+        }
+        super::AlphaMode::Blend => s.push_str("alpha = \"blend\"\n"),
+    }
+    let _ = writeln!(s, "opacity = {:?}\ndouble_sided = {}", m.opacity, m.double_sided);
+    Ok(())
 }

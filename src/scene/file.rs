@@ -5,14 +5,17 @@
 //! [`Scene::validate`] checks values. Every error names the field.
 
 use super::{
-    Camera, Light, NamedMaterial, Object, Output, Scene, Shading, Shape, SpecularModel, Transform, default_material,
+    AlphaMode, Camera, Light, MaterialMaps, NamedMaterial, Object, Output, Scene, Shading, Shape, SpecularModel,
+    Transform, default_material,
 };
 use crate::error::{Error, FieldError, Result};
 use crate::lighting::f64 as lit;
+use crate::texture::{Filter, Sampler, Texture, TextureMap, Wrap};
 use glam::DVec3;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
+use std::sync::Arc;
 
 type V3 = [f64; 3];
 
@@ -59,6 +62,14 @@ struct RawMaterial {
     specular: Option<V3>,
     shininess: Option<f64>,
     emissive: Option<V3>,
+    texture: Option<String>,
+    emissive_texture: Option<String>,
+    texture_wrap: Option<String>,
+    texture_filter: Option<String>,
+    opacity: Option<f64>,
+    alpha: Option<String>,
+    alpha_cutoff: Option<f64>,
+    double_sided: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -100,6 +111,9 @@ struct RawObject {
 }
 
 const LIGHT_KINDS: &[&str] = &["ambient", "point", "spot", "directional"];
+const ALPHA_MODES: &[&str] = &["opaque", "mask", "blend"];
+const TEXTURE_WRAPS: &[&str] = &["repeat", "mirror", "clamp"];
+const TEXTURE_FILTERS: &[&str] = &["trilinear", "bilinear", "nearest"];
 const SHAPES: &[&str] = &["sphere", "plane", "cube", "torus", "gltf"];
 const SHADINGS: &[&str] = &["flat", "gouraud", "phong"];
 const SPECULAR_MODELS: &[&str] = &["phong", "blinn-phong"];
@@ -219,8 +233,9 @@ fn convert(raw: RawScene, name: &str, dir: &Path, errors: &mut Vec<FieldError>) 
     };
     let camera = convert_camera(raw.camera, errors);
     let output = convert_output(raw.output);
+    let mut textures = TextureCache { dir, loaded: BTreeMap::new() };
     let mut materials: Vec<NamedMaterial> =
-        raw.materials.into_iter().map(|(name, m)| NamedMaterial { name, material: convert_material(m) }).collect();
+        raw.materials.into_iter().map(|(name, m)| convert_material(name, m, &mut textures, errors)).collect();
     let lights = raw.lights.into_iter().enumerate().filter_map(|(i, l)| convert_light(i, l, errors)).collect();
     let objects = raw
         .objects
@@ -261,16 +276,103 @@ fn convert_output(raw: Option<RawOutput>) -> Output {
     }
 }
 
-fn convert_material(raw: RawMaterial) -> lit::Material {
+/// Texture files read so far, by path: a file named by several materials is read once.
+struct TextureCache<'a> {
+    dir: &'a Path,
+    loaded: BTreeMap<std::path::PathBuf, Arc<Texture>>,
+}
+
+impl TextureCache<'_> {
+    /// The texture at `file` (relative to the scene's folder), or the error naming `field`.
+    fn get(&mut self, file: &str, field: String, errors: &mut Vec<FieldError>) -> Option<Arc<Texture>> {
+        let path = self.dir.join(file);
+        let path = std::fs::canonicalize(&path).unwrap_or(path);
+        if let Some(t) = self.loaded.get(&path) {
+            return Some(t.clone());
+        }
+        match Texture::load(&path) {
+            Ok(t) => {
+                let t = Arc::new(t);
+                self.loaded.insert(path, t.clone());
+                Some(t)
+            }
+            Err(e) => {
+                let why = match e {
+                    Error::Io { source, .. } => format!("cannot read \"{file}\": {source}"),
+                    Error::Image { message, .. } => format!("\"{file}\": {message}"),
+                    other => other.to_string(),
+                };
+                errors.push(FieldError::new(field, why));
+                None
+            }
+        }
+    }
+}
+
+fn convert_material(
+    name: String,
+    raw: RawMaterial,
+    textures: &mut TextureCache<'_>,
+    errors: &mut Vec<FieldError>,
+) -> NamedMaterial {
     let d = default_material();
     let diffuse = v3(raw.diffuse, d.diffuse);
-    lit::Material {
+    let material = lit::Material {
         ambient: v3(raw.ambient, diffuse),
         diffuse,
         specular: v3(raw.specular, d.specular),
         shininess: raw.shininess.unwrap_or(d.shininess),
         emissive: v3(raw.emissive, d.emissive),
+    };
+    let path = |f: &str| format!("materials.{name}.{f}");
+    let sampler = convert_sampler(&raw, &path, errors);
+    let mut map = |file: Option<String>, field: &str, errors: &mut Vec<FieldError>| {
+        let texture = textures.get(&file?, path(field), errors)?;
+        Some(TextureMap { texture, sampler })
+    };
+    let maps = MaterialMaps {
+        base_color: map(raw.texture, "texture", errors),
+        emissive: map(raw.emissive_texture, "emissive_texture", errors),
+    };
+    let cutoff = raw.alpha_cutoff.unwrap_or(0.5);
+    let alpha = match raw.alpha.as_deref() {
+        None | Some("opaque") => AlphaMode::Opaque,
+        Some("mask") => AlphaMode::Mask { cutoff },
+        Some("blend") => AlphaMode::Blend,
+        Some(other) => {
+            errors.push(unknown_choice(path("alpha"), "alpha mode", other, ALPHA_MODES));
+            AlphaMode::Opaque
+        }
+    };
+    if raw.alpha_cutoff.is_some() && !matches!(alpha, AlphaMode::Mask { .. }) {
+        errors.push(FieldError::new(path("alpha_cutoff"), "only used with alpha = \"mask\""));
     }
+    NamedMaterial {
+        maps,
+        opacity: raw.opacity.unwrap_or(1.0),
+        alpha,
+        double_sided: raw.double_sided.unwrap_or(true),
+        ..NamedMaterial::new(name.clone(), material)
+    }
+}
+
+fn convert_sampler(raw: &RawMaterial, path: &dyn Fn(&str) -> String, errors: &mut Vec<FieldError>) -> Sampler {
+    let mut sampler = Sampler::default();
+    match raw.texture_wrap.as_deref() {
+        None | Some("repeat") => {}
+        Some("mirror") => (sampler.wrap_u, sampler.wrap_v) = (Wrap::MirroredRepeat, Wrap::MirroredRepeat),
+        Some("clamp") => (sampler.wrap_u, sampler.wrap_v) = (Wrap::ClampToEdge, Wrap::ClampToEdge),
+        Some(other) => errors.push(unknown_choice(path("texture_wrap"), "texture wrap", other, TEXTURE_WRAPS)),
+    }
+    match raw.texture_filter.as_deref() {
+        None | Some("trilinear") => {}
+        Some("bilinear") => sampler.mipmap = Some(Filter::Nearest),
+        Some("nearest") => {
+            sampler = Sampler { mag: Filter::Nearest, min: Filter::Nearest, mipmap: Some(Filter::Nearest), ..sampler }
+        }
+        Some(other) => errors.push(unknown_choice(path("texture_filter"), "texture filter", other, TEXTURE_FILTERS)),
+    }
+    sampler
 }
 
 /// Reports fields given that a light kind or shape does not use.
@@ -428,9 +530,8 @@ fn place_gltf(
     };
     let offset = materials.len();
     if override_material.is_none() {
-        materials.extend(
-            model.materials.iter().map(|m| NamedMaterial { name: format!("{file}:{}", m.name), material: m.material }),
-        );
+        materials
+            .extend(model.materials.iter().map(|m| NamedMaterial { name: format!("{file}:{}", m.name), ..m.clone() }));
     }
     model
         .objects
@@ -455,7 +556,7 @@ fn resolve_material(
         if let Some(i) = materials.iter().position(|m| m.name == "default") {
             return Some(i);
         }
-        materials.push(NamedMaterial { name: "default".into(), material: default_material() });
+        materials.push(NamedMaterial::new("default", default_material()));
         return Some(materials.len() - 1);
     };
     if let Some(found) = materials.iter().position(|m| m.name == name) {

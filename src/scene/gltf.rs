@@ -10,6 +10,12 @@
 //! - materials, metallic-roughness → Phong: `R_d = R_a = base · (1 − metallic)`,
 //!   `R_s = mix(0.04, base, metallic)`, `α = 2/r⁴ − 2` (the Blinn-Phong exponent
 //!   matching a GGX roughness r), clamped to [1, 10 000]; emission = emissive factor;
+//!   the base colour texture (sRGB, with its sampler's wrap and filters, trilinear
+//!   where the file names no sampler) and `COLOR_0` multiply `R_d` and `R_a` per pixel,
+//!   the emissive texture multiplies `E` (the specular colour keeps the factor's
+//!   metallic tint); base colour alpha × texture alpha × vertex alpha is the opacity,
+//!   used as `alphaMode` says (`MASK` with `alphaCutoff`, `BLEND` sorted back to front);
+//!   `doubleSided: false` culls back faces;
 //! - `KHR_lights_punctual`: point and spot intensity (candela) and directional
 //!   intensity (lux) become `L = colour · intensity · exposure`; `range` is kept;
 //!   a spot's outer cone angle becomes the cutoff and its inner angle sets the spot
@@ -20,14 +26,15 @@
 //! Security: external URIs resolve only inside the model's folder (absolute paths,
 //! `..` and schemes are refused); data URIs and files are bounded in size; every
 //! accessor must lie inside its buffer; indices must be in range; positions finite.
-//! Not yet supported (reported, not silently wrong): textures and vertex colours
-//! are ignored (base colour factor only), alpha modes are drawn opaque.
+//! Not supported: normal, occlusion and metallic-roughness textures (the Phong model
+//! has no place for them; counted in the report), `KHR_texture_transform`.
 
-use super::{Camera, Light, NamedMaterial, Object, Scene, Shape, Transform, default_material};
+use super::{AlphaMode, Camera, Light, MaterialMaps, NamedMaterial, Object, Scene, Shape, Transform, default_material};
 use crate::error::{Error, Result};
 use crate::geometry::{CpuMesh, NormalReport, flat_mesh, normals::repair_normals};
 use crate::lighting::f64::Material;
-use glam::{DMat4, DVec3, Vec3};
+use crate::texture::{Filter, Sampler, Texture, TextureMap, Wrap};
+use glam::{DMat4, DVec3, Vec2, Vec3, Vec4};
 use std::path::{Component, Path};
 use std::sync::Arc;
 
@@ -60,8 +67,10 @@ pub struct ImportReport {
     pub skipped_primitives: usize,
     /// Normal repairs over all primitives.
     pub normals: NormalReport,
-    /// Materials whose texture was ignored.
+    /// Textures the Phong mapping has no use for (normal, occlusion, metallic-roughness).
     pub ignored_textures: usize,
+    /// Base colour and emissive textures read.
+    pub textures: usize,
 }
 
 fn fail(path: &Path, message: impl Into<String>) -> Error {
@@ -97,7 +106,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &GltfOptions) -> Result<
     };
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let mut scene = Scene::new(name, Camera::looking_at(DVec3::Z * 5.0, DVec3::ZERO));
-    let materials = import_materials(&document, &mut scene, &mut report);
+    let materials = import_materials(&document, &buffers, path, &mut scene, &mut report)?;
     let mut cameras = Vec::new();
     {
         let mut walk = Walk {
@@ -235,12 +244,104 @@ fn percent_decode(s: &str) -> String {
     String::from_utf8_lossy(&out).into_owned()
 }
 
-fn import_materials(document: &gltf::Document, scene: &mut Scene, report: &mut ImportReport) -> Vec<usize> {
-    let mut indices = Vec::new();
+/// A glTF material as imported: its index in the scene and the texture coordinate set its maps read.
+#[derive(Clone, Copy)]
+struct ImportedMaterial {
+    index: usize,
+    uv_set: Option<u32>,
+}
+
+/// The images of a file, decoded on first use (an image shared by several textures is decoded once).
+struct Images<'a> {
+    path: &'a Path,
+    buffers: &'a [Vec<u8>],
+    decoded: Vec<Option<std::sync::Arc<Texture>>>,
+}
+
+impl Images<'_> {
+    fn get(&mut self, image: &gltf::Image<'_>) -> Result<std::sync::Arc<Texture>> {
+        let i = image.index();
+        if let Some(Some(t)) = self.decoded.get(i) {
+            return Ok(t.clone());
+        }
+        let what = format!("image {i}");
+        let bytes = match image.source() {
+            gltf::image::Source::View { view, .. } => {
+                let data = &self.buffers[view.buffer().index()];
+                let (start, len) = (view.offset(), view.length());
+                data.get(start..start.saturating_add(len))
+                    .ok_or_else(|| fail(self.path, format!("{what} lies outside its buffer")))?
+                    .to_vec()
+            }
+            gltf::image::Source::Uri { uri, .. } => {
+                let dir = self.path.parent().unwrap_or(Path::new("."));
+                read_uri(self.path, dir, uri)?
+            }
+        };
+        let texture = Texture::decode(what.clone(), &bytes).map_err(|e| match e {
+            Error::Image { message, .. } => fail(self.path, format!("{what}: {message}")),
+            other => other,
+        })?;
+        let texture = std::sync::Arc::new(texture);
+        if self.decoded.len() <= i {
+            self.decoded.resize(i + 1, None);
+        }
+        self.decoded[i] = Some(texture.clone());
+        Ok(texture)
+    }
+
+    fn map(&mut self, texture: &gltf::Texture<'_>) -> Result<TextureMap> {
+        Ok(TextureMap { texture: self.get(&texture.source())?, sampler: sampler(&texture.sampler()) })
+    }
+}
+
+/// The glTF sampler as shade's: wrap per axis, filters; trilinear where unspecified.
+fn sampler(s: &gltf::texture::Sampler<'_>) -> Sampler {
+    use gltf::texture::{MagFilter, MinFilter, WrappingMode};
+    let wrap = |w: WrappingMode| match w {
+        WrappingMode::Repeat => Wrap::Repeat,
+        WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
+        WrappingMode::ClampToEdge => Wrap::ClampToEdge,
+    };
+    let mag = match s.mag_filter() {
+        Some(MagFilter::Nearest) => Filter::Nearest,
+        _ => Filter::Linear,
+    };
+    let (min, mipmap) = match s.min_filter() {
+        Some(MinFilter::Nearest) => (Filter::Nearest, None),
+        Some(MinFilter::Linear) => (Filter::Linear, None),
+        Some(MinFilter::NearestMipmapNearest) => (Filter::Nearest, Some(Filter::Nearest)),
+        Some(MinFilter::LinearMipmapNearest) => (Filter::Linear, Some(Filter::Nearest)),
+        Some(MinFilter::NearestMipmapLinear) => (Filter::Nearest, Some(Filter::Linear)),
+        Some(MinFilter::LinearMipmapLinear) | None => (Filter::Linear, Some(Filter::Linear)),
+    };
+    Sampler { wrap_u: wrap(s.wrap_s()), wrap_v: wrap(s.wrap_t()), mag, min, mipmap }
+}
+
+fn import_materials(
+    document: &gltf::Document,
+    buffers: &[Vec<u8>],
+    path: &Path,
+    scene: &mut Scene,
+    report: &mut ImportReport,
+) -> Result<Vec<ImportedMaterial>> {
+    let mut images = Images { path, buffers, decoded: Vec::new() };
+    let mut imported = Vec::new();
     for m in document.materials() {
         let pbr = m.pbr_metallic_roughness();
-        report.ignored_textures += pbr.base_color_texture().is_some() as usize;
-        let [r, g, b, _] = pbr.base_color_factor();
+        report.ignored_textures +=
+            [m.normal_texture().is_some(), m.occlusion_texture().is_some(), pbr.metallic_roughness_texture().is_some()]
+                .into_iter()
+                .filter(|&b| b)
+                .count();
+        let (base_info, emissive_info) = (pbr.base_color_texture(), m.emissive_texture());
+        let maps = MaterialMaps {
+            base_color: base_info.as_ref().map(|i| images.map(&i.texture())).transpose()?,
+            emissive: emissive_info.as_ref().map(|i| images.map(&i.texture())).transpose()?,
+        };
+        report.textures += maps.base_color.is_some() as usize + maps.emissive.is_some() as usize;
+        let uv_set = base_info.as_ref().map(|i| i.tex_coord()).or(emissive_info.as_ref().map(|i| i.tex_coord()));
+        let [r, g, b, opacity] = pbr.base_color_factor();
         let base = DVec3::new(r as f64, g as f64, b as f64);
         let metallic = pbr.metallic_factor() as f64;
         let rough = (pbr.roughness_factor() as f64).clamp(0.01, 1.0);
@@ -253,9 +354,21 @@ fn import_materials(document: &gltf::Document, scene: &mut Scene, report: &mut I
             emissive: DVec3::from_array(m.emissive_factor().map(|v| v as f64)),
         };
         let name = m.name().map(str::to_owned).unwrap_or_else(|| format!("material{}", m.index().unwrap_or(0)));
-        indices.push(scene.add_material(name, material));
+        let alpha = match m.alpha_mode() {
+            gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+            gltf::material::AlphaMode::Mask => AlphaMode::Mask { cutoff: m.alpha_cutoff().unwrap_or(0.5) as f64 },
+            gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+        };
+        scene.materials.push(NamedMaterial {
+            maps,
+            opacity: (opacity as f64).clamp(0.0, 1.0),
+            alpha,
+            double_sided: m.double_sided(),
+            ..NamedMaterial::new(name, material)
+        });
+        imported.push(ImportedMaterial { index: scene.materials.len() - 1, uv_set });
     }
-    indices
+    Ok(imported)
 }
 
 /// A perspective camera found on a node.
@@ -271,7 +384,7 @@ struct Walk<'a> {
     path: &'a Path,
     buffers: &'a [Vec<u8>],
     scene: &'a mut Scene,
-    materials: &'a [usize],
+    materials: &'a [ImportedMaterial],
     cameras: &'a mut Vec<CameraNode>,
     report: &'a mut ImportReport,
     options: &'a GltfOptions,
@@ -313,9 +426,11 @@ impl Walk<'_> {
     fn mesh(&mut self, mesh: &gltf::Mesh<'_>, world: DMat4) -> Result<()> {
         for primitive in mesh.primitives() {
             let what = format!("mesh {} primitive {}", mesh.index(), primitive.index());
-            let Some(cpu) = self.primitive(&primitive, &what)? else { continue };
-            let material = match primitive.material().index() {
-                Some(i) => self.materials[i],
+            let imported = primitive.material().index().map(|i| self.materials[i]);
+            let uv_set = imported.and_then(|m| m.uv_set);
+            let Some(cpu) = self.primitive(&primitive, &what, uv_set)? else { continue };
+            let material = match imported {
+                Some(m) => m.index,
                 None => self.default_material(),
             };
             let shape = Shape::Mesh { name: what, mesh: Arc::new(cpu) };
@@ -328,11 +443,16 @@ impl Walk<'_> {
         if let Some(i) = self.scene.materials.iter().position(|m| m.name == "gltf default") {
             return i;
         }
-        self.scene.materials.push(NamedMaterial { name: "gltf default".into(), material: default_material() });
+        self.scene.materials.push(NamedMaterial::new("gltf default", default_material()));
         self.scene.materials.len() - 1
     }
 
-    fn primitive(&mut self, primitive: &gltf::Primitive<'_>, what: &str) -> Result<Option<CpuMesh>> {
+    fn primitive(
+        &mut self,
+        primitive: &gltf::Primitive<'_>,
+        what: &str,
+        uv_set: Option<u32>,
+    ) -> Result<Option<CpuMesh>> {
         use gltf::mesh::Mode;
         let mode = primitive.mode();
         if matches!(mode, Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip) {
@@ -344,7 +464,7 @@ impl Walk<'_> {
         let positions_acc = primitive
             .get(&gltf::Semantic::Positions)
             .ok_or_else(|| fail(self.path, format!("{what} has no POSITION")))?;
-        self.check_types(primitive, what)?;
+        self.check_types(primitive, what, uv_set)?;
         let count = positions_acc.count();
         let positions: Vec<Vec3> = reader
             .read_positions()
@@ -390,18 +510,40 @@ impl Walk<'_> {
             }
             None => None,
         };
+        let uvs: Vec<Vec2> = match uv_set {
+            Some(set) => match reader.read_tex_coords(set) {
+                Some(read) => read.into_f32().map(Vec2::from).collect(),
+                None => {
+                    return Err(fail(
+                        self.path,
+                        format!("{what}: its material is textured but TEXCOORD_{set} is missing"),
+                    ));
+                }
+            },
+            None => Vec::new(),
+        };
+        let colors: Vec<Vec4> =
+            reader.read_colors(0).map(|c| c.into_rgba_f32().map(Vec4::from).collect()).unwrap_or_default();
+        for (name, n) in [("TEXCOORD", uvs.len()), ("COLOR_0", colors.len())] {
+            if n != 0 && n != count {
+                return Err(fail(self.path, format!("{what}: {name} lies outside its buffer or has the wrong count")));
+            }
+        }
+        if let Some(k) = uvs.iter().position(|t| !t.is_finite()) {
+            return Err(fail(self.path, format!("{what}: vertex {k} has non-finite texture coordinates")));
+        }
+        if let Some(k) = colors.iter().position(|c| !c.is_finite()) {
+            return Err(fail(self.path, format!("{what}: vertex {k} has a non-finite colour")));
+        }
         let mesh = match normals {
             Some(mut normals) => {
                 // Repaired normals fall back to +Y; counted in the report.
                 self.report.normals += repair_normals(&mut normals, |_| Vec3::Y);
-                let mut mesh = CpuMesh { positions, normals, indices: Vec::new() };
-                for t in indices.chunks_exact(3) {
-                    mesh.indices.extend_from_slice(t);
-                }
-                mesh
+                CpuMesh { positions, normals, indices, uvs, colors }
             }
             None => {
-                let (mesh, r) = flat_mesh(&CpuMesh { positions, normals: vec![Vec3::Y; count], indices });
+                let unlit = CpuMesh { positions, normals: vec![Vec3::Y; count], indices, uvs, colors };
+                let (mesh, r) = flat_mesh(&unlit);
                 self.report.normals += r;
                 mesh
             }
@@ -410,9 +552,31 @@ impl Walk<'_> {
     }
 
     /// Accessor types the reader relies on: float VEC3 positions and normals, unsigned
-    /// integer scalar indices (the `gltf` reader reaches `unreachable!` on float indices).
-    fn check_types(&self, primitive: &gltf::Primitive<'_>, what: &str) -> Result<()> {
+    /// integer scalar indices (the `gltf` reader reaches `unreachable!` on float indices),
+    /// VEC2 texture coordinates and VEC3/VEC4 colours of float or unsigned normalised types.
+    fn check_types(&self, primitive: &gltf::Primitive<'_>, what: &str, uv_set: Option<u32>) -> Result<()> {
         use gltf::accessor::{DataType, Dimensions};
+        let unorm_or_float = |a: &gltf::Accessor<'_>| {
+            a.data_type() == DataType::F32 || (matches!(a.data_type(), DataType::U8 | DataType::U16) && a.normalized())
+        };
+        let uv = uv_set.and_then(|set| primitive.get(&gltf::Semantic::TexCoords(set)));
+        if let Some(acc) = &uv
+            && (acc.dimensions() != Dimensions::Vec2 || !unorm_or_float(acc))
+        {
+            return Err(fail(
+                self.path,
+                format!("{what}: TEXCOORD must be VEC2 of float or normalised unsigned integers"),
+            ));
+        }
+        let color = primitive.get(&gltf::Semantic::Colors(0));
+        if let Some(acc) = &color
+            && (!matches!(acc.dimensions(), Dimensions::Vec3 | Dimensions::Vec4) || !unorm_or_float(acc))
+        {
+            return Err(fail(
+                self.path,
+                format!("{what}: COLOR_0 must be VEC3 or VEC4 of float or normalised unsigned integers"),
+            ));
+        }
         for (semantic, name) in [(gltf::Semantic::Positions, "POSITION"), (gltf::Semantic::Normals, "NORMAL")] {
             if let Some(acc) = primitive.get(&semantic)
                 && (acc.data_type() != DataType::F32 || acc.dimensions() != Dimensions::Vec3)
@@ -427,8 +591,13 @@ impl Walk<'_> {
             return Err(fail(self.path, format!("{what}: indices must be unsigned integer scalars")));
         }
         // A byteStride below the element size makes the reader split elements apart (it asserts).
-        let read =
-            [primitive.get(&gltf::Semantic::Positions), primitive.get(&gltf::Semantic::Normals), primitive.indices()];
+        let read = [
+            primitive.get(&gltf::Semantic::Positions),
+            primitive.get(&gltf::Semantic::Normals),
+            primitive.indices(),
+            uv,
+            color,
+        ];
         for acc in read.into_iter().flatten() {
             if let Some(stride) = acc.view().and_then(|v| v.stride())
                 && stride < acc.size()

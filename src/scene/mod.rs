@@ -12,6 +12,7 @@ mod validate;
 pub use camera::Camera;
 
 use crate::lighting::f64 as lit;
+use crate::texture::TextureMap;
 use glam::{DMat3, DMat4, DVec3};
 
 /// Output settings: image size, multisampling and background.
@@ -209,13 +210,65 @@ impl Object {
     }
 }
 
-/// A named material.
+/// How a material's alpha (opacity × texture alpha × vertex alpha) is used, as glTF's `alphaMode`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum AlphaMode {
+    /// Alpha is ignored: the surface is opaque.
+    #[default]
+    Opaque,
+    /// Fragments with alpha below `cutoff` are discarded; the rest are opaque.
+    Mask {
+        /// The alpha cutoff.
+        cutoff: f64,
+    },
+    /// Blended over what is behind, `c = α c_src + (1 − α) c_dst`, drawn after every
+    /// opaque object and sorted back to front; no depth writes.
+    Blend,
+}
+
+/// Textures that modulate a material per pixel.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MaterialMaps {
+    /// Base colour (sRGB RGB, linear alpha): multiplies `R_d` and `R_a`, and opacity.
+    pub base_color: Option<TextureMap>,
+    /// Emission (sRGB RGB): multiplies `E`.
+    pub emissive: Option<TextureMap>,
+}
+
+/// A named material: the Phong parameters and how the surface is textured and blended.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NamedMaterial {
     /// The name used by objects in the scene file.
     pub name: String,
     /// The Phong parameters.
     pub material: lit::Material,
+    /// Textures modulating the parameters.
+    pub maps: MaterialMaps,
+    /// Opacity factor in [0, 1] (glTF's base colour alpha).
+    pub opacity: f64,
+    /// How alpha is used.
+    pub alpha: AlphaMode,
+    /// Lit and drawn from both sides (default); single-sided surfaces cull back faces.
+    pub double_sided: bool,
+}
+
+impl NamedMaterial {
+    /// An opaque, untextured, double-sided material.
+    pub fn new(name: impl Into<String>, material: lit::Material) -> Self {
+        Self {
+            name: name.into(),
+            material,
+            maps: MaterialMaps::default(),
+            opacity: 1.0,
+            alpha: AlphaMode::Opaque,
+            double_sided: true,
+        }
+    }
+
+    /// Whether its alpha is blended (drawn after the opaque objects, sorted back to front).
+    pub fn blends(&self) -> bool {
+        self.alpha == AlphaMode::Blend
+    }
 }
 
 /// The default material: grey diffuse `R_d = R_a = 0.8`, no specular, `α = 32`.
@@ -259,7 +312,7 @@ impl Scene {
 
     /// Adds a material and returns its index for [`Object::material`].
     pub fn add_material(&mut self, name: impl Into<String>, material: lit::Material) -> usize {
-        self.materials.push(NamedMaterial { name: name.into(), material });
+        self.materials.push(NamedMaterial::new(name, material));
         self.materials.len() - 1
     }
 

@@ -72,6 +72,10 @@ impl Scene {
         self.check_camera(&mut c);
         for m in &self.materials {
             let p = |f: &str| format!("materials.{}.{f}", m.name);
+            c.number(p("opacity"), m.opacity, 0.0, true, 1.0);
+            if let super::AlphaMode::Mask { cutoff } = m.alpha {
+                c.number(p("alpha_cutoff"), cutoff, 0.0, true, 1.0);
+            }
             let m = &m.material;
             c.colour(p("ambient"), m.ambient);
             c.colour(p("diffuse"), m.diffuse);

@@ -169,10 +169,17 @@ fn materials(ui: &mut egui::Ui, model: &mut Model) {
         for i in 0..model.scene.materials.len() {
             let name = model.scene.materials[i].name.clone();
             let m = model.scene.materials[i].material;
+            let (opacity, blends) = (model.scene.materials[i].opacity, model.scene.materials[i].blends());
             egui::CollapsingHeader::new(&name).default_open(i == 0).show(ui, |ui| {
                 let path = |f: &str| format!("materials.{name}.{f}");
                 if let Some(v) = slider(ui, "shininess", m.shininess, 0.0..=10_000.0, true) {
                     model.apply(&path("shininess"), &format!("{v:?}"));
+                }
+                // Opacity matters to blended materials (masked ones compare it with their cutoff).
+                if !matches!(model.scene.materials[i].alpha, crate::scene::AlphaMode::Opaque)
+                    && let Some(v) = slider(ui, if blends { "opacity" } else { "opacity (mask)" }, opacity, 0.0..=1.0, false)
+                {
+                    model.apply(&path("opacity"), &format!("{v:?}"));
                 }
                 for (field, value) in
                     [("diffuse", m.diffuse), ("specular", m.specular), ("ambient", m.ambient), ("emissive", m.emissive)]

@@ -54,3 +54,14 @@ pub fn assert_close(test: &str, actual: &Frame, expected: &Frame, mask: Option<&
 pub fn gpu(renderer: &mut Renderer, scene: &Scene) -> Frame {
     renderer.render(scene).unwrap_or_else(|e| panic!("{}: GPU render failed: {e}", scene.name))
 }
+
+/// A base64 data URI holding `bytes`.
+pub fn b64(bytes: &[u8]) -> String {
+    use base64::Engine;
+    format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(bytes))
+}
+
+/// Little-endian bytes of `f32`s.
+pub fn f32s(v: &[f32]) -> Vec<u8> {
+    v.iter().flat_map(|x| x.to_le_bytes()).collect()
+}
