@@ -36,6 +36,7 @@ fn main() -> Result<(), shade::Error> {
         color: DVec3::new(0.5, 0.7, 1.0),
         intensity: 15.0,
         range: None,
+        inner_cutoff_deg: None,
     });
     let rotate = Transform { rotate_deg: DVec3::new(30.0, 0.0, 0.0), ..Transform::default() };
     scene.objects.push(Object::new(Shape::Torus { major: 1.2, minor: 0.35, segments: 96, rings: 48 }, copper, rotate));

@@ -85,12 +85,23 @@ fn range_window(dist_sq: f32, range: f32) -> f32 {
     return w * w;
 }
 
-// cos^e φ where cos φ ≥ cos_cutoff (the cone is closed), else 0.
-fn spot_cone(cos_phi: f32, cos_cutoff: f32, exponent: f32) -> f32 {
+// t² with t = clamp((cos φ − cos_cutoff) / (cos_inner − cos_cutoff), 0, 1) where
+// cos_inner > cos_cutoff, else 1 (a hard edge).
+fn spot_edge(cos_phi: f32, cos_cutoff: f32, cos_inner: f32) -> f32 {
+    // Guards an inner angle at or beyond the cutoff (and NaN).
+    if !(cos_inner > cos_cutoff) {
+        return 1.0;
+    }
+    let t = clamp((cos_phi - cos_cutoff) / (cos_inner - cos_cutoff), 0.0, 1.0);
+    return t * t;
+}
+
+// cos^e φ · spot_edge where cos φ ≥ cos_cutoff (the cone is closed), else 0.
+fn spot_cone(cos_phi: f32, cos_cutoff: f32, cos_inner: f32, exponent: f32) -> f32 {
     if cos_phi < cos_cutoff {
         return 0.0;
     }
-    return safe_pow(cos_phi, exponent);
+    return safe_pow(cos_phi, exponent) * spot_edge(cos_phi, cos_cutoff, cos_inner);
 }
 
 // l(x) = w(d) L / d²
@@ -108,7 +119,7 @@ fn spot_incident(light: SpotLight, x: vec3<f32>) -> Incident {
     let dist_sq = dot(to_light, to_light);
     // Guards a light at the shaded point: l falls back to the axis.
     let l = normalize_or(to_light, -light.axis);
-    let cone = spot_cone(-dot(l, light.axis), light.cos_cutoff, light.exponent);
+    let cone = spot_cone(-dot(l, light.axis), light.cos_cutoff, light.cos_inner, light.exponent);
     let falloff = cone * range_window(dist_sq, light.range) * inverse_square(dist_sq);
     return Incident(l, light.radiance * falloff);
 }

@@ -17,7 +17,7 @@ struct ParityInput {
     diffuse: vec3<f32>,
     range: f32,
     specular: vec3<f32>,
-    _pad1: f32,
+    cos_inner: f32,
 }
 
 struct ParityOutput {
@@ -54,7 +54,7 @@ fn parity_main(@builtin(global_invocation_id) id: vec3<u32>) {
     o.safe_pow = safe_pow(p.base, p.exponent);
     o.phong_lobe = phong_lobe(p.n, p.l, p.v, p.shininess);
     o.blinn_lobe = blinn_lobe(p.n, p.l, p.v, p.shininess);
-    o.spot_cone = spot_cone(p.cos_phi, p.cos_cutoff, p.exponent);
+    o.spot_cone = spot_cone(p.cos_phi, p.cos_cutoff, p.cos_inner, p.exponent);
     o.reflectance_phong = reflectance(material, p.n, p.l, p.v, false);
     o.reflectance_blinn = reflectance(material, p.n, p.l, p.v, true);
     o.inverse_square = inverse_square(p.dist_sq);
@@ -62,7 +62,7 @@ fn parity_main(@builtin(global_invocation_id) id: vec3<u32>) {
     let point = point_incident(PointLight(p.light_position, p.range, vec3<f32>(10.0), 0.0), p.x, p.n);
     o.point_l = point.l;
     o.point_radiance = point.radiance;
-    let spot = spot_incident(SpotLight(p.light_position, p.cos_cutoff, p.axis, p.exponent, vec3<f32>(10.0), p.range), p.x);
+    let spot = spot_incident(SpotLight(p.light_position, p.cos_cutoff, p.axis, p.exponent, vec3<f32>(10.0), p.range, p.cos_inner, 0.0, 0.0, 0.0), p.x);
     o.spot_l = spot.l;
     o.spot_radiance = spot.radiance;
     outputs[i] = o;

@@ -23,6 +23,10 @@ struct SpotLight {
     exponent: f32,
     radiance: vec3<f32>,
     range: f32,           // 0 = unlimited
+    cos_inner: f32,       // soft edge from here to the cutoff where > cos_cutoff
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
 }
 
 struct DirectionalLight {

@@ -282,7 +282,13 @@ fn render_one(scene: &Scene, output: &Path, backend: Backend) -> shade::Result<(
             renderer.render(scene)?
         }
         Backend::Cpu => shade::reference::rasterize(scene, shade::reference::Precision::F64),
-        Backend::Raycast => shade::reference::raycast(scene),
+        Backend::Raycast => {
+            let f = shade::gpu::FeatureSet::of(scene);
+            if f.textures || f.vertex_colors || f.alpha_mask || f.alpha_blend {
+                log::warn!("{}: the ray-caster draws every surface untextured and opaque", scene.name);
+            }
+            shade::reference::raycast(scene)
+        }
     };
     frame.save(output)?;
     log::info!("wrote {}", output.display());

@@ -58,6 +58,7 @@ fn spot_light_matches_analytic() {
         color: DVec3::ONE,
         intensity: 20.0,
         range: None,
+        inner_cutoff_deg: None,
     };
     check("analytic_spot", light);
 }

@@ -309,7 +309,7 @@ eye = [0.0, 0.0, 5.0]
 [[lights]]
 kind = "point"
 positon = [0.0, 1.0, 0.0]"#,
-        r#"s.toml:5:1: lights[0].positon: unknown field `positon`, expected one of `kind`, `position`, `direction`, `cutoff`, `exponent`, `color`, `intensity`, `range` (did you mean `position`?)"#,
+        r#"s.toml:5:1: lights[0].positon: unknown field `positon`, expected one of `kind`, `position`, `direction`, `cutoff`, `inner_cutoff`, `exponent`, `color`, `intensity`, `range` (did you mean `position`?)"#,
     ),
     (
         r#"shininess_negative"#,
@@ -326,6 +326,28 @@ eye = [0.0, 0.0, 5.0]
 [materials.red]
 difuse = [1.0, 0.0, 0.0]"#,
         r#"s.toml:4:1: materials.red.difuse: unknown field `difuse`, expected one of `ambient`, `diffuse`, `specular`, `shininess`, `emissive`, `texture`, `emissive_texture`, `texture_wrap`, `texture_filter`, `opacity`, `alpha`, `alpha_cutoff`, `double_sided` (did you mean `diffuse`?)"#,
+    ),
+    (
+        r#"inner_cutoff_beyond_cutoff"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "spot"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+cutoff = 30.0
+inner_cutoff = 40.0"#,
+        r#"s.toml: lights[0].inner_cutoff: 40 is out of range [0, 30]"#,
+    ),
+    (
+        r#"inner_cutoff_on_a_point_light"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "point"
+position = [0.0, 2.0, 0.0]
+inner_cutoff = 10.0"#,
+        r#"s.toml: lights[0].inner_cutoff: not used by a point light"#,
     ),
     (
         r#"texture_missing"#,

@@ -135,11 +135,14 @@ fn hierarchy_lights_and_cameras_are_imported() {
     };
     assert_eq!((position, intensity, range), (DVec3::new(1.0, 2.0, 3.0), 10.0, Some(9.0)));
     assert_eq!(color, DVec3::new(1.0, 0.5, 0.25));
-    let Light::Spot { position, direction, cutoff_deg, exponent, .. } = scene.lights[1] else { panic!("spot") };
+    let Light::Spot { position, direction, cutoff_deg, exponent, inner_cutoff_deg, .. } = scene.lights[1] else {
+        panic!("spot")
+    };
     assert_eq!(position, DVec3::new(1.0, 2.0, 3.0), "the child inherits the parent's translation");
     assert!((direction - DVec3::Y).length() < 1e-6, "rotated 90° about X, -Z points to +Y: {direction}");
     assert!((cutoff_deg - 0.6f64.to_degrees()).abs() < 1e-4);
-    assert!((0.4f64.cos().powf(exponent) - 0.5).abs() < 1e-6, "cos^e is ½ halfway between the cones");
+    let inner = inner_cutoff_deg.expect("the inner cone angle is kept");
+    assert!((inner - 0.2f64.to_degrees()).abs() < 1e-4 && exponent == 0.0, "glTF's falloff: {inner} {exponent}");
     assert_eq!(scene.lights.len(), 2, "no default rig when the file has lights");
 }
 

@@ -79,6 +79,7 @@ fn lights() -> Vec<(&'static str, Light)> {
                 color: DVec3::ONE,
                 intensity: 14.0,
                 range: None,
+                inner_cutoff_deg: None,
             },
         ),
         (

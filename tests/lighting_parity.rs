@@ -50,7 +50,7 @@ fn base_row() -> ParityInputRaw {
         diffuse: [0.8, 0.4, 0.2],
         range: 0.0,
         specular: [1.0, 1.0, 1.0],
-        _pad1: 0.0,
+        cos_inner: 0.97,
     }
 }
 
@@ -80,6 +80,10 @@ fn table() -> Vec<ParityInputRaw> {
         Box::new(move |r| (r.cos_phi, r.cos_cutoff) = (cos30 + 1e-6, cos30)),
         Box::new(move |r| (r.cos_phi, r.cos_cutoff) = (cos30 - 1e-6, cos30)),
         Box::new(|r| (r.cos_phi, r.cos_cutoff) = (0.0, 0.0)), // cutoff 90°
+        Box::new(|r| r.cos_inner = r.cos_cutoff),             // hard edge
+        Box::new(|r| r.cos_inner = r.cos_cutoff + 1e-7),      // soft edge of almost no width
+        Box::new(|r| r.cos_inner = f32::NAN),                 // guarded: no soft edge
+        Box::new(|r| (r.cos_phi, r.cos_inner) = (0.97, 0.97)), // exactly at the inner angle
         Box::new(|r| r.exponent = 0.0),
         Box::new(|r| r.exponent = 1e4),
         Box::new(|r| r.dist_sq = 0.0),
@@ -109,6 +113,7 @@ fn table() -> Vec<ParityInputRaw> {
         r.light_position = [rng.next() * 6.0 - 3.0, rng.next() * 6.0 - 3.0, rng.next() * 6.0 - 3.0];
         r.axis = rng.dir();
         r.cos_cutoff = rng.next();
+        r.cos_inner = if rng.next() < 0.3 { r.cos_cutoff } else { r.cos_cutoff + (1.0 - r.cos_cutoff) * rng.next() };
         r.cos_phi = rng.next() * 2.0 - 1.0;
         r.dist_sq = rng.next() * 100.0;
         r.range = if rng.next() < 0.5 { 0.0 } else { rng.next() * 8.0 };
@@ -136,6 +141,7 @@ fn rust_row(p: &ParityInputRaw) -> ParityOutputRaw {
         position: v3(p.light_position),
         axis: v3(p.axis),
         cos_cutoff: p.cos_cutoff,
+        cos_inner: p.cos_inner,
         exponent: p.exponent,
         radiance: Vec3::splat(10.0),
         range: p.range,
@@ -145,7 +151,7 @@ fn rust_row(p: &ParityInputRaw) -> ParityOutputRaw {
         safe_pow: lit::safe_pow(p.base, p.exponent),
         phong_lobe: lit::phong_lobe(n, l, v, p.shininess),
         blinn_lobe: lit::blinn_lobe(n, l, v, p.shininess),
-        spot_cone: lit::spot_cone(p.cos_phi, p.cos_cutoff, p.exponent),
+        spot_cone: lit::spot_cone(p.cos_phi, p.cos_cutoff, p.cos_inner, p.exponent),
         reflectance_phong: lit::reflectance(&material, n, l, v, false).into(),
         inverse_square: lit::inverse_square(p.dist_sq),
         reflectance_blinn: lit::reflectance(&material, n, l, v, true).into(),

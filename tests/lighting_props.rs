@@ -42,10 +42,17 @@ fn lights() -> impl Strategy<Value = LightSet> {
         radiance: c * i,
         range: 0.0,
     });
-    let spot =
-        (position(), unit(), 0.0f64..1.0, 0.0f64..200.0, colour(), 0.0f64..50.0).prop_map(|(p, a, cc, e, c, i)| {
-            SpotLight { position: p, axis: a, cos_cutoff: cc, exponent: e, radiance: c * i, range: 0.0 }
-        });
+    let spot = (position(), unit(), 0.0f64..1.0, 0.0f64..1.0, 0.0f64..200.0, colour(), 0.0f64..50.0).prop_map(
+        |(p, a, cc, soft, e, c, i)| SpotLight {
+            position: p,
+            axis: a,
+            cos_cutoff: cc,
+            cos_inner: cc + (1.0 - cc) * soft,
+            exponent: e,
+            radiance: c * i,
+            range: 0.0,
+        },
+    );
     let dir = (unit(), colour(), 0.0f64..3.0).prop_map(|(d, c, i)| DirectionalLight { to_light: d, radiance: c * i });
     (colour(), prop::collection::vec(point, 0..3), prop::collection::vec(spot, 0..3), prop::collection::vec(dir, 0..2))
         .prop_map(|(ambient, points, spots, directionals)| LightSet {

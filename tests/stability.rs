@@ -102,27 +102,57 @@ fn pow_of_a_negative_base_is_never_taken() {
 #[test]
 fn spot_exponent_extremes_and_the_cone_edge() {
     let cos30 = 30f64.to_radians().cos();
-    assert_eq!(lit::spot_cone(0.99, cos30, 0.0), 1.0);
-    let sharp = lit::spot_cone(0.999, cos30, 1e4);
+    assert_eq!(lit::spot_cone(0.99, cos30, cos30, 0.0), 1.0);
+    let sharp = lit::spot_cone(0.999, cos30, cos30, 1e4);
     assert!(sharp.is_finite() && (0.0..=1.0).contains(&sharp));
-    assert!(lit::spot_cone(cos30, cos30, 8.0) > 0.0, "exactly on the edge is inside (closed cone)");
-    assert!(lit::spot_cone(cos30 + 1e-12, cos30, 8.0) > 0.0, "just inside");
-    assert_eq!(lit::spot_cone(cos30 - 1e-12, cos30, 8.0), 0.0, "just outside");
+    assert!(lit::spot_cone(cos30, cos30, cos30, 8.0) > 0.0, "exactly on the edge is inside (closed cone)");
+    assert!(lit::spot_cone(cos30 + 1e-12, cos30, cos30, 8.0) > 0.0, "just inside");
+    assert_eq!(lit::spot_cone(cos30 - 1e-12, cos30, cos30, 8.0), 0.0, "just outside");
     // Cutoff 90°: the whole half-space in front of the light.
     let cos90 = 90f64.to_radians().cos();
-    assert!(lit::spot_cone(1e-3, cos90, 2.0) > 0.0);
-    assert_eq!(lit::spot_cone(-1e-3, cos90, 2.0), 0.0);
+    assert!(lit::spot_cone(1e-3, cos90, cos90, 2.0) > 0.0);
+    assert_eq!(lit::spot_cone(-1e-3, cos90, cos90, 2.0), 0.0);
     // A spot light at the shaded point: finite.
     let spot = SpotLight {
         position: DVec3::ZERO,
         axis: -N,
         cos_cutoff: cos30,
+        cos_inner: cos30,
         exponent: 1e4,
         radiance: DVec3::ONE,
         range: 0.0,
     };
     let set = LightSet { spots: vec![spot], ..Default::default() };
     shade_both("spot at the point", &material(32.0), &set, DVec3::ZERO, N, N);
+}
+
+#[test]
+fn the_soft_cone_edge_is_continuous_and_reaches_zero_at_the_cutoff() {
+    let (cos_outer, cos_inner) = (40f64.to_radians().cos(), 25f64.to_radians().cos());
+    // Continuous across the cutoff (0 on both sides) and across the inner angle (1).
+    assert_eq!(lit::spot_cone(cos_outer, cos_outer, cos_inner, 0.0), 0.0);
+    assert_eq!(lit::spot_cone(cos_outer - 1e-12, cos_outer, cos_inner, 0.0), 0.0);
+    assert!(lit::spot_cone(cos_outer + 1e-9, cos_outer, cos_inner, 0.0) < 1e-12);
+    assert_eq!(lit::spot_cone(cos_inner, cos_outer, cos_inner, 0.0), 1.0);
+    assert_eq!(lit::spot_cone(1.0, cos_outer, cos_inner, 0.0), 1.0);
+    // Monotonic in between, and halfway in cos φ it is ¼ (t²).
+    let mid = 0.5 * (cos_outer + cos_inner);
+    assert!((lit::spot_cone(mid, cos_outer, cos_inner, 0.0) - 0.25).abs() < 1e-12);
+    let mut last = 0.0;
+    for k in 0..=1000 {
+        let c = cos_outer + (cos_inner - cos_outer) * k as f64 / 1000.0;
+        let f = lit::spot_cone(c, cos_outer, cos_inner, 0.0);
+        assert!(f >= last && f.is_finite(), "at {c}: {f} after {last}");
+        last = f;
+    }
+    // Degenerate inner angles: at the cutoff or beyond (or NaN) mean a hard edge; a
+    // tiny soft edge stays finite (no division by zero) in both precisions.
+    assert_eq!(lit::spot_edge(cos_outer + 1e-3, cos_outer, cos_outer), 1.0);
+    assert_eq!(lit::spot_edge(cos_outer + 1e-3, cos_outer, cos_outer - 0.1), 1.0);
+    assert_eq!(lit::spot_edge(cos_outer + 1e-3, cos_outer, f64::NAN), 1.0);
+    assert_eq!(lit::spot_edge(cos_outer + 1e-3, cos_outer, cos_outer + 1e-300), 1.0);
+    let c = cos_outer as f32;
+    assert_eq!(lit32::spot_edge(c + 1e-3, c, c + f32::EPSILON), 1.0);
 }
 
 #[test]
@@ -218,6 +248,7 @@ fn hard_scenes_render_without_nan_or_inf_on_every_path() {
         color: DVec3::ONE,
         intensity: 10.0,
         range: None,
+        inner_cutoff_deg: None,
     };
     let plane = Shape::Plane { size: 4.0 };
     let cases: Vec<(&str, Vec<Light>, f64, Shape)> = vec![
@@ -315,6 +346,7 @@ fn scaled(s: f64) -> Scene {
         color: DVec3::new(0.3, 0.3, 1.0),
         intensity: 10.0 * s * s,
         range: None,
+        inner_cutoff_deg: None,
     });
     scene.objects.push(Object::new(sphere(64), m, Transform { scale: DVec3::splat(s), ..Default::default() }));
     scene

@@ -70,6 +70,7 @@ pub fn scenes(segments: u32, width: u32, height: u32) -> Vec<Scene> {
         color: DVec3::ONE,
         intensity: 25.0,
         range: None,
+        inner_cutoff_deg: None,
     }];
     b.objects.push(Object::new(Shape::Plane { size: 6.0 }, m, Transform::default()));
     b.objects.push(Object::new(
@@ -91,6 +92,7 @@ pub fn scenes(segments: u32, width: u32, height: u32) -> Vec<Scene> {
             color: DVec3::new(0.5, 0.7, 1.0),
             intensity: 20.0,
             range: None,
+            inner_cutoff_deg: None,
         },
         Light::Directional { direction: DVec3::new(1.0, -1.0, -0.5), color: DVec3::splat(0.4), intensity: 1.0 },
     ];

@@ -77,6 +77,7 @@ pub fn all_kinds() -> Scene {
         color: DVec3::ONE,
         intensity: 20.0,
         range: None,
+        inner_cutoff_deg: None,
     });
     scene.lights.push(Light::Directional {
         direction: DVec3::new(-1.0, -2.0, -1.0),

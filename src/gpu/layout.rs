@@ -80,6 +80,14 @@ gpu_struct! {
         radiance: [f32; 3],
         /// Range of influence, 0 = unlimited.
         range: f32,
+        /// `cos(inner angle)`: the soft edge starts here.
+        cos_inner: f32,
+        /// Padding.
+        _pad0: f32,
+        /// Padding.
+        _pad1: f32,
+        /// Padding.
+        _pad2: f32,
     }
 }
 
@@ -184,8 +192,8 @@ gpu_struct! {
         range: f32,
         /// `R_s`.
         specular: [f32; 3],
-        /// Padding.
-        _pad1: f32,
+        /// Spot `cos(inner angle)`.
+        cos_inner: f32,
     }
 }
 
@@ -198,7 +206,7 @@ gpu_struct! {
         phong_lobe: f32,
         /// `blinn_lobe(n, l, v, α)`.
         blinn_lobe: f32,
-        /// `spot_cone(cos_phi, cos_cutoff, exponent)`.
+        /// `spot_cone(cos_phi, cos_cutoff, cos_inner, exponent)`.
         spot_cone: f32,
         /// `reflectance(.., blinn = false)`.
         reflectance_phong: [f32; 3],
@@ -270,6 +278,10 @@ impl LightsRaw {
                 exponent: s.exponent,
                 radiance: s.radiance.into(),
                 range: s.range,
+                cos_inner: s.cos_inner,
+                _pad0: 0.0,
+                _pad1: 0.0,
+                _pad2: 0.0,
             };
         }
         for (slot, d) in raw.directionals.iter_mut().zip(&set.directionals) {

@@ -59,6 +59,9 @@ macro_rules! lighting_maths {
             pub axis: Vec3,
             /// `cos(cutoff)`: points with `cos φ < cos_cutoff` are unlit.
             pub cos_cutoff: Real,
+            /// `cos(inner angle)`: where it exceeds `cos_cutoff`, the cone's edge fades
+            /// smoothly between the two (see [`spot_edge`]); otherwise the edge is hard.
+            pub cos_inner: Real,
             /// Spot exponent `e ≥ 0`.
             pub exponent: Real,
             /// `L = colour · intensity`.
@@ -172,13 +175,24 @@ macro_rules! lighting_maths {
             w * w
         }
 
-        /// Spot cone factor: `cos^e φ` where `cos φ ≥ cos_cutoff`, else 0.
-        pub fn spot_cone(cos_phi: Real, cos_cutoff: Real, exponent: Real) -> Real {
+        /// Soft edge of a spot cone: `t²` with `t = clamp((cos φ − cos_cutoff) / (cos_inner − cos_cutoff), 0, 1)`
+        /// (glTF's KHR_lights_punctual falloff) where `cos_inner > cos_cutoff`, else 1 (a hard edge).
+        pub fn spot_edge(cos_phi: Real, cos_cutoff: Real, cos_inner: Real) -> Real {
+            // Guards an inner angle at or beyond the cutoff (and NaN): no soft edge, no division by ≤ 0.
+            if !(cos_inner > cos_cutoff) {
+                return 1.0;
+            }
+            let t = ((cos_phi - cos_cutoff) / (cos_inner - cos_cutoff)).clamp(0.0, 1.0);
+            t * t
+        }
+
+        /// Spot cone factor: `cos^e φ · spot_edge(…)` where `cos φ ≥ cos_cutoff`, else 0.
+        pub fn spot_cone(cos_phi: Real, cos_cutoff: Real, cos_inner: Real, exponent: Real) -> Real {
             // Points exactly on the cone's edge count as inside (closed cone).
             if cos_phi < cos_cutoff {
                 return 0.0;
             }
-            safe_pow(cos_phi, exponent)
+            safe_pow(cos_phi, exponent) * spot_edge(cos_phi, cos_cutoff, cos_inner)
         }
 
         /// Incident light at `x` (unit normal `n`) from a point light: `l(x) = w(d) L / d²`.
@@ -196,7 +210,7 @@ macro_rules! lighting_maths {
             let dist_sq = to_light.dot(to_light);
             // Guards a light at the shaded point: l falls back to the axis (on-axis, lit).
             let l = normalize_or(to_light, -light.axis);
-            let cone = spot_cone(-l.dot(light.axis), light.cos_cutoff, light.exponent);
+            let cone = spot_cone(-l.dot(light.axis), light.cos_cutoff, light.cos_inner, light.exponent);
             let falloff = cone * range_window(dist_sq, light.range) * inverse_square(dist_sq);
             Incident { l, radiance: light.radiance * falloff }
         }

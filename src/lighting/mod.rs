@@ -46,6 +46,7 @@ impl f64::LightSet {
                     position: s.position.as_vec3(),
                     axis: s.axis.as_vec3(),
                     cos_cutoff: s.cos_cutoff as f32,
+                    cos_inner: s.cos_inner as f32,
                     exponent: s.exponent as f32,
                     radiance: finite_f32(s.radiance),
                     range: s.range as f32,

@@ -220,7 +220,9 @@ fn trace(scene: &Scene, objects: &[Prepared], lights: &lit::LightSet, origin: DV
 
 /// Ray-casts `scene` at its output size: one ray through each pixel centre
 /// (MSAA 1) or the mean of the four standard sample positions (MSAA 4); alpha is
-/// the fraction of samples that hit.
+/// the fraction of samples that hit. Surfaces are shaded with their materials'
+/// factors: textures, vertex colours and alpha are not ray-cast (the ground truth
+/// is for the lighting and geometry).
 pub fn raycast(scene: &Scene) -> Frame {
     let (w, h) = (scene.output.width, scene.output.height);
     let objects = prepare(scene);

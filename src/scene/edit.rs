@@ -154,16 +154,19 @@ fn set_light(light: &mut Light, path: &str, field: &str, value: &Value) -> Resul
             "range" => *range = Some(number(path, value)?).filter(|r| *r > 0.0),
             _ => return Err(not_here()),
         },
-        Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range } => match field {
-            "position" => *position = vector(path, value)?,
-            "direction" => *direction = vector(path, value)?,
-            "cutoff" => *cutoff_deg = number(path, value)?,
-            "exponent" => *exponent = number(path, value)?,
-            "color" => *color = vector(path, value)?,
-            "intensity" => *intensity = number(path, value)?,
-            "range" => *range = Some(number(path, value)?).filter(|r| *r > 0.0),
-            _ => return Err(not_here()),
-        },
+        Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg } => {
+            match field {
+                "position" => *position = vector(path, value)?,
+                "direction" => *direction = vector(path, value)?,
+                "cutoff" => *cutoff_deg = number(path, value)?,
+                "inner_cutoff" => *inner_cutoff_deg = Some(number(path, value)?),
+                "exponent" => *exponent = number(path, value)?,
+                "color" => *color = vector(path, value)?,
+                "intensity" => *intensity = number(path, value)?,
+                "range" => *range = Some(number(path, value)?).filter(|r| *r > 0.0),
+                _ => return Err(not_here()),
+            }
+        }
         Light::Directional { direction, color, intensity } => match field {
             "direction" => *direction = vector(path, value)?,
             "color" => *color = vector(path, value)?,
@@ -236,7 +239,7 @@ pub fn to_toml(scene: &Scene) -> Result<String> {
                     let _ = writeln!(s, "range = {r:?}");
                 }
             }
-            Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range } => {
+            Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg } => {
                 let _ = writeln!(
                     s,
                     "kind = \"spot\"\nposition = {}\ndirection = {}\ncutoff = {cutoff_deg:?}\nexponent = {exponent:?}\ncolor = {}\nintensity = {intensity:?}",
@@ -246,6 +249,9 @@ pub fn to_toml(scene: &Scene) -> Result<String> {
                 );
                 if let Some(r) = range {
                     let _ = writeln!(s, "range = {r:?}");
+                }
+                if let Some(inner) = inner_cutoff_deg {
+                    let _ = writeln!(s, "inner_cutoff = {inner:?}");
                 }
             }
             Light::Directional { direction, color, intensity } => {

@@ -79,6 +79,7 @@ struct RawLight {
     position: Option<V3>,
     direction: Option<V3>,
     cutoff: Option<f64>,
+    inner_cutoff: Option<f64>,
     exponent: Option<f64>,
     color: Option<V3>,
     intensity: Option<f64>,
@@ -401,7 +402,11 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
     let path = format!("lights[{index}]");
     let color = v3(raw.color, DVec3::ONE);
     let intensity = raw.intensity.unwrap_or(1.0);
-    let spot_fields = [("cutoff", raw.cutoff.is_some()), ("exponent", raw.exponent.is_some())];
+    let spot_fields = [
+        ("cutoff", raw.cutoff.is_some()),
+        ("inner_cutoff", raw.inner_cutoff.is_some()),
+        ("exponent", raw.exponent.is_some()),
+    ];
     let range_field = [("range", raw.range.is_some())];
     match raw.kind.as_str() {
         "ambient" => {
@@ -432,6 +437,7 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
                 color,
                 intensity,
                 range: raw.range,
+                inner_cutoff_deg: raw.inner_cutoff,
             })
         }
         "directional" => {

@@ -18,8 +18,9 @@
 //!   `doubleSided: false` culls back faces;
 //! - `KHR_lights_punctual`: point and spot intensity (candela) and directional
 //!   intensity (lux) become `L = colour · intensity · exposure`; `range` is kept;
-//!   a spot's outer cone angle becomes the cutoff and its inner angle sets the spot
-//!   exponent so that cos^e reaches ½ halfway between the two; with no lights, a
+//!   a spot's outer cone angle becomes the cutoff and its inner angle the inner
+//!   cutoff, with the specification's falloff between them (`t²`, t linear in cos φ)
+//!   and spot exponent 0; with no lights, a
 //!   default rig (ambient 0.15 and a key light from the camera's upper left);
 //! - cameras: perspective ones (`camera`); with none, a camera framing the bounds.
 //!
@@ -628,10 +629,17 @@ impl Walk<'_> {
             Kind::Spot { inner_cone_angle, outer_cone_angle } => {
                 let outer = (outer_cone_angle as f64).clamp(1e-3, std::f64::consts::FRAC_PI_2);
                 let inner = (inner_cone_angle as f64).clamp(0.0, outer);
-                // cos^e reaches ½ halfway between the inner and outer angles.
-                let half = 0.5 * (inner + outer);
-                let exponent = (0.5f64.ln() / half.cos().ln()).clamp(0.0, 1e4);
-                Light::Spot { position, direction, cutoff_deg: outer.to_degrees(), exponent, color, intensity, range }
+                // KHR_lights_punctual's falloff: full inside the inner cone, t² to the outer one.
+                Light::Spot {
+                    position,
+                    direction,
+                    cutoff_deg: outer.to_degrees(),
+                    exponent: 0.0,
+                    color,
+                    intensity,
+                    range,
+                    inner_cutoff_deg: Some(inner.to_degrees()),
+                }
             }
         });
     }

@@ -71,6 +71,9 @@ pub enum Light {
         intensity: f64,
         /// Range of influence: the smooth window `w(d)` reaches 0 at this distance.
         range: Option<f64>,
+        /// Inner half-angle in degrees, in [0, cutoff]: full strength inside it, fading as
+        /// `t²` (t linear in cos φ) to 0 at the cutoff. `None`: a hard edge at the cutoff.
+        inner_cutoff_deg: Option<f64>,
     },
     /// Directional light: no falloff.
     Directional {
@@ -355,11 +358,22 @@ impl Scene {
                     radiance: color * intensity,
                     range: range.unwrap_or(0.0),
                 }),
-                Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range } => {
+                Light::Spot {
+                    position,
+                    direction,
+                    cutoff_deg,
+                    exponent,
+                    color,
+                    intensity,
+                    range,
+                    inner_cutoff_deg,
+                } => {
+                    let cos_cutoff = cutoff_deg.to_radians().cos();
                     set.spots.push(lit::SpotLight {
                         position,
                         axis: direction.normalize(),
-                        cos_cutoff: cutoff_deg.to_radians().cos(),
+                        cos_cutoff,
+                        cos_inner: inner_cutoff_deg.map_or(cos_cutoff, |d| d.to_radians().cos()),
                         exponent,
                         radiance: color * intensity,
                         range: range.unwrap_or(0.0),

@@ -181,13 +181,17 @@ fn check_light(c: &mut Checker, path: &str, light: &Light) {
             }
             (color, intensity)
         }
-        Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range } => {
+        Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg } => {
             c.finite_vec(p("position"), *position);
             if let Some(r) = range {
                 c.number(p("range"), *r, 0.0, false, f64::MAX);
             }
             c.direction(p("direction"), *direction);
             c.number(p("cutoff"), *cutoff_deg, 0.0, false, 90.0);
+            if let Some(inner) = inner_cutoff_deg {
+                // An inner angle past the cutoff would be no soft edge at all: refused as a mistake.
+                c.number(p("inner_cutoff"), *inner, 0.0, true, cutoff_deg.clamp(0.0, 90.0));
+            }
             c.number(p("exponent"), *exponent, 0.0, true, f64::MAX);
             (color, intensity)
         }

@@ -177,7 +177,8 @@ fn materials(ui: &mut egui::Ui, model: &mut Model) {
                 }
                 // Opacity matters to blended materials (masked ones compare it with their cutoff).
                 if !matches!(model.scene.materials[i].alpha, crate::scene::AlphaMode::Opaque)
-                    && let Some(v) = slider(ui, if blends { "opacity" } else { "opacity (mask)" }, opacity, 0.0..=1.0, false)
+                    && let Some(v) =
+                        slider(ui, if blends { "opacity" } else { "opacity (mask)" }, opacity, 0.0..=1.0, false)
                 {
                     model.apply(&path("opacity"), &format!("{v:?}"));
                 }
@@ -243,6 +244,7 @@ fn lights(ui: &mut egui::Ui, model: &mut Model) {
                         color: DVec3::ONE,
                         intensity: 10.0,
                         range: None,
+                        inner_cutoff_deg: None,
                     },
                 ),
                 (
@@ -284,12 +286,20 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
     {
         model.apply(&path("direction"), &vec3_text(d));
     }
-    if let Light::Spot { exponent, cutoff_deg, .. } = light {
+    if let Light::Spot { exponent, cutoff_deg, inner_cutoff_deg, .. } = light {
         if let Some(v) = slider(ui, "spot exponent", *exponent, 0.0..=1000.0, true) {
             model.apply(&path("exponent"), &format!("{v:?}"));
         }
         if let Some(v) = slider(ui, "cutoff °", *cutoff_deg, 0.5..=90.0, false) {
+            // The inner angle may not pass the cutoff: it follows it down.
+            if inner_cutoff_deg.is_some_and(|i| i > v) {
+                model.apply(&path("inner_cutoff"), &format!("{v:?}"));
+            }
             model.apply(&path("cutoff"), &format!("{v:?}"));
+        }
+        let inner = inner_cutoff_deg.unwrap_or(*cutoff_deg);
+        if let Some(v) = slider(ui, "soft edge from °", inner, 0.0..=*cutoff_deg, false) {
+            model.apply(&path("inner_cutoff"), &format!("{v:?}"));
         }
     }
 }
