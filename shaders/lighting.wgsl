@@ -113,6 +113,15 @@ fn point_incident(light: PointLight, x: vec3<f32>, n: vec3<f32>) -> Incident {
     return Incident(l, light.radiance * (range_window(dist_sq, light.range) * inverse_square(dist_sq)));
 }
 
+// l(x) = L / d² for a light without a range: point_incident with range 0, bit for bit.
+fn point_incident_unlimited(light: PointLight, x: vec3<f32>, n: vec3<f32>) -> Incident {
+    let to_light = light.position - x;
+    let dist_sq = dot(to_light, to_light);
+    // Guards a light at the shaded point: l falls back to n.
+    let l = normalize_or(to_light, n);
+    return Incident(l, light.radiance * inverse_square(dist_sq));
+}
+
 // l(x) = w(d) cos^e(φ) L / d² inside the cone, 0 outside.
 fn spot_incident(light: SpotLight, x: vec3<f32>) -> Incident {
     let to_light = light.position - x;

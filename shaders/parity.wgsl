@@ -37,6 +37,8 @@ struct ParityOutput {
     _pad3: f32,
     spot_radiance: vec3<f32>,
     _pad4: f32,
+    point_unlimited_radiance: vec3<f32>,
+    _pad5: f32,
 }
 
 @group(0) @binding(0) var<storage, read> inputs: array<ParityInput>;
@@ -63,6 +65,7 @@ fn parity_main(@builtin(global_invocation_id) id: vec3<u32>) {
     o.point_l = point.l;
     o.point_radiance = point.radiance;
     let spot = spot_incident(SpotLight(p.light_position, p.cos_cutoff, p.axis, p.exponent, vec3<f32>(10.0), p.range, p.cos_inner, 0.0, 0.0, 0.0), p.x);
+    o.point_unlimited_radiance = point_incident_unlimited(PointLight(p.light_position, p.range, vec3<f32>(10.0), 0.0), p.x, p.n).radiance;
     o.spot_l = spot.l;
     o.spot_radiance = spot.radiance;
     outputs[i] = o;

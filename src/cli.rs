@@ -91,6 +91,22 @@ enum BenchCommand {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Frame time against light count, resolution and triangle count, with slopes, the
+    /// adapter's floor (trivial shader, empty pass), a minimal Phong loop and the CPU reference.
+    Scaling {
+        /// Fewer points and smaller images (well under a minute).
+        #[arg(long)]
+        quick: bool,
+        /// Timed repetitions per point (median reported).
+        #[arg(long, default_value_t = 5)]
+        reps: usize,
+        /// Skip timing the CPU rasteriser.
+        #[arg(long)]
+        no_cpu: bool,
+        /// Print JSON instead of the tables.
+        #[arg(long)]
+        json: bool,
+    },
     /// Specialised pipelines and light culling against the all-features shader.
     Specialize {
         /// Frame width.
@@ -424,6 +440,20 @@ fn bench(which: BenchCommand) -> shade::Result<()> {
             println!("rendering alone:               {alone:.2} s ({r_alone:.2} frames/s)");
             println!("render + encode + write batch: {:.2} s ({r_batch:.2} frames/s)", report.seconds);
             println!("batch rate / rendering rate: {:.2}x", r_batch / r_alone);
+            Ok(())
+        }
+        BenchCommand::Scaling { quick, reps, no_cpu, json } => {
+            let mut renderer = Renderer::headless()?;
+            let info = renderer.context().adapter.get_info();
+            let adapter = format!("{} ({})", info.name, info.driver_info);
+            let reps = if quick { reps.min(3) } else { reps };
+            let settings = shade::bench::scaling::Settings { quick, reps, cpu: !no_cpu };
+            let sweeps = shade::bench::scaling::run(&mut renderer, settings)?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&sweeps).unwrap_or_default());
+            } else {
+                print!("{}", shade::bench::scaling::report(&sweeps, &adapter));
+            }
             Ok(())
         }
         BenchCommand::Specialize { width, height, reps, json } => {

@@ -261,7 +261,9 @@ fn every_shared_sample_model_renders_on_gpu_and_cpu() {
         };
         let stats = common::assert_close(&format!("gltf_{name}_interior"), &gpu, &cpu, Some(&mask), interior);
         println!("{name}: interior mean {:.4} p99 {} max {}", stats.mean_steps, stats.p99_steps, stats.max_steps);
-        gpu.save(common::output_dir("gltf_samples").join(format!("{name}.png"))).expect("saves");
+        let shots = common::output_dir("gltf_samples");
+        std::fs::create_dir_all(&shots).expect("output folder");
+        gpu.save(shots.join(format!("{name}.png"))).expect("saves");
         let all =
             common::Tolerance { mean_steps: 1.0, p99_steps: 2, max_steps: 255, over_fraction: 0.002, threshold: 2 };
         common::assert_close(&format!("gltf_{name}_all"), &gpu, &cpu, None, all);

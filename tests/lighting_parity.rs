@@ -147,6 +147,11 @@ fn rust_row(p: &ParityInputRaw) -> ParityOutputRaw {
         range: p.range,
     };
     let spot = lit::spot_incident(&spot_light, v3(p.x));
+    let unlimited = lit::point_incident_unlimited(
+        &PointLight { position: v3(p.light_position), radiance: Vec3::splat(10.0), range: p.range },
+        v3(p.x),
+        n,
+    );
     ParityOutputRaw {
         safe_pow: lit::safe_pow(p.base, p.exponent),
         phong_lobe: lit::phong_lobe(n, l, v, p.shininess),
@@ -164,6 +169,8 @@ fn rust_row(p: &ParityInputRaw) -> ParityOutputRaw {
         _pad3: 0.0,
         spot_radiance: spot.radiance.into(),
         _pad4: 0.0,
+        point_unlimited_radiance: unlimited.radiance.into(),
+        _pad5: 0.0,
     }
 }
 
@@ -240,6 +247,7 @@ fn scalars(o: &ParityOutputRaw) -> Vec<(&'static str, f32)> {
         ("point_radiance", o.point_radiance),
         ("spot_l", o.spot_l),
         ("spot_radiance", o.spot_radiance),
+        ("point_unlimited_radiance", o.point_unlimited_radiance),
     ] {
         out.extend(v.map(|c| (name, c)));
     }

@@ -104,3 +104,17 @@ proptest! {
         prop_assert!(err <= bound, "f32 {c32} vs f64 {c64}: error {err:e} > {bound:e}");
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+    /// The unlimited point light is the ranged one with range 0, bit for bit, in both precisions.
+    #[test]
+    fn unlimited_point_light_equals_range_zero(p in position(), x in position(), n in unit(), c in colour()) {
+        let light = PointLight { position: p, radiance: c * 10.0, range: 0.0 };
+        let lit = |l: &PointLight| shade::lighting::f64::point_incident(l, x, n);
+        prop_assert_eq!(lit(&light), shade::lighting::f64::point_incident_unlimited(&light, x, n));
+        let l32 = lit32::PointLight { position: p.as_vec3(), radiance: (c * 10.0).as_vec3(), range: 0.0 };
+        let (x, n) = (x.as_vec3(), n.as_vec3());
+        prop_assert_eq!(lit32::point_incident(&l32, x, n), lit32::point_incident_unlimited(&l32, x, n));
+    }
+}

@@ -41,10 +41,11 @@ fn every_specialisation_validates() {
     for point_lights in [0, 1, 7, shade::lighting::constants::MAX_POINT_LIGHTS] {
         for spot_lights in [0, 2, shade::lighting::constants::MAX_SPOT_LIGHTS] {
             for directional_lights in [0, 1, shade::lighting::constants::MAX_DIRECTIONAL_LIGHTS] {
-                for bits in 0..32u32 {
+                for bits in 0..64u32 {
                     let on = |k: u32| bits & (1 << k) != 0;
                     let f = FeatureSet {
                         point_lights,
+                        point_ranges: on(5),
                         spot_lights,
                         directional_lights,
                         ambient: on(0),

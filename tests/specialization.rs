@@ -17,7 +17,7 @@ fn reachable(scene: &Scene) -> std::collections::BTreeSet<String> {
 }
 
 const SPOT_WORK: [&str; 2] = ["spot_incident", "spot_cone"];
-const POINT_WORK: [&str; 1] = ["point_incident"];
+const POINT_WORK: [&str; 2] = ["point_incident", "point_incident_unlimited"];
 const SPECULAR_WORK: [&str; 4] = ["phong_lobe", "blinn_lobe", "reflectance", "accumulate"];
 
 fn assert_absent(scene: &Scene, work: &[&str]) {
@@ -44,10 +44,17 @@ fn specialised_shaders_contain_only_the_features_used() {
     let point = point_only();
     assert_absent(&point, &SPOT_WORK);
     assert_absent(&point, &["directional_incident"]);
-    assert_present(&point, &POINT_WORK);
+    // Without a range no point light is culled: a direct loop, no range window, no light list.
+    assert_present(&point, &["point_incident_unlimited"]);
+    assert_absent(&point, &["point_incident", "range_window"]);
+    let source = shade::gpu::shader::forward_source(&FeatureSet::of(&point), &Variant::default());
+    assert!(!source.contains("object.point_lights["), "no light-list indirection without ranges");
+    let ranged = many_lights_with_range(4, 16);
+    assert_present(&ranged, &["point_incident", "range_window"]);
+    assert_absent(&ranged, &["point_incident_unlimited"]);
     let all = all_kinds();
     assert_present(&all, &SPOT_WORK);
-    assert_present(&all, &POINT_WORK);
+    assert_present(&all, &POINT_WORK[1..]);
     assert_present(&all, &["phong_lobe", "reflectance", "directional_incident"]);
     // The generated source says so too: no spot loop at all without spot lights.
     let source = shade::gpu::shader::forward_source(&FeatureSet::of(&directional), &Variant::default());

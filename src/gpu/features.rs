@@ -11,6 +11,9 @@ use std::fmt;
 pub struct FeatureSet {
     /// Point lights in the scene (the bound of the point-light loop).
     pub point_lights: u32,
+    /// Any point light with a range (else every point light reaches every object, and
+    /// the shader loops over the array directly, without light lists or range windows).
+    pub point_ranges: bool,
     /// Spot lights in the scene.
     pub spot_lights: u32,
     /// Directional lights in the scene.
@@ -107,6 +110,7 @@ impl FeatureSet {
         let variants = || scene.objects.iter().map(|o| Variant::of(scene, o));
         Self {
             point_lights: set.points.len() as u32,
+            point_ranges: set.points.iter().any(|p| p.range > 0.0),
             spot_lights: set.spots.len() as u32,
             directional_lights: set.directionals.len() as u32,
             ambient: set.ambient != DVec3::ZERO,
@@ -128,6 +132,7 @@ impl FeatureSet {
     pub fn everything(&self) -> Self {
         Self {
             point_lights: MAX_POINT_LIGHTS,
+            point_ranges: true,
             spot_lights: MAX_SPOT_LIGHTS,
             directional_lights: MAX_DIRECTIONAL_LIGHTS,
             ambient: true,

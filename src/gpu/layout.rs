@@ -232,6 +232,10 @@ gpu_struct! {
         spot_radiance: [f32; 3],
         /// Padding.
         _pad4: f32,
+        /// `point_incident_unlimited(..).radiance` (its `l` is `point_l`'s).
+        point_unlimited_radiance: [f32; 3],
+        /// Padding.
+        _pad5: f32,
     }
 }
 

@@ -26,12 +26,47 @@ pub struct RenderOptions {
     pub everything: bool,
     /// Measure the forward pass with GPU timestamp queries where the adapter has them.
     pub timestamps: bool,
+    /// Replace the fragment work with a benchmark probe (the image is then not the scene's).
+    pub probe: Probe,
 }
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        Self { cull_lights: true, everything: false, timestamps: false }
+        Self { cull_lights: true, everything: false, timestamps: false, probe: Probe::None }
     }
+}
+
+/// Benchmark probes: what a frame costs with less than the full shading.
+#[derive(Clone, Copy, Debug, Default, Hash, PartialEq, Eq)]
+pub enum Probe {
+    /// The real shading.
+    #[default]
+    None,
+    /// A minimal hand-written Phong loop over the point lights (`shaders/probes.wgsl`): the yardstick.
+    MinimalPhong,
+    /// The same geometry with a trivial fragment shader: the floor of rasterising it.
+    Trivial,
+    /// The pass with nothing drawn: clears, resolve and readback only.
+    EmptyPass,
+}
+
+impl Probe {
+    /// The fragment entry point the probe draws with.
+    fn entry_point(self) -> &'static str {
+        match self {
+            Probe::MinimalPhong => "fs_minimal_phong",
+            Probe::Trivial => "fs_trivial",
+            Probe::None | Probe::EmptyPass => "fs_main",
+        }
+    }
+}
+
+/// What a pipeline is compiled for.
+#[derive(Clone, Copy, Debug, Hash, PartialEq, Eq)]
+struct PipelineKey {
+    features: FeatureSet,
+    variant: Variant,
+    probe: Probe,
 }
 
 /// A rendered frame and what it cost.
@@ -55,7 +90,7 @@ pub struct Renderer {
     pipeline_layout: wgpu::PipelineLayout,
     /// With the texture group: for variants that sample maps.
     textured_layout: wgpu::PipelineLayout,
-    pipelines: HashMap<(FeatureSet, Variant), wgpu::RenderPipeline>,
+    pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     textures: TextureCache,
     color_format: wgpu::TextureFormat,
 }
@@ -192,16 +227,20 @@ impl Renderer {
         let specialised = FeatureSet::of(scene);
         let features = if options.everything { specialised.everything() } else { specialised };
         for object in &scene.objects {
-            self.pipeline(features, Variant::of(scene, object))?;
+            self.pipeline(PipelineKey { features, variant: Variant::of(scene, object), probe: options.probe })?;
         }
         let drawn = scene.objects.iter().map(|o| &scene.materials[o.material]);
         self.textures.prepare(&self.ctx.device, &self.ctx.queue, drawn)?;
         Ok(features)
     }
 
-    fn pipeline(&mut self, features: FeatureSet, variant: Variant) -> Result<&wgpu::RenderPipeline> {
-        if !self.pipelines.contains_key(&(features, variant)) {
-            let source = shader::forward_source(&features, &variant);
+    fn pipeline(&mut self, key: PipelineKey) -> Result<&wgpu::RenderPipeline> {
+        let PipelineKey { features, variant, probe } = key;
+        if !self.pipelines.contains_key(&key) {
+            let source = match probe {
+                Probe::None | Probe::EmptyPass => shader::forward_source(&features, &variant),
+                Probe::MinimalPhong | Probe::Trivial => shader::probe_source(&features, &variant),
+            };
             // Validate with naga first, for a readable error instead of a device panic.
             shader::validate(&source)?;
             let device = &self.ctx.device;
@@ -211,10 +250,10 @@ impl Renderer {
             });
             let layout = if variant.textured() { &self.textured_layout } else { &self.pipeline_layout };
             let target = Target { format: self.color_format, samples: features.msaa };
-            let pipeline = build_pipeline(device, &module, layout, target, &variant);
-            self.pipelines.insert((features, variant), pipeline);
+            let pipeline = build_pipeline(device, &module, layout, target, &variant, probe.entry_point());
+            self.pipelines.insert(key, pipeline);
         }
-        Ok(&self.pipelines[&(features, variant)])
+        Ok(&self.pipelines[&key])
     }
 
     /// Renders `scene` into a float texture on the GPU (no readback), for display:
@@ -298,9 +337,11 @@ impl Renderer {
                 multiview_mask: None,
             });
             pass.set_bind_group(0, &frame_group, &[]);
-            for &i in &order {
+            let drawn = if options.probe == Probe::EmptyPass { &[][..] } else { &order[..] };
+            for &i in drawn {
                 let mesh = &gpu_meshes[i];
-                pass.set_pipeline(&self.pipelines[&(features, Variant::of(scene, &scene.objects[i]))]);
+                let variant = Variant::of(scene, &scene.objects[i]);
+                pass.set_pipeline(&self.pipelines[&PipelineKey { features, variant, probe: options.probe }]);
                 pass.set_bind_group(1, &object_group, &[(i as u64 * stride) as u32]);
                 if let Some(group) = &map_groups[i] {
                     pass.set_bind_group(2, group, &[]);
@@ -483,6 +524,7 @@ fn build_pipeline(
     layout: &wgpu::PipelineLayout,
     target: Target,
     variant: &Variant,
+    fragment_entry: &str,
 ) -> wgpu::RenderPipeline {
     let options = wgpu::PipelineCompilationOptions::default();
     let all = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4];
@@ -521,7 +563,7 @@ fn build_pipeline(
         multisample: wgpu::MultisampleState { count: target.samples, mask: !0, alpha_to_coverage_enabled: false },
         fragment: Some(wgpu::FragmentState {
             module,
-            entry_point: Some("fs_main"),
+            entry_point: Some(fragment_entry),
             compilation_options: options,
             targets: &[Some(wgpu::ColorTargetState {
                 format: target.format,

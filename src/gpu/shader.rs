@@ -40,6 +40,7 @@ pub fn forward_source(features: &super::FeatureSet, variant: &super::Variant) ->
 pub fn forward_source_example() -> String {
     let f = super::FeatureSet {
         point_lights: 2,
+        point_ranges: true,
         spot_lights: 2,
         directional_lights: 1,
         ambient: true,
@@ -64,6 +65,14 @@ pub fn forward_source_example() -> String {
     forward_source(&f, &variant)
 }
 
+/// `shaders/probes.wgsl`: the benchmark probes' fragment entry points.
+pub const PROBES_WGSL: &str = include_str!("../../shaders/probes.wgsl");
+
+/// The forward shader with the benchmark probes' entry points added (`fs_minimal_phong`, `fs_trivial`).
+pub fn probe_source(features: &super::FeatureSet, variant: &super::Variant) -> String {
+    [forward_source(features, variant).as_str(), PROBES_WGSL].join("\n")
+}
+
 /// `shaders/parity.wgsl`: the compute harness of the lighting parity test.
 pub const PARITY_WGSL: &str = include_str!("../../shaders/parity.wgsl");
 
@@ -82,6 +91,7 @@ pub const LINES_WGSL: &str = include_str!("../../shaders/lines.wgsl");
 pub fn all_sources() -> Vec<(&'static str, String)> {
     vec![
         ("forward", forward_source_example()),
+        ("probes", probe_source(&super::FeatureSet::of(&crate::Scene::default_scene()), &Default::default())),
         ("parity", parity_source()),
         ("present", PRESENT_WGSL.to_owned()),
         ("lines", LINES_WGSL.to_owned()),

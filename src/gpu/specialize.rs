@@ -38,10 +38,15 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
             format!("accumulate_diffuse(material, {incident}, n)")
         }
     };
-    if f.point_lights > 0 {
+    if f.point_lights > 0 && f.point_ranges {
         let _ = writeln!(s, "    for (var k = 0u; k < min(object.light_counts.x, {}u); k++) {{", f.point_lights);
         s.push_str("        let i = object.point_lights[k / 4u][k % 4u];\n");
         let _ = writeln!(s, "        sum += {};\n    }}", add("point_incident(lights.points[i], x, n)"));
+    }
+    if f.point_lights > 0 && !f.point_ranges {
+        // Without ranges no point light is ever culled: every object's list is 0..n.
+        let _ = writeln!(s, "    for (var i = 0u; i < {}u; i++) {{", f.point_lights);
+        let _ = writeln!(s, "        sum += {};\n    }}", add("point_incident_unlimited(lights.points[i], x, n)"));
     }
     if f.spot_lights > 0 {
         let _ = writeln!(s, "    for (var k = 0u; k < min(object.light_counts.y, {}u); k++) {{", f.spot_lights);

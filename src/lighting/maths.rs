@@ -204,6 +204,16 @@ macro_rules! lighting_maths {
             Incident { l, radiance: light.radiance * (range_window(dist_sq, light.range) * inverse_square(dist_sq)) }
         }
 
+        /// Incident light at `x` (unit normal `n`) from a point light without a range:
+        /// `l(x) = L / d²`, bit for bit [`point_incident`] with range 0 (the window is 1).
+        pub fn point_incident_unlimited(light: &PointLight, x: Vec3, n: Vec3) -> Incident {
+            let to_light = light.position - x;
+            let dist_sq = to_light.dot(to_light);
+            // Guards a light at the shaded point: l falls back to n (light head-on).
+            let l = normalize_or(to_light, n);
+            Incident { l, radiance: light.radiance * inverse_square(dist_sq) }
+        }
+
         /// Incident light at `x` from a spot light: `l(x) = w(d) cos^e(φ) L / d²` inside the cone.
         pub fn spot_incident(light: &SpotLight, x: Vec3) -> Incident {
             let to_light = light.position - x;

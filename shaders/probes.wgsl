@@ -1,0 +1,32 @@
+// Benchmark probes (`shade bench scaling`): fragment entry points that share the
+// forward pass's vertex stage, bindings and generated interface.
+
+// The yardstick: the Phong loop over the point lights as one would write it by hand —
+// no guards, no range window, no light lists — against which the specialised shader's
+// per-light cost is measured.
+@fragment
+fn fs_minimal_phong(in: VertexOut) -> @location(0) vec4<f32> {
+    let n = normalize(in.normal);
+    let v = normalize(camera.eye - in.world_pos);
+    let m = object.material;
+    var sum = m.emissive + m.ambient * camera.ambient;
+    for (var i = 0u; i < object.light_counts.x; i++) {
+        let light = lights.points[i];
+        let d = light.position - in.world_pos;
+        let d2 = dot(d, d);
+        let l = d * inverseSqrt(d2);
+        let n_dot_l = dot(n, l);
+        if n_dot_l > 0.0 {
+            let r = reflect(-l, n);
+            let lobe = pow(max(dot(r, v), 0.0), m.shininess);
+            sum += light.radiance / d2 * (m.diffuse * n_dot_l + m.specular * lobe);
+        }
+    }
+    return vec4<f32>(sum, 1.0);
+}
+
+// The floor: the same geometry with a trivial fragment shader.
+@fragment
+fn fs_trivial() -> @location(0) vec4<f32> {
+    return vec4<f32>(object.material.diffuse, 1.0);
+}

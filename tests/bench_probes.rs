@@ -1,0 +1,31 @@
+//! The benchmark probes measure what they claim: the minimal Phong yardstick computes the
+//! same image as the specialised shader (so comparing their per-light cost is fair), the
+//! trivial shader draws the same coverage, and the empty pass draws nothing.
+
+mod common;
+
+use shade::gpu::{Probe, RenderOptions};
+
+fn render(probe: Probe, scene: &shade::Scene) -> shade::Frame {
+    let options = RenderOptions { cull_lights: false, probe, ..Default::default() };
+    common::renderer().render_with(scene, &options).expect("renders").frame
+}
+
+#[test]
+fn the_minimal_phong_yardstick_draws_the_same_image() {
+    let scene = shade::bench::scaling::scene(16, 240, 160, 64);
+    let shaded = render(Probe::None, &scene);
+    let minimal = render(Probe::MinimalPhong, &scene);
+    let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 2, over_fraction: 0.0, threshold: 2 };
+    common::assert_close("probe_minimal_phong", &minimal, &shaded, None, tol);
+}
+
+#[test]
+fn the_floor_probes_cover_the_same_pixels_or_none() {
+    let scene = shade::bench::scaling::scene(4, 160, 120, 32);
+    let covered = |f: &shade::Frame| f.pixels.iter().filter(|p| p[3] > 0.0).count();
+    let shaded = render(Probe::None, &scene);
+    assert_eq!(covered(&render(Probe::Trivial, &scene)), covered(&shaded));
+    assert!(covered(&shaded) > 1000);
+    assert_eq!(covered(&render(Probe::EmptyPass, &scene)), 0, "the empty pass draws nothing");
+}
