@@ -58,6 +58,7 @@ struct Object {
     normal_matrix: mat3x3<f32>,  // inverse transpose of model's upper 3×3
     material: Material,
     surface: vec4<f32>,          // x: opacity, y: alpha cutoff
+    eye_object: vec4<f32>,       // xyz: the eye in object space, w: sphere radius (ray-cast spheres)
     light_counts: vec4<u32>,     // x: point lights, y: spot lights this object evaluates
     point_lights: array<vec4<u32>, POINT_LIST_VEC4S>,  // indices into lights.points, 4 a slot
     spot_lights: array<vec4<u32>, SPOT_LIST_VEC4S>,    // indices into lights.spots

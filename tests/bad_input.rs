@@ -350,6 +350,15 @@ inner_cutoff = 10.0"#,
         r#"s.toml: lights[0].inner_cutoff: not used by a point light"#,
     ),
     (
+        r#"raycast_not_a_sphere"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[objects]]
+shape = "cube"
+shading = "raycast""#,
+        r#"s.toml: objects[0].shading: "raycast" draws spheres only"#,
+    ),
+    (
         r#"texture_missing"#,
         r#"[camera]
 eye = [0.0, 0.0, 5.0]
@@ -506,7 +515,7 @@ eye = [0.0, 0.0, 5.0]
 [[objects]]
 shape = "plane"
 shading = "gourad""#,
-        r#"s.toml: objects[0].shading: unknown shading "gourad" (did you mean "gouraud"?); expected one of flat, gouraud, phong"#,
+        r#"s.toml: objects[0].shading: unknown shading "gourad" (did you mean "gouraud"?); expected one of flat, gouraud, phong, raycast"#,
     ),
     (
         r#"specular_model_typo"#,

@@ -98,11 +98,19 @@ fn every_draw_variant_validates() {
                 vertex_colors: on(3),
                 alpha,
                 cull_back: on(4),
+                raycast: false,
             };
             if let Err(e) = specialized_module(&f, &variant) {
                 errors.push(format!("{variant:?}: {e}"));
             }
         }
     }
-    assert!(errors.is_empty(), "{} of 96 variants fail validation:\n{}", errors.len(), errors.join("\n"));
+    for msaa in [1, 4] {
+        let f = FeatureSet { msaa, ..f };
+        let variant = Variant { raycast: true, ..Default::default() };
+        if let Err(e) = specialized_module(&f, &variant) {
+            errors.push(format!("ray-cast sphere, MSAA {msaa}: {e}"));
+        }
+    }
+    assert!(errors.is_empty(), "{} of 98 variants fail validation:\n{}", errors.len(), errors.join("\n"));
 }

@@ -129,7 +129,12 @@ pub fn run(renderer: &mut Renderer, settings: Settings) -> Result<(Vec<Row>, Str
             truth_scene.output.msaa = msaa;
             let truth = raycast(&truth_scene);
             for &n in segments {
-                for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+                for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Raycast] {
+                    let has_sphere = base.objects.iter().any(|o| matches!(o.shape, Shape::Sphere { .. }));
+                    // A ray-cast sphere has no tessellation: measured once, at the first.
+                    if shading == Shading::Raycast && (n != segments[0] || !has_sphere) {
+                        continue;
+                    }
                     for model in [SpecularModel::Phong, SpecularModel::BlinnPhong] {
                         let mut scene = scenes(n, w, h).swap_remove(k);
                         scene.output.msaa = msaa;
@@ -144,13 +149,17 @@ pub fn run(renderer: &mut Renderer, settings: Settings) -> Result<(Vec<Row>, Str
                         } else {
                             &truth
                         };
-                        scene.objects.iter_mut().for_each(|o| o.shading = shading);
+                        for o in &mut scene.objects {
+                            let sphere = matches!(o.shape, Shape::Sphere { .. });
+                            // Ray-casting applies to the spheres; the rest stay per-pixel Phong.
+                            o.shading = if shading == Shading::Raycast && !sphere { Shading::Phong } else { shading };
+                        }
                         let (gpu_ms, _) = super::median_ms(renderer, &scene, RenderOptions::default(), settings.reps)?;
                         let frame = renderer.render(&scene)?;
                         let stats = compare(&frame, reference, None, 2);
                         rows.push(Row {
                             scene: base.name.clone(),
-                            segments: n,
+                            segments: if shading == Shading::Raycast { 0 } else { n },
                             shading: name(shading),
                             specular: name(model),
                             msaa,
@@ -267,9 +276,10 @@ fn plot(path: &Path, rows: &[Row], front: &[usize]) -> Result<()> {
     let colour = |shading: &str| match shading {
         "flat" => RGBColor(220, 60, 40),
         "gouraud" => RGBColor(40, 120, 220),
+        "raycast" => RGBColor(150, 50, 200),
         _ => RGBColor(30, 160, 60),
     };
-    for shading in ["flat", "gouraud", "phong"] {
+    for shading in ["flat", "gouraud", "phong", "raycast"] {
         let pts: Vec<(f64, f64)> =
             rows.iter().filter(|r| r.shading == shading).map(|r| (r.gpu_ms, r.rmse.max(1e-7))).collect();
         chart

@@ -71,6 +71,8 @@ pub struct Variant {
     pub alpha: Alpha,
     /// Back faces culled (single-sided material).
     pub cull_back: bool,
+    /// A ray-cast sphere drawn over its proxy cube (`shading = "raycast"`).
+    pub raycast: bool,
 }
 
 impl Variant {
@@ -88,6 +90,7 @@ impl Variant {
                 AlphaMode::Blend => Alpha::Blend,
             },
             cull_back: !m.double_sided,
+            raycast: object.shading == Shading::Raycast,
         }
     }
 

@@ -150,6 +150,8 @@ gpu_struct! {
         material: MaterialRaw,
         /// `[opacity, alpha cutoff, 0, 0]` of the object's material.
         surface: [f32; 4],
+        /// The eye in object space, and the sphere's radius (ray-cast spheres).
+        eye_object: [f32; 4],
         /// `[point count, spot count, 0, 0]` of the object's light lists.
         light_counts: [u32; 4],
         /// Indices of the point lights the object evaluates, four a slot.
@@ -332,6 +334,7 @@ impl ObjectRaw {
             normal_matrix: c.map(|col| [col[0], col[1], col[2], 0.0]),
             material: MaterialRaw::new(material),
             surface: [alpha[0], alpha[1], 0.0, 0.0],
+            eye_object: [0.0; 4],
             light_counts: [lights.points.len() as u32, lights.spots.len() as u32, 0, 0],
             point_lights: Zeroable::zeroed(),
             spot_lights: Zeroable::zeroed(),

@@ -14,5 +14,6 @@ mod timing;
 pub use context::Context;
 pub use features::{Alpha, FeatureSet, Variant};
 pub use renderer::{
-    Probe, RenderOptions, Rendered, Renderer, draw_order, light_lists, object_matrices, object_mesh, surface_alpha,
+    Probe, RenderOptions, Rendered, Renderer, draw_order, eye_object, light_lists, object_matrices, object_mesh,
+    surface_alpha,
 };

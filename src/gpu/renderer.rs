@@ -51,11 +51,12 @@ pub enum Probe {
 }
 
 impl Probe {
-    /// The fragment entry point the probe draws with.
-    fn entry_point(self) -> &'static str {
+    /// The fragment entry point the probe draws `variant` with.
+    fn entry_point(self, variant: &Variant) -> &'static str {
         match self {
             Probe::MinimalPhong => "fs_minimal_phong",
             Probe::Trivial => "fs_trivial",
+            Probe::None | Probe::EmptyPass if variant.raycast => "fs_raycast_sphere",
             Probe::None | Probe::EmptyPass => "fs_main",
         }
     }
@@ -250,7 +251,7 @@ impl Renderer {
             });
             let layout = if variant.textured() { &self.textured_layout } else { &self.pipeline_layout };
             let target = Target { format: self.color_format, samples: features.msaa };
-            let pipeline = build_pipeline(device, &module, layout, target, &variant, probe.entry_point());
+            let pipeline = build_pipeline(device, &module, layout, target, &variant, probe.entry_point(&variant));
             self.pipelines.insert(key, pipeline);
         }
         Ok(&self.pipelines[&key])
@@ -381,7 +382,8 @@ impl Renderer {
         for (i, (o, list)) in scene.objects.iter().zip(lists).enumerate() {
             let named = &scene.materials[o.material];
             let (model, normal) = object_matrices(o);
-            let raw = ObjectRaw::new(model, normal, &named.material.to_f32(), surface_alpha(named), list);
+            let mut raw = ObjectRaw::new(model, normal, &named.material.to_f32(), surface_alpha(named), list);
+            raw.eye_object = eye_object(scene, o);
             let at = i * stride as usize;
             bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(&raw));
         }
@@ -430,6 +432,17 @@ impl Renderer {
         self.ctx.queue.write_buffer(&buffer, 0, bytes);
         buffer
     }
+}
+
+/// The eye in the object's space and, for a sphere, its radius: what a ray-cast
+/// sphere's fragments intersect their rays with.
+pub fn eye_object(scene: &Scene, object: &crate::scene::Object) -> [f32; 4] {
+    let eye = object.transform.matrix().inverse().transform_point3(scene.camera.eye);
+    let radius = match object.shape {
+        crate::scene::Shape::Sphere { radius, .. } => radius,
+        _ => 0.0,
+    };
+    [eye.x as f32, eye.y as f32, eye.z as f32, radius as f32]
 }
 
 /// `[opacity, alpha cutoff]` of a material, as the GPU receives them.
@@ -485,7 +498,11 @@ pub fn light_lists(scene: &Scene, meshes: &[CpuMesh], cull: bool) -> Vec<LightLi
 /// with winding flipped where its transform mirrors, so front faces stay the
 /// outward ones after the transform.
 pub fn object_mesh(object: &crate::scene::Object) -> CpuMesh {
-    let mut mesh = mesh_for(&object.shape);
+    let mut mesh = match (&object.shape, object.shading) {
+        // A ray-cast sphere's proxy: the cube it is inscribed in.
+        (crate::scene::Shape::Sphere { radius, .. }, Shading::Raycast) => crate::geometry::cube(2.0 * radius),
+        (shape, _) => mesh_for(shape),
+    };
     if object.shading == Shading::Flat {
         mesh = crate::geometry::flat_mesh(&mesh).0;
     }
@@ -550,7 +567,13 @@ fn build_pipeline(
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::TriangleList,
             front_face: wgpu::FrontFace::Ccw,
-            cull_mode: variant.cull_back.then_some(wgpu::Face::Back),
+            // A ray-cast sphere's proxy is drawn by its back faces: one fragment a pixel,
+            // and still there with the eye inside the proxy.
+            cull_mode: if variant.raycast {
+                Some(wgpu::Face::Front)
+            } else {
+                variant.cull_back.then_some(wgpu::Face::Back)
+            },
             ..Default::default()
         },
         depth_stencil: Some(wgpu::DepthStencilState {

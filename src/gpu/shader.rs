@@ -29,10 +29,15 @@ pub fn library_source() -> String {
     [prelude().as_str(), TYPES_WGSL, LIGHTING_WGSL].join("\n")
 }
 
-/// The complete forward-pass shader specialised for `features`, drawn as `variant`.
+/// `shaders/raycast.wgsl`: the fragment stage of ray-cast spheres.
+pub const RAYCAST_WGSL: &str = include_str!("../../shaders/raycast.wgsl");
+
+/// The complete forward-pass shader specialised for `features`, drawn as `variant`
+/// (with the ray-cast sphere's fragment stage where the variant ray-casts).
 pub fn forward_source(features: &super::FeatureSet, variant: &super::Variant) -> String {
     let generated = super::specialize::features_wgsl(features, variant);
-    [library_source().as_str(), generated.as_str(), FORWARD_WGSL].join("\n")
+    let raycast = if variant.raycast { RAYCAST_WGSL } else { "" };
+    [library_source().as_str(), generated.as_str(), FORWARD_WGSL, raycast].join("\n")
 }
 
 /// The forward shader for a representative feature set (every light kind, specular,
@@ -65,6 +70,12 @@ pub fn forward_source_example() -> String {
     forward_source(&f, &variant)
 }
 
+/// The forward shader of a ray-cast sphere (for tests that need one module).
+pub fn forward_source_raycast() -> String {
+    let variant = super::Variant { raycast: true, ..Default::default() };
+    forward_source(&super::FeatureSet::of(&crate::Scene::default_scene()), &variant)
+}
+
 /// `shaders/probes.wgsl`: the benchmark probes' fragment entry points.
 pub const PROBES_WGSL: &str = include_str!("../../shaders/probes.wgsl");
 
@@ -91,6 +102,7 @@ pub const LINES_WGSL: &str = include_str!("../../shaders/lines.wgsl");
 pub fn all_sources() -> Vec<(&'static str, String)> {
     vec![
         ("forward", forward_source_example()),
+        ("raycast", forward_source_raycast()),
         ("probes", probe_source(&super::FeatureSet::of(&crate::Scene::default_scene()), &Default::default())),
         ("parity", parity_source()),
         ("present", PRESENT_WGSL.to_owned()),

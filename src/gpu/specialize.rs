@@ -18,6 +18,12 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
     let _ = writeln!(s, "const GOURAUD: bool = {};", variant.gouraud);
     let _ = writeln!(s, "const ALPHA_MASK: bool = {};", variant.alpha == Alpha::Mask);
     let _ = writeln!(s, "const ALPHA_BLEND: bool = {};", variant.alpha == Alpha::Blend);
+    if variant.raycast {
+        let samples = crate::reference::raycast::sample_positions(f.msaa);
+        let list: Vec<String> = samples.iter().map(|(x, y)| format!("vec2<f32>({x:?}, {y:?})")).collect();
+        let _ = writeln!(s, "const RAYCAST_SAMPLES: u32 = {}u;", samples.len());
+        let _ = writeln!(s, "const RAYCAST_OFFSETS = array<vec2<f32>, {}>({});", samples.len(), list.join(", "));
+    }
     s.push_str(&interface_wgsl(variant));
     s.push_str(&surface_wgsl(variant));
     s.push_str(
@@ -88,7 +94,13 @@ fn interface_wgsl(variant: &Variant) -> String {
     if tint && variant.gouraud {
         s.push_str("    @location(4) alpha: f32,\n");
     }
+    if variant.raycast {
+        s.push_str("    @location(5) object_pos: vec3<f32>,\n");
+    }
     s.push_str("}\n\nfn pass_attributes(in: VertexIn, out: ptr<function, VertexOut>) {\n");
+    if variant.raycast {
+        s.push_str("    (*out).object_pos = in.position;\n");
+    }
     if uv {
         s.push_str("    (*out).uv = in.uv;\n");
     }

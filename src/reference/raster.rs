@@ -9,7 +9,7 @@
 //! single-sided materials cull back faces, and blended objects are composited in the
 //! GPU's draw order ([`crate::gpu::draw_order`]) with `c = α c_src + (1 − α) c_dst`.
 
-use super::raycast::MSAA4_POSITIONS;
+use super::raycast::sample_positions;
 use crate::geometry::CpuMesh;
 use crate::gpu::{draw_order, light_lists, object_mesh};
 use crate::lighting::{f32 as lit32, f64 as lit64};
@@ -76,6 +76,8 @@ struct ScreenTriangle {
     gouraud: bool,
     /// Blended over the frame (no depth write).
     blend: bool,
+    /// A ray-cast sphere's proxy: fragments intersect the sphere and carry their own depth.
+    raycast: bool,
     /// Twice the signed area in fixed-point units (> 0).
     area: i64,
     /// Counter-clockwise in normalised device coordinates (y up).
@@ -126,6 +128,8 @@ struct DrawMode {
     gouraud: bool,
     blend: bool,
     cull_back: bool,
+    /// Ray-cast sphere proxy: drawn by its back faces.
+    raycast: bool,
 }
 
 fn screen_triangle(
@@ -147,7 +151,7 @@ fn screen_triangle(
     }
     // Positive area in y-down screen space is clockwise on screen, i.e. clockwise in NDC.
     let front = area < 0;
-    if mode.cull_back && !front {
+    if (mode.cull_back && !front) || (mode.raycast && front) {
         return None;
     }
     let order = if area > 0 { [0, 1, 2] } else { [0, 2, 1] };
@@ -170,6 +174,7 @@ fn screen_triangle(
         tint: order.map(|i| v[i].tint),
         gouraud: mode.gouraud,
         blend: mode.blend,
+        raycast: mode.raycast,
         area: area.abs(),
         front,
         object,
@@ -226,6 +231,7 @@ fn setup(scene: &Scene, meshes: &[CpuMesh], lights: &[Lights], precision: Precis
             gouraud: object.shading == Shading::Gouraud,
             blend: named.blends(),
             cull_back: !named.double_sided,
+            raycast: object.shading == Shading::Raycast,
         };
         let model: DMat4 = object.transform.matrix();
         let normal_matrix = object.transform.normal_matrix();
@@ -364,18 +370,19 @@ pub fn rasterize_with_ids(scene: &Scene, precision: Precision) -> (Frame, Vec<u3
         })
         .collect();
     let triangles = setup(scene, &meshes, &lights, precision);
-    let offsets: Vec<(i64, i64)> = if scene.output.msaa == 4 {
-        MSAA4_POSITIONS.iter().map(|&(x, y)| ((x * SUBPIXEL) as i64, (y * SUBPIXEL) as i64)).collect()
-    } else {
-        vec![(SUBPIXEL as i64 / 2, SUBPIXEL as i64 / 2)]
-    };
+    let spheres = RaySpheres::new(scene);
+    let offsets: Vec<(i64, i64)> = sample_positions(scene.output.msaa)
+        .iter()
+        .map(|&(x, y)| ((x * SUBPIXEL) as i64, (y * SUBPIXEL) as i64))
+        .collect();
     let bg = scene.output.background;
     let clear = [bg.x as f32, bg.y as f32, bg.z as f32, 0.0];
     let bands: Vec<(Vec<[f32; 4]>, Vec<u32>)> = (0..h.div_ceil(BAND))
         .into_par_iter()
         .map(|band| {
             let (y0, y1) = (band * BAND, ((band + 1) * BAND).min(h));
-            let ctx = Band { scene, lights: &lights, offsets: &offsets, width: w, y0, y1, precision };
+            let ctx =
+                Band { scene, lights: &lights, offsets: &offsets, width: w, y0, y1, precision, spheres: &spheres };
             ctx.render(&triangles, clear)
         })
         .collect();
@@ -392,6 +399,81 @@ struct Band<'a> {
     y0: u32,
     y1: u32,
     precision: Precision,
+    spheres: &'a RaySpheres,
+}
+
+/// What ray-cast spheres' fragments need: the inverse view-projection (pixel → ray)
+/// and, per object, its matrices and radius.
+struct RaySpheres {
+    inverse_view_proj: DMat4,
+    view_proj: DMat4,
+    objects: Vec<Option<(DMat4, DMat4, glam::DMat3, f64)>>,
+}
+
+impl RaySpheres {
+    fn new(scene: &Scene) -> Self {
+        let view_proj = scene.camera.view_projection(scene.output.width, scene.output.height);
+        let objects = scene
+            .objects
+            .iter()
+            .map(|o| match o.shape {
+                crate::scene::Shape::Sphere { radius, .. } if o.shading == Shading::Raycast => {
+                    let m = o.transform.matrix();
+                    Some((m, m.inverse(), o.transform.normal_matrix(), radius))
+                }
+                _ => None,
+            })
+            .collect();
+        Self { inverse_view_proj: view_proj.inverse(), view_proj, objects }
+    }
+
+    /// The unit ray, in object space of `inverse`, through pixel coordinates `(px, py)`.
+    fn ray(&self, scene: &Scene, inverse: &DMat4, px: f64, py: f64) -> (DVec3, DVec3) {
+        let (w, h) = (scene.output.width as f64, scene.output.height as f64);
+        let far = self.inverse_view_proj * DVec4::new(2.0 * px / w - 1.0, 1.0 - 2.0 * py / h, 1.0, 1.0);
+        let o = inverse.transform_point3(scene.camera.eye);
+        (o, lit64::normalize_or(inverse.transform_point3(far.truncate() / far.w) - o, DVec3::NEG_Z))
+    }
+
+    /// The fragment of ray-cast sphere `object` at pixel `(x, y)`, as the GPU's: the
+    /// samples whose rays hit (a bit mask), and colour and depth at the exact hit of the
+    /// centre's ray, or of the first covered sample's where the centre misses; `None`
+    /// where every ray misses.
+    fn fragment(&self, band: &Band<'_>, object: usize, x: i64, y: i64) -> Option<([f32; 4], f64, u32)> {
+        let (model, inverse, normal_matrix, r) = self.objects[object]?;
+        let scene = band.scene;
+        let (px, py) = (x as f64, y as f64);
+        let (o, mut d) = self.ray(scene, &inverse, px + 0.5, py + 0.5);
+        let mut t = sphere_hit(o, d, r);
+        let mut mask = 0u32;
+        for (k, &(sx, sy)) in sample_positions(scene.output.msaa).iter().enumerate() {
+            let (_, dk) = self.ray(scene, &inverse, px + sx, py + sy);
+            if let Some(tk) = sphere_hit(o, dk, r) {
+                mask |= 1 << k;
+                if t.is_none() {
+                    (d, t) = (dk, Some(tk));
+                }
+            }
+        }
+        let t = t.filter(|_| mask != 0)?;
+        let p = o + t * d;
+        let world = model.transform_point3(p);
+        let clip = self.view_proj * world.extend(1.0);
+        let material = &scene.materials[scene.objects[object].material].material;
+        let c = shade_at(scene, band.lights, object, material, world, normal_matrix * p, Some(true), band.precision);
+        Some(([c.x as f32, c.y as f32, c.z as f32, 1.0], clip.z / clip.w, mask))
+    }
+}
+
+/// Distance along the unit ray `o + t d` to its first hit of `|p| = r` (the GPU's
+/// stable form: closest point to the centre and half-chord); `None` for a miss or an
+/// eye inside the sphere.
+fn sphere_hit(o: DVec3, d: DVec3, r: f64) -> Option<f64> {
+    let b = o.dot(d);
+    let q = o - b * d;
+    let h2 = r * r - q.dot(q);
+    let t = -b - h2.max(0.0).sqrt();
+    (h2 >= 0.0 && t >= 0.0).then_some(t)
 }
 
 impl Band<'_> {
@@ -407,23 +489,38 @@ impl Band<'_> {
             for y in ya..=yb {
                 for x in t.min.0..=t.max.0 {
                     let base = ((y - self.y0 as i64) * self.width as i64 + x) as usize * n;
-                    // Shaded once per pixel, on the first sample that passes; None: discarded.
-                    let mut shaded: Option<Option<[f32; 4]>> = None;
+                    // Shaded once per pixel, on the first sample that passes (a ray-cast
+                    // sphere's first, for its depth); None: discarded.
+                    let mut shaded: Option<Option<([f32; 4], f64)>> = None;
+                    let mut ray_cast: Option<Option<([f32; 4], f64, u32)>> = None;
                     for (k, &(ox, oy)) in self.offsets.iter().enumerate() {
                         let p = (x * s + ox, y * s + oy);
                         if !covers(t, p) {
                             continue;
                         }
-                        let b = barycentrics(t, p);
-                        let z = t.depth[0] * b[0] + t.depth[1] * b[1] + t.depth[2] * b[2];
+                        let z = if t.raycast {
+                            let fragment = *ray_cast.get_or_insert_with(|| self.spheres.fragment(self, t.object, x, y));
+                            match fragment {
+                                Some((c, z, mask)) if mask & (1 << k) != 0 => {
+                                    shaded = Some(Some((c, z)));
+                                    z
+                                }
+                                Some(_) => continue,
+                                None => break,
+                            }
+                        } else {
+                            let b = barycentrics(t, p);
+                            t.depth[0] * b[0] + t.depth[1] * b[1] + t.depth[2] * b[2]
+                        };
                         if !(z < depth[base + k]) {
                             continue;
                         }
                         let centre = (x * s + s / 2, y * s + s / 2);
                         let fragment = *shaded.get_or_insert_with(|| {
-                            shade_fragment(self.scene, self.lights, t, (x, y), barycentrics(t, centre), self.precision)
+                            let b = barycentrics(t, centre);
+                            shade_fragment(self.scene, self.lights, t, (x, y), b, self.precision).map(|c| (c, z))
                         });
-                        let Some(c) = fragment else { break };
+                        let Some((c, _)) = fragment else { break };
                         if t.blend {
                             color[base + k] = blend(c, color[base + k]);
                             continue;

@@ -10,6 +10,11 @@ use rayon::prelude::*;
 /// The standard 4× MSAA sample positions (Vulkan/D3D), in pixel units from the top-left corner.
 pub const MSAA4_POSITIONS: [(f64, f64); 4] = [(0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875)];
 
+/// The sample positions of a pixel at `msaa` samples (1: the centre), from its top-left corner.
+pub fn sample_positions(msaa: u32) -> &'static [(f64, f64)] {
+    if msaa == 4 { &MSAA4_POSITIONS } else { &[(0.5, 0.5)] }
+}
+
 /// The nearest surface point along a ray.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {
@@ -228,7 +233,7 @@ pub fn raycast(scene: &Scene) -> Frame {
     let objects = prepare(scene);
     let lights = scene.light_set();
     let background = scene.output.background;
-    let samples: &[(f64, f64)] = if scene.output.msaa == 4 { &MSAA4_POSITIONS } else { &[(0.5, 0.5)] };
+    let samples = sample_positions(scene.output.msaa);
     let pixels = (0..w as usize * h as usize)
         .into_par_iter()
         .map(|i| {

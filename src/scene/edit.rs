@@ -131,7 +131,8 @@ pub fn set(scene: &mut Scene, path: &str, text: &str) -> Result<()> {
                 Value::Text(t) if t == "flat" => Shading::Flat,
                 Value::Text(t) if t == "gouraud" => Shading::Gouraud,
                 Value::Text(t) if t == "phong" => Shading::Phong,
-                _ => return Err(invalid(path, "expected \"flat\", \"gouraud\" or \"phong\"")),
+                Value::Text(t) if t == "raycast" => Shading::Raycast,
+                _ => return Err(invalid(path, "expected \"flat\", \"gouraud\", \"phong\" or \"raycast\"")),
             }
         }
         _ => return Err(unknown()),
@@ -299,6 +300,7 @@ pub fn to_toml(scene: &Scene) -> Result<String> {
             Shading::Flat => "flat",
             Shading::Gouraud => "gouraud",
             Shading::Phong => "phong",
+            Shading::Raycast => "raycast",
         };
         let material = toml::Value::String(scene.materials[object.material].name.clone()).to_string();
         let _ = writeln!(

@@ -116,7 +116,7 @@ const ALPHA_MODES: &[&str] = &["opaque", "mask", "blend"];
 const TEXTURE_WRAPS: &[&str] = &["repeat", "mirror", "clamp"];
 const TEXTURE_FILTERS: &[&str] = &["trilinear", "bilinear", "nearest"];
 const SHAPES: &[&str] = &["sphere", "plane", "cube", "torus", "gltf"];
-const SHADINGS: &[&str] = &["flat", "gouraud", "phong"];
+const SHADINGS: &[&str] = &["flat", "gouraud", "phong", "raycast"];
 const SPECULAR_MODELS: &[&str] = &["phong", "blinn-phong"];
 
 fn parse_shading(path: &str, word: &str, errors: &mut Vec<FieldError>) -> Option<Shading> {
@@ -124,6 +124,7 @@ fn parse_shading(path: &str, word: &str, errors: &mut Vec<FieldError>) -> Option
         "flat" => Some(Shading::Flat),
         "gouraud" => Some(Shading::Gouraud),
         "phong" => Some(Shading::Phong),
+        "raycast" => Some(Shading::Raycast),
         other => {
             errors.push(unknown_choice(path.to_owned(), "shading", other, SHADINGS));
             None

@@ -181,6 +181,9 @@ pub enum Shading {
     /// Per pixel with interpolated vertex normals (the default).
     #[default]
     Phong,
+    /// Spheres only: per pixel at the exact ray–sphere hit, with the implicit surface's
+    /// normal and depth, drawn over a bounding proxy (no tessellation at all).
+    Raycast,
 }
 
 /// Which specular lobe the scene uses.

@@ -160,6 +160,14 @@ impl Scene {
         }
         if o.material >= self.materials.len() {
             c.fail(p("material"), format!("material index {} does not exist", o.material));
+        } else if o.shading == super::Shading::Raycast {
+            if !matches!(o.shape, Shape::Sphere { .. }) {
+                c.fail(p("shading"), "\"raycast\" draws spheres only");
+            }
+            let m = &self.materials[o.material];
+            if m.maps.base_color.is_some() || m.maps.emissive.is_some() {
+                c.fail(p("shading"), "a ray-cast sphere has no texture coordinates: its material must be untextured");
+            }
         }
         let t = &o.transform;
         c.finite_vec(p("translate"), t.translate);

@@ -1,0 +1,109 @@
+//! Ray-cast spheres (`shading = "raycast"`): exact silhouette, normals and depth at any
+//! distance, against the analytic f64 ray-caster and the CPU rasteriser.
+
+mod common;
+
+use common::{Tolerance, assert_close};
+use glam::DVec3;
+use shade::Scene;
+use shade::scene::{Camera, Light, Shading};
+
+const INTERIOR: Tolerance =
+    Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
+
+fn sphere_scene(distance: f64, fov: f64) -> Scene {
+    let mut scene = Scene::default_scene();
+    scene.output = shade::scene::Output { width: 160, height: 160, msaa: 1, ..Default::default() };
+    scene.camera = Camera {
+        fov_y_deg: fov,
+        near: distance * 0.5,
+        far: distance * 2.0,
+        ..Camera::looking_at(DVec3::new(0.0, 0.0, distance), DVec3::ZERO)
+    };
+    scene.lights = vec![
+        Light::Ambient { color: DVec3::splat(0.05), intensity: 1.0 },
+        Light::Directional { direction: DVec3::new(-1.0, -1.0, -1.0), color: DVec3::ONE, intensity: 1.0 },
+    ];
+    scene.materials[0].material.shininess = 200.0;
+    scene.objects[0].shading = Shading::Raycast;
+    scene
+}
+
+/// Pixels whose coverage (alpha) is the same in both frames and whose 3×3 neighbourhood is fully covered.
+fn interior(a: &shade::Frame, b: &shade::Frame) -> Vec<bool> {
+    shade::compare::interior_mask(a, b, 1)
+}
+
+#[test]
+fn ray_cast_spheres_match_the_analytic_ray_caster_near_and_far() {
+    let mut renderer = common::renderer();
+    // Near, and 10 000 radii away with the field of view narrowed to the same framing.
+    for (distance, fov) in [(3.0, 45.0), (1e4, 45.0 * 3.0 / 1e4)] {
+        let scene = sphere_scene(distance, fov);
+        let gpu = common::gpu(&mut renderer, &scene);
+        let truth = shade::reference::raycast(&scene);
+        let mask = interior(&gpu, &truth);
+        assert!(mask.iter().filter(|&&m| m).count() > 8000, "the sphere fills the frame");
+        let stats = assert_close(&format!("raycast_sphere_{distance}"), &gpu, &truth, Some(&mask), INTERIOR);
+        println!("distance {distance}: {stats}");
+        assert_eq!(gpu.non_finite_counts(), (0, 0));
+    }
+}
+
+#[test]
+fn ray_cast_spheres_write_their_depth_and_match_the_cpu_rasteriser() {
+    let text = r#"
+[output]
+width = 200
+height = 150
+msaa = 4
+[camera]
+eye = [0.0, 1.5, 4.0]
+target = [0.0, 0.0, 0.0]
+[materials.red]
+diffuse = [0.8, 0.1, 0.1]
+specular = [1.0, 1.0, 1.0]
+shininess = 64.0
+[materials.floor]
+diffuse = [0.6, 0.6, 0.6]
+[[lights]]
+kind = "ambient"
+color = [0.1, 0.1, 0.1]
+[[lights]]
+kind = "point"
+position = [2.0, 3.0, 2.0]
+intensity = 15.0
+[[objects]]
+shape = "sphere"
+material = "red"
+shading = "raycast"
+translate = [-0.6, 0.0, 0.0]
+scale = [1.0, 0.7, 1.0]
+[[objects]]
+shape = "sphere"
+material = "red"
+translate = [0.7, 0.0, 0.3]
+radius = 0.6
+[[objects]]
+shape = "plane"
+size = 6.0
+material = "floor"
+translate = [0.0, -0.3, 0.0]
+"#;
+    let scene = Scene::from_toml_str(text, "raycast.toml", "raycast").expect("valid");
+    let gpu = common::gpu(&mut common::renderer(), &scene);
+    let (cpu, ids) = shade::reference::rasterize_with_ids(&scene, shade::reference::Precision::F64);
+    let mut mask = interior(&gpu, &cpu);
+    shade::compare::exclude_id_edges(&mut mask, &ids, scene.output.width, 1);
+    assert_close("raycast_depth_interior", &gpu, &cpu, Some(&mask), INTERIOR);
+    let all = Tolerance { mean_steps: 0.5, p99_steps: 2, max_steps: 255, over_fraction: 0.01, threshold: 2 };
+    let stats = assert_close("raycast_depth_all", &gpu, &cpu, None, all);
+    println!("{stats}");
+    let dir = common::output_dir("raycast_sphere");
+    std::fs::create_dir_all(&dir).expect("folder");
+    gpu.save(dir.join("depth.png")).expect("saves");
+    // The plane cuts the ray-cast (squashed) sphere: below y = −0.3 the floor must win.
+    let (x, y) = (60, 105);
+    let under = gpu.pixels[(y * scene.output.width + x) as usize];
+    assert!(under[1] > under[0] * 0.5, "the floor hides the sphere's lower part: {under:?}");
+}
