@@ -59,6 +59,7 @@ fn every_specialisation_validates() {
                         alpha_mask: false,
                         alpha_blend: false,
                         msaa: 4,
+                        half: on(3) && on(5),
                     };
                     let variant = if on(4) { Variant::gouraud() } else { Variant::default() };
                     count += 1;

@@ -1,6 +1,7 @@
 //! `shade bench accuracy`: what each accuracy choice buys and what it costs, on
-//! this machine. Every combination of tessellation, shading frequency, specular
-//! model and MSAA is rendered on the GPU (median GPU time over repetitions) and
+//! this machine. Every combination of tessellation, shading frequency (flat, Gouraud,
+//! per-pixel Phong, and ray-cast spheres), specular model, MSAA and precision (f16
+//! reflectance where the adapter has shader-f16) is rendered on the GPU (median GPU time over repetitions) and
 //! compared with the analytic f64 ray-caster; the CPU reference's time is measured
 //! on the same scenes. Output: CSV, a Markdown table and a plot of error against
 //! time with the Pareto front marked.
@@ -29,6 +30,8 @@ pub struct Row {
     pub specular: String,
     /// Samples per pixel.
     pub msaa: u32,
+    /// Precision of the reflectance: `f32`, or `f16` where the adapter has shader-f16.
+    pub precision: String,
     /// Median GPU milliseconds per frame.
     pub gpu_ms: f64,
     /// RMSE in linear light against the ray-caster.
@@ -123,6 +126,7 @@ pub fn run(renderer: &mut Renderer, settings: Settings) -> Result<(Vec<Row>, Str
     let segments: &[u32] = if settings.quick { &[8, 32, 128] } else { &[8, 16, 32, 64, 128, 256, 512] };
     let mut rows = Vec::new();
     let mut cpu = String::new();
+    let half = renderer.context().device.features().contains(wgpu::Features::SHADER_F16);
     for (k, base) in scenes(8, w, h).iter().enumerate() {
         for msaa in [1, 4] {
             let mut truth_scene = scenes(8, w, h).swap_remove(k);
@@ -154,21 +158,31 @@ pub fn run(renderer: &mut Renderer, settings: Settings) -> Result<(Vec<Row>, Str
                             // Ray-casting applies to the spheres; the rest stay per-pixel Phong.
                             o.shading = if shading == Shading::Raycast && !sphere { Shading::Phong } else { shading };
                         }
-                        let (gpu_ms, _) = super::median_ms(renderer, &scene, RenderOptions::default(), settings.reps)?;
-                        let frame = renderer.render(&scene)?;
-                        let stats = compare(&frame, reference, None, 2);
-                        rows.push(Row {
-                            scene: base.name.clone(),
-                            segments: if shading == Shading::Raycast { 0 } else { n },
-                            shading: name(shading),
-                            specular: name(model),
-                            msaa,
-                            gpu_ms,
-                            rmse: stats.rmse_linear,
-                            max_steps: stats.max_steps,
-                            p99_steps: stats.p99_steps,
-                            flip: flip_mean(&frame, reference),
-                        });
+                        // f16 where the adapter has it, for the per-pixel paths.
+                        let precisions: &[bool] = if half && matches!(shading, Shading::Phong | Shading::Raycast) {
+                            &[false, true]
+                        } else {
+                            &[false]
+                        };
+                        for &half in precisions {
+                            let options = RenderOptions { half, ..Default::default() };
+                            let (gpu_ms, _) = super::median_ms(renderer, &scene, options, settings.reps)?;
+                            let frame = renderer.render_with(&scene, &options)?.frame;
+                            let stats = compare(&frame, reference, None, 2);
+                            rows.push(Row {
+                                scene: base.name.clone(),
+                                segments: if shading == Shading::Raycast { 0 } else { n },
+                                shading: name(shading),
+                                specular: name(model),
+                                msaa,
+                                precision: if half { "f16" } else { "f32" }.into(),
+                                gpu_ms,
+                                rmse: stats.rmse_linear,
+                                max_steps: stats.max_steps,
+                                p99_steps: stats.p99_steps,
+                                flip: flip_mean(&frame, reference),
+                            });
+                        }
                     }
                 }
             }
@@ -211,27 +225,40 @@ pub fn write(dir: &Path, rows: &[Row], cpu: &str, adapter: &str) -> Result<()> {
     let io = |source| Error::Io { path: dir.to_owned(), source };
     std::fs::create_dir_all(dir).map_err(io)?;
     let front = pareto(rows);
-    let mut csv = String::from("scene,segments,shading,specular,msaa,gpu_ms,rmse,max_steps,p99_steps,flip,pareto\n");
+    let mut csv =
+        String::from("scene,segments,shading,specular,msaa,precision,gpu_ms,rmse,max_steps,p99_steps,flip,pareto\n");
     let mut md = format!(
         "Adapter: {adapter}. Error against the analytic f64 ray-caster; time = median GPU time per frame.\n\n\
-         | scene | segments | shading | specular | MSAA | GPU ms | RMSE | max steps | p99 steps | FLIP | Pareto |\n\
-         |---|---:|---|---|---:|---:|---:|---:|---:|---:|---|\n"
+         | scene | segments | shading | specular | MSAA | precision | GPU ms | RMSE | max steps | p99 steps | FLIP | Pareto |\n\
+         |---|---:|---|---|---:|---|---:|---:|---:|---:|---:|---|\n"
     );
     for (i, r) in rows.iter().enumerate() {
         let p = front.contains(&i);
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{:.4},{:.6e},{},{},{:.5},{}",
-            r.scene, r.segments, r.shading, r.specular, r.msaa, r.gpu_ms, r.rmse, r.max_steps, r.p99_steps, r.flip, p
-        );
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {} | {} | {:.2} | {:.2e} | {} | {} | {:.4} | {} |",
+            "{},{},{},{},{},{},{:.4},{:.6e},{},{},{:.5},{}",
             r.scene,
             r.segments,
             r.shading,
             r.specular,
             r.msaa,
+            r.precision,
+            r.gpu_ms,
+            r.rmse,
+            r.max_steps,
+            r.p99_steps,
+            r.flip,
+            p
+        );
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {:.2} | {:.2e} | {} | {} | {:.4} | {} |",
+            r.scene,
+            r.segments,
+            r.shading,
+            r.specular,
+            r.msaa,
+            r.precision,
             r.gpu_ms,
             r.rmse,
             r.max_steps,
@@ -280,13 +307,25 @@ fn plot(path: &Path, rows: &[Row], front: &[usize]) -> Result<()> {
         _ => RGBColor(30, 160, 60),
     };
     for shading in ["flat", "gouraud", "phong", "raycast"] {
-        let pts: Vec<(f64, f64)> =
-            rows.iter().filter(|r| r.shading == shading).map(|r| (r.gpu_ms, r.rmse.max(1e-7))).collect();
+        let pts: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r.shading == shading && r.precision == "f32")
+            .map(|r| (r.gpu_ms, r.rmse.max(1e-7)))
+            .collect();
         chart
             .draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour(shading).filled())))
             .map_err(|e| fail(e.to_string()))?
             .label(shading)
             .legend(move |(x, y)| Circle::new((x, y), 4, colour(shading).filled()));
+    }
+    let half: Vec<(f64, f64)> =
+        rows.iter().filter(|r| r.precision == "f16").map(|r| (r.gpu_ms, r.rmse.max(1e-7))).collect();
+    if !half.is_empty() {
+        chart
+            .draw_series(half.iter().map(|&p| Cross::new(p, 5, BLACK.stroke_width(1))))
+            .map_err(|e| fail(e.to_string()))?
+            .label("f16 reflectance")
+            .legend(|(x, y)| Cross::new((x, y), 5, BLACK.stroke_width(1)));
     }
     let mut scenes: Vec<&str> = rows.iter().map(|r| r.scene.as_str()).collect();
     scenes.dedup();

@@ -40,6 +40,8 @@ pub struct FeatureSet {
     pub alpha_blend: bool,
     /// Samples per pixel.
     pub msaa: u32,
+    /// Reflectance evaluated in f16 (a render option, where the adapter has shader-f16).
+    pub half: bool,
 }
 
 /// How a draw treats alpha: its pipeline's blend state and whether fragments may be discarded.
@@ -127,6 +129,7 @@ impl FeatureSet {
             alpha_mask: variants().any(|v| v.alpha == Alpha::Mask),
             alpha_blend: variants().any(|v| v.alpha == Alpha::Blend),
             msaa: scene.output.msaa,
+            half: false,
         }
     }
 

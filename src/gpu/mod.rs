@@ -3,6 +3,7 @@
 
 mod context;
 mod features;
+pub mod half;
 pub mod layout;
 pub mod readback;
 mod renderer;

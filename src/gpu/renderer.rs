@@ -28,11 +28,14 @@ pub struct RenderOptions {
     pub timestamps: bool,
     /// Replace the fragment work with a benchmark probe (the image is then not the scene's).
     pub probe: Probe,
+    /// Evaluate the reflectance (dot products, lobes, pow) in f16, where the adapter has
+    /// shader-f16; incident light stays f32.
+    pub half: bool,
 }
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        Self { cull_lights: true, everything: false, timestamps: false, probe: Probe::None }
+        Self { cull_lights: true, everything: false, timestamps: false, probe: Probe::None, half: false }
     }
 }
 
@@ -225,7 +228,10 @@ impl Renderer {
     /// The feature set to draw `scene` with, its pipelines compiled (or found in the
     /// cache) and its textures resident.
     fn prepare(&mut self, scene: &Scene, options: &RenderOptions) -> Result<FeatureSet> {
-        let specialised = FeatureSet::of(scene);
+        if options.half && !self.ctx.device.features().contains(wgpu::Features::SHADER_F16) {
+            return Err(Error::Unsupported("f16 shading needs an adapter with shader-f16".into()));
+        }
+        let specialised = FeatureSet { half: options.half, ..FeatureSet::of(scene) };
         let features = if options.everything { specialised.everything() } else { specialised };
         for object in &scene.objects {
             self.pipeline(PipelineKey { features, variant: Variant::of(scene, object), probe: options.probe })?;

@@ -37,7 +37,9 @@ pub const RAYCAST_WGSL: &str = include_str!("../../shaders/raycast.wgsl");
 pub fn forward_source(features: &super::FeatureSet, variant: &super::Variant) -> String {
     let generated = super::specialize::features_wgsl(features, variant);
     let raycast = if variant.raycast { RAYCAST_WGSL } else { "" };
-    [library_source().as_str(), generated.as_str(), FORWARD_WGSL, raycast].join("\n")
+    // Directives come before every declaration.
+    let enable = if features.half { "enable f16;\n" } else { "" };
+    [enable, library_source().as_str(), generated.as_str(), FORWARD_WGSL, raycast].join("\n")
 }
 
 /// The forward shader for a representative feature set (every light kind, specular,
@@ -59,6 +61,7 @@ pub fn forward_source_example() -> String {
         alpha_mask: true,
         alpha_blend: false,
         msaa: 4,
+        half: false,
     };
     let variant = super::Variant {
         base_texture: true,
@@ -103,6 +106,13 @@ pub fn all_sources() -> Vec<(&'static str, String)> {
     vec![
         ("forward", forward_source_example()),
         ("raycast", forward_source_raycast()),
+        (
+            "half",
+            forward_source(
+                &super::FeatureSet { half: true, ..super::FeatureSet::of(&crate::Scene::default_scene()) },
+                &Default::default(),
+            ),
+        ),
         ("probes", probe_source(&super::FeatureSet::of(&crate::Scene::default_scene()), &Default::default())),
         ("parity", parity_source()),
         ("present", PRESENT_WGSL.to_owned()),

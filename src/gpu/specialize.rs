@@ -25,12 +25,18 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         let _ = writeln!(s, "const RAYCAST_OFFSETS = array<vec2<f32>, {}>({});", samples.len(), list.join(", "));
     }
     s.push_str(&interface_wgsl(variant));
+    if f.half {
+        s.push_str(&super::half::half_library());
+    }
     s.push_str(&surface_wgsl(variant));
     s.push_str(
         "\n// I = E + R_a Σ L_a + Σ_lights att L (R_d max(n·l,0) + [n·l>0] R_s lobe); twin of `shade` in Rust.\n",
     );
     s.push_str("fn shade(material: Material, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>) -> vec3<f32> {\n");
     s.push_str("    var sum = vec3<f32>(0.0);\n");
+    if f.half {
+        s.push_str("    let mh = material_h(material);\n    let nh = vec3<f16>(n);\n    let vh = vec3<f16>(v);\n");
+    }
     if f.emission {
         s.push_str("    sum += material.emissive;\n");
     }
@@ -38,7 +44,11 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         s.push_str("    sum += scale_radiance(camera.ambient, material.ambient);\n");
     }
     let add = |incident: &str| {
-        if f.specular {
+        if f.half && f.specular {
+            format!("accumulate_h(mh, {incident}, nh, vh, {})", f.blinn)
+        } else if f.half {
+            format!("accumulate_diffuse_h(mh, {incident}, nh)")
+        } else if f.specular {
             format!("accumulate(material, {incident}, n, v, {})", f.blinn)
         } else {
             format!("accumulate_diffuse(material, {incident}, n)")
