@@ -162,6 +162,9 @@ struct RenderArgs {
     /// Who renders: the GPU, the CPU rasteriser that mirrors it, or the analytic ray-caster.
     #[arg(long, value_enum, default_value_t = Backend::Gpu)]
     backend: Backend,
+    /// GPU: evaluate the reflectance in f16 (adapters with shader-f16; faster on some GPUs, less exact).
+    #[arg(long)]
+    f16: bool,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -280,22 +283,29 @@ fn render(args: RenderArgs) -> shade::Result<()> {
     }
     if scenes.len() == 1 && args.orbit.is_none() {
         let output = args.output.clone().unwrap_or_else(|| PathBuf::from("shade.png"));
-        return render_one(&scenes[0], &output, args.backend);
+        return render_one(&scenes[0], &output, &args);
     }
     if !matches!(args.backend, Backend::Gpu) {
         return Err(shade::Error::Unsupported("batches render on the GPU backend only".into()));
     }
+    if args.f16 {
+        return Err(shade::Error::Unsupported("--f16 renders one scene at a time, not batches".into()));
+    }
     render_batch(&scenes, &args)
 }
 
-fn render_one(scene: &Scene, output: &Path, backend: Backend) -> shade::Result<()> {
+fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<()> {
     // Refuse an unwritable output before spending time on the render.
     shade::output::check_destination(output)?;
-    let frame = match backend {
+    if args.f16 && !matches!(args.backend, Backend::Gpu) {
+        return Err(shade::Error::Unsupported("--f16 is a GPU option: the CPU references shade in f64".into()));
+    }
+    let frame = match args.backend {
         Backend::Gpu => {
             let mut renderer = Renderer::headless()?;
             log::info!("rendering {} on {}", scene.name, renderer.context().adapter.get_info().name);
-            renderer.render(scene)?
+            let options = shade::gpu::RenderOptions { half: args.f16, ..Default::default() };
+            renderer.render_with(scene, &options)?.frame
         }
         Backend::Cpu => shade::reference::rasterize(scene, shade::reference::Precision::F64),
         Backend::Raycast => {

@@ -610,3 +610,25 @@ fn file_and_output_errors_are_one_clear_line() {
         assert_eq!(stderr.trim_end(), expected, "{args:?}");
     }
 }
+
+#[test]
+fn no_adapter_is_one_clear_line_and_no_image() {
+    let out = std::env::temp_dir().join(format!("shade-no-adapter-{}.png", std::process::id()));
+    // A Vulkan loader pointed at a driver that does not exist finds no adapter.
+    let result = Command::new(env!("CARGO_BIN_EXE_shade"))
+        .args(["render", "-o", out.to_str().unwrap_or_default()])
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .env("WGPU_BACKEND", "vulkan")
+        .output()
+        .expect("the shade binary runs");
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(1), "{stderr}");
+    let last = stderr.lines().last().unwrap_or_default();
+    assert_eq!(
+        last,
+        "error: no GPU adapter found (Vulkan): install a Vulkan driver, e.g. `apt-get install mesa-vulkan-drivers` for the CPU driver lavapipe"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(!out.exists(), "no image without an adapter");
+}

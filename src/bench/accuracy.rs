@@ -298,6 +298,8 @@ fn plot(path: &Path, rows: &[Row], front: &[usize]) -> Result<()> {
         .configure_mesh()
         .x_desc("median GPU ms per frame")
         .y_desc("RMSE vs analytic ray-caster (linear)")
+        .x_label_formatter(&|v| format!("{v:.3}"))
+        .y_label_formatter(&|v| format!("{v:.0e}"))
         .draw()
         .map_err(|e| fail(e.to_string()))?;
     let colour = |shading: &str| match shading {
