@@ -220,6 +220,29 @@ pub fn pareto(rows: &[Row]) -> Vec<usize> {
         .collect()
 }
 
+/// One row's cells: full precision for the CSV (`precise`), rounded for the table.
+fn cells(r: &Row, precise: bool, pareto: &str) -> Vec<String> {
+    let (ms, rmse, flip) = if precise {
+        (format!("{:.4}", r.gpu_ms), format!("{:.6e}", r.rmse), format!("{:.5}", r.flip))
+    } else {
+        (format!("{:.2}", r.gpu_ms), format!("{:.2e}", r.rmse), format!("{:.4}", r.flip))
+    };
+    vec![
+        r.scene.clone(),
+        r.segments.to_string(),
+        r.shading.clone(),
+        r.specular.clone(),
+        r.msaa.to_string(),
+        r.precision.clone(),
+        ms,
+        rmse,
+        r.max_steps.to_string(),
+        r.p99_steps.to_string(),
+        flip,
+        pareto.to_owned(),
+    ]
+}
+
 /// Writes `accuracy.csv`, `accuracy.md` and `accuracy.png` into `dir`.
 pub fn write(dir: &Path, rows: &[Row], cpu: &str, adapter: &str) -> Result<()> {
     let io = |source| Error::Io { path: dir.to_owned(), source };
@@ -234,38 +257,8 @@ pub fn write(dir: &Path, rows: &[Row], cpu: &str, adapter: &str) -> Result<()> {
     );
     for (i, r) in rows.iter().enumerate() {
         let p = front.contains(&i);
-        let _ = writeln!(
-            csv,
-            "{},{},{},{},{},{},{:.4},{:.6e},{},{},{:.5},{}",
-            r.scene,
-            r.segments,
-            r.shading,
-            r.specular,
-            r.msaa,
-            r.precision,
-            r.gpu_ms,
-            r.rmse,
-            r.max_steps,
-            r.p99_steps,
-            r.flip,
-            p
-        );
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {} | {} | {} | {:.2} | {:.2e} | {} | {} | {:.4} | {} |",
-            r.scene,
-            r.segments,
-            r.shading,
-            r.specular,
-            r.msaa,
-            r.precision,
-            r.gpu_ms,
-            r.rmse,
-            r.max_steps,
-            r.p99_steps,
-            r.flip,
-            if p { "★" } else { "" }
-        );
+        let _ = writeln!(csv, "{}", cells(r, true, if p { "true" } else { "false" }).join(","));
+        let _ = writeln!(md, "| {} |", cells(r, false, if p { "★" } else { "" }).join(" | "));
     }
     md += "\nCPU reference against the GPU (128 segments, per-pixel Phong, MSAA 1):\n\n| scene | GPU ms | CPU rasteriser ms | ray-caster ms | rasteriser / GPU |\n|---|---:|---:|---:|---:|\n";
     md += cpu;

@@ -80,45 +80,32 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
 /// The vertex input and output structs with only the attributes `variant` reads, the
 /// texture bindings it samples, and `pass_attributes` copying what the fragment stage needs.
 fn interface_wgsl(variant: &Variant) -> String {
-    let uv = variant.textured();
-    let tint = variant.vertex_colors;
+    let (uv, tint) = (variant.textured(), variant.vertex_colors);
+    // Optional vertex inputs: (wanted, location, name, type).
+    let inputs = [(uv, 2, "uv", "vec2<f32>"), (tint, 3, "color", "vec4<f32>")];
+    // Optional varyings: (wanted, location, name, type, value from the vertex input).
+    let varyings = [
+        (uv, 3, "uv", "vec2<f32>", "in.uv"),
+        (tint && !variant.gouraud, 4, "tint", "vec4<f32>", "in.color"),
+        (tint && variant.gouraud, 4, "alpha", "f32", "in.color.a"),
+        (variant.raycast, 5, "object_pos", "vec3<f32>", "in.position"),
+    ];
     let mut s = String::from(
         "\nstruct VertexIn {\n    @location(0) position: vec3<f32>,\n    @location(1) normal: vec3<f32>,\n",
     );
-    if uv {
-        s.push_str("    @location(2) uv: vec2<f32>,\n");
-    }
-    if tint {
-        s.push_str("    @location(3) color: vec4<f32>,\n");
+    for (_, location, name, ty) in inputs.iter().filter(|i| i.0) {
+        let _ = writeln!(s, "    @location({location}) {name}: {ty},");
     }
     s.push_str(
         "}\n\nstruct VertexOut {\n    @builtin(position) clip: vec4<f32>,\n    @location(0) world_pos: vec3<f32>,\n    \
          @location(1) normal: vec3<f32>,\n    @location(2) color: vec3<f32>,\n",
     );
-    if uv {
-        s.push_str("    @location(3) uv: vec2<f32>,\n");
-    }
-    if tint && !variant.gouraud {
-        s.push_str("    @location(4) tint: vec4<f32>,\n");
-    }
-    if tint && variant.gouraud {
-        s.push_str("    @location(4) alpha: f32,\n");
-    }
-    if variant.raycast {
-        s.push_str("    @location(5) object_pos: vec3<f32>,\n");
+    for (_, location, name, ty, _) in varyings.iter().filter(|v| v.0) {
+        let _ = writeln!(s, "    @location({location}) {name}: {ty},");
     }
     s.push_str("}\n\nfn pass_attributes(in: VertexIn, out: ptr<function, VertexOut>) {\n");
-    if variant.raycast {
-        s.push_str("    (*out).object_pos = in.position;\n");
-    }
-    if uv {
-        s.push_str("    (*out).uv = in.uv;\n");
-    }
-    if tint && !variant.gouraud {
-        s.push_str("    (*out).tint = in.color;\n");
-    }
-    if tint && variant.gouraud {
-        s.push_str("    (*out).alpha = in.color.a;\n");
+    for (_, _, name, _, value) in varyings.iter().filter(|v| v.0) {
+        let _ = writeln!(s, "    (*out).{name} = {value};");
     }
     s.push_str("}\n");
     if variant.base_texture {
