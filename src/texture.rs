@@ -304,8 +304,9 @@ mod tests {
     use super::*;
 
     fn checker(n: u32) -> Texture {
-        let texels =
-            (0..n * n).map(|i| if (i % n + i / n) % 2 == 0 { [255, 255, 255, 255] } else { [0, 0, 0, 255] }).collect();
+        let texels = (0..n * n)
+            .map(|i| if (i % n + i / n).is_multiple_of(2) { [255, 255, 255, 255] } else { [0, 0, 0, 255] })
+            .collect();
         Texture::from_rgba8("checker", n, n, texels).unwrap()
     }
 

@@ -183,16 +183,15 @@ fn screen_triangle(
     })
 }
 
-/// Radiance at `world` with interpolated normal `normal`, the normal turned towards
-/// the viewer unless `front` says which side is seen (per-pixel) — the fragment and
-/// Gouraud vertex stages of the GPU shader, in the chosen precision.
+/// Radiance at `world` with interpolated normal `normal` (`(world, normal)`), the normal
+/// turned towards the viewer unless `front` says which side is seen (per-pixel) — the
+/// fragment and Gouraud vertex stages of the GPU shader, in the chosen precision.
 fn shade_at(
     scene: &Scene,
     lights: &[Lights],
     object: usize,
     material: &lit64::Material,
-    world: DVec3,
-    normal: DVec3,
+    (world, normal): (DVec3, DVec3),
     front: Option<bool>,
     precision: Precision,
 ) -> DVec3 {
@@ -242,7 +241,7 @@ fn setup(scene: &Scene, meshes: &[CpuMesh], lights: &[Lights], precision: Precis
                 let tint = mesh.color(i).as_dvec4();
                 let color = if mode.gouraud {
                     let material = tinted(&named.material, tint.truncate());
-                    shade_at(scene, lights, index, &material, world, normal, None, precision)
+                    shade_at(scene, lights, index, &material, (world, normal), None, precision)
                 } else {
                     DVec3::ZERO
                 };
@@ -329,7 +328,7 @@ fn shade_fragment(
         if let Some(map) = &named.maps.emissive {
             m.emissive *= sample_map(map, t, x, y).truncate();
         }
-        shade_at(scene, lights, t.object, &m, mix(&t.world), mix(&t.normal), Some(t.front), precision)
+        shade_at(scene, lights, t.object, &m, (mix(&t.world), mix(&t.normal)), Some(t.front), precision)
     };
     Some([c.x as f32, c.y as f32, c.z as f32, alpha])
 }
@@ -460,7 +459,7 @@ impl RaySpheres {
         let world = model.transform_point3(p);
         let clip = self.view_proj * world.extend(1.0);
         let material = &scene.materials[scene.objects[object].material].material;
-        let c = shade_at(scene, band.lights, object, material, world, normal_matrix * p, Some(true), band.precision);
+        let c = shade_at(scene, band.lights, object, material, (world, normal_matrix * p), Some(true), band.precision);
         Some(([c.x as f32, c.y as f32, c.z as f32, 1.0], clip.z / clip.w, mask))
     }
 }
