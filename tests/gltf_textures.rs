@@ -166,3 +166,22 @@ fn broken_images_and_missing_coordinates_are_clear_errors() {
     let e = error_of(&p);
     assert!(e.starts_with(&format!("{}: ", p.with_file_name("absent.png").display())), "{e}");
 }
+
+/// Found by cargo-fuzz: `gltf::Image::source` unwraps a bufferView image's mimeType and
+/// an image's uri; both are checked first and reported.
+#[test]
+fn fuzz_regression_image_without_mime_type_or_source() {
+    let base = gltf("checker.png", true);
+    let cases = [
+        (r#"{ "bufferView": 0 }"#, "image 0 is stored in a bufferView but has no mimeType"),
+        (r#"{ "name": "nothing" }"#, "image 0 has neither a uri nor a bufferView"),
+    ];
+    for (k, (image, expected)) in cases.iter().enumerate() {
+        let text = base.replace(r#"{ "uri": "checker.png" }"#, image);
+        let p = write(&format!("fuzz_image_{k}"), &text);
+        assert_eq!(error_of(&p), format!("{}: {expected}", p.display()));
+    }
+    let text = base.replace(r#"{ "uri": "checker.png" }"#, r#"{ "bufferView": 99, "mimeType": "image/png" }"#);
+    let p = write("fuzz_image_view", &text);
+    assert!(error_of(&p).starts_with(&format!("{}: ", p.display())), "a clear error, not a panic");
+}

@@ -255,6 +255,7 @@ struct ImportedMaterial {
 /// The images of a file, decoded on first use (an image shared by several textures is decoded once).
 struct Images<'a> {
     path: &'a Path,
+    root: &'a gltf::json::Root,
     buffers: &'a [Vec<u8>],
     decoded: Vec<Option<std::sync::Arc<Texture>>>,
 }
@@ -266,6 +267,7 @@ impl Images<'_> {
             return Ok(t.clone());
         }
         let what = format!("image {i}");
+        self.check_source(i)?;
         let bytes = match image.source() {
             gltf::image::Source::View { view, .. } => {
                 let data = &self.buffers[view.buffer().index()];
@@ -289,6 +291,23 @@ impl Images<'_> {
         }
         self.decoded[i] = Some(texture.clone());
         Ok(texture)
+    }
+
+    /// What `gltf::Image::source` unwraps (found by cargo-fuzz): a bufferView image needs
+    /// a mimeType and an existing view, any other image a uri.
+    fn check_source(&self, i: usize) -> Result<()> {
+        let json = self.root.images.get(i).ok_or_else(|| fail(self.path, format!("image {i} does not exist")))?;
+        match (&json.buffer_view, &json.uri) {
+            (Some(_), _) if json.mime_type.is_none() => {
+                Err(fail(self.path, format!("image {i} is stored in a bufferView but has no mimeType")))
+            }
+            (Some(v), _) if v.value() >= self.root.buffer_views.len() => Err(fail(
+                self.path,
+                format!("image {i} names bufferView {}, but there are {}", v.value(), self.root.buffer_views.len()),
+            )),
+            (None, None) => Err(fail(self.path, format!("image {i} has neither a uri nor a bufferView"))),
+            _ => Ok(()),
+        }
     }
 
     fn map(&mut self, texture: &gltf::Texture<'_>) -> Result<TextureMap> {
@@ -326,7 +345,7 @@ fn import_materials(
     scene: &mut Scene,
     report: &mut ImportReport,
 ) -> Result<Vec<ImportedMaterial>> {
-    let mut images = Images { path, buffers, decoded: Vec::new() };
+    let mut images = Images { path, root: document.as_json(), buffers, decoded: Vec::new() };
     let mut imported = Vec::new();
     for m in document.materials() {
         let pbr = m.pbr_metallic_roughness();
