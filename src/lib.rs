@@ -17,6 +17,7 @@ pub mod culling;
 pub mod error;
 pub mod geometry;
 pub mod gpu;
+pub mod input;
 pub mod lighting;
 pub mod output;
 pub mod reference;

@@ -199,9 +199,12 @@ impl Texture {
         Self::from_rgba8(name, w, h, texels)
     }
 
-    /// Reads and decodes an image file.
+    /// Reads (regular files of at most [`MAX_TEXTURE_BYTES`]) and decodes an image file.
     pub fn load(path: &Path) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(|source| Error::Io { path: path.to_owned(), source })?;
+        let bytes = crate::input::read_bounded(path, MAX_TEXTURE_BYTES).map_err(|e| match e {
+            crate::input::ReadError::Io(source) => Error::Io { path: path.to_owned(), source },
+            other => Error::Image { path: path.to_owned(), message: other.to_string() },
+        })?;
         let mut texture = Self::decode(path.display().to_string(), &bytes)?;
         texture.source = Some(path.to_owned());
         Ok(texture)

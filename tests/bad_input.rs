@@ -359,6 +359,14 @@ shading = "raycast""#,
         r#"s.toml: objects[0].shading: "raycast" draws spheres only"#,
     ),
     (
+        r#"texture_not_a_file"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[materials.red]
+texture = "/dev/zero""#,
+        r#"s.toml: materials.red.texture: "/dev/zero": not a regular file"#,
+    ),
+    (
         r#"texture_missing"#,
         r#"[camera]
 eye = [0.0, 0.0, 5.0]

@@ -191,11 +191,10 @@ fn check_primitive_references(path: &Path, root: &gltf::json::Root) -> Result<()
 }
 
 fn read_bounded(path: &Path, shown: &Path) -> Result<Vec<u8>> {
-    let len = std::fs::metadata(path).map_err(|source| Error::Io { path: shown.to_owned(), source })?.len();
-    if len as usize > MAX_BYTES {
-        return Err(fail(shown, format!("{len} bytes exceed the limit of {MAX_BYTES}")));
-    }
-    std::fs::read(path).map_err(|source| Error::Io { path: shown.to_owned(), source })
+    crate::input::read_bounded(path, MAX_BYTES as u64).map_err(|e| match e {
+        crate::input::ReadError::Io(source) => Error::Io { path: shown.to_owned(), source },
+        other => fail(shown, other.to_string()),
+    })
 }
 
 /// A buffer URI: a base64 data URI, or a relative path inside the model's folder.
