@@ -3,34 +3,26 @@
 //! of deterministic mutations of each (byte flips, insertions, truncations) go
 //! through the scene parser and the glTF importer without a panic.
 
-use std::path::Path;
+mod common;
 
-/// xorshift64: the same mutations every run.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-}
+use common::Rng;
+use std::path::Path;
 
 fn mutate(seed: &[u8], rng: &mut Rng) -> Vec<u8> {
     let mut v = seed.to_vec();
-    for _ in 0..1 + rng.next() % 4 {
+    for _ in 0..1 + rng.bits() % 4 {
         if v.is_empty() {
             break;
         }
-        let at = (rng.next() % v.len() as u64) as usize;
-        match rng.next() % 5 {
-            0 => v[at] ^= 1 << (rng.next() % 8),
-            1 => v.insert(at, b"[]{}=\",.0-9en"[(rng.next() % 13) as usize]),
+        let at = (rng.bits() % v.len() as u64) as usize;
+        match rng.bits() % 5 {
+            0 => v[at] ^= 1 << (rng.bits() % 8),
+            1 => v.insert(at, b"[]{}=\",.0-9en"[(rng.bits() % 13) as usize]),
             2 => v.truncate(at),
             3 => {
                 v.remove(at);
             }
-            _ => v[at] = (rng.next() % 256) as u8,
+            _ => v[at] = (rng.bits() % 256) as u8,
         }
     }
     v

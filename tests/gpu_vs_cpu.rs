@@ -131,8 +131,7 @@ fn generated_matrix_matches_the_cpu_rasteriser() {
                         scene.output.background = DVec3::new(0.05, 0.05, 0.1);
                         let colour = DVec3::new(0.7, 0.4, 0.2);
                         let specular = if specular { DVec3::splat(0.8) } else { DVec3::ZERO };
-                        let m =
-                            Material { ambient: colour, diffuse: colour, specular, shininess, emissive: DVec3::ZERO };
+                        let m = Material::phong(colour, specular, shininess);
                         let m = scene.add_material("m", m);
                         scene.lights.push(Light::Ambient { color: DVec3::splat(0.03), intensity: 1.0 });
                         scene.lights.push(light.clone());

@@ -20,17 +20,11 @@ fn unit(v: [f32; 3]) -> [f32; 3] {
 }
 
 /// A deterministic generator (xorshift) so the table is the same every run.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f32 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn dir(&mut self) -> [f32; 3] {
-        unit([self.next() * 2.0 - 1.0, self.next() * 2.0 - 1.0, self.next() * 2.0 - 1.0 + 1e-3])
-    }
+use common::Rng;
+
+/// A random direction (not uniform on the sphere; any spread will do).
+fn dir(rng: &mut Rng) -> [f32; 3] {
+    unit([rng.unit_f32() * 2.0 - 1.0, rng.unit_f32() * 2.0 - 1.0, rng.unit_f32() * 2.0 - 1.0 + 1e-3])
 }
 
 fn base_row() -> ParityInputRaw {
@@ -103,20 +97,21 @@ fn table() -> Vec<ParityInputRaw> {
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     for _ in 0..4000 {
         let mut r = b;
-        r.n = rng.dir();
-        r.l = rng.dir();
-        r.v = rng.dir();
-        r.shininess = [0.0, 1.0, 8.0, 32.0, 128.0, 1000.0][(rng.next() * 6.0) as usize % 6];
-        r.base = rng.next() * 1.2 - 0.1;
-        r.exponent = rng.next() * 64.0;
-        r.x = [rng.next() * 4.0 - 2.0, rng.next() * 4.0 - 2.0, rng.next() * 4.0 - 2.0];
-        r.light_position = [rng.next() * 6.0 - 3.0, rng.next() * 6.0 - 3.0, rng.next() * 6.0 - 3.0];
-        r.axis = rng.dir();
-        r.cos_cutoff = rng.next();
-        r.cos_inner = if rng.next() < 0.3 { r.cos_cutoff } else { r.cos_cutoff + (1.0 - r.cos_cutoff) * rng.next() };
-        r.cos_phi = rng.next() * 2.0 - 1.0;
-        r.dist_sq = rng.next() * 100.0;
-        r.range = if rng.next() < 0.5 { 0.0 } else { rng.next() * 8.0 };
+        r.n = dir(&mut rng);
+        r.l = dir(&mut rng);
+        r.v = dir(&mut rng);
+        r.shininess = [0.0, 1.0, 8.0, 32.0, 128.0, 1000.0][(rng.unit_f32() * 6.0) as usize % 6];
+        r.base = rng.unit_f32() * 1.2 - 0.1;
+        r.exponent = rng.unit_f32() * 64.0;
+        r.x = [rng.unit_f32() * 4.0 - 2.0, rng.unit_f32() * 4.0 - 2.0, rng.unit_f32() * 4.0 - 2.0];
+        r.light_position = [rng.unit_f32() * 6.0 - 3.0, rng.unit_f32() * 6.0 - 3.0, rng.unit_f32() * 6.0 - 3.0];
+        r.axis = dir(&mut rng);
+        r.cos_cutoff = rng.unit_f32();
+        r.cos_inner =
+            if rng.unit_f32() < 0.3 { r.cos_cutoff } else { r.cos_cutoff + (1.0 - r.cos_cutoff) * rng.unit_f32() };
+        r.cos_phi = rng.unit_f32() * 2.0 - 1.0;
+        r.dist_sq = rng.unit_f32() * 100.0;
+        r.range = if rng.unit_f32() < 0.5 { 0.0 } else { rng.unit_f32() * 8.0 };
         rows.push(r);
     }
     rows

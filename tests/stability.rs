@@ -16,7 +16,7 @@ use shade::{Renderer, Scene};
 
 fn material(shininess: f64) -> Material {
     let c = DVec3::new(0.6, 0.3, 0.0); // a zero blue channel on purpose (inf · 0 hazards)
-    Material { ambient: c, diffuse: c, specular: DVec3::new(0.8, 0.8, 0.0), shininess, emissive: DVec3::ZERO }
+    Material::phong(c, DVec3::new(0.8, 0.8, 0.0), shininess)
 }
 
 fn point_set(position: DVec3, radiance: DVec3) -> LightSet {

@@ -21,10 +21,7 @@ fn scene(segments: u32) -> Scene {
     scene.output.height = 160;
     scene.output.msaa = 1;
     let c = DVec3::new(0.6, 0.5, 0.4);
-    let m = scene.add_material(
-        "m",
-        Material { ambient: c, diffuse: c, specular: DVec3::splat(0.5), shininess: 20.0, emissive: DVec3::ZERO },
-    );
+    let m = scene.add_material("m", Material::phong(c, DVec3::splat(0.5), 20.0));
     scene.lights.push(Light::Point {
         position: DVec3::new(2.0, 2.0, 3.0),
         color: DVec3::ONE,

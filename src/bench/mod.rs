@@ -24,10 +24,7 @@ pub fn specialize_scenes(width: u32, height: u32) -> Vec<Scene> {
 fn base(name: &str) -> (Scene, usize) {
     let mut scene = Scene::new(name, Camera::looking_at(DVec3::new(0.0, 3.0, 6.0), DVec3::new(0.0, 0.5, 0.0)));
     let c = DVec3::new(0.6, 0.55, 0.5);
-    let m = scene.add_material(
-        "m",
-        Material { ambient: c, diffuse: c, specular: DVec3::ZERO, shininess: 32.0, emissive: DVec3::ZERO },
-    );
+    let m = scene.add_material("m", Material::phong(c, DVec3::ZERO, 32.0));
     scene.objects.push(Object::new(Shape::Plane { size: 8.0 }, m, Transform::default()));
     let sphere = Shape::Sphere { radius: 1.0, segments: 64, rings: 32 };
     scene.objects.push(Object::new(sphere, m, Transform { translate: DVec3::Y, ..Default::default() }));
@@ -93,10 +90,7 @@ pub fn all_kinds() -> Scene {
 pub fn many_lights_with_range(tiles: u32, lights: u32) -> Scene {
     let mut scene = Scene::new("many_lights_range", Camera::looking_at(DVec3::new(0.0, 9.0, 6.0), DVec3::ZERO));
     let c = DVec3::splat(0.7);
-    let m = scene.add_material(
-        "floor",
-        Material { ambient: c, diffuse: c, specular: DVec3::splat(0.3), shininess: 16.0, emissive: DVec3::ZERO },
-    );
+    let m = scene.add_material("floor", Material::phong(c, DVec3::splat(0.3), 16.0));
     let side = 12.0;
     let tile = side / tiles as f64;
     for i in 0..tiles {

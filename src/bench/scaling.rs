@@ -94,10 +94,7 @@ pub fn scene(lights: u32, width: u32, height: u32, segments: u32) -> Scene {
     scene.output.height = height;
     scene.output.msaa = 1;
     let c = DVec3::new(0.6, 0.55, 0.5);
-    let m = scene.add_material(
-        "m",
-        Material { ambient: c, diffuse: c, specular: DVec3::splat(0.5), shininess: 32.0, emissive: DVec3::ZERO },
-    );
+    let m = scene.add_material("m", Material::phong(c, DVec3::splat(0.5), 32.0));
     scene.objects.push(Object::new(Shape::Plane { size: 8.0 }, m, Transform::default()));
     let sphere = Shape::Sphere { radius: 1.0, segments, rings: (segments / 2).max(2) };
     scene.objects.push(Object::new(sphere, m, Transform { translate: DVec3::Y, ..Default::default() }));

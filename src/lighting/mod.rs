@@ -62,6 +62,11 @@ impl f64::LightSet {
 }
 
 impl f64::Material {
+    /// A plain Phong material: `R_a = R_d = colour`, specular `R_s`, shininess `α`, no emission.
+    pub fn phong(colour: glam::DVec3, specular: glam::DVec3, shininess: ::core::primitive::f64) -> Self {
+        Self { ambient: colour, diffuse: colour, specular, shininess, emissive: glam::DVec3::ZERO }
+    }
+
     /// The same material rounded to `f32`.
     pub fn to_f32(&self) -> f32::Material {
         f32::Material {

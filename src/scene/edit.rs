@@ -141,39 +141,25 @@ pub fn set(scene: &mut Scene, path: &str, text: &str) -> Result<()> {
 }
 
 fn set_light(light: &mut Light, path: &str, field: &str, value: &Value) -> Result<()> {
-    let not_here = || invalid(path, "this light has no such field");
-    match light {
-        Light::Ambient { color, intensity } => match field {
-            "color" => *color = vector(path, value)?,
-            "intensity" => *intensity = number(path, value)?,
-            _ => return Err(not_here()),
-        },
-        Light::Point { position, color, intensity, range } => match field {
-            "position" => *position = vector(path, value)?,
-            "color" => *color = vector(path, value)?,
-            "intensity" => *intensity = number(path, value)?,
-            "range" => *range = Some(number(path, value)?).filter(|r| *r > 0.0),
-            _ => return Err(not_here()),
-        },
-        Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg } => {
-            match field {
-                "position" => *position = vector(path, value)?,
-                "direction" => *direction = vector(path, value)?,
-                "cutoff" => *cutoff_deg = number(path, value)?,
-                "inner_cutoff" => *inner_cutoff_deg = Some(number(path, value)?),
-                "exponent" => *exponent = number(path, value)?,
-                "color" => *color = vector(path, value)?,
-                "intensity" => *intensity = number(path, value)?,
-                "range" => *range = Some(number(path, value)?).filter(|r| *r > 0.0),
-                _ => return Err(not_here()),
-            }
+    use Light::{Ambient, Directional, Point, Spot};
+    match (light, field) {
+        (Ambient { color, .. } | Point { color, .. } | Spot { color, .. } | Directional { color, .. }, "color") => {
+            *color = vector(path, value)?
         }
-        Light::Directional { direction, color, intensity } => match field {
-            "direction" => *direction = vector(path, value)?,
-            "color" => *color = vector(path, value)?,
-            "intensity" => *intensity = number(path, value)?,
-            _ => return Err(not_here()),
-        },
+        (
+            Ambient { intensity, .. }
+            | Point { intensity, .. }
+            | Spot { intensity, .. }
+            | Directional { intensity, .. },
+            "intensity",
+        ) => *intensity = number(path, value)?,
+        (Point { position, .. } | Spot { position, .. }, "position") => *position = vector(path, value)?,
+        (Point { range, .. } | Spot { range, .. }, "range") => *range = Some(number(path, value)?).filter(|r| *r > 0.0),
+        (Spot { direction, .. } | Directional { direction, .. }, "direction") => *direction = vector(path, value)?,
+        (Spot { cutoff_deg, .. }, "cutoff") => *cutoff_deg = number(path, value)?,
+        (Spot { inner_cutoff_deg, .. }, "inner_cutoff") => *inner_cutoff_deg = Some(number(path, value)?),
+        (Spot { exponent, .. }, "exponent") => *exponent = number(path, value)?,
+        _ => return Err(invalid(path, "this light has no such field")),
     }
     Ok(())
 }

@@ -280,7 +280,7 @@ impl NamedMaterial {
 /// The default material: grey diffuse `R_d = R_a = 0.8`, no specular, `α = 32`.
 pub fn default_material() -> lit::Material {
     let grey = DVec3::splat(0.8);
-    lit::Material { ambient: grey, diffuse: grey, specular: DVec3::ZERO, shininess: 32.0, emissive: DVec3::ZERO }
+    lit::Material::phong(grey, DVec3::ZERO, 32.0)
 }
 
 /// A whole scene.
@@ -326,8 +326,7 @@ impl Scene {
     pub fn default_scene() -> Self {
         let mut scene = Self::new("default", Camera::looking_at(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO));
         let red = DVec3::new(0.8, 0.1, 0.1);
-        let material =
-            lit::Material { ambient: red, diffuse: red, specular: DVec3::ONE, shininess: 32.0, emissive: DVec3::ZERO };
+        let material = lit::Material::phong(red, DVec3::ONE, 32.0);
         let red = scene.add_material("red", material);
         scene.lights.push(Light::Ambient { color: DVec3::splat(0.1), intensity: 1.0 });
         scene.lights.push(Light::Point {
