@@ -160,3 +160,26 @@ fn pipelines_are_cached_per_feature_set() {
     r.render(&scene).expect("renders");
     assert_eq!(r.pipelines_compiled(), 2);
 }
+
+#[test]
+fn meshes_are_built_once_while_their_shape_is_unchanged() {
+    let mut r = common::renderer();
+    let mut scene = Scene::default_scene();
+    (scene.output.width, scene.output.height) = (64, 48);
+    let first = r.render(&scene).expect("renders");
+    r.render(&scene).expect("renders");
+    assert_eq!((r.meshes_built(), r.meshes_cached()), (1, 1), "the second frame builds nothing");
+    // Values change, geometry does not: nothing is rebuilt, and the image follows the values.
+    scene.materials[0].material.shininess = 200.0;
+    scene.objects[0].transform.translate = DVec3::new(0.2, 0.0, 0.0);
+    let moved = r.render(&scene).expect("renders");
+    assert_eq!(r.meshes_built(), 1);
+    assert_ne!(first.pixels, moved.pixels);
+    // A new tessellation is a new mesh; the old one is let go after the frame.
+    scene.objects[0].shape = shade::scene::Shape::Sphere { radius: 1.0, segments: 32, rings: 16 };
+    r.render(&scene).expect("renders");
+    assert_eq!((r.meshes_built(), r.meshes_cached()), (2, 1));
+    // And the cached frame is the frame a fresh renderer draws.
+    let fresh = common::renderer().render(&scene).expect("renders");
+    assert_bit_exact("cached vs fresh", &r.render(&scene).expect("renders"), &fresh);
+}

@@ -5,6 +5,7 @@ mod context;
 mod features;
 pub mod half;
 pub mod layout;
+mod meshes;
 pub mod readback;
 mod renderer;
 pub mod shader;

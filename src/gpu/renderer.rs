@@ -96,6 +96,7 @@ pub struct Renderer {
     textured_layout: wgpu::PipelineLayout,
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     textures: TextureCache,
+    meshes: super::meshes::MeshCache<GpuMesh>,
     color_format: wgpu::TextureFormat,
 }
 
@@ -156,6 +157,7 @@ impl Renderer {
             textured_layout,
             pipelines: HashMap::new(),
             textures,
+            meshes: super::meshes::MeshCache::new(),
             color_format,
         })
     }
@@ -300,12 +302,15 @@ impl Renderer {
         let view_proj = scene.camera.view_projection(width, height).as_mat4();
         let camera = CameraRaw::new(view_proj, scene.camera.eye.as_vec3(), lights.ambient);
         let frame_group = self.frame_bind_group(&camera, &LightsRaw::new(&lights));
-        let meshes: Vec<CpuMesh> = scene.objects.iter().map(object_mesh).collect();
+        let keys: Vec<_> = scene.objects.iter().map(|o| self.mesh_key(o)).collect();
+        let cached = |k| self.meshes.entry(k).ok_or_else(|| Error::Gpu("a mesh went missing from the cache".into()));
+        let entries = keys.iter().map(cached).collect::<Result<Vec<_>>>()?;
+        let meshes: Vec<&CpuMesh> = entries.iter().map(|e| &*e.cpu).collect();
         let lists = light_lists(scene, &meshes, options.cull_lights && !options.everything);
         let lists: Vec<LightList> =
             if options.everything { lists.iter().map(|_| everything_list()).collect() } else { lists };
         let (object_group, stride) = self.object_bind_group(scene, &lists);
-        let gpu_meshes: Vec<GpuMesh> = meshes.iter().map(|m| self.upload_mesh(m)).collect();
+        let gpu_meshes: Vec<&GpuMesh> = entries.iter().map(|e| &e.gpu).collect();
         let order = draw_order(scene, &meshes);
         let map_groups = scene
             .objects
@@ -358,6 +363,8 @@ impl Renderer {
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
             }
         }
+        // The pass holds its buffers; meshes this frame did not draw are let go.
+        self.meshes.end_frame();
         if let Some(t) = &timer {
             t.resolve(&mut encoder);
         }
@@ -409,35 +416,60 @@ impl Renderer {
         (group, stride)
     }
 
-    fn upload_mesh(&self, mesh: &CpuMesh) -> GpuMesh {
-        let vertices: Vec<VertexRaw> = (0..mesh.positions.len())
-            .map(|i| VertexRaw {
-                position: mesh.positions[i].into(),
-                normal: mesh.normals[i].into(),
-                uv: mesh.uv(i).into(),
-                color: mesh.color(i).into(),
-            })
-            .collect();
-        GpuMesh {
-            vertices: self.upload("vertices", bytemuck::cast_slice(&vertices), wgpu::BufferUsages::VERTEX),
-            indices: self.upload("indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX),
-            index_count: mesh.indices.len() as u32,
-        }
+    /// The cache key of `object`'s mesh, built and uploaded on first use.
+    fn mesh_key(&mut self, object: &crate::scene::Object) -> super::meshes::MeshKey {
+        let Self { meshes, ctx, .. } = self;
+        meshes.get(object, object_mesh, |m| upload_mesh(ctx, m))
     }
 
-    /// A buffer holding `bytes`, written through the queue (unlike mapping at
-    /// creation, this cannot panic when the device has been lost).
-    fn upload(&self, label: &str, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
-        let size = (bytes.len() as u64).max(4).div_ceil(wgpu::COPY_BUFFER_ALIGNMENT) * wgpu::COPY_BUFFER_ALIGNMENT;
-        let buffer = self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(label),
-            size,
-            usage: usage | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        self.ctx.queue.write_buffer(&buffer, 0, bytes);
-        buffer
+    /// Meshes held on the GPU (those the last frame drew).
+    pub fn meshes_cached(&self) -> usize {
+        self.meshes.len()
     }
+
+    /// Meshes built and uploaded since the renderer was made: a frame that changes only
+    /// values (materials, lights, camera, transforms that do not mirror) adds none.
+    pub fn meshes_built(&self) -> u64 {
+        self.meshes.built
+    }
+}
+
+/// One mesh's vertex and index buffers.
+fn upload_mesh(ctx: &Context, mesh: &CpuMesh) -> GpuMesh {
+    let vertices: Vec<VertexRaw> = (0..mesh.positions.len())
+        .map(|i| VertexRaw {
+            position: mesh.positions[i].into(),
+            normal: mesh.normals[i].into(),
+            uv: mesh.uv(i).into(),
+            color: mesh.color(i).into(),
+        })
+        .collect();
+    GpuMesh {
+        vertices: upload(ctx, "vertices", bytemuck::cast_slice(&vertices), wgpu::BufferUsages::VERTEX),
+        indices: upload(ctx, "indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX),
+        index_count: mesh.indices.len() as u32,
+    }
+}
+
+impl Renderer {
+    /// A buffer holding `bytes`, written through the queue.
+    fn upload(&self, label: &str, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
+        upload(&self.ctx, label, bytes, usage)
+    }
+}
+
+/// A buffer holding `bytes`, written through the queue (unlike mapping at
+/// creation, this cannot panic when the device has been lost).
+fn upload(ctx: &Context, label: &str, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
+    let size = (bytes.len() as u64).max(4).div_ceil(wgpu::COPY_BUFFER_ALIGNMENT) * wgpu::COPY_BUFFER_ALIGNMENT;
+    let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    ctx.queue.write_buffer(&buffer, 0, bytes);
+    buffer
 }
 
 /// The eye in the object's space and, for a sphere, its radius: what a ray-cast
@@ -463,13 +495,13 @@ pub fn surface_alpha(m: &crate::scene::NamedMaterial) -> [f32; 2] {
 /// The order objects are drawn in: opaque and masked ones in scene order, then blended
 /// ones from the farthest to the nearest (distance from the eye to their bounding
 /// sphere's centre; ties keep scene order), so each blends over what is behind it.
-pub fn draw_order(scene: &Scene, meshes: &[CpuMesh]) -> Vec<usize> {
+pub fn draw_order<M: std::borrow::Borrow<CpuMesh>>(scene: &Scene, meshes: &[M]) -> Vec<usize> {
     let blends = |i: usize| scene.materials[scene.objects[i].material].blends();
     let mut order: Vec<usize> = (0..scene.objects.len()).filter(|&i| !blends(i)).collect();
     let mut blended: Vec<(f64, usize)> = (0..scene.objects.len())
         .filter(|&i| blends(i))
         .map(|i| {
-            let (centre, _) = bounding_sphere(&meshes[i], scene.objects[i].transform.matrix());
+            let (centre, _) = bounding_sphere(meshes[i].borrow(), scene.objects[i].transform.matrix());
             (centre.distance_squared(scene.camera.eye), i)
         })
         .collect();
@@ -484,7 +516,7 @@ fn everything_list() -> LightList {
 }
 
 /// Per object, the lights it evaluates: those that can reach its bounds (`cull`), or all.
-pub fn light_lists(scene: &Scene, meshes: &[CpuMesh], cull: bool) -> Vec<LightList> {
+pub fn light_lists<M: std::borrow::Borrow<CpuMesh>>(scene: &Scene, meshes: &[M], cull: bool) -> Vec<LightList> {
     let set = scene.light_set();
     scene
         .objects
@@ -494,7 +526,7 @@ pub fn light_lists(scene: &Scene, meshes: &[CpuMesh], cull: bool) -> Vec<LightLi
             if !cull {
                 return LightList::all(&set);
             }
-            let (centre, radius) = bounding_sphere(mesh, o.transform.matrix());
+            let (centre, radius) = bounding_sphere(mesh.borrow(), o.transform.matrix());
             LightList::reaching(&set, centre, radius)
         })
         .collect()
