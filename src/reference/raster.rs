@@ -289,13 +289,27 @@ fn uv_at(t: &ScreenTriangle, x: i64, y: i64) -> Vec2 {
     (t.uv[0] * w[0] + t.uv[1] * w[1] + t.uv[2] * w[2]).as_vec2()
 }
 
-/// A texture map read at pixel `(x, y)`: coordinates at its centre, the level of
-/// detail from its 2×2 quad's coarse differences (top-left to top-right and bottom-left).
-fn sample_map(map: &crate::texture::TextureMap, t: &ScreenTriangle, x: i64, y: i64) -> DVec4 {
-    let (qx, qy) = (x - x.rem_euclid(2), y - y.rem_euclid(2));
-    let origin = uv_at(t, qx, qy);
-    let (ddx, ddy) = (uv_at(t, qx + 1, qy) - origin, uv_at(t, qx, qy + 1) - origin);
-    map.texture.sample(&map.sampler, uv_at(t, x, y), ddx, ddy).as_dvec4()
+/// Where pixel `(x, y)` reads textures: the coordinates at its centre and their
+/// screen-space derivatives from its 2×2 quad's coarse differences (top-left to
+/// top-right and to bottom-left), as the GPU's.
+#[derive(Clone, Copy)]
+struct Footprint {
+    uv: Vec2,
+    ddx: Vec2,
+    ddy: Vec2,
+}
+
+impl Footprint {
+    fn at(t: &ScreenTriangle, x: i64, y: i64) -> Self {
+        let (qx, qy) = (x - x.rem_euclid(2), y - y.rem_euclid(2));
+        let origin = uv_at(t, qx, qy);
+        Self { uv: uv_at(t, x, y), ddx: uv_at(t, qx + 1, qy) - origin, ddy: uv_at(t, qx, qy + 1) - origin }
+    }
+
+    /// `map` read here, linear RGBA.
+    fn sample(&self, map: &crate::texture::TextureMap) -> DVec4 {
+        map.texture.sample(&map.sampler, self.uv, self.ddx, self.ddy).as_dvec4()
+    }
 }
 
 /// Shades the fragment of `t` at pixel `(x, y)` (barycentrics `b` at its centre):
@@ -312,7 +326,10 @@ fn shade_fragment(
     let mix = |a: &[DVec3; 3]| a[0] * wts[0] + a[1] * wts[1] + a[2] * wts[2];
     let named: &NamedMaterial = &scene.materials[scene.objects[t.object].material];
     let tint = t.tint[0] * wts[0] + t.tint[1] * wts[1] + t.tint[2] * wts[2];
-    let base = named.maps.base_color.as_ref().map_or(DVec4::ONE, |m| sample_map(m, t, x, y));
+    // One footprint serves every map the material has.
+    let footprint = (named.maps.base_color.is_some() || named.maps.emissive.is_some()).then(|| Footprint::at(t, x, y));
+    let read = |map: &Option<crate::texture::TextureMap>| map.as_ref().zip(footprint).map(|(m, f)| f.sample(m));
+    let base = read(&named.maps.base_color).unwrap_or(DVec4::ONE);
     // The GPU's order: opacity × texture alpha × vertex alpha, in f32.
     let alpha = (named.opacity as f32 * base.w as f32) * tint.w as f32;
     if let AlphaMode::Mask { cutoff } = named.alpha
@@ -325,8 +342,8 @@ fn shade_fragment(
         mix(&t.color) * base.truncate()
     } else {
         let mut m = tinted(&tinted(&named.material, base.truncate()), tint.truncate());
-        if let Some(map) = &named.maps.emissive {
-            m.emissive *= sample_map(map, t, x, y).truncate();
+        if let Some(e) = read(&named.maps.emissive) {
+            m.emissive *= e.truncate();
         }
         shade_at(scene, lights, t.object, &m, (mix(&t.world), mix(&t.normal)), Some(t.front), precision)
     };
