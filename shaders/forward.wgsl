@@ -1,6 +1,7 @@
 // Forward pass: bindings and entry points. The feature constants (GOURAUD, ALPHA_*,
 // light counts), the vertex interface, `surface`, `vertex_material` and `shade` are
-// generated per feature set and variant by src/gpu/specialize.rs, so the shader holds
+// generated per feature set and variant by src/gpu/specialize.rs (with `surface_derivative`
+// and `geometric_normal`, the triangle's plane normal for shadow lookups), so the shader holds
 // code only for what the scene and the object use.
 
 @group(0) @binding(0) var<uniform> camera: Camera;
@@ -31,13 +32,16 @@ fn vs_main(in: VertexIn) -> VertexOut {
         if dot(n, v) < 0.0 {
             n = -n;
         }
-        out.color = shade(vertex_material(in), out.world_pos, n, v);
+        // Shadows per vertex take the vertex normal for the receiver plane.
+        out.color = shade(vertex_material(in), out.world_pos, n, v, n);
     }
     return out;
 }
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    // Derivatives first, in uniform control flow (a no-op without shadowed lights).
+    let dg = surface_derivative(in.world_pos);
     let s = surface(in);
     if ALPHA_MASK && s.alpha < object.surface.y {
         discard;
@@ -54,5 +58,5 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     if !front {
         n = -n;
     }
-    return vec4<f32>(shade(s.material, in.world_pos, n, v), alpha);
+    return vec4<f32>(shade(s.material, in.world_pos, n, v, geometric_normal(dg, n)), alpha);
 }

@@ -138,6 +138,16 @@ fn directional_incident(light: DirectionalLight) -> Incident {
     return Incident(light.to_light, light.radiance);
 }
 
+// Incident light scaled by its visibility V ∈ [0, 1]: (l, V · radiance).
+fn shadowed(incident: Incident, visibility: f32) -> Incident {
+    return Incident(incident.l, incident.radiance * visibility);
+}
+
+// Whether a light's visibility can change the sum: it delivers radiance and n·l > 0.
+fn needs_visibility(incident: Incident, n: vec3<f32>) -> bool {
+    return dot(n, incident.l) > 0.0 && any(incident.radiance != vec3<f32>(0.0));
+}
+
 // One light's contribution: radiance ⊙ reflectance.
 fn accumulate(material: Material, incident: Incident, n: vec3<f32>, v: vec3<f32>, blinn: bool) -> vec3<f32> {
     return scale_radiance(incident.radiance, reflectance(material, n, incident.l, v, blinn));

@@ -61,11 +61,11 @@ fn parity_main(@builtin(global_invocation_id) id: vec3<u32>) {
     o.reflectance_blinn = reflectance(material, p.n, p.l, p.v, true);
     o.inverse_square = inverse_square(p.dist_sq);
     o.range_window = range_window(p.dist_sq, p.range);
-    let point = point_incident(PointLight(p.light_position, p.range, vec3<f32>(10.0), 0.0), p.x, p.n);
+    let point = point_incident(PointLight(p.light_position, p.range, vec3<f32>(10.0), 0u), p.x, p.n);
     o.point_l = point.l;
     o.point_radiance = point.radiance;
-    let spot = spot_incident(SpotLight(p.light_position, p.cos_cutoff, p.axis, p.exponent, vec3<f32>(10.0), p.range, p.cos_inner, 0.0, 0.0, 0.0), p.x);
-    o.point_unlimited_radiance = point_incident_unlimited(PointLight(p.light_position, p.range, vec3<f32>(10.0), 0.0), p.x, p.n).radiance;
+    let spot = spot_incident(SpotLight(p.light_position, p.cos_cutoff, p.axis, p.exponent, vec3<f32>(10.0), p.range, p.cos_inner, 0u, 0u, 0.0), p.x);
+    o.point_unlimited_radiance = point_incident_unlimited(PointLight(p.light_position, p.range, vec3<f32>(10.0), 0u), p.x, p.n).radiance;
     o.spot_l = spot.l;
     o.spot_radiance = spot.radiance;
     outputs[i] = o;

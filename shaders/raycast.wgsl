@@ -59,7 +59,7 @@ fn fs_raycast_sphere(in: VertexOut) -> RaycastOut {
     // ∇(p·p − r²) = 2p, through the normal matrix.
     let n = normalize_or(object.normal_matrix * p, v);
     var out: RaycastOut;
-    out.color = vec4<f32>(shade(object.material, world, n, v), 1.0);
+    out.color = vec4<f32>(shade(object.material, world, n, v, n), 1.0);
     out.depth = clip.z / clip.w;
     out.mask = mask;
     return out;

@@ -13,7 +13,7 @@ struct PointLight {
     position: vec3<f32>,
     range: f32,           // 0 = unlimited
     radiance: vec3<f32>,  // L = colour · intensity
-    _pad0: f32,
+    shadow: u32,          // first of its six shadow views (shadowed lights only)
 }
 
 struct SpotLight {
@@ -24,14 +24,14 @@ struct SpotLight {
     radiance: vec3<f32>,
     range: f32,           // 0 = unlimited
     cos_inner: f32,       // soft edge from here to the cutoff where > cos_cutoff
+    shadow: u32,          // its first shadow view (shadowed lights only)
+    shadow_cube: u32,     // 1: six views (a cube), 0: one
     _pad0: f32,
-    _pad1: f32,
-    _pad2: f32,
 }
 
 struct DirectionalLight {
     to_light: vec3<f32>,  // unit, towards the light
-    _pad0: f32,
+    shadow: u32,          // its shadow view (shadowed lights only)
     radiance: vec3<f32>,
     _pad1: f32,
 }
@@ -59,9 +59,23 @@ struct Object {
     material: Material,
     surface: vec4<f32>,          // x: opacity, y: alpha cutoff
     eye_object: vec4<f32>,       // xyz: the eye in object space, w: sphere radius (ray-cast spheres)
-    light_counts: vec4<u32>,     // x: point lights, y: spot lights this object evaluates
+    light_counts: vec4<u32>,     // x, y: point and spot lights this object evaluates; z, w: how many cast shadows
     point_lights: array<vec4<u32>, POINT_LIST_VEC4S>,  // indices into lights.points, 4 a slot
     spot_lights: array<vec4<u32>, SPOT_LIST_VEC4S>,    // indices into lights.spots
+}
+
+// One shadow map: a depth view rendered from a light (see src/lighting/shadow.rs).
+struct ShadowView {
+    view_proj: mat4x4<f32>,  // world → clip, depth in [0, 1]
+    inverse: mat4x4<f32>,    // clip → world
+    texel: f32,              // world size of a texel per unit of clip w
+    resolution: f32,         // map side in texels
+    softness: u32,           // PCF radius r in texels
+    _pad0: f32,
+}
+
+struct ShadowViews {
+    views: array<ShadowView, MAX_SHADOW_VIEWS>,
 }
 
 // Incident light at a point: unit direction towards the light and attenuated radiance.

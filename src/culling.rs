@@ -16,19 +16,31 @@ pub struct LightList {
     pub points: Vec<u32>,
     /// Indices into [`LightSet::spots`].
     pub spots: Vec<u32>,
+    /// How many of `points`, from the first, cast shadows.
+    pub shadowed_points: u32,
+    /// How many of `spots`, from the first, cast shadows.
+    pub shadowed_spots: u32,
 }
 
 impl LightList {
     /// Every light of `set` (no culling).
     pub fn all(set: &LightSet) -> Self {
-        Self { points: (0..set.points.len() as u32).collect(), spots: (0..set.spots.len() as u32).collect() }
+        Self::new(set, (0..set.points.len() as u32).collect(), (0..set.spots.len() as u32).collect())
     }
 
     /// The lights of `set` whose influence can reach the sphere `(centre, radius)`.
     pub fn reaching(set: &LightSet, centre: DVec3, radius: f64) -> Self {
         let points = set.points.iter().enumerate().filter(|(_, l)| point_reaches(l, centre, radius));
         let spots = set.spots.iter().enumerate().filter(|(_, l)| spot_reaches(l, centre, radius));
-        Self { points: points.map(|(i, _)| i as u32).collect(), spots: spots.map(|(i, _)| i as u32).collect() }
+        Self::new(set, points.map(|(i, _)| i as u32).collect(), spots.map(|(i, _)| i as u32).collect())
+    }
+
+    /// A list of the given indices (ascending) into `set`, counting the shadowed ones:
+    /// they come first, since shadowed lights have the lowest indices.
+    pub fn new(set: &LightSet, points: Vec<u32>, spots: Vec<u32>) -> Self {
+        let shadowed_points = points.iter().filter(|&&i| (i as usize) < set.shadowed_points).count() as u32;
+        let shadowed_spots = spots.iter().filter(|&&i| (i as usize) < set.shadowed_spots).count() as u32;
+        Self { points, spots, shadowed_points, shadowed_spots }
     }
 
     /// The subset of `set` in this list, in order (what the CPU reference evaluates).
@@ -38,6 +50,9 @@ impl LightList {
             points: self.points.iter().map(|&i| set.points[i as usize]).collect(),
             spots: self.spots.iter().map(|&i| set.spots[i as usize]).collect(),
             directionals: set.directionals.clone(),
+            shadowed_points: self.shadowed_points as usize,
+            shadowed_spots: self.shadowed_spots as usize,
+            shadowed_directionals: set.shadowed_directionals,
         }
     }
 }

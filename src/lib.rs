@@ -22,6 +22,7 @@ pub mod lighting;
 pub mod output;
 pub mod reference;
 pub mod scene;
+pub mod shadow;
 pub mod texture;
 pub mod viewer;
 

@@ -130,7 +130,7 @@ fn hierarchy_lights_and_cameras_are_imported() {
     let scene = import(&p, &GltfOptions { exposure: 0.5, ..Default::default() }).expect("imports").0;
     assert_eq!(scene.camera.eye, DVec3::new(0.0, 0.0, 4.0));
     assert!((scene.camera.fov_y_deg - 0.8f64.to_degrees()).abs() < 1e-5);
-    let Light::Point { position, intensity, range, color } = scene.lights[0] else {
+    let Light::Point { position, intensity, range, color, .. } = scene.lights[0] else {
         panic!("point first: {:?}", scene.lights)
     };
     assert_eq!((position, intensity, range), (DVec3::new(1.0, 2.0, 3.0), 10.0, Some(9.0)));

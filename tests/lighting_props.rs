@@ -60,6 +60,7 @@ fn lights() -> impl Strategy<Value = LightSet> {
             points,
             spots,
             directionals,
+            ..Default::default()
         })
 }
 

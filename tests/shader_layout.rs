@@ -30,6 +30,9 @@ fn rust_and_wgsl_layouts_agree() {
     check::<LightsRaw>(&module);
     check::<MaterialRaw>(&module);
     check::<ObjectRaw>(&module);
+    let (shadows, _) = shader::validate(&shader::forward_source_shadows()).expect("shadowed shader validates");
+    check::<ShadowViewRaw>(&shadows);
+    check::<ShadowViewsRaw>(&shadows);
     let (parity, _) = shader::validate(&shader::parity_source()).expect("parity shader validates");
     check::<ParityInputRaw>(&parity);
     check::<ParityOutputRaw>(&parity);
@@ -39,4 +42,5 @@ fn rust_and_wgsl_layouts_agree() {
 fn lights_fit_a_uniform_binding() {
     // WebGPU's guaranteed minimum uniform binding size.
     assert!(std::mem::size_of::<LightsRaw>() <= 65536);
+    assert!(std::mem::size_of::<ShadowViewsRaw>() <= 65536);
 }

@@ -60,6 +60,10 @@ fn every_specialisation_validates() {
                         alpha_blend: false,
                         msaa: 4,
                         half: on(3) && on(5),
+                        // Shadowed lights in a spread of combinations with the rest.
+                        shadowed_points: if on(1) { point_lights.min(2) } else { 0 },
+                        shadowed_spots: if on(2) { spot_lights.min(1) } else { 0 },
+                        shadowed_directionals: if on(0) { directional_lights.min(1) } else { 0 },
                     };
                     let variant = if on(4) { Variant::gouraud() } else { Variant::default() };
                     count += 1;

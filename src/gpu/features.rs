@@ -42,6 +42,12 @@ pub struct FeatureSet {
     pub msaa: u32,
     /// Reflectance evaluated in f16 (a render option, where the adapter has shader-f16).
     pub half: bool,
+    /// Point lights that cast shadows (the first of the point-light array).
+    pub shadowed_points: u32,
+    /// Spot lights that cast shadows (the first of the spot-light array).
+    pub shadowed_spots: u32,
+    /// Directional lights that cast shadows (the first of the directional array).
+    pub shadowed_directionals: u32,
 }
 
 /// How a draw treats alpha: its pipeline's blend state and whether fragments may be discarded.
@@ -130,7 +136,15 @@ impl FeatureSet {
             alpha_blend: variants().any(|v| v.alpha == Alpha::Blend),
             msaa: scene.output.msaa,
             half: false,
+            shadowed_points: set.shadowed_points as u32,
+            shadowed_spots: set.shadowed_spots as u32,
+            shadowed_directionals: set.shadowed_directionals as u32,
         }
+    }
+
+    /// Whether any light casts shadows (the frame then has shadow passes and maps).
+    pub fn shadows(&self) -> bool {
+        self.shadowed_points + self.shadowed_spots + self.shadowed_directionals > 0
     }
 
     /// Every feature on and every light array looped to its capacity: the
@@ -155,7 +169,7 @@ impl fmt::Display for FeatureSet {
         write!(
             f,
             "point lights {}, spot lights {}, directional lights {}, ambient {}, specular {} ({}), emission {}, \
-             shading {}{}per-pixel, textures {}, vertex colours {}, alpha {}, MSAA {}x",
+             shading {}{}per-pixel, textures {}, vertex colours {}, alpha {}, shadows {}, MSAA {}x",
             self.point_lights,
             self.spot_lights,
             self.directional_lights,
@@ -172,6 +186,14 @@ impl fmt::Display for FeatureSet {
                 (true, false) => "mask",
                 (false, true) => "blend",
                 (true, true) => "mask and blend",
+            },
+            if self.shadows() {
+                format!(
+                    "{} point, {} spot, {} directional",
+                    self.shadowed_points, self.shadowed_spots, self.shadowed_directionals
+                )
+            } else {
+                "none".into()
             },
             self.msaa
         )

@@ -4,7 +4,7 @@
 //! `tests/shader_layout.rs` can compare them with naga's layout of the WGSL.
 
 use crate::culling::LightList;
-use crate::lighting::constants::{MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS};
+use crate::lighting::constants::{MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SHADOW_VIEWS, MAX_SPOT_LIGHTS};
 use crate::lighting::f32 as lit;
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec3};
@@ -60,8 +60,8 @@ gpu_struct! {
         range: f32,
         /// `L`.
         radiance: [f32; 3],
-        /// Padding.
-        _pad0: f32,
+        /// First of its six shadow views (shadowed lights only).
+        shadow: u32,
     }
 }
 
@@ -82,12 +82,12 @@ gpu_struct! {
         range: f32,
         /// `cos(inner angle)`: the soft edge starts here.
         cos_inner: f32,
+        /// Its first shadow view (shadowed lights only).
+        shadow: u32,
+        /// 1: six shadow views (a cube), 0: one.
+        shadow_cube: u32,
         /// Padding.
         _pad0: f32,
-        /// Padding.
-        _pad1: f32,
-        /// Padding.
-        _pad2: f32,
     }
 }
 
@@ -96,8 +96,8 @@ gpu_struct! {
     DirectionalLightRaw => "DirectionalLight" {
         /// Unit vector towards the light.
         to_light: [f32; 3],
-        /// Padding.
-        _pad0: f32,
+        /// Its shadow view (shadowed lights only).
+        shadow: u32,
         /// `L`.
         radiance: [f32; 3],
         /// Padding.
@@ -152,12 +152,38 @@ gpu_struct! {
         surface: [f32; 4],
         /// The eye in object space, and the sphere's radius (ray-cast spheres).
         eye_object: [f32; 4],
-        /// `[point count, spot count, 0, 0]` of the object's light lists.
+        /// `[point count, spot count, shadowed points, shadowed spots]` of the object's light lists.
         light_counts: [u32; 4],
         /// Indices of the point lights the object evaluates, four a slot.
         point_lights: [[u32; 4]; MAX_POINT_LIGHTS as usize / 4],
         /// Indices of the spot lights the object evaluates, four a slot.
         spot_lights: [[u32; 4]; MAX_SPOT_LIGHTS as usize / 4],
+    }
+}
+
+gpu_struct! {
+    /// One shadow view.
+    ShadowViewRaw => "ShadowView" {
+        /// World → clip.
+        view_proj: [[f32; 4]; 4],
+        /// Clip → world.
+        inverse: [[f32; 4]; 4],
+        /// World size of a texel per unit of clip `w`.
+        texel: f32,
+        /// Map side in texels.
+        resolution: f32,
+        /// PCF radius in texels.
+        softness: u32,
+        /// Padding.
+        _pad0: f32,
+    }
+}
+
+gpu_struct! {
+    /// Every shadow view of a frame.
+    ShadowViewsRaw => "ShadowViews" {
+        /// The views, sized by `MAX_SHADOW_VIEWS`.
+        views: [ShadowViewRaw; MAX_SHADOW_VIEWS as usize],
     }
 }
 
@@ -269,14 +295,16 @@ impl CameraRaw {
 }
 
 impl LightsRaw {
-    /// Packs a light set; lights past the capacity are dropped (validation refuses them first).
-    pub fn new(set: &lit::LightSet) -> Self {
+    /// Packs a light set and each shadowed light's first shadow view; lights past the
+    /// capacity are dropped (validation refuses them first).
+    pub fn new(set: &lit::LightSet, shadows: &crate::shadow::ShadowViews) -> Self {
         let mut raw = Self::zeroed();
-        for (slot, p) in raw.points.iter_mut().zip(&set.points) {
-            *slot =
-                PointLightRaw { position: p.position.into(), range: p.range, radiance: p.radiance.into(), _pad0: 0.0 };
+        for (i, (slot, p)) in raw.points.iter_mut().zip(&set.points).enumerate() {
+            let shadow = shadows.points.get(i).copied().unwrap_or(0);
+            *slot = PointLightRaw { position: p.position.into(), range: p.range, radiance: p.radiance.into(), shadow };
         }
-        for (slot, s) in raw.spots.iter_mut().zip(&set.spots) {
+        for (i, (slot, s)) in raw.spots.iter_mut().zip(&set.spots).enumerate() {
+            let (shadow, cube) = shadows.spots.get(i).copied().unwrap_or((0, false));
             *slot = SpotLightRaw {
                 position: s.position.into(),
                 cos_cutoff: s.cos_cutoff,
@@ -285,20 +313,42 @@ impl LightsRaw {
                 radiance: s.radiance.into(),
                 range: s.range,
                 cos_inner: s.cos_inner,
+                shadow,
+                shadow_cube: cube.into(),
                 _pad0: 0.0,
-                _pad1: 0.0,
-                _pad2: 0.0,
             };
         }
-        for (slot, d) in raw.directionals.iter_mut().zip(&set.directionals) {
-            *slot = DirectionalLightRaw {
-                to_light: d.to_light.into(),
-                _pad0: 0.0,
-                radiance: d.radiance.into(),
-                _pad1: 0.0,
-            };
+        for (i, (slot, d)) in raw.directionals.iter_mut().zip(&set.directionals).enumerate() {
+            let shadow = shadows.directionals.get(i).copied().unwrap_or(0);
+            *slot = DirectionalLightRaw { to_light: d.to_light.into(), shadow, radiance: d.radiance.into(), _pad1: 0.0 };
         }
         raw
+    }
+}
+
+impl ShadowViewsRaw {
+    /// Packs a frame's shadow views in `f32` (views past the capacity are dropped:
+    /// validation refuses them first).
+    pub fn new(views: &[crate::lighting::f64::ShadowView]) -> Self {
+        let mut raw = Self::zeroed();
+        for (slot, v) in raw.views.iter_mut().zip(views) {
+            *slot = ShadowViewRaw::new(v);
+        }
+        raw
+    }
+}
+
+impl ShadowViewRaw {
+    /// One view in `f32`.
+    pub fn new(v: &crate::lighting::f64::ShadowView) -> Self {
+        Self {
+            view_proj: v.view_proj.as_mat4().to_cols_array_2d(),
+            inverse: v.inverse.as_mat4().to_cols_array_2d(),
+            texel: v.texel as f32,
+            resolution: v.resolution as f32,
+            softness: v.softness,
+            _pad0: 0.0,
+        }
     }
 }
 
@@ -335,7 +385,12 @@ impl ObjectRaw {
             material: MaterialRaw::new(material),
             surface: [alpha[0], alpha[1], 0.0, 0.0],
             eye_object: [0.0; 4],
-            light_counts: [lights.points.len() as u32, lights.spots.len() as u32, 0, 0],
+            light_counts: [
+                lights.points.len() as u32,
+                lights.spots.len() as u32,
+                lights.shadowed_points,
+                lights.shadowed_spots,
+            ],
             point_lights: Zeroable::zeroed(),
             spot_lights: Zeroable::zeroed(),
         };

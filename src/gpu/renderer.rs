@@ -2,7 +2,7 @@
 
 use super::context::Context;
 use super::features::{Alpha, FeatureSet, Variant};
-use super::layout::{CameraRaw, LightsRaw, ObjectRaw, VertexRaw};
+use super::layout::{CameraRaw, LightsRaw, ObjectRaw, ShadowViewsRaw, VertexRaw};
 use super::shader;
 use super::textures::TextureCache;
 use crate::culling::{LightList, bounding_sphere};
@@ -90,10 +90,13 @@ pub struct Rendered {
 pub struct Renderer {
     ctx: Context,
     frame_layout: wgpu::BindGroupLayout,
+    /// The frame group with the shadow views and maps.
+    shadow_frame_layout: wgpu::BindGroupLayout,
     object_layout: wgpu::BindGroupLayout,
-    pipeline_layout: wgpu::PipelineLayout,
-    /// With the texture group: for variants that sample maps.
-    textured_layout: wgpu::PipelineLayout,
+    /// Pipeline layouts by `[textured][shadowed]`: the texture group is bound only for
+    /// variants that sample maps, the shadow bindings only where lights cast shadows.
+    layouts: [[wgpu::PipelineLayout; 2]; 2],
+    shadows: super::shadows::ShadowPass,
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     textures: TextureCache,
     meshes: super::meshes::MeshCache<GpuMesh>,
@@ -137,24 +140,33 @@ impl Renderer {
             label: Some("object"),
             entries: &[uniform_entry(0, true)],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("forward"),
-            bind_group_layouts: &[Some(&frame_layout), Some(&object_layout)],
-            immediate_size: 0,
+        let mut shadow_entries = vec![uniform_entry(0, false), uniform_entry(1, false)];
+        shadow_entries.extend(super::shadows::frame_layout_entries());
+        let shadow_frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame-shadowed"),
+            entries: &shadow_entries,
         });
         let textures = TextureCache::new(device);
-        let textured_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("forward-textured"),
-            bind_group_layouts: &[Some(&frame_layout), Some(&object_layout), Some(&textures.layout)],
-            immediate_size: 0,
-        });
+        let layout = |textured: bool, shadowed: bool| {
+            let frame = if shadowed { &shadow_frame_layout } else { &frame_layout };
+            let groups = [Some(frame), Some(&object_layout), Some(&textures.layout)];
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("forward"),
+                bind_group_layouts: &groups[..if textured { 3 } else { 2 }],
+                immediate_size: 0,
+            })
+        };
+        let layouts = [[layout(false, false), layout(false, true)], [layout(true, false), layout(true, true)]];
+        let shadows =
+            super::shadows::ShadowPass::new(device, &object_layout, std::mem::size_of::<VertexRaw>() as u64);
         let color_format = pick_color_format(&ctx.adapter, device.features());
         Ok(Self {
             ctx,
             frame_layout,
+            shadow_frame_layout,
             object_layout,
-            pipeline_layout,
-            textured_layout,
+            layouts,
+            shadows,
             pipelines: HashMap::new(),
             textures,
             meshes: super::meshes::MeshCache::new(),
@@ -257,7 +269,7 @@ impl Renderer {
                 label: Some("forward.wgsl"),
                 source: wgpu::ShaderSource::Wgsl(source.into()),
             });
-            let layout = if variant.textured() { &self.textured_layout } else { &self.pipeline_layout };
+            let layout = &self.layouts[usize::from(variant.textured())][usize::from(features.shadows())];
             let target = Target { format: self.color_format, samples: features.msaa };
             let pipeline = build_pipeline(device, &module, layout, target, &variant, probe.entry_point(&variant));
             self.pipelines.insert(key, pipeline);
@@ -301,16 +313,39 @@ impl Renderer {
         let lights = set.to_f32();
         let view_proj = scene.camera.view_projection(width, height).as_mat4();
         let camera = CameraRaw::new(view_proj, scene.camera.eye.as_vec3(), lights.ambient);
-        let frame_group = self.frame_bind_group(&camera, &LightsRaw::new(&lights));
         let keys: Vec<_> = scene.objects.iter().map(|o| self.mesh_key(o)).collect();
+        // Shadow casters: every object that is not blended, ray-cast spheres by their mesh.
+        let caster_keys: Vec<(usize, super::meshes::MeshKey)> = if features.shadows() {
+            let casting = (0..scene.objects.len()).filter(|&i| casts_shadows(scene, i)).collect::<Vec<_>>();
+            casting.into_iter().map(|i| (i, self.mesh_key(&shadow_caster(&scene.objects[i])))).collect()
+        } else {
+            Vec::new()
+        };
         let cached = |k| self.meshes.entry(k).ok_or_else(|| Error::Gpu("a mesh went missing from the cache".into()));
         let entries = keys.iter().map(cached).collect::<Result<Vec<_>>>()?;
+        let caster_entries = caster_keys.iter().map(|(_, k)| cached(k)).collect::<Result<Vec<_>>>()?;
         let meshes: Vec<&CpuMesh> = entries.iter().map(|e| &*e.cpu).collect();
+        let shadow_views =
+            if features.shadows() { crate::shadow::ShadowViews::of(scene, &meshes) } else { Default::default() };
+        if features.shadows() {
+            self.shadows.maps(&self.ctx.device, &shadow_views.views)?;
+        }
+        let frame_group = self.frame_bind_group(&camera, &LightsRaw::new(&lights, &shadow_views), &shadow_views);
         let lists = light_lists(scene, &meshes, options.cull_lights && !options.everything);
         let lists: Vec<LightList> =
-            if options.everything { lists.iter().map(|_| everything_list()).collect() } else { lists };
+            if options.everything { lists.iter().map(|_| everything_list(&set)).collect() } else { lists };
         let (object_group, stride) = self.object_bind_group(scene, &lists);
         let gpu_meshes: Vec<&GpuMesh> = entries.iter().map(|e| &e.gpu).collect();
+        let casters: Vec<super::shadows::Caster<'_>> = caster_keys
+            .iter()
+            .zip(&caster_entries)
+            .map(|((i, _), e)| super::shadows::Caster {
+                vertices: &e.gpu.vertices,
+                indices: &e.gpu.indices,
+                index_count: e.gpu.index_count,
+                object_offset: (*i as u64 * stride) as u32,
+            })
+            .collect();
         let order = draw_order(scene, &meshes);
         let map_groups = scene
             .objects
@@ -326,6 +361,10 @@ impl Renderer {
             .then(|| super::timing::PassTimer::new(device));
         let targets = Targets::new(device, width, height, features.msaa, self.color_format);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        if features.shadows() {
+            let queue = &self.ctx.queue;
+            self.shadows.encode(device, queue, &mut encoder, &shadow_views.views, (&object_group, &casters))?;
+        }
         {
             let bg = scene.output.background;
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -371,18 +410,31 @@ impl Renderer {
         Ok((encoder, targets, timer))
     }
 
-    fn frame_bind_group(&self, camera: &CameraRaw, lights: &LightsRaw) -> wgpu::BindGroup {
+    /// The frame group: camera and lights, and with shadowed lights their views and maps.
+    fn frame_bind_group(
+        &self,
+        camera: &CameraRaw,
+        lights: &LightsRaw,
+        shadows: &crate::shadow::ShadowViews,
+    ) -> wgpu::BindGroup {
         let device = &self.ctx.device;
         let camera = self.upload("camera", bytemuck::bytes_of(camera), wgpu::BufferUsages::UNIFORM);
         let lights = self.upload("lights", bytemuck::bytes_of(lights), wgpu::BufferUsages::UNIFORM);
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("frame"),
-            layout: &self.frame_layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: camera.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: lights.as_entire_binding() },
-            ],
-        })
+        let mut entries = vec![
+            wgpu::BindGroupEntry { binding: 0, resource: camera.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: lights.as_entire_binding() },
+        ];
+        let maps = self.shadows.array().filter(|_| !shadows.views.is_empty());
+        let views = maps.map(|_| {
+            let raw = ShadowViewsRaw::new(&shadows.views);
+            self.upload("shadow-views", bytemuck::bytes_of(&raw), wgpu::BufferUsages::UNIFORM)
+        });
+        if let (Some(array), Some(views)) = (maps, &views) {
+            entries.push(wgpu::BindGroupEntry { binding: 2, resource: views.as_entire_binding() });
+            entries.push(wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(array) });
+        }
+        let layout = if maps.is_some() { &self.shadow_frame_layout } else { &self.frame_layout };
+        device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("frame"), layout, entries: &entries })
     }
 
     /// All objects' uniforms in one buffer, bound with a dynamic offset per draw.
@@ -420,6 +472,12 @@ impl Renderer {
     fn mesh_key(&mut self, object: &crate::scene::Object) -> super::meshes::MeshKey {
         let Self { meshes, ctx, .. } = self;
         meshes.get(object, object_mesh, |m| upload_mesh(ctx, m))
+    }
+
+    /// Shadow passes (one per shadow view) encoded since the renderer was made: a scene
+    /// without shadowed lights adds none.
+    pub fn shadow_passes(&self) -> u64 {
+        self.shadows.passes
     }
 
     /// Meshes held on the GPU (those the last frame drew).
@@ -511,8 +569,21 @@ pub fn draw_order<M: std::borrow::Borrow<CpuMesh>>(scene: &Scene, meshes: &[M]) 
 }
 
 /// A list naming every slot of the light arrays (the unspecialised shader's view).
-fn everything_list() -> LightList {
-    LightList { points: (0..MAX_POINT_LIGHTS).collect(), spots: (0..MAX_SPOT_LIGHTS).collect() }
+fn everything_list(set: &crate::lighting::f64::LightSet) -> LightList {
+    LightList::new(set, (0..MAX_POINT_LIGHTS).collect(), (0..MAX_SPOT_LIGHTS).collect())
+}
+
+/// Whether object `i` of `scene` casts shadows: every object but blended ones (a
+/// translucent surface's shadow would need coverage, not depth).
+pub fn casts_shadows(scene: &Scene, i: usize) -> bool {
+    !scene.materials[scene.objects[i].material].blends()
+}
+
+/// The object as it casts shadows: ray-cast spheres by their tessellated mesh (their
+/// drawn proxy is a cube); everything else as drawn.
+pub fn shadow_caster(object: &crate::scene::Object) -> crate::scene::Object {
+    let shading = if object.shading == Shading::Raycast { Shading::Phong } else { object.shading };
+    crate::scene::Object { shading, ..object.clone() }
 }
 
 /// Per object, the lights it evaluates: those that can reach its bounds (`cull`), or all.

@@ -29,6 +29,16 @@ pub fn library_source() -> String {
     [prelude().as_str(), TYPES_WGSL, LIGHTING_WGSL].join("\n")
 }
 
+/// `shaders/shadow.wgsl`: shadow-map lookups (in shaders with shadowed lights only).
+pub const SHADOW_WGSL: &str = include_str!("../../shaders/shadow.wgsl");
+/// `shaders/shadow_pass.wgsl`: the depth-only shadow pass.
+pub const SHADOW_PASS_WGSL: &str = include_str!("../../shaders/shadow_pass.wgsl");
+
+/// The shadow pass's shader.
+pub fn shadow_pass_source() -> String {
+    [library_source().as_str(), SHADOW_PASS_WGSL].join("\n")
+}
+
 /// `shaders/raycast.wgsl`: the fragment stage of ray-cast spheres.
 pub const RAYCAST_WGSL: &str = include_str!("../../shaders/raycast.wgsl");
 
@@ -37,9 +47,10 @@ pub const RAYCAST_WGSL: &str = include_str!("../../shaders/raycast.wgsl");
 pub fn forward_source(features: &super::FeatureSet, variant: &super::Variant) -> String {
     let generated = super::specialize::features_wgsl(features, variant);
     let raycast = if variant.raycast { RAYCAST_WGSL } else { "" };
+    let shadows = if features.shadows() { SHADOW_WGSL } else { "" };
     // Directives come before every declaration.
     let enable = if features.half { "enable f16;\n" } else { "" };
-    [enable, library_source().as_str(), generated.as_str(), FORWARD_WGSL, raycast].join("\n")
+    [enable, library_source().as_str(), shadows, generated.as_str(), FORWARD_WGSL, raycast].join("\n")
 }
 
 /// The forward shader for a representative feature set (every light kind, specular,
@@ -62,6 +73,9 @@ pub fn forward_source_example() -> String {
         alpha_blend: false,
         msaa: 4,
         half: false,
+        shadowed_points: 0,
+        shadowed_spots: 0,
+        shadowed_directionals: 0,
     };
     let variant = super::Variant {
         base_texture: true,
@@ -71,6 +85,20 @@ pub fn forward_source_example() -> String {
         ..Default::default()
     };
     forward_source(&f, &variant)
+}
+
+/// The forward shader with every kind of shadowed light (for tests that need one module).
+pub fn forward_source_shadows() -> String {
+    let f = super::FeatureSet {
+        shadowed_points: 1,
+        shadowed_spots: 1,
+        shadowed_directionals: 1,
+        point_lights: 2,
+        spot_lights: 2,
+        directional_lights: 2,
+        ..super::FeatureSet::of(&crate::Scene::default_scene())
+    };
+    forward_source(&f, &Default::default())
 }
 
 /// The forward shader of a ray-cast sphere (for tests that need one module).
@@ -115,6 +143,8 @@ pub fn all_sources() -> Vec<(&'static str, String)> {
         ),
         ("probes", probe_source(&super::FeatureSet::of(&crate::Scene::default_scene()), &Default::default())),
         ("parity", parity_source()),
+        ("shadow_pass", shadow_pass_source()),
+        ("shadows", forward_source_shadows()),
         ("present", PRESENT_WGSL.to_owned()),
         ("lines", LINES_WGSL.to_owned()),
     ]

@@ -29,10 +29,19 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         s.push_str(&super::half::half_library());
     }
     s.push_str(&surface_wgsl(variant));
+    s.push_str(if f.shadows() {
+        "\n// The plane of the triangle at a fragment: x's screen derivatives span it.\n\
+         fn surface_derivative(world: vec3<f32>) -> vec3<f32> {\n    return cross(dpdx(world), dpdy(world));\n}\n\
+         fn geometric_normal(d: vec3<f32>, n: vec3<f32>) -> vec3<f32> {\n    return normalize_or(d, n);\n}\n"
+    } else {
+        "\nfn surface_derivative(world: vec3<f32>) -> vec3<f32> {\n    return vec3<f32>(0.0);\n}\n\
+         fn geometric_normal(d: vec3<f32>, n: vec3<f32>) -> vec3<f32> {\n    return n;\n}\n"
+    });
     s.push_str(
         "\n// I = E + R_a Σ L_a + Σ_lights att L (R_d max(n·l,0) + [n·l>0] R_s lobe); twin of `shade` in Rust.\n",
     );
-    s.push_str("fn shade(material: Material, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>) -> vec3<f32> {\n");
+    // g: the geometric normal, for shadow lookups (unused without shadowed lights).
+    s.push_str("fn shade(material: Material, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>, g: vec3<f32>) -> vec3<f32> {\n");
     s.push_str("    var sum = vec3<f32>(0.0);\n");
     if f.half {
         s.push_str("    let mh = material_h(material);\n    let nh = vec3<f16>(n);\n    let vh = vec3<f16>(v);\n");
@@ -54,24 +63,75 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
             format!("accumulate_diffuse(material, {incident}, n)")
         }
     };
+    // Each kind's lights in two loops, the shadowed ones (first in the arrays and lists)
+    // with a visibility lookup, then the rest as before; no shadowed lights, one loop.
+    let shadowed = |kind: &str, light: &str, incident: String| {
+        format!("{kind}_shadowed({light}, {incident}, x, n, g)")
+    };
+    let mut loops = |bounds: [String; 2], count: u32, head: &str, light: &str, incident: &str, kind: &str| {
+        for (shadows, range) in [(true, &bounds[0]), (false, &bounds[1])] {
+            if shadows && count == 0 {
+                continue;
+            }
+            let _ = writeln!(s, "    for ({range}) {{\n{head}        let light = {light};");
+            let incident = incident.to_string();
+            let term = if shadows { shadowed(kind, "light", incident) } else { incident };
+            let _ = writeln!(s, "        sum += {};\n    }}", add(&term));
+        }
+    };
+    let listed = "        let i = object.{list}[k / 4u][k % 4u];\n";
     if f.point_lights > 0 && f.point_ranges {
-        let _ = writeln!(s, "    for (var k = 0u; k < min(object.light_counts.x, {}u); k++) {{", f.point_lights);
-        s.push_str("        let i = object.point_lights[k / 4u][k % 4u];\n");
-        let _ = writeln!(s, "        sum += {};\n    }}", add("point_incident(lights.points[i], x, n)"));
+        let (sp, np) = (f.shadowed_points, f.point_lights);
+        let first = if sp > 0 { "object.light_counts.z" } else { "0u" };
+        loops(
+            [
+                format!("var k = 0u; k < min(object.light_counts.z, {sp}u); k++"),
+                format!("var k = {first}; k < min(object.light_counts.x, {np}u); k++"),
+            ],
+            sp,
+            &listed.replace("{list}", "point_lights"),
+            "lights.points[i]",
+            "point_incident(light, x, n)",
+            "point",
+        );
     }
     if f.point_lights > 0 && !f.point_ranges {
         // Without ranges no point light is ever culled: every object's list is 0..n.
-        let _ = writeln!(s, "    for (var i = 0u; i < {}u; i++) {{", f.point_lights);
-        let _ = writeln!(s, "        sum += {};\n    }}", add("point_incident_unlimited(lights.points[i], x, n)"));
+        let (sp, np) = (f.shadowed_points, f.point_lights);
+        loops(
+            [format!("var i = 0u; i < {sp}u; i++"), format!("var i = {sp}u; i < {np}u; i++")],
+            sp,
+            "",
+            "lights.points[i]",
+            "point_incident_unlimited(light, x, n)",
+            "point",
+        );
     }
     if f.spot_lights > 0 {
-        let _ = writeln!(s, "    for (var k = 0u; k < min(object.light_counts.y, {}u); k++) {{", f.spot_lights);
-        s.push_str("        let i = object.spot_lights[k / 4u][k % 4u];\n");
-        let _ = writeln!(s, "        sum += {};\n    }}", add("spot_incident(lights.spots[i], x)"));
+        let (ss, ns) = (f.shadowed_spots, f.spot_lights);
+        let first = if ss > 0 { "object.light_counts.w" } else { "0u" };
+        loops(
+            [
+                format!("var k = 0u; k < min(object.light_counts.w, {ss}u); k++"),
+                format!("var k = {first}; k < min(object.light_counts.y, {ns}u); k++"),
+            ],
+            ss,
+            &listed.replace("{list}", "spot_lights"),
+            "lights.spots[i]",
+            "spot_incident(light, x)",
+            "spot",
+        );
     }
     if f.directional_lights > 0 {
-        let _ = writeln!(s, "    for (var i = 0u; i < {}u; i++) {{", f.directional_lights);
-        let _ = writeln!(s, "        sum += {};\n    }}", add("directional_incident(lights.directionals[i])"));
+        let (sd, nd) = (f.shadowed_directionals, f.directional_lights);
+        loops(
+            [format!("var i = 0u; i < {sd}u; i++"), format!("var i = {sd}u; i < {nd}u; i++")],
+            sd,
+            "",
+            "lights.directionals[i]",
+            "directional_incident(light)",
+            "directional",
+        );
     }
     s.push_str("    return clamp_radiance(sum);\n}\n");
     s

@@ -10,6 +10,28 @@ pub const MAX_SPOT_LIGHTS: u32 = 64;
 /// Capacity of the uniform directional-light array.
 pub const MAX_DIRECTIONAL_LIGHTS: u32 = 16;
 
+/// Capacity of the shadow-view array: one view per directional or narrow spot light,
+/// six (a cube) per point or wide spot light.
+pub const MAX_SHADOW_VIEWS: u32 = 32;
+/// Largest PCF radius in texels (a `(2r+2)²` texel footprint).
+pub const MAX_SHADOW_SOFTNESS: u32 = 8;
+/// Smallest shadow-map side in texels.
+pub const MIN_SHADOW_RESOLUTION: u32 = 16;
+/// Largest shadow-map side in texels.
+pub const MAX_SHADOW_RESOLUTION: u32 = 8192;
+/// Spot lights with a wider cutoff (degrees) get a cube of six views, as point lights do:
+/// one perspective view would spread its texels too thin towards the edge.
+pub const SPOT_CUBE_CUTOFF_DEG: f64 = 60.0;
+/// How far the shadow lookup moves the shaded point off its surface, along the
+/// geometric normal turned to the light, in texels at that point (`normal offset`).
+pub const SHADOW_NORMAL_OFFSET: f64 = 1.0;
+/// Slope-scaled depth bias: this many texels' worth of the receiver plane's depth slope.
+pub const SHADOW_SLOPE_BIAS: f64 = 0.5;
+/// Constant depth bias in normalised depth units (2⁻²⁰: f32 rounding of stored and computed depths).
+pub const SHADOW_DEPTH_BIAS: f64 = 9.5367431640625e-7;
+/// Largest receiver-plane depth slope per texel (a surface seen almost edge-on by the light).
+pub const SHADOW_MAX_SLOPE: f64 = 0.25;
+
 /// Lower bound on `d²` (length²) in the inverse-square falloff, so a light at
 /// the shaded point gives a large but finite value.
 pub const MIN_DIST_SQ: f64 = 1e-12;
@@ -27,6 +49,11 @@ pub fn wgsl_constants() -> Vec<(&'static str, &'static str, String)> {
         ("MAX_DIRECTIONAL_LIGHTS", "u32", format!("{MAX_DIRECTIONAL_LIGHTS}u")),
         ("POINT_LIST_VEC4S", "u32", format!("{}u", MAX_POINT_LIGHTS / 4)),
         ("SPOT_LIST_VEC4S", "u32", format!("{}u", MAX_SPOT_LIGHTS / 4)),
+        ("MAX_SHADOW_VIEWS", "u32", format!("{MAX_SHADOW_VIEWS}u")),
+        ("SHADOW_NORMAL_OFFSET", "f32", format!("{SHADOW_NORMAL_OFFSET:?}")),
+        ("SHADOW_SLOPE_BIAS", "f32", format!("{SHADOW_SLOPE_BIAS:?}")),
+        ("SHADOW_DEPTH_BIAS", "f32", format!("{SHADOW_DEPTH_BIAS:e}")),
+        ("SHADOW_MAX_SLOPE", "f32", format!("{SHADOW_MAX_SLOPE:?}")),
         ("MIN_DIST_SQ", "f32", format!("{MIN_DIST_SQ:e}")),
         ("MIN_VEC_LEN_SQ", "f32", format!("{MIN_VEC_LEN_SQ:e}")),
         ("MAX_RADIANCE", "f32", format!("{MAX_RADIANCE:?}")),

@@ -90,6 +90,12 @@ macro_rules! lighting_maths {
             pub spots: Vec<SpotLight>,
             /// Directional lights.
             pub directionals: Vec<DirectionalLight>,
+            /// How many of `points`, from the first, cast shadows.
+            pub shadowed_points: usize,
+            /// How many of `spots`, from the first, cast shadows.
+            pub shadowed_spots: usize,
+            /// How many of `directionals`, from the first, cast shadows.
+            pub shadowed_directionals: usize,
         }
 
         /// `max(base, 0)^e` with `0^0 = 1`.
@@ -237,8 +243,26 @@ macro_rules! lighting_maths {
         /// Like the specialised GPU shader, a material without specular skips the lobe
         /// (`accumulate_diffuse`); the result is the same to the bit.
         pub fn shade(material: &Material, lights: &LightSet, x: Vec3, n: Vec3, v: Vec3, blinn: bool) -> Vec3 {
+            shade_visible(material, lights, x, n, v, blinn, |_, _| 1.0)
+        }
+
+        /// [`shade`] with each light's incident radiance scaled by its visibility in `[0, 1]`
+        /// (1: unshadowed): `I = E + R_a Σ L_a + Σ_lights V att L (…)`. `visibility` is asked
+        /// for every light with the incident light it delivers; lights are summed points,
+        /// spots, directionals, each in set order, as the GPU does.
+        pub fn shade_visible(
+            material: &Material,
+            lights: &LightSet,
+            x: Vec3,
+            n: Vec3,
+            v: Vec3,
+            blinn: bool,
+            visibility: impl Fn($crate::lighting::LightRef, &Incident) -> Real,
+        ) -> Vec3 {
+            use $crate::lighting::LightRef;
             let specular = material.specular != Vec3::ZERO;
-            let add = |incident: Incident| {
+            let add = |light: LightRef, incident: Incident| {
+                let incident = shadowed(incident, visibility(light, &incident));
                 if specular {
                     accumulate(material, incident, n, v, blinn)
                 } else {
@@ -246,16 +270,27 @@ macro_rules! lighting_maths {
                 }
             };
             let mut sum = material.emissive + scale_radiance(lights.ambient, material.ambient);
-            for light in &lights.points {
-                sum += add(point_incident(light, x, n));
+            for (i, light) in lights.points.iter().enumerate() {
+                sum += add(LightRef::Point(i), point_incident(light, x, n));
             }
-            for light in &lights.spots {
-                sum += add(spot_incident(light, x));
+            for (i, light) in lights.spots.iter().enumerate() {
+                sum += add(LightRef::Spot(i), spot_incident(light, x));
             }
-            for light in &lights.directionals {
-                sum += add(directional_incident(light));
+            for (i, light) in lights.directionals.iter().enumerate() {
+                sum += add(LightRef::Directional(i), directional_incident(light));
             }
             clamp_radiance(sum)
+        }
+
+        /// Incident light scaled by its visibility `V ∈ [0, 1]`: `(l, V · radiance)`.
+        pub fn shadowed(incident: Incident, visibility: Real) -> Incident {
+            Incident { l: incident.l, radiance: incident.radiance * visibility }
+        }
+
+        /// Whether a light's visibility can change the sum: it delivers radiance and
+        /// `n·l > 0` (elsewhere its contribution is exactly 0 whatever the visibility).
+        pub fn needs_visibility(incident: &Incident, n: Vec3) -> bool {
+            n.dot(incident.l) > 0.0 && incident.radiance != Vec3::ZERO
         }
 
         /// One light's contribution: `radiance ⊙ reflectance`.

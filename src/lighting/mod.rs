@@ -5,17 +5,31 @@
 
 pub mod constants;
 mod maths;
+mod shadow;
 
 /// The lighting maths in `f64` (ground truth and CPU references).
 #[allow(missing_docs)]
 pub mod f64 {
     super::maths::lighting_maths!(f64, glam::DVec3);
+    super::shadow::shadow_maths!(f64, glam::DVec2, glam::DVec3, glam::DVec4, glam::DMat4);
 }
 
 /// The lighting maths in `f32` (what the GPU computes).
 #[allow(missing_docs)]
 pub mod f32 {
     super::maths::lighting_maths!(f32, glam::Vec3);
+    super::shadow::shadow_maths!(f32, glam::Vec2, glam::Vec3, glam::Vec4, glam::Mat4);
+}
+
+/// A light of a lighting-maths `LightSet`, by kind and index (what a shadow lookup is asked about).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LightRef {
+    /// `points[i]`.
+    Point(usize),
+    /// `spots[i]`.
+    Spot(usize),
+    /// `directionals[i]`.
+    Directional(usize),
 }
 
 /// `v` rounded to `f32`, clamped to the finite range (huge radiance stays finite).
@@ -57,6 +71,9 @@ impl f64::LightSet {
                 .iter()
                 .map(|d| f32::DirectionalLight { to_light: d.to_light.as_vec3(), radiance: finite_f32(d.radiance) })
                 .collect(),
+            shadowed_points: self.shadowed_points,
+            shadowed_spots: self.shadowed_spots,
+            shadowed_directionals: self.shadowed_directionals,
         }
     }
 }

@@ -14,6 +14,7 @@ fn invalid(path: &str, message: impl Into<String>) -> Error {
 /// A value written as TOML: a number, a string or an array of three numbers.
 enum Value {
     Number(f64),
+    Bool(bool),
     Vector(DVec3),
     Text(String),
 }
@@ -30,6 +31,7 @@ fn parse_value(path: &str, text: &str) -> Result<Value> {
                 .ok_or_else(|| invalid(path, "expected [x, y, z]"))
         }
         Some(toml::Value::String(s)) => Ok(Value::Text(s.clone())),
+        Some(toml::Value::Boolean(b)) => Ok(Value::Bool(*b)),
         Some(v) => number(v)
             .map(Value::Number)
             .ok_or_else(|| invalid(path, format!("\"{text}\" is not a number or [x, y, z]"))),
@@ -41,6 +43,21 @@ fn number(path: &str, v: &Value) -> Result<f64> {
     match v {
         Value::Number(x) => Ok(*x),
         _ => Err(invalid(path, "expected a number")),
+    }
+}
+
+/// A whole number in `u32`'s range.
+fn whole(path: &str, v: &Value) -> Result<u32> {
+    let n = number(path, v)?;
+    (n >= 0.0 && n.fract() == 0.0 && n <= u32::MAX as f64)
+        .then_some(n as u32)
+        .ok_or_else(|| invalid(path, "expected a whole number"))
+}
+
+fn boolean(path: &str, v: &Value) -> Result<bool> {
+    match v {
+        Value::Bool(b) => Ok(*b),
+        _ => Err(invalid(path, "expected true or false")),
     }
 }
 
@@ -104,10 +121,7 @@ pub fn set(scene: &mut Scene, path: &str, text: &str) -> Result<()> {
             }
         }
         ["output", field] => {
-            let n = number(path, &value)?;
-            let whole = (n >= 0.0 && n.fract() == 0.0 && n <= u32::MAX as f64)
-                .then_some(n as u32)
-                .ok_or_else(|| invalid(path, "expected a whole number"));
+            let whole = whole(path, &value);
             match *field {
                 "width" => scene.output.width = whole?,
                 "height" => scene.output.height = whole?,
@@ -159,6 +173,15 @@ fn set_light(light: &mut Light, path: &str, field: &str, value: &Value) -> Resul
         (Spot { cutoff_deg, .. }, "cutoff") => *cutoff_deg = number(path, value)?,
         (Spot { inner_cutoff_deg, .. }, "inner_cutoff") => *inner_cutoff_deg = Some(number(path, value)?),
         (Spot { exponent, .. }, "exponent") => *exponent = number(path, value)?,
+        (Point { shadow, .. } | Spot { shadow, .. } | Directional { shadow, .. }, "shadows") => {
+            shadow.enabled = boolean(path, value)?
+        }
+        (Point { shadow, .. } | Spot { shadow, .. } | Directional { shadow, .. }, "shadow_resolution") => {
+            shadow.resolution = whole(path, value)?
+        }
+        (Point { shadow, .. } | Spot { shadow, .. } | Directional { shadow, .. }, "shadow_softness") => {
+            shadow.softness = whole(path, value)?
+        }
         _ => return Err(invalid(path, "this light has no such field")),
     }
     Ok(())
@@ -215,7 +238,7 @@ pub fn to_toml(scene: &Scene) -> Result<String> {
             Light::Ambient { color, intensity } => {
                 let _ = writeln!(s, "kind = \"ambient\"\ncolor = {}\nintensity = {intensity:?}", v(*color));
             }
-            Light::Point { position, color, intensity, range } => {
+            Light::Point { position, color, intensity, range, .. } => {
                 let _ = writeln!(
                     s,
                     "kind = \"point\"\nposition = {}\ncolor = {}\nintensity = {intensity:?}",
@@ -226,7 +249,17 @@ pub fn to_toml(scene: &Scene) -> Result<String> {
                     let _ = writeln!(s, "range = {r:?}");
                 }
             }
-            Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg } => {
+            Light::Spot {
+                position,
+                direction,
+                cutoff_deg,
+                exponent,
+                color,
+                intensity,
+                range,
+                inner_cutoff_deg,
+                ..
+            } => {
                 let _ = writeln!(
                     s,
                     "kind = \"spot\"\nposition = {}\ndirection = {}\ncutoff = {cutoff_deg:?}\nexponent = {exponent:?}\ncolor = {}\nintensity = {intensity:?}",
@@ -241,7 +274,7 @@ pub fn to_toml(scene: &Scene) -> Result<String> {
                     let _ = writeln!(s, "inner_cutoff = {inner:?}");
                 }
             }
-            Light::Directional { direction, color, intensity } => {
+            Light::Directional { direction, color, intensity, .. } => {
                 let _ = writeln!(
                     s,
                     "kind = \"directional\"\ndirection = {}\ncolor = {}\nintensity = {intensity:?}",
@@ -249,6 +282,13 @@ pub fn to_toml(scene: &Scene) -> Result<String> {
                     v(*color)
                 );
             }
+        }
+        if let Some(shadow) = light.shadow().filter(|&&sh| sh != crate::scene::Shadow::default()) {
+            let _ = writeln!(
+                s,
+                "shadows = {}\nshadow_resolution = {}\nshadow_softness = {}",
+                shadow.enabled, shadow.resolution, shadow.softness
+            );
         }
         s.push('\n');
     }

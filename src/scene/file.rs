@@ -5,8 +5,8 @@
 //! [`Scene::validate`] checks values. Every error names the field.
 
 use super::{
-    AlphaMode, Camera, Light, MaterialMaps, NamedMaterial, Object, Output, Scene, Shading, Shape, SpecularModel,
-    Transform, default_material,
+    AlphaMode, Camera, Light, MaterialMaps, NamedMaterial, Object, Output, Scene, Shading, Shadow, Shape,
+    SpecularModel, Transform, default_material,
 };
 use crate::error::{Error, FieldError, Result};
 use crate::lighting::f64 as lit;
@@ -84,6 +84,9 @@ struct RawLight {
     color: Option<V3>,
     intensity: Option<f64>,
     range: Option<f64>,
+    shadows: Option<bool>,
+    shadow_resolution: Option<u32>,
+    shadow_softness: Option<u32>,
 }
 
 #[derive(Deserialize)]
@@ -409,13 +412,24 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
         ("exponent", raw.exponent.is_some()),
     ];
     let range_field = [("range", raw.range.is_some())];
+    let shadow_fields = [
+        ("shadows", raw.shadows.is_some()),
+        ("shadow_resolution", raw.shadow_resolution.is_some()),
+        ("shadow_softness", raw.shadow_softness.is_some()),
+    ];
+    let defaults = Shadow::default();
+    let shadow = Shadow {
+        enabled: raw.shadows.unwrap_or(false),
+        resolution: raw.shadow_resolution.unwrap_or(defaults.resolution),
+        softness: raw.shadow_softness.unwrap_or(defaults.softness),
+    };
     match raw.kind.as_str() {
         "ambient" => {
             let unused = [("position", raw.position.is_some()), ("direction", raw.direction.is_some())];
             reject_unused(
                 &path,
-                "an ambient light",
-                &[&unused[..], &spot_fields[..], &range_field[..]].concat(),
+                "an ambient light (it casts no shadows)",
+                &[&unused[..], &spot_fields[..], &range_field[..], &shadow_fields[..]].concat(),
                 errors,
             );
             Some(Light::Ambient { color, intensity })
@@ -424,13 +438,13 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
             let unused = [("direction", raw.direction.is_some())];
             reject_unused(&path, "a point light", &[&unused[..], &spot_fields[..]].concat(), errors);
             let position = required(raw.position, &path, "position", "a point light needs a position", errors)?;
-            Some(Light::Point { position: DVec3::from_array(position), color, intensity, range: raw.range })
+            Some(Light::Point { shadow, position: DVec3::from_array(position), color, intensity, range: raw.range })
         }
         "spot" => {
             let position = required(raw.position, &path, "position", "a spot light needs a position", errors);
             let direction = required(raw.direction, &path, "direction", "a spot light needs a direction", errors);
             let cutoff = required(raw.cutoff, &path, "cutoff", "a spot light needs a cutoff angle", errors);
-            Some(Light::Spot {
+            Some(Light::Spot { shadow,
                 position: DVec3::from_array(position?),
                 direction: DVec3::from_array(direction?),
                 cutoff_deg: cutoff?,
@@ -451,7 +465,7 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
             );
             let why = "a directional light needs the direction it travels";
             let direction = required(raw.direction, &path, "direction", why, errors)?;
-            Some(Light::Directional { direction: DVec3::from_array(direction), color, intensity })
+            Some(Light::Directional { shadow, direction: DVec3::from_array(direction), color, intensity })
         }
         other => {
             errors.push(unknown_choice(format!("{path}.kind"), "light kind", other, LIGHT_KINDS));

@@ -54,6 +54,8 @@ pub enum Light {
         intensity: f64,
         /// Range of influence: the smooth window `w(d)` reaches 0 at this distance.
         range: Option<f64>,
+        /// Shadow-map settings.
+        shadow: Shadow,
     },
     /// Spot light: `cos^e(φ) L / d²` inside the cone, 0 outside.
     Spot {
@@ -74,6 +76,8 @@ pub enum Light {
         /// Inner half-angle in degrees, in [0, cutoff]: full strength inside it, fading as
         /// `t²` (t linear in cos φ) to 0 at the cutoff. `None`: a hard edge at the cutoff.
         inner_cutoff_deg: Option<f64>,
+        /// Shadow-map settings.
+        shadow: Shadow,
     },
     /// Directional light: no falloff.
     Directional {
@@ -83,7 +87,62 @@ pub enum Light {
         color: DVec3,
         /// Scale on `color`.
         intensity: f64,
+        /// Shadow-map settings.
+        shadow: Shadow,
     },
+}
+
+/// Default side of a shadow map in texels.
+pub const DEFAULT_SHADOW_RESOLUTION: u32 = 2048;
+/// Default PCF radius in texels.
+pub const DEFAULT_SHADOW_SOFTNESS: u32 = 1;
+
+/// Whether and how a light casts shadows (through a shadow map rendered from it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Shadow {
+    /// Casts shadows (default off: the light then costs no shadow pass and no lookup).
+    pub enabled: bool,
+    /// Side of the shadow map in texels (each of a cube's six faces for point lights).
+    pub resolution: u32,
+    /// PCF filter radius `r` in texels: visibility is the mean of `(2r+1)²` bilinear
+    /// depth comparisons; 0 is a single one (a hard edge one texel wide).
+    pub softness: u32,
+}
+
+impl Default for Shadow {
+    fn default() -> Self {
+        Self { enabled: false, resolution: DEFAULT_SHADOW_RESOLUTION, softness: DEFAULT_SHADOW_SOFTNESS }
+    }
+}
+
+impl Shadow {
+    /// Shadows on, with the default resolution and softness.
+    pub fn on() -> Self {
+        Self { enabled: true, ..Self::default() }
+    }
+}
+
+impl Light {
+    /// The light's shadow settings (`None` for ambient light, which casts none).
+    pub fn shadow(&self) -> Option<&Shadow> {
+        match self {
+            Light::Ambient { .. } => None,
+            Light::Point { shadow, .. } | Light::Spot { shadow, .. } | Light::Directional { shadow, .. } => Some(shadow),
+        }
+    }
+
+    /// Mutable shadow settings (`None` for ambient light).
+    pub fn shadow_mut(&mut self) -> Option<&mut Shadow> {
+        match self {
+            Light::Ambient { .. } => None,
+            Light::Point { shadow, .. } | Light::Spot { shadow, .. } | Light::Directional { shadow, .. } => Some(shadow),
+        }
+    }
+
+    /// Whether the light casts shadows.
+    pub fn casts_shadows(&self) -> bool {
+        self.shadow().is_some_and(|s| s.enabled)
+    }
 }
 
 /// A procedural shape in its own object space.
@@ -334,6 +393,7 @@ impl Scene {
             color: DVec3::ONE,
             intensity: 10.0,
             range: None,
+            shadow: Shadow::default(),
         });
         scene.objects.push(Object::new(
             Shape::Sphere { radius: 1.0, segments: 64, rings: 32 },
@@ -348,28 +408,33 @@ impl Scene {
         self.specular_model == SpecularModel::BlinnPhong
     }
 
+    /// The lights in the order the lighting maths and the GPU evaluate them: those that
+    /// cast shadows first, then the rest, each in file order (so a scene without shadows
+    /// keeps file order).
+    pub fn lights_in_order(&self) -> impl Iterator<Item = &Light> {
+        let shadowed = self.lights.iter().filter(|l| l.casts_shadows());
+        shadowed.chain(self.lights.iter().filter(|l| !l.casts_shadows()))
+    }
+
     /// The lights grouped by kind for the lighting maths (ambient summed, axes normalised,
-    /// cutoffs as cosines).
+    /// cutoffs as cosines), in [`Self::lights_in_order`]: within each kind the first
+    /// `shadowed_…` lights cast shadows.
     pub fn light_set(&self) -> lit::LightSet {
         let mut set = lit::LightSet::default();
-        for light in &self.lights {
+        for light in self.lights_in_order() {
+            let shadowed = usize::from(light.casts_shadows());
             match *light {
                 Light::Ambient { color, intensity } => set.ambient += color * intensity,
-                Light::Point { position, color, intensity, range } => set.points.push(lit::PointLight {
-                    position,
-                    radiance: color * intensity,
-                    range: range.unwrap_or(0.0),
-                }),
-                Light::Spot {
-                    position,
-                    direction,
-                    cutoff_deg,
-                    exponent,
-                    color,
-                    intensity,
-                    range,
-                    inner_cutoff_deg,
-                } => {
+                Light::Point { position, color, intensity, range, .. } => {
+                    set.shadowed_points += shadowed;
+                    set.points.push(lit::PointLight {
+                        position,
+                        radiance: color * intensity,
+                        range: range.unwrap_or(0.0),
+                    })
+                }
+                Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg, .. } => {
+                    set.shadowed_spots += shadowed;
                     let cos_cutoff = cutoff_deg.to_radians().cos();
                     set.spots.push(lit::SpotLight {
                         position,
@@ -381,9 +446,11 @@ impl Scene {
                         range: range.unwrap_or(0.0),
                     })
                 }
-                Light::Directional { direction, color, intensity } => set
-                    .directionals
-                    .push(lit::DirectionalLight { to_light: -direction.normalize(), radiance: color * intensity }),
+                Light::Directional { direction, color, intensity, .. } => {
+                    set.shadowed_directionals += shadowed;
+                    set.directionals
+                        .push(lit::DirectionalLight { to_light: -direction.normalize(), radiance: color * intensity })
+                }
             }
         }
         set

@@ -2,7 +2,10 @@
 
 use super::{Light, Scene, Shape};
 use crate::error::{Error, FieldError, Result};
-use crate::lighting::constants::{MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS};
+use crate::lighting::constants::{
+    MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SHADOW_RESOLUTION, MAX_SHADOW_SOFTNESS, MAX_SHADOW_VIEWS,
+    MAX_SPOT_LIGHTS, MIN_SHADOW_RESOLUTION,
+};
 use glam::DVec3;
 
 /// Largest image side accepted before asking the adapter (wgpu's default 2-D limit).
@@ -129,6 +132,16 @@ impl Scene {
     }
 
     fn check_light_counts(&self, c: &mut Checker) {
+        let views: u32 = self.lights.iter().map(crate::shadow::views_of).sum();
+        if views > MAX_SHADOW_VIEWS {
+            c.fail(
+                "lights".into(),
+                format!(
+                    "the shadowed lights need {views} shadow views, more than the capacity of {MAX_SHADOW_VIEWS} \
+                     (a directional or spot light takes 1, a point light or a spot light wider than 60° takes 6)"
+                ),
+            );
+        }
         let set = self.light_set();
         for (kind, n, max) in [
             ("point", set.points.len(), MAX_POINT_LIGHTS),
@@ -182,14 +195,14 @@ fn check_light(c: &mut Checker, path: &str, light: &Light) {
     let p = |f: &str| format!("{path}.{f}");
     let (color, intensity) = match light {
         Light::Ambient { color, intensity } => (color, intensity),
-        Light::Point { position, color, intensity, range } => {
+        Light::Point { position, color, intensity, range, .. } => {
             c.finite_vec(p("position"), *position);
             if let Some(r) = range {
                 c.number(p("range"), *r, 0.0, false, f64::MAX);
             }
             (color, intensity)
         }
-        Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg } => {
+        Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg, .. } => {
             c.finite_vec(p("position"), *position);
             if let Some(r) = range {
                 c.number(p("range"), *r, 0.0, false, f64::MAX);
@@ -203,11 +216,20 @@ fn check_light(c: &mut Checker, path: &str, light: &Light) {
             c.number(p("exponent"), *exponent, 0.0, true, f64::MAX);
             (color, intensity)
         }
-        Light::Directional { direction, color, intensity } => {
+        Light::Directional { direction, color, intensity, .. } => {
             c.direction(p("direction"), *direction);
             (color, intensity)
         }
     };
+    if let Some(shadow) = light.shadow() {
+        let (lo, hi) = (MIN_SHADOW_RESOLUTION, MAX_SHADOW_RESOLUTION);
+        if !(lo..=hi).contains(&shadow.resolution) {
+            c.fail(p("shadow_resolution"), format!("{} is out of range [{lo}, {hi}]", shadow.resolution));
+        }
+        if shadow.softness > MAX_SHADOW_SOFTNESS {
+            c.fail(p("shadow_softness"), format!("{} is out of range [0, {MAX_SHADOW_SOFTNESS}]", shadow.softness));
+        }
+    }
     c.colour(p("color"), *color);
     c.number(p("intensity"), *intensity, 0.0, true, f64::MAX);
 }

@@ -1,0 +1,122 @@
+// Shadow-map lookups: the first four functions are twins of those of the same name in
+// src/lighting/shadow.rs (which documents the method); the rest read this frame's maps.
+// Included only in shaders whose feature set has shadowed lights.
+
+@group(0) @binding(2) var<uniform> shadow_views: ShadowViews;
+@group(0) @binding(3) var shadow_maps: texture_depth_2d_array;
+
+// The cube face direction d falls in: +X, −X, +Y, −Y, +Z, −Z (ties: x, then y).
+fn cube_face(d: vec3<f32>) -> u32 {
+    let a = abs(d);
+    if a.x >= a.y && a.x >= a.z {
+        return select(1u, 0u, d.x >= 0.0);
+    }
+    if a.y >= a.z {
+        return select(3u, 2u, d.y >= 0.0);
+    }
+    return select(5u, 4u, d.z >= 0.0);
+}
+
+// Depth slope per texel (u right, v down) of a device-space plane, limited to ±SHADOW_MAX_SLOPE.
+fn receiver_slope(plane: vec4<f32>, resolution: f32) -> vec2<f32> {
+    // Guards a plane seen edge-on by the light (c = 0) and NaN: no slope.
+    if !(abs(plane.z) > 0.0) {
+        return vec2<f32>(0.0);
+    }
+    let s = vec2<f32>(-plane.x, plane.y) * (2.0 / resolution);
+    let limit = abs(plane.z) * SHADOW_MAX_SLOPE;
+    return clamp(s, vec2<f32>(-limit), vec2<f32>(limit)) / plane.z;
+}
+
+// Weight of column (or row) k of the last + 1 a PCF footprint reads: 1 − frac, 1s, frac.
+fn pcf_weight(k: u32, last: u32, frac: f32) -> f32 {
+    if k == 0u {
+        return 1.0 - frac;
+    }
+    if k == last {
+        return frac;
+    }
+    return 1.0;
+}
+
+// The geometric normal g turned to face the light direction l.
+fn facing_light(g: vec3<f32>, l: vec3<f32>) -> vec3<f32> {
+    return select(g, -g, dot(g, l) < 0.0);
+}
+
+// Visibility at x (geometric normal g facing the light) in shadow view `index`: the PCF
+// mean of [z_plane − bias ≤ z_stored]; 1 outside the view.
+fn view_visibility(index: u32, x: vec3<f32>, g: vec3<f32>) -> f32 {
+    let view = shadow_views.views[index];
+    let w = (view.view_proj * vec4<f32>(x, 1.0)).w;
+    // Guards points behind a perspective view or at its eye: no map covers them.
+    if !(w > 0.0) {
+        return 1.0;
+    }
+    let p = x + g * (SHADOW_NORMAL_OFFSET * view.texel * w);
+    let clip = view.view_proj * vec4<f32>(p, 1.0);
+    let ndc = clip.xyz / clip.w;
+    // Outside the view's frustum: nothing is known to occlude it.
+    if !(clip.w > 0.0 && abs(ndc.x) <= 1.0 && abs(ndc.y) <= 1.0 && ndc.z >= 0.0 && ndc.z <= 1.0) {
+        return 1.0;
+    }
+    let res = view.resolution;
+    let slope = receiver_slope(vec4<f32>(g, -dot(g, p)) * view.inverse, res);
+    let bias = SHADOW_DEPTH_BIAS + SHADOW_SLOPE_BIAS * (abs(slope.x) + abs(slope.y));
+    let u = (ndc.x * 0.5 + 0.5) * res - 0.5;
+    let v = (0.5 - ndc.y * 0.5) * res - 0.5;
+    let u0 = floor(u);
+    let v0 = floor(v);
+    let r = view.softness;
+    let last = 2u * r + 1u;
+    let max_texel = res - 1.0;
+    var sum = 0.0;
+    for (var j = 0u; j <= last; j++) {
+        let ty = v0 - f32(r) + f32(j);
+        let wy = pcf_weight(j, last, v - v0);
+        for (var i = 0u; i <= last; i++) {
+            let tx = u0 - f32(r) + f32(i);
+            let z = ndc.z + slope.x * (tx - u) + slope.y * (ty - v);
+            let texel = vec2<i32>(clamp(vec2<f32>(tx, ty), vec2<f32>(0.0), vec2<f32>(max_texel)));
+            let stored = textureLoad(shadow_maps, texel, i32(index), 0);
+            if z - bias <= stored {
+                sum += pcf_weight(i, last, u - u0) * wy;
+            }
+        }
+    }
+    let taps = f32(2u * r + 1u);
+    return sum / (taps * taps);
+}
+
+// A shadowed point light's incident light: its visibility from the cube face x falls in.
+fn point_shadowed(light: PointLight, incident: Incident, x: vec3<f32>, n: vec3<f32>, g: vec3<f32>) -> Incident {
+    // Guards lookups that cannot change the sum (no light arrives, or it is behind): V = 1.
+    if !needs_visibility(incident, n) {
+        return incident;
+    }
+    let view = light.shadow + cube_face(x - light.position);
+    return shadowed(incident, view_visibility(view, x, facing_light(g, incident.l)));
+}
+
+// A shadowed spot light's incident light: from its one view, or its cube's face.
+fn spot_shadowed(light: SpotLight, incident: Incident, x: vec3<f32>, n: vec3<f32>, g: vec3<f32>) -> Incident {
+    if !needs_visibility(incident, n) {
+        return incident;
+    }
+    let face = select(0u, cube_face(x - light.position), light.shadow_cube != 0u);
+    return shadowed(incident, view_visibility(light.shadow + face, x, facing_light(g, incident.l)));
+}
+
+// A shadowed directional light's incident light.
+fn directional_shadowed(
+    light: DirectionalLight,
+    incident: Incident,
+    x: vec3<f32>,
+    n: vec3<f32>,
+    g: vec3<f32>,
+) -> Incident {
+    if !needs_visibility(incident, n) {
+        return incident;
+    }
+    return shadowed(incident, view_visibility(light.shadow, x, facing_light(g, incident.l)));
+}

@@ -1,0 +1,251 @@
+//! The shadow pass: one depth-only render per shadow view into a layer of one
+//! `Depth32Float` array (every layer the side of the largest view; smaller views draw
+//! into their top-left corner), read back by the forward pass with `textureLoad`.
+
+use super::layout::ShadowViewRaw;
+use super::shader;
+use crate::error::{Error, Result};
+use crate::lighting::f64::ShadowView;
+
+/// The depth format of shadow maps.
+pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Shadow maps live at most this many bytes (all layers): beyond it a scene is refused
+/// with a clear message rather than left to fail allocation.
+pub const SHADOW_MEMORY_BUDGET: u64 = 1 << 30;
+
+/// The pass's pipeline and the maps it renders into (kept while their size fits).
+pub(crate) struct ShadowPass {
+    view_layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::RenderPipeline,
+    maps: Option<Maps>,
+    /// Shadow passes encoded so far (one per view a frame renders).
+    pub passes: u64,
+}
+
+/// The map array and its views.
+pub(crate) struct Maps {
+    side: u32,
+    layers: u32,
+    layer_views: Vec<wgpu::TextureView>,
+    /// The whole array, as the forward pass samples it.
+    pub array: wgpu::TextureView,
+}
+
+/// One draw of the shadow pass: a mesh and its object's uniform offset.
+pub(crate) struct Caster<'a> {
+    pub vertices: &'a wgpu::Buffer,
+    pub indices: &'a wgpu::Buffer,
+    pub index_count: u32,
+    pub object_offset: u32,
+}
+
+impl ShadowPass {
+    pub fn new(device: &wgpu::Device, object_layout: &wgpu::BindGroupLayout, vertex_stride: u64) -> Self {
+        let view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow-view"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: true,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shadow"),
+            bind_group_layouts: &[Some(&view_layout), Some(object_layout)],
+            immediate_size: 0,
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("shadow_pass.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(shader::shadow_pass_source().into()),
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadow"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_shadow"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: vertex_stride,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+                })],
+            },
+            // Both sides cast: closed and open surfaces alike.
+            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: SHADOW_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: None,
+            multiview_mask: None,
+            cache: None,
+        });
+        Self { view_layout, pipeline, maps: None, passes: 0 }
+    }
+
+    /// Maps for `views`, reusing the last frame's while they are the same size.
+    pub fn maps(&mut self, device: &wgpu::Device, views: &[ShadowView]) -> Result<&Maps> {
+        let side = views.iter().map(|v| v.resolution as u32).max().unwrap_or(1);
+        let layers = views.len().max(1) as u32;
+        let max = device.limits().max_texture_dimension_2d;
+        if side > max {
+            return Err(Error::Unsupported(format!(
+                "a shadow_resolution of {side} exceeds this adapter's largest texture side of {max}"
+            )));
+        }
+        let bytes = side as u64 * side as u64 * 4 * layers as u64;
+        if bytes > SHADOW_MEMORY_BUDGET {
+            return Err(Error::Unsupported(format!(
+                "shadow maps would need {} MiB ({layers} views of {side}²), more than the {} MiB budget: \
+                 lower shadow_resolution or shadow fewer lights",
+                bytes >> 20,
+                SHADOW_MEMORY_BUDGET >> 20
+            )));
+        }
+        if !self.maps.as_ref().is_some_and(|m| m.side == side && m.layers == layers) {
+            self.maps = Some(Maps::new(device, side, layers));
+        }
+        self.maps.as_ref().ok_or_else(|| Error::Gpu("shadow maps went missing".into()))
+    }
+
+    /// The map array of the last prepared frame, as the forward pass reads it.
+    pub fn array(&self) -> Option<&wgpu::TextureView> {
+        self.maps.as_ref().map(|m| &m.array)
+    }
+
+    /// Records one depth pass per view, drawing every caster.
+    pub fn encode(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        views: &[ShadowView],
+        (object_group, casters): (&wgpu::BindGroup, &[Caster<'_>]),
+    ) -> Result<()> {
+        let align = device.limits().min_uniform_buffer_offset_alignment as u64;
+        let size = std::mem::size_of::<ShadowViewRaw>() as u64;
+        let stride = size.div_ceil(align) * align;
+        let mut bytes = vec![0u8; (stride * views.len().max(1) as u64) as usize];
+        for (i, v) in views.iter().enumerate() {
+            let at = i * stride as usize;
+            bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(&ShadowViewRaw::new(v)));
+        }
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("shadow-views"),
+            size: bytes.len() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        queue.write_buffer(&buffer, 0, &bytes);
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow-view"),
+            layout: &self.view_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &buffer,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(size),
+                }),
+            }],
+        });
+        let maps = self.maps.as_ref().ok_or_else(|| Error::Gpu("shadow maps were not prepared".into()))?;
+        for (i, view) in views.iter().enumerate() {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("shadow"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &maps.layer_views[i],
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            let side = view.resolution as f32;
+            pass.set_viewport(0.0, 0.0, side, side, 0.0, 1.0);
+            pass.set_scissor_rect(0, 0, side as u32, side as u32);
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &group, &[(i as u64 * stride) as u32]);
+            for c in casters {
+                pass.set_bind_group(1, object_group, &[c.object_offset]);
+                pass.set_vertex_buffer(0, c.vertices.slice(..));
+                pass.set_index_buffer(c.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..c.index_count, 0, 0..1);
+            }
+            self.passes += 1;
+        }
+        Ok(())
+    }
+}
+
+impl Maps {
+    fn new(device: &wgpu::Device, side: u32, layers: u32) -> Self {
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("shadow-maps"),
+            size: wgpu::Extent3d { width: side, height: side, depth_or_array_layers: layers },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: SHADOW_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let layer_views = (0..layers)
+            .map(|layer| {
+                texture.create_view(&wgpu::TextureViewDescriptor {
+                    label: Some("shadow-layer"),
+                    dimension: Some(wgpu::TextureViewDimension::D2),
+                    base_array_layer: layer,
+                    array_layer_count: Some(1),
+                    ..Default::default()
+                })
+            })
+            .collect();
+        let array = texture.create_view(&wgpu::TextureViewDescriptor {
+            label: Some("shadow-array"),
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        });
+        Self { side, layers, layer_views, array }
+    }
+}
+
+/// The frame group's entries the shadowed forward pass adds: the views and the map array.
+pub(crate) fn frame_layout_entries() -> [wgpu::BindGroupLayoutEntry; 2] {
+    let stages = wgpu::ShaderStages::VERTEX_FRAGMENT;
+    [
+        wgpu::BindGroupLayoutEntry {
+            binding: 2,
+            visibility: stages,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        },
+        wgpu::BindGroupLayoutEntry {
+            binding: 3,
+            visibility: stages,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Depth,
+                view_dimension: wgpu::TextureViewDimension::D2Array,
+                multisampled: false,
+            },
+            count: None,
+        },
+    ]
+}
