@@ -22,13 +22,15 @@ fn main() -> Result<(), shade::Error> {
         },
     );
     scene.lights.push(Light::Ambient { color: DVec3::splat(0.05), intensity: 1.0 });
-    scene.lights.push(Light::Point { shadow: Default::default(),
+    scene.lights.push(Light::Point {
+        shadow: Default::default(),
         position: DVec3::new(-2.0, 3.0, 2.0),
         color: DVec3::ONE,
         intensity: 12.0,
         range: None,
     });
-    scene.lights.push(Light::Spot { shadow: Default::default(),
+    scene.lights.push(Light::Spot {
+        shadow: Default::default(),
         position: DVec3::new(0.0, 4.0, 0.0),
         direction: DVec3::NEG_Y,
         cutoff_deg: 35.0,

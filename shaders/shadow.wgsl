@@ -44,8 +44,8 @@ fn facing_light(g: vec3<f32>, l: vec3<f32>) -> vec3<f32> {
     return select(g, -g, dot(g, l) < 0.0);
 }
 
-// Visibility at x (geometric normal g facing the light) in shadow view `index`: the PCF
-// mean of [z_plane − bias ≤ z_stored]; 1 outside the view.
+// Visibility at x (geometric normal g facing the light) in shadow view `index`: 1 − the
+// PCF mean of [z_plane − bias > z_stored] (occluded taps); exactly 1 unoccluded or outside.
 fn view_visibility(index: u32, x: vec3<f32>, g: vec3<f32>) -> f32 {
     let view = shadow_views.views[index];
     let w = (view.view_proj * vec4<f32>(x, 1.0)).w;
@@ -70,7 +70,7 @@ fn view_visibility(index: u32, x: vec3<f32>, g: vec3<f32>) -> f32 {
     let r = view.softness;
     let last = 2u * r + 1u;
     let max_texel = res - 1.0;
-    var sum = 0.0;
+    var occluded = 0.0;
     for (var j = 0u; j <= last; j++) {
         let ty = v0 - f32(r) + f32(j);
         let wy = pcf_weight(j, last, v - v0);
@@ -79,13 +79,14 @@ fn view_visibility(index: u32, x: vec3<f32>, g: vec3<f32>) -> f32 {
             let z = ndc.z + slope.x * (tx - u) + slope.y * (ty - v);
             let texel = vec2<i32>(clamp(vec2<f32>(tx, ty), vec2<f32>(0.0), vec2<f32>(max_texel)));
             let stored = textureLoad(shadow_maps, texel, i32(index), 0);
-            if z - bias <= stored {
-                sum += pcf_weight(i, last, u - u0) * wy;
+            if !(z - bias <= stored) {
+                occluded += pcf_weight(i, last, u - u0) * wy;
             }
         }
     }
+    // Summing the occluded weight keeps a fully lit point at exactly 1.
     let taps = f32(2u * r + 1u);
-    return sum / (taps * taps);
+    return max(1.0 - occluded / (taps * taps), 0.0);
 }
 
 // A shadowed point light's incident light: its visibility from the cube face x falls in.

@@ -44,13 +44,20 @@ fn check(name: &str, light: Light) {
 fn point_light_matches_analytic() {
     check(
         "analytic_point",
-        Light::Point { shadow: Default::default(), position: DVec3::new(2.0, 2.0, 2.0), color: DVec3::ONE, intensity: 12.0, range: None },
+        Light::Point {
+            shadow: Default::default(),
+            position: DVec3::new(2.0, 2.0, 2.0),
+            color: DVec3::ONE,
+            intensity: 12.0,
+            range: None,
+        },
     );
 }
 
 #[test]
 fn spot_light_matches_analytic() {
-    let light = Light::Spot { shadow: Default::default(),
+    let light = Light::Spot {
+        shadow: Default::default(),
         position: DVec3::new(0.0, 3.0, 2.0),
         direction: DVec3::new(0.0, -3.0, -2.0),
         cutoff_deg: 25.0,
@@ -65,7 +72,12 @@ fn spot_light_matches_analytic() {
 
 #[test]
 fn directional_light_matches_analytic() {
-    let light = Light::Directional { shadow: Default::default(), direction: DVec3::new(-1.0, -1.0, -1.0), color: DVec3::ONE, intensity: 1.2 };
+    let light = Light::Directional {
+        shadow: Default::default(),
+        direction: DVec3::new(-1.0, -1.0, -1.0),
+        color: DVec3::ONE,
+        intensity: 1.2,
+    };
     check("analytic_directional", light);
 }
 

@@ -68,10 +68,20 @@ fn example_scenes_match_the_cpu_rasteriser() {
 fn lights() -> Vec<(&'static str, Light)> {
     vec![
         ("ambient", Light::Ambient { color: DVec3::new(0.4, 0.5, 0.6), intensity: 1.0 }),
-        ("point", Light::Point { shadow: Default::default(), position: DVec3::new(1.5, 2.0, 2.5), color: DVec3::ONE, intensity: 9.0, range: None }),
+        (
+            "point",
+            Light::Point {
+                shadow: Default::default(),
+                position: DVec3::new(1.5, 2.0, 2.5),
+                color: DVec3::ONE,
+                intensity: 9.0,
+                range: None,
+            },
+        ),
         (
             "spot",
-            Light::Spot { shadow: Default::default(),
+            Light::Spot {
+                shadow: Default::default(),
                 position: DVec3::new(0.5, 3.0, 1.0),
                 direction: DVec3::new(-0.5, -3.0, -1.0),
                 cutoff_deg: 20.0,
@@ -84,7 +94,12 @@ fn lights() -> Vec<(&'static str, Light)> {
         ),
         (
             "directional",
-            Light::Directional { shadow: Default::default(), direction: DVec3::new(-1.0, -1.5, -1.0), color: DVec3::ONE, intensity: 1.0 },
+            Light::Directional {
+                shadow: Default::default(),
+                direction: DVec3::new(-1.0, -1.5, -1.0),
+                color: DVec3::ONE,
+                intensity: 1.0,
+            },
         ),
     ]
 }

@@ -22,7 +22,12 @@ fn sphere_scene(distance: f64, fov: f64) -> Scene {
     };
     scene.lights = vec![
         Light::Ambient { color: DVec3::splat(0.05), intensity: 1.0 },
-        Light::Directional { shadow: Default::default(), direction: DVec3::new(-1.0, -1.0, -1.0), color: DVec3::ONE, intensity: 1.0 },
+        Light::Directional {
+            shadow: Default::default(),
+            direction: DVec3::new(-1.0, -1.0, -1.0),
+            color: DVec3::ONE,
+            intensity: 1.0,
+        },
     ];
     scene.materials[0].material.shininess = 200.0;
     scene.objects[0].shading = Shading::Raycast;

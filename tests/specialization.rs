@@ -152,7 +152,13 @@ fn pipelines_are_cached_per_feature_set() {
     r.render(&scene).expect("renders");
     assert_eq!(r.pipelines_compiled(), 1, "a value change recompiled");
     // A new feature compiles once, and going back costs nothing.
-    scene.lights.push(Light::Point { shadow: Default::default(), position: DVec3::Y * 3.0, color: DVec3::ONE, intensity: 1.0, range: None });
+    scene.lights.push(Light::Point {
+        shadow: Default::default(),
+        position: DVec3::Y * 3.0,
+        color: DVec3::ONE,
+        intensity: 1.0,
+        range: None,
+    });
     r.render(&scene).expect("renders");
     r.render(&scene).expect("renders");
     assert_eq!(r.pipelines_compiled(), 2);

@@ -239,8 +239,15 @@ fn sphere(segments: u32) -> Shape {
 fn hard_scenes_render_without_nan_or_inf_on_every_path() {
     let mut r = common::renderer();
     let id = Transform::default();
-    let point = |p: DVec3, i: f64| Light::Point { shadow: Default::default(), position: p, color: DVec3::ONE, intensity: i, range: None };
-    let spot = |e: f64, cutoff: f64| Light::Spot { shadow: Default::default(),
+    let point = |p: DVec3, i: f64| Light::Point {
+        shadow: Default::default(),
+        position: p,
+        color: DVec3::ONE,
+        intensity: i,
+        range: None,
+    };
+    let spot = |e: f64, cutoff: f64| Light::Spot {
+        shadow: Default::default(),
         position: DVec3::new(0.0, 3.0, 0.0),
         direction: DVec3::NEG_Y,
         cutoff_deg: cutoff,
@@ -263,7 +270,12 @@ fn hard_scenes_render_without_nan_or_inf_on_every_path() {
         ("spot_cutoff_90", vec![spot(2.0, 90.0)], 32.0, plane.clone()),
         (
             "grazing",
-            vec![Light::Directional { shadow: Default::default(), direction: DVec3::new(-1.0, -1e-7, 0.0), color: DVec3::ONE, intensity: 1.0 }],
+            vec![Light::Directional {
+                shadow: Default::default(),
+                direction: DVec3::new(-1.0, -1e-7, 0.0),
+                color: DVec3::ONE,
+                intensity: 1.0,
+            }],
             32.0,
             plane.clone(),
         ),
@@ -292,8 +304,13 @@ fn hard_scenes_render_without_nan_or_inf_on_every_path() {
 #[test]
 fn extreme_and_mirroring_scales_match_the_cpu_rasteriser() {
     let mut r = common::renderer();
-    let lights =
-        vec![Light::Point { shadow: Default::default(), position: DVec3::new(1.0, 2.0, 3.0), color: DVec3::ONE, intensity: 10.0, range: None }];
+    let lights = vec![Light::Point {
+        shadow: Default::default(),
+        position: DVec3::new(1.0, 2.0, 3.0),
+        color: DVec3::ONE,
+        intensity: 10.0,
+        range: None,
+    }];
     let mut scales = vec![("nonuniform", DVec3::new(1000.0, 1.0, 0.001) * 0.001)];
     scales.push(("flat_1000_1_0.001", DVec3::new(1.0, 1e-3, 1e-6) * 1.0));
     for (axis, s) in
@@ -332,13 +349,15 @@ fn scaled(s: f64) -> Scene {
     scene.output.width = 128;
     scene.output.height = 128;
     let m = scene.add_material("m", material(32.0));
-    scene.lights.push(Light::Point { shadow: Default::default(),
+    scene.lights.push(Light::Point {
+        shadow: Default::default(),
         position: DVec3::new(1.0, 2.0, 2.0) * s,
         color: DVec3::ONE,
         intensity: 8.0 * s * s,
         range: None,
     });
-    scene.lights.push(Light::Spot { shadow: Default::default(),
+    scene.lights.push(Light::Spot {
+        shadow: Default::default(),
         position: DVec3::new(0.0, 3.0, 0.0) * s,
         direction: DVec3::NEG_Y,
         cutoff_deg: 40.0,

@@ -22,7 +22,8 @@ fn scene(segments: u32) -> Scene {
     scene.output.msaa = 1;
     let c = DVec3::new(0.6, 0.5, 0.4);
     let m = scene.add_material("m", Material::phong(c, DVec3::splat(0.5), 20.0));
-    scene.lights.push(Light::Point { shadow: Default::default(),
+    scene.lights.push(Light::Point {
+        shadow: Default::default(),
         position: DVec3::new(2.0, 2.0, 3.0),
         color: DVec3::ONE,
         intensity: 14.0,

@@ -57,7 +57,13 @@ pub fn scenes(segments: u32, width: u32, height: u32) -> Vec<Scene> {
         emissive: DVec3::ZERO,
     };
     let matte = Material { specular: DVec3::splat(0.2), shininess: 16.0, ..glossy };
-    let point = Light::Point { shadow: Default::default(), position: DVec3::new(2.0, 2.5, 3.0), color: DVec3::ONE, intensity: 15.0, range: None };
+    let point = Light::Point {
+        shadow: Default::default(),
+        position: DVec3::new(2.0, 2.5, 3.0),
+        color: DVec3::ONE,
+        intensity: 15.0,
+        range: None,
+    };
     let mut a = Scene::new("tight_highlight", Camera::looking_at(DVec3::new(0.0, 0.4, 3.4), DVec3::ZERO));
     let m = a.add_material("glossy", glossy);
     a.lights = vec![Light::Ambient { color: DVec3::splat(0.03), intensity: 1.0 }, point.clone()];
@@ -65,7 +71,8 @@ pub fn scenes(segments: u32, width: u32, height: u32) -> Vec<Scene> {
 
     let mut b = Scene::new("spot_on_plane", Camera::looking_at(DVec3::new(0.0, 3.0, 4.0), DVec3::new(0.0, 0.3, 0.0)));
     let m = b.add_material("matte", matte);
-    b.lights = vec![Light::Spot { shadow: Default::default(),
+    b.lights = vec![Light::Spot {
+        shadow: Default::default(),
         position: DVec3::new(0.5, 3.5, 0.5),
         direction: DVec3::new(-0.2, -1.0, -0.1),
         cutoff_deg: 28.0,
@@ -87,7 +94,8 @@ pub fn scenes(segments: u32, width: u32, height: u32) -> Vec<Scene> {
     c.lights = vec![
         Light::Ambient { color: DVec3::splat(0.04), intensity: 1.0 },
         point,
-        Light::Spot { shadow: Default::default(),
+        Light::Spot {
+            shadow: Default::default(),
             position: DVec3::new(-2.0, 3.0, 1.0),
             direction: DVec3::new(2.0, -3.0, -1.0),
             cutoff_deg: 25.0,
@@ -97,7 +105,12 @@ pub fn scenes(segments: u32, width: u32, height: u32) -> Vec<Scene> {
             range: None,
             inner_cutoff_deg: None,
         },
-        Light::Directional { shadow: Default::default(), direction: DVec3::new(1.0, -1.0, -0.5), color: DVec3::splat(0.4), intensity: 1.0 },
+        Light::Directional {
+            shadow: Default::default(),
+            direction: DVec3::new(1.0, -1.0, -0.5),
+            color: DVec3::splat(0.4),
+            intensity: 1.0,
+        },
     ];
     c.objects.push(Object::new(torus, m, Transform { rotate_deg: DVec3::new(55.0, 0.0, 0.0), ..Default::default() }));
     for s in [&mut a, &mut b, &mut c] {

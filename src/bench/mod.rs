@@ -34,7 +34,8 @@ fn base(name: &str) -> (Scene, usize) {
 /// One directional light, diffuse materials.
 pub fn directional_only() -> Scene {
     let (mut scene, _) = base("directional_only");
-    scene.lights.push(Light::Directional { shadow: Default::default(),
+    scene.lights.push(Light::Directional {
+        shadow: Default::default(),
         direction: DVec3::new(-1.0, -2.0, -1.0),
         color: DVec3::ONE,
         intensity: 1.0,
@@ -45,7 +46,8 @@ pub fn directional_only() -> Scene {
 /// One point light, diffuse materials.
 pub fn point_only() -> Scene {
     let (mut scene, _) = base("point_only");
-    scene.lights.push(Light::Point { shadow: Default::default(),
+    scene.lights.push(Light::Point {
+        shadow: Default::default(),
         position: DVec3::new(1.0, 3.0, 2.0),
         color: DVec3::ONE,
         intensity: 15.0,
@@ -61,13 +63,15 @@ pub fn all_kinds() -> Scene {
     mat.specular = DVec3::splat(0.5);
     mat.emissive = DVec3::splat(0.01);
     scene.lights.push(Light::Ambient { color: DVec3::splat(0.05), intensity: 1.0 });
-    scene.lights.push(Light::Point { shadow: Default::default(),
+    scene.lights.push(Light::Point {
+        shadow: Default::default(),
         position: DVec3::new(1.0, 3.0, 2.0),
         color: DVec3::ONE,
         intensity: 15.0,
         range: None,
     });
-    scene.lights.push(Light::Spot { shadow: Default::default(),
+    scene.lights.push(Light::Spot {
+        shadow: Default::default(),
         position: DVec3::new(-1.0, 4.0, 0.0),
         direction: DVec3::new(0.3, -1.0, 0.0),
         cutoff_deg: 30.0,
@@ -77,7 +81,8 @@ pub fn all_kinds() -> Scene {
         range: None,
         inner_cutoff_deg: None,
     });
-    scene.lights.push(Light::Directional { shadow: Default::default(),
+    scene.lights.push(Light::Directional {
+        shadow: Default::default(),
         direction: DVec3::new(-1.0, -2.0, -1.0),
         color: DVec3::ONE,
         intensity: 0.5,
@@ -105,7 +110,8 @@ pub fn many_lights_with_range(tiles: u32, lights: u32) -> Scene {
         let r = side * 0.48 * ((k as f64 + 0.5) / lights as f64).sqrt();
         let a = k as f64 * 2.399_963;
         let colour = DVec3::new(0.5 + 0.5 * a.sin(), 0.5 + 0.5 * (a + 2.1).sin(), 0.5 + 0.5 * (a + 4.2).sin());
-        scene.lights.push(Light::Point { shadow: Default::default(),
+        scene.lights.push(Light::Point {
+            shadow: Default::default(),
             position: DVec3::new(r * a.cos(), 0.3, r * a.sin()),
             color: colour,
             intensity: 0.6,

@@ -102,7 +102,8 @@ pub fn scene(lights: u32, width: u32, height: u32, segments: u32) -> Scene {
     for k in 0..lights {
         let a = k as f64 * 2.399_963;
         let r = 1.5 + 2.0 * ((k as f64 + 0.5) / lights.max(1) as f64).sqrt();
-        scene.lights.push(Light::Point { shadow: Default::default(),
+        scene.lights.push(Light::Point {
+            shadow: Default::default(),
             position: DVec3::new(r * a.cos(), 2.5, r * a.sin()),
             color: DVec3::new(0.5 + 0.5 * a.sin(), 0.5 + 0.5 * (a + 2.1).sin(), 0.5 + 0.5 * (a + 4.2).sin()),
             intensity: 8.0 / lights.max(1) as f64,

@@ -320,7 +320,8 @@ impl LightsRaw {
         }
         for (i, (slot, d)) in raw.directionals.iter_mut().zip(&set.directionals).enumerate() {
             let shadow = shadows.directionals.get(i).copied().unwrap_or(0);
-            *slot = DirectionalLightRaw { to_light: d.to_light.into(), shadow, radiance: d.radiance.into(), _pad1: 0.0 };
+            *slot =
+                DirectionalLightRaw { to_light: d.to_light.into(), shadow, radiance: d.radiance.into(), _pad1: 0.0 };
         }
         raw
     }

@@ -8,8 +8,8 @@ pub mod layout;
 mod meshes;
 pub mod readback;
 mod renderer;
-mod shadows;
 pub mod shader;
+mod shadows;
 pub mod specialize;
 mod textures;
 mod timing;
@@ -17,6 +17,6 @@ mod timing;
 pub use context::Context;
 pub use features::{Alpha, FeatureSet, Variant};
 pub use renderer::{
-    Probe, RenderOptions, Rendered, Renderer, casts_shadows, draw_order, eye_object, light_lists, object_matrices, object_mesh, shadow_caster,
-    surface_alpha,
+    Probe, RenderOptions, Rendered, Renderer, casts_shadows, draw_order, eye_object, light_lists, object_matrices,
+    object_mesh, shadow_caster, surface_alpha,
 };

@@ -157,8 +157,7 @@ impl Renderer {
             })
         };
         let layouts = [[layout(false, false), layout(false, true)], [layout(true, false), layout(true, true)]];
-        let shadows =
-            super::shadows::ShadowPass::new(device, &object_layout, std::mem::size_of::<VertexRaw>() as u64);
+        let shadows = super::shadows::ShadowPass::new(device, &object_layout, std::mem::size_of::<VertexRaw>() as u64);
         let color_format = pick_color_format(&ctx.adapter, device.features());
         Ok(Self {
             ctx,

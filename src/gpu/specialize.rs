@@ -65,9 +65,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
     };
     // Each kind's lights in two loops, the shadowed ones (first in the arrays and lists)
     // with a visibility lookup, then the rest as before; no shadowed lights, one loop.
-    let shadowed = |kind: &str, light: &str, incident: String| {
-        format!("{kind}_shadowed({light}, {incident}, x, n, g)")
-    };
+    let shadowed = |kind: &str, light: &str, incident: String| format!("{kind}_shadowed({light}, {incident}, x, n, g)");
     let mut loops = |bounds: [String; 2], count: u32, head: &str, light: &str, incident: &str, kind: &str| {
         for (shadows, range) in [(true, &bounds[0]), (false, &bounds[1])] {
             if shadows && count == 0 {

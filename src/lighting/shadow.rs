@@ -80,7 +80,8 @@ macro_rules! shadow_maths {
 
         /// Visibility of the light at `x` (geometric normal `g`, unit, facing the light) in
         /// `view`, reading stored depths with `fetch(column, row)` (clamped to the map):
-        /// the PCF mean of `[z_plane − bias ≤ z_stored]` in `[0, 1]`; 1 outside the view.
+        /// `1 −` the PCF mean of `[z_plane − bias > z_stored]` (occluded taps), in `[0, 1]`;
+        /// exactly 1 where no tap is occluded and outside the view.
         pub fn view_visibility(view: &ShadowView, x: $vec3, g: $vec3, fetch: impl Fn(u32, u32) -> $real) -> $real {
             let w = (view.view_proj * x.extend(1.0)).w;
             // Guards points behind a perspective view or at its eye: no map covers them.
@@ -104,7 +105,7 @@ macro_rules! shadow_maths {
             let r = view.softness;
             let last = 2 * r + 1;
             let max = res - 1.0;
-            let mut sum: $real = 0.0;
+            let mut occluded: $real = 0.0;
             for j in 0..=last {
                 let ty = v0 - r as $real + j as $real;
                 let wy = pcf_weight(j, last, v - v0);
@@ -112,13 +113,14 @@ macro_rules! shadow_maths {
                     let tx = u0 - r as $real + i as $real;
                     let z = ndc.z + slope.x * (tx - u) + slope.y * (ty - v);
                     let stored = fetch(tx.clamp(0.0, max) as u32, ty.clamp(0.0, max) as u32);
-                    if z - bias <= stored {
-                        sum += pcf_weight(i, last, u - u0) * wy;
+                    if !(z - bias <= stored) {
+                        occluded += pcf_weight(i, last, u - u0) * wy;
                     }
                 }
             }
+            // Summing the occluded weight keeps a fully lit point at exactly 1.
             let taps = (2 * r + 1) as $real;
-            sum / (taps * taps)
+            (1.0 - occluded / (taps * taps)).max(0.0)
         }
 
         /// The geometric normal `g` turned to face the light direction `l`.

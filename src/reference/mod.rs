@@ -4,6 +4,7 @@
 
 pub mod raster;
 pub mod raycast;
+pub mod shadow;
 
 pub use raster::{NO_OBJECT, Precision, rasterize, rasterize_with_ids};
 pub use raycast::{Hit, intersect_scene, raycast};

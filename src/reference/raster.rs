@@ -10,8 +10,10 @@
 //! GPU's draw order ([`crate::gpu::draw_order`]) with `c = α c_src + (1 − α) c_dst`.
 
 use super::raycast::sample_positions;
+use super::shadow::ShadowMaps;
 use crate::geometry::CpuMesh;
 use crate::gpu::{draw_order, light_lists, object_mesh};
+use crate::lighting::LightRef;
 use crate::lighting::{f32 as lit32, f64 as lit64};
 use crate::output::Frame;
 use crate::scene::Scene;
@@ -73,6 +75,8 @@ struct ScreenTriangle {
     color: [DVec3; 3],
     uv: [DVec2; 3],
     tint: [DVec4; 3],
+    /// Unit normal of the triangle's world-space plane (the GPU's `cross(dpdx, dpdy)`), for shadow lookups.
+    plane: DVec3,
     gouraud: bool,
     /// Blended over the frame (no depth write).
     blend: bool,
@@ -172,6 +176,7 @@ fn screen_triangle(
         color: order.map(|i| v[i].color),
         uv: order.map(|i| v[i].uv),
         tint: order.map(|i| v[i].tint),
+        plane: lit64::normalize_or((v[1].world - v[0].world).cross(v[2].world - v[0].world), DVec3::Z),
         gouraud: mode.gouraud,
         blend: mode.blend,
         raycast: mode.raycast,
@@ -183,32 +188,55 @@ fn screen_triangle(
     })
 }
 
-/// Radiance at `world` with interpolated normal `normal` (`(world, normal)`), the normal
-/// turned towards the viewer unless `front` says which side is seen (per-pixel) — the
-/// fragment and Gouraud vertex stages of the GPU shader, in the chosen precision.
-fn shade_at(
-    scene: &Scene,
-    lights: &[Lights],
-    object: usize,
-    material: &lit64::Material,
-    (world, normal): (DVec3, DVec3),
-    front: Option<bool>,
+/// What shading a fragment or vertex needs: the scene, each object's lights, the shadow
+/// maps and the arithmetic.
+struct Shader<'a> {
+    scene: &'a Scene,
+    lights: &'a [Lights],
+    shadows: &'a ShadowMaps,
     precision: Precision,
-) -> DVec3 {
-    let (eye, blinn) = (scene.camera.eye, scene.blinn());
-    match precision {
-        Precision::F64 => {
-            let v = lit64::normalize_or(eye - world, DVec3::Z);
-            let n = lit64::normalize_or(normal, v);
-            let flip = front.map_or(n.dot(v) < 0.0, |f| !f);
-            lit64::shade(material, &lights[object].f64, world, if flip { -n } else { n }, v, blinn)
-        }
-        Precision::F32 => {
-            let (world, normal) = (world.as_vec3(), normal.as_vec3());
-            let v = lit32::normalize_or(eye.as_vec3() - world, glam::Vec3::Z);
-            let n = lit32::normalize_or(normal, v);
-            let flip = front.map_or(n.dot(v) < 0.0, |f| !f);
-            lit32::shade(&material.to_f32(), &lights[object].f32, world, if flip { -n } else { n }, v, blinn).as_dvec3()
+}
+
+impl Shader<'_> {
+    /// Radiance at `world` with interpolated normal `normal` and geometric normal `plane`
+    /// (for shadow lookups), the normal turned towards the viewer unless `front` says which
+    /// side is seen (per-pixel) — the fragment and Gouraud vertex stages of the GPU shader,
+    /// in the chosen precision (shadow visibility is looked up in `f64`).
+    fn shade_at(
+        &self,
+        object: usize,
+        material: &lit64::Material,
+        (world, normal, plane): (DVec3, DVec3, DVec3),
+        front: Option<bool>,
+    ) -> DVec3 {
+        let (eye, blinn) = (self.scene.camera.eye, self.scene.blinn());
+        let lights = &self.lights[object];
+        let visibility = |n: DVec3, light: LightRef, l: DVec3, radiance: DVec3| {
+            let incident = lit64::Incident { l, radiance };
+            self.shadows.visibility(&self.lights[object].all, lights.original(light), world, (n, plane), &incident)
+        };
+        match self.precision {
+            Precision::F64 => {
+                let v = lit64::normalize_or(eye - world, DVec3::Z);
+                let n = lit64::normalize_or(normal, v);
+                let flip = front.map_or(n.dot(v) < 0.0, |f| !f);
+                let n = if flip { -n } else { n };
+                lit64::shade_visible(material, &lights.f64, world, n, v, blinn, |light, i| {
+                    visibility(n, light, i.l, i.radiance)
+                })
+            }
+            Precision::F32 => {
+                let (w32, normal) = (world.as_vec3(), normal.as_vec3());
+                let v = lit32::normalize_or(eye.as_vec3() - w32, glam::Vec3::Z);
+                let n = lit32::normalize_or(normal, v);
+                let flip = front.map_or(n.dot(v) < 0.0, |f| !f);
+                let n = if flip { -n } else { n };
+                let m = material.to_f32();
+                lit32::shade_visible(&m, &lights.f32, w32, n, v, blinn, |light, i| {
+                    visibility(n.as_dvec3(), light, i.l.as_dvec3(), i.radiance.as_dvec3()) as f32
+                })
+                .as_dvec3()
+            }
         }
     }
 }
@@ -219,7 +247,8 @@ fn tinted(m: &lit64::Material, rgb: DVec3) -> lit64::Material {
 }
 
 /// Every object's triangles, transformed, clipped and set up for rasterisation, in draw order.
-fn setup(scene: &Scene, meshes: &[CpuMesh], lights: &[Lights], precision: Precision) -> Vec<ScreenTriangle> {
+fn setup(shader: &Shader<'_>, meshes: &[CpuMesh]) -> Vec<ScreenTriangle> {
+    let scene = shader.scene;
     let (w, h) = (scene.output.width, scene.output.height);
     let view_proj = scene.camera.view_projection(w, h);
     let mut out = Vec::new();
@@ -241,7 +270,8 @@ fn setup(scene: &Scene, meshes: &[CpuMesh], lights: &[Lights], precision: Precis
                 let tint = mesh.color(i).as_dvec4();
                 let color = if mode.gouraud {
                     let material = tinted(&named.material, tint.truncate());
-                    shade_at(scene, lights, index, &material, (world, normal), None, precision)
+                    // Per vertex, the vertex normal stands for the plane (as on the GPU).
+                    shader.shade_at(index, &material, (world, normal, normal), None)
                 } else {
                     DVec3::ZERO
                 };
@@ -314,14 +344,8 @@ impl Footprint {
 
 /// Shades the fragment of `t` at pixel `(x, y)` (barycentrics `b` at its centre):
 /// RGBA, or `None` where an alpha mask discards it.
-fn shade_fragment(
-    scene: &Scene,
-    lights: &[Lights],
-    t: &ScreenTriangle,
-    (x, y): (i64, i64),
-    b: [f64; 3],
-    precision: Precision,
-) -> Option<[f32; 4]> {
+fn shade_fragment(shader: &Shader<'_>, t: &ScreenTriangle, (x, y): (i64, i64), b: [f64; 3]) -> Option<[f32; 4]> {
+    let scene = shader.scene;
     let wts = perspective_weights(t, b);
     let mix = |a: &[DVec3; 3]| a[0] * wts[0] + a[1] * wts[1] + a[2] * wts[2];
     let named: &NamedMaterial = &scene.materials[scene.objects[t.object].material];
@@ -345,7 +369,7 @@ fn shade_fragment(
         if let Some(e) = read(&named.maps.emissive) {
             m.emissive *= e.truncate();
         }
-        shade_at(scene, lights, t.object, &m, (mix(&t.world), mix(&t.normal)), Some(t.front), precision)
+        shader.shade_at(t.object, &m, (mix(&t.world), mix(&t.normal), t.plane), Some(t.front))
     };
     Some([c.x as f32, c.y as f32, c.z as f32, alpha])
 }
@@ -359,9 +383,23 @@ fn blend(src: [f32; 4], dst: [f32; 4]) -> [f32; 4] {
     out
 }
 
+/// One object's lights: those it evaluates (in both precisions) and the whole set.
 struct Lights {
     f64: lit64::LightSet,
     f32: lit32::LightSet,
+    list: crate::culling::LightList,
+    all: std::sync::Arc<lit64::LightSet>,
+}
+
+impl Lights {
+    /// The light of the whole set that entry `light` of this object's list is.
+    fn original(&self, light: LightRef) -> LightRef {
+        match light {
+            LightRef::Point(k) => LightRef::Point(self.list.points[k] as usize),
+            LightRef::Spot(k) => LightRef::Spot(self.list.spots[k] as usize),
+            directional => directional,
+        }
+    }
 }
 
 /// Rasterises `scene` at its output size and MSAA setting.
@@ -377,15 +415,17 @@ pub fn rasterize_with_ids(scene: &Scene, precision: Precision) -> (Frame, Vec<u3
     let (w, h) = (scene.output.width, scene.output.height);
     // The CPU reference prunes lights per object exactly as the GPU does.
     let meshes: Vec<CpuMesh> = scene.objects.iter().map(object_mesh).collect();
-    let set = scene.light_set();
+    let set = std::sync::Arc::new(scene.light_set());
     let lights: Vec<Lights> = light_lists(scene, &meshes, true)
-        .iter()
+        .into_iter()
         .map(|list| {
             let f64 = list.select(&set);
-            Lights { f32: f64.to_f32(), f64 }
+            Lights { f32: f64.to_f32(), f64, list, all: set.clone() }
         })
         .collect();
-    let triangles = setup(scene, &meshes, &lights, precision);
+    let shadows = ShadowMaps::render(scene, &meshes);
+    let shader = Shader { scene, lights: &lights, shadows: &shadows, precision };
+    let triangles = setup(&shader, &meshes);
     let spheres = RaySpheres::new(scene);
     let offsets: Vec<(i64, i64)> = sample_positions(scene.output.msaa)
         .iter()
@@ -397,8 +437,7 @@ pub fn rasterize_with_ids(scene: &Scene, precision: Precision) -> (Frame, Vec<u3
         .into_par_iter()
         .map(|band| {
             let (y0, y1) = (band * BAND, ((band + 1) * BAND).min(h));
-            let ctx =
-                Band { scene, lights: &lights, offsets: &offsets, width: w, y0, y1, precision, spheres: &spheres };
+            let ctx = Band { shader: &shader, offsets: &offsets, width: w, y0, y1, spheres: &spheres };
             ctx.render(&triangles, clear)
         })
         .collect();
@@ -408,13 +447,11 @@ pub fn rasterize_with_ids(scene: &Scene, precision: Precision) -> (Frame, Vec<u3
 
 /// The rows `y0..y1` of the image, rendered independently of other bands.
 struct Band<'a> {
-    scene: &'a Scene,
-    lights: &'a [Lights],
+    shader: &'a Shader<'a>,
     offsets: &'a [(i64, i64)],
     width: u32,
     y0: u32,
     y1: u32,
-    precision: Precision,
     spheres: &'a RaySpheres,
 }
 
@@ -457,7 +494,7 @@ impl RaySpheres {
     /// where every ray misses.
     fn fragment(&self, band: &Band<'_>, object: usize, x: i64, y: i64) -> Option<([f32; 4], f64, u32)> {
         let (model, inverse, normal_matrix, r) = self.objects[object]?;
-        let scene = band.scene;
+        let scene = band.shader.scene;
         let (px, py) = (x as f64, y as f64);
         let (o, mut d) = self.ray(scene, &inverse, px + 0.5, py + 0.5);
         let mut t = sphere_hit(o, d, r);
@@ -476,7 +513,10 @@ impl RaySpheres {
         let world = model.transform_point3(p);
         let clip = self.view_proj * world.extend(1.0);
         let material = &scene.materials[scene.objects[object].material].material;
-        let c = shade_at(scene, band.lights, object, material, (world, normal_matrix * p), Some(true), band.precision);
+        // The sphere's own normal is its exact tangent plane's.
+        let normal = normal_matrix * p;
+        let plane = lit64::normalize_or(normal, DVec3::Z);
+        let c = band.shader.shade_at(object, material, (world, normal, plane), Some(true));
         Some(([c.x as f32, c.y as f32, c.z as f32, 1.0], clip.z / clip.w, mask))
     }
 }
@@ -534,7 +574,7 @@ impl Band<'_> {
                         let centre = (x * s + s / 2, y * s + s / 2);
                         let fragment = *shaded.get_or_insert_with(|| {
                             let b = barycentrics(t, centre);
-                            shade_fragment(self.scene, self.lights, t, (x, y), b, self.precision).map(|c| (c, z))
+                            shade_fragment(self.shader, t, (x, y), b).map(|c| (c, z))
                         });
                         let Some((c, _)) = fragment else { break };
                         if t.blend {
@@ -552,6 +592,63 @@ impl Band<'_> {
         }
         (color.chunks_exact(n).map(resolve).collect(), ids)
     }
+}
+
+/// Depth-only rasterisation of `casters` (model matrix, mesh) into a `side²` map seen
+/// through `view_proj`, as the GPU's shadow pass: both faces, one sample at each texel
+/// centre, `Less` against a clear of 1, depths stored as `f32` (row-major, row 0 at the top).
+pub(super) fn depth_raster(view_proj: DMat4, side: u32, casters: &[(DMat4, CpuMesh)]) -> Vec<f32> {
+    let mode = DrawMode { gouraud: false, blend: false, cull_back: false, raycast: false };
+    let mut triangles = Vec::new();
+    for (model, mesh) in casters {
+        let vertices: Vec<ClipVertex> = mesh
+            .positions
+            .iter()
+            .map(|p| {
+                let world = model.transform_point3(p.as_dvec3());
+                let zero = DVec3::ZERO;
+                ClipVertex {
+                    clip: view_proj * world.extend(1.0),
+                    world,
+                    normal: zero,
+                    color: zero,
+                    uv: DVec2::ZERO,
+                    tint: DVec4::ZERO,
+                }
+            })
+            .collect();
+        for tri in mesh.indices.chunks_exact(3) {
+            let poly = clip_polygon([0, 1, 2].map(|k| vertices[tri[k] as usize]));
+            for k in 1..poly.len().saturating_sub(1) {
+                triangles.extend(screen_triangle([poly[0], poly[k], poly[k + 1]], side, side, 0, mode));
+            }
+        }
+    }
+    let s = SUBPIXEL as i64;
+    (0..side.div_ceil(BAND))
+        .into_par_iter()
+        .flat_map_iter(|band| {
+            let (y0, y1) = ((band * BAND) as i64, (((band + 1) * BAND).min(side)) as i64);
+            let mut depth = vec![1.0f32; (side as i64 * (y1 - y0)) as usize];
+            for t in &triangles {
+                for y in t.min.1.max(y0)..=t.max.1.min(y1 - 1) {
+                    for x in t.min.0..=t.max.0 {
+                        let p = (x * s + s / 2, y * s + s / 2);
+                        if !covers(t, p) {
+                            continue;
+                        }
+                        let b = barycentrics(t, p);
+                        let z = (t.depth[0] * b[0] + t.depth[1] * b[1] + t.depth[2] * b[2]) as f32;
+                        let at = ((y - y0) * side as i64 + x) as usize;
+                        if z < depth[at] {
+                            depth[at] = z;
+                        }
+                    }
+                }
+            }
+            depth
+        })
+        .collect()
 }
 
 /// Box resolve: the mean of a pixel's samples.

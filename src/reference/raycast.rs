@@ -1,7 +1,8 @@
 //! Analytic ray-caster: exact ray–shape intersections in `f64`, normals from the
 //! implicit function's gradient `∇f`, shading through [`crate::lighting::f64`].
 
-use crate::lighting::f64::{self as lit, shade};
+use crate::lighting::LightRef;
+use crate::lighting::f64 as lit;
 use crate::output::Frame;
 use crate::scene::{Object, Scene, Shape};
 use glam::{DMat3, DMat4, DVec3};
@@ -210,8 +211,37 @@ fn bisect(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, f_lo: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// What a camera ray is traced against: every object, and the ones that cast shadows.
+struct World<'a> {
+    objects: Vec<Prepared<'a>>,
+    casters: Vec<Prepared<'a>>,
+    lights: lit::LightSet,
+}
+
+/// Exact visibility of `light` from `x` (outward normal `normal`, incident `incident`):
+/// 0 where a shadow ray towards the light hits a casting object first, else 1; 1 for
+/// lights without shadows and where the light's contribution is 0 anyway.
+fn shadow_ray(world: &World, light: LightRef, x: DVec3, (n, normal): (DVec3, DVec3), incident: &lit::Incident) -> f64 {
+    let set = &world.lights;
+    let reach = match light {
+        LightRef::Point(i) if i < set.shadowed_points => set.points[i].position.distance(x),
+        LightRef::Spot(i) if i < set.shadowed_spots => set.spots[i].position.distance(x),
+        LightRef::Directional(i) if i < set.shadowed_directionals => f64::INFINITY,
+        _ => return 1.0,
+    };
+    if !lit::needs_visibility(incident, n) {
+        return 1.0;
+    }
+    // Leave the surface on the light's side, a hair away (scaled to where we are).
+    let eps = 1e-9 * (1.0 + x.abs().max_element());
+    let origin = x + lit::facing_light(normal, incident.l) * eps;
+    let blocked = nearest(&world.casters, origin, incident.l, eps, reach - 2.0 * eps).is_some();
+    if blocked { 0.0 } else { 1.0 }
+}
+
 /// Radiance along one camera ray, or `None` where it misses everything.
-fn trace(scene: &Scene, objects: &[Prepared], lights: &lit::LightSet, origin: DVec3, dir: DVec3) -> Option<DVec3> {
+fn trace(scene: &Scene, world: &World, origin: DVec3, dir: DVec3) -> Option<DVec3> {
+    let objects = &world.objects;
     let forward = (scene.camera.target - scene.camera.eye).normalize();
     let cos = dir.dot(forward);
     // The GPU clips at the near and far planes (view depth = t · cos).
@@ -220,18 +250,21 @@ fn trace(scene: &Scene, objects: &[Prepared], lights: &lit::LightSet, origin: DV
     // Two-sided: the normal faces the viewer.
     let n = if hit.normal.dot(v) < 0.0 { -hit.normal } else { hit.normal };
     let material = &scene.materials[scene.objects[hit.object].material].material;
-    Some(shade(material, lights, hit.point, n, v, scene.blinn()))
+    let visibility = |light, incident: &lit::Incident| shadow_ray(world, light, hit.point, (n, hit.normal), incident);
+    Some(lit::shade_visible(material, &world.lights, hit.point, n, v, scene.blinn(), visibility))
 }
 
 /// Ray-casts `scene` at its output size: one ray through each pixel centre
 /// (MSAA 1) or the mean of the four standard sample positions (MSAA 4); alpha is
 /// the fraction of samples that hit. Surfaces are shaded with their materials'
 /// factors: textures, vertex colours and alpha are not ray-cast (the ground truth
-/// is for the lighting and geometry).
+/// is for the lighting and geometry). Lights with shadows on are tested with an exact
+/// shadow ray per shading point (hard shadows: a point light has no extent).
 pub fn raycast(scene: &Scene) -> Frame {
     let (w, h) = (scene.output.width, scene.output.height);
-    let objects = prepare(scene);
-    let lights = scene.light_set();
+    let casting = |o: &&Prepared| !scene.materials[o.object.material].blends();
+    let casters = prepare(scene).into_iter().filter(|o| casting(&o)).collect();
+    let world = World { objects: prepare(scene), casters, lights: scene.light_set() };
     let background = scene.output.background;
     let samples = sample_positions(scene.output.msaa);
     let pixels = (0..w as usize * h as usize)
@@ -241,7 +274,7 @@ pub fn raycast(scene: &Scene) -> Frame {
             let (mut sum, mut hits) = (DVec3::ZERO, 0);
             for &(sx, sy) in samples {
                 let (o, d) = scene.camera.ray(w, h, x + sx, y + sy);
-                let hit = trace(scene, &objects, &lights, o, d);
+                let hit = trace(scene, &world, o, d);
                 hits += hit.is_some() as u32;
                 sum += hit.unwrap_or(background);
             }

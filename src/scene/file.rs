@@ -444,7 +444,8 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
             let position = required(raw.position, &path, "position", "a spot light needs a position", errors);
             let direction = required(raw.direction, &path, "direction", "a spot light needs a direction", errors);
             let cutoff = required(raw.cutoff, &path, "cutoff", "a spot light needs a cutoff angle", errors);
-            Some(Light::Spot { shadow,
+            Some(Light::Spot {
+                shadow,
                 position: DVec3::from_array(position?),
                 direction: DVec3::from_array(direction?),
                 cutoff_deg: cutoff?,

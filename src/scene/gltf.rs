@@ -648,7 +648,8 @@ impl Walk<'_> {
                 let outer = (outer_cone_angle as f64).clamp(1e-3, std::f64::consts::FRAC_PI_2);
                 let inner = (inner_cone_angle as f64).clamp(0.0, outer);
                 // KHR_lights_punctual's falloff: full inside the inner cone, t² to the outer one.
-                Light::Spot { shadow: Default::default(),
+                Light::Spot {
+                    shadow: Default::default(),
                     position,
                     direction,
                     cutoff_deg: outer.to_degrees(),

@@ -127,7 +127,9 @@ impl Light {
     pub fn shadow(&self) -> Option<&Shadow> {
         match self {
             Light::Ambient { .. } => None,
-            Light::Point { shadow, .. } | Light::Spot { shadow, .. } | Light::Directional { shadow, .. } => Some(shadow),
+            Light::Point { shadow, .. } | Light::Spot { shadow, .. } | Light::Directional { shadow, .. } => {
+                Some(shadow)
+            }
         }
     }
 
@@ -135,7 +137,9 @@ impl Light {
     pub fn shadow_mut(&mut self) -> Option<&mut Shadow> {
         match self {
             Light::Ambient { .. } => None,
-            Light::Point { shadow, .. } | Light::Spot { shadow, .. } | Light::Directional { shadow, .. } => Some(shadow),
+            Light::Point { shadow, .. } | Light::Spot { shadow, .. } | Light::Directional { shadow, .. } => {
+                Some(shadow)
+            }
         }
     }
 
@@ -433,7 +437,17 @@ impl Scene {
                         range: range.unwrap_or(0.0),
                     })
                 }
-                Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg, .. } => {
+                Light::Spot {
+                    position,
+                    direction,
+                    cutoff_deg,
+                    exponent,
+                    color,
+                    intensity,
+                    range,
+                    inner_cutoff_deg,
+                    ..
+                } => {
                     set.shadowed_spots += shadowed;
                     let cos_cutoff = cutoff_deg.to_radians().cos();
                     set.spots.push(lit::SpotLight {

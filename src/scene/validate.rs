@@ -202,7 +202,9 @@ fn check_light(c: &mut Checker, path: &str, light: &Light) {
             }
             (color, intensity)
         }
-        Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg, .. } => {
+        Light::Spot {
+            position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg, ..
+        } => {
             c.finite_vec(p("position"), *position);
             if let Some(r) = range {
                 c.number(p("range"), *r, 0.0, false, f64::MAX);

@@ -227,7 +227,8 @@ fn lights(ui: &mut egui::Ui, model: &mut Model) {
             let add = [
                 (
                     "+ point",
-                    Light::Point { shadow: Default::default(),
+                    Light::Point {
+                        shadow: Default::default(),
                         position: target + DVec3::new(1.0, 2.0, 1.0),
                         color: DVec3::ONE,
                         intensity: 5.0,
@@ -236,7 +237,8 @@ fn lights(ui: &mut egui::Ui, model: &mut Model) {
                 ),
                 (
                     "+ spot",
-                    Light::Spot { shadow: Default::default(),
+                    Light::Spot {
+                        shadow: Default::default(),
                         position: target + DVec3::Y * 3.0,
                         direction: DVec3::NEG_Y,
                         cutoff_deg: 30.0,
@@ -249,7 +251,12 @@ fn lights(ui: &mut egui::Ui, model: &mut Model) {
                 ),
                 (
                     "+ directional",
-                    Light::Directional { shadow: Default::default(), direction: DVec3::new(-1.0, -1.0, -1.0), color: DVec3::ONE, intensity: 1.0 },
+                    Light::Directional {
+                        shadow: Default::default(),
+                        direction: DVec3::new(-1.0, -1.0, -1.0),
+                        color: DVec3::ONE,
+                        intensity: 1.0,
+                    },
                 ),
             ];
             for (label, light) in add {

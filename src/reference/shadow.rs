@@ -1,0 +1,74 @@
+//! Shadow maps on the CPU, mirroring the GPU's shadow pass: each view's depth is
+//! rasterised with the same vertex snapping, fill rule and near/far clipping as the
+//! forward pass (see [`super::raster`]), stored rounded to `f32` as `Depth32Float` keeps
+//! it, and read through the same lookup ([`crate::lighting::f64::view_visibility`]).
+
+use super::raster::depth_raster;
+use crate::geometry::CpuMesh;
+use crate::gpu::{casts_shadows, object_mesh, shadow_caster};
+use crate::lighting::LightRef;
+use crate::lighting::f64::{self as lit, Incident, LightSet};
+use crate::scene::Scene;
+use crate::shadow::ShadowViews;
+use glam::DVec3;
+
+/// A scene's shadow views and their depth maps (row-major, `resolution²` each).
+#[derive(Clone, Debug, Default)]
+pub struct ShadowMaps {
+    /// The views, as the GPU renders them.
+    pub views: ShadowViews,
+    /// One depth map per view.
+    pub maps: Vec<Vec<f32>>,
+}
+
+impl ShadowMaps {
+    /// Renders the maps of `scene`'s shadowed lights (none without them); `meshes` are the
+    /// objects as drawn (they bound the views, as on the GPU).
+    pub fn render(scene: &Scene, meshes: &[CpuMesh]) -> Self {
+        let views = ShadowViews::of(scene, meshes);
+        if views.views.is_empty() {
+            return Self::default();
+        }
+        let casters: Vec<(glam::DMat4, CpuMesh)> = (0..scene.objects.len())
+            .filter(|&i| casts_shadows(scene, i))
+            .map(|i| {
+                let o = &scene.objects[i];
+                (o.transform.matrix(), object_mesh(&shadow_caster(o)))
+            })
+            .collect();
+        let maps = views.views.iter().map(|v| depth_raster(v.view_proj, v.resolution as u32, &casters)).collect();
+        Self { views, maps }
+    }
+
+    /// Visibility in `[0, 1]` at `x` (shading normal `n`, geometric normal `g`) of light
+    /// `light` of the full light set `set`, which delivers `incident`: 1 for lights without
+    /// shadows and wherever the light's contribution is 0 anyway (as the GPU skips the lookup).
+    pub fn visibility(
+        &self,
+        set: &LightSet,
+        light: LightRef,
+        x: DVec3,
+        (n, g): (DVec3, DVec3),
+        incident: &Incident,
+    ) -> f64 {
+        if !lit::needs_visibility(incident, n) {
+            return 1.0;
+        }
+        let view = match light {
+            LightRef::Point(i) if i < set.shadowed_points => {
+                self.views.points[i] + lit::cube_face(x - set.points[i].position)
+            }
+            LightRef::Spot(i) if i < set.shadowed_spots => {
+                let (first, cube) = self.views.spots[i];
+                first + if cube { lit::cube_face(x - set.spots[i].position) } else { 0 }
+            }
+            LightRef::Directional(i) if i < set.shadowed_directionals => self.views.directionals[i],
+            _ => return 1.0,
+        } as usize;
+        let (v, map) = (&self.views.views[view], &self.maps[view]);
+        let side = v.resolution as usize;
+        lit::view_visibility(v, x, lit::facing_light(g, incident.l), |col, row| {
+            map[row as usize * side + col as usize] as f64
+        })
+    }
+}

@@ -1,0 +1,162 @@
+//! Shadows: GPU against the CPU rasteriser (which renders the same shadow maps and reads
+//! them through the same lookup) and against exact shadow rays; no acne on lit surfaces,
+//! no light leaking at contact points, and no shadow work for lights that do not ask.
+
+mod common;
+
+use common::{Tolerance, assert_close};
+use shade::compare::{compare, interior_mask};
+use shade::reference::{Precision, rasterize_with_ids, raycast};
+use shade::scene::{Light, Shadow};
+use shade::{Frame, Scene};
+use std::path::Path;
+
+/// GPU vs CPU rasteriser with shadows: differences come from f32 against f64 in the lookup
+/// (a filter tap's comparison can flip where a receiver meets its occluder) and at the
+/// rims of objects.
+const MIRRORED: Tolerance =
+    Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 255, over_fraction: 0.002, threshold: 3 };
+
+fn example(kind: &str, width: u32, height: u32) -> Scene {
+    let path = format!("{}/assets/scenes/shadows_{kind}.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut scene = Scene::load(Path::new(&path)).unwrap_or_else(|e| panic!("{e}"));
+    scene.output.width = width;
+    scene.output.height = height;
+    scene
+}
+
+fn with_shadows(mut scene: Scene, on: bool) -> Scene {
+    for light in &mut scene.lights {
+        if let Some(s) = light.shadow_mut() {
+            s.enabled = on;
+        }
+    }
+    scene
+}
+
+/// Pixels away from object silhouettes in both images (by object id, 2 px).
+fn interior(frame: &Frame, ids: &[u32]) -> Vec<bool> {
+    let mut mask = interior_mask(frame, frame, 2);
+    shade::compare::exclude_id_edges(&mut mask, ids, frame.width, 2);
+    mask
+}
+
+#[test]
+fn gpu_matches_the_cpu_rasteriser_for_each_light_kind() {
+    let mut renderer = common::renderer();
+    for kind in ["directional", "spot", "point"] {
+        let scene = example(kind, 400, 250);
+        let gpu = common::gpu(&mut renderer, &scene);
+        let (cpu, ids) = rasterize_with_ids(&scene, Precision::F64);
+        let stats = assert_close(&format!("shadows_{kind}"), &gpu, &cpu, Some(&interior(&cpu, &ids)), MIRRORED);
+        println!("{kind}: {stats}");
+    }
+}
+
+/// The floor alone, lit at a steep angle by each kind of light with shadows on: nothing
+/// occludes it, so every lookup must find it lit and the image must be the unshadowed
+/// one to the bit. Acne (the floor shadowing itself) would darken pixels here.
+#[test]
+fn unoccluded_surfaces_are_exactly_unshadowed_no_acne() {
+    let mut renderer = common::renderer();
+    for kind in ["directional", "spot", "point"] {
+        for softness in [0, 1, 3] {
+            let mut scene = example(kind, 320, 200);
+            scene.objects.truncate(1);
+            for light in &mut scene.lights {
+                match light {
+                    Light::Directional { direction, .. } => *direction = glam::DVec3::new(-1.0, -0.3, -0.4),
+                    Light::Spot { position, .. } => position.y = 1.2,
+                    Light::Point { position, .. } => *position = glam::DVec3::new(3.0, 0.6, 1.0),
+                    Light::Ambient { .. } => {}
+                }
+                if let Some(s) = light.shadow_mut() {
+                    s.softness = softness;
+                }
+            }
+            let shadowed = common::gpu(&mut renderer, &scene);
+            let plain = common::gpu(&mut renderer, &with_shadows(scene.clone(), false));
+            let differ = shadowed.pixels.iter().zip(&plain.pixels).filter(|(a, b)| a != b).count();
+            assert_eq!(differ, 0, "{kind}, softness {softness}: {differ} pixels of the lone floor are shadowed (acne)");
+        }
+    }
+}
+
+/// GPU shadow maps against exact shadow rays (the analytic ray-caster) on the example
+/// scenes: away from silhouettes, pixels differ only along shadow edges (the filter's
+/// width, a texel or two), and nowhere is the GPU much brighter than the exact image
+/// where that is in shadow: light does not leak at contact points.
+#[test]
+fn shadow_maps_agree_with_exact_shadow_rays_without_leaks() {
+    let mut renderer = common::renderer();
+    for kind in ["directional", "spot", "point"] {
+        let mut scene = example(kind, 400, 250);
+        for o in &mut scene.objects {
+            if let shade::scene::Shape::Sphere { segments, rings, .. } = &mut o.shape {
+                (*segments, *rings) = (256, 128);
+            }
+        }
+        let gpu = common::gpu(&mut renderer, &scene);
+        let exact = raycast(&scene);
+        let (_, ids) = rasterize_with_ids(&scene, Precision::F64);
+        let mask = interior(&gpu, &ids);
+        let stats = compare(&gpu, &exact, Some(&mask), 8);
+        // Leaks: exact is in shadow (dark) where the GPU is lit, by more than a quarter of the light.
+        let leaks = leaks(&gpu, &exact, &mask);
+        println!("{kind}: {stats}\nleaks {leaks}");
+        let over = stats.pixels_over_threshold as f64 / stats.pixels as f64;
+        assert!(over < 0.01, "{kind}: {:.2} % of pixels differ from exact shadows by > 8 steps", over * 100.0);
+        assert!(leaks < 20, "{kind}: {leaks} pixels lit on the GPU are in exact shadow");
+    }
+}
+
+/// Pixels where `gpu` is brighter than `exact` by more than a quarter of `exact`'s
+/// brightest neighbourhood step: light where exact shadow rays find an occluder.
+fn leaks(gpu: &Frame, exact: &Frame, mask: &[bool]) -> usize {
+    let w = gpu.width as usize;
+    let luma = |p: &[f32; 4]| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+    (0..gpu.pixels.len())
+        .filter(|&i| mask[i])
+        .filter(|&i| {
+            // Brighter than every exact pixel within 2 px: not a filter-width shift of an edge.
+            let (x, y) = ((i % w) as i64, (i / w) as i64);
+            let g = luma(&gpu.pixels[i]);
+            let neighbourhood = (-2..=2).flat_map(|dy| (-2..=2).map(move |dx| (x + dx, y + dy)));
+            let brightest = neighbourhood
+                .filter(|&(x, y)| x >= 0 && y >= 0 && x < w as i64 && y < gpu.height as i64)
+                .map(|(x, y)| luma(&exact.pixels[y as usize * w + x as usize]))
+                .fold(0.0f32, f32::max);
+            g > brightest * 1.25 + 0.02
+        })
+        .count()
+}
+
+/// A scene without shadowed lights encodes no shadow pass; shadowed lights encode one
+/// pass per view: 1 for a directional or narrow spot light, 6 for a point light.
+#[test]
+fn shadow_passes_only_for_lights_that_ask() {
+    let mut renderer = common::renderer();
+    let plain = with_shadows(example("directional", 64, 40), false);
+    common::gpu(&mut renderer, &plain);
+    common::gpu(&mut renderer, &Scene::default_scene());
+    assert_eq!(renderer.shadow_passes(), 0, "no light casts shadows, yet shadow passes were encoded");
+    for (kind, views) in [("directional", 1), ("spot", 1), ("point", 6)] {
+        let before = renderer.shadow_passes();
+        common::gpu(&mut renderer, &example(kind, 64, 40));
+        assert_eq!(renderer.shadow_passes() - before, views, "{kind}");
+    }
+    // The shader of a scene without shadows holds no shadow code at all.
+    let f = shade::gpu::FeatureSet::of(&plain);
+    let (module, _) = shade::gpu::specialize::specialized_module(&f, &Default::default()).expect("validates");
+    let reachable = shade::gpu::specialize::reachable_functions(&module, "fs_main");
+    assert!(!reachable.iter().any(|f| f.contains("shadow") || f.contains("visibility")), "{reachable:?}");
+    assert!(module.global_variables.iter().all(|(_, g)| !g.name.as_deref().unwrap_or("").contains("shadow")));
+    let f = shade::gpu::FeatureSet::of(&example("point", 64, 40));
+    let (module, _) = shade::gpu::specialize::specialized_module(&f, &Default::default()).expect("validates");
+    assert!(shade::gpu::specialize::reachable_functions(&module, "fs_main").contains("view_visibility"));
+}
+
+#[test]
+fn default_shadow_settings() {
+    assert_eq!(Shadow::default(), Shadow { enabled: false, resolution: 2048, softness: 1 });
+}
