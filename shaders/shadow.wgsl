@@ -1,8 +1,11 @@
 // Shadow-map lookups: the first four functions are twins of those of the same name in
 // src/lighting/shadow.rs (which documents the method); the rest read this frame's maps.
-// Included only in shaders whose feature set has shadowed lights.
+// Included only in shaders whose feature set has shadowed lights. The views are read from a
+// read-only storage buffer, not a uniform: lavapipe (Mesa 22.3.6) crashes in its draw path
+// (stack smashing, or SIGSEGV) when a uniform array of these structs is indexed dynamically
+// by a Gouraud vertex shader or a ray-cast sphere's fragment shader.
 
-@group(0) @binding(2) var<uniform> shadow_views: ShadowViews;
+@group(0) @binding(2) var<storage, read> shadow_views: ShadowViews;
 @group(0) @binding(3) var shadow_maps: texture_depth_2d_array;
 
 // The cube face direction d falls in: +X, −X, +Y, −Y, +Z, −Z (ties: x, then y).

@@ -160,3 +160,125 @@ fn shadow_passes_only_for_lights_that_ask() {
 fn default_shadow_settings() {
     assert_eq!(Shadow::default(), Shadow { enabled: false, resolution: 2048, softness: 1 });
 }
+
+/// Every path at once: two shadowed point lights (one with a range, so light lists are
+/// culled) beside an unshadowed one, a spot wider than 60° (a cube of views) beside a
+/// narrow one, two directional lights of which one casts; flat, Gouraud and ray-cast
+/// objects; a blended object (which casts no shadow) and a mirrored one.
+#[test]
+fn every_shadow_path_matches_the_cpu_rasteriser() {
+    let text = r#"
+[output]
+width = 360
+height = 240
+
+[camera]
+eye = [0.5, 3.0, 7.0]
+target = [0.0, 0.5, 0.0]
+
+[materials.floor]
+diffuse = [0.7, 0.7, 0.7]
+[materials.shiny]
+diffuse = [0.6, 0.4, 0.3]
+specular = [0.5, 0.5, 0.5]
+shininess = 30.0
+[materials.glass]
+diffuse = [0.3, 0.5, 0.8]
+alpha = "blend"
+opacity = 0.5
+
+[[lights]]
+kind = "ambient"
+color = [0.05, 0.05, 0.05]
+[[lights]]
+kind = "point"
+position = [2.0, 3.0, 1.0]
+intensity = 8.0
+shadows = true
+shadow_resolution = 512
+[[lights]]
+kind = "point"
+position = [-2.0, 2.5, 2.0]
+intensity = 6.0
+range = 9.0
+shadows = true
+shadow_resolution = 512
+shadow_softness = 0
+[[lights]]
+kind = "point"
+position = [0.0, 4.0, -2.0]
+intensity = 3.0
+[[lights]]
+kind = "spot"
+position = [0.0, 3.5, 0.5]
+direction = [0.0, -1.0, 0.0]
+cutoff = 70.0
+intensity = 6.0
+shadows = true
+shadow_resolution = 512
+shadow_softness = 2
+[[lights]]
+kind = "spot"
+position = [-3.0, 3.0, -1.0]
+direction = [1.0, -1.0, 0.4]
+cutoff = 25.0
+inner_cutoff = 15.0
+intensity = 10.0
+range = 12.0
+shadows = true
+shadow_resolution = 1024
+[[lights]]
+kind = "directional"
+direction = [0.3, -1.0, -0.5]
+intensity = 0.3
+shadows = true
+shadow_resolution = 1024
+shadow_softness = 3
+[[lights]]
+kind = "directional"
+direction = [-0.5, -1.0, 0.2]
+intensity = 0.2
+
+[[objects]]
+shape = "plane"
+size = 8.0
+material = "floor"
+[[objects]]
+shape = "sphere"
+radius = 0.7
+material = "shiny"
+shading = "raycast"
+translate = [-1.2, 0.7, 0.3]
+[[objects]]
+shape = "torus"
+major = 0.5
+minor = 0.2
+material = "shiny"
+shading = "gouraud"
+translate = [1.3, 0.2, 0.8]
+[[objects]]
+shape = "cube"
+size = 0.8
+material = "shiny"
+shading = "flat"
+translate = [0.6, 0.4, -0.9]
+rotate = [0.0, 25.0, 0.0]
+scale = [-1.0, 1.0, 1.0]
+[[objects]]
+shape = "sphere"
+radius = 0.4
+material = "glass"
+translate = [0.0, 1.8, 0.6]
+"#;
+    let scene =
+        Scene::from_toml_str(text, "<every_shadow_path>", "every_shadow_path").unwrap_or_else(|e| panic!("{e}"));
+    let f = shade::gpu::FeatureSet::of(&scene);
+    assert_eq!((f.shadowed_points, f.shadowed_spots, f.shadowed_directionals), (2, 2, 1));
+    let mut renderer = common::renderer();
+    let gpu = common::gpu(&mut renderer, &scene);
+    let (cpu, ids) = rasterize_with_ids(&scene, Precision::F64);
+    let stats = assert_close("shadows_every_path", &gpu, &cpu, Some(&interior(&cpu, &ids)), MIRRORED);
+    println!("{stats}");
+    // 6 + 6 point views, 6 for the wide spot, 1 narrow spot, 1 directional.
+    assert_eq!(renderer.shadow_passes(), 20);
+}

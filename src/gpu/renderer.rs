@@ -426,7 +426,7 @@ impl Renderer {
         let maps = self.shadows.array().filter(|_| !shadows.views.is_empty());
         let views = maps.map(|_| {
             let raw = ShadowViewsRaw::new(&shadows.views);
-            self.upload("shadow-views", bytemuck::bytes_of(&raw), wgpu::BufferUsages::UNIFORM)
+            self.upload("shadow-views", bytemuck::bytes_of(&raw), wgpu::BufferUsages::STORAGE)
         });
         if let (Some(array), Some(views)) = (maps, &views) {
             entries.push(wgpu::BindGroupEntry { binding: 2, resource: views.as_entire_binding() });

@@ -231,7 +231,7 @@ pub(crate) fn frame_layout_entries() -> [wgpu::BindGroupLayoutEntry; 2] {
             binding: 2,
             visibility: stages,
             ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
+                ty: wgpu::BufferBindingType::Storage { read_only: true },
                 has_dynamic_offset: false,
                 min_binding_size: None,
             },

@@ -66,17 +66,23 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
     // Each kind's lights in two loops, the shadowed ones (first in the arrays and lists)
     // with a visibility lookup, then the rest as before; no shadowed lights, one loop.
     let shadowed = |kind: &str, light: &str, incident: String| format!("{kind}_shadowed({light}, {incident}, x, n, g)");
-    let mut loops = |bounds: [String; 2], count: u32, head: &str, light: &str, incident: &str, kind: &str| {
-        for (shadows, range) in [(true, &bounds[0]), (false, &bounds[1])] {
-            if shadows && count == 0 {
-                continue;
+    let mut loops =
+        |bounds: [String; 2], (count, total): (u32, u32), head: &str, light: &str, incident: &str, kind: &str| {
+            for (shadows, range) in [(true, &bounds[0]), (false, &bounds[1])] {
+                if shadows && count == 0 {
+                    continue;
+                }
+                if !shadows && count == total {
+                    continue;
+                }
+                // A loop over a light list (k) reads each index from it.
+                let head = if range.starts_with("var k") { head } else { "" };
+                let _ = writeln!(s, "    for ({range}) {{\n{head}        let light = {light};");
+                let incident = incident.to_string();
+                let term = if shadows { shadowed(kind, "light", incident) } else { incident };
+                let _ = writeln!(s, "        sum += {};\n    }}", add(&term));
             }
-            let _ = writeln!(s, "    for ({range}) {{\n{head}        let light = {light};");
-            let incident = incident.to_string();
-            let term = if shadows { shadowed(kind, "light", incident) } else { incident };
-            let _ = writeln!(s, "        sum += {};\n    }}", add(&term));
-        }
-    };
+        };
     let listed = "        let i = object.{list}[k / 4u][k % 4u];\n";
     if f.point_lights > 0 && f.point_ranges {
         let (sp, np) = (f.shadowed_points, f.point_lights);
@@ -86,7 +92,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
                 format!("var k = 0u; k < min(object.light_counts.z, {sp}u); k++"),
                 format!("var k = {first}; k < min(object.light_counts.x, {np}u); k++"),
             ],
-            sp,
+            (sp, np),
             &listed.replace("{list}", "point_lights"),
             "lights.points[i]",
             "point_incident(light, x, n)",
@@ -98,7 +104,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         let (sp, np) = (f.shadowed_points, f.point_lights);
         loops(
             [format!("var i = 0u; i < {sp}u; i++"), format!("var i = {sp}u; i < {np}u; i++")],
-            sp,
+            (sp, np),
             "",
             "lights.points[i]",
             "point_incident_unlimited(light, x, n)",
@@ -113,7 +119,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
                 format!("var k = 0u; k < min(object.light_counts.w, {ss}u); k++"),
                 format!("var k = {first}; k < min(object.light_counts.y, {ns}u); k++"),
             ],
-            ss,
+            (ss, ns),
             &listed.replace("{list}", "spot_lights"),
             "lights.spots[i]",
             "spot_incident(light, x)",
@@ -124,7 +130,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         let (sd, nd) = (f.shadowed_directionals, f.directional_lights);
         loops(
             [format!("var i = 0u; i < {sd}u; i++"), format!("var i = {sd}u; i < {nd}u; i++")],
-            sd,
+            (sd, nd),
             "",
             "lights.directionals[i]",
             "directional_incident(light)",
