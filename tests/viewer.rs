@@ -130,6 +130,32 @@ fn the_viewer_shows_the_panel_and_follows_the_sliders() {
     assert!(narrow * 2 < broad && narrow > 0, "lit spot: e=1 → {broad} px, e=100 → {narrow} px");
 }
 
+#[test]
+fn the_viewer_toggles_shadows_and_their_softness() {
+    if !have_xvfb() {
+        eprintln!("notice: xvfb-run not found; the viewer test is skipped");
+        return;
+    }
+    // The sliders' code path: `lights[1].shadows` and `lights[1].shadow_softness`.
+    let scene = scene_path("shadows_directional");
+    let dark = |p: &image::Rgb<u8>| p[0] < 110 && p[1] < 110 && p[2] < 130 && p[0] > 20;
+    let shot = |name: &str, sets: &[&str]| {
+        let (img, v) = view(name, Some(&scene), sets);
+        scene_part(&img, v)
+    };
+    let on = shot("shadows_on", &[]);
+    let off = shot("shadows_off", &["lights[1].shadows=false"]);
+    let (with, without) = (count(&on, dark), count(&off, dark));
+    assert!(with > without + 2000, "shadows on: {with} dark pixels, off: {without}");
+    // A softer filter widens the penumbra: more pixels between lit and shadowed.
+    let penumbra = |img: &image::RgbImage| count(img, |p| (120..=185).contains(&p[0]) && p[0] == p[1]);
+    let hard = shot("softness0", &["lights[1].shadow_softness=0"]);
+    let soft = shot("softness8", &["lights[1].shadow_softness=8", "lights[1].shadow_resolution=512"]);
+    let (h, s) = (penumbra(&hard), penumbra(&soft));
+    eprintln!("dark pixels: {with} with shadows, {without} without; penumbra {h} → {s}");
+    assert!(s > h * 2, "penumbra: softness 0 → {h} px, softness 8 at 512² → {s} px");
+}
+
 /// An 8-bit sRGB image as a linear frame (alpha 1), for the comparison tools.
 fn frame_of(img: &image::RgbImage) -> shade::Frame {
     let lin = |v: u8| shade::output::srgb_to_linear(v as f64 / 255.0) as f32;

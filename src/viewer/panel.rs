@@ -1,8 +1,9 @@
 //! The side panel: every edit goes through [`Model::apply`], i.e. through
 //! [`crate::scene::edit::set`], the same path `shade view --set` takes.
 
+use crate::lighting::constants::MAX_SHADOW_SOFTNESS;
 use crate::scene::edit::set;
-use crate::scene::{Camera, Light, Scene, Shading, SpecularModel};
+use crate::scene::{Camera, Light, Scene, Shading, Shadow, SpecularModel};
 use glam::DVec3;
 
 /// What the viewer shows and edits.
@@ -308,5 +309,33 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
         if let Some(v) = slider(ui, "soft edge from °", inner, 0.0..=*cutoff_deg, false) {
             model.apply(&path("inner_cutoff"), &format!("{v:?}"));
         }
+    }
+    if let Some(shadow) = light.shadow() {
+        shadow_controls(ui, model, &path, shadow);
+    }
+}
+
+/// The shadow toggle, the PCF softness slider and the map resolution of one light.
+fn shadow_controls(ui: &mut egui::Ui, model: &mut Model, path: &dyn Fn(&str) -> String, shadow: &Shadow) {
+    let mut on = shadow.enabled;
+    if ui.checkbox(&mut on, "shadows").changed() {
+        model.apply(&path("shadows"), &on.to_string());
+    }
+    if !on {
+        return;
+    }
+    let mut softness = shadow.softness;
+    let r = ui.add(egui::Slider::new(&mut softness, 0..=MAX_SHADOW_SOFTNESS).text("shadow softness (PCF texels)"));
+    if r.changed() {
+        model.apply(&path("shadow_softness"), &softness.to_string());
+    }
+    let mut resolution = shadow.resolution;
+    egui::ComboBox::from_label("shadow map").selected_text(format!("{resolution}²")).show_ui(ui, |ui| {
+        for side in [256, 512, 1024, 2048, 4096, 8192] {
+            ui.selectable_value(&mut resolution, side, format!("{side}²"));
+        }
+    });
+    if resolution != shadow.resolution {
+        model.apply(&path("shadow_resolution"), &resolution.to_string());
     }
 }
