@@ -309,7 +309,7 @@ eye = [0.0, 0.0, 5.0]
 [[lights]]
 kind = "point"
 positon = [0.0, 1.0, 0.0]"#,
-        r#"s.toml:5:1: lights[0].positon: unknown field `positon`, expected one of `kind`, `position`, `direction`, `cutoff`, `inner_cutoff`, `exponent`, `color`, `intensity`, `range` (did you mean `position`?)"#,
+        r#"s.toml:5:1: lights[0].positon: unknown field `positon`, expected one of `kind`, `position`, `direction`, `cutoff`, `inner_cutoff`, `exponent`, `color`, `intensity`, `range`, `shadows`, `shadow_resolution`, `shadow_softness` (did you mean `position`?)"#,
     ),
     (
         r#"shininess_negative"#,
@@ -348,6 +348,89 @@ kind = "point"
 position = [0.0, 2.0, 0.0]
 inner_cutoff = 10.0"#,
         r#"s.toml: lights[0].inner_cutoff: not used by a point light"#,
+    ),
+    (
+        r#"shadows_on_an_ambient_light"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "ambient"
+shadows = true"#,
+        r#"s.toml: lights[0].shadows: not used by an ambient light"#,
+    ),
+    (
+        r#"shadow_resolution_too_small"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "directional"
+direction = [0.0, -1.0, 0.0]
+shadows = true
+shadow_resolution = 8"#,
+        r#"s.toml: lights[0].shadow_resolution: 8 is out of range [16, 8192]"#,
+    ),
+    (
+        r#"shadow_softness_too_large"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "spot"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+cutoff = 30.0
+shadows = true
+shadow_softness = 9"#,
+        r#"s.toml: lights[0].shadow_softness: 9 is out of range [0, 8]"#,
+    ),
+    (
+        r#"shadows_not_a_boolean"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "point"
+position = [0.0, 2.0, 0.0]
+shadows = "yes""#,
+        r#"s.toml:6:11: lights[0].shadows: invalid type: string "yes", expected a boolean"#,
+    ),
+    (
+        r#"shadow_softness_negative"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "point"
+position = [0.0, 2.0, 0.0]
+shadow_softness = -1"#,
+        r#"s.toml:6:19: lights[0].shadow_softness: invalid value: integer `-1`, expected u32"#,
+    ),
+    (
+        r#"too_many_shadow_views"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "point"
+position = [0.0, 2.0, 0.0]
+shadows = true
+[[lights]]
+kind = "point"
+position = [1.0, 2.0, 0.0]
+shadows = true
+[[lights]]
+kind = "point"
+position = [2.0, 2.0, 0.0]
+shadows = true
+[[lights]]
+kind = "point"
+position = [3.0, 2.0, 0.0]
+shadows = true
+[[lights]]
+kind = "point"
+position = [4.0, 2.0, 0.0]
+shadows = true
+[[lights]]
+kind = "point"
+position = [5.0, 2.0, 0.0]
+shadows = true"#,
+        r#"s.toml: lights: the shadowed lights need 36 shadow views, more than the capacity of 32 (a directional or spot light takes 1, a point light or a spot light wider than 60° takes 6)"#,
     ),
     (
         r#"raycast_not_a_sphere"#,

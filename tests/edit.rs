@@ -16,7 +16,15 @@ fn set_changes_the_named_field_and_validates() {
     set(&mut scene, "camera.fov_y", "30").expect("valid");
     set(&mut scene, "specular_model", "\"blinn-phong\"").expect("valid");
     assert!(scene.blinn());
+    set(&mut scene, "lights[1].shadows", "true").expect("valid");
+    set(&mut scene, "lights[1].shadow_softness", "3").expect("valid");
+    set(&mut scene, "lights[1].shadow_resolution", "1024").expect("valid");
+    assert_eq!(scene.lights[1].shadow(), Some(&shade::scene::Shadow { enabled: true, resolution: 1024, softness: 3 }));
     let cases = [
+        ("lights[0].shadows", "true", "--set: lights[0].shadows: this light has no such field"),
+        ("lights[1].shadows", "1", "--set: lights[1].shadows: expected true or false"),
+        ("lights[1].shadow_resolution", "8", "--set: lights[1].shadow_resolution: 8 is out of range [16, 8192]"),
+        ("lights[1].shadow_softness", "1.5", "--set: lights[1].shadow_softness: expected a whole number"),
         ("materials.red.shininess", "-1", "--set: materials.red.shininess: -1 is out of range [0, ∞)"),
         ("materials.blue.shininess", "1", "--set: materials.blue.shininess: no material named \"blue\""),
         ("lights[7].intensity", "1", "--set: lights[7].intensity: there are 2 lights"),

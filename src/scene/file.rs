@@ -428,7 +428,7 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
             let unused = [("position", raw.position.is_some()), ("direction", raw.direction.is_some())];
             reject_unused(
                 &path,
-                "an ambient light (it casts no shadows)",
+                "an ambient light",
                 &[&unused[..], &spot_fields[..], &range_field[..], &shadow_fields[..]].concat(),
                 errors,
             );
