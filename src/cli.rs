@@ -426,9 +426,10 @@ fn bench(which: BenchCommand) -> shade::Result<()> {
             let reps = if quick { reps.min(3) } else { reps };
             let (rows, cpu) =
                 shade::bench::accuracy::run(&mut renderer, shade::bench::accuracy::Settings { quick, reps })?;
-            shade::bench::accuracy::write(&out, &rows, &cpu, &adapter)?;
-            println!("{} configurations measured on {adapter}", rows.len());
-            println!("wrote {0}/accuracy.csv, {0}/accuracy.md, {0}/accuracy.png", out.display());
+            let shadows = shade::bench::shadows::run(&mut renderer, quick, reps)?;
+            shade::bench::accuracy::write(&out, &rows, &cpu, &shadows, &adapter)?;
+            println!("{} configurations and {} shadow settings measured on {adapter}", rows.len(), shadows.len());
+            println!("wrote {0}/accuracy.csv, {0}/accuracy.md, {0}/accuracy.png, {0}/shadows.csv", out.display());
             Ok(())
         }
         BenchCommand::Batch { frames, width, height, out } => {

@@ -256,8 +256,8 @@ fn cells(r: &Row, precise: bool, pareto: &str) -> Vec<String> {
     ]
 }
 
-/// Writes `accuracy.csv`, `accuracy.md` and `accuracy.png` into `dir`.
-pub fn write(dir: &Path, rows: &[Row], cpu: &str, adapter: &str) -> Result<()> {
+/// Writes `accuracy.csv`, `accuracy.md`, `accuracy.png` and `shadows.csv` into `dir`.
+pub fn write(dir: &Path, rows: &[Row], cpu: &str, shadows: &[super::shadows::ShadowRow], adapter: &str) -> Result<()> {
     let io = |source| Error::Io { path: dir.to_owned(), source };
     std::fs::create_dir_all(dir).map_err(io)?;
     let front = pareto(rows);
@@ -275,11 +275,14 @@ pub fn write(dir: &Path, rows: &[Row], cpu: &str, adapter: &str) -> Result<()> {
     }
     md += "\nCPU reference against the GPU (128 segments, per-pixel Phong, MSAA 1):\n\n| scene | GPU ms | CPU rasteriser ms | ray-caster ms | rasteriser / GPU |\n|---|---:|---:|---:|---:|\n";
     md += cpu;
+    let (shadow_md, shadow_csv) = super::shadows::tables(shadows);
+    md += &shadow_md;
     let write_text = |name: &str, text: &str| {
         std::fs::write(dir.join(name), text).map_err(|source| Error::Io { path: dir.join(name), source })
     };
     write_text("accuracy.csv", &csv)?;
     write_text("accuracy.md", &md)?;
+    write_text("shadows.csv", &shadow_csv)?;
     plot(&dir.join("accuracy.png"), rows, &front)
 }
 

@@ -2,6 +2,7 @@
 
 pub mod accuracy;
 pub mod scaling;
+pub mod shadows;
 
 use crate::error::Result;
 use crate::gpu::{RenderOptions, Renderer};

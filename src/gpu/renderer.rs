@@ -78,7 +78,8 @@ struct PipelineKey {
 pub struct Rendered {
     /// The linear float frame.
     pub frame: Frame,
-    /// GPU time of the forward pass in milliseconds (with `timestamps`, where supported).
+    /// GPU time of the frame's passes (shadow passes and the forward pass) in milliseconds
+    /// (with `timestamps`, where supported).
     pub gpu_ms: Option<f64>,
     /// The feature set the pipeline was specialised for.
     pub features: FeatureSet,
@@ -362,7 +363,8 @@ impl Renderer {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         if features.shadows() {
             let queue = &self.ctx.queue;
-            self.shadows.encode(device, queue, &mut encoder, &shadow_views.views, (&object_group, &casters))?;
+            let (views, draws) = (&shadow_views.views, (&object_group, &casters[..]));
+            self.shadows.encode(device, queue, &mut encoder, views, draws, timer.as_ref())?;
         }
         {
             let bg = scene.output.background;
@@ -382,7 +384,8 @@ impl Renderer {
                     depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: timer.as_ref().map(|t| t.writes()),
+                // Timed from the first shadow pass, where there are any, to this pass's end.
+                timestamp_writes: timer.as_ref().map(|t| t.span(!features.shadows(), true)),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });

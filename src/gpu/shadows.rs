@@ -132,6 +132,7 @@ impl ShadowPass {
         encoder: &mut wgpu::CommandEncoder,
         views: &[ShadowView],
         (object_group, casters): (&wgpu::BindGroup, &[Caster<'_>]),
+        timer: Option<&super::timing::PassTimer>,
     ) -> Result<()> {
         let align = device.limits().min_uniform_buffer_offset_alignment as u64;
         let size = std::mem::size_of::<ShadowViewRaw>() as u64;
@@ -170,7 +171,8 @@ impl ShadowPass {
                     depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: None,
+                // The frame's time starts with its first shadow pass.
+                timestamp_writes: timer.filter(|_| i == 0).map(|t| t.span(true, false)),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });

@@ -31,12 +31,13 @@ impl PassTimer {
         Self { queries, resolve, readback }
     }
 
-    /// The pass's timestamp writes: start and end.
-    pub fn writes(&self) -> wgpu::RenderPassTimestampWrites<'_> {
+    /// Timestamp writes for a span of passes: the start (`begin`) at the first pass's
+    /// beginning and the end (`end`) at the last one's end.
+    pub fn span(&self, begin: bool, end: bool) -> wgpu::RenderPassTimestampWrites<'_> {
         wgpu::RenderPassTimestampWrites {
             query_set: &self.queries,
-            beginning_of_pass_write_index: Some(0),
-            end_of_pass_write_index: Some(1),
+            beginning_of_pass_write_index: begin.then_some(0),
+            end_of_pass_write_index: end.then_some(1),
         }
     }
 
