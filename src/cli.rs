@@ -165,6 +165,12 @@ struct RenderArgs {
     /// GPU: evaluate the reflectance in f16 (adapters with shader-f16; faster on some GPUs, less exact).
     #[arg(long)]
     f16: bool,
+    /// Cast shadows from every directional, spot and point light (glTF lights carry no shadow setting).
+    #[arg(long)]
+    shadows: bool,
+    /// Set a field before rendering, as the viewer's sliders do: `lights[1].shadow_softness=3`.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    sets: Vec<String>,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -262,11 +268,30 @@ fn load(path: &Path, args: &RenderArgs) -> shade::Result<Scene> {
     Scene::load(path)
 }
 
-fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {
+fn apply_overrides(scene: &mut Scene, args: &RenderArgs) -> shade::Result<()> {
     let out = &mut scene.output;
     out.width = args.width.unwrap_or(out.width);
     out.height = args.height.unwrap_or(out.height);
     out.msaa = args.msaa.unwrap_or(out.msaa);
+    if args.shadows {
+        scene.lights.iter_mut().filter_map(|l| l.shadow_mut()).for_each(|s| s.enabled = true);
+    }
+    for (path, value) in parse_sets(&args.sets)? {
+        shade::scene::edit::set(scene, &path, &value)?;
+    }
+    Ok(())
+}
+
+/// `PATH=VALUE` arguments split in two.
+fn parse_sets(sets: &[String]) -> shade::Result<Vec<(String, String)>> {
+    sets.iter()
+        .map(|s| {
+            let (path, value) = s.split_once('=').ok_or_else(|| {
+                shade::Error::Unsupported(format!("--set {s}: expected PATH=VALUE, e.g. materials.red.shininess=200"))
+            })?;
+            Ok((path.trim().to_owned(), value.trim().to_owned()))
+        })
+        .collect()
 }
 
 fn render(args: RenderArgs) -> shade::Result<()> {
@@ -278,7 +303,7 @@ fn render(args: RenderArgs) -> shade::Result<()> {
         scenes.push(load(path, &args)?);
     }
     for scene in &mut scenes {
-        apply_overrides(scene, &args);
+        apply_overrides(scene, &args)?;
         scene.validate()?;
     }
     if scenes.len() == 1 && args.orbit.is_none() {
@@ -483,13 +508,7 @@ fn bench(which: BenchCommand) -> shade::Result<()> {
 }
 
 fn view(args: ViewArgs) -> shade::Result<()> {
-    let mut sets = Vec::new();
-    for s in &args.sets {
-        let (path, value) = s.split_once('=').ok_or_else(|| {
-            shade::Error::Unsupported(format!("--set {s}: expected PATH=VALUE, e.g. materials.red.shininess=200"))
-        })?;
-        sets.push((path.trim().to_owned(), value.trim().to_owned()));
-    }
+    let sets = parse_sets(&args.sets)?;
     shade::viewer::run(shade::viewer::ViewerOptions {
         scene: args.scene,
         frames: args.frames,

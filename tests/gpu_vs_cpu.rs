@@ -5,6 +5,8 @@
 //! 8-bit sRGB; at most 0.1 % of all pixels above 2 steps; on the float frame, the
 //! f32 CPU rasteriser within 5e-4 relative of the GPU on interior pixels of diffuse
 //! scenes and 1e-2 where a specular lobe (α up to 1000) amplifies interpolation error.
+//! Scenes with shadows: interior mean ≤ 0.05 step, p99 ≤ 1, ≤ 0.02 % of pixels over 1 step
+//! (a filter tap's comparison can flip at a shadow's edge), float frames within 2e-2 relative.
 
 mod common;
 
@@ -18,6 +20,10 @@ use shade::{Frame, Renderer, Scene};
 
 const INTERIOR: Tolerance = Tolerance { mean_steps: 1.0, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
 const ALL: Tolerance = Tolerance { mean_steps: 1.0, p99_steps: 2, max_steps: 255, over_fraction: 0.001, threshold: 2 };
+/// Interior pixels of scenes with shadowed lights: a filter tap's depth comparison can
+/// flip where f32 and f64 differ at a shadow's edge (a few pixels by up to a tap's weight).
+const SHADOWED: Tolerance =
+    Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 255, over_fraction: 0.0002, threshold: 1 };
 
 /// Largest relative difference on interior pixels: |a − b| / max(1, |b|).
 fn max_relative(a: &Frame, b: &Frame, mask: &[bool]) -> f64 {
@@ -38,7 +44,9 @@ fn check(renderer: &mut Renderer, name: &str, scene: &Scene) {
     let (expected, ids) = rasterize_with_ids(scene, Precision::F64);
     let mut interior = interior_mask(&actual, &expected, 1);
     exclude_id_edges(&mut interior, &ids, scene.output.width, 1);
-    assert_close(&format!("{name}_interior"), &actual, &expected, Some(&interior), INTERIOR);
+    let shadows = scene.lights.iter().any(|l| l.casts_shadows());
+    let tolerance = if shadows { SHADOWED } else { INTERIOR };
+    assert_close(&format!("{name}_interior"), &actual, &expected, Some(&interior), tolerance);
     assert_close(&format!("{name}_all"), &actual, &expected, None, ALL);
     let f32_cpu = rasterize(scene, Precision::F32);
     let mut covered = covered_interior_mask(&actual, &f32_cpu, 1);
@@ -47,7 +55,14 @@ fn check(renderer: &mut Renderer, name: &str, scene: &Scene) {
     // lavapipe interpolates attributes with ~1e-4 relative error; a specular lobe
     // max(v·r, 0)^α amplifies an error in v·r by up to α.
     let specular = scene.materials.iter().any(|m| m.material.specular != DVec3::ZERO);
-    let bound = if specular { 1e-2 } else { 5e-4 };
+    // Shadow edges: where a filter tap flips, visibility moves by a part of one tap weight.
+    let bound = if shadows {
+        0.02
+    } else if specular {
+        1e-2
+    } else {
+        5e-4
+    };
     assert!(rel <= bound, "{name}: GPU vs f32 CPU float frames differ by {rel:.3e} relative (bound {bound:e})");
 }
 

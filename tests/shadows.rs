@@ -282,3 +282,42 @@ translate = [0.0, 1.8, 0.6]
     // 6 + 6 point views, 6 for the wide spot, 1 narrow spot, 1 directional.
     assert_eq!(renderer.shadow_passes(), 20);
 }
+
+/// `shade render --shadows` turns shadows on for every light that can cast (glTF lights
+/// carry no shadow setting), `--set lights[N].shadows=false` off for one (after it): each
+/// writes the image the library renders for the edited scene.
+#[test]
+fn the_cli_turns_shadows_on_and_off() {
+    let dir = common::output_dir("shadows_cli");
+    std::fs::create_dir_all(&dir).expect("output folder");
+    let source = format!("{}/assets/scenes/shadows_spot.toml", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&source).expect("reads the example");
+    // The same scene without its shadow setting, as a glTF file would come.
+    let path = dir.join("unshadowed.toml").display().to_string();
+    std::fs::write(&path, text.replace("shadows = true", "")).expect("writes the copy");
+    let render = |name: &str, extra: &[&str]| {
+        let out = dir.join(name);
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_shade"))
+            .args(["render", &path, "--width", "160", "--height", "100", "-o"])
+            .arg(&out)
+            .args(extra)
+            .status()
+            .expect("shade runs");
+        assert!(status.success(), "shade render {extra:?} failed");
+        image::open(&out).expect("decodes").to_rgb8()
+    };
+    let expected = |on: bool| {
+        let scene = with_shadows(example("spot", 160, 100), on);
+        let frame = common::gpu(&mut common::renderer(), &scene);
+        let png = dir.join(format!("expected_{on}.png"));
+        frame.save(&png).expect("saves");
+        image::open(&png).expect("decodes").to_rgb8()
+    };
+    let off = render("off.png", &[]);
+    assert!(off == expected(false), "the scene without `shadows` is not the unshadowed image");
+    let on = render("on.png", &["--shadows"]);
+    assert!(on == expected(true), "--shadows is not the shadowed image");
+    // --set edits come after --shadows: they have the last word.
+    let set_off = render("set_off.png", &["--shadows", "--set", "lights[1].shadows=false"]);
+    assert!(set_off == off && on != off);
+}
