@@ -295,7 +295,7 @@ impl App {
             self.fps_window = (Instant::now(), 0);
         }
         self.frames += 1;
-        if let Some(k) = self.options.resize_every.filter(|&k| k > 0 && self.frames % k == 0) {
+        if let Some(k) = self.options.resize_every.filter(|&k| k > 0 && self.frames.is_multiple_of(k)) {
             // Soak: alternate between three sizes, one of them tiny.
             let sizes = [
                 (self.options.size.0, self.options.size.1),
@@ -483,12 +483,12 @@ impl ApplicationHandler for App {
                 Err(e) => self.model.error = Some(e.to_string()),
             },
             WindowEvent::ModifiersChanged(m) => self.drag.shift = m.state().shift_key(),
-            WindowEvent::KeyboardInput { event, .. } if !response.consumed => {
-                if event.state == ElementState::Pressed
-                    && event.logical_key == winit::keyboard::Key::Character("r".into())
-                {
-                    self.model.scene.camera = self.model.home;
-                }
+            WindowEvent::KeyboardInput { event, .. }
+                if !response.consumed
+                    && event.state == ElementState::Pressed
+                    && event.logical_key == winit::keyboard::Key::Character("r".into()) =>
+            {
+                self.model.scene.camera = self.model.home;
             }
             WindowEvent::MouseInput { state, button, .. } => {
                 let down = state == ElementState::Pressed && !egui_has_pointer;
