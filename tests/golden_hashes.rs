@@ -10,7 +10,7 @@ use shade::{Frame, Scene};
 use std::collections::BTreeMap;
 
 const FILE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/hashes.toml");
-const SCENES: [&str; 4] = ["default", "spot", "all_lights", "shapes"];
+const SCENES: [&str; 5] = ["default", "spot", "all_lights", "shapes", "shadows_point"];
 
 /// FNV-1a over the float frame's bits.
 fn hash(frame: &Frame) -> String {
