@@ -321,3 +321,39 @@ fn the_cli_turns_shadows_on_and_off() {
     let set_off = render("set_off.png", &["--shadows", "--set", "lights[1].shadows=false"]);
     assert!(set_off == off && on != off);
 }
+
+/// Alpha-masked casters cast the shadow of what their mask keeps: the textured example's
+/// stencil panel (a cut-out texture) with shadows on, GPU against the CPU rasteriser
+/// (which decides a masked caster's coverage per texel as the shadow pass does), and its
+/// shadow lets light through the cut-outs (more light than an opaque panel's).
+#[test]
+fn masked_casters_cast_the_shadow_of_their_mask() {
+    let path = format!("{}/assets/scenes/textured.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut scene = Scene::load(Path::new(&path)).unwrap_or_else(|e| panic!("{e}"));
+    (scene.output.width, scene.output.height) = (320, 200);
+    // The point light behind the panel, so that its shadow falls towards the camera.
+    if let Light::Point { position, .. } = &mut scene.lights[1] {
+        *position = glam::DVec3::new(0.3, 3.0, -3.5);
+    }
+    let scene = with_shadows(scene, true);
+    let mut renderer = common::renderer();
+    let gpu = common::gpu(&mut renderer, &scene);
+    let (cpu, ids) = rasterize_with_ids(&scene, Precision::F64);
+    // Texture filtering adds its own rounding (8-bit sub-texel weights), as in tests/textures.rs.
+    let textured = Tolerance { mean_steps: 0.25, p99_steps: 2, max_steps: 255, over_fraction: 0.004, threshold: 3 };
+    let stats = assert_close("shadows_masked", &gpu, &cpu, Some(&interior(&cpu, &ids)), textured);
+    println!("{stats}");
+    // Light on the floor (object 0) where the floor is seen in both images.
+    let mut opaque = scene.clone();
+    let stencil = opaque.materials.iter_mut().find(|m| m.name == "stencil").expect("the stencil material");
+    stencil.alpha = shade::scene::AlphaMode::Opaque;
+    let (_, opaque_ids) = rasterize_with_ids(&opaque, Precision::F64);
+    let floor: Vec<bool> = ids.iter().zip(&opaque_ids).map(|(a, b)| *a == 0 && *b == 0).collect();
+    let light = |frame: &Frame| {
+        frame.pixels.iter().zip(&floor).filter(|(_, f)| **f).map(|(p, _)| (p[0] + p[1] + p[2]) as f64).sum::<f64>()
+    };
+    let unshadowed = light(&common::gpu(&mut renderer, &with_shadows(scene.clone(), false)));
+    let (masked, solid) = (light(&gpu), light(&common::gpu(&mut renderer, &opaque)));
+    println!("floor light: unshadowed {unshadowed:.0}, masked panel {masked:.0}, opaque panel {solid:.0}");
+    assert!(masked > solid * 1.01 && masked < unshadowed, "floor light: masked {masked}, opaque panel {solid}");
+}

@@ -158,7 +158,8 @@ impl Renderer {
             })
         };
         let layouts = [[layout(false, false), layout(false, true)], [layout(true, false), layout(true, true)]];
-        let shadows = super::shadows::ShadowPass::new(device, &object_layout, std::mem::size_of::<VertexRaw>() as u64);
+        let stride = std::mem::size_of::<VertexRaw>() as u64;
+        let shadows = super::shadows::ShadowPass::new(device, &object_layout, &textures.layout, stride);
         let color_format = pick_color_format(&ctx.adapter, device.features());
         Ok(Self {
             ctx,
@@ -336,16 +337,6 @@ impl Renderer {
             if options.everything { lists.iter().map(|_| everything_list(&set)).collect() } else { lists };
         let (object_group, stride) = self.object_bind_group(scene, &lists);
         let gpu_meshes: Vec<&GpuMesh> = entries.iter().map(|e| &e.gpu).collect();
-        let casters: Vec<super::shadows::Caster<'_>> = caster_keys
-            .iter()
-            .zip(&caster_entries)
-            .map(|((i, _), e)| super::shadows::Caster {
-                vertices: &e.gpu.vertices,
-                indices: &e.gpu.indices,
-                index_count: e.gpu.index_count,
-                object_offset: (*i as u64 * stride) as u32,
-            })
-            .collect();
         let order = draw_order(scene, &meshes);
         let map_groups = scene
             .objects
@@ -355,6 +346,17 @@ impl Renderer {
                 textured.then(|| self.textures.bind_group(&self.ctx.device, &scene.materials[o.material])).transpose()
             })
             .collect::<Result<Vec<Option<wgpu::BindGroup>>>>()?;
+        let casters: Vec<super::shadows::Caster<'_>> = caster_keys
+            .iter()
+            .zip(&caster_entries)
+            .map(|((i, _), e)| super::shadows::Caster {
+                vertices: &e.gpu.vertices,
+                indices: &e.gpu.indices,
+                index_count: e.gpu.index_count,
+                object_offset: (*i as u64 * stride) as u32,
+                coverage: shadow_coverage(scene, *i, map_groups[*i].as_ref()),
+            })
+            .collect();
         let device = &self.ctx.device;
 
         let timer = (options.timestamps && device.features().contains(wgpu::Features::TIMESTAMP_QUERY))
@@ -579,6 +581,16 @@ fn everything_list(set: &crate::lighting::f64::LightSet) -> LightList {
 /// translucent surface's shadow would need coverage, not depth).
 pub fn casts_shadows(scene: &Scene, i: usize) -> bool {
     !scene.materials[scene.objects[i].material].blends()
+}
+
+/// How object `i` covers its shadow: alpha-masked objects (not ray-cast) discard below
+/// their cutoff, reading their base texture through `textures` where they have one.
+fn shadow_coverage<'a>(scene: &Scene, i: usize, textures: Option<&'a wgpu::BindGroup>) -> super::shadows::Coverage<'a> {
+    let variant = Variant::of(scene, &scene.objects[i]);
+    if variant.alpha != Alpha::Mask || variant.raycast {
+        return super::shadows::Coverage::Opaque;
+    }
+    super::shadows::Coverage::Masked(textures.filter(|_| variant.base_texture))
 }
 
 /// The object as it casts shadows: ray-cast spheres by their tessellated mesh (their

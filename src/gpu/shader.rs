@@ -34,9 +34,15 @@ pub const SHADOW_WGSL: &str = include_str!("../../shaders/shadow.wgsl");
 /// `shaders/shadow_pass.wgsl`: the depth-only shadow pass.
 pub const SHADOW_PASS_WGSL: &str = include_str!("../../shaders/shadow_pass.wgsl");
 
-/// The shadow pass's shader.
-pub fn shadow_pass_source() -> String {
-    [library_source().as_str(), SHADOW_PASS_WGSL].join("\n")
+/// The shadow pass's shader; `textured`: alpha-masked casters read their base texture's alpha.
+pub fn shadow_pass_source(textured: bool) -> String {
+    let base_alpha = if textured {
+        "@group(2) @binding(0) var base_texture: texture_2d<f32>;\n@group(2) @binding(1) var base_sampler: sampler;\n\
+         fn base_alpha(uv: vec2<f32>) -> f32 {\n    return textureSample(base_texture, base_sampler, uv).a;\n}\n"
+    } else {
+        "fn base_alpha(uv: vec2<f32>) -> f32 {\n    return 1.0;\n}\n"
+    };
+    [library_source().as_str(), base_alpha, SHADOW_PASS_WGSL].join("\n")
 }
 
 /// `shaders/raycast.wgsl`: the fragment stage of ray-cast spheres.
@@ -143,7 +149,8 @@ pub fn all_sources() -> Vec<(&'static str, String)> {
         ),
         ("probes", probe_source(&super::FeatureSet::of(&crate::Scene::default_scene()), &Default::default())),
         ("parity", parity_source()),
-        ("shadow_pass", shadow_pass_source()),
+        ("shadow_pass", shadow_pass_source(false)),
+        ("shadow_pass_textured", shadow_pass_source(true)),
         ("shadows", forward_source_shadows()),
         ("present", PRESENT_WGSL.to_owned()),
         ("lines", LINES_WGSL.to_owned()),

@@ -14,10 +14,13 @@ pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float
 /// with a clear message rather than left to fail allocation.
 pub const SHADOW_MEMORY_BUDGET: u64 = 1 << 30;
 
-/// The pass's pipeline and the maps it renders into (kept while their size fits).
+/// The pass's pipelines and the maps it renders into (kept while their size fits).
 pub(crate) struct ShadowPass {
     view_layout: wgpu::BindGroupLayout,
-    pipeline: wgpu::RenderPipeline,
+    /// Depth only, for opaque casters.
+    opaque: wgpu::RenderPipeline,
+    /// Alpha-masked casters without, and with, a base texture.
+    masked: [wgpu::RenderPipeline; 2],
     maps: Option<Maps>,
     /// Shadow passes encoded so far (one per view a frame renders).
     pub passes: u64,
@@ -32,21 +35,36 @@ pub(crate) struct Maps {
     pub array: wgpu::TextureView,
 }
 
-/// One draw of the shadow pass: a mesh and its object's uniform offset.
+/// How a caster's fragments are kept.
+pub(crate) enum Coverage<'a> {
+    /// Every fragment (depth only).
+    Opaque,
+    /// Fragments whose alpha reaches the cutoff: opacity × vertex alpha, and the base
+    /// texture's alpha through this bind group (the forward pass's texture group).
+    Masked(Option<&'a wgpu::BindGroup>),
+}
+
+/// One draw of the shadow pass: a mesh, its object's uniform offset and its coverage.
 pub(crate) struct Caster<'a> {
     pub vertices: &'a wgpu::Buffer,
     pub indices: &'a wgpu::Buffer,
     pub index_count: u32,
     pub object_offset: u32,
+    pub coverage: Coverage<'a>,
 }
 
 impl ShadowPass {
-    pub fn new(device: &wgpu::Device, object_layout: &wgpu::BindGroupLayout, vertex_stride: u64) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        object_layout: &wgpu::BindGroupLayout,
+        texture_layout: &wgpu::BindGroupLayout,
+        vertex_stride: u64,
+    ) -> Self {
         let view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("shadow-view"),
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
                 ty: wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
                     has_dynamic_offset: true,
@@ -55,43 +73,31 @@ impl ShadowPass {
                 count: None,
             }],
         });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("shadow"),
-            bind_group_layouts: &[Some(&view_layout), Some(object_layout)],
-            immediate_size: 0,
-        });
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("shadow_pass.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(shader::shadow_pass_source().into()),
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_shadow"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: vertex_stride,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &wgpu::vertex_attr_array![0 => Float32x3],
-                })],
-            },
-            // Both sides cast: closed and open surfaces alike.
-            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: SHADOW_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: None,
-            multiview_mask: None,
-            cache: None,
-        });
-        Self { view_layout, pipeline, maps: None, passes: 0 }
+        let groups = [Some(&view_layout), Some(object_layout), Some(texture_layout)];
+        let build = |textured: bool, masked: bool| {
+            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("shadow"),
+                bind_group_layouts: &groups[..if textured { 3 } else { 2 }],
+                immediate_size: 0,
+            });
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("shadow_pass.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(shader::shadow_pass_source(textured).into()),
+            });
+            // The vertex buffer's layout (`VertexRaw`), of which the pass reads the position, and
+            // for masked casters the texture coordinates and colour.
+            let all = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4];
+            let wanted = |a: &&wgpu::VertexAttribute| a.shader_location == 0 || (masked && a.shader_location >= 2);
+            let attributes: Vec<wgpu::VertexAttribute> = all.iter().filter(wanted).copied().collect();
+            shadow_pipeline(device, &layout, &module, vertex_stride, &attributes, masked)
+        };
+        Self {
+            opaque: build(false, false),
+            masked: [build(false, true), build(true, true)],
+            view_layout,
+            maps: None,
+            passes: 0,
+        }
     }
 
     /// Maps for `views`, reusing the last frame's while they are the same size.
@@ -179,9 +185,16 @@ impl ShadowPass {
             let side = view.resolution as f32;
             pass.set_viewport(0.0, 0.0, side, side, 0.0, 1.0);
             pass.set_scissor_rect(0, 0, side as u32, side as u32);
-            pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &group, &[(i as u64 * stride) as u32]);
             for c in casters {
+                match c.coverage {
+                    Coverage::Opaque => pass.set_pipeline(&self.opaque),
+                    Coverage::Masked(None) => pass.set_pipeline(&self.masked[0]),
+                    Coverage::Masked(Some(textures)) => {
+                        pass.set_pipeline(&self.masked[1]);
+                        pass.set_bind_group(2, textures, &[]);
+                    }
+                }
                 pass.set_bind_group(1, object_group, &[c.object_offset]);
                 pass.set_vertex_buffer(0, c.vertices.slice(..));
                 pass.set_index_buffer(c.indices.slice(..), wgpu::IndexFormat::Uint32);
@@ -191,6 +204,49 @@ impl ShadowPass {
         }
         Ok(())
     }
+}
+
+/// A shadow-pass pipeline: both faces cast, `Less` depth, a fragment stage only for
+/// masked casters (which discard).
+fn shadow_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    stride: u64,
+    attributes: &[wgpu::VertexAttribute],
+    masked: bool,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("shadow"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(if masked { "vs_shadow_masked" } else { "vs_shadow" }),
+            compilation_options: Default::default(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: stride,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes,
+            })],
+        },
+        primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: SHADOW_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: masked.then(|| wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_shadow_masked"),
+            compilation_options: Default::default(),
+            targets: &[],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 impl Maps {

@@ -354,13 +354,7 @@ fn shade_fragment(shader: &Shader<'_>, t: &ScreenTriangle, (x, y): (i64, i64), b
     let footprint = (named.maps.base_color.is_some() || named.maps.emissive.is_some()).then(|| Footprint::at(t, x, y));
     let read = |map: &Option<crate::texture::TextureMap>| map.as_ref().zip(footprint).map(|(m, f)| f.sample(m));
     let base = read(&named.maps.base_color).unwrap_or(DVec4::ONE);
-    // The GPU's order: opacity × texture alpha × vertex alpha, in f32.
-    let alpha = (named.opacity as f32 * base.w as f32) * tint.w as f32;
-    if let AlphaMode::Mask { cutoff } = named.alpha
-        && alpha < cutoff as f32
-    {
-        return None;
-    }
+    let alpha = surface_alpha(named, base.w, tint.w)?;
     let alpha = if named.blends() { alpha } else { 1.0 };
     let c = if t.gouraud {
         mix(&t.color) * base.truncate()
@@ -372,6 +366,25 @@ fn shade_fragment(shader: &Shader<'_>, t: &ScreenTriangle, (x, y): (i64, i64), b
         shader.shade_at(t.object, &m, (mix(&t.world), mix(&t.normal), t.plane), Some(t.front))
     };
     Some([c.x as f32, c.y as f32, c.z as f32, alpha])
+}
+
+/// A fragment's alpha, opacity × texture alpha × vertex alpha in f32 (the GPU's order), or
+/// `None` where the material's alpha mask discards it.
+fn surface_alpha(named: &NamedMaterial, texture_alpha: f64, vertex_alpha: f64) -> Option<f32> {
+    let alpha = (named.opacity as f32 * texture_alpha as f32) * vertex_alpha as f32;
+    match named.alpha {
+        AlphaMode::Mask { cutoff } if alpha < cutoff as f32 => None,
+        _ => Some(alpha),
+    }
+}
+
+/// Whether a masked caster's surface covers texel `(x, y)` of `t` (barycentrics `b` at its
+/// centre), as the shadow pass's fragment stage decides: its alpha reaches the cutoff.
+fn caster_covers(named: &NamedMaterial, t: &ScreenTriangle, (x, y): (i64, i64), b: [f64; 3]) -> bool {
+    let w = perspective_weights(t, b);
+    let tint = t.tint[0] * w[0] + t.tint[1] * w[1] + t.tint[2] * w[2];
+    let base = named.maps.base_color.as_ref().map_or(DVec4::ONE, |m| Footprint::at(t, x, y).sample(m));
+    surface_alpha(named, base.w, tint.w).is_some()
 }
 
 /// `src` over `dst` in f32, as the GPU's blender: `c = α c_src + (1 − α) c_dst`,
@@ -594,33 +607,34 @@ impl Band<'_> {
     }
 }
 
-/// Depth-only rasterisation of `casters` (model matrix, mesh) into a `side²` map seen
-/// through `view_proj`, as the GPU's shadow pass: both faces, one sample at each texel
-/// centre, `Less` against a clear of 1, depths stored as `f32` (row-major, row 0 at the top).
-pub(super) fn depth_raster(view_proj: DMat4, side: u32, casters: &[(DMat4, CpuMesh)]) -> Vec<f32> {
+/// A shadow caster for [`depth_raster`]: its model matrix, mesh and, for alpha-masked
+/// ones, the material whose alpha decides coverage.
+pub(super) struct DepthCaster<'a> {
+    pub model: DMat4,
+    pub mesh: CpuMesh,
+    pub masked: Option<&'a NamedMaterial>,
+}
+
+/// Depth-only rasterisation of `casters` into a `side²` map seen through `view_proj`, as
+/// the GPU's shadow pass: both faces, one sample at each texel centre, masked casters'
+/// fragments kept where their alpha reaches the cutoff, `Less` against a clear of 1,
+/// depths stored as `f32` (row-major, row 0 at the top).
+pub(super) fn depth_raster(view_proj: DMat4, side: u32, casters: &[DepthCaster<'_>]) -> Vec<f32> {
     let mode = DrawMode { gouraud: false, blend: false, cull_back: false, raycast: false };
     let mut triangles = Vec::new();
-    for (model, mesh) in casters {
-        let vertices: Vec<ClipVertex> = mesh
-            .positions
-            .iter()
-            .map(|p| {
-                let world = model.transform_point3(p.as_dvec3());
+    for (index, c) in casters.iter().enumerate() {
+        let vertices: Vec<ClipVertex> = (0..c.mesh.positions.len())
+            .map(|i| {
+                let world = c.model.transform_point3(c.mesh.positions[i].as_dvec3());
+                let (uv, tint) = (c.mesh.uv(i).as_dvec2(), c.mesh.color(i).as_dvec4());
                 let zero = DVec3::ZERO;
-                ClipVertex {
-                    clip: view_proj * world.extend(1.0),
-                    world,
-                    normal: zero,
-                    color: zero,
-                    uv: DVec2::ZERO,
-                    tint: DVec4::ZERO,
-                }
+                ClipVertex { clip: view_proj * world.extend(1.0), world, normal: zero, color: zero, uv, tint }
             })
             .collect();
-        for tri in mesh.indices.chunks_exact(3) {
+        for tri in c.mesh.indices.chunks_exact(3) {
             let poly = clip_polygon([0, 1, 2].map(|k| vertices[tri[k] as usize]));
             for k in 1..poly.len().saturating_sub(1) {
-                triangles.extend(screen_triangle([poly[0], poly[k], poly[k + 1]], side, side, 0, mode));
+                triangles.extend(screen_triangle([poly[0], poly[k], poly[k + 1]], side, side, index, mode));
             }
         }
     }
@@ -631,6 +645,7 @@ pub(super) fn depth_raster(view_proj: DMat4, side: u32, casters: &[(DMat4, CpuMe
             let (y0, y1) = ((band * BAND) as i64, (((band + 1) * BAND).min(side)) as i64);
             let mut depth = vec![1.0f32; (side as i64 * (y1 - y0)) as usize];
             for t in &triangles {
+                let masked = casters[t.object].masked;
                 for y in t.min.1.max(y0)..=t.max.1.min(y1 - 1) {
                     for x in t.min.0..=t.max.0 {
                         let p = (x * s + s / 2, y * s + s / 2);
@@ -640,7 +655,7 @@ pub(super) fn depth_raster(view_proj: DMat4, side: u32, casters: &[(DMat4, CpuMe
                         let b = barycentrics(t, p);
                         let z = (t.depth[0] * b[0] + t.depth[1] * b[1] + t.depth[2] * b[2]) as f32;
                         let at = ((y - y0) * side as i64 + x) as usize;
-                        if z < depth[at] {
+                        if z < depth[at] && masked.is_none_or(|m| caster_covers(m, t, (x, y), b)) {
                             depth[at] = z;
                         }
                     }

@@ -3,12 +3,12 @@
 //! forward pass (see [`super::raster`]), stored rounded to `f32` as `Depth32Float` keeps
 //! it, and read through the same lookup ([`crate::lighting::f64::view_visibility`]).
 
-use super::raster::depth_raster;
+use super::raster::{DepthCaster, depth_raster};
 use crate::geometry::CpuMesh;
 use crate::gpu::{casts_shadows, object_mesh, shadow_caster};
 use crate::lighting::LightRef;
 use crate::lighting::f64::{self as lit, Incident, LightSet};
-use crate::scene::Scene;
+use crate::scene::{AlphaMode, Scene, Shading};
 use crate::shadow::ShadowViews;
 use glam::DVec3;
 
@@ -29,11 +29,17 @@ impl ShadowMaps {
         if views.views.is_empty() {
             return Self::default();
         }
-        let casters: Vec<(glam::DMat4, CpuMesh)> = (0..scene.objects.len())
+        let casters: Vec<DepthCaster<'_>> = (0..scene.objects.len())
             .filter(|&i| casts_shadows(scene, i))
             .map(|i| {
                 let o = &scene.objects[i];
-                (o.transform.matrix(), object_mesh(&shadow_caster(o)))
+                let named = &scene.materials[o.material];
+                let mask = matches!(named.alpha, AlphaMode::Mask { .. }) && o.shading != Shading::Raycast;
+                DepthCaster {
+                    model: o.transform.matrix(),
+                    mesh: object_mesh(&shadow_caster(o)),
+                    masked: mask.then_some(named),
+                }
             })
             .collect();
         let maps = views.views.iter().map(|v| depth_raster(v.view_proj, v.resolution as u32, &casters)).collect();
