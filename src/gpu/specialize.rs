@@ -63,82 +63,97 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
             format!("accumulate_diffuse(material, {incident}, n)")
         }
     };
-    // Each kind's lights in two loops, the shadowed ones (first in the arrays and lists)
-    // with a visibility lookup, then the rest as before; no shadowed lights, one loop.
-    let shadowed = |kind: &str, light: &str, incident: String| format!("{kind}_shadowed({light}, {incident}, x, n, g)");
-    let mut loops =
-        |bounds: [String; 2], (count, total): (u32, u32), head: &str, light: &str, incident: &str, kind: &str| {
-            for (shadows, range) in [(true, &bounds[0]), (false, &bounds[1])] {
-                if shadows && count == 0 {
-                    continue;
-                }
-                if !shadows && count == total {
-                    continue;
-                }
-                // A loop over a light list (k) reads each index from it.
-                let head = if range.starts_with("var k") { head } else { "" };
-                let _ = writeln!(s, "    for ({range}) {{\n{head}        let light = {light};");
-                let incident = incident.to_string();
-                let term = if shadows { shadowed(kind, "light", incident) } else { incident };
-                let _ = writeln!(s, "        sum += {};\n    }}", add(&term));
-            }
-        };
-    let listed = "        let i = object.{list}[k / 4u][k % 4u];\n";
-    if f.point_lights > 0 && f.point_ranges {
-        let (sp, np) = (f.shadowed_points, f.point_lights);
-        let first = if sp > 0 { "object.light_counts.z" } else { "0u" };
-        loops(
-            [
-                format!("var k = 0u; k < min(object.light_counts.z, {sp}u); k++"),
-                format!("var k = {first}; k < min(object.light_counts.x, {np}u); k++"),
-            ],
-            (sp, np),
-            &listed.replace("{list}", "point_lights"),
-            "lights.points[i]",
-            "point_incident(light, x, n)",
-            "point",
-        );
-    }
-    if f.point_lights > 0 && !f.point_ranges {
-        // Without ranges no point light is ever culled: every object's list is 0..n.
-        let (sp, np) = (f.shadowed_points, f.point_lights);
-        loops(
-            [format!("var i = 0u; i < {sp}u; i++"), format!("var i = {sp}u; i < {np}u; i++")],
-            (sp, np),
-            "",
-            "lights.points[i]",
-            "point_incident_unlimited(light, x, n)",
-            "point",
-        );
-    }
-    if f.spot_lights > 0 {
-        let (ss, ns) = (f.shadowed_spots, f.spot_lights);
-        let first = if ss > 0 { "object.light_counts.w" } else { "0u" };
-        loops(
-            [
-                format!("var k = 0u; k < min(object.light_counts.w, {ss}u); k++"),
-                format!("var k = {first}; k < min(object.light_counts.y, {ns}u); k++"),
-            ],
-            (ss, ns),
-            &listed.replace("{list}", "spot_lights"),
-            "lights.spots[i]",
-            "spot_incident(light, x)",
-            "spot",
-        );
-    }
-    if f.directional_lights > 0 {
-        let (sd, nd) = (f.shadowed_directionals, f.directional_lights);
-        loops(
-            [format!("var i = 0u; i < {sd}u; i++"), format!("var i = {sd}u; i < {nd}u; i++")],
-            (sd, nd),
-            "",
-            "lights.directionals[i]",
-            "directional_incident(light)",
-            "directional",
-        );
+    let (points, spots, directionals) = ("lights.points", "lights.spots", "lights.directionals");
+    let kinds = [
+        // With ranges, point lights are read through each object's culled list.
+        KindLoops {
+            kind: "point",
+            array: points,
+            incident: "point_incident(light, x, n)",
+            listed: true,
+            shadowed: f.shadowed_points,
+            total: if f.point_ranges { f.point_lights } else { 0 },
+        },
+        // Without ranges no point light is ever culled: every object's list is 0..n, so the
+        // array is looped over directly, without a window.
+        KindLoops {
+            kind: "point",
+            array: points,
+            incident: "point_incident_unlimited(light, x, n)",
+            listed: false,
+            shadowed: f.shadowed_points,
+            total: if f.point_ranges { 0 } else { f.point_lights },
+        },
+        KindLoops {
+            kind: "spot",
+            array: spots,
+            incident: "spot_incident(light, x)",
+            listed: true,
+            shadowed: f.shadowed_spots,
+            total: f.spot_lights,
+        },
+        KindLoops {
+            kind: "directional",
+            array: directionals,
+            incident: "directional_incident(light)",
+            listed: false,
+            shadowed: f.shadowed_directionals,
+            total: f.directional_lights,
+        },
+    ];
+    for lights in kinds {
+        lights.write(&mut s, &add);
     }
     s.push_str("    return clamp_radiance(sum);\n}\n");
     s
+}
+
+/// One light kind's loops in the generated `shade`: the shadowed lights (the first of the
+/// array, and of each object's list) with a visibility lookup, then the rest; without
+/// shadowed lights, one plain loop.
+struct KindLoops<'a> {
+    /// `point`, `spot` or `directional` (the lookup is `{kind}_shadowed`).
+    kind: &'a str,
+    /// The uniform array.
+    array: &'a str,
+    /// The incident light of `light` at `x`.
+    incident: &'a str,
+    /// Read through the object's culled light list (else the array is looped over directly).
+    listed: bool,
+    /// How many cast shadows.
+    shadowed: u32,
+    /// How many there are (0: none, no loop).
+    total: u32,
+}
+
+impl KindLoops<'_> {
+    fn write(&self, s: &mut String, add: &dyn Fn(&str) -> String) {
+        let (n, k) = (self.total, self.shadowed);
+        if n == 0 {
+            return;
+        }
+        // The object's list of this kind and its count fields: all listed, and shadowed.
+        let (list, all, first) =
+            if self.kind == "point" { ("point_lights", "x", "z") } else { ("spot_lights", "y", "w") };
+        let head = format!("        let i = object.{list}[k / 4u][k % 4u];\n");
+        let (shadowed_range, plain_range, head) = if self.listed {
+            let start = if k > 0 { format!("object.light_counts.{first}") } else { "0u".into() };
+            (
+                format!("var k = 0u; k < min(object.light_counts.{first}, {k}u); k++"),
+                format!("var k = {start}; k < min(object.light_counts.{all}, {n}u); k++"),
+                head.as_str(),
+            )
+        } else {
+            (format!("var i = 0u; i < {k}u; i++"), format!("var i = {k}u; i < {n}u; i++"), "")
+        };
+        let shadowed = format!("{}_shadowed(light, {}, x, n, g)", self.kind, self.incident);
+        for (range, term, wanted) in [(shadowed_range, shadowed, k > 0), (plain_range, self.incident.into(), k < n)] {
+            if wanted {
+                let _ = writeln!(s, "    for ({range}) {{\n{head}        let light = {}[i];", self.array);
+                let _ = writeln!(s, "        sum += {};\n    }}", add(&term));
+            }
+        }
+    }
 }
 
 /// The vertex input and output structs with only the attributes `variant` reads, the
