@@ -357,3 +357,45 @@ fn masked_casters_cast_the_shadow_of_their_mask() {
     println!("floor light: unshadowed {unshadowed:.0}, masked panel {masked:.0}, opaque panel {solid:.0}");
     assert!(masked > solid * 1.01 && masked < unshadowed, "floor light: masked {masked}, opaque panel {solid}");
 }
+
+/// The last frame's shadow maps serve while lights and casters are unchanged: moving the
+/// camera or changing a colour encodes no shadow pass and draws what a fresh renderer
+/// draws; moving a light or a caster, or changing a masked caster's cutoff, renders them again.
+#[test]
+fn shadow_maps_are_reused_while_lights_and_casters_are_unchanged() {
+    let mut renderer = common::renderer();
+    let scene = example("spot", 200, 125);
+    common::gpu(&mut renderer, &scene);
+    let passes = |r: &shade::Renderer| r.shadow_passes();
+    assert_eq!(passes(&renderer), 1);
+    let mut moved_camera = scene.clone();
+    moved_camera.camera.eye.x += 0.7;
+    moved_camera.materials[1].material.diffuse = glam::DVec3::new(0.2, 0.8, 0.3);
+    let reused = common::gpu(&mut renderer, &moved_camera);
+    assert_eq!(passes(&renderer), 1, "a camera move or a colour change re-rendered the shadow maps");
+    let fresh = common::gpu(&mut common::renderer(), &moved_camera);
+    assert!(reused.pixels == fresh.pixels, "reused shadow maps draw a different image");
+    let mut moved_light = moved_camera.clone();
+    if let Light::Spot { position, .. } = &mut moved_light.lights[1] {
+        position.x += 0.1;
+    }
+    common::gpu(&mut renderer, &moved_light);
+    assert_eq!(passes(&renderer), 2, "a moved light kept stale maps");
+    let mut moved_object = moved_light.clone();
+    moved_object.objects[2].transform.translate.y += 0.05;
+    common::gpu(&mut renderer, &moved_object);
+    assert_eq!(passes(&renderer), 3, "a moved caster kept stale maps");
+    let options = shade::gpu::RenderOptions { reuse_shadows: false, ..Default::default() };
+    renderer.render_with(&moved_object, &options).expect("renders");
+    assert_eq!(passes(&renderer), 4, "reuse_shadows = false must render the maps");
+    // A masked caster's cutoff decides its shadow's coverage.
+    let path = format!("{}/assets/scenes/textured.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut textured = with_shadows(Scene::load(Path::new(&path)).unwrap_or_else(|e| panic!("{e}")), true);
+    (textured.output.width, textured.output.height) = (96, 64);
+    common::gpu(&mut renderer, &textured);
+    let before = passes(&renderer);
+    let stencil = textured.materials.iter_mut().find(|m| m.name == "stencil").expect("the stencil");
+    stencil.alpha = shade::scene::AlphaMode::Mask { cutoff: 0.9 };
+    common::gpu(&mut renderer, &textured);
+    assert!(passes(&renderer) > before, "a changed alpha cutoff kept stale maps");
+}

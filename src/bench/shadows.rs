@@ -72,7 +72,8 @@ pub fn run(renderer: &mut Renderer, quick: bool, reps: usize) -> Result<Vec<Shad
     for (name, text) in SCENES {
         let mut s = scene(text, name, w, h)?;
         let mut measure = |s: &Scene, truth: &crate::Frame, resolution, softness| -> Result<ShadowRow> {
-            let options = RenderOptions::default();
+            // Every frame renders its shadow passes (a moving light's cost).
+            let options = RenderOptions { reuse_shadows: false, ..Default::default() };
             let (gpu_ms, _) = super::median_ms(renderer, s, options, reps)?;
             let frame = renderer.render_with(s, &options)?.frame;
             let stats = compare(&frame, truth, None, 8);

@@ -31,11 +31,21 @@ pub struct RenderOptions {
     /// Evaluate the reflectance (dot products, lobes, pow) in f16, where the adapter has
     /// shader-f16; incident light stays f32.
     pub half: bool,
+    /// Keep the last frame's shadow maps while the lights and casters are unchanged (default
+    /// on); off, every frame renders its shadow passes (for measuring what they cost).
+    pub reuse_shadows: bool,
 }
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        Self { cull_lights: true, everything: false, timestamps: false, probe: Probe::None, half: false }
+        Self {
+            cull_lights: true,
+            everything: false,
+            timestamps: false,
+            probe: Probe::None,
+            half: false,
+            reuse_shadows: true,
+        }
     }
 }
 
@@ -231,11 +241,15 @@ impl Renderer {
             };
             Ok(Rendered { frame, gpu_ms, features })
         });
-        if let Some(e) = pollster::block_on(oom.pop()) {
-            return Err(Error::Gpu(format!("out of GPU memory: {e}")));
-        }
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(Error::Gpu(e.to_string()));
+        let oom = pollster::block_on(oom.pop()).map(|e| Error::Gpu(format!("out of GPU memory: {e}")));
+        let invalid = pollster::block_on(scope.pop()).map(|e| Error::Gpu(e.to_string()));
+        let rendered = match oom.or(invalid) {
+            Some(e) => Err(e),
+            None => rendered,
+        };
+        if rendered.is_err() {
+            // The maps may not hold what the frame meant them to.
+            self.shadows.forget();
         }
         rendered
     }
@@ -293,6 +307,7 @@ impl Renderer {
         let (encoder, targets, timer) = self.encode(scene, features, options)?;
         self.ctx.queue.submit([encoder.finish()]);
         if let Some(e) = pollster::block_on(scope.pop()) {
+            self.shadows.forget();
             return Err(Error::Gpu(e.to_string()));
         }
         let gpu_ms = match &timer {
@@ -363,10 +378,19 @@ impl Renderer {
             .then(|| super::timing::PassTimer::new(device));
         let targets = Targets::new(device, width, height, features.msaa, self.color_format);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-        if features.shadows() {
+        // The last frame's maps serve while lights and casters are unchanged.
+        let shadow_key = features.shadows().then(|| {
+            let masked = |i: usize| matches!(shadow_coverage(scene, i, None), super::shadows::Coverage::Masked(_));
+            let casting: Vec<(usize, bool)> = caster_keys.iter().map(|&(i, _)| (i, masked(i))).collect();
+            super::shadows::ShadowKey::of(scene, &shadow_views.views, &casting)
+        });
+        let reuse = |key: &super::shadows::ShadowKey| options.reuse_shadows && self.shadows.holds(key);
+        let shadow_key = shadow_key.filter(|key| !reuse(key));
+        let draws_shadows = shadow_key.is_some();
+        if let Some(key) = shadow_key {
             let queue = &self.ctx.queue;
             let (views, draws) = (&shadow_views.views, (&object_group, &casters[..]));
-            self.shadows.encode(device, queue, &mut encoder, views, draws, timer.as_ref())?;
+            self.shadows.encode(device, queue, &mut encoder, views, draws, timer.as_ref(), key)?;
         }
         {
             let bg = scene.output.background;
@@ -387,7 +411,7 @@ impl Renderer {
                     stencil_ops: None,
                 }),
                 // Timed from the first shadow pass, where there are any, to this pass's end.
-                timestamp_writes: timer.as_ref().map(|t| t.span(!features.shadows(), true)),
+                timestamp_writes: timer.as_ref().map(|t| t.span(!draws_shadows, true)),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });

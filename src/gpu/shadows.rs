@@ -22,6 +22,8 @@ pub(crate) struct ShadowPass {
     /// Alpha-masked casters without, and with, a base texture.
     masked: [wgpu::RenderPipeline; 2],
     maps: Option<Maps>,
+    /// What the maps hold now (`None`: nothing known to be right).
+    key: Option<ShadowKey>,
     /// Shadow passes encoded so far (one per view a frame renders).
     pub passes: u64,
 }
@@ -96,6 +98,7 @@ impl ShadowPass {
             masked: [build(false, true), build(true, true)],
             view_layout,
             maps: None,
+            key: None,
             passes: 0,
         }
     }
@@ -121,6 +124,7 @@ impl ShadowPass {
         }
         if !self.maps.as_ref().is_some_and(|m| m.side == side && m.layers == layers) {
             self.maps = Some(Maps::new(device, side, layers));
+            self.key = None;
         }
         self.maps.as_ref().ok_or_else(|| Error::Gpu("shadow maps went missing".into()))
     }
@@ -130,7 +134,17 @@ impl ShadowPass {
         self.maps.as_ref().map(|m| &m.array)
     }
 
-    /// Records one depth pass per view, drawing every caster.
+    /// Whether the maps already hold what `key` describes (their passes can be skipped).
+    pub fn holds(&self, key: &ShadowKey) -> bool {
+        self.key.as_ref() == Some(key)
+    }
+
+    /// Forgets what the maps hold (after a frame that may not have completed).
+    pub fn forget(&mut self) {
+        self.key = None;
+    }
+
+    /// Records one depth pass per view, drawing every caster, for the maps to hold `key`.
     pub fn encode(
         &mut self,
         device: &wgpu::Device,
@@ -139,6 +153,7 @@ impl ShadowPass {
         views: &[ShadowView],
         (object_group, casters): (&wgpu::BindGroup, &[Caster<'_>]),
         timer: Option<&super::timing::PassTimer>,
+        key: ShadowKey,
     ) -> Result<()> {
         let align = device.limits().min_uniform_buffer_offset_alignment as u64;
         let size = std::mem::size_of::<ShadowViewRaw>() as u64;
@@ -202,6 +217,7 @@ impl ShadowPass {
             }
             self.passes += 1;
         }
+        self.key = Some(key);
         Ok(())
     }
 }
@@ -306,4 +322,74 @@ pub(crate) fn frame_layout_entries() -> [wgpu::BindGroupLayoutEntry; 2] {
             count: None,
         },
     ]
+}
+
+/// What a frame's shadow maps depend on: the views and, per caster, its shape, shading,
+/// placement and alpha mask. While it is unchanged (a camera move, a colour slider) the
+/// last frame's maps are still right and no shadow pass is encoded. Meshes and textures
+/// are held (`Arc`) and compared by identity, so an address cannot be reused under the key.
+pub(crate) struct ShadowKey {
+    views: Vec<ShadowView>,
+    casters: Vec<CasterKey>,
+}
+
+struct CasterKey {
+    shape: crate::scene::Shape,
+    shading: crate::scene::Shading,
+    model: glam::DMat4,
+    /// Opacity, cutoff and base texture of an alpha-masked caster.
+    mask: Option<(f64, f64, Option<crate::texture::TextureMap>)>,
+}
+
+impl ShadowKey {
+    /// The key of `scene`'s shadow maps: `views`, and the objects `casting` (masked or not).
+    pub fn of(scene: &crate::scene::Scene, views: &[ShadowView], casting: &[(usize, bool)]) -> Self {
+        let casters = casting
+            .iter()
+            .map(|&(i, masked)| {
+                let o = &scene.objects[i];
+                let m = &scene.materials[o.material];
+                let cutoff = match m.alpha {
+                    crate::scene::AlphaMode::Mask { cutoff } => cutoff,
+                    _ => 0.0,
+                };
+                CasterKey {
+                    shape: o.shape.clone(),
+                    shading: o.shading,
+                    model: o.transform.matrix(),
+                    mask: masked.then(|| (m.opacity, cutoff, m.maps.base_color.clone())),
+                }
+            })
+            .collect();
+        Self { views: views.to_vec(), casters }
+    }
+}
+
+impl PartialEq for ShadowKey {
+    fn eq(&self, other: &Self) -> bool {
+        self.views == other.views
+            && self.casters.len() == other.casters.len()
+            && self.casters.iter().zip(&other.casters).all(|(a, b)| a.same(b))
+    }
+}
+
+impl CasterKey {
+    fn same(&self, other: &Self) -> bool {
+        use crate::scene::Shape;
+        let shapes = match (&self.shape, &other.shape) {
+            (Shape::Mesh { mesh: a, .. }, Shape::Mesh { mesh: b, .. }) => std::sync::Arc::ptr_eq(a, b),
+            (a, b) => a == b,
+        };
+        let maps = |a: &Option<crate::texture::TextureMap>, b: &Option<crate::texture::TextureMap>| match (a, b) {
+            (Some(a), Some(b)) => std::sync::Arc::ptr_eq(&a.texture, &b.texture) && a.sampler == b.sampler,
+            (None, None) => true,
+            _ => false,
+        };
+        let masks = match (&self.mask, &other.mask) {
+            (Some((oa, ca, ta)), Some((ob, cb, tb))) => oa == ob && ca == cb && maps(ta, tb),
+            (None, None) => true,
+            _ => false,
+        };
+        shapes && masks && self.shading == other.shading && self.model == other.model
+    }
 }
