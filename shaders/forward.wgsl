@@ -8,12 +8,13 @@
 @group(0) @binding(1) var<uniform> lights: Lights;
 @group(1) @binding(0) var<uniform> object: Object;
 
-// The material at a fragment after texturing, its alpha, and (Gouraud) the factor
-// on the interpolated colour.
+// The material at a fragment after texturing, its alpha, and (Gouraud) the factor on the
+// interpolated colour and the emission added to it (textured Gouraud surfaces).
 struct Surface {
     material: Material,
     alpha: f32,
     factor: vec3<f32>,
+    emission: vec3<f32>,
 }
 
 @vertex
@@ -49,7 +50,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     // Opaque and masked surfaces cover fully; blended ones carry their alpha to the blender.
     let alpha = select(1.0, s.alpha, ALPHA_BLEND);
     if GOURAUD {
-        return vec4<f32>(in.color * s.factor, alpha);
+        return vec4<f32>(in.color * s.factor + s.emission, alpha);
     }
     let v = normalize_or(camera.eye - in.world_pos, vec3<f32>(0.0, 0.0, 1.0));
     // Guards zero or NaN interpolated normals: fall back to facing the viewer.

@@ -223,3 +223,34 @@ fn a_texture_budget_refuses_before_allocating_and_the_renderer_recovers() {
     renderer.set_texture_budget(Some(64 << 10));
     common::gpu(&mut renderer, &scene);
 }
+
+/// Gouraud surfaces with textures: the base texture modulates the interpolated colour and
+/// the emission is added per fragment, times the emissive texture (not modulated by the
+/// base texture, as per pixel) — GPU against the CPU rasteriser.
+#[test]
+fn gouraud_textured_emission_matches_the_cpu_rasteriser() {
+    let body = |emissive_texture: &str| {
+        format!(
+            r#"
+[materials.glow]
+texture = "checker.png"
+{emissive_texture}
+emissive = [0.6, 0.5, 0.2]
+specular = [0.3, 0.3, 0.3]
+
+[[objects]]
+shape = "sphere"
+radius = 0.9
+material = "glow"
+shading = "gouraud"
+"#
+        )
+    };
+    let textured = scene("gouraud_emission", &body("emissive_texture = \"checker.png\""));
+    let frame = gpu_vs_cpu("gouraud_emission", &textured);
+    let plain = gpu_vs_cpu("gouraud_emission_plain", &scene("gouraud_emission_plain", &body("")));
+    // The emissive texture's black-alpha quarter still emits (only RGB counts): the frames differ
+    // where the texture's colours modulate E.
+    let differ = frame.pixels.iter().zip(&plain.pixels).filter(|(a, b)| (a[0] - b[0]).abs() > 0.05).count();
+    assert!(differ > 500, "the emissive texture changed only {differ} pixels under Gouraud");
+}

@@ -202,14 +202,23 @@ fn interface_wgsl(variant: &Variant) -> String {
 /// material, alpha and colour factor at a fragment), with only the modulation `variant` has:
 /// per pixel, `R_d` and `R_a` are multiplied by the base texture and the vertex colour, `E`
 /// by the emissive texture; under Gouraud the vertex colour tints the vertex's material and
-/// the base texture multiplies the interpolated colour (OpenGL's modulate).
+/// the base texture multiplies the interpolated colour (OpenGL's modulate); a textured
+/// Gouraud surface adds its emission per fragment, times the emissive texture.
 fn surface_wgsl(variant: &Variant) -> String {
     let mut s = String::from("\nfn vertex_material(in: VertexIn) -> Material {\n    var m = object.material;\n");
     if variant.vertex_colors && variant.gouraud {
         s.push_str("    m.diffuse *= in.color.rgb;\n    m.ambient *= in.color.rgb;\n");
     }
+    if variant.gouraud && variant.textured() {
+        // Textured Gouraud: emission is added per fragment (times its texture), not
+        // interpolated and modulated by the base texture.
+        s.push_str("    m.emissive = vec3<f32>(0.0);\n");
+    }
     s.push_str("    return m;\n}\n\nfn surface(in: VertexOut) -> Surface {\n");
-    s.push_str("    var s = Surface(object.material, object.surface.x, vec3<f32>(1.0));\n");
+    s.push_str("    var s = Surface(object.material, object.surface.x, vec3<f32>(1.0), vec3<f32>(0.0));\n");
+    if variant.gouraud && variant.textured() {
+        s.push_str("    s.emission = object.material.emissive;\n");
+    }
     if variant.base_texture {
         s.push_str("    let base = textureSample(base_texture, base_sampler, in.uv);\n    s.alpha *= base.a;\n");
         if variant.gouraud {
@@ -229,6 +238,9 @@ fn surface_wgsl(variant: &Variant) -> String {
     }
     if variant.emissive_texture && !variant.gouraud {
         s.push_str("    s.material.emissive *= textureSample(emissive_texture, emissive_sampler, in.uv).rgb;\n");
+    }
+    if variant.emissive_texture && variant.gouraud {
+        s.push_str("    s.emission *= textureSample(emissive_texture, emissive_sampler, in.uv).rgb;\n");
     }
     s.push_str("    return s;\n}\n");
     s

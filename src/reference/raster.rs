@@ -241,6 +241,12 @@ impl Shader<'_> {
     }
 }
 
+/// Whether a Gouraud surface of this material is textured: its emission is then added per
+/// fragment (times the emissive texture), not per vertex.
+fn textured_gouraud(named: &NamedMaterial) -> bool {
+    named.maps.base_color.is_some() || named.maps.emissive.is_some()
+}
+
 /// `m` with `R_d` and `R_a` multiplied by `rgb` (a texel or vertex colour).
 fn tinted(m: &lit64::Material, rgb: DVec3) -> lit64::Material {
     lit64::Material { diffuse: m.diffuse * rgb, ambient: m.ambient * rgb, ..*m }
@@ -269,7 +275,11 @@ fn setup(shader: &Shader<'_>, meshes: &[CpuMesh]) -> Vec<ScreenTriangle> {
                 let normal = normal_matrix * mesh.normals[i].as_dvec3();
                 let tint = mesh.color(i).as_dvec4();
                 let color = if mode.gouraud {
-                    let material = tinted(&named.material, tint.truncate());
+                    let mut material = tinted(&named.material, tint.truncate());
+                    // Textured Gouraud surfaces add emission per fragment (as the GPU's).
+                    if textured_gouraud(named) {
+                        material.emissive = DVec3::ZERO;
+                    }
                     // Per vertex, the vertex normal stands for the plane (as on the GPU).
                     shader.shade_at(index, &material, (world, normal, normal), None)
                 } else {
@@ -357,7 +367,14 @@ fn shade_fragment(shader: &Shader<'_>, t: &ScreenTriangle, (x, y): (i64, i64), b
     let alpha = surface_alpha(named, base.w, tint.w)?;
     let alpha = if named.blends() { alpha } else { 1.0 };
     let c = if t.gouraud {
-        mix(&t.color) * base.truncate()
+        let emission = if textured_gouraud(named) {
+            let e = named.material.emissive.as_vec3();
+            read(&named.maps.emissive).map_or(e, |t| e * t.truncate().as_vec3())
+        } else {
+            glam::Vec3::ZERO
+        };
+        // In f32 as the GPU's fragment stage: interpolated colour × base texel + emission.
+        ((mix(&t.color).as_vec3() * base.truncate().as_vec3()) + emission).as_dvec3()
     } else {
         let mut m = tinted(&tinted(&named.material, base.truncate()), tint.truncate());
         if let Some(e) = read(&named.maps.emissive) {
