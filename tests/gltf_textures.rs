@@ -185,3 +185,39 @@ fn fuzz_regression_image_without_mime_type_or_source() {
     let p = write("fuzz_image_view", &text);
     assert!(error_of(&p).starts_with(&format!("{}: ", p.display())), "a clear error, not a panic");
 }
+
+/// `KHR_texture_transform` (offset, rotation, scale) is baked into the texture coordinates
+/// exactly as the extension defines the affine map, and the file (which lists it in
+/// `extensionsRequired`) renders alike on GPU and CPU, and unlike the untransformed one.
+#[test]
+fn texture_transforms_are_baked_into_the_coordinates() {
+    let plain = gltf("checker.png", true);
+    let transform = r#""baseColorTexture": { "index": 0, "extensions": { "KHR_texture_transform":
+        { "offset": [0.25, 0.5], "rotation": 1.5707964, "scale": [2.0, 0.5] } } }, "metallicFactor": 0 } }"#;
+    let text = plain.replacen(r#""baseColorTexture": { "index": 0 }, "metallicFactor": 0 } }"#, transform, 1).replacen(
+        r#""asset": { "version": "2.0" },"#,
+        r#""asset": { "version": "2.0" }, "extensionsUsed": ["KHR_texture_transform"],
+               "extensionsRequired": ["KHR_texture_transform"],"#,
+        1,
+    );
+    assert_ne!(text, plain, "the test's edit applies");
+    let path = write("transform", &text);
+    let (scene, report) = import(&path, &GltfOptions::default()).expect("imports");
+    assert_eq!(report.ignored_transforms, 0);
+    let Shape::Mesh { mesh, .. } = &scene.objects[0].shape else { panic!("mesh") };
+    let (s, c) = 1.5707964f32.sin_cos();
+    for (uv, (u, v)) in mesh.uvs.iter().zip([(0.0f32, 1.0f32), (1.0, 1.0), (1.0, 0.0), (0.0, 0.0)]) {
+        let expected = glam::Vec2::new(0.25 + c * 2.0 * u + s * 0.5 * v, 0.5 - s * 2.0 * u + c * 0.5 * v);
+        assert!((*uv - expected).abs().max_element() < 1e-6, "uv {uv} for ({u}, {v}), expected {expected}");
+    }
+    let mut scene = shade::Scene::load(&path).expect("loads");
+    (scene.output.width, scene.output.height) = (200, 120);
+    let gpu = common::gpu(&mut common::renderer(), &scene);
+    let cpu = shade::reference::rasterize(&scene, shade::reference::Precision::F64);
+    let tol = common::Tolerance { mean_steps: 0.25, p99_steps: 2, max_steps: 255, over_fraction: 0.005, threshold: 3 };
+    common::assert_close("gltf_texture_transform", &gpu, &cpu, None, tol);
+    let mut untransformed = shade::Scene::load(&write("untransformed", &plain)).expect("loads");
+    (untransformed.output.width, untransformed.output.height) = (200, 120);
+    let other = common::gpu(&mut common::renderer(), &untransformed);
+    assert!(gpu.pixels != other.pixels, "the transform changed nothing");
+}

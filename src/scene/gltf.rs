@@ -27,8 +27,14 @@
 //! Security: external URIs resolve only inside the model's folder (absolute paths,
 //! `..` and schemes are refused); data URIs and files are bounded in size; every
 //! accessor must lie inside its buffer; indices must be in range; positions finite.
+//! - `KHR_texture_transform`: offset, rotation, scale and `texCoord` of the base colour
+//!   texture (or the emissive one where there is no base texture) are baked into the
+//!   mesh's texture coordinates (exact: the map is affine, as interpolation is); a
+//!   different transform on the emissive texture of the same material cannot share them
+//!   and is counted in the report.
+//!
 //! Not supported: normal, occlusion and metallic-roughness textures (the Phong model
-//! has no place for them; counted in the report), `KHR_texture_transform`.
+//! has no place for them; counted in the report).
 
 use super::{AlphaMode, Camera, Light, MaterialMaps, NamedMaterial, Object, Scene, Shape, Transform, default_material};
 use crate::error::{Error, Result};
@@ -42,7 +48,7 @@ use std::sync::Arc;
 /// Largest model file, buffer or data URI accepted (bytes).
 pub const MAX_BYTES: usize = 512 << 20;
 /// Extensions shade understands; a file requiring any other is refused.
-const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_lights_punctual"];
+const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_lights_punctual", "KHR_texture_transform"];
 
 /// How to import a glTF file.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -72,6 +78,9 @@ pub struct ImportReport {
     pub ignored_textures: usize,
     /// Base colour and emissive textures read.
     pub textures: usize,
+    /// Emissive-texture transforms left out: they differ from the base colour texture's,
+    /// whose transform the shared texture coordinates carry.
+    pub ignored_transforms: usize,
 }
 
 fn fail(path: &Path, message: impl Into<String>) -> Error {
@@ -244,11 +253,32 @@ fn percent_decode(s: &str) -> String {
     String::from_utf8_lossy(&out).into_owned()
 }
 
-/// A glTF material as imported: its index in the scene and the texture coordinate set its maps read.
+/// A glTF material as imported: its index in the scene, the texture coordinate set its
+/// maps read and the `KHR_texture_transform` to bake into them.
 #[derive(Clone, Copy)]
 struct ImportedMaterial {
     index: usize,
     uv_set: Option<u32>,
+    uv_transform: Option<UvTransform>,
+}
+
+/// `KHR_texture_transform` as a 2×3 affine map, `uv' = T(offset) · R(rotation) · S(scale) · uv`:
+/// `u' = o_x + cos θ s_x u + sin θ s_y v`, `v' = o_y − sin θ s_x u + cos θ s_y v`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct UvTransform([[f32; 3]; 2]);
+
+impl UvTransform {
+    fn of(t: &gltf::texture::TextureTransform<'_>) -> Option<Self> {
+        let ([ox, oy], r, [sx, sy]) = (t.offset(), t.rotation(), t.scale());
+        let (s, c) = r.sin_cos();
+        let m = [[c * sx, s * sy, ox], [-s * sx, c * sy, oy]];
+        m.iter().flatten().all(|v| v.is_finite()).then_some(Self(m))
+    }
+
+    fn apply(&self, uv: Vec2) -> Vec2 {
+        let [a, b] = self.0;
+        Vec2::new(a[0] * uv.x + a[1] * uv.y + a[2], b[0] * uv.x + b[1] * uv.y + b[2])
+    }
 }
 
 /// The images of a file, decoded on first use (an image shared by several textures is decoded once).
@@ -359,7 +389,20 @@ fn import_materials(
             emissive: emissive_info.as_ref().map(|i| images.map(&i.texture())).transpose()?,
         };
         report.textures += maps.base_color.is_some() as usize + maps.emissive.is_some() as usize;
-        let uv_set = base_info.as_ref().map(|i| i.tex_coord()).or(emissive_info.as_ref().map(|i| i.tex_coord()));
+        // The maps share one set of coordinates: the base texture's, else the emissive one's.
+        let info = base_info.as_ref().or(emissive_info.as_ref());
+        let transform = info.and_then(|i| i.texture_transform());
+        let uv_set = info.map(|i| transform.as_ref().and_then(|t| t.tex_coord()).unwrap_or(i.tex_coord()));
+        let uv_transform = match &transform {
+            Some(t) => Some(UvTransform::of(t).ok_or_else(|| {
+                fail(path, format!("material {}: KHR_texture_transform has a non-finite value", m.index().unwrap_or(0)))
+            })?),
+            None => None,
+        };
+        if let (Some(_), Some(e)) = (&base_info, &emissive_info) {
+            let emissive = e.texture_transform().as_ref().and_then(UvTransform::of);
+            report.ignored_transforms += usize::from(emissive != uv_transform);
+        }
         let [r, g, b, opacity] = pbr.base_color_factor();
         let base = DVec3::new(r as f64, g as f64, b as f64);
         let metallic = pbr.metallic_factor() as f64;
@@ -385,7 +428,7 @@ fn import_materials(
             double_sided: m.double_sided(),
             ..NamedMaterial::new(name, material)
         });
-        imported.push(ImportedMaterial { index: scene.materials.len() - 1, uv_set });
+        imported.push(ImportedMaterial { index: scene.materials.len() - 1, uv_set, uv_transform });
     }
     Ok(imported)
 }
@@ -447,7 +490,10 @@ impl Walk<'_> {
             let what = format!("mesh {} primitive {}", mesh.index(), primitive.index());
             let imported = primitive.material().index().map(|i| self.materials[i]);
             let uv_set = imported.and_then(|m| m.uv_set);
-            let Some(cpu) = self.primitive(&primitive, &what, uv_set)? else { continue };
+            let Some(mut cpu) = self.primitive(&primitive, &what, uv_set)? else { continue };
+            if let Some(t) = imported.and_then(|m| m.uv_transform) {
+                cpu.uvs.iter_mut().for_each(|uv| *uv = t.apply(*uv));
+            }
             let material = match imported {
                 Some(m) => m.index,
                 None => self.default_material(),
