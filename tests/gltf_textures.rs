@@ -220,4 +220,8 @@ fn texture_transforms_are_baked_into_the_coordinates() {
     (untransformed.output.width, untransformed.output.height) = (200, 120);
     let other = common::gpu(&mut common::renderer(), &untransformed);
     assert!(gpu.pixels != other.pixels, "the transform changed nothing");
+    // A scale past f32's range is refused, naming the material.
+    let bad = write("transform_overflow", &text.replacen("[2.0, 0.5]", "[1e39, 0.5]", 1));
+    let expected = format!("{}: material 0: KHR_texture_transform has a non-finite value", bad.display());
+    assert_eq!(error_of(&bad), expected);
 }
