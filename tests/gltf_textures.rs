@@ -216,7 +216,7 @@ fn texture_transforms_are_baked_into_the_coordinates() {
     let cpu = shade::reference::rasterize(&scene, shade::reference::Precision::F64);
     let tol = common::Tolerance { mean_steps: 0.25, p99_steps: 2, max_steps: 255, over_fraction: 0.005, threshold: 3 };
     common::assert_close("gltf_texture_transform", &gpu, &cpu, None, tol);
-    let mut untransformed = shade::Scene::load(&write("untransformed", &plain)).expect("loads");
+    let mut untransformed = shade::Scene::load(write("untransformed", &plain)).expect("loads");
     (untransformed.output.width, untransformed.output.height) = (200, 120);
     let other = common::gpu(&mut common::renderer(), &untransformed);
     assert!(gpu.pixels != other.pixels, "the transform changed nothing");

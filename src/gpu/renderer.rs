@@ -388,9 +388,8 @@ impl Renderer {
         let shadow_key = shadow_key.filter(|key| !reuse(key));
         let draws_shadows = shadow_key.is_some();
         if let Some(key) = shadow_key {
-            let queue = &self.ctx.queue;
-            let (views, draws) = (&shadow_views.views, (&object_group, &casters[..]));
-            self.shadows.encode(device, queue, &mut encoder, views, draws, timer.as_ref(), key)?;
+            let draws = (&object_group, &casters[..]);
+            self.shadows.encode(&self.ctx, &mut encoder, &shadow_views.views, draws, timer.as_ref(), key)?;
         }
         {
             let bg = scene.output.background;

@@ -147,14 +147,14 @@ impl ShadowPass {
     /// Records one depth pass per view, drawing every caster, for the maps to hold `key`.
     pub fn encode(
         &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
+        ctx: &super::context::Context,
         encoder: &mut wgpu::CommandEncoder,
         views: &[ShadowView],
         (object_group, casters): (&wgpu::BindGroup, &[Caster<'_>]),
         timer: Option<&super::timing::PassTimer>,
         key: ShadowKey,
     ) -> Result<()> {
+        let (device, queue) = (&ctx.device, &ctx.queue);
         let align = device.limits().min_uniform_buffer_offset_alignment as u64;
         let size = std::mem::size_of::<ShadowViewRaw>() as u64;
         let stride = size.div_ceil(align) * align;
