@@ -399,3 +399,43 @@ fn shadow_maps_are_reused_while_lights_and_casters_are_unchanged() {
     common::gpu(&mut renderer, &textured);
     assert!(passes(&renderer) > before, "a changed alpha cutoff kept stale maps");
 }
+
+/// The method is scale-free (bias in device depth, offsets in texels): the lone floor
+/// scaled by 10⁻⁴ and 10⁵ under each example light with shadows on, is still
+/// exactly the unshadowed image, and a caster's shadow is still there.
+#[test]
+fn shadows_hold_at_extreme_scene_scales() {
+    let mut renderer = common::renderer();
+    for kind in ["directional", "spot", "point"] {
+        for k in [1e-4, 1e5] {
+            let mut scene = example(kind, 160, 100);
+            let scale = |p: &mut glam::DVec3| *p *= k;
+            scale(&mut scene.camera.eye);
+            scale(&mut scene.camera.target);
+            (scene.camera.near, scene.camera.far) = (scene.camera.near * k, scene.camera.far * k);
+            for light in &mut scene.lights {
+                match light {
+                    Light::Point { position, intensity, .. } | Light::Spot { position, intensity, .. } => {
+                        scale(position);
+                        *intensity *= k * k;
+                    }
+                    _ => {}
+                }
+            }
+            for o in &mut scene.objects {
+                scale(&mut o.transform.translate);
+                o.transform.scale *= k;
+            }
+            let shadowed = common::gpu(&mut renderer, &scene);
+            let plain = common::gpu(&mut renderer, &with_shadows(scene.clone(), false));
+            let darker = shadowed.pixels.iter().zip(&plain.pixels).filter(|(a, b)| a[0] < b[0] * 0.8).count();
+            assert!(darker > 200, "{kind} at scale {k:e}: only {darker} pixels in shadow");
+            let mut floor = scene.clone();
+            floor.objects.truncate(1);
+            let shadowed = common::gpu(&mut renderer, &floor);
+            let plain = common::gpu(&mut renderer, &with_shadows(floor, false));
+            let differ = shadowed.pixels.iter().zip(&plain.pixels).filter(|(a, b)| a != b).count();
+            assert_eq!(differ, 0, "{kind} at scale {k:e}: {differ} pixels of the lone floor shadowed (acne)");
+        }
+    }
+}

@@ -298,6 +298,14 @@ fn hard_scenes_render_without_nan_or_inf_on_every_path() {
             scene.camera = Camera { up: DVec3::Z, ..Camera::looking_at(DVec3::new(0.0, 3.5, 0.0), DVec3::ZERO) };
         }
         render_all(&mut r, &scene);
+        // The same with the lights casting shadows: the lookups stay finite too (a light on the
+        // surface, 1e-6 above it, a 90° spot as a cube, grazing light, overflowing radiance).
+        let mut shadowed = scene.clone();
+        shadowed.name = format!("{name}_shadowed");
+        for s in shadowed.lights.iter_mut().filter_map(Light::shadow_mut) {
+            *s = shade::scene::Shadow { enabled: true, resolution: 256, softness: 1 };
+        }
+        render_all(&mut r, &shadowed);
     }
 }
 
