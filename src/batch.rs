@@ -53,7 +53,9 @@ pub struct BatchReport {
 
 /// Renders `jobs` in order on `renderer`; `workers` threads encode and write
 /// finished frames meanwhile (at most `2 × workers` frames wait in memory).
-/// `progress` is called after each frame is written or fails.
+/// `progress` is called after each frame is written or fails. With `fail_fast` each frame
+/// is written before the next is rendered, so the batch stops exactly at the first failure
+/// (a write failing on a worker would otherwise be noticed frames later).
 pub fn run(
     renderer: &mut Renderer,
     jobs: &[Job],
@@ -62,6 +64,21 @@ pub fn run(
     progress: impl Fn(&BatchReport) + Sync,
 ) -> BatchReport {
     let start = Instant::now();
+    if fail_fast {
+        let mut report = BatchReport::default();
+        for job in jobs {
+            match renderer.render(&job.scene).and_then(|frame| frame.save(&job.path)) {
+                Ok(()) => report.written += 1,
+                Err(e) => report.failed.push((job.path.clone(), e.to_string())),
+            }
+            progress(&report);
+            if !report.failed.is_empty() {
+                break;
+            }
+        }
+        report.seconds = start.elapsed().as_secs_f64();
+        return report;
+    }
     let workers = workers.max(1);
     let (tx, rx) = mpsc::sync_channel::<(PathBuf, Frame)>(2 * workers);
     let rx = std::sync::Mutex::new(rx);
@@ -73,7 +90,6 @@ pub fn run(
             Err(e) => r.failed.push((path, e.to_string())),
         }
         progress(&r);
-        !r.failed.is_empty()
     };
     std::thread::scope(|scope| {
         for _ in 0..workers {
@@ -87,20 +103,13 @@ pub fn run(
             });
         }
         for job in jobs {
-            if fail_fast && !report.lock().unwrap_or_else(|e| e.into_inner()).failed.is_empty() {
-                break;
-            }
             match renderer.render(&job.scene) {
                 Ok(frame) => {
                     if tx.send((job.path.clone(), frame)).is_err() {
                         break;
                     }
                 }
-                Err(e) => {
-                    if record(job.path.clone(), Err(e)) && fail_fast {
-                        break;
-                    }
-                }
+                Err(e) => record(job.path.clone(), Err(e)),
             }
         }
         drop(tx);
