@@ -380,8 +380,9 @@ impl Renderer {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         // The last frame's maps serve while lights and casters are unchanged.
         let shadow_key = features.shadows().then(|| {
-            let masked = |i: usize| matches!(shadow_coverage(scene, i, None), super::shadows::Coverage::Masked(_));
-            let casting: Vec<(usize, bool)> = caster_keys.iter().map(|&(i, _)| (i, masked(i))).collect();
+            let masked = |c: &super::shadows::Caster<'_>| matches!(c.coverage, super::shadows::Coverage::Masked(_));
+            let casting: Vec<(usize, bool)> =
+                caster_keys.iter().zip(&casters).map(|(&(i, _), c)| (i, masked(c))).collect();
             super::shadows::ShadowKey::of(scene, &shadow_views.views, &casting)
         });
         let reuse = |key: &super::shadows::ShadowKey| options.reuse_shadows && self.shadows.holds(key);
@@ -466,33 +467,19 @@ impl Renderer {
 
     /// All objects' uniforms in one buffer, bound with a dynamic offset per draw.
     fn object_bind_group(&self, scene: &Scene, lists: &[LightList]) -> (wgpu::BindGroup, u64) {
-        let device = &self.ctx.device;
-        let size = std::mem::size_of::<ObjectRaw>() as u64;
-        let align = device.limits().min_uniform_buffer_offset_alignment as u64;
-        let stride = size.div_ceil(align) * align;
-        let mut bytes = vec![0u8; (stride * scene.objects.len().max(1) as u64) as usize];
-        for (i, (o, list)) in scene.objects.iter().zip(lists).enumerate() {
-            let named = &scene.materials[o.material];
-            let (model, normal) = object_matrices(o);
-            let mut raw = ObjectRaw::new(model, normal, &named.material.to_f32(), surface_alpha(named), list);
-            raw.eye_object = eye_object(scene, o);
-            let at = i * stride as usize;
-            bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(&raw));
-        }
-        let buffer = self.upload("objects", &bytes, wgpu::BufferUsages::UNIFORM);
-        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("objects"),
-            layout: &self.object_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: &buffer,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(size),
-                }),
-            }],
-        });
-        (group, stride)
+        let raws: Vec<ObjectRaw> = scene
+            .objects
+            .iter()
+            .zip(lists)
+            .map(|(o, list)| {
+                let named = &scene.materials[o.material];
+                let (model, normal) = object_matrices(o);
+                let mut raw = ObjectRaw::new(model, normal, &named.material.to_f32(), surface_alpha(named), list);
+                raw.eye_object = eye_object(scene, o);
+                raw
+            })
+            .collect();
+        dynamic_uniforms(&self.ctx, "objects", &self.object_layout, &raws)
     }
 
     /// The cache key of `object`'s mesh, built and uploaded on first use.
@@ -541,6 +528,38 @@ impl Renderer {
     fn upload(&self, label: &str, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
         upload(&self.ctx, label, bytes, usage)
     }
+}
+
+/// `items` in one uniform buffer, each at a stride the device's offset alignment allows,
+/// bound (binding 0 of `layout`) with a dynamic offset of `index × stride` per draw.
+pub(super) fn dynamic_uniforms<T: bytemuck::Pod>(
+    ctx: &Context,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+    items: &[T],
+) -> (wgpu::BindGroup, u64) {
+    let size = std::mem::size_of::<T>() as u64;
+    let align = ctx.device.limits().min_uniform_buffer_offset_alignment as u64;
+    let stride = size.div_ceil(align) * align;
+    let mut bytes = vec![0u8; (stride * items.len().max(1) as u64) as usize];
+    for (i, item) in items.iter().enumerate() {
+        let at = i * stride as usize;
+        bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(item));
+    }
+    let buffer = upload(ctx, label, &bytes, wgpu::BufferUsages::UNIFORM);
+    let group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer: &buffer,
+                offset: 0,
+                size: wgpu::BufferSize::new(size),
+            }),
+        }],
+    });
+    (group, stride)
 }
 
 /// A buffer holding `bytes`, written through the queue (unlike mapping at

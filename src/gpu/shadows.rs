@@ -154,34 +154,8 @@ impl ShadowPass {
         timer: Option<&super::timing::PassTimer>,
         key: ShadowKey,
     ) -> Result<()> {
-        let (device, queue) = (&ctx.device, &ctx.queue);
-        let align = device.limits().min_uniform_buffer_offset_alignment as u64;
-        let size = std::mem::size_of::<ShadowViewRaw>() as u64;
-        let stride = size.div_ceil(align) * align;
-        let mut bytes = vec![0u8; (stride * views.len().max(1) as u64) as usize];
-        for (i, v) in views.iter().enumerate() {
-            let at = i * stride as usize;
-            bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(&ShadowViewRaw::new(v)));
-        }
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("shadow-views"),
-            size: bytes.len() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        queue.write_buffer(&buffer, 0, &bytes);
-        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadow-view"),
-            layout: &self.view_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: &buffer,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(size),
-                }),
-            }],
-        });
+        let raws: Vec<ShadowViewRaw> = views.iter().map(ShadowViewRaw::new).collect();
+        let (group, stride) = super::renderer::dynamic_uniforms(ctx, "shadow-views", &self.view_layout, &raws);
         let maps = self.maps.as_ref().ok_or_else(|| Error::Gpu("shadow maps were not prepared".into()))?;
         for (i, view) in views.iter().enumerate() {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {

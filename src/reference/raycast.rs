@@ -30,6 +30,7 @@ pub struct Hit {
 }
 
 /// An object prepared for intersection: inverse transform and normal matrix.
+#[derive(Clone)]
 struct Prepared<'a> {
     object: &'a Object,
     to_object: DMat4,
@@ -262,9 +263,9 @@ fn trace(scene: &Scene, world: &World, origin: DVec3, dir: DVec3) -> Option<DVec
 /// shadow ray per shading point (hard shadows: a point light has no extent).
 pub fn raycast(scene: &Scene) -> Frame {
     let (w, h) = (scene.output.width, scene.output.height);
-    let casting = |o: &&Prepared| !scene.materials[o.object.material].blends();
-    let casters = prepare(scene).into_iter().filter(|o| casting(&o)).collect();
-    let world = World { objects: prepare(scene), casters, lights: scene.light_set() };
+    let objects = prepare(scene);
+    let casters = objects.iter().filter(|o| !scene.materials[o.object.material].blends()).cloned().collect();
+    let world = World { objects, casters, lights: scene.light_set() };
     let background = scene.output.background;
     let samples = sample_positions(scene.output.msaa);
     let pixels = (0..w as usize * h as usize)
