@@ -79,11 +79,6 @@ impl ShadowViews {
         }
         out
     }
-
-    /// The largest map side any view uses (the side of the shared map array).
-    pub fn max_resolution(&self) -> u32 {
-        self.views.iter().map(|v| v.resolution as u32).max().unwrap_or(0)
-    }
 }
 
 /// The sphere `(centre, radius)` around every object of the scene.

@@ -17,6 +17,6 @@ mod timing;
 pub use context::Context;
 pub use features::{Alpha, FeatureSet, Variant};
 pub use renderer::{
-    Probe, RenderOptions, Rendered, Renderer, casts_shadows, draw_order, eye_object, light_lists, object_matrices,
-    object_mesh, shadow_caster, surface_alpha,
+    Probe, RenderOptions, Rendered, Renderer, draw_order, eye_object, light_lists, object_casts_shadows,
+    object_matrices, object_mesh, shadow_caster, surface_alpha,
 };

@@ -332,7 +332,7 @@ impl Renderer {
         let keys: Vec<_> = scene.objects.iter().map(|o| self.mesh_key(o)).collect();
         // Shadow casters: every object that is not blended, ray-cast spheres by their mesh.
         let caster_keys: Vec<(usize, super::meshes::MeshKey)> = if features.shadows() {
-            let casting = (0..scene.objects.len()).filter(|&i| casts_shadows(scene, i)).collect::<Vec<_>>();
+            let casting = (0..scene.objects.len()).filter(|&i| object_casts_shadows(scene, i)).collect::<Vec<_>>();
             casting.into_iter().map(|i| (i, self.mesh_key(&shadow_caster(&scene.objects[i])))).collect()
         } else {
             Vec::new()
@@ -621,7 +621,7 @@ fn everything_list(set: &crate::lighting::f64::LightSet) -> LightList {
 
 /// Whether object `i` of `scene` casts shadows: every object but blended ones (a
 /// translucent surface's shadow would need coverage, not depth).
-pub fn casts_shadows(scene: &Scene, i: usize) -> bool {
+pub fn object_casts_shadows(scene: &Scene, i: usize) -> bool {
     !scene.materials[scene.objects[i].material].blends()
 }
 

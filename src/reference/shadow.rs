@@ -5,7 +5,7 @@
 
 use super::raster::{DepthCaster, depth_raster};
 use crate::geometry::CpuMesh;
-use crate::gpu::{casts_shadows, object_mesh, shadow_caster};
+use crate::gpu::{object_casts_shadows, object_mesh, shadow_caster};
 use crate::lighting::LightRef;
 use crate::lighting::f64::{self as lit, Incident, LightSet};
 use crate::scene::{AlphaMode, Scene, Shading};
@@ -30,7 +30,7 @@ impl ShadowMaps {
             return Self::default();
         }
         let casters: Vec<DepthCaster<'_>> = (0..scene.objects.len())
-            .filter(|&i| casts_shadows(scene, i))
+            .filter(|&i| object_casts_shadows(scene, i))
             .map(|i| {
                 let o = &scene.objects[i];
                 let named = &scene.materials[o.material];
