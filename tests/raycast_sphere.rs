@@ -47,8 +47,13 @@ fn ray_cast_spheres_match_the_analytic_ray_caster_near_and_far() {
         let scene = sphere_scene(distance, fov);
         let gpu = common::gpu(&mut renderer, &scene);
         let truth = shade::reference::raycast(&scene);
-        let mask = interior(&gpu, &truth);
-        assert!(mask.iter().filter(|&&m| m).count() > 8000, "the sphere fills the frame");
+        // Covered interior of the truth, where the GPU covers too: no sphere drawn, no pixels.
+        let mask = shade::compare::covered_interior_mask(&truth, &gpu, 1);
+        let covered = mask.iter().filter(|&&m| m).count();
+        assert!(covered > 8000, "distance {distance}: {covered} covered interior pixels (the sphere fills the frame)");
+        // The whole frame: coverage differs only along the outline (a ring ~2 pixels wide).
+        let differs = gpu.pixels.iter().zip(&truth.pixels).filter(|(g, t)| (g[3] > 0.0) != (t[3] > 0.0)).count();
+        assert!(differs < 200, "distance {distance}: coverage differs at {differs} pixels");
         let stats = assert_close(&format!("raycast_sphere_{distance}"), &gpu, &truth, Some(&mask), INTERIOR);
         println!("distance {distance}: {stats}");
         assert_eq!(gpu.non_finite_counts(), (0, 0));

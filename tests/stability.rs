@@ -217,17 +217,40 @@ fn check_frame(what: &str, f: &Frame) {
     assert!(f.pixels.iter().all(|p| p[..3].iter().all(|&c| c >= 0.0)), "{what}: negative radiance");
 }
 
-/// Renders on the GPU, the CPU rasteriser and the ray-caster; checks all three;
-/// saves the GPU image under target/test-output/stability/ for a look.
+/// Renders on the GPU, the CPU rasteriser and the ray-caster; checks all three are finite
+/// and in range, that the object is drawn (a whole-frame coverage check: an empty or
+/// all-background frame fails), and that the GPU agrees with the CPU rasteriser in f32
+/// (the same arithmetic) over the interior; saves the GPU image under
+/// target/test-output/stability/ for a look.
 fn render_all(renderer: &mut Renderer, scene: &Scene) -> Frame {
+    render_checked(renderer, scene, 500, true)
+}
+
+/// [`render_all`] with the least coverage the frame must have and whether the GPU must
+/// agree with the CPU rasteriser.
+fn render_checked(renderer: &mut Renderer, scene: &Scene, min_coverage: usize, agree: bool) -> Frame {
     let gpu = common::gpu(renderer, scene);
+    let cpu = rasterize(scene, Precision::F32);
+    let truth = raycast(scene);
     check_frame(&format!("{} (gpu)", scene.name), &gpu);
     check_frame(&format!("{} (cpu)", scene.name), &rasterize(scene, Precision::F64));
-    check_frame(&format!("{} (cpu f32)", scene.name), &rasterize(scene, Precision::F32));
-    check_frame(&format!("{} (raycast)", scene.name), &raycast(scene));
+    check_frame(&format!("{} (cpu f32)", scene.name), &cpu);
+    check_frame(&format!("{} (raycast)", scene.name), &truth);
+    let covered = |f: &Frame| f.pixels.iter().filter(|p| p[3] > 0.0).count();
+    let (g, t) = (covered(&gpu), covered(&truth));
+    let c = covered(&cpu);
+    assert!(g >= min_coverage && g.abs_diff(c) * 50 <= g, "{}: the GPU covers {g} pixels, the CPU {c}", scene.name);
+    assert!(t >= min_coverage, "{}: the ray-caster covers {t} pixels", scene.name);
     let dir = common::output_dir("stability");
     let _ = std::fs::create_dir_all(&dir);
     let _ = gpu.save(dir.join(format!("{}.png", scene.name)));
+    if !agree {
+        return gpu;
+    }
+    // Background pixels count too: coverage is checked above, so the mask cannot hide the object.
+    let mask = shade::compare::interior_mask(&gpu, &cpu, 1);
+    let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 255, over_fraction: 2e-3, threshold: 1 };
+    common::assert_close(&format!("stability_{}", scene.name), &gpu, &cpu, Some(&mask), tol);
     gpu
 }
 
@@ -305,7 +328,10 @@ fn hard_scenes_render_without_nan_or_inf_on_every_path() {
         for s in shadowed.lights.iter_mut().filter_map(Light::shadow_mut) {
             *s = shade::scene::Shadow { enabled: true, resolution: 256, softness: 1 };
         }
-        render_all(&mut r, &shadowed);
+        // The 3 × 2 "sphere" is a double pyramid with smooth normals: where a facet turns
+        // from the light while its normals still face it, the shadow-terminator problem of
+        // coarse meshes shows on both backends, at f32 ties that fall differently.
+        render_checked(&mut r, &shadowed, 500, name != "poles_low");
     }
 }
 
@@ -319,8 +345,8 @@ fn extreme_and_mirroring_scales_match_the_cpu_rasteriser() {
         intensity: 10.0,
         range: None,
     }];
-    let mut scales = vec![("nonuniform", DVec3::new(1000.0, 1.0, 0.001) * 0.001)];
-    scales.push(("flat_1000_1_0.001", DVec3::new(1.0, 1e-3, 1e-6) * 1.0));
+    let mut scales = vec![("nonuniform_2_1_0.5", DVec3::new(2.0, 1.0, 0.5) * 0.5)];
+    scales.push(("ratio_1000_1_0.001", DVec3::new(1000.0, 1.0, 0.001) * 0.001));
     for (axis, s) in
         [("x", DVec3::new(-1.0, 1.0, 1.0)), ("y", DVec3::new(1.0, -1.0, 1.0)), ("z", DVec3::new(1.0, 1.0, -1.0))]
     {
@@ -339,7 +365,8 @@ fn extreme_and_mirroring_scales_match_the_cpu_rasteriser() {
         let t = Transform { scale, rotate_deg: DVec3::new(20.0, 30.0, 0.0), ..Default::default() };
         let scene =
             scene_with(name, lights.clone(), 32.0, Shape::Torus { major: 1.0, minor: 0.4, segments: 64, rings: 32 }, t);
-        let gpu = render_all(&mut r, &scene);
+        // The 1000:1:0.001 torus is a sliver a few pixels wide.
+        let gpu = render_checked(&mut r, &scene, 5, true);
         let (cpu, ids) = shade::reference::rasterize_with_ids(&scene, Precision::F64);
         let mut mask = shade::compare::interior_mask(&gpu, &cpu, 1);
         shade::compare::exclude_id_edges(&mut mask, &ids, scene.output.width, 1);

@@ -1,0 +1,458 @@
+//! An independent ray-caster: the truth the tests hold every backend to.
+//!
+//! It shares no code with what it checks. It never calls `shade::lighting`,
+//! `shade::geometry`, `shade::reference`, `Camera`'s or `Transform`'s methods or
+//! `Scene::light_set`: it reads the scene as plain data and derives everything
+//! from the definitions in README's "The shading model" and "Scene format":
+//! - camera: right-handed look-at, vertical field of view, pixel centres at
+//!   `(i + ½, j + ½)`, row 0 at the top, clipped at the near and far planes;
+//! - placement `M = T · Rz · Ry · Rx · S` (rotations in degrees, X first), written
+//!   out entry by entry; normals through the inverse transpose, which for a
+//!   rotation times a diagonal scale is `R · S⁻¹` (R orthogonal);
+//! - shapes: sphere `|p| = r`, plane `y = 0` within `|x|, |z| ≤ size/2`, cube
+//!   `|p|∞ ≤ size/2`, torus by sphere tracing its distance function
+//!   `|(|p_xz| − R, p_y)| − r` (a different method and a different gradient from the
+//!   library's quartic);
+//! - lighting: `I = E + R_a L_a + Σ att L (R_d max(n·l, 0) + [n·l > 0] R_s lobe)`,
+//!   written plainly with the normal turned to the viewer (two-sided), hard
+//!   shadows by a shadow ray for lights that ask.
+//!
+//! Scenes it cannot judge (glTF meshes, textures, non-opaque materials) are refused
+//! with [`Truth::new`] returning `None`.
+#![allow(dead_code)]
+
+use glam::DVec3;
+use shade::Scene;
+use shade::scene::{AlphaMode, Light, Shape};
+
+/// A 3×3 matrix as rows, with the few operations the truth needs.
+#[derive(Clone, Copy, Debug)]
+pub struct M3(pub [[f64; 3]; 3]);
+
+impl M3 {
+    /// `self · v`.
+    pub fn mul_vec(&self, v: DVec3) -> DVec3 {
+        let r = self.0;
+        DVec3::new(
+            r[0][0] * v.x + r[0][1] * v.y + r[0][2] * v.z,
+            r[1][0] * v.x + r[1][1] * v.y + r[1][2] * v.z,
+            r[2][0] * v.x + r[2][1] * v.y + r[2][2] * v.z,
+        )
+    }
+
+    /// `self · other`.
+    pub fn mul(&self, other: &M3) -> M3 {
+        let (a, b) = (self.0, other.0);
+        M3(std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum())))
+    }
+
+    /// The transpose.
+    pub fn transpose(&self) -> M3 {
+        let a = self.0;
+        M3(std::array::from_fn(|i| std::array::from_fn(|j| a[j][i])))
+    }
+}
+
+/// Rotation by `deg` degrees about X (right-handed: Y turns towards Z).
+pub fn rot_x(deg: f64) -> M3 {
+    let (s, c) = deg.to_radians().sin_cos();
+    M3([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+}
+
+/// Rotation by `deg` degrees about Y (Z turns towards X).
+pub fn rot_y(deg: f64) -> M3 {
+    let (s, c) = deg.to_radians().sin_cos();
+    M3([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+}
+
+/// Rotation by `deg` degrees about Z (X turns towards Y).
+pub fn rot_z(deg: f64) -> M3 {
+    let (s, c) = deg.to_radians().sin_cos();
+    M3([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+}
+
+/// `R = Rz · Ry · Rx` for rotations given in degrees about X, Y, Z (X applied first).
+pub fn rotation(deg: DVec3) -> M3 {
+    rot_z(deg.z).mul(&rot_y(deg.y)).mul(&rot_x(deg.x))
+}
+
+/// An object placed in the world: `p_world = R · S · p + T`.
+#[derive(Clone, Copy, Debug)]
+pub struct Placement {
+    /// Rotation `Rz · Ry · Rx`.
+    pub r: M3,
+    /// Scale per axis (the diagonal of S).
+    pub s: DVec3,
+    /// Translation.
+    pub t: DVec3,
+}
+
+impl Placement {
+    /// World point → object point: `S⁻¹ Rᵀ (p − T)`.
+    pub fn to_object(&self, p: DVec3) -> DVec3 {
+        self.r.transpose().mul_vec(p - self.t) / self.s
+    }
+
+    /// World direction → object direction (not renormalised: t is kept).
+    pub fn dir_to_object(&self, d: DVec3) -> DVec3 {
+        self.r.transpose().mul_vec(d) / self.s
+    }
+
+    /// Object point → world point.
+    pub fn to_world(&self, p: DVec3) -> DVec3 {
+        self.r.mul_vec(p * self.s) + self.t
+    }
+
+    /// Object-space normal → unit world normal: `(R S)⁻ᵀ n = R S⁻¹ n`.
+    pub fn normal_to_world(&self, n: DVec3) -> DVec3 {
+        self.r.mul_vec(n / self.s).normalize()
+    }
+}
+
+/// A shape in its own space, as the scene format defines it.
+#[derive(Clone, Copy, Debug)]
+enum Solid {
+    Sphere(f64),
+    Plane(f64),
+    Cube(f64),
+    Torus(f64, f64),
+}
+
+/// The nearest positive root of `a t² + 2 b t + c = 0` above `t_min`.
+fn quadratic(a: f64, b: f64, c: f64, t_min: f64) -> Option<f64> {
+    let disc = b * b - a * c;
+    if disc < 0.0 {
+        return None;
+    }
+    let root = disc.sqrt();
+    [(-b - root) / a, (-b + root) / a].into_iter().find(|&t| t > t_min)
+}
+
+impl Solid {
+    /// Nearest hit `t > t_min` of the object-space ray `o + t d`, and the object-space normal.
+    fn hit(&self, o: DVec3, d: DVec3, t_min: f64) -> Option<(f64, DVec3)> {
+        match *self {
+            Solid::Sphere(r) => {
+                let t = quadratic(d.dot(d), o.dot(d), o.dot(o) - r * r, t_min)?;
+                Some((t, o + d * t))
+            }
+            Solid::Plane(size) => {
+                let t = -o.y / d.y;
+                let p = o + d * t;
+                (t > t_min && p.x.abs() <= size / 2.0 && p.z.abs() <= size / 2.0).then_some((t, DVec3::Y))
+            }
+            Solid::Cube(size) => {
+                let h = size / 2.0;
+                let mut enter = f64::NEG_INFINITY;
+                let mut exit = f64::INFINITY;
+                for k in 0..3 {
+                    let (a, b) = ((-h - o[k]) / d[k], (h - o[k]) / d[k]);
+                    enter = enter.max(a.min(b));
+                    exit = exit.min(a.max(b));
+                }
+                let t = [enter, exit].into_iter().find(|&t| t > t_min && enter <= exit)?;
+                let p = o + d * t;
+                let k = (0..3).max_by(|&i, &j| p[i].abs().total_cmp(&p[j].abs()))?;
+                let mut n = DVec3::ZERO;
+                n[k] = p[k].signum();
+                Some((t, n))
+            }
+            Solid::Torus(major, minor) => torus_hit(major, minor, o, d, t_min),
+        }
+    }
+}
+
+/// Signed distance to the torus around +Y: `|(|p_xz| − R, p_y)| − r`.
+fn torus_distance(major: f64, minor: f64, p: DVec3) -> f64 {
+    let q = (p.x * p.x + p.z * p.z).sqrt() - major;
+    (q * q + p.y * p.y).sqrt() - minor
+}
+
+/// Sphere tracing along `o + t d` (object space, `d` not unit): steps of `distance / |d|`
+/// never pass the surface; converged to 1e-12 of the tube radius. The normal is the
+/// distance function's gradient: `(x q/ρ, y, z q/ρ)` with `ρ = |p_xz|`, `q = ρ − R`.
+fn torus_hit(major: f64, minor: f64, o: DVec3, d: DVec3, t_min: f64) -> Option<(f64, DVec3)> {
+    // March only inside the bounding sphere of radius R + r.
+    let bound = major + minor;
+    let disc = o.dot(d).powi(2) - d.dot(d) * (o.dot(o) - bound * bound);
+    if disc < 0.0 {
+        return None;
+    }
+    let exit = (-o.dot(d) + disc.sqrt()) / d.dot(d);
+    let speed = d.length();
+    let mut t = t_min.max((-o.dot(d) - disc.sqrt()) / d.dot(d));
+    for _ in 0..100_000 {
+        if t > exit {
+            return None;
+        }
+        let p = o + d * t;
+        let dist = torus_distance(major, minor, p);
+        if dist < 1e-12 * minor {
+            let rho = (p.x * p.x + p.z * p.z).sqrt();
+            let q = rho - major;
+            return Some((t, DVec3::new(p.x * q / rho, p.y, p.z * q / rho)));
+        }
+        t += dist / speed;
+    }
+    None
+}
+
+/// One object as the truth sees it.
+#[derive(Clone, Copy, Debug)]
+struct Body {
+    solid: Solid,
+    place: Placement,
+    material: usize,
+}
+
+/// A light as the truth sees it (README's table, every field spelt out).
+#[derive(Clone, Copy, Debug)]
+enum Lamp {
+    Point { position: DVec3, radiance: DVec3, range: Option<f64>, shadows: bool },
+    Spot { position: DVec3, axis: DVec3, cos_out: f64, cos_in: Option<f64>, e: f64, radiance: DVec3, range: Option<f64>, shadows: bool },
+    Directional { to_light: DVec3, radiance: DVec3, shadows: bool },
+}
+
+/// What the truth found along one camera ray.
+#[derive(Clone, Copy, Debug)]
+pub struct Sample {
+    /// Outgoing radiance, linear RGB.
+    pub rgb: DVec3,
+    /// Index of the object hit.
+    pub object: usize,
+    /// World-space point hit.
+    pub point: DVec3,
+    /// Unit world-space normal, turned to the viewer.
+    pub normal: DVec3,
+    /// Bit `i` set where the `i`-th shadowed light is blocked (shadow edges lie between
+    /// pixels whose masks differ).
+    pub shadowed: u64,
+}
+
+/// A scene prepared for the independent ray-caster.
+pub struct Truth {
+    bodies: Vec<Body>,
+    lamps: Vec<Lamp>,
+    ambient: DVec3,
+    materials: Vec<shade::lighting::f64::Material>,
+    blinn: bool,
+    eye: DVec3,
+    forward: DVec3,
+    right: DVec3,
+    up: DVec3,
+    tan_half: f64,
+    near: f64,
+    far: f64,
+    width: u32,
+    height: u32,
+}
+
+/// Smooth range window `clamp(1 − (d/range)⁴, 0, 1)²` (README, "Only the effects a scene calls for").
+fn window(d: f64, range: Option<f64>) -> f64 {
+    match range {
+        None => 1.0,
+        Some(range) => (1.0 - (d / range).powi(4)).clamp(0.0, 1.0).powi(2),
+    }
+}
+
+impl Truth {
+    /// Prepares `scene`, or `None` where it holds what the truth does not model.
+    pub fn new(scene: &Scene) -> Option<Truth> {
+        if scene.materials.iter().any(|m| m.maps.base_color.is_some() || m.maps.emissive.is_some()) {
+            return None;
+        }
+        if scene.materials.iter().any(|m| m.alpha != AlphaMode::Opaque || m.opacity != 1.0) {
+            return None;
+        }
+        let mut bodies = vec![];
+        for o in &scene.objects {
+            let solid = match o.shape {
+                Shape::Sphere { radius, .. } => Solid::Sphere(radius),
+                Shape::Plane { size } => Solid::Plane(size),
+                Shape::Cube { size } => Solid::Cube(size),
+                Shape::Torus { major, minor, .. } => Solid::Torus(major, minor),
+                Shape::Mesh { .. } => return None,
+            };
+            if o.transform.base != glam::DMat4::IDENTITY {
+                return None;
+            }
+            let tr = &o.transform;
+            let place = Placement { r: rotation(tr.rotate_deg), s: tr.scale, t: tr.translate };
+            bodies.push(Body { solid, place, material: o.material });
+        }
+        let mut ambient = DVec3::ZERO;
+        let mut lamps = vec![];
+        for light in &scene.lights {
+            let shadows = light.casts_shadows();
+            lamps.push(match *light {
+                Light::Ambient { color, intensity } => {
+                    ambient += color * intensity;
+                    continue;
+                }
+                Light::Point { position, color, intensity, range, .. } => {
+                    Lamp::Point { position, radiance: color * intensity, range, shadows }
+                }
+                Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg, .. } => {
+                    Lamp::Spot {
+                        position,
+                        axis: direction.normalize(),
+                        cos_out: cutoff_deg.to_radians().cos(),
+                        cos_in: inner_cutoff_deg.map(|d| d.to_radians().cos()),
+                        e: exponent,
+                        radiance: color * intensity,
+                        range,
+                        shadows,
+                    }
+                }
+                Light::Directional { direction, color, intensity, .. } => {
+                    Lamp::Directional { to_light: -direction.normalize(), radiance: color * intensity, shadows }
+                }
+            });
+        }
+        let cam = &scene.camera;
+        let forward = (cam.target - cam.eye).normalize();
+        let right = forward.cross(cam.up).normalize();
+        Some(Truth {
+            bodies,
+            lamps,
+            ambient,
+            materials: scene.materials.iter().map(|m| m.material).collect(),
+            blinn: scene.blinn(),
+            eye: cam.eye,
+            forward,
+            right,
+            up: right.cross(forward),
+            tan_half: (cam.fov_y_deg / 2.0).to_radians().tan(),
+            near: cam.near,
+            far: cam.far,
+            width: scene.output.width,
+            height: scene.output.height,
+        })
+    }
+
+    /// The unit camera ray through the image point `(px, py)` in pixels (row 0 at the top).
+    pub fn ray(&self, px: f64, py: f64) -> DVec3 {
+        let aspect = self.width as f64 / self.height as f64;
+        let x = (2.0 * px / self.width as f64 - 1.0) * self.tan_half * aspect;
+        let y = (1.0 - 2.0 * py / self.height as f64) * self.tan_half;
+        (self.forward + self.right * x + self.up * y).normalize()
+    }
+
+    /// Nearest body along `origin + t dir` with `t` in `(t_min, t_max)`: (t, body, world normal).
+    fn nearest(&self, origin: DVec3, dir: DVec3, t_min: f64, t_max: f64) -> Option<(f64, usize, DVec3)> {
+        let mut best: Option<(f64, usize, DVec3)> = None;
+        for (i, b) in self.bodies.iter().enumerate() {
+            let o = b.place.to_object(origin);
+            let d = b.place.dir_to_object(dir);
+            if let Some((t, n)) = b.solid.hit(o, d, t_min) {
+                if t < t_max && best.is_none_or(|(bt, _, _)| t < bt) {
+                    best = Some((t, i, b.place.normal_to_world(n)));
+                }
+            }
+        }
+        best
+    }
+
+    /// Radiance at the pixel position `(px, py)` (a pixel's centre is `(i + ½, j + ½)`).
+    pub fn sample(&self, px: f64, py: f64) -> Option<Sample> {
+        let dir = self.ray(px, py);
+        let cos = dir.dot(self.forward);
+        let (t, object, normal) = self.nearest(self.eye, dir, self.near / cos, self.far / cos)?;
+        let point = self.eye + dir * t;
+        let v = -dir;
+        let n = if normal.dot(v) < 0.0 { -normal } else { normal };
+        let m = &self.materials[self.bodies[object].material];
+        let mut rgb = m.emissive + m.ambient * self.ambient;
+        let mut shadowed = 0;
+        for (i, lamp) in self.lamps.iter().enumerate() {
+            let (l, radiance, reach, shadows) = self.incident(lamp, point);
+            let n_dot_l = n.dot(l);
+            if n_dot_l <= 0.0 || radiance == DVec3::ZERO {
+                continue; // no diffuse, and the specular gate: no specular either
+            }
+            if shadows && self.blocked(point, normal, l, reach) {
+                shadowed |= 1 << i.min(63);
+                continue;
+            }
+            let lobe = if m.specular == DVec3::ZERO {
+                0.0
+            } else if self.blinn {
+                let h = (l + v).normalize();
+                n.dot(h).max(0.0).powf(m.shininess)
+            } else {
+                let r = n * (2.0 * n_dot_l) - l;
+                v.dot(r).max(0.0).powf(m.shininess)
+            };
+            rgb += radiance * (m.diffuse * n_dot_l + m.specular * lobe);
+        }
+        Some(Sample { rgb: rgb.clamp(DVec3::ZERO, DVec3::splat(65504.0)), object, point, normal: n, shadowed })
+    }
+
+    /// `(l, att · L, distance to the light, casts shadows)` at `x` (README's light table).
+    fn incident(&self, lamp: &Lamp, x: DVec3) -> (DVec3, DVec3, f64, bool) {
+        match *lamp {
+            Lamp::Point { position, radiance, range, shadows } => {
+                let d = position.distance(x);
+                ((position - x) / d, radiance * (window(d, range) / (d * d)), d, shadows)
+            }
+            Lamp::Spot { position, axis, cos_out, cos_in, e, radiance, range, shadows } => {
+                let d = position.distance(x);
+                let l = (position - x) / d;
+                let cos_phi = -l.dot(axis);
+                let edge = match cos_in {
+                    Some(cos_in) if cos_in > cos_out => ((cos_phi - cos_out) / (cos_in - cos_out)).clamp(0.0, 1.0).powi(2),
+                    _ => 1.0,
+                };
+                let cone = if cos_phi >= cos_out { cos_phi.max(0.0).powf(e) * edge } else { 0.0 };
+                (l, radiance * (cone * window(d, range) / (d * d)), d, shadows)
+            }
+            Lamp::Directional { to_light, radiance, shadows } => (to_light, radiance, f64::INFINITY, shadows),
+        }
+    }
+
+    /// Whether a body lies between `x` and the light (`reach` away along `l`).
+    fn blocked(&self, x: DVec3, normal: DVec3, l: DVec3, reach: f64) -> bool {
+        let eps = 1e-7 * (1.0 + x.abs().max_element());
+        let side = if normal.dot(l) >= 0.0 { normal } else { -normal };
+        let origin = x + side * eps;
+        self.nearest(origin, l, eps, reach - 2.0 * eps).is_some()
+    }
+
+    /// Image size in pixels.
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+}
+
+/// The truth at every pixel centre of the scene's image, row-major from the top.
+pub fn image(truth: &Truth) -> Vec<Option<Sample>> {
+    use rayon::prelude::*;
+    let (w, h) = truth.size();
+    (0..w * h).into_par_iter().map(|i| truth.sample((i % w) as f64 + 0.5, (i / w) as f64 + 0.5)).collect()
+}
+
+/// Pixels whose 3×3 neighbourhood hits the same object with the same shadowed lights:
+/// away from silhouettes, occlusion edges and shadow edges.
+pub fn interior(samples: &[Option<Sample>], width: u32) -> Vec<bool> {
+    let (w, h) = (width as i64, samples.len() as i64 / width as i64);
+    let key = |x: i64, y: i64| samples[(y.clamp(0, h - 1) * w + x.clamp(0, w - 1)) as usize].map(|s| (s.object, s.shadowed));
+    (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            let centre = key(x, y);
+            centre.is_some() && (-1..=1).all(|dy| (-1..=1).all(|dx| key(x + dx, y + dy) == centre))
+        })
+        .collect()
+}
+
+/// The truth as a frame (alpha 1 where a ray hits, the background elsewhere).
+pub fn frame(samples: &[Option<Sample>], width: u32, background: DVec3) -> shade::Frame {
+    let pixels = samples
+        .iter()
+        .map(|s| match s {
+            Some(s) => [s.rgb.x as f32, s.rgb.y as f32, s.rgb.z as f32, 1.0],
+            None => [background.x as f32, background.y as f32, background.z as f32, 0.0],
+        })
+        .collect();
+    shade::Frame { width, height: samples.len() as u32 / width, pixels }
+}
