@@ -1,5 +1,6 @@
-// Forward pass: bindings and entry points. The feature constants (GOURAUD, ALPHA_*,
-// light counts), the vertex interface, `surface`, `vertex_material` and `shade` are
+// Forward pass: bindings and entry points. The feature constants (GOURAUD, ALPHA_BLEND,
+// light counts), the vertex interface, `surface`, `alpha_test` (a discard only for masked
+// draws), `vertex_material` and `shade` are
 // generated per feature set and variant by src/gpu/specialize.rs (with `surface_derivative`
 // and `geometric_normal`, the triangle's plane normal for shadow lookups), so the shader holds
 // code only for what the scene and the object use.
@@ -44,9 +45,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     // Derivatives first, in uniform control flow (a no-op without shadowed lights).
     let dg = surface_derivative(in.world_pos);
     let s = surface(in);
-    if ALPHA_MASK && s.alpha < object.surface.y {
-        discard;
-    }
+    alpha_test(s.alpha);
     // Opaque and masked surfaces cover fully; blended ones carry their alpha to the blender.
     let alpha = select(1.0, s.alpha, ALPHA_BLEND);
     if GOURAUD {

@@ -1,5 +1,5 @@
 //! A sphere lit by each light kind: GPU interior pixels against the analytic f64
-//! ray-caster within 1 step of 8-bit sRGB on average and 4 at the 99th percentile.
+//! ray-caster, within a few times the measured tessellation error.
 
 mod common;
 
@@ -34,10 +34,18 @@ fn check(name: &str, light: Light) {
     let actual = gpu(&mut renderer(), &scene);
     let expected = reference::raycast(&scene);
     let mask = covered_interior_mask(&expected, &actual, 1);
-    let tol = Tolerance { mean_steps: 1.0, p99_steps: 4, max_steps: 255, over_fraction: 1.0, threshold: 4 };
+    // A few times what lavapipe measures (mean ≤ 0.035 step, p99 1, max 2, ≤ 0.1 % of
+    // pixels with a channel over 1 step): the tessellation's error at 128 segments.
+    let tol = Tolerance { mean_steps: 0.1, p99_steps: 1, max_steps: 3, over_fraction: 5e-3, threshold: 1 };
     let stats = assert_close(name, &actual, &expected, Some(&mask), tol);
     assert!(stats.pixels > 10_000, "{name}: too few interior pixels ({})", stats.pixels);
-    eprintln!("{name}: mean {:.3} p99 {} max {}", stats.mean_steps, stats.p99_steps, stats.max_steps);
+    // The whole frame: the sphere is drawn where the ray-caster sees it (outline aside).
+    let differs = actual.pixels.iter().zip(&expected.pixels).filter(|(a, e)| (a[3] > 0.0) != (e[3] > 0.0)).count();
+    assert!(differs < 400, "{name}: coverage differs at {differs} pixels");
+    eprintln!(
+        "{name}: mean {:.3} p99 {} max {}, {} of {} pixels over 1 step",
+        stats.mean_steps, stats.p99_steps, stats.max_steps, stats.pixels_over_threshold, stats.pixels
+    );
 }
 
 #[test]

@@ -723,3 +723,22 @@ fn no_adapter_is_one_clear_line_and_no_image() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert!(!out.exists(), "no image without an adapter");
 }
+
+/// One light past each kind's capacity is one clear error; the capacity itself is accepted.
+#[test]
+fn lights_past_the_capacity_are_one_clear_error() {
+    use shade::lighting::constants::{MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS};
+    let light = |kind: &str, i: u32| match kind {
+        "point" => format!("[[lights]]\nkind = \"point\"\nposition = [{i}.0, 2.0, 0.0]\n"),
+        "spot" => format!(
+            "[[lights]]\nkind = \"spot\"\nposition = [{i}.0, 2.0, 0.0]\ndirection = [0.0, -1.0, 0.0]\ncutoff = 30.0\n"
+        ),
+        _ => "[[lights]]\nkind = \"directional\"\ndirection = [0.0, -1.0, 0.0]\n".to_string(),
+    };
+    for (kind, max) in [("point", MAX_POINT_LIGHTS), ("spot", MAX_SPOT_LIGHTS), ("directional", MAX_DIRECTIONAL_LIGHTS)] {
+        let text = |n: u32| format!("[camera]\neye = [0.0, 0.0, 5.0]\n{}", (0..n).map(|i| light(kind, i)).collect::<String>());
+        assert!(shade::Scene::from_toml_str(&text(max), "s.toml", kind).is_ok(), "{max} {kind} lights fit");
+        let err = shade::Scene::from_toml_str(&text(max + 1), "s.toml", kind).expect_err("one too many");
+        assert_eq!(err.to_string(), format!("s.toml: lights: {} {kind} lights exceed the capacity of {max}", max + 1));
+    }
+}

@@ -2,7 +2,8 @@
 //! is bit-exact run to run, so any change in output is noticed. A driver with no
 //! recorded hashes (another GPU, or lavapipe on a CPU of another vector width) is
 //! skipped with a printed notice.
-//! `SHADE_BLESS=1 cargo test --test golden_hashes` records the current hashes.
+//! `SHADE_BLESS=1 cargo test --test golden_hashes` records the current hashes, after the
+//! oracle tests (`tests/oracle.rs`, `tests/truth.rs`) have explained the change.
 
 mod common;
 
@@ -50,5 +51,13 @@ fn gpu_frames_match_recorded_hashes() {
         eprintln!("notice: no golden hashes for {driver}; skipped");
         return;
     };
-    assert_eq!(&actual, expected, "GPU output changed on {driver} (SHADE_BLESS=1 records the new output)");
+    let changed: Vec<&str> = SCENES.iter().copied().filter(|s| actual.get(*s) != expected.get(*s)).collect();
+    assert!(
+        changed.is_empty(),
+        "GPU output changed on {driver} for {changed:?}.\n\
+         A hash is a tripwire, not a truth: before re-blessing, run the oracle tests \
+         (`cargo test --test oracle --test truth`), which hold every formula to a closed form and an \
+         independent ray-caster, and say in the commit which of them explains the change. Only then \
+         SHADE_BLESS=1 cargo test --test golden_hashes records the new output."
+    );
 }

@@ -91,12 +91,30 @@ fn untextured_draws_bind_and_sample_no_texture() {
     // Without vertex colours or textures, the vertex stage passes no extra attributes.
     let source = shade::gpu::shader::forward_source(&FeatureSet::of(&Scene::default_scene()), &Variant::default());
     assert!(!source.contains("@location(2) uv") && !source.contains("@location(3) color"));
-    assert!(
-        !source.contains(
-            "discard;
-"
-        ) || source.contains("const ALPHA_MASK: bool = false;")
-    );
+    // Only masked draws may discard: the others hold no `discard` at all (naga's Kill).
+    let kills = |variant: &Variant| {
+        let (module, _) = specialized_module(&FeatureSet::of(&Scene::default_scene()), variant).expect("validates");
+        module.functions.iter().map(|(_, f)| kill_statements(&f.body)).sum::<usize>()
+            + module.entry_points.iter().map(|e| kill_statements(&e.function.body)).sum::<usize>()
+    };
+    assert_eq!(kills(&Variant::default()), 0, "an opaque draw discards nothing");
+    assert_eq!(kills(&Variant { alpha: shade::gpu::Alpha::Blend, ..Default::default() }), 0, "nor a blended one");
+    assert_eq!(kills(&Variant { alpha: shade::gpu::Alpha::Mask, ..Default::default() }), 1, "a masked draw discards");
+}
+
+/// `discard` statements in a naga block, nested blocks included.
+fn kill_statements(block: &naga::Block) -> usize {
+    block
+        .iter()
+        .map(|s| match s {
+            naga::Statement::Kill => 1,
+            naga::Statement::Block(b) => kill_statements(b),
+            naga::Statement::If { accept, reject, .. } => kill_statements(accept) + kill_statements(reject),
+            naga::Statement::Loop { body, continuing, .. } => kill_statements(body) + kill_statements(continuing),
+            naga::Statement::Switch { cases, .. } => cases.iter().map(|c| kill_statements(&c.body)).sum(),
+            _ => 0,
+        })
+        .sum()
 }
 
 fn render(scene: &Scene, options: RenderOptions) -> Frame {

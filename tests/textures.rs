@@ -176,9 +176,19 @@ translate = [-0.2, 0.0, 0.0]
 "#,
     );
     let frame = gpu_vs_cpu("alpha_modes", &scene);
-    // The plane turned away (rotate -110°) is single-sided and culled: only the
-    // background and what lies behind it show where it would be.
-    assert!(frame.pixels.iter().flatten().all(|v| v.is_finite()));
+    assert_eq!(frame.non_finite_counts(), (0, 0));
+    // The plane turned away (rotate -110°) is single-sided and culled: the frame is the
+    // scene's without it, bit for bit, on both backends; drawn double-sided, it shows.
+    let mut without = scene.clone();
+    without.objects.remove(2);
+    let mut renderer = common::renderer();
+    assert!(common::gpu(&mut renderer, &without).pixels == frame.pixels, "the culled plane changed the GPU frame");
+    assert!(rasterize(&without, Precision::F64) == rasterize(&scene, Precision::F64), "… and the CPU frame");
+    let mut two_sided = scene.clone();
+    two_sided.materials.iter_mut().for_each(|m| m.double_sided = true);
+    let shown = common::gpu(&mut renderer, &two_sided);
+    let changed = shown.pixels.iter().zip(&frame.pixels).filter(|(a, b)| a != b).count();
+    assert!(changed > 500, "drawn double-sided the plane changes only {changed} pixels");
 }
 
 #[test]
