@@ -248,25 +248,27 @@ fn every_shared_sample_model_renders_on_gpu_and_cpu() {
         assert_eq!(gpu.non_finite_counts(), (0, 0), "{name}: NaN/Inf");
         let covered = gpu.pixels.iter().filter(|p| p[3] > 0.0).count();
         assert!(covered > 100, "{name}: only {covered} pixels covered");
-        let (cpu, ids) = shade::reference::rasterize_with_ids(&scene, shade::reference::Precision::F64);
-        let mut mask = shade::compare::interior_mask(&gpu, &cpu, 1);
-        shade::compare::exclude_id_edges(&mut mask, &ids, scene.output.width, 1);
+        let reference = common::Reference::new(&renderer, &scene, shade::reference::Precision::F64);
+        let (cpu, mask) = (reference.frame(), reference.interior(&gpu, 1));
         // Textured models: a nearest-filtered texel edge may fall either side of a pixel
         // centre at the GPU's sub-texel precision, so single pixels can differ by a texel step.
         let textured = shade::gpu::FeatureSet::of(&scene).textures;
         let interior = if textured {
-            common::Tolerance { mean_steps: 0.25, p99_steps: 2, max_steps: 255, over_fraction: 0.005, threshold: 3 }
+            let t = common::Tolerance { mean_steps: 0.25, p99_steps: 2, max_steps: 255, over_fraction: 0.005, threshold: 3 };
+            reference.texture_tolerance(t)
         } else {
-            common::Tolerance { mean_steps: 1.0, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 }
+            let t = common::Tolerance { mean_steps: 1.0, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
+            reference.tolerance(t)
         };
-        let stats = common::assert_close(&format!("gltf_{name}_interior"), &gpu, &cpu, Some(&mask), interior);
+        let stats = common::assert_close(&format!("gltf_{name}_interior"), &gpu, cpu, Some(&mask), interior);
         println!("{name}: interior mean {:.4} p99 {} max {}", stats.mean_steps, stats.p99_steps, stats.max_steps);
         let shots = common::output_dir("gltf_samples");
         std::fs::create_dir_all(&shots).expect("output folder");
         gpu.save(shots.join(format!("{name}.png"))).expect("saves");
         let all =
             common::Tolerance { mean_steps: 1.0, p99_steps: 2, max_steps: 255, over_fraction: 0.002, threshold: 2 };
-        common::assert_close(&format!("gltf_{name}_all"), &gpu, &cpu, None, all);
+        let all = if textured { reference.texture_tolerance(all) } else { all };
+        common::assert_close(&format!("gltf_{name}_all"), &gpu, cpu, reference.whole().as_deref(), all);
     }
 }
 

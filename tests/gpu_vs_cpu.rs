@@ -12,9 +12,9 @@ mod common;
 
 use common::{Tolerance, assert_close, gpu, renderer};
 use glam::DVec3;
-use shade::compare::{covered_interior_mask, exclude_id_edges, interior_mask};
+use shade::compare::covered_interior_mask;
 use shade::lighting::f64::Material;
-use shade::reference::{Precision, rasterize, rasterize_with_ids};
+use shade::reference::{Precision, rasterize};
 use shade::scene::{Camera, Light, Object, Shape, Transform};
 use shade::{Frame, Renderer, Scene};
 
@@ -25,33 +25,44 @@ const ALL: Tolerance = Tolerance { mean_steps: 1.0, p99_steps: 2, max_steps: 255
 const SHADOWED: Tolerance =
     Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 255, over_fraction: 0.0002, threshold: 1 };
 
-/// Largest relative difference on interior pixels: |a − b| / max(1, |b|).
-fn max_relative(a: &Frame, b: &Frame, mask: &[bool]) -> f64 {
-    let mut worst = 0.0f64;
-    for ((pa, pb), &m) in a.pixels.iter().zip(&b.pixels).zip(mask) {
-        if m {
-            for c in 0..3 {
-                let d = (pa[c] as f64 - pb[c] as f64).abs() / (pb[c] as f64).abs().max(1.0);
-                worst = worst.max(if d.is_nan() { f64::INFINITY } else { d });
-            }
-        }
-    }
-    worst
+/// Largest relative difference |a − b| / max(1, |b|) on interior pixels, leaving out the
+/// largest `outliers` share of pixels (0: the maximum).
+fn max_relative(a: &Frame, b: &Frame, mask: &[bool], outliers: f64) -> f64 {
+    let mut worst: Vec<f64> = a
+        .pixels
+        .iter()
+        .zip(&b.pixels)
+        .zip(mask)
+        .filter(|(_, m)| **m)
+        .map(|((pa, pb), _)| {
+            let d = (0..3).map(|c| (pa[c] as f64 - pb[c] as f64).abs() / (pb[c] as f64).abs().max(1.0));
+            d.map(|d| if d.is_nan() { f64::INFINITY } else { d }).fold(0.0, f64::max)
+        })
+        .collect();
+    worst.sort_by(f64::total_cmp);
+    let skip = (worst.len() as f64 * outliers) as usize;
+    worst.iter().rev().nth(skip).copied().unwrap_or(0.0)
 }
 
 fn check(renderer: &mut Renderer, name: &str, scene: &Scene) {
     let actual = gpu(renderer, scene);
-    let (expected, ids) = rasterize_with_ids(scene, Precision::F64);
-    let mut interior = interior_mask(&actual, &expected, 1);
-    exclude_id_edges(&mut interior, &ids, scene.output.width, 1);
+    let reference = common::Reference::new(renderer, scene, Precision::F64);
+    let expected = reference.frame();
+    let interior = reference.interior(&actual, 1);
     let shadows = scene.lights.iter().any(|l| l.casts_shadows());
     let tolerance = if shadows { SHADOWED } else { INTERIOR };
-    assert_close(&format!("{name}_interior"), &actual, &expected, Some(&interior), tolerance);
-    assert_close(&format!("{name}_all"), &actual, &expected, None, ALL);
+    assert_close(&format!("{name}_interior"), &actual, expected, Some(&interior), reference.tolerance(tolerance));
+    assert_close(&format!("{name}_all"), &actual, expected, reference.whole().as_deref(), ALL);
     let f32_cpu = rasterize(scene, Precision::F32);
     let mut covered = covered_interior_mask(&actual, &f32_cpu, 1);
-    exclude_id_edges(&mut covered, &ids, scene.output.width, 1);
-    let rel = max_relative(&actual, &f32_cpu, &covered);
+    for (c, i) in covered.iter_mut().zip(&interior) {
+        *c &= *i;
+    }
+    // Other drivers: the outliers of `Reference::tolerance`, and 4× the bound: a sample moved
+    // by 1/16 pixel changes a smooth value by its gradient over that distance (~1e-3 relative
+    // under a spot of exponent 8 at this size, measured 1.07e-3 on SwiftShader).
+    let (outliers, slack) = if reference.exact_raster { (0.0, 1.0) } else { (5e-4, 4.0) };
+    let rel = max_relative(&actual, &f32_cpu, &covered, outliers) / slack;
     // lavapipe interpolates attributes with ~1e-4 relative error; a specular lobe
     // max(v·r, 0)^α amplifies an error in v·r by up to α.
     let specular = scene.materials.iter().any(|m| m.material.specular != DVec3::ZERO);

@@ -29,39 +29,46 @@ fn scene(name: &str, body: &str) -> Scene {
     Scene::from_toml_str(&text, name, name).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
-/// The frames to check: the GPU's and the CPU rasteriser's (f64 lighting), with the
-/// relative tolerance each one's arithmetic allows (f32 shading into a 32-bit float target:
-/// ~1e-6 relative, interpolated positions ~1e-6 of the scene's extent; a 16-bit float
-/// target on adapters without multisampled 32-bit float: 2⁻¹¹ relative rounding).
-fn frames(scene: &Scene) -> Vec<(&'static str, Frame, f64)> {
+/// The frames to check: the GPU's and the CPU rasteriser's (f64 lighting), each with the
+/// relative tolerance its arithmetic allows (f32 shading into a 32-bit float target: ~1e-6
+/// relative; a 16-bit float target, on adapters without multisampled 32-bit float: 2⁻¹¹)
+/// and how far its geometry may sit from the exact projection, in pixels: vertices are
+/// snapped to the rasteriser's sub-pixel grid — 1/256 pixel on lavapipe and in the CPU
+/// rasteriser, as coarse as 1/16 on any conformant driver (Vulkan's `subPixelPrecisionBits`
+/// ≥ 4) — and the attributes interpolated across a triangle move with its vertices.
+fn frames(scene: &Scene) -> Vec<(&'static str, Frame, f64, f64)> {
     let mut renderer = common::renderer();
     let rel = if renderer.color_format() == wgpu::TextureFormat::Rgba16Float { 1.5e-3 } else { 1e-4 };
+    let snap = if common::mirrors_cpu_raster(&renderer) { 1.0 / 256.0 } else { 1.0 / 16.0 };
     let gpu = common::gpu(&mut renderer, scene);
-    vec![("gpu", gpu, rel), ("cpu", rasterize(scene, Precision::F64), 1e-4)]
+    vec![("gpu", gpu, rel, snap), ("cpu", rasterize(scene, Precision::F64), 1e-4, 1.0 / 256.0)]
 }
 
 /// Where `expected(px, py)` (at pixel centres) gives a value, every frame's pixel must be
-/// within `rel · value + abs` in each channel; returns how many pixels were checked.
-fn check(
-    name: &str,
-    scene: &Scene,
-    abs: f64,
-    mut expected: impl FnMut(f64, f64) -> Option<DVec3>,
-) -> usize {
-    let mut checked = 0;
-    for (backend, frame, rel) in frames(scene) {
+/// within `rel · value + abs` of it, plus how much the value changes when the sample moves
+/// by the frame's snapping in any direction. Returns the values checked (the last frame's).
+fn check(name: &str, scene: &Scene, abs: f64, expected: impl Fn(f64, f64) -> Option<DVec3>) -> Vec<DVec3> {
+    let mut checked = vec![];
+    for (backend, frame, rel, snap) in frames(scene) {
         let mut worst = (f64::NEG_INFINITY, 0, 0, DVec3::ZERO, DVec3::ZERO);
         let mut used = 0.0f64; // the largest share of the tolerance a pixel used
-        checked = 0;
+        checked.clear();
         for y in 0..frame.height {
             for x in 0..frame.width {
-                let Some(want) = expected(x as f64 + 0.5, y as f64 + 0.5) else { continue };
+                let (cx, cy) = (x as f64 + 0.5, y as f64 + 0.5);
+                let Some(want) = expected(cx, cy) else { continue };
+                let moved = [(-1.0, 0.0), (1.0, 0.0), (0.0, -1.0), (0.0, 1.0), (-1.0, -1.0), (1.0, 1.0), (-1.0, 1.0), (1.0, -1.0)];
+                let Some(spread) = moved.iter().try_fold(DVec3::ZERO, |m, (dx, dy)| {
+                    expected(cx + dx * snap, cy + dy * snap).map(|v| m.max((v - want).abs()))
+                }) else {
+                    continue; // the geometry may leave the configuration within the snapping
+                };
                 let p = frame.pixel(x, y);
                 let got = DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64);
-                let allowed = want.abs() * rel + DVec3::splat(abs);
+                let allowed = want.abs() * rel + DVec3::splat(abs) + spread;
                 let excess = ((got - want).abs() - allowed).max_element();
                 used = used.max(((got - want).abs() / allowed).max_element());
-                checked += 1;
+                checked.push(want);
                 if excess > worst.0 {
                     worst = (excess, x, y, got, want);
                 }
@@ -70,12 +77,18 @@ fn check(
         let (excess, x, y, got, want) = worst;
         assert!(
             excess <= 0.0,
-            "{name} ({backend}): pixel ({x}, {y}) is {got}, the closed form gives {want} (tolerance {rel} relative + {abs})"
+            "{name} ({backend}): pixel ({x}, {y}) is {got}, the closed form gives {want} \
+             (tolerance {rel} relative + {abs} + the change over {snap} pixel)"
         );
-        assert!(checked > 0, "{name} ({backend}): no pixel checked");
-        eprintln!("{name} ({backend}): {checked} pixels, at most {:.0} % of the tolerance", used * 100.0);
+        assert!(!checked.is_empty(), "{name} ({backend}): no pixel checked");
+        eprintln!("{name} ({backend}): {} pixels, at most {:.0} % of the tolerance", checked.len(), used * 100.0);
     }
     checked
+}
+
+/// How many of `values` satisfy `pred`.
+fn count(values: &[DVec3], pred: impl Fn(DVec3) -> bool) -> usize {
+    values.iter().filter(|&&v| pred(v)).count()
 }
 
 /// The world point where the camera ray through `(px, py)` meets the plane `y = h0`.
@@ -102,11 +115,11 @@ fn a_point_light_over_a_plane_falls_off_as_h_over_d_cubed() {
     let scene = scene("oracle_point_falloff", &body);
     let t = Truth::new(&scene).unwrap();
     let law = |rho2: f64| r_d * big_l * h / (h * h + rho2).powf(1.5);
-    let n = check("point falloff", &scene, 1e-6, |px, py| {
+    let values = check("point falloff", &scene, 1e-6, |px, py| {
         let p = on_plane(&t, TOP_EYE, px, py, 0.0)?;
         Some(DVec3::splat(law(p.x * p.x + p.z * p.z)))
     });
-    assert_eq!(n, 160 * 120);
+    assert_eq!(values.len(), 160 * 120);
     // Along the line through the foot: the values the law gives at ρ = 0 and ρ = h.
     assert!((law(0.0) - r_d * big_l / (h * h)).abs() < 1e-12);
     assert!((law(h * h) - r_d * big_l / (h * h) * 2f64.powf(-1.5)).abs() < 1e-12);
@@ -149,8 +162,7 @@ fn a_directional_light_on_a_sphere_follows_cos_theta_and_is_zero_past_the_termin
         );
         let scene = scene(&format!("oracle_terminator_{shading}"), &body);
         let t = Truth::new(&scene).unwrap();
-        let mut dark = 0;
-        let n = check(&format!("terminator ({shading})"), &scene, abs, |px, py| {
+        let values = check(&format!("terminator ({shading})"), &scene, abs, |px, py| {
             // Away from the silhouette: the outline pixels are coverage, not lighting.
             let corners = [(-0.7, -0.7), (0.7, -0.7), (-0.7, 0.7), (0.7, 0.7)];
             if corners.iter().any(|(dx, dy)| unit_sphere_hit(&t, eye, px + dx, py + dy).is_none()) {
@@ -161,11 +173,9 @@ fn a_directional_light_on_a_sphere_follows_cos_theta_and_is_zero_past_the_termin
             if cos.abs() < margin {
                 return None; // the mesh's terminator is its facets', within `margin` of the true one
             }
-            if cos <= 0.0 {
-                dark += 1;
-            }
             Some(DVec3::new(0.6, 0.4, 0.2) * 1.5 * cos.max(0.0))
         });
+        let (n, dark) = (values.len(), count(&values, |v| v == DVec3::ZERO));
         assert!(n > 3000 && dark > 500, "{shading}: {n} pixels checked, {dark} past the terminator");
     }
 }
@@ -201,7 +211,7 @@ fn the_phong_peak_sits_at_the_mirror_point_with_the_closed_form_value_and_width(
         // The mirror point is at the image centre (the camera looks at it); its value.
         let peak = DVec3::splat(2.0 * (0.3 * l.y + 0.7));
         assert!((value(mirror) - peak).abs().max_element() < 1e-12);
-        for (backend, frame, _) in frames(&scene) {
+        for (backend, frame, _, _) in frames(&scene) {
             let row = frame.height / 2;
             let brightest = (0..frame.width).max_by(|&a, &b| frame.pixel(a, row)[0].total_cmp(&frame.pixel(b, row)[0]));
             let x = brightest.unwrap();
@@ -250,7 +260,7 @@ fn no_specular_where_n_dot_l_is_negative_even_where_v_dot_r_is_positive() {
         let ungated = v.dot(r).max(0.0).powi(4) * 3.0;
         (ungated > 0.3 && p.x.abs() < 19.0 && p.z.abs() < 19.0).then_some(DVec3::splat(0.05))
     });
-    assert!(n > 2000, "only {n} pixels where the ungated lobe would show");
+    assert!(n.len() > 2000, "only {} pixels where the ungated lobe would show", n.len());
 }
 
 /// The spot cone (README: cos^e φ / d² inside the closed cone φ ≤ cutoff, 0 outside) on a
@@ -271,8 +281,7 @@ fn the_spot_cone_is_cos_to_the_e_inside_zero_outside_with_the_edge_at_the_cutoff
         );
         let scene = scene("oracle_spot", &body);
         let t = Truth::new(&scene).unwrap();
-        let (mut lit, mut dark) = (0, 0);
-        check(&format!("spot cone (inner {inner:?})"), &scene, 1e-6, |px, py| {
+        let values = check(&format!("spot cone (inner {inner:?})"), &scene, 1e-6, |px, py| {
             let p = on_plane(&t, TOP_EYE, px, py, 0.0)?;
             let rho = (p.x * p.x + p.z * p.z).sqrt();
             if (rho - edge).abs() < 0.02 {
@@ -288,9 +297,9 @@ fn the_spot_cone_is_cos_to_the_e_inside_zero_outside_with_the_edge_at_the_cutoff
                 }
             };
             let value = if rho <= edge { 0.5 * big_l * cos.powf(exponent) * s * cos / (d * d) } else { 0.0 };
-            if rho <= edge { lit += 1 } else { dark += 1 }
             Some(DVec3::splat(value))
         });
+        let (lit, dark) = (count(&values, |v| v.x > 0.0), count(&values, |v| v == DVec3::ZERO));
         assert!(lit > 1000 && dark > 1000, "{lit} lit and {dark} dark pixels");
     }
     // The library's cone factor at known angles: cos^e φ inside, 0 just past the edge.
@@ -315,16 +324,18 @@ fn the_range_window_is_225_over_256_at_half_range_and_zero_past_it() {
     );
     let scene = scene("oracle_range", &body);
     let t = Truth::new(&scene).unwrap();
-    let (mut past, mut near_half) = (0, 0);
-    check("range window", &scene, 1e-6, |px, py| {
-        let p = on_plane(&t, TOP_EYE, px, py, 0.0)?;
-        let d = (h * h + p.x * p.x + p.z * p.z).sqrt();
+    let distance = |px: f64, py: f64| on_plane(&t, TOP_EYE, px, py, 0.0).map(|p| (h * h + p.x * p.x + p.z * p.z).sqrt());
+    let values = check("range window", &scene, 1e-6, |px, py| {
+        let d = distance(px, py)?;
         let q = d / range;
         let w = if q >= 1.0 { 0.0 } else { (1.0 - q.powi(4)).powi(2) };
-        past += usize::from(q >= 1.0);
-        near_half += usize::from((q - 0.5).abs() < 0.01);
         Some(DVec3::splat(0.5 * big_l * (h / d) / (d * d) * w))
     });
+    let past = count(&values, |v| v == DVec3::ZERO);
+    let near_half = (0..160 * 120)
+        .filter_map(|i| distance((i % 160) as f64 + 0.5, (i / 160) as f64 + 0.5))
+        .filter(|d| (d / range - 0.5).abs() < 0.01)
+        .count();
     assert!(past > 1000 && near_half > 20, "{past} pixels past range, {near_half} at half range");
     use shade::lighting::f64 as lit;
     assert!((lit::range_window((range / 2.0).powi(2), range) - 225.0 / 256.0).abs() < 1e-15);
@@ -375,7 +386,7 @@ fn ambient_and_emission_alone_are_e_plus_ra_la() {
         }
         Some(want)
     });
-    assert!(n > 5000);
+    assert!(n.len() > 5000);
 }
 
 /// Normals through the inverse transpose (README: M = T · Rz · Ry · Rx · S, normals by the
@@ -418,7 +429,7 @@ fn normals_of_a_scaled_rotated_sphere_go_through_the_inverse_transpose() {
             let n = if n.dot(v) < 0.0 { -n } else { n };
             Some(DVec3::splat(0.7 * n.dot(l).max(0.0)))
         });
-        assert!(n > 1500, "{shading}: {n} pixels");
+        assert!(n.len() > 1500, "{shading}: {} pixels", n.len());
     }
     // The library's transform and normal matrix at known points.
     let tr = shade::scene::Transform { rotate_deg: rot, scale, ..Default::default() };
@@ -474,21 +485,19 @@ fn rotations_apply_about_x_then_y_then_z() {
     );
     let scene = scene("oracle_rotation_order", &body);
     let t = Truth::new(&scene).unwrap();
-    let (mut top, mut outside) = (0, 0);
-    check("rotation order", &scene, 1e-6, |px, py| {
+    let values = check("rotation order", &scene, 1e-6, |px, py| {
         let p = on_plane(&t, TOP_EYE, px, py, 0.1)?;
         // Half a pixel (0.057 wide at this distance) clear of the strip's outline.
         let (ax, az) = (p.x.abs(), p.z.abs());
         if ax < 0.1 - 0.03 && az < 1.0 - 0.03 {
-            top += 1;
             Some(DVec3::splat(0.6))
         } else if ax > 0.1 + 0.08 || az > 1.0 + 0.08 {
-            outside += 1;
             Some(DVec3::splat(0.25)) // the background: the bar is nowhere else from above
         } else {
             None
         }
     });
+    let (top, outside) = (count(&values, |v| v.x == 0.6), count(&values, |v| v.x == 0.25));
     assert!(top > 40 && outside > 10_000, "{top} pixels on the top face, {outside} outside");
     // The library's matrix on the axes, as worked out above.
     let tr = shade::scene::Transform { rotate_deg: DVec3::new(0.0, 90.0, 90.0), ..Default::default() };

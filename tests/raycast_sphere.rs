@@ -34,11 +34,6 @@ fn sphere_scene(distance: f64, fov: f64) -> Scene {
     scene
 }
 
-/// Pixels whose coverage (alpha) is the same in both frames and whose 3×3 neighbourhood is fully covered.
-fn interior(a: &shade::Frame, b: &shade::Frame) -> Vec<bool> {
-    shade::compare::interior_mask(a, b, 1)
-}
-
 #[test]
 fn ray_cast_spheres_match_the_analytic_ray_caster_near_and_far() {
     let mut renderer = common::renderer();
@@ -101,13 +96,13 @@ material = "floor"
 translate = [0.0, -0.3, 0.0]
 "#;
     let scene = Scene::from_toml_str(text, "raycast.toml", "raycast").expect("valid");
-    let gpu = common::gpu(&mut common::renderer(), &scene);
-    let (cpu, ids) = shade::reference::rasterize_with_ids(&scene, shade::reference::Precision::F64);
-    let mut mask = interior(&gpu, &cpu);
-    shade::compare::exclude_id_edges(&mut mask, &ids, scene.output.width, 1);
-    assert_close("raycast_depth_interior", &gpu, &cpu, Some(&mask), INTERIOR);
+    let mut renderer = common::renderer();
+    let gpu = common::gpu(&mut renderer, &scene);
+    let reference = common::Reference::new(&renderer, &scene, shade::reference::Precision::F64);
+    let cpu = reference.frame();
+    assert_close("raycast_depth_interior", &gpu, cpu, Some(&reference.interior(&gpu, 1)), reference.tolerance(INTERIOR));
     let all = Tolerance { mean_steps: 0.5, p99_steps: 2, max_steps: 255, over_fraction: 0.01, threshold: 2 };
-    let stats = assert_close("raycast_depth_all", &gpu, &cpu, None, all);
+    let stats = assert_close("raycast_depth_all", &gpu, cpu, reference.whole().as_deref(), all);
     println!("{stats}");
     let dir = common::output_dir("raycast_sphere");
     std::fs::create_dir_all(&dir).expect("folder");

@@ -338,10 +338,13 @@ fn masked_casters_cast_the_shadow_of_their_mask() {
     let scene = with_shadows(scene, true);
     let mut renderer = common::renderer();
     let gpu = common::gpu(&mut renderer, &scene);
-    let (cpu, ids) = rasterize_with_ids(&scene, Precision::F64);
+    let reference = common::Reference::new(&renderer, &scene, Precision::F64);
+    let (cpu, ids) = (reference.frame().clone(), reference.traced.objects.clone());
     // Texture filtering adds its own rounding (8-bit sub-texel weights), as in tests/textures.rs.
     let textured = Tolerance { mean_steps: 0.25, p99_steps: 2, max_steps: 255, over_fraction: 0.004, threshold: 3 };
-    let stats = assert_close("shadows_masked", &gpu, &cpu, Some(&interior(&cpu, &ids)), textured);
+    let mut mask = interior(&cpu, &ids);
+    mask.iter_mut().zip(reference.interior(&gpu, 0)).for_each(|(m, i)| *m &= i);
+    let stats = assert_close("shadows_masked", &gpu, &cpu, Some(&mask), reference.texture_tolerance(textured));
     println!("{stats}");
     // Light on the floor (object 0) where the floor is seen in both images.
     let mut opaque = scene.clone();

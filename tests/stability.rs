@@ -230,7 +230,8 @@ fn render_all(renderer: &mut Renderer, scene: &Scene) -> Frame {
 /// agree with the CPU rasteriser.
 fn render_checked(renderer: &mut Renderer, scene: &Scene, min_coverage: usize, agree: bool) -> Frame {
     let gpu = common::gpu(renderer, scene);
-    let cpu = rasterize(scene, Precision::F32);
+    let reference = common::Reference::new(renderer, scene, Precision::F32);
+    let cpu = reference.frame().clone();
     let truth = raycast(scene);
     check_frame(&format!("{} (gpu)", scene.name), &gpu);
     check_frame(&format!("{} (cpu)", scene.name), &rasterize(scene, Precision::F64));
@@ -239,7 +240,13 @@ fn render_checked(renderer: &mut Renderer, scene: &Scene, min_coverage: usize, a
     let covered = |f: &Frame| f.pixels.iter().filter(|p| p[3] > 0.0).count();
     let (g, t) = (covered(&gpu), covered(&truth));
     let c = covered(&cpu);
-    assert!(g >= min_coverage && g.abs_diff(c) * 50 <= g, "{}: the GPU covers {g} pixels, the CPU {c}", scene.name);
+    // Other drivers may snap edges by 1/32 pixel: their edge pixels may go either way.
+    let edges = reference.whole().map_or(0, |m| m.iter().filter(|&&kept| !kept).count());
+    assert!(
+        g >= min_coverage && g.abs_diff(c) <= g / 50 + edges,
+        "{}: the GPU covers {g} pixels, the CPU {c}",
+        scene.name
+    );
     assert!(t >= min_coverage, "{}: the ray-caster covers {t} pixels", scene.name);
     let dir = common::output_dir("stability");
     let _ = std::fs::create_dir_all(&dir);
@@ -248,9 +255,9 @@ fn render_checked(renderer: &mut Renderer, scene: &Scene, min_coverage: usize, a
         return gpu;
     }
     // Background pixels count too: coverage is checked above, so the mask cannot hide the object.
-    let mask = shade::compare::interior_mask(&gpu, &cpu, 1);
+    let mask = reference.interior(&gpu, 1);
     let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 255, over_fraction: 2e-3, threshold: 1 };
-    common::assert_close(&format!("stability_{}", scene.name), &gpu, &cpu, Some(&mask), tol);
+    common::assert_close(&format!("stability_{}", scene.name), &gpu, &cpu, Some(&mask), reference.tolerance(tol));
     gpu
 }
 
@@ -367,11 +374,10 @@ fn extreme_and_mirroring_scales_match_the_cpu_rasteriser() {
             scene_with(name, lights.clone(), 32.0, Shape::Torus { major: 1.0, minor: 0.4, segments: 64, rings: 32 }, t);
         // The 1000:1:0.001 torus is a sliver a few pixels wide.
         let gpu = render_checked(&mut r, &scene, 5, true);
-        let (cpu, ids) = shade::reference::rasterize_with_ids(&scene, Precision::F64);
-        let mut mask = shade::compare::interior_mask(&gpu, &cpu, 1);
-        shade::compare::exclude_id_edges(&mut mask, &ids, scene.output.width, 1);
+        let reference = common::Reference::new(&r, &scene, Precision::F64);
+        let (cpu, mask) = (reference.frame(), reference.interior(&gpu, 1));
         let tol = common::Tolerance { mean_steps: 1.0, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
-        common::assert_close(&format!("stability_{name}"), &gpu, &cpu, Some(&mask), tol);
+        common::assert_close(&format!("stability_{name}"), &gpu, cpu, Some(&mask), reference.tolerance(tol));
     }
 }
 

@@ -47,7 +47,13 @@ fn error_against_the_analytic_sphere_shrinks_with_tessellation() {
         let scene = scene(segments);
         let gpu = common::gpu(&mut renderer, &scene);
         let truth = reference::raycast(&scene);
-        let mask = covered_interior_mask(&truth, &gpu, 1);
+        let mut mask = covered_interior_mask(&truth, &gpu, 1);
+        // The mesh's error is the measure; on drivers that snap differently from the CPU
+        // rasteriser, pixels on facet edges may belong to either triangle (see common).
+        let reference = common::Reference::new(&renderer, &scene, reference::Precision::F64);
+        if !reference.exact_raster {
+            mask.iter_mut().zip(reference.interior(&gpu, 0)).for_each(|(m, i)| *m &= i);
+        }
         let stats = compare(&gpu, &truth, Some(&mask), 2);
         report.push(format!("{segments:4} segments: rmse {:.3e}, max {} steps", stats.rmse_linear, stats.max_steps));
         assert!(stats.rmse_linear <= bound, "{segments} segments: rmse {:.3e} > bound {bound:e}", stats.rmse_linear);

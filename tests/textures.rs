@@ -64,8 +64,9 @@ intensity = 0.6
 fn gpu_vs_cpu(test: &str, scene: &Scene) -> Frame {
     let mut renderer = common::renderer();
     let gpu = common::gpu(&mut renderer, scene);
-    let cpu = rasterize(scene, Precision::F64);
-    let stats = assert_close(test, &gpu, &cpu, None, TEXTURED);
+    let reference = common::Reference::new(&renderer, scene, Precision::F64);
+    let (cpu, mask) = (reference.frame(), reference.whole());
+    let stats = assert_close(test, &gpu, cpu, mask.as_deref(), reference.texture_tolerance(TEXTURED));
     println!("{test}: {stats}");
     gpu.save(common::output_dir(test).join("gpu.png")).expect("saves");
     gpu

@@ -176,6 +176,14 @@ fn the_gpu_matches_first_principles_on_every_scene() {
         let samples = truth::image(&t);
         let mut mask = truth::interior(&samples, scene.output.width);
         let gpu = common::gpu(&mut renderer, &scene);
+        // Per-pixel shading is continuous across facet edges, so a pixel a driver gives to the
+        // neighbouring triangle keeps its value; where the snapping is not lavapipe's, the steep
+        // pixels are left out, as in `common::Reference::interior`.
+        let exact = common::mirrors_cpu_raster(&renderer);
+        let expected = truth::frame(&samples, scene.output.width, scene.output.background);
+        if !exact {
+            mask.iter_mut().zip(common::steep(&expected, 16)).for_each(|(m, s)| *m &= !s);
+        }
         // Shadow maps are not shadow rays: their edges are the shadow tests' business.
         let shadows = scene.lights.iter().any(|l| l.casts_shadows());
         if shadows {
@@ -193,13 +201,13 @@ fn the_gpu_matches_first_principles_on_every_scene() {
                 mask[i] &= !near_edge(i);
             }
         }
-        let expected = truth::frame(&samples, scene.output.width, scene.output.background);
         // Measured on lavapipe: mean ≤ 0.01 step, max 1 (2 with shadow maps), none over.
         let tol = if shadows {
             Tolerance { mean_steps: 0.03, p99_steps: 1, max_steps: 4, over_fraction: 1e-4, threshold: 2 }
         } else {
             Tolerance { mean_steps: 0.03, p99_steps: 1, max_steps: 2, over_fraction: 1e-4, threshold: 1 }
         };
+        let tol = if exact { tol } else { Tolerance { mean_steps: 0.06, max_steps: 255, over_fraction: 5e-4, ..tol } };
         let stats = assert_close(&format!("truth_gpu_{}", scene.name), &gpu, &expected, Some(&mask), tol);
         println!("{}: {stats}", scene.name);
         let hits = samples.iter().filter(|s| s.is_some()).count();

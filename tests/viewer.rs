@@ -13,6 +13,40 @@ fn have_xvfb() -> bool {
     Command::new("sh").args(["-c", "command -v xvfb-run"]).output().is_ok_and(|o| o.status.success())
 }
 
+/// Whether the viewer can run here: `xvfb-run` is found and the Vulkan driver presents to
+/// an X11 window (SwiftShader as Debian's Chromium ships it has no `VK_KHR_xlib_surface`:
+/// the viewer then says so in one line and exits, which is checked). Prints why not.
+fn viewer_runs(test: &str) -> bool {
+    static PRESENTS: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
+    if !have_xvfb() {
+        eprintln!("notice: xvfb-run not found; {test} is skipped");
+        return false;
+    }
+    let presents = PRESENTS.get_or_init(|| {
+        let out = Command::new("xvfb-run")
+            .args(["-a", "-s", "-screen 0 640x480x24", env!("CARGO_BIN_EXE_shade"), "view", "--frames", "1"])
+            .args(["--width", "64", "--height", "64"])
+            .output()
+            .expect("xvfb-run runs");
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        match out.status.success() {
+            true => Ok(()),
+            false if stderr.contains("does not support VK_KHR_xlib_surface") => {
+                assert!(stderr.starts_with("error: "), "the viewer's refusal is one clear line: {stderr}");
+                Err(stderr.lines().next().unwrap_or_default().to_owned())
+            }
+            false => panic!("the viewer failed: {stderr}"),
+        }
+    });
+    match presents {
+        Ok(()) => true,
+        Err(why) => {
+            eprintln!("notice: this Vulkan driver cannot present to an X11 window; {test} is skipped ({why})");
+            false
+        }
+    }
+}
+
 /// Runs the viewer; returns the screenshot and the scene viewport `(x, y, w, h)`.
 fn view(name: &str, scene: Option<&str>, sets: &[&str]) -> (image::RgbImage, (u32, u32, u32, u32)) {
     view_with(name, scene, sets, &[])
@@ -77,8 +111,7 @@ fn scene_path(name: &str) -> String {
 
 #[test]
 fn the_viewer_shows_the_panel_and_follows_the_sliders() {
-    if !have_xvfb() {
-        eprintln!("notice: xvfb-run not found; the viewer test is skipped");
+    if !viewer_runs("the viewer test") {
         return;
     }
     // The panel is in the screenshot: a dark-grey column left of the scene, with text.
@@ -132,8 +165,7 @@ fn the_viewer_shows_the_panel_and_follows_the_sliders() {
 
 #[test]
 fn the_viewer_toggles_shadows_and_their_softness() {
-    if !have_xvfb() {
-        eprintln!("notice: xvfb-run not found; the viewer test is skipped");
+    if !viewer_runs("the viewer test") {
         return;
     }
     // The sliders' code path: `lights[1].shadows` and `lights[1].shadow_softness`.
@@ -170,8 +202,7 @@ fn frame_of(img: &image::RgbImage) -> shade::Frame {
 /// resident memory after warm-up grows by less than 5 MiB.
 #[test]
 fn the_viewer_survives_a_soak_with_resizes() {
-    if !have_xvfb() {
-        eprintln!("notice: xvfb-run not found; the viewer soak is skipped");
+    if !viewer_runs("the viewer soak") {
         return;
     }
     let out = Command::new("xvfb-run")

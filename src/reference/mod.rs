@@ -6,5 +6,5 @@ pub mod raster;
 pub mod raycast;
 pub mod shadow;
 
-pub use raster::{NO_OBJECT, Precision, rasterize, rasterize_with_ids};
+pub use raster::{NO_OBJECT, Precision, Traced, rasterize, rasterize_traced, rasterize_with_ids};
 pub use raycast::{Hit, intersect_scene, raycast};

@@ -442,6 +442,23 @@ pub const NO_OBJECT: u32 = u32::MAX;
 
 /// [`rasterize`], also returning per pixel the object that covers its first sample.
 pub fn rasterize_with_ids(scene: &Scene, precision: Precision) -> (Frame, Vec<u32>) {
+    let traced = rasterize_traced(scene, precision);
+    (traced.frame, traced.objects)
+}
+
+/// A frame with what covers each pixel's first sample ([`NO_OBJECT`] over the background).
+#[derive(Clone, Debug)]
+pub struct Traced {
+    /// The frame.
+    pub frame: Frame,
+    /// The object per pixel: occlusion edges and silhouettes lie where it changes.
+    pub objects: Vec<u32>,
+    /// The triangle per pixel (an index unique in the frame): facet edges lie where it changes.
+    pub facets: Vec<u32>,
+}
+
+/// [`rasterize`], also returning what covers each pixel.
+pub fn rasterize_traced(scene: &Scene, precision: Precision) -> Traced {
     let (w, h) = (scene.output.width, scene.output.height);
     // The CPU reference prunes lights per object exactly as the GPU does.
     let meshes: Vec<CpuMesh> = scene.objects.iter().map(object_mesh).collect();
@@ -463,7 +480,7 @@ pub fn rasterize_with_ids(scene: &Scene, precision: Precision) -> (Frame, Vec<u3
         .collect();
     let bg = scene.output.background;
     let clear = [bg.x as f32, bg.y as f32, bg.z as f32, 0.0];
-    let bands: Vec<(Vec<[f32; 4]>, Vec<u32>)> = (0..h.div_ceil(BAND))
+    let bands: Vec<Traced> = (0..h.div_ceil(BAND))
         .into_par_iter()
         .map(|band| {
             let (y0, y1) = (band * BAND, ((band + 1) * BAND).min(h));
@@ -471,8 +488,13 @@ pub fn rasterize_with_ids(scene: &Scene, precision: Precision) -> (Frame, Vec<u3
             ctx.render(&triangles, clear)
         })
         .collect();
-    let (pixels, ids): (Vec<_>, Vec<_>) = bands.into_iter().unzip();
-    (Frame { width: w, height: h, pixels: pixels.concat() }, ids.concat())
+    let mut traced = Traced { frame: Frame { width: w, height: h, pixels: vec![] }, objects: vec![], facets: vec![] };
+    for band in bands {
+        traced.frame.pixels.extend(band.frame.pixels);
+        traced.objects.extend(band.objects);
+        traced.facets.extend(band.facets);
+    }
+    traced
 }
 
 /// The rows `y0..y1` of the image, rendered independently of other bands.
@@ -563,14 +585,15 @@ fn sphere_hit(o: DVec3, d: DVec3, r: f64) -> Option<f64> {
 }
 
 impl Band<'_> {
-    fn render(&self, triangles: &[ScreenTriangle], clear: [f32; 4]) -> (Vec<[f32; 4]>, Vec<u32>) {
+    fn render(&self, triangles: &[ScreenTriangle], clear: [f32; 4]) -> Traced {
         let n = self.offsets.len();
         let pixels = (self.width * (self.y1 - self.y0)) as usize;
         let mut color = vec![clear; pixels * n];
         let mut depth = vec![1.0f64; pixels * n];
         let mut ids = vec![NO_OBJECT; pixels];
+        let mut facets = vec![NO_OBJECT; pixels];
         let s = SUBPIXEL as i64;
-        for t in triangles {
+        for (index, t) in triangles.iter().enumerate() {
             let (ya, yb) = (t.min.1.max(self.y0 as i64), t.max.1.min(self.y1 as i64 - 1));
             for y in ya..=yb {
                 for x in t.min.0..=t.max.0 {
@@ -615,12 +638,15 @@ impl Band<'_> {
                         color[base + k] = c;
                         if k == 0 {
                             ids[base / n] = t.object as u32;
+                            facets[base / n] = index as u32;
                         }
                     }
                 }
             }
         }
-        (color.chunks_exact(n).map(resolve).collect(), ids)
+        let height = self.y1 - self.y0;
+        let frame = Frame { width: self.width, height, pixels: color.chunks_exact(n).map(resolve).collect() };
+        Traced { frame, objects: ids, facets }
     }
 }
 

@@ -45,9 +45,48 @@ pub fn assert_close(test: &str, actual: &Frame, expected: &Frame, mask: Option<&
         && over <= tol.over_fraction;
     if !ok {
         let dir = write_report(&output_dir(test), actual, expected).map(|d| d.display().to_string());
-        panic!("{test}: images differ beyond {tol:?}\n{stats}\nimages: {}", dir.unwrap_or_else(|e| e.to_string()));
+        let worst = worst_pixels(actual, expected, mask, 5);
+        panic!(
+            "{test}: images differ beyond {tol:?}\n{stats}\nworst compared pixels (x, y: steps, actual, expected):\n{worst}\nimages: {}",
+            dir.unwrap_or_else(|e| e.to_string())
+        );
     }
     stats
+}
+
+/// Pixels with a neighbour (of 8) more than `steps` 8-bit steps away in some channel.
+pub fn steep(frame: &Frame, steps: u8) -> Vec<bool> {
+    use shade::output::encode_srgb8;
+    let (w, h) = (frame.width as i64, frame.height as i64);
+    let code = |x: i64, y: i64, c: usize| encode_srgb8(frame.pixels[(y.clamp(0, h - 1) * w + x.clamp(0, w - 1)) as usize][c]);
+    (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            (0..3).any(|c| {
+                let centre = code(x, y, c);
+                (-1..=1).any(|dy| (-1..=1).any(|dx| code(x + dx, y + dy, c).abs_diff(centre) > steps))
+            })
+        })
+        .collect()
+}
+
+/// The `n` compared pixels with the largest difference in 8-bit steps, one line each.
+fn worst_pixels(actual: &Frame, expected: &Frame, mask: Option<&[bool]>, n: usize) -> String {
+    use shade::output::encode_srgb8;
+    let mut all: Vec<(u32, usize)> = (0..actual.pixels.len())
+        .filter(|&i| mask.is_none_or(|m| m[i]))
+        .map(|i| {
+            let steps = (0..3).map(|c| encode_srgb8(actual.pixels[i][c]).abs_diff(encode_srgb8(expected.pixels[i][c])));
+            (steps.max().unwrap_or(0) as u32, i)
+        })
+        .collect();
+    all.sort_by(|a, b| b.cmp(a));
+    let w = actual.width as usize;
+    all.iter()
+        .take(n)
+        .map(|&(s, i)| format!("  {}, {}: {s}, {:?}, {:?}", i % w, i / w, actual.pixels[i], expected.pixels[i]))
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// Renders on the GPU, panicking with the error.
@@ -81,5 +120,102 @@ impl Rng {
     /// A uniform `f32` in [0, 1), 24 bits of it.
     pub fn unit_f32(&mut self) -> f32 {
         (self.bits() >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+/// Whether the adapter is lavapipe, whose rasteriser the CPU reference mirrors to the bit:
+/// vertices snapped to 1/256 pixel, its fill rule, its texture filter weights and level of
+/// detail. Other conformant drivers may snap as coarsely as the Vulkan specification allows
+/// (`subPixelPrecisionBits` ≥ 4: a vertex may move 1/32 pixel) and filter with as few as
+/// 4 sub-texel bits (`subTexelPrecisionBits` ≥ 4), so pixels on a facet edge can belong to
+/// either triangle there, and texel weights differ by up to 1/32.
+pub fn mirrors_cpu_raster(renderer: &Renderer) -> bool {
+    let info = renderer.context().adapter.get_info();
+    info.name.contains("llvmpipe") || info.driver.contains("llvmpipe")
+}
+
+/// The CPU rasteriser's frame, what covers each pixel, and the masks a comparison with the
+/// GPU uses: silhouettes and occlusion edges always left out of the interior, facet edges
+/// too where the driver's rasteriser is not the one the CPU mirrors ([`mirrors_cpu_raster`]).
+pub struct Reference {
+    /// The traced CPU frame.
+    pub traced: shade::reference::Traced,
+    /// Whether the GPU snaps and fills as the CPU does.
+    pub exact_raster: bool,
+}
+
+impl Reference {
+    /// Rasterises `scene` on the CPU for comparison with `renderer`'s frames.
+    pub fn new(renderer: &Renderer, scene: &Scene, precision: shade::reference::Precision) -> Self {
+        Self { traced: shade::reference::rasterize_traced(scene, precision), exact_raster: mirrors_cpu_raster(renderer) }
+    }
+
+    /// The CPU frame.
+    pub fn frame(&self) -> &Frame {
+        &self.traced.frame
+    }
+
+    /// Interior pixels: no coverage edge in either frame and no occlusion edge within
+    /// `radius`; on other drivers also no facet edge within one pixel, and not steep: where
+    /// a neighbour differs by more than 16 steps, a sample moved by 1/16 pixel (twice the
+    /// specification's 1/32) changes the value by more than the step a comparison allows.
+    pub fn interior(&self, gpu: &Frame, radius: i32) -> Vec<bool> {
+        let width = gpu.width;
+        let mut mask = shade::compare::interior_mask(gpu, self.frame(), radius);
+        shade::compare::exclude_id_edges(&mut mask, &self.traced.objects, width, radius);
+        if !self.exact_raster {
+            shade::compare::exclude_id_edges(&mut mask, &self.traced.facets, width, 1);
+            for (m, steep) in mask.iter_mut().zip(steep(self.frame(), 16)) {
+                *m &= !steep;
+            }
+        }
+        mask
+    }
+
+    /// The whole frame on lavapipe; on other drivers, all but the pixels within one pixel of
+    /// a change of triangle (facet edges, silhouettes, occlusion edges), where a vertex moved
+    /// by the 1/32 pixel the specification allows can change which triangle, or whether any,
+    /// covers a sample, and the steep ones (see [`Self::interior`]). Coverage away from edges
+    /// stays compared: a missing object still fails.
+    pub fn whole(&self) -> Option<Vec<bool>> {
+        if self.exact_raster {
+            return None;
+        }
+        let mut mask: Vec<bool> = steep(self.frame(), 16).iter().map(|s| !s).collect();
+        shade::compare::exclude_id_edges(&mut mask, &self.traced.facets, self.frame().width, 1);
+        Some(mask)
+    }
+
+    /// `tol` where the GPU rasterises as the CPU does; on other drivers, up to 0.05 % of the
+    /// pixels may exceed its threshold by any amount: pixels on a discontinuity of the
+    /// shading (a hard cone edge, a shadow edge, the specular gate at a facet's terminator)
+    /// flip when the geometry moves by the 1/32 pixel the specification allows.
+    pub fn tolerance(&self, tol: Tolerance) -> Tolerance {
+        if self.exact_raster {
+            return tol;
+        }
+        // A tolerance that bounds the maximum gets the outliers; one that already allows them keeps its share.
+        let over_fraction = if tol.max_steps < 255 { tol.over_fraction.min(5e-4) } else { tol.over_fraction };
+        Tolerance { max_steps: 255, over_fraction, ..tol }
+    }
+
+    /// A textured comparison's `tol` on this driver: as given on lavapipe, whose filter
+    /// weights (8 sub-texel bits) and level of detail the CPU mirrors; elsewhere the
+    /// specification allows 4 sub-texel bits (`subTexelPrecisionBits` ≥ 4: a bilinear weight
+    /// off by up to 1/32, a sixth of a step per unit of texel contrast... up to ~6 steps at
+    /// a saturated checker's edges) and its own LOD arithmetic (trilinear blends differ by up
+    /// to ~4 steps with the exact log₂): twice the mean, 2 more steps at p99, 5× the share
+    /// of pixels over the threshold, as measured on SwiftShader (mean 0.23, p99 2, 1.25 %).
+    pub fn texture_tolerance(&self, tol: Tolerance) -> Tolerance {
+        if self.exact_raster {
+            return tol;
+        }
+        Tolerance {
+            mean_steps: tol.mean_steps * 2.0,
+            p99_steps: tol.p99_steps + 2,
+            max_steps: 255,
+            over_fraction: tol.over_fraction * 5.0,
+            threshold: tol.threshold,
+        }
     }
 }
