@@ -1,5 +1,6 @@
 //! Criterion benchmark of the specialisation and culling trade-off: each benchmark
-//! scene rendered with the all-features shader, specialised, and specialised + culled.
+//! scene rendered with the capacity loop, the unspecialised shader (run-time counts and
+//! branches), specialised, and specialised + culled.
 //! `shade bench specialize` prints the same comparison as one table with ratios.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -14,7 +15,8 @@ fn specialize(c: &mut Criterion) {
     group.sample_size(10);
     for scene in shade::bench::specialize_scenes(640, 360) {
         let configs = [
-            ("everything", RenderOptions { everything: true, cull_lights: false, ..Default::default() }),
+            ("capacity loop", RenderOptions { everything: true, cull_lights: false, ..Default::default() }),
+            ("unspecialised", RenderOptions { unspecialised: true, ..Default::default() }),
             ("specialised", RenderOptions { cull_lights: false, ..Default::default() }),
             ("culled", RenderOptions::default()),
         ];

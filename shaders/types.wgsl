@@ -4,7 +4,7 @@
 struct Camera {
     view_proj: mat4x4<f32>,
     eye: vec3<f32>,
-    _pad0: f32,
+    directionals: u32,   // directional lights in the frame (the unspecialised baseline's bound)
     ambient: vec3<f32>,  // Σ L_a over ambient lights
     _pad1: f32,
 }

@@ -651,6 +651,7 @@ fn every_malformed_scene_gives_its_exact_error() {
         }
     }
     assert!(wrong.is_empty(), "{} of {} cases wrong:\n{}", wrong.len(), CATALOGUE.len(), wrong.join("\n"));
+    eprintln!("{} malformed scenes, each with its exact message", CATALOGUE.len());
 }
 
 fn shade_cli(args: &[&str]) -> (i32, String, String) {

@@ -1,9 +1,10 @@
 //! Lighting parity: every WGSL lighting function, run in a compute pass over one
 //! table of inputs (random and awkward), against its Rust twin in `f32`.
 //!
-//! Bound: |gpu − rust| ≤ 2e-6·max(1, e) · max(|rust|, 1) + 1e-30 for results that
-//! go through `pow` with exponent e (GPU pow is exp2(e·log2 x): its error grows
-//! with e), and 1e-6 · max(|rust|, 1) for the rest. Guards (0⁰ = 1, negative
+//! Bound: |gpu − rust| ≤ (2.4e-7·e + 1.2e-7·|log2 rust| + 1e-6) · |rust| for results that go
+//! through `pow` with exponent e > 1 (GPU pow is exp2(e·log2 x): an ulp of the base becomes e
+//! ulps of the result, relative to the result, so the bound stays meaningful at α = 10⁶,
+//! where rows with a lobe of ½ are included), and 1e-6 · max(|rust|, 1) for the rest. Guards (0⁰ = 1, negative
 //! bases, light at the point, cone edge, l = −v) must agree exactly in kind: zero
 //! where Rust gives zero, finite everywhere.
 
@@ -25,6 +26,12 @@ use common::Rng;
 /// A random direction (not uniform on the sphere; any spread will do).
 fn dir(rng: &mut Rng) -> [f32; 3] {
     unit([rng.unit_f32() * 2.0 - 1.0, rng.unit_f32() * 2.0 - 1.0, rng.unit_f32() * 2.0 - 1.0 + 1e-3])
+}
+
+/// `v` turned by `angle` radians about an axis perpendicular to it.
+fn turned(v: Vec3, angle: f32) -> [f32; 3] {
+    let axis = v.any_orthonormal_vector();
+    (v * angle.cos() + axis.cross(v) * angle.sin()).into()
 }
 
 fn base_row() -> ParityInputRaw {
@@ -59,6 +66,17 @@ fn table() -> Vec<ParityInputRaw> {
         Box::new(|r| r.shininess = 1.0),
         Box::new(|r| r.shininess = 1e4),
         Box::new(|r| r.shininess = 1e6),
+        // α = 10⁶ where the lobe is large: v turned from r by δ with cos δ = 2^(−1/α), lobe ≈ ½.
+        Box::new(|r| {
+            r.shininess = 1e6;
+            r.v = turned(lit::reflect_about(Vec3::from(r.n), Vec3::from(r.l)), (0.5f64.powf(1e-6)).acos() as f32);
+        }),
+        Box::new(|r| {
+            r.shininess = 1e4;
+            r.v = turned(lit::reflect_about(Vec3::from(r.n), Vec3::from(r.l)), (0.5f64.powf(1e-4)).acos() as f32);
+        }),
+        // A spot exponent of 10⁴ where the cone factor is large.
+        Box::new(|r| (r.base, r.exponent) = ((0.5f64.powf(1e-4)) as f32, 1e4)),
         Box::new(|r| (r.base, r.exponent) = (0.0, 0.0)),
         Box::new(|r| (r.base, r.exponent) = (-0.5, 2.0)),
         Box::new(|r| (r.base, r.exponent) = (-0.5, 0.0)),
@@ -269,10 +287,23 @@ fn wgsl_lighting_matches_rust() {
         for ((name, gv), (_, rv)) in scalars(g).into_iter().zip(scalars(&r)) {
             assert!(rv.is_finite(), "row {i} {name}: Rust gives {rv}");
             let e = pow_exponent(name, p).max(1.0) as f64;
-            let scale = (rv.abs() as f64).max(1.0);
             let err = (gv as f64 - rv as f64).abs();
+            // Through pow: the f32 base carries a few ulps (6e-8 each) of rounding — Vulkan allows
+            // 2 ulps in inversesqrt, so a normalised vector's dot product holds ~4 — which x^e
+            // multiplies by e, relative to the result itself; and exp2(y) adds ln 2·|y| ulps of its
+            // argument y = log2(result). Bound: 4 ulps·e + 2 ulps·|log2 result| + 1e-6 (measured on
+            // lavapipe: 0.5 ulp·e at α = 10⁴, 0.23 ulp·e at 10⁶; SwiftShader up to 2.7 ulps·e).
+            // Elsewhere 1e-6 relative to max(|result|, 1).
+            let (scale, bound) = if e > 1.0 {
+                let log = (rv.abs() as f64).max(1e-38).log2().abs();
+                ((rv.abs() as f64).max(1e-30), 2.4e-7 * e + 1.2e-7 * log + 1e-6)
+            } else {
+                ((rv.abs() as f64).max(1.0), 1e-6)
+            };
             let rel = err / scale;
-            let bound = if e > 1.0 { 2e-6 * e } else { 1e-6 };
+            if e >= 1e6 && rv.abs() > 0.1 {
+                eprintln!("row {i} {name}: e = {e:e}, gpu {gv:e} rust {rv:e}, relative {rel:.2e} (bound {bound:.1e})");
+            }
             worst.push((rel / (bound / 1e-6), format!("row {i} {name}: gpu {gv:e} rust {rv:e} rel {rel:.2e}")));
             if !gv.is_finite() || rel > bound || (rv == 0.0 && gv != 0.0) {
                 failures.push(format!("row {i} {name}: gpu {gv:e} rust {rv:e} (rel {rel:.2e}, bound {bound:.1e})"));
@@ -280,6 +311,7 @@ fn wgsl_lighting_matches_rust() {
         }
     }
     worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+    eprintln!("{} inputs", rows.len());
     eprintln!("closest to the bound: {}", worst[0].1);
     assert!(failures.is_empty(), "{} mismatches:\n{}", failures.len(), failures[..failures.len().min(20)].join("\n"));
 }

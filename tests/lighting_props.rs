@@ -2,9 +2,9 @@
 //! `f32` lighting agrees with `f64` within a stated bound and never yields NaN or
 //! Inf. 100 000 cases (set PROPTEST_CASES to change).
 //!
-//! Bound: |c32 − c64| ≤ 2e-5 · (1 + α) · max(1, |c64|) per channel: f32 rounding
-//! (~6e-8 per operation over a few dozen operations) amplified by the lobe's
-//! exponent α, since d(x^α)/x^α = α dx/x.
+//! Bound: |c32 − c64| ≤ 16 ε · gain · max(1, |c64|) per channel (ε = 2⁻²⁴): f32 rounding
+//! amplified by the lobe's exponent α (d(x^α)/x^α = α dx/x), a spot's exponent and soft
+//! edge, and the cancellation in x − p near a light (see `rounding_bound`).
 
 use glam::DVec3;
 use proptest::prelude::*;
@@ -64,6 +64,25 @@ fn lights() -> impl Strategy<Value = LightSet> {
         })
 }
 
+/// The f32 rounding a shaded value can carry, relative to max(1, |value|): a few ulps (ε =
+/// 2⁻²⁴) per input and operation, amplified by what the model does with them: the lobe's
+/// x^α and a spot's cos^e φ multiply a relative error by their exponents (d(x^α)/x^α = α
+/// dx/x); a soft spot edge divides cos φ's error by its width cos θᵢ − cos θ; and x − p
+/// loses |x| + |p| over d of relative precision when a light is close to the point.
+fn rounding_bound(m: &Material, set: &LightSet, x: DVec3) -> f64 {
+    let eps = f32::EPSILON as f64 / 2.0;
+    let near = |p: DVec3| (x.length() + p.length()) / p.distance(x).max(1e-9);
+    let mut gain: f64 = 1.0 + m.shininess;
+    for p in &set.points {
+        gain = gain.max((1.0 + m.shininess) * near(p.position));
+    }
+    for s in &set.spots {
+        let edge = if s.cos_inner > s.cos_cutoff { 2.0 / (s.cos_inner - s.cos_cutoff) } else { 0.0 };
+        gain = gain.max((1.0 + m.shininess + s.exponent + edge) * near(s.position));
+    }
+    16.0 * eps * gain
+}
+
 fn away_from_discontinuities(m: &Material, set: &LightSet, x: DVec3, n: DVec3, v: DVec3) -> bool {
     let mut ls: Vec<DVec3> = set.points.iter().map(|p| (p.position - x).normalize()).collect();
     ls.extend(set.directionals.iter().map(|d| d.to_light));
@@ -100,7 +119,7 @@ proptest! {
         let c64 = shade(&m, &set, x, n, v, blinn);
         let c32 = lit32::shade(&m.to_f32(), &set.to_f32(), x.as_vec3(), n.as_vec3(), v.as_vec3(), blinn).as_dvec3();
         prop_assert!(c64.is_finite() && c32.is_finite(), "non-finite: {c64} / {c32}");
-        let bound = 2e-5 * (1.0 + m.shininess) * c64.abs().max_element().max(1.0);
+        let bound = rounding_bound(&m, &set, x) * c64.abs().max_element().max(1.0);
         let err = (c32 - c64).abs().max_element();
         prop_assert!(err <= bound, "f32 {c32} vs f64 {c64}: error {err:e} > {bound:e}");
     }

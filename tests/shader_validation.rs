@@ -64,6 +64,7 @@ fn every_specialisation_validates() {
                         shadowed_points: if on(1) { point_lights.min(2) } else { 0 },
                         shadowed_spots: if on(2) { spot_lights.min(1) } else { 0 },
                         shadowed_directionals: if on(0) { directional_lights.min(1) } else { 0 },
+                        runtime: false,
                     };
                     let variant = if on(4) { Variant::gouraud() } else { Variant::default() };
                     count += 1;

@@ -140,7 +140,21 @@ fn specialisation_and_culling_leave_the_image_unchanged() {
         let everything = render(scene, RenderOptions { everything: true, cull_lights: false, ..Default::default() });
         assert_bit_exact(&format!("{}: culled vs not", scene.name), &culled, &unculled);
         assert_bit_exact(&format!("{}: specialised vs everything", scene.name), &culled, &everything);
+        let unspecialised = render(scene, RenderOptions { unspecialised: true, ..Default::default() });
+        assert_bit_exact(&format!("{}: specialised vs unspecialised", scene.name), &culled, &unspecialised);
     }
+}
+
+/// The unspecialised baseline is what a renderer without specialisation runs: its loops
+/// are bounded by counts read at run time and the lobe sits behind a run-time branch.
+#[test]
+fn the_unspecialised_baseline_reads_counts_and_branches_at_run_time() {
+    let f = FeatureSet::of(&point_only()).unspecialised();
+    let source = shade::gpu::shader::forward_source(&f, &Variant::default());
+    assert!(source.contains("min(camera.directionals, "), "directional loop bounded by the uploaded count");
+    assert!(source.contains("k < min(object.light_counts.x, "), "point loop bounded by the list's count");
+    assert!(source.contains("if has_specular {"), "the lobe behind a run-time branch");
+    specialized_module(&f, &Variant::default()).expect("validates");
 }
 
 #[test]

@@ -144,29 +144,43 @@ pub fn median_ms(renderer: &mut Renderer, scene: &Scene, options: RenderOptions,
 pub struct SpecializeRow {
     /// Scene name.
     pub scene: String,
-    /// Median ms with the unspecialised, uncull shader (every feature, full light arrays).
+    /// Median ms with every light array looped to capacity, empty slots included (an upper bound).
     pub everything_ms: f64,
+    /// Median ms with the unspecialised shader: counts read at run time, run-time branches,
+    /// the same per-object light lists as the specialised frame (the honest baseline).
+    pub unspecialised_ms: f64,
     /// Median ms specialised to the scene's features, without culling.
     pub specialised_ms: f64,
-    /// Median ms specialised and with per-object light culling.
-    pub culled_ms: f64,
+    /// Median ms specialised and with per-object light culling; `None` where no light has a
+    /// range, so culling drops nothing and the pipeline is the specialised one.
+    pub culled_ms: Option<f64>,
     /// Whether the times are GPU timestamps (else wall time).
     pub gpu_timestamps: bool,
 }
 
-/// Runs the specialisation benchmark: every scene three ways, side by side.
+impl SpecializeRow {
+    /// The fastest of the scene's own configurations: specialised, culled where culling applies.
+    pub fn best_ms(&self) -> f64 {
+        self.culled_ms.unwrap_or(self.specialised_ms)
+    }
+}
+
+/// Runs the specialisation benchmark: every scene each way, side by side.
 pub fn specialize(renderer: &mut Renderer, width: u32, height: u32, reps: usize) -> Result<Vec<SpecializeRow>> {
     let mut rows = Vec::new();
     for scene in specialize_scenes(width, height) {
         let everything = RenderOptions { everything: true, cull_lights: false, ..Default::default() };
+        let unspecialised = RenderOptions { unspecialised: true, ..Default::default() };
         let specialised = RenderOptions { cull_lights: false, ..Default::default() };
-        let culled = RenderOptions::default();
+        let ranged = scene.light_set().points.iter().any(|p| p.range > 0.0);
         let (everything_ms, gpu) = median_ms(renderer, &scene, everything, reps)?;
+        let (unspecialised_ms, _) = median_ms(renderer, &scene, unspecialised, reps)?;
         let (specialised_ms, _) = median_ms(renderer, &scene, specialised, reps)?;
-        let (culled_ms, _) = median_ms(renderer, &scene, culled, reps)?;
+        let culled_ms = if ranged { Some(median_ms(renderer, &scene, RenderOptions::default(), reps)?.0) } else { None };
         rows.push(SpecializeRow {
             scene: scene.name.clone(),
             everything_ms,
+            unspecialised_ms,
             specialised_ms,
             culled_ms,
             gpu_timestamps: gpu,
@@ -175,20 +189,33 @@ pub fn specialize(renderer: &mut Renderer, width: u32, height: u32, reps: usize)
     Ok(rows)
 }
 
-/// The table and the `speedup <scene>: <ratio>x` lines.
+/// The table and the `speedup <scene>: <ratio>x` lines: specialisation against the
+/// unspecialised shader with the same light lists (the baseline), culling against none
+/// (scenes with ranged lights only), and against the capacity loop (labelled as such).
 pub fn specialize_report(rows: &[SpecializeRow], adapter: &str) -> String {
     let mut out = format!("adapter: {adapter}\n");
     let clock = if rows.first().is_some_and(|r| r.gpu_timestamps) { "GPU timestamps" } else { "wall time" };
     out += &format!("median ms per frame ({clock})\n");
-    out += &format!("{:<20} {:>12} {:>12} {:>12}\n", "scene", "everything", "specialised", "+ culling");
+    out += &format!(
+        "{:<20} {:>14} {:>14} {:>12} {:>12}\n",
+        "scene", "capacity loop", "unspecialised", "specialised", "+ culling"
+    );
     for r in rows {
-        out += &format!("{:<20} {:>12.3} {:>12.3} {:>12.3}\n", r.scene, r.everything_ms, r.specialised_ms, r.culled_ms);
+        let culled = r.culled_ms.map_or("(same)".to_string(), |c| format!("{c:.3}"));
+        out += &format!(
+            "{:<20} {:>14.3} {:>14.3} {:>12.3} {:>12}\n",
+            r.scene, r.everything_ms, r.unspecialised_ms, r.specialised_ms, culled
+        );
+    }
+    // The baseline culls as the best configuration does: the ratio is specialisation's alone.
+    for r in rows {
+        out += &format!("speedup {}: {:.2}x\n", r.scene, r.unspecialised_ms / r.best_ms());
+    }
+    for r in rows.iter().filter(|r| r.culled_ms.is_some()) {
+        out += &format!("culling speedup {}: {:.2}x\n", r.scene, r.specialised_ms / r.best_ms());
     }
     for r in rows {
-        out += &format!("speedup {}: {:.2}x\n", r.scene, r.everything_ms / r.culled_ms);
-    }
-    for r in rows {
-        out += &format!("culling speedup {}: {:.2}x\n", r.scene, r.specialised_ms / r.culled_ms);
+        out += &format!("capacity-loop speedup {}: {:.2}x\n", r.scene, r.everything_ms / r.best_ms());
     }
     out
 }

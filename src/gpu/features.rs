@@ -48,6 +48,10 @@ pub struct FeatureSet {
     pub shadowed_spots: u32,
     /// Directional lights that cast shadows (the first of the directional array).
     pub shadowed_directionals: u32,
+    /// The unspecialised baseline (a render option for `shade bench specialize`): one shader
+    /// for every scene, light counts read at run time from uniforms, the specular lobe
+    /// behind a run-time branch on the material — what a renderer without specialisation runs.
+    pub runtime: bool,
 }
 
 /// How a draw treats alpha: its pipeline's blend state and whether fragments may be discarded.
@@ -139,6 +143,7 @@ impl FeatureSet {
             shadowed_points: set.shadowed_points as u32,
             shadowed_spots: set.shadowed_spots as u32,
             shadowed_directionals: set.shadowed_directionals as u32,
+            runtime: false,
         }
     }
 
@@ -147,8 +152,25 @@ impl FeatureSet {
         self.shadowed_points + self.shadowed_spots + self.shadowed_directionals > 0
     }
 
-    /// Every feature on and every light array looped to its capacity: the
-    /// unspecialised shader that specialisation is measured against.
+    /// The unspecialised renderer's shader: every light kind and term present, each loop
+    /// bounded by the count the frame uploads (per-object lists for point and spot lights,
+    /// `camera.directionals`), the lobe behind a run-time test of the material's specular.
+    pub fn unspecialised(&self) -> Self {
+        Self {
+            point_lights: MAX_POINT_LIGHTS,
+            point_ranges: true,
+            spot_lights: MAX_SPOT_LIGHTS,
+            directional_lights: MAX_DIRECTIONAL_LIGHTS,
+            ambient: true,
+            specular: true,
+            emission: true,
+            runtime: true,
+            ..*self
+        }
+    }
+
+    /// Every feature on and every light array looped to its capacity, empty slots
+    /// included: an upper bound, not a renderer anyone runs (`unspecialised` is that).
     pub fn everything(&self) -> Self {
         Self {
             point_lights: MAX_POINT_LIGHTS,

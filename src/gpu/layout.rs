@@ -42,8 +42,8 @@ gpu_struct! {
         view_proj: [[f32; 4]; 4],
         /// Eye position.
         eye: [f32; 3],
-        /// Padding.
-        _pad0: f32,
+        /// How many directional lights the frame has (the unspecialised baseline's loop bound).
+        directionals: u32,
         /// `Σ L_a`.
         ambient: [f32; 3],
         /// Padding.
@@ -282,12 +282,12 @@ pub struct VertexRaw {
 }
 
 impl CameraRaw {
-    /// Packs the camera matrix, eye and summed ambient light.
-    pub fn new(view_proj: Mat4, eye: Vec3, ambient: Vec3) -> Self {
+    /// Packs the camera matrix, eye, directional-light count and summed ambient light.
+    pub fn new(view_proj: Mat4, eye: Vec3, directionals: u32, ambient: Vec3) -> Self {
         Self {
             view_proj: view_proj.to_cols_array_2d(),
             eye: eye.into(),
-            _pad0: 0.0,
+            directionals,
             ambient: ambient.into(),
             _pad1: 0.0,
         }

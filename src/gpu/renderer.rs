@@ -21,9 +21,12 @@ const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 pub struct RenderOptions {
     /// Evaluate for each object only the lights that can reach it (default on).
     pub cull_lights: bool,
-    /// Use the unspecialised shader: every feature on, every light array looped to
-    /// capacity (for measuring what specialisation saves; the image is the same).
+    /// Loop every light array to its capacity, empty slots included, every feature on (an
+    /// upper bound for `shade bench specialize`; the image is the same).
     pub everything: bool,
+    /// Use the unspecialised shader: light counts read at run time, run-time branches on the
+    /// material (what specialisation is measured against; the image is the same).
+    pub unspecialised: bool,
     /// Measure the forward pass with GPU timestamp queries where the adapter has them.
     pub timestamps: bool,
     /// Replace the fragment work with a benchmark probe (the image is then not the scene's).
@@ -41,6 +44,7 @@ impl Default for RenderOptions {
         Self {
             cull_lights: true,
             everything: false,
+            unspecialised: false,
             timestamps: false,
             probe: Probe::None,
             half: false,
@@ -261,7 +265,13 @@ impl Renderer {
             return Err(Error::Unsupported("f16 shading needs an adapter with shader-f16".into()));
         }
         let specialised = FeatureSet { half: options.half, ..FeatureSet::of(scene) };
-        let features = if options.everything { specialised.everything() } else { specialised };
+        let features = if options.everything {
+            specialised.everything()
+        } else if options.unspecialised {
+            specialised.unspecialised()
+        } else {
+            specialised
+        };
         for object in &scene.objects {
             self.pipeline(PipelineKey { features, variant: Variant::of(scene, object), probe: options.probe })?;
         }
@@ -328,7 +338,8 @@ impl Renderer {
         let set = scene.light_set();
         let lights = set.to_f32();
         let view_proj = scene.camera.view_projection(width, height).as_mat4();
-        let camera = CameraRaw::new(view_proj, scene.camera.eye.as_vec3(), lights.ambient);
+        let directionals = lights.directionals.len() as u32;
+        let camera = CameraRaw::new(view_proj, scene.camera.eye.as_vec3(), directionals, lights.ambient);
         let keys: Vec<_> = scene.objects.iter().map(|o| self.mesh_key(o)).collect();
         // Shadow casters: every object that is not blended, ray-cast spheres by their mesh.
         let caster_keys: Vec<(usize, super::meshes::MeshKey)> = if features.shadows() {

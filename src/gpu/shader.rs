@@ -82,6 +82,7 @@ pub fn forward_source_example() -> String {
         shadowed_points: 0,
         shadowed_spots: 0,
         shadowed_directionals: 0,
+        runtime: false,
     };
     let variant = super::Variant {
         base_texture: true,

@@ -57,15 +57,26 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
     if f.ambient {
         s.push_str("    sum += scale_radiance(camera.ambient, material.ambient);\n");
     }
+    if f.runtime {
+        s.push_str("    let has_specular = any(material.specular != vec3<f32>(0.0));\n");
+    }
+    // The statement adding one light's contribution.
     let add = |incident: &str| {
-        if f.half && f.specular {
-            format!("accumulate_h(mh, {incident}, nh, vh, {})", f.blinn)
+        if f.runtime {
+            format!(
+                "        let incident = {incident};\n        if has_specular {{\n            \
+                 sum += accumulate(material, incident, n, v, {});\n        }} else {{\n            \
+                 sum += accumulate_diffuse(material, incident, n);\n        }}",
+                f.blinn
+            )
+        } else if f.half && f.specular {
+            format!("        sum += accumulate_h(mh, {incident}, nh, vh, {});", f.blinn)
         } else if f.half {
-            format!("accumulate_diffuse_h(mh, {incident}, nh)")
+            format!("        sum += accumulate_diffuse_h(mh, {incident}, nh);")
         } else if f.specular {
-            format!("accumulate(material, {incident}, n, v, {})", f.blinn)
+            format!("        sum += accumulate(material, {incident}, n, v, {});", f.blinn)
         } else {
-            format!("accumulate_diffuse(material, {incident}, n)")
+            format!("        sum += accumulate_diffuse(material, {incident}, n);")
         }
     };
     let (points, spots, directionals) = ("lights.points", "lights.spots", "lights.directionals");
@@ -78,6 +89,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
             listed: true,
             shadowed: f.shadowed_points,
             total: if f.point_ranges { f.point_lights } else { 0 },
+            count: None,
         },
         // Without ranges no point light is ever culled: every object's list is 0..n, so the
         // array is looped over directly, without a window.
@@ -88,6 +100,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
             listed: false,
             shadowed: f.shadowed_points,
             total: if f.point_ranges { 0 } else { f.point_lights },
+            count: None,
         },
         KindLoops {
             kind: "spot",
@@ -96,6 +109,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
             listed: true,
             shadowed: f.shadowed_spots,
             total: f.spot_lights,
+            count: None,
         },
         KindLoops {
             kind: "directional",
@@ -104,6 +118,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
             listed: false,
             shadowed: f.shadowed_directionals,
             total: f.directional_lights,
+            count: f.runtime.then_some("camera.directionals"),
         },
     ];
     for lights in kinds {
@@ -129,6 +144,8 @@ struct KindLoops<'a> {
     shadowed: u32,
     /// How many there are (0: none, no loop).
     total: u32,
+    /// A run-time count bounding an unlisted loop as well (the unspecialised baseline).
+    count: Option<&'a str>,
 }
 
 impl KindLoops<'_> {
@@ -149,13 +166,14 @@ impl KindLoops<'_> {
                 head.as_str(),
             )
         } else {
-            (format!("var i = 0u; i < {k}u; i++"), format!("var i = {k}u; i < {n}u; i++"), "")
+            let bound = self.count.map_or(format!("{n}u"), |c| format!("min({c}, {n}u)"));
+            (format!("var i = 0u; i < {k}u; i++"), format!("var i = {k}u; i < {bound}; i++"), "")
         };
         let shadowed = format!("{}_shadowed(light, {}, x, n, g)", self.kind, self.incident);
         for (range, term, wanted) in [(shadowed_range, shadowed, k > 0), (plain_range, self.incident.into(), k < n)] {
             if wanted {
                 let _ = writeln!(s, "    for ({range}) {{\n{head}        let light = {}[i];", self.array);
-                let _ = writeln!(s, "        sum += {};\n    }}", add(&term));
+                let _ = writeln!(s, "{}\n    }}", add(&term));
             }
         }
     }
