@@ -35,8 +35,8 @@ MISTAKES = {
     ],
     "specular gate n.l > 0 dropped": [
         ("src/lighting/maths.rs",
-         "            if !(n_dot_l > 0.0) {\n                return Vec3::ZERO;\n            }\n            let lobe =",
-         "            let lobe ="),
+         "    if !(n_dot_l > 0.0) {\n        return Vec3::ZERO;\n    }\n    let lobe =",
+         "    let lobe ="),
         ("src/lighting/maths.rs", "material.diffuse * n_dot_l + material.specular * lobe",
          "material.diffuse * n_dot_l.max(0.0) + material.specular * lobe"),
         ("shaders/lighting.wgsl",

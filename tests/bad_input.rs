@@ -736,8 +736,10 @@ fn lights_past_the_capacity_are_one_clear_error() {
         ),
         _ => "[[lights]]\nkind = \"directional\"\ndirection = [0.0, -1.0, 0.0]\n".to_string(),
     };
-    for (kind, max) in [("point", MAX_POINT_LIGHTS), ("spot", MAX_SPOT_LIGHTS), ("directional", MAX_DIRECTIONAL_LIGHTS)] {
-        let text = |n: u32| format!("[camera]\neye = [0.0, 0.0, 5.0]\n{}", (0..n).map(|i| light(kind, i)).collect::<String>());
+    for (kind, max) in [("point", MAX_POINT_LIGHTS), ("spot", MAX_SPOT_LIGHTS), ("directional", MAX_DIRECTIONAL_LIGHTS)]
+    {
+        let text =
+            |n: u32| format!("[camera]\neye = [0.0, 0.0, 5.0]\n{}", (0..n).map(|i| light(kind, i)).collect::<String>());
         assert!(shade::Scene::from_toml_str(&text(max), "s.toml", kind).is_ok(), "{max} {kind} lights fit");
         let err = shade::Scene::from_toml_str(&text(max + 1), "s.toml", kind).expect_err("one too many");
         assert_eq!(err.to_string(), format!("s.toml: lights: {} {kind} lights exceed the capacity of {max}", max + 1));

@@ -254,7 +254,13 @@ fn every_shared_sample_model_renders_on_gpu_and_cpu() {
         // centre at the GPU's sub-texel precision, so single pixels can differ by a texel step.
         let textured = shade::gpu::FeatureSet::of(&scene).textures;
         let interior = if textured {
-            let t = common::Tolerance { mean_steps: 0.25, p99_steps: 2, max_steps: 255, over_fraction: 0.005, threshold: 3 };
+            let t = common::Tolerance {
+                mean_steps: 0.25,
+                p99_steps: 2,
+                max_steps: 255,
+                over_fraction: 0.005,
+                threshold: 3,
+            };
             reference.texture_tolerance(t)
         } else {
             let t = common::Tolerance { mean_steps: 1.0, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };

@@ -57,7 +57,16 @@ fn check(name: &str, scene: &Scene, abs: f64, expected: impl Fn(f64, f64) -> Opt
             for x in 0..frame.width {
                 let (cx, cy) = (x as f64 + 0.5, y as f64 + 0.5);
                 let Some(want) = expected(cx, cy) else { continue };
-                let moved = [(-1.0, 0.0), (1.0, 0.0), (0.0, -1.0), (0.0, 1.0), (-1.0, -1.0), (1.0, 1.0), (-1.0, 1.0), (1.0, -1.0)];
+                let moved = [
+                    (-1.0, 0.0),
+                    (1.0, 0.0),
+                    (0.0, -1.0),
+                    (0.0, 1.0),
+                    (-1.0, -1.0),
+                    (1.0, 1.0),
+                    (-1.0, 1.0),
+                    (1.0, -1.0),
+                ];
                 let Some(spread) = moved.iter().try_fold(DVec3::ZERO, |m, (dx, dy)| {
                     expected(cx + dx * snap, cy + dy * snap).map(|v| m.max((v - want).abs()))
                 }) else {
@@ -99,11 +108,13 @@ fn on_plane(t: &Truth, eye: DVec3, px: f64, py: f64, h0: f64) -> Option<DVec3> {
 }
 
 /// A camera straight above the origin at height 6, looking down, +X to the right.
-const TOP_VIEW: &str = "[camera]\neye = [0.0, 6.0, 0.0]\ntarget = [0.0, 0.0, 0.0]\nup = [0.0, 0.0, -1.0]\nfov_y = 60.0\n";
+const TOP_VIEW: &str =
+    "[camera]\neye = [0.0, 6.0, 0.0]\ntarget = [0.0, 0.0, 0.0]\nup = [0.0, 0.0, -1.0]\nfov_y = 60.0\n";
 const TOP_EYE: DVec3 = DVec3::new(0.0, 6.0, 0.0);
 
 /// A matte floor: R_d = R_a = 0.5, no specular, 40 × 40 (filling the view).
-const FLOOR: &str = "[materials.matte]\ndiffuse = [0.5, 0.5, 0.5]\n[[objects]]\nshape = \"plane\"\nsize = 40.0\nmaterial = \"matte\"\n";
+const FLOOR: &str =
+    "[materials.matte]\ndiffuse = [0.5, 0.5, 0.5]\n[[objects]]\nshape = \"plane\"\nsize = 40.0\nmaterial = \"matte\"\n";
 
 /// Lambert under a point light at height h over a plane (README, shading model:
 /// point att = 1/d², diffuse R_d max(n·l, 0)): with the foot of the light at distance
@@ -111,7 +122,8 @@ const FLOOR: &str = "[materials.matte]\ndiffuse = [0.5, 0.5, 0.5]\n[[objects]]\n
 #[test]
 fn a_point_light_over_a_plane_falls_off_as_h_over_d_cubed() {
     let (h, big_l, r_d) = (2.0, 8.0, 0.5);
-    let body = format!("{TOP_VIEW}{FLOOR}[[lights]]\nkind = \"point\"\nposition = [0.0, {h}, 0.0]\nintensity = {big_l}\n");
+    let body =
+        format!("{TOP_VIEW}{FLOOR}[[lights]]\nkind = \"point\"\nposition = [0.0, {h}, 0.0]\nintensity = {big_l}\n");
     let scene = scene("oracle_point_falloff", &body);
     let t = Truth::new(&scene).unwrap();
     let law = |rho2: f64| r_d * big_l * h / (h * h + rho2).powf(1.5);
@@ -131,7 +143,8 @@ fn a_point_light_over_a_plane_falls_off_as_h_over_d_cubed() {
         let x = DVec3::new(rho, 0.0, 0.0);
         let inc = lit::point_incident(&light, x, DVec3::Y);
         assert!((inc.radiance.x - big_l / (h * h + rho * rho)).abs() < 1e-12, "L/d² at ρ = {rho}");
-        let c = lit::shade(&m, &lit::LightSet { points: vec![light], ..Default::default() }, x, DVec3::Y, DVec3::Y, false);
+        let c =
+            lit::shade(&m, &lit::LightSet { points: vec![light], ..Default::default() }, x, DVec3::Y, DVec3::Y, false);
         assert!((c.x - law(rho * rho)).abs() < 1e-12, "shade at ρ = {rho}: {} vs {}", c.x, law(rho * rho));
     }
 }
@@ -215,7 +228,10 @@ fn the_phong_peak_sits_at_the_mirror_point_with_the_closed_form_value_and_width(
             let row = frame.height / 2;
             let brightest = (0..frame.width).max_by(|&a, &b| frame.pixel(a, row)[0].total_cmp(&frame.pixel(b, row)[0]));
             let x = brightest.unwrap();
-            assert!((x as f64 + 0.5 - 80.0).abs() <= 1.0, "{model} ({backend}): peak at column {x}, mirror point at 80");
+            assert!(
+                (x as f64 + 0.5 - 80.0).abs() <= 1.0,
+                "{model} ({backend}): peak at column {x}, mirror point at 80"
+            );
             assert!((frame.pixel(x, row)[0] as f64 - peak.x).abs() < 2e-2, "{model} ({backend}): peak value");
         }
     }
@@ -324,7 +340,8 @@ fn the_range_window_is_225_over_256_at_half_range_and_zero_past_it() {
     );
     let scene = scene("oracle_range", &body);
     let t = Truth::new(&scene).unwrap();
-    let distance = |px: f64, py: f64| on_plane(&t, TOP_EYE, px, py, 0.0).map(|p| (h * h + p.x * p.x + p.z * p.z).sqrt());
+    let distance =
+        |px: f64, py: f64| on_plane(&t, TOP_EYE, px, py, 0.0).map(|p| (h * h + p.x * p.x + p.z * p.z).sqrt());
     let values = check("range window", &scene, 1e-6, |px, py| {
         let d = distance(px, py)?;
         let q = d / range;
@@ -380,7 +397,9 @@ fn ambient_and_emission_alone_are_e_plus_ra_la() {
     let n = check("ambient + emission", &scene, 1e-7, |px, py| {
         let covered = [(-0.5, -0.5), (0.5, -0.5), (-0.5, 0.5), (0.5, 0.5)];
         // Well inside the 64-segment outline (its chords fall up to 0.12 % inside the circle).
-        if covered.iter().any(|(dx, dy)| unit_sphere_hit(&t, DVec3::new(0.0, 0.0, 5.0), px + 2.0 * dx, py + 2.0 * dy).is_none())
+        if covered
+            .iter()
+            .any(|(dx, dy)| unit_sphere_hit(&t, DVec3::new(0.0, 0.0, 5.0), px + 2.0 * dx, py + 2.0 * dy).is_none())
         {
             return None;
         }
@@ -447,17 +466,17 @@ fn normals_of_a_scaled_rotated_sphere_go_through_the_inverse_transpose() {
 fn srgb_encodes_known_values() {
     use shade::output::encode_srgb8;
     let cases = [
-        (0.0, 0),      // 0
-        (0.001, 3),    // linear segment: 12.92 · 0.001 · 255 = 3.29 (the power curve alone would give 1)
-        (0.002, 7),    // 12.92 · 0.002 · 255 = 6.59 (power curve alone: 6.17 → 6)
+        (0.0, 0),        // 0
+        (0.001, 3),      // linear segment: 12.92 · 0.001 · 255 = 3.29 (the power curve alone would give 1)
+        (0.002, 7),      // 12.92 · 0.002 · 255 = 6.59 (power curve alone: 6.17 → 6)
         (0.0031308, 10), // the segment's end: 0.040450 · 255 = 10.31
-        (0.01, 25),    // 1.055 · 0.01^(1/2.4) − 0.055 = 0.09985 → 25.46
-        (0.18, 118),   // mid grey: 0.46136 → 117.65
-        (0.5, 188),    // 0.73536 → 187.52
-        (0.75, 225),   // 0.88083 → 224.61
+        (0.01, 25),      // 1.055 · 0.01^(1/2.4) − 0.055 = 0.09985 → 25.46
+        (0.18, 118),     // mid grey: 0.46136 → 117.65
+        (0.5, 188),      // 0.73536 → 187.52
+        (0.75, 225),     // 0.88083 → 224.61
         (1.0, 255),
-        (1.5, 255),    // clamped
-        (-0.25, 0),    // clamped
+        (1.5, 255), // clamped
+        (-0.25, 0), // clamped
     ];
     for (linear, code) in cases {
         assert_eq!(encode_srgb8(linear), code, "sRGB code of {linear}");

@@ -100,7 +100,13 @@ translate = [0.0, -0.3, 0.0]
     let gpu = common::gpu(&mut renderer, &scene);
     let reference = common::Reference::new(&renderer, &scene, shade::reference::Precision::F64);
     let cpu = reference.frame();
-    assert_close("raycast_depth_interior", &gpu, cpu, Some(&reference.interior(&gpu, 1)), reference.tolerance(INTERIOR));
+    assert_close(
+        "raycast_depth_interior",
+        &gpu,
+        cpu,
+        Some(&reference.interior(&gpu, 1)),
+        reference.tolerance(INTERIOR),
+    );
     let all = Tolerance { mean_steps: 0.5, p99_steps: 2, max_steps: 255, over_fraction: 0.01, threshold: 2 };
     let stats = assert_close("raycast_depth_all", &gpu, cpu, reference.whole().as_deref(), all);
     println!("{stats}");

@@ -138,8 +138,15 @@ fn the_analytic_ray_caster_matches_first_principles_on_every_scene() {
         assert!(hits > 5000 && checked * 2 > hits, "{}: {checked} interior pixels of {hits} hit", scene.name);
         if worst > 1e-6 {
             let expected = truth::frame(&samples, scene.output.width, scene.output.background);
-            let dir = shade::compare::write_report(&common::output_dir(&format!("truth_{}", scene.name)), &product, &expected);
-            panic!("{}: the analytic ray-caster is {worst:.2e} off the truth at ({x}, {y}); images: {dir:?}", scene.name);
+            let dir = shade::compare::write_report(
+                &common::output_dir(&format!("truth_{}", scene.name)),
+                &product,
+                &expected,
+            );
+            panic!(
+                "{}: the analytic ray-caster is {worst:.2e} off the truth at ({x}, {y}); images: {dir:?}",
+                scene.name
+            );
         }
         // The whole frame: where either side sees an object the other must too, but for
         // the outline pixels (a sample a hair either side of a silhouette).
@@ -193,7 +200,9 @@ fn the_gpu_matches_first_principles_on_every_scene() {
                 (-3..=3).any(|dy: i64| {
                     (-3..=3).any(|dx: i64| {
                         let j = (y + dy) * w + x + dx;
-                        j >= 0 && (j as usize) < samples.len() && samples[j as usize].map(|s| s.shadowed) != samples[i].map(|s| s.shadowed)
+                        j >= 0
+                            && (j as usize) < samples.len()
+                            && samples[j as usize].map(|s| s.shadowed) != samples[i].map(|s| s.shadowed)
                     })
                 })
             };
@@ -211,7 +220,12 @@ fn the_gpu_matches_first_principles_on_every_scene() {
         let stats = assert_close(&format!("truth_gpu_{}", scene.name), &gpu, &expected, Some(&mask), tol);
         println!("{}: {stats}", scene.name);
         let hits = samples.iter().filter(|s| s.is_some()).count();
-        assert!(hits > 5000 && stats.pixels * 2 > hits, "{}: {} interior pixels of {hits} hit", scene.name, stats.pixels);
+        assert!(
+            hits > 5000 && stats.pixels * 2 > hits,
+            "{}: {} interior pixels of {hits} hit",
+            scene.name,
+            stats.pixels
+        );
         let misses = samples.iter().zip(&gpu.pixels).filter(|(s, p)| s.is_some() != (p[3] > 0.0)).count();
         assert!(misses * 100 < samples.len(), "{}: coverage differs at {misses} pixels", scene.name);
     }

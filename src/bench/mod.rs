@@ -176,7 +176,8 @@ pub fn specialize(renderer: &mut Renderer, width: u32, height: u32, reps: usize)
         let (everything_ms, gpu) = median_ms(renderer, &scene, everything, reps)?;
         let (unspecialised_ms, _) = median_ms(renderer, &scene, unspecialised, reps)?;
         let (specialised_ms, _) = median_ms(renderer, &scene, specialised, reps)?;
-        let culled_ms = if ranged { Some(median_ms(renderer, &scene, RenderOptions::default(), reps)?.0) } else { None };
+        let culled_ms =
+            if ranged { Some(median_ms(renderer, &scene, RenderOptions::default(), reps)?.0) } else { None };
         rows.push(SpecializeRow {
             scene: scene.name.clone(),
             everything_ms,

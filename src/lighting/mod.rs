@@ -4,22 +4,9 @@
 //! computes, for parity tests and the optional f32 reference.
 
 pub mod constants;
-mod maths;
-mod shadow;
 
-/// The lighting maths in `f64` (ground truth and CPU references).
-#[allow(missing_docs)]
-pub mod f64 {
-    super::maths::lighting_maths!(f64, glam::DVec3);
-    super::shadow::shadow_maths!(f64, glam::DVec2, glam::DVec3, glam::DVec4, glam::DMat4);
-}
-
-/// The lighting maths in `f32` (what the GPU computes).
-#[allow(missing_docs)]
-pub mod f32 {
-    super::maths::lighting_maths!(f32, glam::Vec3);
-    super::shadow::shadow_maths!(f32, glam::Vec2, glam::Vec3, glam::Vec4, glam::Mat4);
-}
+pub mod f32;
+pub mod f64;
 
 /// A light of a lighting-maths `LightSet`, by kind and index (what a shadow lookup is asked about).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -1,4 +1,5 @@
-//! Shadow-map lookup maths, written once for `f32` and `f64`; each function has a twin
+//! Shadow-map lookup maths, written once and compiled for `f32` and `f64` (as the lighting
+//! maths are); each function has a twin
 //! of the same name in `shaders/shadow.wgsl`.
 //!
 //! A light's visibility at a shaded point `x` is read from a depth map rendered from
@@ -17,117 +18,109 @@
 //! The filter is percentage-closer filtering with a box of `(2r+1)²` bilinear taps
 //! (`r` the softness), summed as one separable weight grid over `(2r+2)²` texels.
 
-/// Expands to the shadow functions over one scalar type and its vector and matrix types.
-macro_rules! shadow_maths {
-    ($real:ty, $vec2:ty, $vec3:ty, $vec4:ty, $mat4:ty) => {
-        use $crate::lighting::constants::{
-            SHADOW_DEPTH_BIAS, SHADOW_MAX_SLOPE, SHADOW_NORMAL_OFFSET, SHADOW_SLOPE_BIAS,
-        };
+use super::{Mat4, Real, Vec2, Vec3, Vec4};
+use crate::lighting::constants::{SHADOW_DEPTH_BIAS, SHADOW_MAX_SLOPE, SHADOW_NORMAL_OFFSET, SHADOW_SLOPE_BIAS};
 
-        /// One shadow view: a depth map rendered from a light.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct ShadowView {
-            /// World → clip matrix of the view (depth in `[0, 1]`).
-            pub view_proj: $mat4,
-            /// Its inverse, clip → world.
-            pub inverse: $mat4,
-            /// World size of one texel per unit of clip `w` (orthographic views: `w = 1`).
-            pub texel: $real,
-            /// Side of the map in texels.
-            pub resolution: $real,
-            /// PCF radius `r` in texels.
-            pub softness: u32,
-        }
-
-        /// The face of a cube of views that direction `d` (from the light) falls in:
-        /// the axis of `d`'s largest component (ties: x, then y), `2·axis` for the positive
-        /// side and `2·axis + 1` for the negative one (+X, −X, +Y, −Y, +Z, −Z).
-        pub fn cube_face(d: $vec3) -> u32 {
-            let a = d.abs();
-            if a.x >= a.y && a.x >= a.z {
-                return if d.x >= 0.0 { 0 } else { 1 };
-            }
-            if a.y >= a.z {
-                return if d.y >= 0.0 { 2 } else { 3 };
-            }
-            if d.z >= 0.0 { 4 } else { 5 }
-        }
-
-        /// Depth slope per texel `(∂z/∂u, ∂z/∂v)` (u right, v down) of the plane
-        /// `a x + b y + c z + d = 0` in device coordinates, on a map `resolution` texels
-        /// wide: `(−a, b) · (2 / resolution) / c`, limited to `±SHADOW_MAX_SLOPE`.
-        pub fn receiver_slope(plane: $vec4, resolution: $real) -> $vec2 {
-            // Guards a plane seen edge-on by the light (c = 0) and NaN: no slope.
-            if !(plane.z.abs() > 0.0) {
-                return <$vec2>::ZERO;
-            }
-            let s = <$vec2>::new(-plane.x, plane.y) * (2.0 / resolution);
-            let limit = plane.z.abs() * SHADOW_MAX_SLOPE as $real;
-            s.clamp(<$vec2>::splat(-limit), <$vec2>::splat(limit)) / plane.z
-        }
-
-        /// Weight of texel column (or row) `k` of the `last + 1` a PCF footprint reads, the
-        /// lookup `frac` of a texel past the first tap: `1 − frac`, then 1s, then `frac`.
-        pub fn pcf_weight(k: u32, last: u32, frac: $real) -> $real {
-            if k == 0 {
-                return 1.0 - frac;
-            }
-            if k == last {
-                return frac;
-            }
-            1.0
-        }
-
-        /// Visibility of the light at `x` (geometric normal `g`, unit, facing the light) in
-        /// `view`, reading stored depths with `fetch(column, row)` (clamped to the map):
-        /// `1 −` the PCF mean of `[z_plane − bias > z_stored]` (occluded taps), in `[0, 1]`;
-        /// exactly 1 where no tap is occluded and outside the view.
-        pub fn view_visibility(view: &ShadowView, x: $vec3, g: $vec3, fetch: impl Fn(u32, u32) -> $real) -> $real {
-            let w = (view.view_proj * x.extend(1.0)).w;
-            // Guards points behind a perspective view or at its eye: no map covers them.
-            if !(w > 0.0) {
-                return 1.0;
-            }
-            let p = x + g * (SHADOW_NORMAL_OFFSET as $real * view.texel * w);
-            let clip = view.view_proj * p.extend(1.0);
-            let ndc = clip.truncate() / clip.w;
-            // Outside the view's frustum: nothing is known to occlude it.
-            if !(clip.w > 0.0 && ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0 && ndc.z >= 0.0 && ndc.z <= 1.0) {
-                return 1.0;
-            }
-            let res = view.resolution;
-            let slope = receiver_slope(view.inverse.transpose() * g.extend(-g.dot(p)), res);
-            let bias = SHADOW_DEPTH_BIAS as $real + SHADOW_SLOPE_BIAS as $real * (slope.x.abs() + slope.y.abs());
-            // Continuous texel coordinates with texel centres at integers.
-            let u = (ndc.x * 0.5 + 0.5) * res - 0.5;
-            let v = (0.5 - ndc.y * 0.5) * res - 0.5;
-            let (u0, v0) = (u.floor(), v.floor());
-            let r = view.softness;
-            let last = 2 * r + 1;
-            let max = res - 1.0;
-            let mut occluded: $real = 0.0;
-            for j in 0..=last {
-                let ty = v0 - r as $real + j as $real;
-                let wy = pcf_weight(j, last, v - v0);
-                for i in 0..=last {
-                    let tx = u0 - r as $real + i as $real;
-                    let z = ndc.z + slope.x * (tx - u) + slope.y * (ty - v);
-                    let stored = fetch(tx.clamp(0.0, max) as u32, ty.clamp(0.0, max) as u32);
-                    if !(z - bias <= stored) {
-                        occluded += pcf_weight(i, last, u - u0) * wy;
-                    }
-                }
-            }
-            // Summing the occluded weight keeps a fully lit point at exactly 1.
-            let taps = (2 * r + 1) as $real;
-            (1.0 - occluded / (taps * taps)).max(0.0)
-        }
-
-        /// The geometric normal `g` turned to face the light direction `l`.
-        pub fn facing_light(g: $vec3, l: $vec3) -> $vec3 {
-            if g.dot(l) < 0.0 { -g } else { g }
-        }
-    };
+/// One shadow view: a depth map rendered from a light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadowView {
+    /// World → clip matrix of the view (depth in `[0, 1]`).
+    pub view_proj: Mat4,
+    /// Its inverse, clip → world.
+    pub inverse: Mat4,
+    /// World size of one texel per unit of clip `w` (orthographic views: `w = 1`).
+    pub texel: Real,
+    /// Side of the map in texels.
+    pub resolution: Real,
+    /// PCF radius `r` in texels.
+    pub softness: u32,
 }
 
-pub(crate) use shadow_maths;
+/// The face of a cube of views that direction `d` (from the light) falls in:
+/// the axis of `d`'s largest component (ties: x, then y), `2·axis` for the positive
+/// side and `2·axis + 1` for the negative one (+X, −X, +Y, −Y, +Z, −Z).
+pub fn cube_face(d: Vec3) -> u32 {
+    let a = d.abs();
+    if a.x >= a.y && a.x >= a.z {
+        return if d.x >= 0.0 { 0 } else { 1 };
+    }
+    if a.y >= a.z {
+        return if d.y >= 0.0 { 2 } else { 3 };
+    }
+    if d.z >= 0.0 { 4 } else { 5 }
+}
+
+/// Depth slope per texel `(∂z/∂u, ∂z/∂v)` (u right, v down) of the plane
+/// `a x + b y + c z + d = 0` in device coordinates, on a map `resolution` texels
+/// wide: `(−a, b) · (2 / resolution) / c`, limited to `±SHADOW_MAX_SLOPE`.
+pub fn receiver_slope(plane: Vec4, resolution: Real) -> Vec2 {
+    // Guards a plane seen edge-on by the light (c = 0) and NaN: no slope.
+    if !(plane.z.abs() > 0.0) {
+        return Vec2::ZERO;
+    }
+    let s = Vec2::new(-plane.x, plane.y) * (2.0 / resolution);
+    let limit = plane.z.abs() * SHADOW_MAX_SLOPE as Real;
+    s.clamp(Vec2::splat(-limit), Vec2::splat(limit)) / plane.z
+}
+
+/// Weight of texel column (or row) `k` of the `last + 1` a PCF footprint reads, the
+/// lookup `frac` of a texel past the first tap: `1 − frac`, then 1s, then `frac`.
+pub fn pcf_weight(k: u32, last: u32, frac: Real) -> Real {
+    if k == 0 {
+        return 1.0 - frac;
+    }
+    if k == last {
+        return frac;
+    }
+    1.0
+}
+
+/// Visibility of the light at `x` (geometric normal `g`, unit, facing the light) in
+/// `view`, reading stored depths with `fetch(column, row)` (clamped to the map):
+/// `1 −` the PCF mean of `[z_plane − bias > z_stored]` (occluded taps), in `[0, 1]`;
+/// exactly 1 where no tap is occluded and outside the view.
+pub fn view_visibility(view: &ShadowView, x: Vec3, g: Vec3, fetch: impl Fn(u32, u32) -> Real) -> Real {
+    let w = (view.view_proj * x.extend(1.0)).w;
+    // Guards points behind a perspective view or at its eye: no map covers them.
+    if !(w > 0.0) {
+        return 1.0;
+    }
+    let p = x + g * (SHADOW_NORMAL_OFFSET as Real * view.texel * w);
+    let clip = view.view_proj * p.extend(1.0);
+    let ndc = clip.truncate() / clip.w;
+    // Outside the view's frustum: nothing is known to occlude it.
+    if !(clip.w > 0.0 && ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0 && ndc.z >= 0.0 && ndc.z <= 1.0) {
+        return 1.0;
+    }
+    let res = view.resolution;
+    let slope = receiver_slope(view.inverse.transpose() * g.extend(-g.dot(p)), res);
+    let bias = SHADOW_DEPTH_BIAS as Real + SHADOW_SLOPE_BIAS as Real * (slope.x.abs() + slope.y.abs());
+    // Continuous texel coordinates with texel centres at integers.
+    let u = (ndc.x * 0.5 + 0.5) * res - 0.5;
+    let v = (0.5 - ndc.y * 0.5) * res - 0.5;
+    let (u0, v0) = (u.floor(), v.floor());
+    let r = view.softness;
+    let last = 2 * r + 1;
+    let max = res - 1.0;
+    let mut occluded: Real = 0.0;
+    for j in 0..=last {
+        let ty = v0 - r as Real + j as Real;
+        let wy = pcf_weight(j, last, v - v0);
+        for i in 0..=last {
+            let tx = u0 - r as Real + i as Real;
+            let z = ndc.z + slope.x * (tx - u) + slope.y * (ty - v);
+            let stored = fetch(tx.clamp(0.0, max) as u32, ty.clamp(0.0, max) as u32);
+            if !(z - bias <= stored) {
+                occluded += pcf_weight(i, last, u - u0) * wy;
+            }
+        }
+    }
+    // Summing the occluded weight keeps a fully lit point at exactly 1.
+    let taps = (2 * r + 1) as Real;
+    (1.0 - occluded / (taps * taps)).max(0.0)
+}
+
+/// The geometric normal `g` turned to face the light direction `l`.
+pub fn facing_light(g: Vec3, l: Vec3) -> Vec3 {
+    if g.dot(l) < 0.0 { -g } else { g }
+}

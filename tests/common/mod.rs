@@ -58,7 +58,8 @@ pub fn assert_close(test: &str, actual: &Frame, expected: &Frame, mask: Option<&
 pub fn steep(frame: &Frame, steps: u8) -> Vec<bool> {
     use shade::output::encode_srgb8;
     let (w, h) = (frame.width as i64, frame.height as i64);
-    let code = |x: i64, y: i64, c: usize| encode_srgb8(frame.pixels[(y.clamp(0, h - 1) * w + x.clamp(0, w - 1)) as usize][c]);
+    let code =
+        |x: i64, y: i64, c: usize| encode_srgb8(frame.pixels[(y.clamp(0, h - 1) * w + x.clamp(0, w - 1)) as usize][c]);
     (0..w * h)
         .map(|i| {
             let (x, y) = (i % w, i / w);
@@ -147,7 +148,10 @@ pub struct Reference {
 impl Reference {
     /// Rasterises `scene` on the CPU for comparison with `renderer`'s frames.
     pub fn new(renderer: &Renderer, scene: &Scene, precision: shade::reference::Precision) -> Self {
-        Self { traced: shade::reference::rasterize_traced(scene, precision), exact_raster: mirrors_cpu_raster(renderer) }
+        Self {
+            traced: shade::reference::rasterize_traced(scene, precision),
+            exact_raster: mirrors_cpu_raster(renderer),
+        }
     }
 
     /// The CPU frame.

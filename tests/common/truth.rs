@@ -208,9 +208,27 @@ struct Body {
 /// A light as the truth sees it (README's table, every field spelt out).
 #[derive(Clone, Copy, Debug)]
 enum Lamp {
-    Point { position: DVec3, radiance: DVec3, range: Option<f64>, shadows: bool },
-    Spot { position: DVec3, axis: DVec3, cos_out: f64, cos_in: Option<f64>, e: f64, radiance: DVec3, range: Option<f64>, shadows: bool },
-    Directional { to_light: DVec3, radiance: DVec3, shadows: bool },
+    Point {
+        position: DVec3,
+        radiance: DVec3,
+        range: Option<f64>,
+        shadows: bool,
+    },
+    Spot {
+        position: DVec3,
+        axis: DVec3,
+        cos_out: f64,
+        cos_in: Option<f64>,
+        e: f64,
+        radiance: DVec3,
+        range: Option<f64>,
+        shadows: bool,
+    },
+    Directional {
+        to_light: DVec3,
+        radiance: DVec3,
+        shadows: bool,
+    },
 }
 
 /// What the truth found along one camera ray.
@@ -292,18 +310,26 @@ impl Truth {
                 Light::Point { position, color, intensity, range, .. } => {
                     Lamp::Point { position, radiance: color * intensity, range, shadows }
                 }
-                Light::Spot { position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg, .. } => {
-                    Lamp::Spot {
-                        position,
-                        axis: direction.normalize(),
-                        cos_out: cutoff_deg.to_radians().cos(),
-                        cos_in: inner_cutoff_deg.map(|d| d.to_radians().cos()),
-                        e: exponent,
-                        radiance: color * intensity,
-                        range,
-                        shadows,
-                    }
-                }
+                Light::Spot {
+                    position,
+                    direction,
+                    cutoff_deg,
+                    exponent,
+                    color,
+                    intensity,
+                    range,
+                    inner_cutoff_deg,
+                    ..
+                } => Lamp::Spot {
+                    position,
+                    axis: direction.normalize(),
+                    cos_out: cutoff_deg.to_radians().cos(),
+                    cos_in: inner_cutoff_deg.map(|d| d.to_radians().cos()),
+                    e: exponent,
+                    radiance: color * intensity,
+                    range,
+                    shadows,
+                },
                 Light::Directional { direction, color, intensity, .. } => {
                     Lamp::Directional { to_light: -direction.normalize(), radiance: color * intensity, shadows }
                 }
@@ -400,7 +426,9 @@ impl Truth {
                 let l = (position - x) / d;
                 let cos_phi = -l.dot(axis);
                 let edge = match cos_in {
-                    Some(cos_in) if cos_in > cos_out => ((cos_phi - cos_out) / (cos_in - cos_out)).clamp(0.0, 1.0).powi(2),
+                    Some(cos_in) if cos_in > cos_out => {
+                        ((cos_phi - cos_out) / (cos_in - cos_out)).clamp(0.0, 1.0).powi(2)
+                    }
                     _ => 1.0,
                 };
                 let cone = if cos_phi >= cos_out { cos_phi.max(0.0).powf(e) * edge } else { 0.0 };
@@ -435,7 +463,8 @@ pub fn image(truth: &Truth) -> Vec<Option<Sample>> {
 /// away from silhouettes, occlusion edges and shadow edges.
 pub fn interior(samples: &[Option<Sample>], width: u32) -> Vec<bool> {
     let (w, h) = (width as i64, samples.len() as i64 / width as i64);
-    let key = |x: i64, y: i64| samples[(y.clamp(0, h - 1) * w + x.clamp(0, w - 1)) as usize].map(|s| (s.object, s.shadowed));
+    let key =
+        |x: i64, y: i64| samples[(y.clamp(0, h - 1) * w + x.clamp(0, w - 1)) as usize].map(|s| (s.object, s.shadowed));
     (0..w * h)
         .map(|i| {
             let (x, y) = (i % w, i / w);
