@@ -334,7 +334,7 @@ fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<
         }
         Backend::Cpu => shade::reference::rasterize(scene, shade::reference::Precision::F64),
         Backend::Raycast => {
-            let f = shade::gpu::FeatureSet::of(scene);
+            let f = shade::plan::FeatureSet::of(scene);
             if f.textures || f.vertex_colors || f.alpha_mask || f.alpha_blend {
                 log::warn!("{}: the ray-caster draws every surface untextured and opaque", scene.name);
             }
@@ -399,7 +399,7 @@ fn info(scene: Option<&Path>) -> shade::Result<()> {
     println!("{}", renderer.context().describe());
     println!("frame format:         {:?}", renderer.color_format());
     if let Some(scene) = scene {
-        println!("scene {}: {}", scene.name, shade::gpu::FeatureSet::of(&scene));
+        println!("scene {}: {}", scene.name, shade::plan::FeatureSet::of(&scene));
     }
     Ok(())
 }

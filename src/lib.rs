@@ -13,16 +13,16 @@
 pub mod batch;
 pub mod bench;
 pub mod compare;
-pub mod culling;
 pub mod error;
 pub mod geometry;
 pub mod gpu;
 pub mod input;
 pub mod lighting;
 pub mod output;
+pub mod plan;
 pub mod reference;
 pub mod scene;
-pub mod shadow;
+pub mod shader;
 pub mod texture;
 pub mod viewer;
 

@@ -252,7 +252,7 @@ fn every_shared_sample_model_renders_on_gpu_and_cpu() {
         let (cpu, mask) = (reference.frame(), reference.interior(&gpu, 1));
         // Textured models: a nearest-filtered texel edge may fall either side of a pixel
         // centre at the GPU's sub-texel precision, so single pixels can differ by a texel step.
-        let textured = shade::gpu::FeatureSet::of(&scene).textures;
+        let textured = shade::plan::FeatureSet::of(&scene).textures;
         let interior = if textured {
             let t = common::Tolerance {
                 mean_steps: 0.25,

@@ -12,8 +12,8 @@ mod common;
 
 use glam::Vec3;
 use shade::gpu::layout::{ParityInputRaw, ParityOutputRaw};
-use shade::gpu::shader::parity_source;
 use shade::lighting::f32::{self as lit, Material, PointLight, SpotLight};
+use shade::shader::parity_source;
 use wgpu::util::DeviceExt;
 
 fn unit(v: [f32; 3]) -> [f32; 3] {

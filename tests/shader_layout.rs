@@ -2,7 +2,7 @@
 //! as naga lays it out; no GPU needed.
 
 use shade::gpu::layout::*;
-use shade::gpu::shader;
+use shade::shader;
 
 fn check<T: GpuLayout>(module: &naga::Module) {
     let (_, ty) = module

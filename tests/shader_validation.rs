@@ -1,9 +1,9 @@
 //! Every WGSL file and every specialisation parses and validates with naga; no GPU needed.
 
-use shade::gpu::FeatureSet;
-use shade::gpu::shader::{self, FORWARD_WGSL, LIGHTING_WGSL, TYPES_WGSL};
-use shade::gpu::specialize::specialized_module;
-use shade::gpu::{Alpha, Variant};
+use shade::plan::FeatureSet;
+use shade::plan::{Alpha, Variant};
+use shade::shader::reach::specialized_module;
+use shade::shader::{self, FORWARD_WGSL, LIGHTING_WGSL, TYPES_WGSL};
 
 #[test]
 fn library_and_forward_shaders_validate() {
@@ -29,7 +29,7 @@ fn shader_files_are_all_included() {
         .collect();
     for f in files {
         let text = std::fs::read_to_string(f.path()).expect("readable shader");
-        let used = source.contains(&text) || shade::gpu::shader::all_sources().iter().any(|(_, s)| s.contains(&text));
+        let used = source.contains(&text) || shade::shader::all_sources().iter().any(|(_, s)| s.contains(&text));
         assert!(used, "{} is not part of any shader shade builds", f.path().display());
     }
 }

@@ -146,14 +146,14 @@ fn shadow_passes_only_for_lights_that_ask() {
         assert_eq!(renderer.shadow_passes() - before, views, "{kind}");
     }
     // The shader of a scene without shadows holds no shadow code at all.
-    let f = shade::gpu::FeatureSet::of(&plain);
-    let (module, _) = shade::gpu::specialize::specialized_module(&f, &Default::default()).expect("validates");
-    let reachable = shade::gpu::specialize::reachable_functions(&module, "fs_main");
+    let f = shade::plan::FeatureSet::of(&plain);
+    let (module, _) = shade::shader::reach::specialized_module(&f, &Default::default()).expect("validates");
+    let reachable = shade::shader::reach::reachable_functions(&module, "fs_main");
     assert!(!reachable.iter().any(|f| f.contains("shadow") || f.contains("visibility")), "{reachable:?}");
     assert!(module.global_variables.iter().all(|(_, g)| !g.name.as_deref().unwrap_or("").contains("shadow")));
-    let f = shade::gpu::FeatureSet::of(&example("point", 64, 40));
-    let (module, _) = shade::gpu::specialize::specialized_module(&f, &Default::default()).expect("validates");
-    assert!(shade::gpu::specialize::reachable_functions(&module, "fs_main").contains("view_visibility"));
+    let f = shade::plan::FeatureSet::of(&example("point", 64, 40));
+    let (module, _) = shade::shader::reach::specialized_module(&f, &Default::default()).expect("validates");
+    assert!(shade::shader::reach::reachable_functions(&module, "fs_main").contains("view_visibility"));
 }
 
 #[test]
@@ -272,7 +272,7 @@ translate = [0.0, 1.8, 0.6]
 "#;
     let scene =
         Scene::from_toml_str(text, "<every_shadow_path>", "every_shadow_path").unwrap_or_else(|e| panic!("{e}"));
-    let f = shade::gpu::FeatureSet::of(&scene);
+    let f = shade::plan::FeatureSet::of(&scene);
     assert_eq!((f.shadowed_points, f.shadowed_spots, f.shadowed_directionals), (2, 2, 1));
     let mut renderer = common::renderer();
     let gpu = common::gpu(&mut renderer, &scene);

@@ -6,9 +6,10 @@ mod common;
 
 use glam::DVec3;
 use shade::bench::{all_kinds, directional_only, many_lights_with_range, point_only};
-use shade::gpu::specialize::{reachable_functions, specialized_module};
-use shade::gpu::{FeatureSet, RenderOptions, Variant};
+use shade::gpu::RenderOptions;
+use shade::plan::{FeatureSet, Variant};
 use shade::scene::Light;
+use shade::shader::reach::{reachable_functions, specialized_module};
 use shade::{Frame, Scene};
 
 fn reachable(scene: &Scene) -> std::collections::BTreeSet<String> {
@@ -47,7 +48,7 @@ fn specialised_shaders_contain_only_the_features_used() {
     // Without a range no point light is culled: a direct loop, no range window, no light list.
     assert_present(&point, &["point_incident_unlimited"]);
     assert_absent(&point, &["point_incident", "range_window"]);
-    let source = shade::gpu::shader::forward_source(&FeatureSet::of(&point), &Variant::default());
+    let source = shade::shader::forward_source(&FeatureSet::of(&point), &Variant::default());
     assert!(!source.contains("object.point_lights["), "no light-list indirection without ranges");
     let ranged = many_lights_with_range(4, 16);
     assert_present(&ranged, &["point_incident", "range_window"]);
@@ -57,7 +58,7 @@ fn specialised_shaders_contain_only_the_features_used() {
     assert_present(&all, &POINT_WORK[1..]);
     assert_present(&all, &["phong_lobe", "reflectance", "directional_incident"]);
     // The generated source says so too: no spot loop at all without spot lights.
-    let source = shade::gpu::shader::forward_source(&FeatureSet::of(&directional), &Variant::default());
+    let source = shade::shader::forward_source(&FeatureSet::of(&directional), &Variant::default());
     assert!(!source.contains("lights.spots[") && !source.contains("lights.points["));
 }
 
@@ -89,7 +90,7 @@ fn untextured_draws_bind_and_sample_no_texture() {
     let both = Variant { base_texture: true, emissive_texture: true, ..Default::default() };
     assert_eq!(texture_work(&both), (2, 2), "base and emissive textures");
     // Without vertex colours or textures, the vertex stage passes no extra attributes.
-    let source = shade::gpu::shader::forward_source(&FeatureSet::of(&Scene::default_scene()), &Variant::default());
+    let source = shade::shader::forward_source(&FeatureSet::of(&Scene::default_scene()), &Variant::default());
     assert!(!source.contains("@location(2) uv") && !source.contains("@location(3) color"));
     // Only masked draws may discard: the others hold no `discard` at all (naga's Kill).
     let kills = |variant: &Variant| {
@@ -98,8 +99,8 @@ fn untextured_draws_bind_and_sample_no_texture() {
             + module.entry_points.iter().map(|e| kill_statements(&e.function.body)).sum::<usize>()
     };
     assert_eq!(kills(&Variant::default()), 0, "an opaque draw discards nothing");
-    assert_eq!(kills(&Variant { alpha: shade::gpu::Alpha::Blend, ..Default::default() }), 0, "nor a blended one");
-    assert_eq!(kills(&Variant { alpha: shade::gpu::Alpha::Mask, ..Default::default() }), 1, "a masked draw discards");
+    assert_eq!(kills(&Variant { alpha: shade::plan::Alpha::Blend, ..Default::default() }), 0, "nor a blended one");
+    assert_eq!(kills(&Variant { alpha: shade::plan::Alpha::Mask, ..Default::default() }), 1, "a masked draw discards");
 }
 
 /// `discard` statements in a naga block, nested blocks included.
@@ -150,7 +151,7 @@ fn specialisation_and_culling_leave_the_image_unchanged() {
 #[test]
 fn the_unspecialised_baseline_reads_counts_and_branches_at_run_time() {
     let f = FeatureSet::of(&point_only()).unspecialised();
-    let source = shade::gpu::shader::forward_source(&f, &Variant::default());
+    let source = shade::shader::forward_source(&f, &Variant::default());
     assert!(source.contains("min(camera.directionals, "), "directional loop bounded by the uploaded count");
     assert!(source.contains("k < min(object.light_counts.x, "), "point loop bounded by the list's count");
     assert!(source.contains("if has_specular {"), "the lobe behind a run-time branch");
@@ -160,8 +161,9 @@ fn the_unspecialised_baseline_reads_counts_and_branches_at_run_time() {
 #[test]
 fn culling_really_drops_lights() {
     let scene = many_lights_with_range(8, 40);
-    let meshes: Vec<_> = scene.objects.iter().map(shade::gpu::object_mesh).collect();
-    let lists = shade::gpu::light_lists(&scene, &meshes, true);
+    let meshes: Vec<_> = scene.objects.iter().map(shade::plan::object_mesh).collect();
+    let plan = shade::plan::FramePlan::new(&scene, &Default::default(), &meshes.iter().collect::<Vec<_>>());
+    let lists: Vec<_> = plan.objects.iter().map(|o| &o.lights).collect();
     let mean = lists.iter().map(|l| l.points.len()).sum::<usize>() as f64 / lists.len() as f64;
     assert!(mean < 8.0, "each tile should see a few of the 40 lights, sees {mean:.1} on average");
     assert!(lists.iter().any(|l| !l.points.is_empty()));

@@ -3,9 +3,9 @@
 //! Each is `#[repr(C)]`, `Pod`, and lists its members with their byte offsets so
 //! `tests/shader_layout.rs` can compare them with naga's layout of the WGSL.
 
-use crate::culling::LightList;
 use crate::lighting::constants::{MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SHADOW_VIEWS, MAX_SPOT_LIGHTS};
 use crate::lighting::f32 as lit;
+use crate::plan::LightList;
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec3};
 
@@ -297,7 +297,7 @@ impl CameraRaw {
 impl LightsRaw {
     /// Packs a light set and each shadowed light's first shadow view; lights past the
     /// capacity are dropped (validation refuses them first).
-    pub fn new(set: &lit::LightSet, shadows: &crate::shadow::ShadowViews) -> Self {
+    pub fn new(set: &lit::LightSet, shadows: &crate::plan::ShadowViews) -> Self {
         let mut raw = Self::zeroed();
         for (i, (slot, p)) in raw.points.iter_mut().zip(&set.points).enumerate() {
             let shadow = shadows.points.get(i).copied().unwrap_or(0);

@@ -104,3 +104,29 @@ impl<G> MeshCache<G> {
         self.entries.len()
     }
 }
+
+/// One object's mesh on the GPU.
+pub(crate) struct GpuMesh {
+    pub vertices: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    pub index_count: u32,
+}
+
+/// Uploads `mesh`'s vertex and index buffers.
+pub(crate) fn upload_mesh(ctx: &super::context::Context, mesh: &CpuMesh) -> GpuMesh {
+    use super::layout::VertexRaw;
+    use super::uniforms::upload;
+    let vertices: Vec<VertexRaw> = (0..mesh.positions.len())
+        .map(|i| VertexRaw {
+            position: mesh.positions[i].into(),
+            normal: mesh.normals[i].into(),
+            uv: mesh.uv(i).into(),
+            color: mesh.color(i).into(),
+        })
+        .collect();
+    GpuMesh {
+        vertices: upload(ctx, "vertices", bytemuck::cast_slice(&vertices), wgpu::BufferUsages::VERTEX),
+        indices: upload(ctx, "indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX),
+        index_count: mesh.indices.len() as u32,
+    }
+}

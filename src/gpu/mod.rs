@@ -1,22 +1,20 @@
-//! Everything that touches wgpu: device set-up, GPU-layout structs, shader
-//! assembly, pipelines specialised per feature set, rendering and readback.
+//! Everything that touches wgpu: device set-up, GPU-layout structs, pipelines specialised
+//! per feature set, uniform packing, recording a frame's passes from its plan, readback.
 
 mod context;
-mod features;
-pub mod half;
+mod encode;
 pub mod layout;
 mod meshes;
+mod options;
+mod pipelines;
 pub mod readback;
 mod renderer;
-pub mod shader;
 mod shadows;
-pub mod specialize;
 mod textures;
 mod timing;
+mod uniforms;
 
 pub use context::Context;
-pub use features::{Alpha, FeatureSet, Variant};
-pub use renderer::{
-    Probe, RenderOptions, Rendered, Renderer, draw_order, eye_object, light_lists, object_casts_shadows,
-    object_matrices, object_mesh, shadow_caster, surface_alpha,
-};
+pub use options::{Probe, RenderOptions, Rendered};
+pub use renderer::Renderer;
+pub use uniforms::{eye_object, object_matrices, surface_alpha};

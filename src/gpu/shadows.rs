@@ -3,9 +3,9 @@
 //! into their top-left corner), read back by the forward pass with `textureLoad`.
 
 use super::layout::ShadowViewRaw;
-use super::shader;
 use crate::error::{Error, Result};
 use crate::lighting::f64::ShadowView;
+use crate::shader;
 
 /// The depth format of shadow maps.
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -155,7 +155,7 @@ impl ShadowPass {
         key: ShadowKey,
     ) -> Result<()> {
         let raws: Vec<ShadowViewRaw> = views.iter().map(ShadowViewRaw::new).collect();
-        let (group, stride) = super::renderer::dynamic_uniforms(ctx, "shadow-views", &self.view_layout, &raws);
+        let (group, stride) = super::uniforms::dynamic_uniforms(ctx, "shadow-views", &self.view_layout, &raws);
         let maps = self.maps.as_ref().ok_or_else(|| Error::Gpu("shadow maps were not prepared".into()))?;
         for (i, view) in views.iter().enumerate() {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {

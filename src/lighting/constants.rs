@@ -1,6 +1,6 @@
 //! Constants shared by the Rust lighting maths and the WGSL shaders.
 //!
-//! `crate::gpu::shader` writes each of these into the WGSL prelude, so the
+//! `crate::shader` writes each of these into the WGSL prelude, so the
 //! shaders never spell a number of their own.
 
 /// Capacity of the uniform point-light array.

@@ -7,25 +7,21 @@
 //! [`crate::texture::Texture::sample`] with the level of detail from the pixel quad's
 //! differences (coarse derivatives, as the GPU's), masked fragments are discarded,
 //! single-sided materials cull back faces, and blended objects are composited in the
-//! GPU's draw order ([`crate::gpu::draw_order`]) with `c = α c_src + (1 − α) c_dst`.
+//! GPU's draw order (the plan's, [`crate::plan::draw_order`]) with `c = α c_src + (1 − α) c_dst`.
 
-use super::raycast::sample_positions;
 use super::shadow::ShadowMaps;
+use super::triangles::{
+    BAND, ClipVertex, DrawMode, Footprint, SUBPIXEL, ScreenTriangle, barycentrics, clip_polygon, covers,
+    perspective_weights, screen_triangle, surface_alpha,
+};
 use crate::geometry::CpuMesh;
-use crate::gpu::{draw_order, light_lists, object_mesh};
 use crate::lighting::LightRef;
 use crate::lighting::{f32 as lit32, f64 as lit64};
 use crate::output::Frame;
-use crate::scene::Scene;
-use crate::scene::Shading;
-use crate::scene::{AlphaMode, NamedMaterial};
-use glam::{DMat4, DVec2, DVec3, DVec4, Vec2};
+use crate::plan::{FramePlan, LightList, object_mesh, sample_positions};
+use crate::scene::{NamedMaterial, Scene, Shading};
+use glam::{DMat4, DVec3, DVec4};
 use rayon::prelude::*;
-
-/// Sub-pixel precision of vertex positions: 8 bits, as lavapipe and most GPUs.
-const SUBPIXEL: f64 = 256.0;
-/// Rows per parallel band.
-const BAND: u32 = 8;
 
 /// Arithmetic the shading is evaluated in.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -35,157 +31,6 @@ pub enum Precision {
     F64,
     /// `f32` lighting, as the GPU computes it.
     F32,
-}
-
-/// One post-transform vertex: clip position and the attributes the fragment stage reads.
-#[derive(Clone, Copy, Debug)]
-struct ClipVertex {
-    clip: DVec4,
-    world: DVec3,
-    normal: DVec3,
-    /// Per-vertex radiance (Gouraud shading only).
-    color: DVec3,
-    uv: DVec2,
-    /// Vertex colour (white without).
-    tint: DVec4,
-}
-
-impl ClipVertex {
-    fn lerp(a: &Self, b: &Self, t: f64) -> Self {
-        Self {
-            clip: a.clip.lerp(b.clip, t),
-            world: a.world.lerp(b.world, t),
-            normal: a.normal.lerp(b.normal, t),
-            color: a.color.lerp(b.color, t),
-            uv: a.uv.lerp(b.uv, t),
-            tint: a.tint.lerp(b.tint, t),
-        }
-    }
-}
-
-/// A triangle in screen space, ready for edge tests.
-struct ScreenTriangle {
-    /// Vertices on the fixed-point grid, ordered so edge functions are positive inside.
-    fixed: [(i64, i64); 3],
-    /// Matching `(1/w, z_ndc)` and attributes per vertex.
-    inv_w: [f64; 3],
-    depth: [f64; 3],
-    world: [DVec3; 3],
-    normal: [DVec3; 3],
-    color: [DVec3; 3],
-    uv: [DVec2; 3],
-    tint: [DVec4; 3],
-    /// Unit normal of the triangle's world-space plane (the GPU's `cross(dpdx, dpdy)`), for shadow lookups.
-    plane: DVec3,
-    gouraud: bool,
-    /// Blended over the frame (no depth write).
-    blend: bool,
-    /// A ray-cast sphere's proxy: fragments intersect the sphere and carry their own depth.
-    raycast: bool,
-    /// Twice the signed area in fixed-point units (> 0).
-    area: i64,
-    /// Counter-clockwise in normalised device coordinates (y up).
-    front: bool,
-    object: usize,
-    /// Pixel bounds (inclusive).
-    min: (i64, i64),
-    max: (i64, i64),
-}
-
-/// Clips a triangle against `0 ≤ z ≤ w` (the near and far planes in wgpu's clip space).
-fn clip_polygon(tri: [ClipVertex; 3]) -> Vec<ClipVertex> {
-    let mut poly = tri.to_vec();
-    let planes: [fn(&DVec4) -> f64; 2] = [|c| c.z, |c| c.w - c.z];
-    for plane in planes {
-        let mut out = Vec::with_capacity(poly.len() + 1);
-        for i in 0..poly.len() {
-            let (a, b) = (&poly[i], &poly[(i + 1) % poly.len()]);
-            let (da, db) = (plane(&a.clip), plane(&b.clip));
-            if da >= 0.0 {
-                out.push(*a);
-            }
-            if (da >= 0.0) != (db >= 0.0) {
-                out.push(ClipVertex::lerp(a, b, da / (da - db)));
-            }
-        }
-        poly = out;
-        if poly.len() < 3 {
-            return Vec::new();
-        }
-    }
-    poly
-}
-
-fn edge(a: (i64, i64), b: (i64, i64), p: (i64, i64)) -> i64 {
-    (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0)
-}
-
-/// Top-left rule in y-down screen space for a triangle with positive edge functions inside.
-fn is_top_left(a: (i64, i64), b: (i64, i64)) -> bool {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    (dy == 0 && dx > 0) || dy < 0
-}
-
-/// How an object's triangles are drawn.
-#[derive(Clone, Copy)]
-struct DrawMode {
-    gouraud: bool,
-    blend: bool,
-    cull_back: bool,
-    /// Ray-cast sphere proxy: drawn by its back faces.
-    raycast: bool,
-}
-
-fn screen_triangle(
-    v: [ClipVertex; 3],
-    width: u32,
-    height: u32,
-    object: usize,
-    mode: DrawMode,
-) -> Option<ScreenTriangle> {
-    let ndc = v.map(|c| c.clip.truncate() / c.clip.w);
-    let fixed = ndc.map(|p| {
-        let x = (p.x + 1.0) * 0.5 * width as f64;
-        let y = (1.0 - p.y) * 0.5 * height as f64;
-        ((x * SUBPIXEL).round() as i64, (y * SUBPIXEL).round() as i64)
-    });
-    let area = edge(fixed[0], fixed[1], fixed[2]);
-    if area == 0 {
-        return None;
-    }
-    // Positive area in y-down screen space is clockwise on screen, i.e. clockwise in NDC.
-    let front = area < 0;
-    if (mode.cull_back && !front) || (mode.raycast && front) {
-        return None;
-    }
-    let order = if area > 0 { [0, 1, 2] } else { [0, 2, 1] };
-    let pick = |i: usize| order[i];
-    let fixed = [fixed[pick(0)], fixed[pick(1)], fixed[pick(2)]];
-    let xs = fixed.map(|p| p.0);
-    let ys = fixed.map(|p| p.1);
-    let s = SUBPIXEL as i64;
-    let min = (xs.iter().min()?.div_euclid(s).max(0), ys.iter().min()?.div_euclid(s).max(0));
-    let max =
-        (xs.iter().max()?.div_euclid(s).min(width as i64 - 1), ys.iter().max()?.div_euclid(s).min(height as i64 - 1));
-    Some(ScreenTriangle {
-        fixed,
-        inv_w: order.map(|i| 1.0 / v[i].clip.w),
-        depth: order.map(|i| ndc[i].z),
-        world: order.map(|i| v[i].world),
-        normal: order.map(|i| v[i].normal),
-        color: order.map(|i| v[i].color),
-        uv: order.map(|i| v[i].uv),
-        tint: order.map(|i| v[i].tint),
-        plane: lit64::normalize_or((v[1].world - v[0].world).cross(v[2].world - v[0].world), DVec3::Z),
-        gouraud: mode.gouraud,
-        blend: mode.blend,
-        raycast: mode.raycast,
-        area: area.abs(),
-        front,
-        object,
-        min,
-        max,
-    })
 }
 
 /// What shading a fragment or vertex needs: the scene, each object's lights, the shadow
@@ -252,13 +97,13 @@ fn tinted(m: &lit64::Material, rgb: DVec3) -> lit64::Material {
     lit64::Material { diffuse: m.diffuse * rgb, ambient: m.ambient * rgb, ..*m }
 }
 
-/// Every object's triangles, transformed, clipped and set up for rasterisation, in draw order.
-fn setup(shader: &Shader<'_>, meshes: &[CpuMesh]) -> Vec<ScreenTriangle> {
+/// Every object's triangles, transformed, clipped and set up for rasterisation, in the plan's draw order.
+fn setup(shader: &Shader<'_>, plan: &FramePlan, meshes: &[CpuMesh]) -> Vec<ScreenTriangle> {
     let scene = shader.scene;
     let (w, h) = (scene.output.width, scene.output.height);
     let view_proj = scene.camera.view_projection(w, h);
     let mut out = Vec::new();
-    for index in draw_order(scene, meshes) {
+    for &index in &plan.order {
         let (object, mesh) = (&scene.objects[index], &meshes[index]);
         let named = &scene.materials[object.material];
         let mode = DrawMode {
@@ -299,59 +144,6 @@ fn setup(shader: &Shader<'_>, meshes: &[CpuMesh]) -> Vec<ScreenTriangle> {
     out
 }
 
-/// Perspective-correct weights from screen-space barycentrics.
-fn perspective_weights(t: &ScreenTriangle, b: [f64; 3]) -> [f64; 3] {
-    let q = [b[0] * t.inv_w[0], b[1] * t.inv_w[1], b[2] * t.inv_w[2]];
-    let sum = q[0] + q[1] + q[2];
-    q.map(|x| x / sum)
-}
-
-/// Screen-space barycentrics of the fixed-point point `p` (may be outside the triangle).
-fn barycentrics(t: &ScreenTriangle, p: (i64, i64)) -> [f64; 3] {
-    let [a, b, c] = t.fixed;
-    let area = t.area as f64;
-    [edge(b, c, p) as f64 / area, edge(c, a, p) as f64 / area, edge(a, b, p) as f64 / area]
-}
-
-fn covers(t: &ScreenTriangle, p: (i64, i64)) -> bool {
-    let [a, b, c] = t.fixed;
-    [(b, c), (c, a), (a, b)].iter().all(|&(u, v)| {
-        let e = edge(u, v, p);
-        e > 0 || (e == 0 && is_top_left(u, v))
-    })
-}
-
-/// Perspective-correct texture coordinates of `t` at the centre of pixel `(x, y)`
-/// (extrapolated outside the triangle, as the GPU's helper lanes are), in `f32`.
-fn uv_at(t: &ScreenTriangle, x: i64, y: i64) -> Vec2 {
-    let s = SUBPIXEL as i64;
-    let w = perspective_weights(t, barycentrics(t, (x * s + s / 2, y * s + s / 2)));
-    (t.uv[0] * w[0] + t.uv[1] * w[1] + t.uv[2] * w[2]).as_vec2()
-}
-
-/// Where pixel `(x, y)` reads textures: the coordinates at its centre and their
-/// screen-space derivatives from its 2×2 quad's coarse differences (top-left to
-/// top-right and to bottom-left), as the GPU's.
-#[derive(Clone, Copy)]
-struct Footprint {
-    uv: Vec2,
-    ddx: Vec2,
-    ddy: Vec2,
-}
-
-impl Footprint {
-    fn at(t: &ScreenTriangle, x: i64, y: i64) -> Self {
-        let (qx, qy) = (x - x.rem_euclid(2), y - y.rem_euclid(2));
-        let origin = uv_at(t, qx, qy);
-        Self { uv: uv_at(t, x, y), ddx: uv_at(t, qx + 1, qy) - origin, ddy: uv_at(t, qx, qy + 1) - origin }
-    }
-
-    /// `map` read here, linear RGBA.
-    fn sample(&self, map: &crate::texture::TextureMap) -> DVec4 {
-        map.texture.sample(&map.sampler, self.uv, self.ddx, self.ddy).as_dvec4()
-    }
-}
-
 /// Shades the fragment of `t` at pixel `(x, y)` (barycentrics `b` at its centre):
 /// RGBA, or `None` where an alpha mask discards it.
 fn shade_fragment(shader: &Shader<'_>, t: &ScreenTriangle, (x, y): (i64, i64), b: [f64; 3]) -> Option<[f32; 4]> {
@@ -385,25 +177,6 @@ fn shade_fragment(shader: &Shader<'_>, t: &ScreenTriangle, (x, y): (i64, i64), b
     Some([c.x as f32, c.y as f32, c.z as f32, alpha])
 }
 
-/// A fragment's alpha, opacity × texture alpha × vertex alpha in f32 (the GPU's order), or
-/// `None` where the material's alpha mask discards it.
-fn surface_alpha(named: &NamedMaterial, texture_alpha: f64, vertex_alpha: f64) -> Option<f32> {
-    let alpha = (named.opacity as f32 * texture_alpha as f32) * vertex_alpha as f32;
-    match named.alpha {
-        AlphaMode::Mask { cutoff } if alpha < cutoff as f32 => None,
-        _ => Some(alpha),
-    }
-}
-
-/// Whether a masked caster's surface covers texel `(x, y)` of `t` (barycentrics `b` at its
-/// centre), as the shadow pass's fragment stage decides: its alpha reaches the cutoff.
-fn caster_covers(named: &NamedMaterial, t: &ScreenTriangle, (x, y): (i64, i64), b: [f64; 3]) -> bool {
-    let w = perspective_weights(t, b);
-    let tint = t.tint[0] * w[0] + t.tint[1] * w[1] + t.tint[2] * w[2];
-    let base = named.maps.base_color.as_ref().map_or(DVec4::ONE, |m| Footprint::at(t, x, y).sample(m));
-    surface_alpha(named, base.w, tint.w).is_some()
-}
-
 /// `src` over `dst` in f32, as the GPU's blender: `c = α c_src + (1 − α) c_dst`,
 /// `α_out = α + (1 − α) α_dst`.
 fn blend(src: [f32; 4], dst: [f32; 4]) -> [f32; 4] {
@@ -417,7 +190,7 @@ fn blend(src: [f32; 4], dst: [f32; 4]) -> [f32; 4] {
 struct Lights {
     f64: lit64::LightSet,
     f32: lit32::LightSet,
-    list: crate::culling::LightList,
+    list: LightList,
     all: std::sync::Arc<lit64::LightSet>,
 }
 
@@ -462,17 +235,19 @@ pub fn rasterize_traced(scene: &Scene, precision: Precision) -> Traced {
     let (w, h) = (scene.output.width, scene.output.height);
     // The CPU reference prunes lights per object exactly as the GPU does.
     let meshes: Vec<CpuMesh> = scene.objects.iter().map(object_mesh).collect();
-    let set = std::sync::Arc::new(scene.light_set());
-    let lights: Vec<Lights> = light_lists(scene, &meshes, true)
-        .into_iter()
-        .map(|list| {
-            let f64 = list.select(&set);
-            Lights { f32: f64.to_f32(), f64, list, all: set.clone() }
+    let plan = FramePlan::new(scene, &Default::default(), &meshes.iter().collect::<Vec<_>>());
+    let set = std::sync::Arc::new(plan.lights.clone());
+    let lights: Vec<Lights> = plan
+        .objects
+        .iter()
+        .map(|o| {
+            let f64 = o.lights.select(&set);
+            Lights { f32: f64.to_f32(), f64, list: o.lights.clone(), all: set.clone() }
         })
         .collect();
-    let shadows = ShadowMaps::render(scene, &meshes);
+    let shadows = ShadowMaps::render(scene, &plan);
     let shader = Shader { scene, lights: &lights, shadows: &shadows, precision };
-    let triangles = setup(&shader, &meshes);
+    let triangles = setup(&shader, &plan, &meshes);
     let spheres = RaySpheres::new(scene);
     let offsets: Vec<(i64, i64)> = sample_positions(scene.output.msaa)
         .iter()
@@ -648,65 +423,6 @@ impl Band<'_> {
         let frame = Frame { width: self.width, height, pixels: color.chunks_exact(n).map(resolve).collect() };
         Traced { frame, objects: ids, facets }
     }
-}
-
-/// A shadow caster for [`depth_raster`]: its model matrix, mesh and, for alpha-masked
-/// ones, the material whose alpha decides coverage.
-pub(super) struct DepthCaster<'a> {
-    pub model: DMat4,
-    pub mesh: CpuMesh,
-    pub masked: Option<&'a NamedMaterial>,
-}
-
-/// Depth-only rasterisation of `casters` into a `side²` map seen through `view_proj`, as
-/// the GPU's shadow pass: both faces, one sample at each texel centre, masked casters'
-/// fragments kept where their alpha reaches the cutoff, `Less` against a clear of 1,
-/// depths stored as `f32` (row-major, row 0 at the top).
-pub(super) fn depth_raster(view_proj: DMat4, side: u32, casters: &[DepthCaster<'_>]) -> Vec<f32> {
-    let mode = DrawMode { gouraud: false, blend: false, cull_back: false, raycast: false };
-    let mut triangles = Vec::new();
-    for (index, c) in casters.iter().enumerate() {
-        let vertices: Vec<ClipVertex> = (0..c.mesh.positions.len())
-            .map(|i| {
-                let world = c.model.transform_point3(c.mesh.positions[i].as_dvec3());
-                let (uv, tint) = (c.mesh.uv(i).as_dvec2(), c.mesh.color(i).as_dvec4());
-                let zero = DVec3::ZERO;
-                ClipVertex { clip: view_proj * world.extend(1.0), world, normal: zero, color: zero, uv, tint }
-            })
-            .collect();
-        for tri in c.mesh.indices.chunks_exact(3) {
-            let poly = clip_polygon([0, 1, 2].map(|k| vertices[tri[k] as usize]));
-            for k in 1..poly.len().saturating_sub(1) {
-                triangles.extend(screen_triangle([poly[0], poly[k], poly[k + 1]], side, side, index, mode));
-            }
-        }
-    }
-    let s = SUBPIXEL as i64;
-    (0..side.div_ceil(BAND))
-        .into_par_iter()
-        .flat_map_iter(|band| {
-            let (y0, y1) = ((band * BAND) as i64, (((band + 1) * BAND).min(side)) as i64);
-            let mut depth = vec![1.0f32; (side as i64 * (y1 - y0)) as usize];
-            for t in &triangles {
-                let masked = casters[t.object].masked;
-                for y in t.min.1.max(y0)..=t.max.1.min(y1 - 1) {
-                    for x in t.min.0..=t.max.0 {
-                        let p = (x * s + s / 2, y * s + s / 2);
-                        if !covers(t, p) {
-                            continue;
-                        }
-                        let b = barycentrics(t, p);
-                        let z = (t.depth[0] * b[0] + t.depth[1] * b[1] + t.depth[2] * b[2]) as f32;
-                        let at = ((y - y0) * side as i64 + x) as usize;
-                        if z < depth[at] && masked.is_none_or(|m| caster_covers(m, t, (x, y), b)) {
-                            depth[at] = z;
-                        }
-                    }
-                }
-            }
-            depth
-        })
-        .collect()
 }
 
 /// Box resolve: the mean of a pixel's samples.

@@ -1,15 +1,13 @@
 //! Shadow maps on the CPU, mirroring the GPU's shadow pass: each view's depth is
 //! rasterised with the same vertex snapping, fill rule and near/far clipping as the
-//! forward pass (see [`super::raster`]), stored rounded to `f32` as `Depth32Float` keeps
+//! forward pass (see [`super::triangles`]), stored rounded to `f32` as `Depth32Float` keeps
 //! it, and read through the same lookup ([`crate::lighting::f64::view_visibility`]).
 
-use super::raster::{DepthCaster, depth_raster};
-use crate::geometry::CpuMesh;
-use crate::gpu::{object_casts_shadows, object_mesh, shadow_caster};
+use super::depth::{DepthCaster, depth_raster};
 use crate::lighting::LightRef;
 use crate::lighting::f64::{self as lit, Incident, LightSet};
-use crate::scene::{AlphaMode, Scene, Shading};
-use crate::shadow::ShadowViews;
+use crate::plan::{Coverage, FramePlan, ShadowViews, object_mesh, shadow_caster};
+use crate::scene::Scene;
 use glam::DVec3;
 
 /// A scene's shadow views and their depth maps (row-major, `resolution²` each).
@@ -22,26 +20,25 @@ pub struct ShadowMaps {
 }
 
 impl ShadowMaps {
-    /// Renders the maps of `scene`'s shadowed lights (none without them); `meshes` are the
-    /// objects as drawn (they bound the views, as on the GPU).
-    pub fn render(scene: &Scene, meshes: &[CpuMesh]) -> Self {
-        let views = ShadowViews::of(scene, meshes);
-        if views.views.is_empty() {
+    /// Renders the maps of the plan's shadow views (none without shadowed lights), with the
+    /// plan's casters as they cast and the coverage the plan gives them, as on the GPU.
+    pub fn render(scene: &Scene, plan: &FramePlan) -> Self {
+        if plan.shadows.views.is_empty() {
             return Self::default();
         }
-        let casters: Vec<DepthCaster<'_>> = (0..scene.objects.len())
-            .filter(|&i| object_casts_shadows(scene, i))
-            .map(|i| {
+        let casters: Vec<DepthCaster<'_>> = plan
+            .casters
+            .iter()
+            .map(|&(i, coverage)| {
                 let o = &scene.objects[i];
-                let named = &scene.materials[o.material];
-                let mask = matches!(named.alpha, AlphaMode::Mask { .. }) && o.shading != Shading::Raycast;
                 DepthCaster {
                     model: o.transform.matrix(),
                     mesh: object_mesh(&shadow_caster(o)),
-                    masked: mask.then_some(named),
+                    masked: (coverage != Coverage::Opaque).then_some(&scene.materials[o.material]),
                 }
             })
             .collect();
+        let views = plan.shadows.clone();
         let maps = views.views.iter().map(|v| depth_raster(v.view_proj, v.resolution as u32, &casters)).collect();
         Self { views, maps }
     }

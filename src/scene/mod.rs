@@ -147,6 +147,19 @@ impl Light {
     pub fn casts_shadows(&self) -> bool {
         self.shadow().is_some_and(|s| s.enabled)
     }
+
+    /// How many shadow-map views the light takes: 0 without shadows, 1 for a directional or
+    /// narrow spot light, 6 (a cube) for a point light or a spot wider than
+    /// [`SPOT_CUBE_CUTOFF_DEG`](crate::lighting::constants::SPOT_CUBE_CUTOFF_DEG).
+    pub fn shadow_views(&self) -> u32 {
+        use crate::lighting::constants::SPOT_CUBE_CUTOFF_DEG;
+        match self {
+            _ if !self.casts_shadows() => 0,
+            Light::Point { .. } => 6,
+            Light::Spot { cutoff_deg, .. } if *cutoff_deg > SPOT_CUBE_CUTOFF_DEG => 6,
+            _ => 1,
+        }
+    }
 }
 
 /// A procedural shape in its own object space.

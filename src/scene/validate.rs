@@ -132,7 +132,7 @@ impl Scene {
     }
 
     fn check_light_counts(&self, c: &mut Checker) {
-        let views: u32 = self.lights.iter().map(crate::shadow::views_of).sum();
+        let views: u32 = self.lights.iter().map(Light::shadow_views).sum();
         if views > MAX_SHADOW_VIEWS {
             c.fail(
                 "lights".into(),

@@ -34,7 +34,7 @@ impl PassSpec<'_> {
         device: &wgpu::Device,
         format: wgpu::TextureFormat,
     ) -> Result<(wgpu::RenderPipeline, wgpu::BindGroupLayout)> {
-        crate::gpu::shader::validate(self.source)?;
+        crate::shader::validate(self.source)?;
         let label = Some(self.label);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label,
@@ -92,7 +92,7 @@ impl Present {
         };
         let spec = PassSpec {
             label: "present",
-            source: crate::gpu::shader::PRESENT_WGSL,
+            source: crate::shader::PRESENT_WGSL,
             entries: &[frame, uniform_entry(1, wgpu::ShaderStages::FRAGMENT)],
             entry_points: ("vs_fullscreen", "fs_present"),
             buffers: &[],
@@ -146,7 +146,7 @@ pub fn normal_segments(scene: &crate::scene::Scene) -> Vec<[f32; 3]> {
     let length = (scene.camera.eye - scene.camera.target).length() * 0.05;
     let mut out = Vec::new();
     for object in &scene.objects {
-        let mesh = crate::gpu::object_mesh(object);
+        let mesh = crate::plan::object_mesh(object);
         let (model, normal) = (object.transform.matrix(), object.transform.normal_matrix());
         for (p, n) in mesh.positions.iter().zip(&mesh.normals) {
             let p = model.transform_point3(p.as_dvec3());
@@ -164,7 +164,7 @@ impl NormalsOverlay {
         let attributes = wgpu::vertex_attr_array![0 => Float32x3];
         let spec = PassSpec {
             label: "lines",
-            source: crate::gpu::shader::LINES_WGSL,
+            source: crate::shader::LINES_WGSL,
             entries: &[uniform_entry(0, wgpu::ShaderStages::VERTEX)],
             entry_points: ("vs_line", "fs_line"),
             buffers: &[Some(wgpu::VertexBufferLayout {

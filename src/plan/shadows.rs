@@ -2,7 +2,7 @@
 //!
 //! - **Directional** lights: one orthographic view along the light, fitted to the
 //!   bounding sphere of every object (so the whole scene is covered at one texel size).
-//! - **Spot** lights with a cutoff up to [`SPOT_CUBE_CUTOFF_DEG`]: one perspective view
+//! - **Spot** lights with a cutoff up to [`SPOT_CUBE_CUTOFF_DEG`](crate::lighting::constants::SPOT_CUBE_CUTOFF_DEG): one perspective view
 //!   down the axis, its field of view the cone's.
 //! - **Point** lights (and wider spots): a cube of six 90° perspective views (+X, −X, +Y,
 //!   −Y, +Z, −Z), chosen over dual-paraboloid maps because each face is an ordinary
@@ -14,25 +14,13 @@
 //! Every view is also widened by that margin, and depth ranges are fitted to the scene's
 //! bounds so that `z` keeps as much precision as it can.
 
-use crate::culling::bounding_sphere;
+use super::lights::bounding_sphere;
 use crate::geometry::CpuMesh;
-use crate::lighting::constants::SPOT_CUBE_CUTOFF_DEG;
 use crate::lighting::f64::ShadowView;
 use crate::scene::{Light, Scene, Shadow};
 use glam::dcamera::rh::proj::directx as proj;
 use glam::dcamera::rh::view::look_at_mat4;
 use glam::{DMat4, DVec3};
-
-/// How many views `light`'s shadows take: 0 without shadows, 1 for a directional or narrow
-/// spot light, 6 for a point light or a spot wider than [`SPOT_CUBE_CUTOFF_DEG`].
-pub fn views_of(light: &Light) -> u32 {
-    match light {
-        _ if !light.casts_shadows() => 0,
-        Light::Point { .. } => 6,
-        Light::Spot { cutoff_deg, .. } if *cutoff_deg > SPOT_CUBE_CUTOFF_DEG => 6,
-        _ => 1,
-    }
-}
 
 /// The shadow views of a scene and which belong to which light.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -62,7 +50,7 @@ impl ShadowViews {
                     out.directionals.push(first);
                     out.views.push(directional_view(direction, bounds, &shadow));
                 }
-                Light::Spot { position, direction, cutoff_deg, shadow, .. } if views_of(light) == 1 => {
+                Light::Spot { position, direction, cutoff_deg, shadow, .. } if light.shadow_views() == 1 => {
                     out.spots.push((first, false));
                     out.views.push(spot_view(position, direction, cutoff_deg, bounds, &shadow));
                 }

@@ -1,18 +1,21 @@
-//! WGSL source assembly and validation.
+//! WGSL assembly and validation: the files under `shaders/` joined with what
+//! [`specialize`] generates for a feature set and variant.
 //!
-//! The shader is the generated prelude (constants from
-//! [`crate::lighting::constants`]) followed by `shaders/types.wgsl`,
-//! `shaders/lighting.wgsl` and `shaders/forward.wgsl`.
+//! A forward shader is the generated prelude (constants from [`crate::lighting::constants`]),
+//! `shaders/types.wgsl`, `shaders/lighting.wgsl`, `shaders/shadow.wgsl` (with shadowed
+//! lights), the generated constants, interface, `surface` and `shade`, `shaders/forward.wgsl`
+//! and `shaders/raycast.wgsl` (ray-cast spheres). [`reach`] asks naga what a module contains.
+
+pub mod half;
+pub mod reach;
+mod sources;
+pub mod specialize;
+
+pub use sources::*;
 
 use crate::error::{Error, Result};
 use crate::lighting::constants::wgsl_constants;
-
-/// `shaders/types.wgsl`: the GPU-layout structs.
-pub const TYPES_WGSL: &str = include_str!("../../shaders/types.wgsl");
-/// `shaders/lighting.wgsl`: the pure lighting functions.
-pub const LIGHTING_WGSL: &str = include_str!("../../shaders/lighting.wgsl");
-/// `shaders/forward.wgsl`: bindings and entry points of the forward pass.
-pub const FORWARD_WGSL: &str = include_str!("../../shaders/forward.wgsl");
+use crate::plan::{Alpha, FeatureSet, Variant};
 
 /// The WGSL `const` declarations generated from the Rust constants.
 pub fn prelude() -> String {
@@ -29,11 +32,6 @@ pub fn library_source() -> String {
     [prelude().as_str(), TYPES_WGSL, LIGHTING_WGSL].join("\n")
 }
 
-/// `shaders/shadow.wgsl`: shadow-map lookups (in shaders with shadowed lights only).
-pub const SHADOW_WGSL: &str = include_str!("../../shaders/shadow.wgsl");
-/// `shaders/shadow_pass.wgsl`: the depth-only shadow pass.
-pub const SHADOW_PASS_WGSL: &str = include_str!("../../shaders/shadow_pass.wgsl");
-
 /// The shadow pass's shader; `textured`: alpha-masked casters read their base texture's alpha.
 pub fn shadow_pass_source(textured: bool) -> String {
     let base_alpha = if textured {
@@ -45,13 +43,10 @@ pub fn shadow_pass_source(textured: bool) -> String {
     [library_source().as_str(), base_alpha, SHADOW_PASS_WGSL].join("\n")
 }
 
-/// `shaders/raycast.wgsl`: the fragment stage of ray-cast spheres.
-pub const RAYCAST_WGSL: &str = include_str!("../../shaders/raycast.wgsl");
-
 /// The complete forward-pass shader specialised for `features`, drawn as `variant`
 /// (with the ray-cast sphere's fragment stage where the variant ray-casts).
-pub fn forward_source(features: &super::FeatureSet, variant: &super::Variant) -> String {
-    let generated = super::specialize::features_wgsl(features, variant);
+pub fn forward_source(features: &FeatureSet, variant: &Variant) -> String {
+    let generated = specialize::features_wgsl(features, variant);
     let raycast = if variant.raycast { RAYCAST_WGSL } else { "" };
     let shadows = if features.shadows() { SHADOW_WGSL } else { "" };
     // Directives come before every declaration.
@@ -62,7 +57,7 @@ pub fn forward_source(features: &super::FeatureSet, variant: &super::Variant) ->
 /// The forward shader for a representative feature set (every light kind, specular,
 /// textures, vertex colours, alpha mask, per pixel): for tests and tools that need one module.
 pub fn forward_source_example() -> String {
-    let f = super::FeatureSet {
+    let f = FeatureSet {
         point_lights: 2,
         point_ranges: true,
         spot_lights: 2,
@@ -84,11 +79,11 @@ pub fn forward_source_example() -> String {
         shadowed_directionals: 0,
         runtime: false,
     };
-    let variant = super::Variant {
+    let variant = Variant {
         base_texture: true,
         emissive_texture: true,
         vertex_colors: true,
-        alpha: super::Alpha::Mask,
+        alpha: Alpha::Mask,
         ..Default::default()
     };
     forward_source(&f, &variant)
@@ -96,45 +91,33 @@ pub fn forward_source_example() -> String {
 
 /// The forward shader with every kind of shadowed light (for tests that need one module).
 pub fn forward_source_shadows() -> String {
-    let f = super::FeatureSet {
+    let f = FeatureSet {
         shadowed_points: 1,
         shadowed_spots: 1,
         shadowed_directionals: 1,
         point_lights: 2,
         spot_lights: 2,
         directional_lights: 2,
-        ..super::FeatureSet::of(&crate::Scene::default_scene())
+        ..FeatureSet::of(&crate::Scene::default_scene())
     };
     forward_source(&f, &Default::default())
 }
 
 /// The forward shader of a ray-cast sphere (for tests that need one module).
 pub fn forward_source_raycast() -> String {
-    let variant = super::Variant { raycast: true, ..Default::default() };
-    forward_source(&super::FeatureSet::of(&crate::Scene::default_scene()), &variant)
+    let variant = Variant { raycast: true, ..Default::default() };
+    forward_source(&FeatureSet::of(&crate::Scene::default_scene()), &variant)
 }
-
-/// `shaders/probes.wgsl`: the benchmark probes' fragment entry points.
-pub const PROBES_WGSL: &str = include_str!("../../shaders/probes.wgsl");
 
 /// The forward shader with the benchmark probes' entry points added (`fs_minimal_phong`, `fs_trivial`).
-pub fn probe_source(features: &super::FeatureSet, variant: &super::Variant) -> String {
+pub fn probe_source(features: &FeatureSet, variant: &Variant) -> String {
     [forward_source(features, variant).as_str(), PROBES_WGSL].join("\n")
 }
-
-/// `shaders/parity.wgsl`: the compute harness of the lighting parity test.
-pub const PARITY_WGSL: &str = include_str!("../../shaders/parity.wgsl");
 
 /// The lighting parity compute shader (tests only).
 pub fn parity_source() -> String {
     [library_source().as_str(), PARITY_WGSL].join("\n")
 }
-
-/// `shaders/present.wgsl`: the viewer's sRGB present pass (standalone).
-pub const PRESENT_WGSL: &str = include_str!("../../shaders/present.wgsl");
-
-/// `shaders/lines.wgsl`: the viewer's normals overlay (standalone).
-pub const LINES_WGSL: &str = include_str!("../../shaders/lines.wgsl");
 
 /// Every complete shader shade builds, by name (each is validated by the tests).
 pub fn all_sources() -> Vec<(&'static str, String)> {
@@ -144,11 +127,11 @@ pub fn all_sources() -> Vec<(&'static str, String)> {
         (
             "half",
             forward_source(
-                &super::FeatureSet { half: true, ..super::FeatureSet::of(&crate::Scene::default_scene()) },
+                &FeatureSet { half: true, ..FeatureSet::of(&crate::Scene::default_scene()) },
                 &Default::default(),
             ),
         ),
-        ("probes", probe_source(&super::FeatureSet::of(&crate::Scene::default_scene()), &Default::default())),
+        ("probes", probe_source(&FeatureSet::of(&crate::Scene::default_scene()), &Default::default())),
         ("parity", parity_source()),
         ("shadow_pass", shadow_pass_source(false)),
         ("shadow_pass_textured", shadow_pass_source(true)),

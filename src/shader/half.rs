@@ -2,14 +2,11 @@
 //! by substitution (`f32` → `f16`, names → `_h`, f32 limits → f16 limits), so the f16
 //! path is the same definition at another precision, never a second hand-written copy.
 
-use super::shader::{LIGHTING_WGSL, TYPES_WGSL};
+use super::sources::{HALF_WGSL, LIGHTING_WGSL, TYPES_WGSL};
 
 /// The lighting functions evaluated in f16 (everything the reflectance calls).
 pub const HALF_FUNCTIONS: [&str; 7] =
     ["safe_pow", "normalize_or", "reflect_about", "phong_lobe", "blinn_lobe", "reflectance", "lambert"];
-
-/// `shaders/half.wgsl`: the mixed-precision accumulation.
-pub const HALF_WGSL: &str = include_str!("../../shaders/half.wgsl");
 
 /// The text of `fn name(…) { … }` in `source` (braces matched), if present.
 fn function(source: &str, name: &str) -> Option<String> {

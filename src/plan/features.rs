@@ -1,6 +1,7 @@
 //! The feature set a scene calls for: what the specialised pipeline must do.
 
 use crate::lighting::constants::{MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS};
+use crate::lighting::f64::LightSet;
 use crate::scene::{AlphaMode, Object, Scene, Shading, Shape};
 use glam::DVec3;
 use std::fmt;
@@ -120,9 +121,14 @@ impl Variant {
 impl FeatureSet {
     /// The features `scene` calls for.
     pub fn of(scene: &Scene) -> Self {
-        let set = scene.light_set();
+        let variants: Vec<Variant> = scene.objects.iter().map(|o| Variant::of(scene, o)).collect();
+        Self::from_parts(scene, &scene.light_set(), &variants)
+    }
+
+    /// The features of `scene` with its light set and its objects' variants already known.
+    pub fn from_parts(scene: &Scene, set: &LightSet, variants: &[Variant]) -> Self {
         let used = || scene.objects.iter().map(|o| &scene.materials[o.material].material);
-        let variants = || scene.objects.iter().map(|o| Variant::of(scene, o));
+        let variants = || variants.iter();
         Self {
             point_lights: set.points.len() as u32,
             point_ranges: set.points.iter().any(|p| p.range > 0.0),

@@ -4,10 +4,7 @@
 //! "the GPU runs no code for features the scene does not use" checkable: unused
 //! work is absent from the module, which [`reachable_functions`] confirms through naga.
 
-use super::features::{Alpha, FeatureSet, Variant};
-use super::shader;
-use crate::error::Result;
-use std::collections::BTreeSet;
+use crate::plan::{Alpha, FeatureSet, Variant};
 use std::fmt::Write;
 
 /// The generated constants, vertex interface, surface and `shade` functions for
@@ -18,7 +15,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
     let _ = writeln!(s, "const GOURAUD: bool = {};", variant.gouraud);
     let _ = writeln!(s, "const ALPHA_BLEND: bool = {};", variant.alpha == Alpha::Blend);
     if variant.raycast {
-        let samples = crate::reference::raycast::sample_positions(f.msaa);
+        let samples = crate::plan::sample_positions(f.msaa);
         let list: Vec<String> = samples.iter().map(|(x, y)| format!("vec2<f32>({x:?}, {y:?})")).collect();
         let _ = writeln!(s, "const RAYCAST_SAMPLES: u32 = {}u;", samples.len());
         let _ = writeln!(s, "const RAYCAST_OFFSETS = array<vec2<f32>, {}>({});", samples.len(), list.join(", "));
@@ -267,44 +264,4 @@ fn surface_wgsl(variant: &Variant) -> String {
     }
     s.push_str("    return s;\n}\n");
     s
-}
-
-/// The forward shader specialised for `features` drawn as `variant`, parsed and validated by naga.
-pub fn specialized_module(features: &FeatureSet, variant: &Variant) -> Result<(naga::Module, naga::valid::ModuleInfo)> {
-    shader::validate(&shader::forward_source(features, variant))
-}
-
-/// Names of the functions an entry point can reach through calls: what the GPU may run.
-pub fn reachable_functions(module: &naga::Module, entry_point: &str) -> BTreeSet<String> {
-    let mut seen = BTreeSet::new();
-    if let Some(ep) = module.entry_points.iter().find(|e| e.name == entry_point) {
-        walk_block(module, &ep.function.body, &mut seen);
-    }
-    seen
-}
-
-fn walk_block(module: &naga::Module, block: &naga::Block, seen: &mut BTreeSet<String>) {
-    use naga::Statement as S;
-    for statement in block.iter() {
-        match statement {
-            S::Call { function, .. } => {
-                let f = &module.functions[*function];
-                let name = f.name.clone().unwrap_or_default();
-                if seen.insert(name) {
-                    walk_block(module, &f.body, seen);
-                }
-            }
-            S::Block(b) => walk_block(module, b, seen),
-            S::If { accept, reject, .. } => {
-                walk_block(module, accept, seen);
-                walk_block(module, reject, seen);
-            }
-            S::Loop { body, continuing, .. } => {
-                walk_block(module, body, seen);
-                walk_block(module, continuing, seen);
-            }
-            S::Switch { cases, .. } => cases.iter().for_each(|c| walk_block(module, &c.body, seen)),
-            _ => {}
-        }
-    }
 }

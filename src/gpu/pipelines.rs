@@ -1,0 +1,198 @@
+//! Pipelines: the bind-group layouts every draw shares, and one render pipeline per
+//! feature set, variant and probe, generated and compiled once and cached.
+
+use super::context::Context;
+use super::layout::VertexRaw;
+use super::options::Probe;
+use crate::error::Result;
+use crate::plan::{Alpha, FeatureSet, Variant};
+use crate::shader;
+use std::collections::HashMap;
+
+/// The depth format of the forward pass.
+pub(super) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// What a pipeline is compiled for.
+#[derive(Clone, Copy, Debug, Hash, PartialEq, Eq)]
+pub(super) struct PipelineKey {
+    pub features: FeatureSet,
+    pub variant: Variant,
+    pub probe: Probe,
+}
+
+/// A uniform binding seen by both stages, with or without a dynamic offset.
+pub(super) fn uniform_entry(binding: u32, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: dynamic,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+/// The forward pass's bind-group layouts and its cached pipelines.
+pub(super) struct Pipelines {
+    /// Group 0 without shadows: camera and lights.
+    pub frame_layout: wgpu::BindGroupLayout,
+    /// Group 0 with the shadow views and maps.
+    pub shadow_frame_layout: wgpu::BindGroupLayout,
+    /// Group 1: the object uniforms, at a dynamic offset per draw.
+    pub object_layout: wgpu::BindGroupLayout,
+    /// Pipeline layouts by `[textured][shadowed]`: the texture group is bound only for
+    /// variants that sample maps, the shadow bindings only where lights cast shadows.
+    layouts: [[wgpu::PipelineLayout; 2]; 2],
+    cache: HashMap<PipelineKey, wgpu::RenderPipeline>,
+    /// The float format frames are shaded into.
+    pub color_format: wgpu::TextureFormat,
+}
+
+impl Pipelines {
+    /// The layouts on `ctx`'s device (`texture_layout`: group 2, the material maps).
+    pub fn new(ctx: &Context, texture_layout: &wgpu::BindGroupLayout) -> Self {
+        let device = &ctx.device;
+        let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame"),
+            entries: &[uniform_entry(0, false), uniform_entry(1, false)],
+        });
+        let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("object"),
+            entries: &[uniform_entry(0, true)],
+        });
+        let mut shadow_entries = vec![uniform_entry(0, false), uniform_entry(1, false)];
+        shadow_entries.extend(super::shadows::frame_layout_entries());
+        let shadow_frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame-shadowed"),
+            entries: &shadow_entries,
+        });
+        let layout = |textured: bool, shadowed: bool| {
+            let frame = if shadowed { &shadow_frame_layout } else { &frame_layout };
+            let groups = [Some(frame), Some(&object_layout), Some(texture_layout)];
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("forward"),
+                bind_group_layouts: &groups[..if textured { 3 } else { 2 }],
+                immediate_size: 0,
+            })
+        };
+        let layouts = [[layout(false, false), layout(false, true)], [layout(true, false), layout(true, true)]];
+        let color_format = pick_color_format(&ctx.adapter, device.features());
+        Self { frame_layout, shadow_frame_layout, object_layout, layouts, cache: HashMap::new(), color_format }
+    }
+
+    /// How many pipelines have been compiled.
+    pub fn len(&self) -> usize {
+        self.cache.len()
+    }
+
+    /// The pipeline for `key`, compiled on first use (its WGSL validated by naga first, for
+    /// a readable error instead of a device panic).
+    pub fn get(&mut self, device: &wgpu::Device, key: PipelineKey) -> Result<&wgpu::RenderPipeline> {
+        let PipelineKey { features, variant, probe } = key;
+        if !self.cache.contains_key(&key) {
+            let source = match probe {
+                Probe::None | Probe::EmptyPass => shader::forward_source(&features, &variant),
+                Probe::MinimalPhong | Probe::Trivial => shader::probe_source(&features, &variant),
+            };
+            shader::validate(&source)?;
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("forward.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            });
+            let layout = &self.layouts[usize::from(variant.textured())][usize::from(features.shadows())];
+            let target = Target { format: self.color_format, samples: features.msaa };
+            let pipeline = build_pipeline(device, &module, layout, target, &variant, probe.entry_point(&variant));
+            self.cache.insert(key, pipeline);
+        }
+        Ok(&self.cache[&key])
+    }
+
+    /// A pipeline compiled earlier with [`Self::get`].
+    pub fn compiled(&self, key: &PipelineKey) -> Option<&wgpu::RenderPipeline> {
+        self.cache.get(key)
+    }
+}
+
+fn pick_color_format(adapter: &wgpu::Adapter, features: wgpu::Features) -> wgpu::TextureFormat {
+    use wgpu::TextureFormatFeatureFlags as F;
+    let f = adapter.get_texture_format_features(wgpu::TextureFormat::Rgba32Float).flags;
+    // Blended materials need a blendable target.
+    if f.contains(F::MULTISAMPLE_X4 | F::MULTISAMPLE_RESOLVE) && features.contains(wgpu::Features::FLOAT32_BLENDABLE) {
+        wgpu::TextureFormat::Rgba32Float
+    } else {
+        wgpu::TextureFormat::Rgba16Float
+    }
+}
+
+/// The colour target a pipeline draws into.
+#[derive(Clone, Copy)]
+struct Target {
+    format: wgpu::TextureFormat,
+    samples: u32,
+}
+
+fn build_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    target: Target,
+    variant: &Variant,
+    fragment_entry: &str,
+) -> wgpu::RenderPipeline {
+    let options = wgpu::PipelineCompilationOptions::default();
+    let all = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4];
+    // Only the attributes the variant's shader reads are fetched.
+    let wanted = [true, true, variant.textured(), variant.vertex_colors];
+    let attributes: Vec<wgpu::VertexAttribute> = all.iter().zip(wanted).filter(|(_, w)| *w).map(|(a, _)| *a).collect();
+    let blending = variant.alpha == Alpha::Blend;
+    // c = α c_src + (1 − α) c_dst; the alpha channel accumulates coverage the same way.
+    let blend = blending.then_some(wgpu::BlendState::ALPHA_BLENDING);
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("forward"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: options.clone(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<VertexRaw>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &attributes,
+            })],
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            front_face: wgpu::FrontFace::Ccw,
+            // A ray-cast sphere's proxy is drawn by its back faces: one fragment a pixel,
+            // and still there with the eye inside the proxy.
+            cull_mode: if variant.raycast {
+                Some(wgpu::Face::Front)
+            } else {
+                variant.cull_back.then_some(wgpu::Face::Back)
+            },
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(!blending),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: wgpu::MultisampleState { count: target.samples, mask: !0, alpha_to_coverage_enabled: false },
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(fragment_entry),
+            compilation_options: options,
+            targets: &[Some(wgpu::ColorTargetState {
+                format: target.format,
+                blend,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}

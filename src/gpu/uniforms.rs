@@ -1,0 +1,131 @@
+//! Uniform packing: the frame's camera, lights and shadow views, every object's uniforms
+//! at the dynamic-offset stride, and the buffers they are written to.
+
+use super::context::Context;
+use super::layout::{CameraRaw, LightsRaw, ObjectRaw, ShadowViewsRaw};
+use crate::plan::FramePlan;
+use crate::scene::{AlphaMode, NamedMaterial, Object, Scene, Shape};
+use glam::{Mat3, Mat4};
+
+/// A buffer holding `bytes`, written through the queue (unlike mapping at
+/// creation, this cannot panic when the device has been lost).
+pub(super) fn upload(ctx: &Context, label: &str, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
+    let size = (bytes.len() as u64).max(4).div_ceil(wgpu::COPY_BUFFER_ALIGNMENT) * wgpu::COPY_BUFFER_ALIGNMENT;
+    let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    ctx.queue.write_buffer(&buffer, 0, bytes);
+    buffer
+}
+
+/// `items` in one uniform buffer, each at a stride the device's offset alignment allows,
+/// bound (binding 0 of `layout`) with a dynamic offset of `index × stride` per draw.
+pub(super) fn dynamic_uniforms<T: bytemuck::Pod>(
+    ctx: &Context,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+    items: &[T],
+) -> (wgpu::BindGroup, u64) {
+    let size = std::mem::size_of::<T>() as u64;
+    let align = ctx.device.limits().min_uniform_buffer_offset_alignment as u64;
+    let stride = size.div_ceil(align) * align;
+    let mut bytes = vec![0u8; (stride * items.len().max(1) as u64) as usize];
+    for (i, item) in items.iter().enumerate() {
+        let at = i * stride as usize;
+        bytes[at..at + size as usize].copy_from_slice(bytemuck::bytes_of(item));
+    }
+    let buffer = upload(ctx, label, &bytes, wgpu::BufferUsages::UNIFORM);
+    let group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer: &buffer,
+                offset: 0,
+                size: wgpu::BufferSize::new(size),
+            }),
+        }],
+    });
+    (group, stride)
+}
+
+/// The frame group: camera and lights, and with shadowed lights their views and maps
+/// (`maps`: the shadow-map array, bound where the plan has views).
+pub(super) fn frame_bind_group(
+    ctx: &Context,
+    layouts: (&wgpu::BindGroupLayout, &wgpu::BindGroupLayout),
+    scene: &Scene,
+    plan: &FramePlan,
+    maps: Option<&wgpu::TextureView>,
+) -> wgpu::BindGroup {
+    let (width, height) = (scene.output.width, scene.output.height);
+    let lights = plan.lights.to_f32();
+    let view_proj = scene.camera.view_projection(width, height).as_mat4();
+    let directionals = lights.directionals.len() as u32;
+    let camera = CameraRaw::new(view_proj, scene.camera.eye.as_vec3(), directionals, lights.ambient);
+    let lights = LightsRaw::new(&lights, &plan.shadows);
+    let camera = upload(ctx, "camera", bytemuck::bytes_of(&camera), wgpu::BufferUsages::UNIFORM);
+    let lights = upload(ctx, "lights", bytemuck::bytes_of(&lights), wgpu::BufferUsages::UNIFORM);
+    let mut entries = vec![
+        wgpu::BindGroupEntry { binding: 0, resource: camera.as_entire_binding() },
+        wgpu::BindGroupEntry { binding: 1, resource: lights.as_entire_binding() },
+    ];
+    let maps = maps.filter(|_| !plan.shadows.views.is_empty());
+    let views = maps.map(|_| {
+        let raw = ShadowViewsRaw::new(&plan.shadows.views);
+        upload(ctx, "shadow-views", bytemuck::bytes_of(&raw), wgpu::BufferUsages::STORAGE)
+    });
+    if let (Some(array), Some(views)) = (maps, &views) {
+        entries.push(wgpu::BindGroupEntry { binding: 2, resource: views.as_entire_binding() });
+        entries.push(wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(array) });
+    }
+    let layout = if maps.is_some() { layouts.1 } else { layouts.0 };
+    ctx.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("frame"), layout, entries: &entries })
+}
+
+/// Every object's uniforms, in scene order: matrices, material, alpha, the eye in its
+/// space, and its light list.
+pub(super) fn object_uniforms(scene: &Scene, plan: &FramePlan) -> Vec<ObjectRaw> {
+    scene
+        .objects
+        .iter()
+        .zip(&plan.objects)
+        .map(|(o, planned)| {
+            let named = &scene.materials[o.material];
+            let (model, normal) = object_matrices(o);
+            let mut raw =
+                ObjectRaw::new(model, normal, &named.material.to_f32(), surface_alpha(named), &planned.lights);
+            raw.eye_object = eye_object(scene, o);
+            raw
+        })
+        .collect()
+}
+
+/// The eye in the object's space and, for a sphere, its radius: what a ray-cast
+/// sphere's fragments intersect their rays with.
+pub fn eye_object(scene: &Scene, object: &Object) -> [f32; 4] {
+    let eye = object.transform.matrix().inverse().transform_point3(scene.camera.eye);
+    let radius = match object.shape {
+        Shape::Sphere { radius, .. } => radius,
+        _ => 0.0,
+    };
+    [eye.x as f32, eye.y as f32, eye.z as f32, radius as f32]
+}
+
+/// `[opacity, alpha cutoff]` of a material, as the GPU receives them.
+pub fn surface_alpha(m: &NamedMaterial) -> [f32; 2] {
+    let cutoff = match m.alpha {
+        AlphaMode::Mask { cutoff } => cutoff as f32,
+        _ => 0.0,
+    };
+    [m.opacity as f32, cutoff]
+}
+
+/// Model and normal matrices of an object in `f32`, as the GPU receives them.
+pub fn object_matrices(object: &Object) -> (Mat4, Mat3) {
+    (object.transform.matrix().as_mat4(), object.transform.normal_matrix().as_mat3())
+}
