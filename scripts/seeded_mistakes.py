@@ -18,14 +18,14 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # name -> list of (file, old, new): every `old` must occur in its file.
 MISTAKES = {
     "normals through the model matrix": [
-        ("src/scene/mod.rs", "DMat3::from_mat4(self.matrix()).inverse().transpose()", "DMat3::from_mat4(self.matrix())"),
+        ("src/geometry/transform.rs", "DMat3::from_mat4(self.matrix()).inverse().transpose()", "DMat3::from_mat4(self.matrix())"),
     ],
     "range window 1 - q for 1 - q^2": [
         ("src/lighting/maths.rs", "let w = (1.0 - q * q).clamp(0.0, 1.0);", "let w = (1.0 - q).clamp(0.0, 1.0);"),
         ("shaders/lighting.wgsl", "let w = clamp(1.0 - q * q, 0.0, 1.0);", "let w = clamp(1.0 - q, 0.0, 1.0);"),
     ],
     "rotations composed Rx.Ry.Rz": [
-        ("src/scene/mod.rs",
+        ("src/geometry/transform.rs",
          "* DMat4::from_rotation_z(r.z)\n            * DMat4::from_rotation_y(r.y)\n            * DMat4::from_rotation_x(r.x)",
          "* DMat4::from_rotation_x(r.x)\n            * DMat4::from_rotation_y(r.y)\n            * DMat4::from_rotation_z(r.z)"),
     ],

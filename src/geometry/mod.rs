@@ -2,9 +2,11 @@
 
 pub mod normals;
 mod shapes;
+mod transform;
 
 pub use normals::{NormalReport, flat_mesh, plane_normal, smooth_normals};
-pub use shapes::{cube, mesh_for, plane, sphere, torus};
+pub use shapes::{Shape, cube, mesh_for, plane, sphere, torus};
+pub use transform::Transform;
 
 use glam::{Vec2, Vec3, Vec4};
 

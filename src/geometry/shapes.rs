@@ -1,9 +1,50 @@
 //! Procedural shapes: sphere, plane, cube and torus, with analytic normals.
 
 use super::CpuMesh;
-use crate::scene::Shape;
 use glam::{DVec3, Vec2, Vec3, Vec3Swizzles};
 use std::f64::consts::{PI, TAU};
+
+/// A procedural shape in its own object space.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// UV sphere at the origin: `segments` around × `rings` pole to pole.
+    Sphere {
+        /// Radius.
+        radius: f64,
+        /// Divisions around the Y axis.
+        segments: u32,
+        /// Divisions from pole to pole.
+        rings: u32,
+    },
+    /// Square in the XZ plane, normal +Y.
+    Plane {
+        /// Side length.
+        size: f64,
+    },
+    /// Axis-aligned cube centred at the origin.
+    Cube {
+        /// Side length.
+        size: f64,
+    },
+    /// A triangle mesh (from a glTF file), in its own object space.
+    Mesh {
+        /// Where it came from, for messages.
+        name: String,
+        /// The triangles, with unit normals.
+        mesh: std::sync::Arc<CpuMesh>,
+    },
+    /// Torus around the Y axis.
+    Torus {
+        /// Distance from the centre to the tube's centre.
+        major: f64,
+        /// Radius of the tube.
+        minor: f64,
+        /// Divisions around the Y axis.
+        segments: u32,
+        /// Divisions around the tube.
+        rings: u32,
+    },
+}
 
 /// The object-space mesh of a shape.
 pub fn mesh_for(shape: &Shape) -> CpuMesh {

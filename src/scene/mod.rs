@@ -9,11 +9,12 @@ mod file;
 pub mod gltf;
 mod validate;
 
+pub use crate::geometry::{Shape, Transform};
 pub use camera::Camera;
 
 use crate::lighting::f64 as lit;
 use crate::texture::TextureMap;
-use glam::{DMat3, DMat4, DVec3};
+use glam::DVec3;
 
 /// Output settings: image size, multisampling and background.
 #[derive(Clone, Debug, PartialEq)]
@@ -159,91 +160,6 @@ impl Light {
             Light::Spot { cutoff_deg, .. } if *cutoff_deg > SPOT_CUBE_CUTOFF_DEG => 6,
             _ => 1,
         }
-    }
-}
-
-/// A procedural shape in its own object space.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Shape {
-    /// UV sphere at the origin: `segments` around × `rings` pole to pole.
-    Sphere {
-        /// Radius.
-        radius: f64,
-        /// Divisions around the Y axis.
-        segments: u32,
-        /// Divisions from pole to pole.
-        rings: u32,
-    },
-    /// Square in the XZ plane, normal +Y.
-    Plane {
-        /// Side length.
-        size: f64,
-    },
-    /// Axis-aligned cube centred at the origin.
-    Cube {
-        /// Side length.
-        size: f64,
-    },
-    /// A triangle mesh (from a glTF file), in its own object space.
-    Mesh {
-        /// Where it came from, for messages.
-        name: String,
-        /// The triangles, with unit normals.
-        mesh: std::sync::Arc<crate::geometry::CpuMesh>,
-    },
-    /// Torus around the Y axis.
-    Torus {
-        /// Distance from the centre to the tube's centre.
-        major: f64,
-        /// Radius of the tube.
-        minor: f64,
-        /// Divisions around the Y axis.
-        segments: u32,
-        /// Divisions around the tube.
-        rings: u32,
-    },
-}
-
-/// Translate, rotate (degrees, X then Y then Z) and scale, applied after a base
-/// matrix (identity, or a glTF node's world matrix).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Transform {
-    /// Translation.
-    pub translate: DVec3,
-    /// Rotation in degrees about X, Y, Z, applied X first: `R = Rz·Ry·Rx`.
-    pub rotate_deg: DVec3,
-    /// Scale per axis.
-    pub scale: DVec3,
-    /// Applied first (to object space): identity for procedural shapes.
-    pub base: DMat4,
-}
-
-impl Default for Transform {
-    fn default() -> Self {
-        Self { translate: DVec3::ZERO, rotate_deg: DVec3::ZERO, scale: DVec3::ONE, base: DMat4::IDENTITY }
-    }
-}
-
-impl Transform {
-    /// Object-to-world matrix `M = T · Rz · Ry · Rx · S · B` (B the base matrix).
-    pub fn matrix(&self) -> DMat4 {
-        let r = self.rotate_deg * (std::f64::consts::PI / 180.0);
-        DMat4::from_translation(self.translate)
-            * DMat4::from_rotation_z(r.z)
-            * DMat4::from_rotation_y(r.y)
-            * DMat4::from_rotation_x(r.x)
-            * DMat4::from_scale(self.scale)
-            * self.base
-    }
-
-    /// Normal matrix: the inverse transpose of the upper 3×3 of [`Self::matrix`].
-    pub fn normal_matrix(&self) -> DMat3 {
-        DMat3::from_mat4(self.matrix()).inverse().transpose()
-    }
-
-    /// Whether the transform mirrors (negative determinant), which flips winding.
-    pub fn mirrors(&self) -> bool {
-        self.matrix().determinant() < 0.0
     }
 }
 
