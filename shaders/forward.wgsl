@@ -1,7 +1,7 @@
 // Forward pass: bindings and entry points. The feature constants (GOURAUD, ALPHA_BLEND,
 // light counts), the vertex interface, `surface`, `alpha_test` (a discard only for masked
 // draws), `vertex_material` and `shade` are
-// generated per feature set and variant by src/gpu/specialize.rs (with `surface_derivative`
+// generated per feature set and variant by src/shader/specialize.rs (with `surface_derivative`
 // and `geometric_normal`, the triangle's plane normal for shadow lookups), so the shader holds
 // code only for what the scene and the object use.
 

@@ -1,4 +1,5 @@
-// Shadow-map lookups: the first four functions are twins of those of the same name in
+// Shadow-map lookups: the first five functions (cube_face, receiver_slope, pcf_weight,
+// facing_light, view_visibility) are twins of those of the same name in
 // src/lighting/shadow.rs (which documents the method); the rest read this frame's maps.
 // Included only in shaders whose feature set has shadowed lights. The views are read from a
 // read-only storage buffer, not a uniform: lavapipe (Mesa 22.3.6) crashes in its draw path

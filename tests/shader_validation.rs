@@ -32,6 +32,36 @@ fn shader_files_are_all_included() {
         let used = source.contains(&text) || shade::shader::all_sources().iter().any(|(_, s)| s.contains(&text));
         assert!(used, "{} is not part of any shader shade builds", f.path().display());
     }
+    // Every fragment file is one the generator knows, by its file name.
+    let known: Vec<&str> = shader::fragments::ALL.iter().map(|(name, _)| *name).collect();
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/fragments");
+    for e in std::fs::read_dir(dir).expect("shaders/fragments exists").filter_map(|e| e.ok()) {
+        let stem = e.path().file_stem().and_then(|s| s.to_str()).unwrap_or_default().to_owned();
+        assert!(known.contains(&stem.as_str()), "shaders/fragments/{stem}.wgsl is not in shader::fragments::ALL");
+        let text = std::fs::read_to_string(e.path()).expect("readable");
+        assert_eq!(shader::fragments::ALL.iter().find(|(n, _)| *n == stem).map(|(_, t)| *t), Some(text.as_str()));
+    }
+}
+
+/// Fragments that need only the library validate on their own; the others (they read the
+/// object's uniforms) validate inside every generated module (`every_specialisation_validates`).
+#[test]
+fn fragments_validate_where_they_stand_alone() {
+    use shader::fragments::*;
+    for (name, fragment) in [
+        ("derivatives_shadowed", DERIVATIVES_SHADOWED),
+        ("derivatives_plain", DERIVATIVES_PLAIN),
+        ("base_alpha_none", BASE_ALPHA_NONE),
+        ("base_alpha_textured", BASE_ALPHA_TEXTURED),
+        ("base_texture", BASE_TEXTURE),
+        ("emissive_texture", EMISSIVE_TEXTURE),
+        ("alpha_none", ALPHA_NONE),
+    ] {
+        let source = [shader::library_source().as_str(), fragment].join("\n");
+        if let Err(e) = shader::validate(&source) {
+            panic!("fragment {name} does not validate with the library alone:\n{e}");
+        }
+    }
 }
 
 #[test]
@@ -119,4 +149,33 @@ fn every_draw_variant_validates() {
         }
     }
     assert!(errors.is_empty(), "{} of 98 variants fail validation:\n{}", errors.len(), errors.join("\n"));
+}
+
+/// The WGSL lighting and shadow functions and their Rust twins keep their names in step:
+/// every `pub fn` of `src/lighting/{maths,shadow}.rs` has a WGSL function of that name and
+/// every WGSL function of `shaders/{lighting,shadow}.wgsl` a Rust one, except the named few
+/// that exist on one side by design.
+#[test]
+fn the_wgsl_and_rust_twins_have_the_same_names() {
+    let names = |text: &str, prefix: &str| -> std::collections::BTreeSet<String> {
+        text.lines()
+            .filter_map(|l| l.strip_prefix(prefix))
+            .map(|l| l.split('(').next().unwrap_or_default().trim().to_owned())
+            .collect()
+    };
+    let dir = env!("CARGO_MANIFEST_DIR");
+    let read = |p: &str| std::fs::read_to_string(format!("{dir}/{p}")).expect("readable");
+    for (rust, wgsl) in
+        [("src/lighting/maths.rs", "shaders/lighting.wgsl"), ("src/lighting/shadow.rs", "shaders/shadow.wgsl")]
+    {
+        let (r, w) = (names(&read(rust), "pub fn "), names(&read(wgsl), "fn "));
+        // `shade` and `shade_visible` are generated per feature set on the GPU (src/shader/specialize.rs);
+        // the `*_shadowed` lookups read the frame's maps, which the CPU reads in src/reference/shadow.rs.
+        let rust_only = ["shade", "shade_visible"];
+        let wgsl_only = ["point_shadowed", "spot_shadowed", "directional_shadowed"];
+        let missing_wgsl: Vec<_> = r.iter().filter(|n| !w.contains(*n) && !rust_only.contains(&n.as_str())).collect();
+        let missing_rust: Vec<_> = w.iter().filter(|n| !r.contains(*n) && !wgsl_only.contains(&n.as_str())).collect();
+        assert!(missing_wgsl.is_empty(), "{rust} functions without a twin in {wgsl}: {missing_wgsl:?}");
+        assert!(missing_rust.is_empty(), "{wgsl} functions without a twin in {rust}: {missing_rust:?}");
+    }
 }

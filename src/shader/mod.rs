@@ -34,12 +34,7 @@ pub fn library_source() -> String {
 
 /// The shadow pass's shader; `textured`: alpha-masked casters read their base texture's alpha.
 pub fn shadow_pass_source(textured: bool) -> String {
-    let base_alpha = if textured {
-        "@group(2) @binding(0) var base_texture: texture_2d<f32>;\n@group(2) @binding(1) var base_sampler: sampler;\n\
-         fn base_alpha(uv: vec2<f32>) -> f32 {\n    return textureSample(base_texture, base_sampler, uv).a;\n}\n"
-    } else {
-        "fn base_alpha(uv: vec2<f32>) -> f32 {\n    return 1.0;\n}\n"
-    };
+    let base_alpha = if textured { fragments::BASE_ALPHA_TEXTURED } else { fragments::BASE_ALPHA_NONE };
     [library_source().as_str(), base_alpha, SHADOW_PASS_WGSL].join("\n")
 }
 

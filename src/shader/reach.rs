@@ -19,6 +19,18 @@ pub fn reachable_functions(module: &naga::Module, entry_point: &str) -> BTreeSet
     seen
 }
 
+/// The functions named `roots` and every function they call, directly or not.
+pub fn callees(module: &naga::Module, roots: &[&str]) -> BTreeSet<String> {
+    let mut seen = BTreeSet::new();
+    for (_, f) in module.functions.iter() {
+        let name = f.name.clone().unwrap_or_default();
+        if roots.contains(&name.as_str()) && seen.insert(name) {
+            walk_block(module, &f.body, &mut seen);
+        }
+    }
+    seen
+}
+
 fn walk_block(module: &naga::Module, block: &naga::Block, seen: &mut BTreeSet<String>) {
     use naga::Statement as S;
     for statement in block.iter() {

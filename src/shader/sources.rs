@@ -32,3 +32,36 @@ pub const LINES_WGSL: &str = include_str!("../../shaders/lines.wgsl");
 
 /// `shaders/half.wgsl`: the mixed-precision accumulation.
 pub const HALF_WGSL: &str = include_str!("../../shaders/half.wgsl");
+
+/// The generator's fragments, `shaders/fragments/NAME.wgsl`: each alternative a feature
+/// set or variant picks between, listed here once.
+pub mod fragments {
+    /// Masked draws: `alpha_test` discards below the cutoff.
+    pub const ALPHA_MASK: &str = include_str!("../../shaders/fragments/alpha_mask.wgsl");
+    /// Every other draw: `alpha_test` does nothing (the module holds no `discard`).
+    pub const ALPHA_NONE: &str = include_str!("../../shaders/fragments/alpha_none.wgsl");
+    /// With shadowed lights: the triangle's plane from screen derivatives.
+    pub const DERIVATIVES_SHADOWED: &str = include_str!("../../shaders/fragments/derivatives_shadowed.wgsl");
+    /// Without: no derivatives.
+    pub const DERIVATIVES_PLAIN: &str = include_str!("../../shaders/fragments/derivatives_plain.wgsl");
+    /// The base colour texture's bindings.
+    pub const BASE_TEXTURE: &str = include_str!("../../shaders/fragments/base_texture.wgsl");
+    /// The emissive texture's bindings.
+    pub const EMISSIVE_TEXTURE: &str = include_str!("../../shaders/fragments/emissive_texture.wgsl");
+    /// Shadow pass: a masked caster's base-texture alpha.
+    pub const BASE_ALPHA_TEXTURED: &str = include_str!("../../shaders/fragments/base_alpha_textured.wgsl");
+    /// Shadow pass: casters without a base texture.
+    pub const BASE_ALPHA_NONE: &str = include_str!("../../shaders/fragments/base_alpha_none.wgsl");
+
+    /// Every fragment by name (its file stem), for the tests.
+    pub const ALL: [(&str, &str); 8] = [
+        ("alpha_mask", ALPHA_MASK),
+        ("alpha_none", ALPHA_NONE),
+        ("derivatives_shadowed", DERIVATIVES_SHADOWED),
+        ("derivatives_plain", DERIVATIVES_PLAIN),
+        ("base_texture", BASE_TEXTURE),
+        ("emissive_texture", EMISSIVE_TEXTURE),
+        ("base_alpha_textured", BASE_ALPHA_TEXTURED),
+        ("base_alpha_none", BASE_ALPHA_NONE),
+    ];
+}

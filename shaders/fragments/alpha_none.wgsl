@@ -1,0 +1,2 @@
+// Opaque and blended draws discard nothing.
+fn alpha_test(alpha: f32) {}
