@@ -21,14 +21,20 @@ fn set_changes_the_named_field_and_validates() {
     set(&mut scene, "lights[1].shadow_resolution", "1024").expect("valid");
     assert_eq!(scene.lights[1].shadow(), Some(&shade::scene::Shadow { enabled: true, resolution: 1024, softness: 3 }));
     let cases = [
-        ("lights[0].shadows", "true", "--set: lights[0].shadows: this light has no such field"),
-        ("lights[1].shadows", "1", "--set: lights[1].shadows: expected true or false"),
+        // Light fields go through the scene file's own light table: the same messages as a file's.
+        ("lights[0].shadows", "true", "--set: lights[0].shadows: not used by an ambient light"),
+        ("lights[1].shadows", "1", "--set: lights[1].shadows: invalid type: integer `1`, expected a boolean"),
         ("lights[1].shadow_resolution", "8", "--set: lights[1].shadow_resolution: 8 is out of range [16, 8192]"),
-        ("lights[1].shadow_softness", "1.5", "--set: lights[1].shadow_softness: expected a whole number"),
+        (
+            "lights[1].shadow_softness",
+            "1.5",
+            "--set: lights[1].shadow_softness: invalid type: floating point `1.5`, expected u32",
+        ),
+        ("lights[1].colour", "[1, 1, 1]", "--set: lights[1].colour: no such field"),
         ("materials.red.shininess", "-1", "--set: materials.red.shininess: -1 is out of range [0, ∞)"),
         ("materials.blue.shininess", "1", "--set: materials.blue.shininess: no material named \"blue\""),
         ("lights[7].intensity", "1", "--set: lights[7].intensity: there are 2 lights"),
-        ("lights[1].exponent", "1", "--set: lights[1].exponent: this light has no such field"),
+        ("lights[1].exponent", "1", "--set: lights[1].exponent: not used by a point light"),
         ("camera.eye", "5", "--set: camera.eye: expected [x, y, z]"),
         ("nothing.here", "5", "--set: nothing.here: no such field"),
         ("camera.near", "[1,", "--set: camera.near: \"[1,\" is not a TOML value"),

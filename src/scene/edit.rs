@@ -2,10 +2,9 @@
 //! the one code path the viewer's sliders and `shade view --set` share — and
 //! writing a scene back out as TOML that loads to the same image.
 
-use super::{Light, Scene, Shading, Shape, SpecularModel};
+use super::{Light, Scene, Shading, SpecularModel};
 use crate::error::{Error, FieldError, Result};
 use glam::DVec3;
-use std::fmt::Write;
 
 fn invalid(path: &str, message: impl Into<String>) -> Error {
     Error::InvalidScene { file: "--set".into(), errors: vec![FieldError::new(path, message)] }
@@ -14,7 +13,7 @@ fn invalid(path: &str, message: impl Into<String>) -> Error {
 /// A value written as TOML: a number, a string or an array of three numbers.
 enum Value {
     Number(f64),
-    Bool(bool),
+    Bool,
     Vector(DVec3),
     Text(String),
 }
@@ -31,7 +30,7 @@ fn parse_value(path: &str, text: &str) -> Result<Value> {
                 .ok_or_else(|| invalid(path, "expected [x, y, z]"))
         }
         Some(toml::Value::String(s)) => Ok(Value::Text(s.clone())),
-        Some(toml::Value::Boolean(b)) => Ok(Value::Bool(*b)),
+        Some(toml::Value::Boolean(_)) => Ok(Value::Bool),
         Some(v) => number(v)
             .map(Value::Number)
             .ok_or_else(|| invalid(path, format!("\"{text}\" is not a number or [x, y, z]"))),
@@ -52,13 +51,6 @@ fn whole(path: &str, v: &Value) -> Result<u32> {
     (n >= 0.0 && n.fract() == 0.0 && n <= u32::MAX as f64)
         .then_some(n as u32)
         .ok_or_else(|| invalid(path, "expected a whole number"))
-}
-
-fn boolean(path: &str, v: &Value) -> Result<bool> {
-    match v {
-        Value::Bool(b) => Ok(*b),
-        _ => Err(invalid(path, "expected true or false")),
-    }
 }
 
 fn vector(path: &str, v: &Value) -> Result<DVec3> {
@@ -106,7 +98,7 @@ pub fn set(scene: &mut Scene, path: &str, text: &str) -> Result<()> {
             let i = indexed(light).1.ok_or_else(unknown)?;
             let count = scene.lights.len();
             let l = scene.lights.get_mut(i).ok_or_else(|| invalid(path, format!("there are {count} lights")))?;
-            set_light(l, path, field, &value)?;
+            set_light(l, i, field, text)?;
         }
         ["camera", field] => {
             let c = &mut scene.camera;
@@ -154,227 +146,31 @@ pub fn set(scene: &mut Scene, path: &str, text: &str) -> Result<()> {
     scene.validate()
 }
 
-fn set_light(light: &mut Light, path: &str, field: &str, value: &Value) -> Result<()> {
-    use Light::{Ambient, Directional, Point, Spot};
-    match (light, field) {
-        (Ambient { color, .. } | Point { color, .. } | Spot { color, .. } | Directional { color, .. }, "color") => {
-            *color = vector(path, value)?
-        }
-        (
-            Ambient { intensity, .. }
-            | Point { intensity, .. }
-            | Spot { intensity, .. }
-            | Directional { intensity, .. },
-            "intensity",
-        ) => *intensity = number(path, value)?,
-        (Point { position, .. } | Spot { position, .. }, "position") => *position = vector(path, value)?,
-        (Point { range, .. } | Spot { range, .. }, "range") => *range = Some(number(path, value)?).filter(|r| *r > 0.0),
-        (Spot { direction, .. } | Directional { direction, .. }, "direction") => *direction = vector(path, value)?,
-        (Spot { cutoff_deg, .. }, "cutoff") => *cutoff_deg = number(path, value)?,
-        (Spot { inner_cutoff_deg, .. }, "inner_cutoff") => *inner_cutoff_deg = Some(number(path, value)?),
-        (Spot { exponent, .. }, "exponent") => *exponent = number(path, value)?,
-        (Point { shadow, .. } | Spot { shadow, .. } | Directional { shadow, .. }, "shadows") => {
-            shadow.enabled = boolean(path, value)?
-        }
-        (Point { shadow, .. } | Spot { shadow, .. } | Directional { shadow, .. }, "shadow_resolution") => {
-            shadow.resolution = whole(path, value)?
-        }
-        (Point { shadow, .. } | Spot { shadow, .. } | Directional { shadow, .. }, "shadow_softness") => {
-            shadow.softness = whole(path, value)?
-        }
-        _ => return Err(invalid(path, "this light has no such field")),
-    }
+/// Sets one field of a light through its TOML form ([`super::raw::RawLight`], the one place
+/// that knows a light's fields): the field is written into the light's raw table and the
+/// table read back as a scene file's light would be, so `--set` accepts and refuses exactly
+/// what a scene file does, with the same messages.
+fn set_light(light: &mut Light, index: usize, field: &str, text: &str) -> Result<()> {
+    let path = format!("lights[{index}].{field}");
+    let value = toml_value(&path, text)?;
+    let mut table = toml::Table::try_from(super::save::raw_light(light)).map_err(|e| invalid(&path, e.to_string()))?;
+    table.insert(field.to_owned(), value);
+    let raw: super::raw::RawLight = serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+        let message = e.inner().to_string();
+        // One line: toml adds where ("in `field`"), which the path already says.
+        let message = message.lines().next().unwrap_or_default().trim();
+        if message.starts_with("unknown field") { invalid(&path, "no such field") } else { invalid(&path, message) }
+    })?;
+    *light = super::file::light_from_raw(index, raw)
+        .map_err(|errors| Error::InvalidScene { file: "--set".into(), errors })?;
     Ok(())
 }
 
-fn v(x: DVec3) -> String {
-    format!("[{:?}, {:?}, {:?}]", x.x, x.y, x.z)
+/// `text` as a TOML value (what follows `=` in a scene file).
+fn toml_value(path: &str, text: &str) -> Result<toml::Value> {
+    let doc: toml::Table =
+        toml::from_str(&format!("v = {text}")).map_err(|_| invalid(path, format!("\"{text}\" is not a TOML value")))?;
+    doc.get("v").cloned().ok_or_else(|| invalid(path, "no value"))
 }
 
-/// The scene as a TOML scene file that loads back to the same scene (floats are
-/// written in their shortest exact form). glTF meshes cannot be written.
-pub fn to_toml(scene: &Scene) -> Result<String> {
-    let mut s = String::from("# Written by shade.\n");
-    let model = if scene.blinn() { "blinn-phong" } else { "phong" };
-    let _ = writeln!(s, "specular_model = \"{model}\"\n");
-    let o = &scene.output;
-    let _ = writeln!(
-        s,
-        "[output]\nwidth = {}\nheight = {}\nmsaa = {}\nbackground = {}\n",
-        o.width,
-        o.height,
-        o.msaa,
-        v(o.background)
-    );
-    let c = &scene.camera;
-    let _ = writeln!(
-        s,
-        "[camera]\neye = {}\ntarget = {}\nup = {}\nfov_y = {:?}\nnear = {:?}\nfar = {:?}\n",
-        v(c.eye),
-        v(c.target),
-        v(c.up),
-        c.fov_y_deg,
-        c.near,
-        c.far
-    );
-    for named in &scene.materials {
-        let name = toml::Value::String(named.name.clone()).to_string();
-        let m = &named.material;
-        let _ = writeln!(
-            s,
-            "[materials.{name}]\nambient = {}\ndiffuse = {}\nspecular = {}\nshininess = {:?}\nemissive = {}",
-            v(m.ambient),
-            v(m.diffuse),
-            v(m.specular),
-            m.shininess,
-            v(m.emissive)
-        );
-        write_surface(&mut s, named)?;
-        s.push('\n');
-    }
-    for light in &scene.lights {
-        s.push_str("[[lights]]\n");
-        match light {
-            Light::Ambient { color, intensity } => {
-                let _ = writeln!(s, "kind = \"ambient\"\ncolor = {}\nintensity = {intensity:?}", v(*color));
-            }
-            Light::Point { position, color, intensity, range, .. } => {
-                let _ = writeln!(
-                    s,
-                    "kind = \"point\"\nposition = {}\ncolor = {}\nintensity = {intensity:?}",
-                    v(*position),
-                    v(*color)
-                );
-                if let Some(r) = range {
-                    let _ = writeln!(s, "range = {r:?}");
-                }
-            }
-            Light::Spot {
-                position,
-                direction,
-                cutoff_deg,
-                exponent,
-                color,
-                intensity,
-                range,
-                inner_cutoff_deg,
-                ..
-            } => {
-                let _ = writeln!(
-                    s,
-                    "kind = \"spot\"\nposition = {}\ndirection = {}\ncutoff = {cutoff_deg:?}\nexponent = {exponent:?}\ncolor = {}\nintensity = {intensity:?}",
-                    v(*position),
-                    v(*direction),
-                    v(*color)
-                );
-                if let Some(r) = range {
-                    let _ = writeln!(s, "range = {r:?}");
-                }
-                if let Some(inner) = inner_cutoff_deg {
-                    let _ = writeln!(s, "inner_cutoff = {inner:?}");
-                }
-            }
-            Light::Directional { direction, color, intensity, .. } => {
-                let _ = writeln!(
-                    s,
-                    "kind = \"directional\"\ndirection = {}\ncolor = {}\nintensity = {intensity:?}",
-                    v(*direction),
-                    v(*color)
-                );
-            }
-        }
-        if let Some(shadow) = light.shadow().filter(|&&sh| sh != crate::scene::Shadow::default()) {
-            let _ = writeln!(
-                s,
-                "shadows = {}\nshadow_resolution = {}\nshadow_softness = {}",
-                shadow.enabled, shadow.resolution, shadow.softness
-            );
-        }
-        s.push('\n');
-    }
-    for (i, object) in scene.objects.iter().enumerate() {
-        let t = &object.transform;
-        if t.base != glam::DMat4::IDENTITY {
-            return Err(Error::Unsupported(format!(
-                "objects[{i}] has an imported base transform; it cannot be saved as TOML"
-            )));
-        }
-        s.push_str("[[objects]]\n");
-        match &object.shape {
-            Shape::Sphere { radius, segments, rings } => {
-                let _ = writeln!(s, "shape = \"sphere\"\nradius = {radius:?}\nsegments = {segments}\nrings = {rings}");
-            }
-            Shape::Plane { size } => {
-                let _ = writeln!(s, "shape = \"plane\"\nsize = {size:?}");
-            }
-            Shape::Cube { size } => {
-                let _ = writeln!(s, "shape = \"cube\"\nsize = {size:?}");
-            }
-            Shape::Torus { major, minor, segments, rings } => {
-                let _ = writeln!(
-                    s,
-                    "shape = \"torus\"\nmajor = {major:?}\nminor = {minor:?}\nsegments = {segments}\nrings = {rings}"
-                );
-            }
-            Shape::Mesh { name, .. } => {
-                return Err(Error::Unsupported(format!(
-                    "objects[{i}] is the glTF mesh {name}; it cannot be saved as TOML"
-                )));
-            }
-        }
-        let shading = match object.shading {
-            Shading::Flat => "flat",
-            Shading::Gouraud => "gouraud",
-            Shading::Phong => "phong",
-            Shading::Raycast => "raycast",
-        };
-        let material = toml::Value::String(scene.materials[object.material].name.clone()).to_string();
-        let _ = writeln!(
-            s,
-            "material = {material}\nshading = \"{shading}\"\ntranslate = {}\nrotate = {}\nscale = {}\n",
-            v(t.translate),
-            v(t.rotate_deg),
-            v(t.scale)
-        );
-    }
-    Ok(s)
-}
-
-/// The texture, alpha and sidedness fields of a material (only those that differ from the defaults).
-fn write_surface(s: &mut String, m: &super::NamedMaterial) -> Result<()> {
-    use crate::texture::{Filter, Wrap};
-    let maps = [("texture", &m.maps.base_color), ("emissive_texture", &m.maps.emissive)];
-    for (field, map) in maps {
-        let Some(map) = map else { continue };
-        let Some(source) = &map.texture.source else {
-            return Err(Error::Unsupported(format!(
-                "materials.{}.{field} is the embedded image {}; it cannot be saved as TOML",
-                m.name, map.texture.name
-            )));
-        };
-        let _ = writeln!(s, "{field} = {}", toml::Value::String(source.display().to_string()));
-    }
-    // One sampler serves both maps in a TOML scene.
-    if let Some(map) = m.maps.base_color.as_ref().or(m.maps.emissive.as_ref()) {
-        let wrap = match map.sampler.wrap_u {
-            Wrap::Repeat => "repeat",
-            Wrap::MirroredRepeat => "mirror",
-            Wrap::ClampToEdge => "clamp",
-        };
-        let filter = match (map.sampler.min, map.sampler.mipmap) {
-            (Filter::Nearest, _) => "nearest",
-            (_, Some(Filter::Linear)) => "trilinear",
-            _ => "bilinear",
-        };
-        let _ = writeln!(s, "texture_wrap = \"{wrap}\"\ntexture_filter = \"{filter}\"");
-    }
-    match m.alpha {
-        super::AlphaMode::Opaque => {}
-        super::AlphaMode::Mask { cutoff } => {
-            let _ = writeln!(s, "alpha = \"mask\"\nalpha_cutoff = {cutoff:?}");
-        }
-        super::AlphaMode::Blend => s.push_str("alpha = \"blend\"\n"),
-    }
-    let _ = writeln!(s, "opacity = {:?}\ndouble_sided = {}", m.opacity, m.double_sided);
-    Ok(())
-}
+pub use super::save::to_toml;

@@ -4,6 +4,7 @@
 //! path); conversion catches kinds, references and per-kind fields; then
 //! [`Scene::validate`] checks values. Every error names the field.
 
+use super::raw::{RawCamera, RawLight, RawMaterial, RawObject, RawOutput, RawScale, RawScene, V3};
 use super::{
     AlphaMode, Camera, Light, MaterialMaps, NamedMaterial, Object, Output, Scene, Shading, Shadow, Shape,
     SpecularModel, Transform, default_material,
@@ -12,107 +13,9 @@ use crate::error::{Error, FieldError, Result};
 use crate::lighting::f64 as lit;
 use crate::texture::{Filter, Sampler, Texture, TextureMap, Wrap};
 use glam::DVec3;
-use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
-
-type V3 = [f64; 3];
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawScene {
-    shading: Option<String>,
-    specular_model: Option<String>,
-    output: Option<RawOutput>,
-    camera: Option<RawCamera>,
-    #[serde(default)]
-    materials: BTreeMap<String, RawMaterial>,
-    #[serde(default)]
-    lights: Vec<RawLight>,
-    #[serde(default)]
-    objects: Vec<RawObject>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawOutput {
-    width: Option<u32>,
-    height: Option<u32>,
-    msaa: Option<u32>,
-    background: Option<V3>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawCamera {
-    eye: Option<V3>,
-    target: Option<V3>,
-    up: Option<V3>,
-    fov_y: Option<f64>,
-    near: Option<f64>,
-    far: Option<f64>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawMaterial {
-    ambient: Option<V3>,
-    diffuse: Option<V3>,
-    specular: Option<V3>,
-    shininess: Option<f64>,
-    emissive: Option<V3>,
-    texture: Option<String>,
-    emissive_texture: Option<String>,
-    texture_wrap: Option<String>,
-    texture_filter: Option<String>,
-    opacity: Option<f64>,
-    alpha: Option<String>,
-    alpha_cutoff: Option<f64>,
-    double_sided: Option<bool>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawLight {
-    kind: String,
-    position: Option<V3>,
-    direction: Option<V3>,
-    cutoff: Option<f64>,
-    inner_cutoff: Option<f64>,
-    exponent: Option<f64>,
-    color: Option<V3>,
-    intensity: Option<f64>,
-    range: Option<f64>,
-    shadows: Option<bool>,
-    shadow_resolution: Option<u32>,
-    shadow_softness: Option<u32>,
-}
-
-#[derive(Deserialize)]
-#[serde(untagged, expecting = "expected a number or an array of 3 numbers")]
-enum RawScale {
-    Uniform(f64),
-    Axes(V3),
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawObject {
-    shape: String,
-    material: Option<String>,
-    shading: Option<String>,
-    path: Option<String>,
-    radius: Option<f64>,
-    segments: Option<u32>,
-    rings: Option<u32>,
-    size: Option<f64>,
-    major: Option<f64>,
-    minor: Option<f64>,
-    translate: Option<V3>,
-    rotate: Option<V3>,
-    scale: Option<RawScale>,
-}
 
 const LIGHT_KINDS: &[&str] = &["ambient", "point", "spot", "directional"];
 const ALPHA_MODES: &[&str] = &["opaque", "mask", "blend"];
@@ -400,6 +303,15 @@ fn required<T>(value: Option<T>, path: &str, field: &str, why: &str, errors: &mu
 fn unknown_choice(path: String, what: &str, word: &str, choices: &[&str]) -> FieldError {
     let hint = did_you_mean(word, choices).map(|c| format!(" (did you mean \"{c}\"?)")).unwrap_or_default();
     FieldError::new(path, format!("unknown {what} \"{word}\"{hint}; expected one of {}", choices.join(", ")))
+}
+
+/// The light a scene file's `[[lights]]` table `index` describes, or what is wrong with it.
+pub(super) fn light_from_raw(index: usize, raw: RawLight) -> std::result::Result<Light, Vec<FieldError>> {
+    let mut errors = Vec::new();
+    match convert_light(index, raw, &mut errors) {
+        Some(light) if errors.is_empty() => Ok(light),
+        _ => Err(errors),
+    }
 }
 
 fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> Option<Light> {

@@ -7,6 +7,8 @@ mod camera;
 pub mod edit;
 mod file;
 pub mod gltf;
+mod raw;
+mod save;
 mod validate;
 
 pub use crate::geometry::{Shape, Transform};
