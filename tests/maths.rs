@@ -677,3 +677,293 @@ fn transforms_compose_translate_rotate_z_y_x_scale_base() {
     );
     assert_eq!(Transform::default().matrix(), DMat4::IDENTITY);
 }
+
+// ------------------------------------------------------------------ what mutation testing asked for
+
+#[test]
+fn normal_reports_add_up() {
+    let mut a = NormalReport { degenerate_triangles: 1, repaired_normals: 2, renormalised_normals: 3 };
+    a += NormalReport { degenerate_triangles: 10, repaired_normals: 20, renormalised_normals: 30 };
+    assert_eq!(a, NormalReport { degenerate_triangles: 11, repaired_normals: 22, renormalised_normals: 33 });
+}
+
+#[test]
+fn plane_normals_and_smooth_normals_do_not_depend_on_where_the_mesh_is() {
+    // The same triangles as above, moved to (5, −3, 2): edges are differences of corners.
+    let o = DVec3::new(5.0, -3.0, 2.0);
+    assert_vec("moved", plane_normal(o, o + DVec3::X, o + DVec3::Y).unwrap(), DVec3::Z, 1e-12);
+    assert_vec("moved, reversed", plane_normal(o, o + DVec3::Y, o + DVec3::X).unwrap(), DVec3::NEG_Z, 1e-12);
+    assert_eq!(plane_normal(o, o + DVec3::X, o + DVec3::X * 3.0), None);
+    // The weighted fan moved away from the origin: the corner angles (90°, 45°) still weigh.
+    let off = Vec3::new(5.0, -3.0, 2.0);
+    let fan = vec![off, off + Vec3::X, off + Vec3::Y, off + Vec3::new(0.0, 1.0, 1.0)];
+    let (m, _) = smooth_normals(&fan, &[0, 2, 1, 0, 3, 2], None);
+    let n = m.normals[m.indices[0] as usize].as_dvec3();
+    let want = (DVec3::NEG_Z * std::f64::consts::FRAC_PI_2 + DVec3::NEG_X * std::f64::consts::FRAC_PI_4).normalize();
+    assert_vec("weighted, moved", n, want, 1e-6);
+}
+
+#[test]
+fn smooth_normals_keep_every_triangle_and_its_corners() {
+    // The cube corner, with and without a crease: each output triangle has the input's
+    // corners in order, and every index names a vertex.
+    let positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z];
+    let indices = vec![0, 2, 1, 0, 3, 2, 0, 1, 3];
+    for crease in [None, Some(60.0)] {
+        let (m, _) = smooth_normals(&positions, &indices, crease);
+        assert_eq!(m.indices.len(), indices.len());
+        for (k, &i) in m.indices.iter().enumerate() {
+            assert!((i as usize) < m.positions.len(), "index {i} of {} vertices", m.positions.len());
+            assert_eq!(m.positions[i as usize], positions[indices[k] as usize], "corner {k} (crease {crease:?})");
+        }
+    }
+}
+
+#[test]
+fn repair_thresholds_are_exact() {
+    // Repaired where |n|² ≤ 1e-30: exactly 1e-30 (the f32 square of 0x26901d7d) is replaced…
+    let x = f32::from_bits(0x2690_1d7d);
+    assert_eq!(x * x, 1e-30f32);
+    let mut n = vec![Vec3::new(x, 0.0, 0.0)];
+    assert_eq!(
+        normals::repair_normals(&mut n, |_| Vec3::Y),
+        NormalReport { repaired_normals: 1, ..Default::default() }
+    );
+    assert_eq!(n[0], Vec3::Y);
+    // … one ulp above is kept and renormalised.
+    let mut n = vec![Vec3::new(f32::from_bits(0x2690_1d7e), 0.0, 0.0)];
+    let report = normals::repair_normals(&mut n, |_| Vec3::Y);
+    assert_eq!(report, NormalReport { renormalised_normals: 1, ..Default::default() });
+    assert_vec("renormalised", n[0].as_dvec3(), DVec3::X, 1e-6);
+}
+
+#[test]
+fn the_torus_gradient_uses_both_radii() {
+    // R = 2, r = 0.5 at the outer equator p = (2.5, 0, 0): k = 6.25 + 4 − 0.25 = 10,
+    // ∇f = 4·10·(2.5, 0, 0) − 8·4·(2.5, 0, 0) = (100 − 80, 0, 0) = (20, 0, 0).
+    assert_eq!(normals::torus_gradient(DVec3::new(2.5, 0.0, 0.0), 2.0, 0.5), DVec3::new(20.0, 0.0, 0.0));
+    // At p = (0, 0.5, 2) (top of the tube above +Z): k = 4.25 + 4 − 0.25 = 8,
+    // ∇f = 32 (0, 0.5, 2) − 32 (0, 0, 2) = (0, 16, 0).
+    assert_eq!(normals::torus_gradient(DVec3::new(0.0, 0.5, 2.0), 2.0, 0.5), DVec3::new(0.0, 16.0, 0.0));
+    // R = 3, r = 0.5 at (3.5, 0, 0): k = 12.25 + 9 − 0.25 = 21, ∇f = (4·21·3.5 − 8·9·3.5, 0, 0) = (42, 0, 0).
+    assert_eq!(normals::torus_gradient(DVec3::new(3.5, 0.0, 0.0), 3.0, 0.5), DVec3::new(42.0, 0.0, 0.0));
+}
+
+#[test]
+fn parametric_normals_near_degenerate_and_at_one_sided_poles() {
+    use normals::parametric_normal;
+    // du ∥ dv up to 1e-6: still a surface (|du × dv| = 1e-6 |du||dv| > 1e-10 |du||dv|).
+    let sliver = |u: f64, v: f64| DVec3::new(u + v, 1e-6 * v, 0.0);
+    assert_vec("sliver", parametric_normal(sliver, 0.3, 0.2, 1e-6).unwrap(), DVec3::Z, 1e-9);
+    // A hemisphere defined only for θ ≤ π/2 … and the cap of the sphere only for θ ≥ 0:
+    // each pole's limit must come from the side where the surface exists.
+    let sphere = |phi: f64, theta: f64| DVec3::new(theta.sin() * phi.sin(), theta.cos(), theta.sin() * phi.cos());
+    let nan = DVec3::splat(f64::NAN);
+    let north_only = |phi: f64, theta: f64| if theta < 0.0 { nan } else { sphere(phi, theta) };
+    assert_vec("north, one side", parametric_normal(north_only, 0.3, 0.0, 1e-6).unwrap(), DVec3::NEG_Y, 1e-5);
+    let south_only = |phi: f64, theta: f64| if theta > std::f64::consts::PI { nan } else { sphere(phi, theta) };
+    let s = parametric_normal(south_only, 0.3, std::f64::consts::PI, 1e-6).unwrap();
+    assert_vec("south, one side", s, DVec3::Y, 1e-5);
+    // The closed form's pole test is exact: at θ = 4ε (sin θ = 4ε exactly) it is no pole.
+    let theta = 4.0 * f64::EPSILON;
+    assert_eq!(theta.sin(), theta);
+    assert_ne!(normals::sphere_parametric_normal(0.5, theta), DVec3::Y);
+    assert_eq!(normals::sphere_parametric_normal(0.5, theta / 2.0), DVec3::Y);
+}
+
+#[test]
+fn a_degenerate_transform_does_not_mirror() {
+    assert!(!Transform { scale: DVec3::new(0.0, 1.0, 1.0), ..Default::default() }.mirrors());
+}
+
+/// [`down_view`] sampled where rows decide: occluders in the rows above the point's.
+#[test]
+fn view_visibility_weighs_rows_as_it_weighs_columns() {
+    let view = down_view(8.0, 1);
+    let x = DVec3::new(0.125, 0.0, 0.125); // u = v = 4 (a texel centre)
+    let above = |_: u32, r: u32| if r <= 3 { 0.1 } else { 1.0 };
+    assert_close("rows", lit::view_visibility(&view, x, DVec3::Y, above), 2.0 / 3.0, 1e-12);
+    // Half a texel down (v = 4.5): row 3 weighs ½ → 1 − ½/3.
+    let x2 = DVec3::new(0.125, 0.0, 0.25);
+    assert_close("rows, half a texel", lit::view_visibility(&view, x2, DVec3::Y, above), 5.0 / 6.0, 1e-12);
+    // Both: columns ≤ 3 and rows ≤ 3 occluded at (4.5, 4.5): the occluded weight is the
+    // column's ½·3 plus the row's 3·½ minus their shared ½·½, over 9: 1 − 2.75/9.
+    let x3 = DVec3::new(0.25, 0.0, 0.25);
+    let corner = |c: u32, r: u32| if c <= 3 || r <= 3 { 0.1 } else { 1.0 };
+    assert_close("both", lit::view_visibility(&view, x3, DVec3::Y, corner), 1.0 - 2.75 / 9.0, 1e-12);
+}
+
+#[test]
+fn view_visibility_clamps_reads_to_the_far_edge_of_the_map() {
+    let view = down_view(8.0, 1);
+    // At (0.999, 0, 0.999): u = v = 7.496, the footprint spans texels 6..=9, read as 6, 7, 7, 7.
+    let far = DVec3::new(0.999, 0.0, 0.999);
+    let reads = std::cell::RefCell::new(Vec::new());
+    lit::view_visibility(&view, far, DVec3::Y, |c, r| {
+        reads.borrow_mut().push((c, r));
+        1.0
+    });
+    let reads = reads.into_inner();
+    assert!(reads.iter().all(|&(c, r)| c <= 7 && r <= 7), "{reads:?}");
+    assert_eq!(reads.iter().filter(|&&(c, r)| c == 7 && r == 7).count(), 9, "texels 7, 8, 9 all read texel 7");
+    // The last texel occluded: 9 of the 16 taps read it, weights (≈½, 1, 1, ≈½) on each axis.
+    let last = |c: u32, r: u32| if c == 7 && r == 7 { 0.1 } else { 1.0 };
+    let frac = 7.496f64 - 7.0;
+    let w = 1.0 + 1.0 + frac; // columns 7, 8, 9 → texel 7: weights 1, 1, frac
+    assert_close("last texel", lit::view_visibility(&view, far, DVec3::Y, last), 1.0 - w * w / 9.0, 1e-9);
+}
+
+/// A surface tilted at 45° under [`down_view`] (y = x): its own depth map must light it
+/// fully — the receiver plane follows the tilt, tap by tap — and the slope-scaled bias must
+/// be the one documented.
+#[test]
+fn a_tilted_receiver_is_not_shadowed_by_itself() {
+    let (res, r) = (8.0, 2);
+    let view = down_view(res, r);
+    // Depth of the surface y = x at the centre of texel column c: x = 2 (c + ½)/res − 1.
+    let surface = |c: u32, _: u32| {
+        let x = 2.0 * (c as f64 + 0.5) / res - 1.0;
+        0.5 - 0.25 * x
+    };
+    let g = DVec3::new(-1.0, 1.0, 0.0).normalize(); // facing the light above
+    for x in [-0.3, 0.0, 0.1, 0.4] {
+        let p = DVec3::new(x, x, 0.0);
+        assert_eq!(lit::view_visibility(&view, p, g, surface), 1.0, "at x = {x}");
+    }
+    // The bias at a texel centre, softness 0 (one tap at the point itself): the offset point
+    // p = x + g·texel sits 0.25·texel/√2 deeper... nearer: its depth is the surface's minus
+    // 0.25 · (texel/√2); the slope is −0.25 · 2/res per texel in u; bias = 2⁻²⁰ + ½ · 0.0625.
+    let hard = down_view(res, 0);
+    let x = 0.125; // u = 4: a texel centre (u of the offset point shifts by −texel/√2 · res/2)
+    let p = DVec3::new(x, x, 0.0);
+    let texel = 2.0 / res;
+    let q = p + g * texel; // the offset point
+    let depth = 0.5 - 0.25 * q.y;
+    let u = (q.x * 0.5 + 0.5) * res - 0.5;
+    let slope = -0.25 * 2.0 / res;
+    let bias = constants::SHADOW_DEPTH_BIAS + constants::SHADOW_SLOPE_BIAS * slope.abs();
+    // The map holds, at the tap's column, the receiver plane's depth there minus 0.9 or 1.1
+    // biases (a tap reads column u0 = ⌊u⌋ with weight 1 − frac, and u0 + 1 with frac).
+    let (u0, frac) = (u.floor(), u - u.floor());
+    let plane = |c: f64| depth + slope * (c - u);
+    for (k, lit_expected) in [(0.9, 1.0), (1.1, 0.0)] {
+        let map = |c: u32, _: u32| plane(c as f64) - k * bias;
+        let got = lit::view_visibility(&hard, p, g, map);
+        assert_close(&format!("{k} biases"), got, lit_expected, 1e-9);
+    }
+    let _ = (u0, frac);
+}
+
+/// A perspective view from above: the normal offset is one texel at the point's distance
+/// (texel · w), so a floor that is its own occluder stays lit only with that offset.
+#[test]
+fn the_normal_offset_scales_with_the_distance_in_perspective() {
+    let proj = glam::dcamera::rh::proj::directx::perspective(1.0, 1.0, 0.5, 20.0);
+    let look = glam::dcamera::rh::view::look_at_mat4(DVec3::new(0.0, 4.0, 0.0), DVec3::ZERO, DVec3::NEG_Z);
+    let vp = proj * look;
+    let res = 64.0;
+    // World size of a texel per unit of w: the view is 2 tan(½) wide at w = 1.
+    let texel = 2.0 * 0.5f64.tan() / res;
+    let view = lit::ShadowView { view_proj: vp, inverse: vp.inverse(), texel, resolution: res, softness: 0 };
+    let x = DVec3::new(0.01, 0.0, 0.02); // on the floor y = 0, w = 4
+    let depth = |p: DVec3| {
+        let c = vp * p.extend(1.0);
+        c.z / c.w
+    };
+    // The offset point is texel · 4 above the floor; store the floor's depth minus half of
+    // what that offset gains (a map a little nearer than the floor): lit with the right
+    // offset, shadowed with a quarter of it.
+    let gain = depth(x) - depth(x + DVec3::Y * texel * 4.0);
+    let map = |_: u32, _: u32| depth(x) - 0.5 * gain;
+    assert_eq!(lit::view_visibility(&view, x, DVec3::Y, map), 1.0);
+    let closer = |_: u32, _: u32| depth(x) - 1.5 * gain;
+    assert_eq!(lit::view_visibility(&view, x, DVec3::Y, closer), 0.0);
+}
+
+/// A receiver tilted along both map axes (y = x + z under [`down_view`]): lit by its own
+/// depth map through a PCF footprint of radius 2, and its slope-scaled bias counts both slopes.
+#[test]
+fn a_receiver_tilted_both_ways_is_not_shadowed_by_itself() {
+    let res = 8.0;
+    let centre = |k: u32| 2.0 * (k as f64 + 0.5) / res - 1.0; // texel centre → world x (columns) or z (rows)
+    let surface = |c: u32, r: u32| 0.5 - 0.25 * (centre(c) + centre(r));
+    let g = DVec3::new(-1.0, 1.0, -1.0).normalize();
+    let view = down_view(res, 2);
+    for (x, z) in [(0.0, 0.0), (-0.3, 0.2), (0.37, -0.11)] {
+        let p = DVec3::new(x, x + z, z);
+        assert_eq!(lit::view_visibility(&view, p, g, surface), 1.0, "at ({x}, {z})");
+    }
+    // The bias: 2⁻²⁰ + ½ (|∂z/∂u| + |∂z/∂v|) with both slopes −0.25 · 2/res. One tap at the
+    // offset point (softness 0, at the tap's own texel coordinates): the map holds the
+    // receiver plane's depth there minus 0.9 or 1.1 biases.
+    let hard = down_view(res, 0);
+    let p = DVec3::new(0.125, 0.25, 0.125);
+    let q = p + g * (2.0 / res);
+    let depth = 0.5 - 0.25 * q.y;
+    let (u, v) = ((q.x * 0.5 + 0.5) * res - 0.5, (q.z * 0.5 + 0.5) * res - 0.5);
+    let slope = -0.25 * 2.0 / res;
+    let bias = constants::SHADOW_DEPTH_BIAS + constants::SHADOW_SLOPE_BIAS * 2.0 * slope.abs();
+    let plane = |c: u32, r: u32| depth + slope * (c as f64 - u) + slope * (r as f64 - v);
+    assert_eq!(lit::view_visibility(&hard, p, g, |c, r| plane(c, r) - 0.9 * bias), 1.0);
+    assert_eq!(lit::view_visibility(&hard, p, g, |c, r| plane(c, r) - 1.1 * bias), 0.0);
+}
+
+/// A tilted receiver in a perspective view: its plane maps to a plane in device
+/// coordinates (π' = P⁻ᵀ π), so its own depth map, read through PCF, lights it fully.
+#[test]
+fn a_tilted_receiver_in_perspective_is_not_shadowed_by_itself() {
+    let proj = glam::dcamera::rh::proj::directx::perspective(1.2, 1.0, 0.5, 20.0);
+    let look = glam::dcamera::rh::view::look_at_mat4(DVec3::new(0.0, 4.0, 0.0), DVec3::ZERO, DVec3::NEG_Z);
+    let vp = proj * look;
+    let inv = vp.inverse();
+    let res = 64.0;
+    let texel = 2.0 * 0.6f64.tan() / res;
+    let view = lit::ShadowView { view_proj: vp, inverse: inv, texel, resolution: res, softness: 2 };
+    // The plane y = 0.6 x − 0.3 z + 0.4, normal (−0.6, 1, 0.3) (facing the light above).
+    let n = DVec3::new(-0.6, 1.0, 0.3);
+    let on_plane = |x: f64, z: f64| DVec3::new(x, 0.6 * x - 0.3 * z + 0.4, z);
+    // The map: the plane's depth where each texel centre's ray meets it.
+    let map = |c: u32, r: u32| {
+        let ndc = DVec2::new(2.0 * (c as f64 + 0.5) / res - 1.0, 1.0 - 2.0 * (r as f64 + 0.5) / res);
+        let near = inv.project_point3(ndc.extend(0.0));
+        let far = inv.project_point3(ndc.extend(1.0));
+        let d = far - near;
+        let s = (on_plane(0.0, 0.0) - near).dot(n) / d.dot(n);
+        vp.project_point3(near + d * s).z
+    };
+    for (x, z) in [(0.0, 0.0), (0.5, -0.4), (-0.7, 0.3), (1.1, 0.9)] {
+        assert_eq!(lit::view_visibility(&view, on_plane(x, z), n.normalize(), map), 1.0, "at ({x}, {z})");
+    }
+}
+
+/// The bias in perspective, pinned: the offset point q = x + g · texel · w, the receiver
+/// plane through q with normal g, its depth slopes per texel (its depth at neighbouring
+/// texel centres, by ray–plane intersection), and the bias 2⁻²⁰ + ½ (|∂z/∂u| + |∂z/∂v|):
+/// a map 0.9 biases nearer than that plane lights the point, 1.1 biases shadows it.
+#[test]
+fn the_perspective_receiver_plane_and_its_bias_are_the_documented_ones() {
+    let proj = glam::dcamera::rh::proj::directx::perspective(1.2, 1.0, 0.5, 20.0);
+    let look = glam::dcamera::rh::view::look_at_mat4(DVec3::new(0.0, 4.0, 0.0), DVec3::ZERO, DVec3::NEG_Z);
+    let vp = proj * look;
+    let inv = vp.inverse();
+    let res = 64.0;
+    let texel = 2.0 * 0.6f64.tan() / res;
+    let view = lit::ShadowView { view_proj: vp, inverse: inv, texel, resolution: res, softness: 1 };
+    let g = DVec3::new(-0.6, 1.0, 0.3).normalize();
+    let x = DVec3::new(0.5, 0.82, -0.4);
+    let w = (vp * x.extend(1.0)).w;
+    let q = x + g * (constants::SHADOW_NORMAL_OFFSET * texel * w);
+    // Depth of the plane through q (normal g) where the ray of texel coordinates (tu, tv) meets it.
+    let depth_at = |tu: f64, tv: f64| {
+        let ndc = DVec2::new(2.0 * (tu + 0.5) / res - 1.0, 1.0 - 2.0 * (tv + 0.5) / res);
+        let near = inv.project_point3(ndc.extend(0.0));
+        let far = inv.project_point3(ndc.extend(1.0));
+        let d = far - near;
+        vp.project_point3(near + d * ((q - near).dot(g) / d.dot(g))).z
+    };
+    let (su, sv) = (depth_at(11.0, 20.0) - depth_at(10.0, 20.0), depth_at(10.0, 21.0) - depth_at(10.0, 20.0));
+    let bias = constants::SHADOW_DEPTH_BIAS + constants::SHADOW_SLOPE_BIAS * (su.abs() + sv.abs());
+    let nearer = |k: f64| move |c: u32, r: u32| depth_at(c as f64, r as f64) - k * bias;
+    assert_eq!(lit::view_visibility(&view, x, g, nearer(0.9)), 1.0);
+    assert_eq!(lit::view_visibility(&view, x, g, nearer(1.1)), 0.0);
+}

@@ -172,7 +172,8 @@ pub fn implicit_step(scale: f64) -> f64 {
 /// with step `h` (see [`implicit_step`]); `None` where the gradient vanishes (a
 /// singular point of the surface) or is not finite.
 pub fn implicit_normal(f: impl Fn(DVec3) -> f64, p: DVec3, h: f64) -> Option<DVec3> {
-    let d = |axis: DVec3| (f(p + axis * h) - f(p - axis * h)) / (2.0 * h);
+    // 2h ∂f/∂axis: only the direction is wanted, so the common factor 1/(2h) is left out.
+    let d = |axis: DVec3| f(p + axis * h) - f(p - axis * h);
     let g = DVec3::new(d(DVec3::X), d(DVec3::Y), d(DVec3::Z));
     let len = g.length();
     // Guards singular points (∇f = 0) and overflow.
@@ -184,9 +185,11 @@ pub fn implicit_normal(f: impl Fn(DVec3) -> f64, p: DVec3, h: f64) -> Option<DVe
 /// where `∂p/∂u = 0`), returns the limit normal approached along `v`: Richardson
 /// extrapolation `2 n(v ± δ/2) − n(v ± δ)` of normals just inside the domain.
 pub fn parametric_normal(p: impl Fn(f64, f64) -> DVec3, u: f64, v: f64, h: f64) -> Option<DVec3> {
+    // 2h ∂p/∂u and 2h ∂p/∂v: the common factor 1/(2h) changes neither the direction of
+    // their cross product nor its size relative to |du||dv|, so it is left out.
     let raw = |u: f64, v: f64| {
-        let du = (p(u + h, v) - p(u - h, v)) / (2.0 * h);
-        let dv = (p(u, v + h) - p(u, v - h)) / (2.0 * h);
+        let du = p(u + h, v) - p(u - h, v);
+        let dv = p(u, v + h) - p(u, v - h);
         (du.cross(dv), du.length() * dv.length())
     };
     let unit = |u: f64, v: f64| {
