@@ -1,12 +1,12 @@
-// Forward pass: bindings and entry points. The feature constants (GOURAUD, ALPHA_BLEND,
-// light counts), the vertex interface, `surface`, `alpha_test` (a discard only for masked
-// draws), `vertex_material` and `shade` are
-// generated per feature set and variant by src/shader/specialize.rs (with `surface_derivative`
-// and `geometric_normal`, the triangle's plane normal for shadow lookups), so the shader holds
+// Forward pass: bindings and entry points. Generated per feature set and variant by
+// src/shader/specialize.rs: the feature constants (GOURAUD, ALPHA_BLEND, light counts), the
+// light arrays' struct and binding (uniform, or storage past the uniform capacity), the
+// cluster lookup (clustered scenes), the vertex interface, `surface`, `alpha_test` (a discard
+// only for masked draws), `vertex_material` and `shade` (with `surface_derivative` and
+// `geometric_normal`, the triangle's plane normal for shadow lookups), so the shader holds
 // code only for what the scene and the object use.
 
 @group(0) @binding(0) var<uniform> camera: Camera;
-@group(0) @binding(1) var<uniform> lights: Lights;
 @group(1) @binding(0) var<uniform> object: Object;
 
 // The material at a fragment after texturing, its alpha, and (Gouraud) the factor on the

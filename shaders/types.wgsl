@@ -36,12 +36,6 @@ struct DirectionalLight {
     _pad1: f32,
 }
 
-struct Lights {
-    points: array<PointLight, MAX_POINT_LIGHTS>,
-    spots: array<SpotLight, MAX_SPOT_LIGHTS>,
-    directionals: array<DirectionalLight, MAX_DIRECTIONAL_LIGHTS>,
-}
-
 struct Material {
     ambient: vec3<f32>,
     shininess: f32,

@@ -33,6 +33,14 @@ fn rust_and_wgsl_layouts_agree() {
     let (shadows, _) = shader::validate(&shader::forward_source_shadows()).expect("shadowed shader validates");
     check::<ShadowViewRaw>(&shadows);
     check::<ShadowViewsRaw>(&shadows);
+    let clustered = shade::plan::FeatureSet {
+        clustered: true,
+        point_ranges: true,
+        ..shade::plan::FeatureSet::of(&shade::Scene::default_scene())
+    };
+    let (clusters, _) =
+        shader::validate(&shader::forward_source(&clustered, &Default::default())).expect("clustered shader validates");
+    check::<ClustersRaw>(&clusters);
     let (parity, _) = shader::validate(&shader::parity_source()).expect("parity shader validates");
     check::<ParityInputRaw>(&parity);
     check::<ParityOutputRaw>(&parity);

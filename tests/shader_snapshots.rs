@@ -46,4 +46,14 @@ fn generated_shaders_match_their_snapshots() {
     };
     let masked = Variant { base_texture: true, alpha: Alpha::Mask, ..Default::default() };
     check("shadowed_masked_textured", &forward_source(&shadowed, &masked));
+    // Thousands of ranged lights: the light arrays in storage, read through the clusters.
+    let many = FeatureSet {
+        point_lights: 4096,
+        point_ranges: true,
+        spot_lights: 16,
+        storage_lights: true,
+        clustered: true,
+        ..FeatureSet::of(&Scene::default_scene())
+    };
+    check("clustered_storage", &forward_source(&many, &Variant::default()));
 }

@@ -68,8 +68,8 @@ fn fragments_validate_where_they_stand_alone() {
 fn every_specialisation_validates() {
     let mut errors = Vec::new();
     let mut count = 0;
-    for point_lights in [0, 1, 7, shade::lighting::constants::MAX_POINT_LIGHTS] {
-        for spot_lights in [0, 2, shade::lighting::constants::MAX_SPOT_LIGHTS] {
+    for point_lights in [0, 1, 7, shade::lighting::constants::UNIFORM_POINT_LIGHTS] {
+        for spot_lights in [0, 2, shade::lighting::constants::UNIFORM_SPOT_LIGHTS] {
             for directional_lights in [0, 1, shade::lighting::constants::MAX_DIRECTIONAL_LIGHTS] {
                 for bits in 0..64u32 {
                     let on = |k: u32| bits & (1 << k) != 0;
@@ -94,6 +94,8 @@ fn every_specialisation_validates() {
                         shadowed_points: if on(1) { point_lights.min(2) } else { 0 },
                         shadowed_spots: if on(2) { spot_lights.min(1) } else { 0 },
                         shadowed_directionals: if on(0) { directional_lights.min(1) } else { 0 },
+                        storage_lights: false,
+                        clustered: false,
                         runtime: false,
                     };
                     let variant = if on(4) { Variant::gouraud() } else { Variant::default() };

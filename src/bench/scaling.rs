@@ -154,7 +154,7 @@ fn sweep(name: &str, unit: &str, points: Vec<Point>) -> Sweep {
 
 /// Runs the three sweeps.
 pub fn run(renderer: &mut Renderer, s: Settings) -> Result<Vec<Sweep>> {
-    let capacity = crate::lighting::constants::MAX_POINT_LIGHTS;
+    let capacity = crate::lighting::constants::UNIFORM_POINT_LIGHTS;
     let (w, h) = if s.quick { (320, 180) } else { (640, 360) };
     let lights: Vec<u32> = if s.quick { vec![1, 8, 32, capacity] } else { vec![1, 2, 4, 8, 16, 32, 64, capacity] };
     let mut points = Vec::new();

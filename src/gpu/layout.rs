@@ -3,7 +3,10 @@
 //! Each is `#[repr(C)]`, `Pod`, and lists its members with their byte offsets so
 //! `tests/shader_layout.rs` can compare them with naga's layout of the WGSL.
 
-use crate::lighting::constants::{MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SHADOW_VIEWS, MAX_SPOT_LIGHTS};
+use crate::lighting::constants::{
+    MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SHADOW_VIEWS, MAX_SPOT_LIGHTS, UNIFORM_POINT_LIGHTS,
+    UNIFORM_SPOT_LIGHTS,
+};
 use crate::lighting::f32 as lit;
 use crate::plan::LightList;
 use bytemuck::{Pod, Zeroable};
@@ -109,11 +112,33 @@ gpu_struct! {
     /// The uniform light arrays, sized by the `MAX_…_LIGHTS` constants.
     LightsRaw => "Lights" {
         /// Point lights.
-        points: [PointLightRaw; MAX_POINT_LIGHTS as usize],
+        points: [PointLightRaw; UNIFORM_POINT_LIGHTS as usize],
         /// Spot lights.
-        spots: [SpotLightRaw; MAX_SPOT_LIGHTS as usize],
+        spots: [SpotLightRaw; UNIFORM_SPOT_LIGHTS as usize],
         /// Directional lights.
         directionals: [DirectionalLightRaw; MAX_DIRECTIONAL_LIGHTS as usize],
+    }
+}
+
+gpu_struct! {
+    /// The cluster grid's parameters (see `crate::plan::clusters`).
+    ClustersRaw => "Clusters" {
+        /// Unit forward direction of the camera.
+        forward: [f32; 3],
+        /// Near clip distance.
+        near: f32,
+        /// Image size in pixels.
+        size: [f32; 2],
+        /// Tile side in pixels.
+        tile_px: f32,
+        /// `ln(far/near) / slices`.
+        slice_log: f32,
+        /// Tiles across and down.
+        tiles: [u32; 2],
+        /// Depth slices.
+        slices: u32,
+        /// Padding.
+        _pad0: u32,
     }
 }
 
@@ -155,9 +180,9 @@ gpu_struct! {
         /// `[point count, spot count, shadowed points, shadowed spots]` of the object's light lists.
         light_counts: [u32; 4],
         /// Indices of the point lights the object evaluates, four a slot.
-        point_lights: [[u32; 4]; MAX_POINT_LIGHTS as usize / 4],
+        point_lights: [[u32; 4]; UNIFORM_POINT_LIGHTS as usize / 4],
         /// Indices of the spot lights the object evaluates, four a slot.
-        spot_lights: [[u32; 4]; MAX_SPOT_LIGHTS as usize / 4],
+        spot_lights: [[u32; 4]; UNIFORM_SPOT_LIGHTS as usize / 4],
     }
 }
 
@@ -299,31 +324,94 @@ impl LightsRaw {
     /// capacity are dropped (validation refuses them first).
     pub fn new(set: &lit::LightSet, shadows: &crate::plan::ShadowViews) -> Self {
         let mut raw = Self::zeroed();
-        for (i, (slot, p)) in raw.points.iter_mut().zip(&set.points).enumerate() {
-            let shadow = shadows.points.get(i).copied().unwrap_or(0);
-            *slot = PointLightRaw { position: p.position.into(), range: p.range, radiance: p.radiance.into(), shadow };
+        for (slot, p) in raw.points.iter_mut().zip(point_lights(set, shadows)) {
+            *slot = p;
         }
-        for (i, (slot, s)) in raw.spots.iter_mut().zip(&set.spots).enumerate() {
-            let (shadow, cube) = shadows.spots.get(i).copied().unwrap_or((0, false));
-            *slot = SpotLightRaw {
-                position: s.position.into(),
-                cos_cutoff: s.cos_cutoff,
-                axis: s.axis.into(),
-                exponent: s.exponent,
-                radiance: s.radiance.into(),
-                range: s.range,
-                cos_inner: s.cos_inner,
-                shadow,
-                shadow_cube: cube.into(),
-                _pad0: 0.0,
-            };
+        for (slot, s) in raw.spots.iter_mut().zip(spot_lights(set, shadows)) {
+            *slot = s;
         }
-        for (i, (slot, d)) in raw.directionals.iter_mut().zip(&set.directionals).enumerate() {
-            let shadow = shadows.directionals.get(i).copied().unwrap_or(0);
-            *slot =
-                DirectionalLightRaw { to_light: d.to_light.into(), shadow, radiance: d.radiance.into(), _pad1: 0.0 };
+        for (slot, d) in raw.directionals.iter_mut().zip(directional_lights(set, shadows)) {
+            *slot = d;
         }
         raw
+    }
+
+    /// The light arrays as a storage buffer's bytes: the same structs, with the scene
+    /// capacities (`MAX_…_LIGHTS`) instead of the uniform ones.
+    pub fn storage_bytes(set: &lit::LightSet, shadows: &crate::plan::ShadowViews) -> Vec<u8> {
+        let mut points = vec![PointLightRaw::zeroed(); MAX_POINT_LIGHTS as usize];
+        let mut spots = vec![SpotLightRaw::zeroed(); MAX_SPOT_LIGHTS as usize];
+        let mut directionals = vec![DirectionalLightRaw::zeroed(); MAX_DIRECTIONAL_LIGHTS as usize];
+        for (slot, p) in points.iter_mut().zip(point_lights(set, shadows)) {
+            *slot = p;
+        }
+        for (slot, s) in spots.iter_mut().zip(spot_lights(set, shadows)) {
+            *slot = s;
+        }
+        for (slot, d) in directionals.iter_mut().zip(directional_lights(set, shadows)) {
+            *slot = d;
+        }
+        [bytemuck::cast_slice(&points), bytemuck::cast_slice(&spots), bytemuck::cast_slice(&directionals)].concat()
+    }
+}
+
+/// A set's point lights as the GPU reads them, with each shadowed one's first view.
+fn point_lights<'a>(
+    set: &'a lit::LightSet,
+    shadows: &'a crate::plan::ShadowViews,
+) -> impl Iterator<Item = PointLightRaw> + 'a {
+    set.points.iter().enumerate().map(|(i, p)| {
+        let shadow = shadows.points.get(i).copied().unwrap_or(0);
+        PointLightRaw { position: p.position.into(), range: p.range, radiance: p.radiance.into(), shadow }
+    })
+}
+
+/// A set's spot lights as the GPU reads them.
+fn spot_lights<'a>(
+    set: &'a lit::LightSet,
+    shadows: &'a crate::plan::ShadowViews,
+) -> impl Iterator<Item = SpotLightRaw> + 'a {
+    set.spots.iter().enumerate().map(|(i, s)| {
+        let (shadow, cube) = shadows.spots.get(i).copied().unwrap_or((0, false));
+        SpotLightRaw {
+            position: s.position.into(),
+            cos_cutoff: s.cos_cutoff,
+            axis: s.axis.into(),
+            exponent: s.exponent,
+            radiance: s.radiance.into(),
+            range: s.range,
+            cos_inner: s.cos_inner,
+            shadow,
+            shadow_cube: cube.into(),
+            _pad0: 0.0,
+        }
+    })
+}
+
+/// A set's directional lights as the GPU reads them.
+fn directional_lights<'a>(
+    set: &'a lit::LightSet,
+    shadows: &'a crate::plan::ShadowViews,
+) -> impl Iterator<Item = DirectionalLightRaw> + 'a {
+    set.directionals.iter().enumerate().map(|(i, d)| {
+        let shadow = shadows.directionals.get(i).copied().unwrap_or(0);
+        DirectionalLightRaw { to_light: d.to_light.into(), shadow, radiance: d.radiance.into(), _pad1: 0.0 }
+    })
+}
+
+impl ClustersRaw {
+    /// Packs a cluster grid's parameters.
+    pub fn new(grid: &crate::plan::ClusterGrid) -> Self {
+        Self {
+            forward: grid.forward.as_vec3().into(),
+            near: grid.near as f32,
+            size: [grid.size.0 as f32, grid.size.1 as f32],
+            tile_px: grid.tile_px as f32,
+            slice_log: grid.slice_log() as f32,
+            tiles: [grid.tiles.0, grid.tiles.1],
+            slices: grid.slices,
+            _pad0: 0,
+        }
     }
 }
 
@@ -395,10 +483,10 @@ impl ObjectRaw {
             point_lights: Zeroable::zeroed(),
             spot_lights: Zeroable::zeroed(),
         };
-        for (k, &i) in lights.points.iter().enumerate().take(MAX_POINT_LIGHTS as usize) {
+        for (k, &i) in lights.points.iter().enumerate().take(UNIFORM_POINT_LIGHTS as usize) {
             raw.point_lights[k / 4][k % 4] = i;
         }
-        for (k, &i) in lights.spots.iter().enumerate().take(MAX_SPOT_LIGHTS as usize) {
+        for (k, &i) in lights.spots.iter().enumerate().take(UNIFORM_SPOT_LIGHTS as usize) {
             raw.spot_lights[k / 4][k % 4] = i;
         }
         raw

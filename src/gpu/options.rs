@@ -15,6 +15,8 @@ pub struct RenderOptions {
     /// Use the unspecialised shader: light counts read at run time, run-time branches on the
     /// material (what specialisation is measured against; the image is the same).
     pub unspecialised: bool,
+    /// Cluster the lights where the plan finds it wins (default on; see [`PlanOptions`]).
+    pub clusters: bool,
     /// Measure the forward pass with GPU timestamp queries where the adapter has them.
     pub timestamps: bool,
     /// Replace the fragment work with a benchmark probe (the image is then not the scene's).
@@ -33,6 +35,7 @@ impl Default for RenderOptions {
             cull_lights: true,
             everything: false,
             unspecialised: false,
+            clusters: true,
             timestamps: false,
             probe: Probe::None,
             half: false,
@@ -75,6 +78,7 @@ impl RenderOptions {
             everything: self.everything,
             unspecialised: self.unspecialised,
             half: self.half,
+            clusters: self.clusters,
         }
     }
 }

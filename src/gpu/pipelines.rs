@@ -34,17 +34,58 @@ pub(super) fn uniform_entry(binding: u32, dynamic: bool) -> wgpu::BindGroupLayou
     }
 }
 
+/// What group 0 (the frame's bindings) holds: camera and lights (uniform or storage), the
+/// shadow views and maps where lights cast shadows, the cluster grid where the plan clusters.
+#[derive(Clone, Copy, Debug, Hash, PartialEq, Eq)]
+pub(super) struct FrameKind {
+    pub shadowed: bool,
+    pub storage_lights: bool,
+    pub clustered: bool,
+}
+
+impl FrameKind {
+    /// The kind a feature set draws with.
+    pub fn of(f: &FeatureSet) -> Self {
+        Self { shadowed: f.shadows(), storage_lights: f.storage_lights, clustered: f.clustered }
+    }
+
+    fn entries(self) -> Vec<wgpu::BindGroupLayoutEntry> {
+        let lights = if self.storage_lights { storage_entry(1) } else { uniform_entry(1, false) };
+        let mut entries = vec![uniform_entry(0, false), lights];
+        if self.shadowed {
+            entries.extend(super::shadows::frame_layout_entries());
+        }
+        if self.clustered {
+            entries.extend([uniform_entry(4, false), storage_entry(5), storage_entry(6)]);
+        }
+        entries
+    }
+}
+
+/// A read-only storage binding seen by both stages.
+pub(super) fn storage_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only: true },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
 /// The forward pass's bind-group layouts and its cached pipelines.
 pub(super) struct Pipelines {
-    /// Group 0 without shadows: camera and lights.
-    pub frame_layout: wgpu::BindGroupLayout,
-    /// Group 0 with the shadow views and maps.
-    pub shadow_frame_layout: wgpu::BindGroupLayout,
+    /// Group 0 by what it holds, made on first use.
+    frame_layouts: HashMap<FrameKind, wgpu::BindGroupLayout>,
     /// Group 1: the object uniforms, at a dynamic offset per draw.
     pub object_layout: wgpu::BindGroupLayout,
-    /// Pipeline layouts by `[textured][shadowed]`: the texture group is bound only for
-    /// variants that sample maps, the shadow bindings only where lights cast shadows.
-    layouts: [[wgpu::PipelineLayout; 2]; 2],
+    /// Group 2: a material's maps (bound only for variants that sample them).
+    texture_layout: wgpu::BindGroupLayout,
+    /// Pipeline layouts by (textured, frame kind).
+    layouts: HashMap<(bool, FrameKind), wgpu::PipelineLayout>,
     cache: HashMap<PipelineKey, wgpu::RenderPipeline>,
     /// The float format frames are shaded into.
     pub color_format: wgpu::TextureFormat,
@@ -54,32 +95,43 @@ impl Pipelines {
     /// The layouts on `ctx`'s device (`texture_layout`: group 2, the material maps).
     pub fn new(ctx: &Context, texture_layout: &wgpu::BindGroupLayout) -> Self {
         let device = &ctx.device;
-        let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("frame"),
-            entries: &[uniform_entry(0, false), uniform_entry(1, false)],
-        });
         let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("object"),
             entries: &[uniform_entry(0, true)],
         });
-        let mut shadow_entries = vec![uniform_entry(0, false), uniform_entry(1, false)];
-        shadow_entries.extend(super::shadows::frame_layout_entries());
-        let shadow_frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("frame-shadowed"),
-            entries: &shadow_entries,
-        });
-        let layout = |textured: bool, shadowed: bool| {
-            let frame = if shadowed { &shadow_frame_layout } else { &frame_layout };
-            let groups = [Some(frame), Some(&object_layout), Some(texture_layout)];
+        let color_format = pick_color_format(&ctx.adapter, device.features());
+        Self {
+            frame_layouts: HashMap::new(),
+            object_layout,
+            texture_layout: texture_layout.clone(),
+            layouts: HashMap::new(),
+            cache: HashMap::new(),
+            color_format,
+        }
+    }
+
+    /// Group 0's layout for frames of `kind`.
+    pub fn frame_layout(&mut self, device: &wgpu::Device, kind: FrameKind) -> &wgpu::BindGroupLayout {
+        self.frame_layouts.entry(kind).or_insert_with(|| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("frame"),
+                entries: &kind.entries(),
+            })
+        })
+    }
+
+    /// The pipeline layout of `textured` draws in frames of `kind`.
+    fn layout(&mut self, device: &wgpu::Device, textured: bool, kind: FrameKind) -> &wgpu::PipelineLayout {
+        let frame = self.frame_layout(device, kind).clone();
+        let (object, texture) = (&self.object_layout, &self.texture_layout);
+        self.layouts.entry((textured, kind)).or_insert_with(|| {
+            let groups = [Some(&frame), Some(object), Some(texture)];
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some("forward"),
                 bind_group_layouts: &groups[..if textured { 3 } else { 2 }],
                 immediate_size: 0,
             })
-        };
-        let layouts = [[layout(false, false), layout(false, true)], [layout(true, false), layout(true, true)]];
-        let color_format = pick_color_format(&ctx.adapter, device.features());
-        Self { frame_layout, shadow_frame_layout, object_layout, layouts, cache: HashMap::new(), color_format }
+        })
     }
 
     /// How many pipelines have been compiled.
@@ -101,9 +153,9 @@ impl Pipelines {
                 label: Some("forward.wgsl"),
                 source: wgpu::ShaderSource::Wgsl(source.into()),
             });
-            let layout = &self.layouts[usize::from(variant.textured())][usize::from(features.shadows())];
             let target = Target { format: self.color_format, samples: features.msaa };
-            let pipeline = build_pipeline(device, &module, layout, target, &variant, probe.entry_point(&variant));
+            let layout = self.layout(device, variant.textured(), FrameKind::of(&features)).clone();
+            let pipeline = build_pipeline(device, &module, &layout, target, &variant, probe.entry_point(&variant));
             self.cache.insert(key, pipeline);
         }
         Ok(&self.cache[&key])

@@ -168,8 +168,9 @@ impl Renderer {
         if plan.features.shadows() {
             self.shadows.maps(&self.ctx.device, &plan.shadows.views)?;
         }
-        let layouts = (&self.pipelines.frame_layout, &self.pipelines.shadow_frame_layout);
-        let frame_group = frame_bind_group(&self.ctx, layouts, scene, &plan, self.shadows.array());
+        let layout =
+            self.pipelines.frame_layout(&self.ctx.device, super::pipelines::FrameKind::of(&plan.features)).clone();
+        let frame_group = frame_bind_group(&self.ctx, &layout, scene, &plan, self.shadows.array());
         let raws = object_uniforms(scene, &plan);
         let (object_group, stride) = dynamic_uniforms(&self.ctx, "objects", &self.pipelines.object_layout, &raws);
         let map_groups = scene

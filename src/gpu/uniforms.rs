@@ -2,7 +2,7 @@
 //! at the dynamic-offset stride, and the buffers they are written to.
 
 use super::context::Context;
-use super::layout::{CameraRaw, LightsRaw, ObjectRaw, ShadowViewsRaw};
+use super::layout::{CameraRaw, ClustersRaw, LightsRaw, ObjectRaw, ShadowViewsRaw};
 use crate::plan::FramePlan;
 use crate::scene::{AlphaMode, NamedMaterial, Object, Scene, Shape};
 use glam::{Mat3, Mat4};
@@ -53,11 +53,12 @@ pub(super) fn dynamic_uniforms<T: bytemuck::Pod>(
     (group, stride)
 }
 
-/// The frame group: camera and lights, and with shadowed lights their views and maps
-/// (`maps`: the shadow-map array, bound where the plan has views).
+/// The frame group (group 0, `layout`): camera and lights (uniform arrays, or a storage
+/// buffer past their capacity); with shadowed lights their views and the maps (`maps`);
+/// in clustered frames the grid's parameters, cells and light indices.
 pub(super) fn frame_bind_group(
     ctx: &Context,
-    layouts: (&wgpu::BindGroupLayout, &wgpu::BindGroupLayout),
+    layout: &wgpu::BindGroupLayout,
     scene: &Scene,
     plan: &FramePlan,
     maps: Option<&wgpu::TextureView>,
@@ -67,23 +68,33 @@ pub(super) fn frame_bind_group(
     let view_proj = scene.camera.view_projection(width, height).as_mat4();
     let directionals = lights.directionals.len() as u32;
     let camera = CameraRaw::new(view_proj, scene.camera.eye.as_vec3(), directionals, lights.ambient);
-    let lights = LightsRaw::new(&lights, &plan.shadows);
     let camera = upload(ctx, "camera", bytemuck::bytes_of(&camera), wgpu::BufferUsages::UNIFORM);
-    let lights = upload(ctx, "lights", bytemuck::bytes_of(&lights), wgpu::BufferUsages::UNIFORM);
-    let mut entries = vec![
-        wgpu::BindGroupEntry { binding: 0, resource: camera.as_entire_binding() },
-        wgpu::BindGroupEntry { binding: 1, resource: lights.as_entire_binding() },
-    ];
-    let maps = maps.filter(|_| !plan.shadows.views.is_empty());
-    let views = maps.map(|_| {
+    let lights = if plan.features.storage_lights {
+        upload(ctx, "lights", &LightsRaw::storage_bytes(&lights, &plan.shadows), wgpu::BufferUsages::STORAGE)
+    } else {
+        let raw = LightsRaw::new(&lights, &plan.shadows);
+        upload(ctx, "lights", bytemuck::bytes_of(&raw), wgpu::BufferUsages::UNIFORM)
+    };
+    let mut buffers = vec![(0, camera), (1, lights)];
+    let maps = maps.filter(|_| plan.features.shadows());
+    if maps.is_some() {
         let raw = ShadowViewsRaw::new(&plan.shadows.views);
-        upload(ctx, "shadow-views", bytemuck::bytes_of(&raw), wgpu::BufferUsages::STORAGE)
-    });
-    if let (Some(array), Some(views)) = (maps, &views) {
-        entries.push(wgpu::BindGroupEntry { binding: 2, resource: views.as_entire_binding() });
+        buffers.push((2, upload(ctx, "shadow-views", bytemuck::bytes_of(&raw), wgpu::BufferUsages::STORAGE)));
+    }
+    if let Some(grid) = &plan.clusters {
+        let raw = ClustersRaw::new(grid);
+        buffers.push((4, upload(ctx, "clusters", bytemuck::bytes_of(&raw), wgpu::BufferUsages::UNIFORM)));
+        let storage = wgpu::BufferUsages::STORAGE;
+        buffers.push((5, upload(ctx, "cluster-cells", bytemuck::cast_slice(&grid.cells), storage)));
+        buffers.push((6, upload(ctx, "cluster-lights", bytemuck::cast_slice(&grid.indices), storage)));
+    }
+    let mut entries: Vec<wgpu::BindGroupEntry> = buffers
+        .iter()
+        .map(|(binding, b)| wgpu::BindGroupEntry { binding: *binding, resource: b.as_entire_binding() })
+        .collect();
+    if let Some(array) = maps {
         entries.push(wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(array) });
     }
-    let layout = if maps.is_some() { layouts.1 } else { layouts.0 };
     ctx.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("frame"), layout, entries: &entries })
 }
 

@@ -3,12 +3,17 @@
 //! `crate::shader` writes each of these into the WGSL prelude, so the
 //! shaders never spell a number of their own.
 
-/// Capacity of the uniform point-light array.
-pub const MAX_POINT_LIGHTS: u32 = 128;
-/// Capacity of the uniform spot-light array.
-pub const MAX_SPOT_LIGHTS: u32 = 64;
-/// Capacity of the uniform directional-light array.
+/// Point lights a scene may have (the storage arrays' capacity).
+pub const MAX_POINT_LIGHTS: u32 = 4096;
+/// Spot lights a scene may have (the storage arrays' capacity).
+pub const MAX_SPOT_LIGHTS: u32 = 1024;
+/// Directional lights a scene may have (always a uniform array).
 pub const MAX_DIRECTIONAL_LIGHTS: u32 = 16;
+/// Point lights that fit the uniform light array (and an object's light list): scenes within
+/// it keep the uniform arrays; past it the lights move to a read-only storage buffer.
+pub const UNIFORM_POINT_LIGHTS: u32 = 128;
+/// Spot lights that fit the uniform light array (and an object's light list).
+pub const UNIFORM_SPOT_LIGHTS: u32 = 64;
 
 /// Capacity of the shadow-view array: one view per directional or narrow spot light,
 /// six (a cube) per point or wide spot light.
@@ -47,8 +52,10 @@ pub fn wgsl_constants() -> Vec<(&'static str, &'static str, String)> {
         ("MAX_POINT_LIGHTS", "u32", format!("{MAX_POINT_LIGHTS}u")),
         ("MAX_SPOT_LIGHTS", "u32", format!("{MAX_SPOT_LIGHTS}u")),
         ("MAX_DIRECTIONAL_LIGHTS", "u32", format!("{MAX_DIRECTIONAL_LIGHTS}u")),
-        ("POINT_LIST_VEC4S", "u32", format!("{}u", MAX_POINT_LIGHTS / 4)),
-        ("SPOT_LIST_VEC4S", "u32", format!("{}u", MAX_SPOT_LIGHTS / 4)),
+        ("UNIFORM_POINT_LIGHTS", "u32", format!("{UNIFORM_POINT_LIGHTS}u")),
+        ("UNIFORM_SPOT_LIGHTS", "u32", format!("{UNIFORM_SPOT_LIGHTS}u")),
+        ("POINT_LIST_VEC4S", "u32", format!("{}u", UNIFORM_POINT_LIGHTS / 4)),
+        ("SPOT_LIST_VEC4S", "u32", format!("{}u", UNIFORM_SPOT_LIGHTS / 4)),
         ("MAX_SHADOW_VIEWS", "u32", format!("{MAX_SHADOW_VIEWS}u")),
         ("SHADOW_NORMAL_OFFSET", "f32", format!("{SHADOW_NORMAL_OFFSET:?}")),
         ("SHADOW_SLOPE_BIAS", "f32", format!("{SHADOW_SLOPE_BIAS:?}")),

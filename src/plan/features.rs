@@ -1,6 +1,8 @@
 //! The feature set a scene calls for: what the specialised pipeline must do.
 
-use crate::lighting::constants::{MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS};
+use crate::lighting::constants::{
+    MAX_DIRECTIONAL_LIGHTS, MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS, UNIFORM_POINT_LIGHTS, UNIFORM_SPOT_LIGHTS,
+};
 use crate::lighting::f64::LightSet;
 use crate::scene::{AlphaMode, Object, Scene, Shading, Shape};
 use glam::DVec3;
@@ -49,6 +51,12 @@ pub struct FeatureSet {
     pub shadowed_spots: u32,
     /// Directional lights that cast shadows (the first of the directional array).
     pub shadowed_directionals: u32,
+    /// More point or spot lights than the uniform arrays hold: the light arrays are a
+    /// read-only storage buffer (capacity `MAX_…_LIGHTS`) instead of a uniform one.
+    pub storage_lights: bool,
+    /// Point and spot lights are read from the clustered light lists of the view (the plan
+    /// decides, where the per-object lists would evaluate many lights a pixel).
+    pub clustered: bool,
     /// The unspecialised baseline (a render option for `shade bench specialize`): one shader
     /// for every scene, light counts read at run time from uniforms, the specular lobe
     /// behind a run-time branch on the material — what a renderer without specialisation runs.
@@ -149,7 +157,19 @@ impl FeatureSet {
             shadowed_points: set.shadowed_points as u32,
             shadowed_spots: set.shadowed_spots as u32,
             shadowed_directionals: set.shadowed_directionals as u32,
+            storage_lights: set.points.len() > UNIFORM_POINT_LIGHTS as usize
+                || set.spots.len() > UNIFORM_SPOT_LIGHTS as usize,
+            clustered: false,
             runtime: false,
+        }
+    }
+
+    /// The point and spot capacities of the light arrays: the uniform ones, or the storage ones.
+    pub fn light_capacity(&self) -> (u32, u32) {
+        if self.storage_lights {
+            (MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS)
+        } else {
+            (UNIFORM_POINT_LIGHTS, UNIFORM_SPOT_LIGHTS)
         }
     }
 
@@ -162,10 +182,11 @@ impl FeatureSet {
     /// bounded by the count the frame uploads (per-object lists for point and spot lights,
     /// `camera.directionals`), the lobe behind a run-time test of the material's specular.
     pub fn unspecialised(&self) -> Self {
+        let (points, spots) = self.light_capacity();
         Self {
-            point_lights: MAX_POINT_LIGHTS,
+            point_lights: points,
             point_ranges: true,
-            spot_lights: MAX_SPOT_LIGHTS,
+            spot_lights: spots,
             directional_lights: MAX_DIRECTIONAL_LIGHTS,
             ambient: true,
             specular: true,
@@ -178,10 +199,11 @@ impl FeatureSet {
     /// Every feature on and every light array looped to its capacity, empty slots
     /// included: an upper bound, not a renderer anyone runs (`unspecialised` is that).
     pub fn everything(&self) -> Self {
+        let (points, spots) = self.light_capacity();
         Self {
-            point_lights: MAX_POINT_LIGHTS,
+            point_lights: points,
             point_ranges: true,
-            spot_lights: MAX_SPOT_LIGHTS,
+            spot_lights: spots,
             directional_lights: MAX_DIRECTIONAL_LIGHTS,
             ambient: true,
             specular: true,

@@ -1,12 +1,13 @@
 //! Light culling: which point and spot lights can reach which object.
 //!
-//! A light is evaluated for an object only if its influence can reach the
-//! object's bounding sphere: within `range` (where the smooth window is exactly 0
-//! beyond it) and, for spot lights, inside the cone. Culled lights contribute
-//! exactly zero, and the lists keep scene order, so culling never changes a pixel.
+//! A light is evaluated for an object only if its reach ([`LightReach`]) can touch the
+//! object's bounding sphere and, for spot lights, its cone can. A light's reach is its
+//! `range` (where the smooth window is exactly 0 beyond it: culling changes no pixel), or
+//! its error-bounded reach (`[output] light_error`: culling changes a pixel by at most the
+//! stated bound, see [`super::reach`]), or unlimited. The lists keep scene order.
 
 use crate::geometry::CpuMesh;
-use crate::lighting::f64::{LightSet, PointLight, SpotLight};
+use crate::lighting::f64::{LightSet, SpotLight};
 use glam::{DMat4, DVec3};
 
 /// The lights one object evaluates, as indices into the scene's light set, in order.
@@ -28,11 +29,13 @@ impl LightList {
         Self::new(set, (0..set.points.len() as u32).collect(), (0..set.spots.len() as u32).collect())
     }
 
-    /// The lights of `set` whose influence can reach the sphere `(centre, radius)`.
-    pub fn reaching(set: &LightSet, centre: DVec3, radius: f64) -> Self {
-        let points = set.points.iter().enumerate().filter(|(_, l)| point_reaches(l, centre, radius));
-        let spots = set.spots.iter().enumerate().filter(|(_, l)| spot_reaches(l, centre, radius));
-        Self::new(set, points.map(|(i, _)| i as u32).collect(), spots.map(|(i, _)| i as u32).collect())
+    /// The lights of `set` whose reach can touch the sphere `(centre, radius)`.
+    pub fn reaching(set: &LightSet, reach: &LightReach, centre: DVec3, radius: f64) -> Self {
+        let points =
+            (0..set.points.len()).filter(|&i| within_reach(set.points[i].position, reach.points[i], centre, radius));
+        let spots =
+            (0..set.spots.len()).filter(|&i| spot_reaches_sphere(&set.spots[i], reach.spots[i], centre, radius));
+        Self::new(set, points.map(|i| i as u32).collect(), spots.map(|i| i as u32).collect())
     }
 
     /// A list of the given indices (ascending) into `set`, counting the shadowed ones:
@@ -57,22 +60,43 @@ impl LightList {
     }
 }
 
+/// How far each light of a set can matter, per light (world units; infinite: everywhere).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LightReach {
+    /// Per point light.
+    pub points: Vec<f64>,
+    /// Per spot light.
+    pub spots: Vec<f64>,
+}
+
+impl LightReach {
+    /// Each light's range, unlimited where it has none.
+    pub fn ranges(set: &LightSet) -> Self {
+        let reach = |range: f64| if range > 0.0 { range } else { f64::INFINITY };
+        Self {
+            points: set.points.iter().map(|l| reach(l.range)).collect(),
+            spots: set.spots.iter().map(|l| reach(l.range)).collect(),
+        }
+    }
+
+    /// Whether any light's reach is finite (culling can drop it somewhere).
+    pub fn any_finite(&self) -> bool {
+        self.points.iter().chain(&self.spots).any(|r| r.is_finite())
+    }
+}
+
 /// Relative margin on distances and angles, so f32 rounding on the GPU never puts
 /// a shaded point outside the bounds used here.
 const MARGIN: f64 = 1e-4;
 
-fn within_range(position: DVec3, range: f64, centre: DVec3, radius: f64) -> bool {
-    range <= 0.0 || (position - centre).length() - radius * (1.0 + MARGIN) < range * (1.0 + MARGIN)
+fn within_reach(position: DVec3, reach: f64, centre: DVec3, radius: f64) -> bool {
+    !reach.is_finite() || (position - centre).length() - radius * (1.0 + MARGIN) < reach * (1.0 + MARGIN)
 }
 
-fn point_reaches(light: &PointLight, centre: DVec3, radius: f64) -> bool {
-    within_range(light.position, light.range, centre, radius)
-}
-
-/// Sphere against cone: the angle from the axis to the centre, less the sphere's
-/// angular radius, must be within the cutoff.
-fn spot_reaches(light: &SpotLight, centre: DVec3, radius: f64) -> bool {
-    if !within_range(light.position, light.range, centre, radius) {
+/// Sphere against a spot light: within its reach, and the angle from the axis to the
+/// centre, less the sphere's angular radius, within the cutoff.
+pub fn spot_reaches_sphere(light: &SpotLight, reach: f64, centre: DVec3, radius: f64) -> bool {
+    if !within_reach(light.position, reach, centre, radius) {
         return false;
     }
     let to_centre = centre - light.position;

@@ -7,20 +7,22 @@
 //! and which objects cast into them (with their coverage rule); the multisample positions
 //! and meshes as drawn come from [`samples`] and [`objects`].
 
+pub mod clusters;
 pub mod features;
 pub mod lights;
 pub mod objects;
+pub mod reach;
 pub mod samples;
 pub mod shadows;
 
+pub use clusters::ClusterGrid;
 pub use features::{Alpha, FeatureSet, Variant};
-pub use lights::{LightList, bounding_sphere};
+pub use lights::{LightList, LightReach, bounding_sphere};
 pub use objects::{Coverage, casts_shadows, draw_order, object_mesh, shadow_caster};
 pub use samples::{MSAA4_POSITIONS, sample_positions};
 pub use shadows::ShadowViews;
 
 use crate::geometry::CpuMesh;
-use crate::lighting::constants::{MAX_POINT_LIGHTS, MAX_SPOT_LIGHTS};
 use crate::lighting::f64::LightSet;
 use crate::scene::Scene;
 
@@ -35,11 +37,14 @@ pub struct PlanOptions {
     pub unspecialised: bool,
     /// Reflectance in f16.
     pub half: bool,
+    /// Clustered light lists where they win (default on); off, per-object lists wherever
+    /// they can hold the lights (the lights past the uniform arrays are always clustered).
+    pub clusters: bool,
 }
 
 impl Default for PlanOptions {
     fn default() -> Self {
-        Self { cull_lights: true, everything: false, unspecialised: false, half: false }
+        Self { cull_lights: true, everything: false, unspecialised: false, half: false, clusters: true }
     }
 }
 
@@ -68,7 +73,15 @@ pub struct FramePlan {
     /// The objects that cast into the shadow maps, with how they cover them (none without
     /// shadowed lights).
     pub casters: Vec<(usize, Coverage)>,
+    /// How far each point and spot light can matter (ranges, error-bounded reach).
+    pub reach: LightReach,
+    /// The clustered light lists, where the plan clusters the lights (`features.clustered`).
+    pub clusters: Option<ClusterGrid>,
 }
+
+/// An object list longer than this makes the plan consider clustering (a pixel of that
+/// object would evaluate this many lights).
+pub const CLUSTER_MIN_LIST: usize = 8;
 
 impl FramePlan {
     /// The plan of `scene` drawn with `options`; `meshes` are its objects' meshes as drawn
@@ -77,33 +90,68 @@ impl FramePlan {
         let lights = scene.light_set();
         let variants: Vec<Variant> = scene.objects.iter().map(|o| Variant::of(scene, o)).collect();
         let specialised = FeatureSet { half: options.half, ..FeatureSet::from_parts(scene, &lights, &variants) };
-        let features = if options.everything {
+        let baseline = options.everything || options.unspecialised;
+        let mut features = if options.everything {
             specialised.everything()
         } else if options.unspecialised {
             specialised.unspecialised()
         } else {
             specialised
         };
+        let reach = if options.cull_lights && !options.everything {
+            reach::reach(scene, &lights, scene.output.light_error)
+        } else {
+            LightReach::ranges(&lights)
+        };
+        // Lights culled by their reach are read through lists (windowed: 1 without a range).
+        features.point_ranges |= reach.points.iter().any(|r| r.is_finite());
         let list = |i: usize| {
             let o = &scene.objects[i];
             if options.everything {
                 // The capacity loop's view: every slot of the arrays.
-                LightList::new(&lights, (0..MAX_POINT_LIGHTS).collect(), (0..MAX_SPOT_LIGHTS).collect())
+                let (points, spots) = features.light_capacity();
+                LightList::new(&lights, (0..points).collect(), (0..spots).collect())
             } else if options.cull_lights {
                 let (centre, radius) = bounding_sphere(meshes[i], o.transform.matrix());
-                LightList::reaching(&lights, centre, radius)
+                LightList::reaching(&lights, &reach, centre, radius)
             } else {
                 LightList::all(&lights)
             }
         };
         let objects = variants.into_iter().enumerate().map(|(i, variant)| ObjectPlan { variant, lights: list(i) });
         let objects: Vec<ObjectPlan> = objects.collect();
+        let wanted = options.clusters || features.storage_lights;
+        let clusters =
+            if baseline || !wanted { None } else { Self::clusters(scene, &features, &lights, &reach, &objects) };
+        features.clustered = clusters.is_some();
         let (shadows, casters) = if features.shadows() {
             let casting = (0..scene.objects.len()).filter(|&i| casts_shadows(scene, i));
             (ShadowViews::of(scene, meshes), casting.map(|i| (i, Coverage::of(&objects[i].variant))).collect())
         } else {
             (ShadowViews::default(), Vec::new())
         };
-        Self { features, lights, objects, order: draw_order(scene, meshes), shadows, casters }
+        Self { features, lights, objects, order: draw_order(scene, meshes), shadows, casters, reach, clusters }
+    }
+
+    /// The cluster grid, where clustering wins: always when the lights are too many for the
+    /// per-object lists (storage arrays), else when some object's list is longer than
+    /// [`CLUSTER_MIN_LIST`] and the clusters' lists are on average less than half as long as
+    /// the longest object list (a pixel then evaluates fewer lights through its cluster).
+    fn clusters(
+        scene: &Scene,
+        features: &FeatureSet,
+        lights: &LightSet,
+        reach: &LightReach,
+        objects: &[ObjectPlan],
+    ) -> Option<ClusterGrid> {
+        let longest = objects.iter().map(|o| o.lights.points.len() + o.lights.spots.len()).max().unwrap_or(0);
+        if !features.storage_lights && (longest <= CLUSTER_MIN_LIST || !reach.any_finite()) {
+            return None;
+        }
+        let (w, h) = (scene.output.width, scene.output.height);
+        let grid = ClusterGrid::new(&scene.camera, w, h, lights, reach);
+        let (listed, _) = grid.evaluations(lights);
+        let mean = listed as f64 / grid.len().max(1) as f64;
+        (features.storage_lights || 2.0 * mean < longest as f64).then_some(grid)
     }
 }

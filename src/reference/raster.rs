@@ -18,7 +18,7 @@ use crate::geometry::CpuMesh;
 use crate::lighting::LightRef;
 use crate::lighting::{f32 as lit32, f64 as lit64};
 use crate::output::Frame;
-use crate::plan::{FramePlan, LightList, object_mesh, sample_positions};
+use crate::plan::{ClusterGrid, FramePlan, LightList, object_mesh, sample_positions};
 use crate::scene::{NamedMaterial, Scene, Shading};
 use glam::{DMat4, DVec3, DVec4};
 use rayon::prelude::*;
@@ -38,8 +38,38 @@ pub enum Precision {
 struct Shader<'a> {
     scene: &'a Scene,
     lights: &'a [Lights],
+    /// In clustered plans: the grid and each cluster's lights (made on first use), and
+    /// every light (what Gouraud vertices evaluate where lights are too many for lists).
+    clusters: Option<Clustered<'a>>,
     shadows: &'a ShadowMaps,
     precision: Precision,
+}
+
+/// A clustered plan's lights, as the GPU reads them.
+struct Clustered<'a> {
+    grid: &'a ClusterGrid,
+    cells: Vec<std::sync::OnceLock<Lights>>,
+    every: Lights,
+    storage: bool,
+}
+
+impl Shader<'_> {
+    /// The lights shading at `world` evaluates: its cluster's per pixel in clustered plans;
+    /// per vertex (`per_vertex`) the object's list, or every light where the plan's lights
+    /// are past the lists' capacity; otherwise the object's list (as the generated shader).
+    fn lights_at(&self, object: usize, world: DVec3, per_vertex: bool) -> &Lights {
+        match &self.clusters {
+            Some(c) if !per_vertex => {
+                let k = c.grid.cluster_of(world);
+                c.cells[k].get_or_init(|| {
+                    let (points, spots) = c.grid.lights_of(k);
+                    Lights::of(LightList::new(&c.every.all, points.to_vec(), spots.to_vec()), &c.every.all)
+                })
+            }
+            Some(c) if c.storage => &c.every,
+            _ => &self.lights[object],
+        }
+    }
 }
 
 impl Shader<'_> {
@@ -55,10 +85,10 @@ impl Shader<'_> {
         front: Option<bool>,
     ) -> DVec3 {
         let (eye, blinn) = (self.scene.camera.eye, self.scene.blinn());
-        let lights = &self.lights[object];
+        let lights = self.lights_at(object, world, front.is_none());
         let visibility = |n: DVec3, light: LightRef, l: DVec3, radiance: DVec3| {
             let incident = lit64::Incident { l, radiance };
-            self.shadows.visibility(&self.lights[object].all, lights.original(light), world, (n, plane), &incident)
+            self.shadows.visibility(&lights.all, lights.original(light), world, (n, plane), &incident)
         };
         match self.precision {
             Precision::F64 => {
@@ -195,6 +225,12 @@ struct Lights {
 }
 
 impl Lights {
+    /// The lights of `list`, from the whole set `all`.
+    fn of(list: LightList, all: &std::sync::Arc<lit64::LightSet>) -> Self {
+        let f64 = list.select(all);
+        Lights { f32: f64.to_f32(), f64, list, all: all.clone() }
+    }
+
     /// The light of the whole set that entry `light` of this object's list is.
     fn original(&self, light: LightRef) -> LightRef {
         match light {
@@ -237,16 +273,15 @@ pub fn rasterize_traced(scene: &Scene, precision: Precision) -> Traced {
     let meshes: Vec<CpuMesh> = scene.objects.iter().map(object_mesh).collect();
     let plan = FramePlan::new(scene, &Default::default(), &meshes.iter().collect::<Vec<_>>());
     let set = std::sync::Arc::new(plan.lights.clone());
-    let lights: Vec<Lights> = plan
-        .objects
-        .iter()
-        .map(|o| {
-            let f64 = o.lights.select(&set);
-            Lights { f32: f64.to_f32(), f64, list: o.lights.clone(), all: set.clone() }
-        })
-        .collect();
+    let lights: Vec<Lights> = plan.objects.iter().map(|o| Lights::of(o.lights.clone(), &set)).collect();
+    let clusters = plan.clusters.as_ref().map(|grid| Clustered {
+        grid,
+        cells: (0..grid.len()).map(|_| std::sync::OnceLock::new()).collect(),
+        every: Lights::of(LightList::all(&set), &set),
+        storage: plan.features.storage_lights,
+    });
     let shadows = ShadowMaps::render(scene, &plan);
-    let shader = Shader { scene, lights: &lights, shadows: &shadows, precision };
+    let shader = Shader { scene, lights: &lights, clusters, shadows: &shadows, precision };
     let triangles = setup(&shader, &plan, &meshes);
     let spheres = RaySpheres::new(scene);
     let offsets: Vec<(i64, i64)> = sample_positions(scene.output.msaa)

@@ -1,6 +1,6 @@
 //! Shadow maps on the CPU, mirroring the GPU's shadow pass: each view's depth is
 //! rasterised with the same vertex snapping, fill rule and near/far clipping as the
-//! forward pass (see [`super::triangles`]), stored rounded to `f32` as `Depth32Float` keeps
+//! forward pass (see `reference/triangles.rs`), stored rounded to `f32` as `Depth32Float` keeps
 //! it, and read through the same lookup ([`crate::lighting::f64::view_visibility`]).
 
 use super::depth::{DepthCaster, depth_raster};

@@ -119,6 +119,7 @@ pub fn set(scene: &mut Scene, path: &str, text: &str) -> Result<()> {
                 "height" => scene.output.height = whole?,
                 "msaa" => scene.output.msaa = whole?,
                 "background" => scene.output.background = vector(path, &value)?,
+                "light_error" => scene.output.light_error = number(path, &value)?,
                 _ => return Err(unknown()),
             }
         }

@@ -181,6 +181,7 @@ fn convert_output(raw: Option<RawOutput>) -> Output {
         height: raw.height.unwrap_or(default.height),
         msaa: raw.msaa.unwrap_or(default.msaa),
         background: v3(raw.background, default.background),
+        light_error: raw.light_error.unwrap_or(default.light_error),
     }
 }
 

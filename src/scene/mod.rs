@@ -29,11 +29,15 @@ pub struct Output {
     pub msaa: u32,
     /// Background radiance, linear RGB.
     pub background: DVec3,
+    /// The error culling may make, in 8-bit steps of the final image: point and spot lights
+    /// without a range get a reach past which they are not evaluated, chosen so that what is
+    /// left out at any pixel sums to less than this ([`crate::plan::reach`]). 0: exact.
+    pub light_error: f64,
 }
 
 impl Default for Output {
     fn default() -> Self {
-        Self { width: 800, height: 600, msaa: 4, background: DVec3::ZERO }
+        Self { width: 800, height: 600, msaa: 4, background: DVec3::ZERO, light_error: 0.0 }
     }
 }
 

@@ -38,6 +38,8 @@ pub(super) struct RawOutput {
     pub(super) msaa: Option<u32>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) background: Option<V3>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) light_error: Option<f64>,
 }
 
 #[derive(Deserialize, Serialize, Default)]

@@ -38,6 +38,7 @@ pub(super) fn raw_scene(scene: &Scene) -> Result<RawScene> {
             height: Some(o.height),
             msaa: Some(o.msaa),
             background: v(o.background),
+            light_error: (o.light_error != 0.0).then_some(o.light_error),
         }),
         camera: Some(RawCamera {
             eye: v(c.eye),

@@ -107,6 +107,7 @@ impl Scene {
             c.fail("output.msaa".into(), format!("{} samples are not supported: use 1 or 4", o.msaa));
         }
         c.colour("output.background".into(), o.background);
+        c.number("output.light_error".into(), o.light_error, 0.0, true, f64::MAX);
     }
 
     fn check_camera(&self, c: &mut Checker) {

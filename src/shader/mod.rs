@@ -72,6 +72,8 @@ pub fn forward_source_example() -> String {
         shadowed_points: 0,
         shadowed_spots: 0,
         shadowed_directionals: 0,
+        storage_lights: false,
+        clustered: false,
         runtime: false,
     };
     let variant = Variant {

@@ -52,9 +52,11 @@ pub mod fragments {
     pub const BASE_ALPHA_TEXTURED: &str = include_str!("../../shaders/fragments/base_alpha_textured.wgsl");
     /// Shadow pass: casters without a base texture.
     pub const BASE_ALPHA_NONE: &str = include_str!("../../shaders/fragments/base_alpha_none.wgsl");
+    /// Clustered scenes: the cluster grid's bindings and `cluster_cell`.
+    pub const CLUSTERS: &str = include_str!("../../shaders/fragments/clusters.wgsl");
 
     /// Every fragment by name (its file stem), for the tests.
-    pub const ALL: [(&str, &str); 8] = [
+    pub const ALL: [(&str, &str); 9] = [
         ("alpha_mask", ALPHA_MASK),
         ("alpha_none", ALPHA_NONE),
         ("derivatives_shadowed", DERIVATIVES_SHADOWED),
@@ -63,5 +65,6 @@ pub mod fragments {
         ("emissive_texture", EMISSIVE_TEXTURE),
         ("base_alpha_textured", BASE_ALPHA_TEXTURED),
         ("base_alpha_none", BASE_ALPHA_NONE),
+        ("clusters", CLUSTERS),
     ];
 }

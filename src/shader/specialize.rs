@@ -2,7 +2,7 @@
 //! and the `shade` function are written out with only the light loops, terms and
 //! lobes the scene uses. Generated source (rather than `override` constants) makes
 //! "the GPU runs no code for features the scene does not use" checkable: unused
-//! work is absent from the module, which [`reachable_functions`] confirms through naga.
+//! work is absent from the module, which [`super::reach::reachable_functions`] confirms through naga.
 
 use super::sources::fragments;
 use crate::plan::{Alpha, FeatureSet, Variant};
@@ -20,6 +20,11 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         let list: Vec<String> = samples.iter().map(|(x, y)| format!("vec2<f32>({x:?}, {y:?})")).collect();
         let _ = writeln!(s, "const RAYCAST_SAMPLES: u32 = {}u;", samples.len());
         let _ = writeln!(s, "const RAYCAST_OFFSETS = array<vec2<f32>, {}>({});", samples.len(), list.join(", "));
+    }
+    s.push_str(&lights_wgsl(f));
+    if f.clustered {
+        s.push('\n');
+        s.push_str(fragments::CLUSTERS);
     }
     s.push_str(&interface_wgsl(variant));
     if f.half {
@@ -68,13 +73,24 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         }
     };
     let (points, spots, directionals) = ("lights.points", "lights.spots", "lights.directionals");
+    // Point and spot lights that can be culled come from the fragment's cluster in clustered
+    // scenes (per vertex, Gouraud reads the object's list, or the whole array where the
+    // lights are too many for a list), else from the object's list.
+    let culled = match (f.clustered, variant.gouraud) {
+        (true, false) => Source::Cluster,
+        (true, true) if f.storage_lights => Source::Array,
+        _ => Source::Object,
+    };
+    if culled == Source::Cluster && (f.point_ranges && f.point_lights > 0 || f.spot_lights > 0) {
+        s.push_str("    let cell = cluster_cell(x);\n");
+    }
     let kinds = [
         // With ranges, point lights are read through each object's culled list.
         KindLoops {
             kind: "point",
             array: points,
             incident: "point_incident(light, x, n)",
-            listed: true,
+            source: culled,
             shadowed: f.shadowed_points,
             total: if f.point_ranges { f.point_lights } else { 0 },
             count: None,
@@ -85,7 +101,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
             kind: "point",
             array: points,
             incident: "point_incident_unlimited(light, x, n)",
-            listed: false,
+            source: Source::Array,
             shadowed: f.shadowed_points,
             total: if f.point_ranges { 0 } else { f.point_lights },
             count: None,
@@ -94,7 +110,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
             kind: "spot",
             array: spots,
             incident: "spot_incident(light, x)",
-            listed: true,
+            source: culled,
             shadowed: f.shadowed_spots,
             total: f.spot_lights,
             count: None,
@@ -103,7 +119,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
             kind: "directional",
             array: directionals,
             incident: "directional_incident(light)",
-            listed: false,
+            source: Source::Array,
             shadowed: f.shadowed_directionals,
             total: f.directional_lights,
             count: f.runtime.then_some("camera.directionals"),
@@ -116,6 +132,17 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
     s
 }
 
+/// Where a kind's lights are read from in the generated `shade`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Source {
+    /// The light array, every light.
+    Array,
+    /// The object's culled list.
+    Object,
+    /// The fragment's cluster's list.
+    Cluster,
+}
+
 /// One light kind's loops in the generated `shade`: the shadowed lights (the first of the
 /// array, and of each object's list) with a visibility lookup, then the rest; without
 /// shadowed lights, one plain loop.
@@ -126,8 +153,8 @@ struct KindLoops<'a> {
     array: &'a str,
     /// The incident light of `light` at `x`.
     incident: &'a str,
-    /// Read through the object's culled light list (else the array is looped over directly).
-    listed: bool,
+    /// Where the lights come from: the array itself, the object's list, or the cluster's.
+    source: Source,
     /// How many cast shadows.
     shadowed: u32,
     /// How many there are (0: none, no loop).
@@ -142,20 +169,37 @@ impl KindLoops<'_> {
         if n == 0 {
             return;
         }
-        // The object's list of this kind and its count fields: all listed, and shadowed.
-        let (list, all, first) =
-            if self.kind == "point" { ("point_lights", "x", "z") } else { ("spot_lights", "y", "w") };
-        let head = format!("        let i = object.{list}[k / 4u][k % 4u];\n");
-        let (shadowed_range, plain_range, head) = if self.listed {
-            let start = if k > 0 { format!("object.light_counts.{first}") } else { "0u".into() };
-            (
-                format!("var k = 0u; k < min(object.light_counts.{first}, {k}u); k++"),
-                format!("var k = {start}; k < min(object.light_counts.{all}, {n}u); k++"),
-                head.as_str(),
-            )
-        } else {
-            let bound = self.count.map_or(format!("{n}u"), |c| format!("min({c}, {n}u)"));
-            (format!("var i = 0u; i < {k}u; i++"), format!("var i = {k}u; i < {bound}; i++"), "")
+        let (shadowed_range, plain_range, head) = match self.source {
+            Source::Object => {
+                // The object's list of this kind and its count fields: all listed, and shadowed.
+                let (list, all, first) =
+                    if self.kind == "point" { ("point_lights", "x", "z") } else { ("spot_lights", "y", "w") };
+                let start = if k > 0 { format!("object.light_counts.{first}") } else { "0u".into() };
+                (
+                    format!("var k = 0u; k < min(object.light_counts.{first}, {k}u); k++"),
+                    format!("var k = {start}; k < min(object.light_counts.{all}, {n}u); k++"),
+                    format!("        let i = object.{list}[k / 4u][k % 4u];\n"),
+                )
+            }
+            Source::Cluster => {
+                // The cluster's lights: points then spots from cell.x; counts cell.y, cell.z;
+                // shadowed counts packed in cell.w (points low, spots high).
+                let (base, count, shadowed) = if self.kind == "point" {
+                    ("cell.x", "cell.y", "(cell.w & 0xffffu)")
+                } else {
+                    ("cell.x + cell.y", "cell.z", "(cell.w >> 16u)")
+                };
+                let start = if k > 0 { shadowed.to_string() } else { "0u".into() };
+                (
+                    format!("var k = 0u; k < min({shadowed}, {k}u); k++"),
+                    format!("var k = {start}; k < min({count}, {n}u); k++"),
+                    format!("        let i = cluster_lights[{base} + k];\n"),
+                )
+            }
+            Source::Array => {
+                let bound = self.count.map_or(format!("{n}u"), |c| format!("min({c}, {n}u)"));
+                (format!("var i = 0u; i < {k}u; i++"), format!("var i = {k}u; i < {bound}; i++"), String::new())
+            }
         };
         let shadowed = format!("{}_shadowed(light, {}, x, n, g)", self.kind, self.incident);
         for (range, term, wanted) in [(shadowed_range, shadowed, k > 0), (plain_range, self.incident.into(), k < n)] {
@@ -253,4 +297,19 @@ fn surface_wgsl(variant: &Variant) -> String {
     }
     s.push_str("    return s;\n}\n");
     s
+}
+
+/// The light arrays' struct and binding: uniform arrays sized for the uniform capacities, or
+/// (more lights than those) a read-only storage buffer sized for the scene capacities.
+fn lights_wgsl(f: &FeatureSet) -> String {
+    let (points, spots, space) = if f.storage_lights {
+        ("MAX_POINT_LIGHTS", "MAX_SPOT_LIGHTS", "storage, read")
+    } else {
+        ("UNIFORM_POINT_LIGHTS", "UNIFORM_SPOT_LIGHTS", "uniform")
+    };
+    format!(
+        "\nstruct Lights {{\n    points: array<PointLight, {points}>,\n    spots: array<SpotLight, {spots}>,\n    \
+         directionals: array<DirectionalLight, MAX_DIRECTIONAL_LIGHTS>,\n}}\n\
+         @group(0) @binding(1) var<{space}> lights: Lights;\n"
+    )
 }

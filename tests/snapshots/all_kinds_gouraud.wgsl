@@ -1,8 +1,10 @@
 
 // Generated from src/lighting/constants.rs: do not edit.
-const MAX_POINT_LIGHTS: u32 = 128u;
-const MAX_SPOT_LIGHTS: u32 = 64u;
+const MAX_POINT_LIGHTS: u32 = 4096u;
+const MAX_SPOT_LIGHTS: u32 = 1024u;
 const MAX_DIRECTIONAL_LIGHTS: u32 = 16u;
+const UNIFORM_POINT_LIGHTS: u32 = 128u;
+const UNIFORM_SPOT_LIGHTS: u32 = 64u;
 const POINT_LIST_VEC4S: u32 = 32u;
 const SPOT_LIST_VEC4S: u32 = 16u;
 const MAX_SHADOW_VIEWS: u32 = 32u;
@@ -51,12 +53,6 @@ struct DirectionalLight {
     shadow: u32,          // its shadow view (shadowed lights only)
     radiance: vec3<f32>,
     _pad1: f32,
-}
-
-struct Lights {
-    points: array<PointLight, MAX_POINT_LIGHTS>,
-    spots: array<SpotLight, MAX_SPOT_LIGHTS>,
-    directionals: array<DirectionalLight, MAX_DIRECTIONAL_LIGHTS>,
 }
 
 struct Material {
@@ -280,6 +276,13 @@ fn clamp_radiance(c: vec3<f32>) -> vec3<f32> {
 const GOURAUD: bool = true;
 const ALPHA_BLEND: bool = false;
 
+struct Lights {
+    points: array<PointLight, UNIFORM_POINT_LIGHTS>,
+    spots: array<SpotLight, UNIFORM_SPOT_LIGHTS>,
+    directionals: array<DirectionalLight, MAX_DIRECTIONAL_LIGHTS>,
+}
+@group(0) @binding(1) var<uniform> lights: Lights;
+
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
@@ -338,15 +341,15 @@ fn shade(material: Material, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>, g: vec3<f
     return clamp_radiance(sum);
 }
 
-// Forward pass: bindings and entry points. The feature constants (GOURAUD, ALPHA_BLEND,
-// light counts), the vertex interface, `surface`, `alpha_test` (a discard only for masked
-// draws), `vertex_material` and `shade` are
-// generated per feature set and variant by src/shader/specialize.rs (with `surface_derivative`
-// and `geometric_normal`, the triangle's plane normal for shadow lookups), so the shader holds
+// Forward pass: bindings and entry points. Generated per feature set and variant by
+// src/shader/specialize.rs: the feature constants (GOURAUD, ALPHA_BLEND, light counts), the
+// light arrays' struct and binding (uniform, or storage past the uniform capacity), the
+// cluster lookup (clustered scenes), the vertex interface, `surface`, `alpha_test` (a discard
+// only for masked draws), `vertex_material` and `shade` (with `surface_derivative` and
+// `geometric_normal`, the triangle's plane normal for shadow lookups), so the shader holds
 // code only for what the scene and the object use.
 
 @group(0) @binding(0) var<uniform> camera: Camera;
-@group(0) @binding(1) var<uniform> lights: Lights;
 @group(1) @binding(0) var<uniform> object: Object;
 
 // The material at a fragment after texturing, its alpha, and (Gouraud) the factor on the

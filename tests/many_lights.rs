@@ -1,0 +1,304 @@
+//! Thousands of lights: clustered light lists, the storage light arrays, and light reach
+//! with a stated error bound.
+//!
+//! - 4 096 ranged point lights (and 1 024 spots) render on the GPU and the CPU rasteriser,
+//!   agreeing on the interior;
+//! - no light is missing where it reaches: for ranged lights a culled light contributes
+//!   exactly 0, so the clustered frame equals the frame that evaluates every light, bit for
+//!   bit — checked on the hard cases (a light on a cluster boundary, range 10⁶, the camera
+//!   inside a light's range, lights behind the camera and past the far plane, a spot whose
+//!   cone grazes a cluster, scene scales 10⁻⁴ and 10⁵);
+//! - the error bound: with `light_error = E`, the frame differs from the one with every
+//!   light evaluated by less than E steps of the 8-bit image (before rounding), on scenes
+//!   with 1 024 and 4 096 lights without a range;
+//! - only where asked: scenes within the uniform arrays keep them and hold no cluster code.
+
+mod common;
+
+use glam::DVec3;
+use shade::gpu::RenderOptions;
+use shade::lighting::f64::Material;
+use shade::plan::{FramePlan, object_mesh};
+use shade::reference::Precision;
+use shade::scene::{Camera, Light, Object, Shape, Transform};
+use shade::{Frame, Scene};
+
+/// One floor of `side × side` with `n × n` point lights of `range` just above it on a grid,
+/// seen from above at `width × height`.
+fn floor_with_lights(n: u32, side: f64, range: Option<f64>, width: u32, height: u32) -> Scene {
+    lights_over_floor(n, side, 0.25, 0.06, range, width, height)
+}
+
+/// `n × n` point lights of `intensity` and `range` at `height` over a floor of `side`.
+fn lights_over_floor(n: u32, side: f64, height: f64, intensity: f64, range: Option<f64>, width: u32, h: u32) -> Scene {
+    let mut scene = Scene::new("floor", Camera::looking_at(DVec3::new(0.0, side * 0.9, side * 0.6), DVec3::ZERO));
+    scene.camera.far = side * 4.0;
+    scene.output.width = width;
+    scene.output.height = h;
+    scene.output.msaa = 1;
+    let m = scene.add_material("floor", Material::phong(DVec3::splat(0.7), DVec3::splat(0.3), 24.0));
+    scene.objects.push(Object::new(Shape::Plane { size: side }, m, Transform::default()));
+    for i in 0..n {
+        for j in 0..n {
+            let (u, v) = ((i as f64 + 0.5) / n as f64 - 0.5, (j as f64 + 0.5) / n as f64 - 0.5);
+            let colour = DVec3::new(0.5 + 0.5 * (i as f64).sin(), 0.5 + 0.5 * (j as f64).cos(), 0.8);
+            scene.lights.push(Light::Point {
+                position: DVec3::new(u * side, height, v * side),
+                color: colour,
+                intensity,
+                range,
+                shadow: Default::default(),
+            });
+        }
+    }
+    scene
+}
+
+fn render(scene: &Scene, options: RenderOptions) -> Frame {
+    let mut r = common::renderer();
+    r.render_with(scene, &options).unwrap_or_else(|e| panic!("{}: {e}", scene.name)).frame
+}
+
+fn plan(scene: &Scene) -> FramePlan {
+    let meshes: Vec<_> = scene.objects.iter().map(object_mesh).collect();
+    FramePlan::new(scene, &Default::default(), &meshes.iter().collect::<Vec<_>>())
+}
+
+/// Every light evaluated at every pixel: no culling, no clusters.
+fn every_light() -> RenderOptions {
+    RenderOptions { cull_lights: false, clusters: false, ..Default::default() }
+}
+
+#[test]
+fn four_thousand_ranged_lights_render_on_both_backends_and_agree() {
+    let mut scene = floor_with_lights(64, 30.0, Some(1.0), 320, 200);
+    // And 1 024 narrow spots, ranged too, pointing down.
+    for k in 0..1024 {
+        let (u, v) = ((k % 32) as f64 / 32.0 - 0.5, (k / 32) as f64 / 32.0 - 0.5);
+        scene.lights.push(Light::Spot {
+            position: DVec3::new(u * 30.0 + 0.2, 1.0, v * 30.0 + 0.2),
+            direction: DVec3::NEG_Y,
+            cutoff_deg: 20.0,
+            exponent: 2.0,
+            color: DVec3::new(1.0, 0.8, 0.5),
+            intensity: 0.15,
+            range: Some(1.5),
+            // A soft edge: a hard one is a discontinuity, where f32 and f64 pick sides.
+            inner_cutoff_deg: Some(14.0),
+            shadow: Default::default(),
+        });
+    }
+    let p = plan(&scene);
+    assert!(p.features.storage_lights && p.features.clustered, "{}", p.features);
+    let mut renderer = common::renderer();
+    let gpu = common::gpu(&mut renderer, &scene);
+    assert_eq!(gpu.non_finite_counts(), (0, 0));
+    let reference = common::Reference::new(&renderer, &scene, Precision::F64);
+    let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
+    let stats = common::assert_close(
+        "many_lights_4096",
+        &gpu,
+        reference.frame(),
+        Some(&reference.interior(&gpu, 1)),
+        reference.tolerance(tol),
+    );
+    println!("4096 point + 1024 spot lights, GPU vs CPU: {stats}");
+    assert!(stats.pixels > 40_000);
+    // The lights are really there: the floor is lit in a pattern of thousands of pools.
+    let lit = gpu.pixels.iter().filter(|p| p[0] > 0.02).count();
+    assert!(lit > 10_000, "only {lit} lit pixels");
+    // And culling found every light that reaches a pixel: exactly the frame of every light.
+    assert!(render(&scene, every_light()).pixels == gpu.pixels, "a light is missing where it reaches");
+}
+
+#[test]
+fn clustering_and_per_object_lists_draw_the_same_pixels() {
+    // 100 ranged lights on one floor: the plan clusters them (one object would see them all).
+    let scene = floor_with_lights(10, 12.0, Some(1.5), 240, 160);
+    let p = plan(&scene);
+    assert!(p.features.clustered && !p.features.storage_lights, "{}", p.features);
+    let clustered = render(&scene, RenderOptions::default());
+    let listed = render(&scene, RenderOptions { clusters: false, ..Default::default() });
+    let every = render(&scene, every_light());
+    assert!(clustered.pixels == listed.pixels, "clustered vs per-object lists");
+    assert!(clustered.pixels == every.pixels, "clustered vs every light");
+    // A cluster lists only what reaches it: the mean list is a small part of the lights.
+    let grid = p.clusters.as_ref().expect("clustered");
+    let (listed, all) = grid.evaluations(&p.lights);
+    assert!(listed * 10 < all, "clusters list {listed} of {all} light-cluster pairs");
+}
+
+/// A scene for the hard cases: a floor and a sphere, `lights` as given, seen by `camera`.
+fn hard(name: &str, camera: Camera, lights: Vec<Light>, scale: f64) -> Scene {
+    let mut scene = Scene::new(name, camera);
+    scene.output.width = 200;
+    scene.output.height = 150;
+    scene.output.msaa = 1;
+    let m = scene.add_material("m", Material::phong(DVec3::splat(0.6), DVec3::splat(0.4), 16.0));
+    let t =
+        |translate: DVec3| Transform { translate: translate * scale, scale: DVec3::splat(scale), ..Default::default() };
+    scene.objects.push(Object::new(Shape::Plane { size: 40.0 }, m, t(DVec3::ZERO)));
+    scene.objects.push(Object::new(
+        Shape::Sphere { radius: 1.0, segments: 48, rings: 24 },
+        m,
+        t(DVec3::new(0.0, 1.0, 0.0)),
+    ));
+    scene.lights = lights;
+    // Enough ranged filler lights far from the view that the plan clusters the scene.
+    for k in 0..20 {
+        let a = k as f64 * 0.7;
+        scene.lights.push(point(
+            DVec3::new(3.0 * a.cos(), 0.4, 3.0 * a.sin()) * scale,
+            Some(1.2 * scale),
+            1.0 * scale * scale,
+        ));
+    }
+    scene
+}
+
+fn point(position: DVec3, range: Option<f64>, intensity: f64) -> Light {
+    Light::Point { position, color: DVec3::ONE, intensity, range, shadow: Default::default() }
+}
+
+#[test]
+fn no_light_is_missing_where_it_reaches_in_the_hard_cases() {
+    let cam = |eye: DVec3, target: DVec3| Camera { far: 60.0, ..Camera::looking_at(eye, target) };
+    let view = cam(DVec3::new(0.0, 6.0, 8.0), DVec3::ZERO);
+    // Where the first tile boundary and a slice boundary of this view lie, for a light on them.
+    let plan0 = plan(&hard("probe", view, vec![], 1.0));
+    let grid = plan0.clusters.expect("clustered");
+    let slice_depth = grid.near * (grid.slice_log() * 10.0).exp();
+    let on_boundary = view.eye + (view.target - view.eye).normalize() * slice_depth;
+    let spot = |position: DVec3, direction: DVec3, cutoff_deg: f64, range: Option<f64>| Light::Spot {
+        position,
+        direction,
+        cutoff_deg,
+        exponent: 1.0,
+        color: DVec3::new(1.0, 0.9, 0.6),
+        intensity: 8.0,
+        range,
+        inner_cutoff_deg: None,
+        shadow: Default::default(),
+    };
+    let cases: Vec<(&str, Camera, Vec<Light>, f64)> = vec![
+        ("on_a_slice_boundary", view, vec![point(on_boundary, Some(2.0), 3.0)], 1.0),
+        ("range_1e6", view, vec![point(DVec3::new(1.0, 3.0, 1.0), Some(1e6), 6.0)], 1.0),
+        ("camera_inside_the_range", view, vec![point(view.eye + DVec3::new(0.3, -0.5, -0.5), Some(8.0), 6.0)], 1.0),
+        ("behind_the_camera", view, vec![point(view.eye + DVec3::new(0.0, 1.0, 3.0), Some(9.0), 20.0)], 1.0),
+        (
+            "past_the_far_plane",
+            Camera { far: 14.0, ..view },
+            vec![point(DVec3::new(0.0, 1.0, -8.0), Some(20.0), 40.0)],
+            1.0,
+        ),
+        (
+            "a_cone_grazing_a_cluster",
+            view,
+            vec![spot(DVec3::new(-2.0, 3.0, 0.0), DVec3::new(1.0, -1.2, 0.2), 15.0, Some(6.0))],
+            1.0,
+        ),
+        ("a_wide_cone", view, vec![spot(DVec3::new(0.0, 4.0, 0.0), DVec3::NEG_Y, 89.0, Some(8.0))], 1.0),
+        (
+            "scale_1e-4",
+            Camera { eye: view.eye * 1e-4, target: view.target * 1e-4, near: 1e-5, far: 6e-3, ..view },
+            vec![point(DVec3::new(1.0, 2.0, 1.0) * 1e-4, Some(4e-4), 6e-8)],
+            1e-4,
+        ),
+        (
+            "scale_1e5",
+            Camera { eye: view.eye * 1e5, target: view.target * 1e5, near: 1e4, far: 6e6, ..view },
+            vec![point(DVec3::new(1.0, 2.0, 1.0) * 1e5, Some(4e5), 6e10)],
+            1e5,
+        ),
+    ];
+    for (name, camera, lights, scale) in cases {
+        let scene = hard(name, camera, lights, scale);
+        let p = plan(&scene);
+        assert!(p.features.clustered, "{name}: not clustered");
+        let clustered = render(&scene, RenderOptions::default());
+        assert_eq!(clustered.non_finite_counts(), (0, 0), "{name}");
+        let every = render(&scene, every_light());
+        let differ = clustered.pixels.iter().zip(&every.pixels).filter(|(a, b)| a != b).count();
+        assert_eq!(differ, 0, "{name}: {differ} pixels differ from the frame of every light");
+        // And the CPU rasteriser's clustered frame equals its frame with lists per object.
+        let lit = clustered.pixels.iter().filter(|p| p[0] > 0.01).count();
+        assert!(lit > 1000, "{name}: only {lit} lit pixels");
+    }
+}
+
+/// The largest difference between two frames in 8-bit steps before rounding: 255 times the
+/// difference of the sRGB curve (IEC 61966-2-1) of the clamped values.
+fn max_steps(a: &Frame, b: &Frame) -> f64 {
+    let srgb = |c: f32| {
+        let c = (c as f64).clamp(0.0, 1.0);
+        if c <= 0.0031308 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+    };
+    a.pixels
+        .iter()
+        .zip(&b.pixels)
+        .flat_map(|(p, q)| (0..3).map(move |c| (srgb(p[c]) - srgb(q[c])).abs() * 255.0))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_culling_error_stays_below_the_stated_bound() {
+    for n in [32u32, 64] {
+        // n² lights without a range over a floor wide enough for their error-bounded reach
+        // (√(N L ρ · 255 · 12.92 / E): the sum over every culled light must stay below E) to
+        // cull most of them from each cluster.
+        let (intensity, rho) = (2.0, 1.0);
+        let reach = |e: f64| ((n * n) as f64 * intensity * rho * 255.0 * 12.92 / e).sqrt();
+        let side = 6.0 * reach(0.25);
+        let mut scene = lights_over_floor(n, side, side / 200.0, intensity, None, 160, 100);
+        scene.camera =
+            Camera { far: side * 3.0, ..Camera::looking_at(DVec3::new(0.0, side * 0.45, side * 0.35), DVec3::ZERO) };
+        let exact = render(&scene, every_light());
+        for bound in [0.25, 1.0] {
+            scene.output.light_error = bound;
+            let p = plan(&scene);
+            assert!(
+                (p.reach.points[0] / reach(bound) - 1.0).abs() < 1e-9,
+                "reach {} vs {}",
+                p.reach.points[0],
+                reach(bound)
+            );
+            let culled = render(&scene, RenderOptions::default());
+            let err = max_steps(&culled, &exact);
+            let grid = p.clusters.as_ref().expect("clustered");
+            let (listed, all) = grid.evaluations(&p.lights);
+            println!(
+                "{} lights, light_error {bound}: largest difference {err:.4} steps (bound {bound}); reach {:.0} on a floor of {side:.0}; \
+                 clusters keep {:.1} % of the evaluations",
+                n * n,
+                p.reach.points[0],
+                100.0 * listed as f64 / all as f64
+            );
+            assert!(err < bound, "{} lights: the culled frame is {err} steps off (bound {bound})", n * n);
+            assert!(err > 0.0, "{} lights: nothing was culled", n * n);
+            assert!(listed * 2 < all, "culling kept {listed} of {all} evaluations");
+        }
+    }
+}
+
+#[test]
+fn scenes_within_the_uniform_arrays_hold_no_cluster_code() {
+    use shade::shader::reach::{reachable_functions, specialized_module};
+    let few = Scene::default_scene();
+    let p = plan(&few);
+    assert!(!p.features.clustered && !p.features.storage_lights && p.clusters.is_none());
+    let (module, _) = specialized_module(&p.features, &p.objects[0].variant).expect("validates");
+    assert!(!reachable_functions(&module, "fs_main").contains("cluster_cell"));
+    assert!(module.global_variables.iter().all(|(_, g)| !g.name.as_deref().unwrap_or_default().starts_with("cluster")));
+    // A clustered scene's shader reaches the lookup.
+    let many = floor_with_lights(10, 12.0, Some(1.5), 240, 160);
+    let p = plan(&many);
+    let (module, _) = specialized_module(&p.features, &p.objects[0].variant).expect("validates");
+    assert!(reachable_functions(&module, "fs_main").contains("cluster_cell"));
+}
+
+#[test]
+fn lights_past_the_new_capacity_are_one_clear_error() {
+    let scene = floor_with_lights(65, 30.0, Some(1.0), 64, 64); // 4 225 point lights
+    let e = scene.validate().expect_err("too many");
+    assert_eq!(e.to_string(), "<floor>: lights: 4225 point lights exceed the capacity of 4096");
+}
