@@ -329,6 +329,9 @@ fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<
         Backend::Gpu => {
             let mut renderer = Renderer::headless()?;
             log::info!("rendering {} on {}", scene.name, renderer.context().adapter.get_info().name);
+            for line in shade::plan::FramePlan::of(scene).light_report(scene) {
+                log::info!("{line}");
+            }
             let options = shade::gpu::RenderOptions { half: args.f16, ..Default::default() };
             renderer.render_with(scene, &options)?.frame
         }
@@ -399,7 +402,11 @@ fn info(scene: Option<&Path>) -> shade::Result<()> {
     println!("{}", renderer.context().describe());
     println!("frame format:         {:?}", renderer.color_format());
     if let Some(scene) = scene {
-        println!("scene {}: {}", scene.name, shade::plan::FeatureSet::of(&scene));
+        let plan = shade::plan::FramePlan::of(&scene);
+        println!("scene {}: {}", scene.name, plan.features);
+        for line in plan.light_report(&scene).into_iter().chain(plan.reach_report()) {
+            println!("  {line}");
+        }
     }
     Ok(())
 }

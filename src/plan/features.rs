@@ -219,7 +219,8 @@ impl fmt::Display for FeatureSet {
         write!(
             f,
             "point lights {}, spot lights {}, directional lights {}, ambient {}, specular {} ({}), emission {}, \
-             shading {}{}per-pixel, textures {}, vertex colours {}, alpha {}, shadows {}, MSAA {}x",
+             shading {}{}per-pixel, textures {}, vertex colours {}, alpha {}, shadows {}, MSAA {}x, \
+             {} light arrays, {} light lists",
             self.point_lights,
             self.spot_lights,
             self.directional_lights,
@@ -245,7 +246,9 @@ impl fmt::Display for FeatureSet {
             } else {
                 "none".into()
             },
-            self.msaa
+            self.msaa,
+            if self.storage_lights { "storage" } else { "uniform" },
+            if self.clustered { "clustered" } else { "per-object" }
         )
     }
 }

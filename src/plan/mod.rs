@@ -155,3 +155,89 @@ impl FramePlan {
         (features.storage_lights || 2.0 * mean < longest as f64).then_some(grid)
     }
 }
+
+impl FramePlan {
+    /// The plan of `scene` with the default options, its meshes built here (for reports
+    /// and the CPU references; the GPU keeps its own meshes).
+    pub fn of(scene: &Scene) -> Self {
+        let meshes: Vec<CpuMesh> = scene.objects.iter().map(object_mesh).collect();
+        Self::new(scene, &PlanOptions::default(), &meshes.iter().collect::<Vec<_>>())
+    }
+
+    /// How the plan evaluates lights, a line each: the arrays, the lists (per object or
+    /// clustered, with how much culling keeps), and the error bound.
+    pub fn light_report(&self, scene: &Scene) -> Vec<String> {
+        let (points, spots) = (self.lights.points.len(), self.lights.spots.len());
+        let arrays = if self.features.storage_lights { "storage arrays" } else { "uniform arrays" };
+        let mut out = vec![format!(
+            "lights: {points} point, {spots} spot, {} directional ({arrays})",
+            self.lights.directionals.len()
+        )];
+        match &self.clusters {
+            Some(grid) => {
+                let (listed, all) = grid.evaluations(&self.lights);
+                out.push(format!(
+                    "light lists: clustered, {}x{} tiles of {} px x {} depth slices; a cluster lists {:.1} lights on average \
+                     (culling keeps {listed} of {all} light-cluster evaluations, {:.2} %)",
+                    grid.tiles.0,
+                    grid.tiles.1,
+                    grid.tile_px,
+                    grid.slices,
+                    listed as f64 / grid.len().max(1) as f64,
+                    100.0 * listed as f64 / all.max(1) as f64
+                ));
+            }
+            None => {
+                let listed: usize = self.objects.iter().map(|o| o.lights.points.len() + o.lights.spots.len()).sum();
+                let all = self.objects.len() * (points + spots);
+                out.push(format!(
+                    "light lists: per object; an object lists {:.1} lights on average (culling keeps {listed} of {all} \
+                     light-object evaluations)",
+                    listed as f64 / self.objects.len().max(1) as f64
+                ));
+            }
+        }
+        let error = scene.output.light_error;
+        out.push(if error > 0.0 {
+            format!(
+                "light error bound: {error} steps of the 8-bit image (lights without a range reach where their share \
+                 of it ends; largest R_d + R_s {:.3})",
+                reach::max_reflectance(scene)
+            )
+        } else {
+            "light error bound: 0 (exact: only lights with a range are culled)".to_string()
+        });
+        out
+    }
+
+    /// Each point and spot light's reach, a line each, in evaluation order.
+    pub fn reach_report(&self) -> Vec<String> {
+        let line = |kind: &str, i: usize, position: glam::DVec3, range: f64, reach: f64| {
+            let why = if range > 0.0 {
+                "its range".to_string()
+            } else if reach.is_finite() {
+                "the error bound".to_string()
+            } else {
+                "unlimited".to_string()
+            };
+            let reach = if reach.is_finite() { format!("{reach:.4}") } else { "∞".into() };
+            format!(
+                "{kind} light {i} at ({:.3}, {:.3}, {:.3}): reach {reach} ({why})",
+                position.x, position.y, position.z
+            )
+        };
+        let points = self
+            .lights
+            .points
+            .iter()
+            .enumerate()
+            .map(|(i, l)| line("point", i, l.position, l.range, self.reach.points[i]));
+        let spots = self
+            .lights
+            .spots
+            .iter()
+            .enumerate()
+            .map(|(i, l)| line("spot", i, l.position, l.range, self.reach.spots[i]));
+        points.chain(spots).collect()
+    }
+}
