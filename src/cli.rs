@@ -107,6 +107,25 @@ enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Many lights: one floor under N = 16 … 4096 ranged point lights, clustered lists
+    /// against the per-object list and the minimal loop, and the CPU assignment time.
+    Lights {
+        /// Frame width.
+        #[arg(long, default_value_t = 1280)]
+        width: u32,
+        /// Frame height.
+        #[arg(long, default_value_t = 720)]
+        height: u32,
+        /// Timed repetitions per configuration (median reported).
+        #[arg(long, default_value_t = 7)]
+        reps: usize,
+        /// Light counts 16, 256 and 1024 only.
+        #[arg(long)]
+        quick: bool,
+        /// Print JSON instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Specialised pipelines and light culling against the all-features shader.
     Specialize {
         /// Frame width.
@@ -496,6 +515,19 @@ fn bench(which: BenchCommand) -> shade::Result<()> {
                 println!("{}", serde_json::to_string_pretty(&sweeps).unwrap_or_default());
             } else {
                 print!("{}", shade::bench::scaling::report(&sweeps, &adapter));
+            }
+            Ok(())
+        }
+        BenchCommand::Lights { width, height, reps, quick, json } => {
+            let mut renderer = Renderer::headless()?;
+            let info = renderer.context().adapter.get_info();
+            let adapter = format!("{} ({})", info.name, info.driver_info);
+            let settings = shade::bench::lights::Settings { width, height, reps, quick };
+            let rows = shade::bench::lights::run(&mut renderer, settings)?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&rows).unwrap_or_default());
+            } else {
+                print!("{}", shade::bench::lights::report(&rows, &settings, &adapter));
             }
             Ok(())
         }

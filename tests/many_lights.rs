@@ -103,7 +103,10 @@ fn four_thousand_ranged_lights_render_on_both_backends_and_agree() {
         reference.tolerance(tol),
     );
     println!("4096 point + 1024 spot lights, GPU vs CPU: {stats}");
-    assert!(stats.pixels > 40_000);
+    // Most of the 64 000 pixels are compared; elsewhere than on lavapipe the reference also
+    // leaves out steep pixels (the pools' rims: 23 158 compared on SwiftShader).
+    let least = if reference.exact_raster { 40_000 } else { 15_000 };
+    assert!(stats.pixels > least, "only {} pixels compared", stats.pixels);
     // The lights are really there: the floor is lit in a pattern of thousands of pools.
     let lit = gpu.pixels.iter().filter(|p| p[0] > 0.02).count();
     assert!(lit > 10_000, "only {lit} lit pixels");
@@ -301,4 +304,102 @@ fn lights_past_the_new_capacity_are_one_clear_error() {
     let scene = floor_with_lights(65, 30.0, Some(1.0), 64, 64); // 4 225 point lights
     let e = scene.validate().expect_err("too many");
     assert_eq!(e.to_string(), "<floor>: lights: 4225 point lights exceed the capacity of 4096");
+}
+
+/// Brute force, the oracle of the assignment: every light whose range sphere holds `p`
+/// (and, for a spot, whose cone holds it) is listed in `p`'s cluster — at `p` and at `p`
+/// moved by a few f32 ulps, as the GPU's f32 lookup may see it.
+fn assert_listed(grid: &shade::plan::ClusterGrid, set: &shade::lighting::f64::LightSet, p: DVec3) {
+    for q in [p, p * (1.0 + 3.0 * f32::EPSILON as f64), p * (1.0 - 3.0 * f32::EPSILON as f64)] {
+        let (points, spots) = grid.lights_of(grid.cluster_of(q));
+        for (i, l) in set.points.iter().enumerate() {
+            if l.position.distance(p) < l.range {
+                assert!(points.contains(&(i as u32)), "point light {i} reaches {p} but is not listed");
+            }
+        }
+        for (i, l) in set.spots.iter().enumerate() {
+            let to = p - l.position;
+            let inside = to.length() < l.range && to.normalize().dot(l.axis) > l.cos_cutoff;
+            if inside {
+                assert!(spots.contains(&(i as u32)), "spot light {i} reaches {p} but is not listed");
+            }
+        }
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 48, ..Default::default() })]
+
+    /// Random cameras (any direction, fields of view 20–110°, any aspect) over a ball of
+    /// radius 4, 300 point and 60 spot lights of random range around it: every point of
+    /// the ball in view — random ones and ones on tile edges — finds every light that
+    /// reaches it in its cluster.
+    #[test]
+    fn a_cluster_lists_every_light_that_reaches_its_points(
+        seed in 0u64..u64::MAX,
+        (yaw, pitch, distance) in (0.0..6.283f64, -1.4..1.4f64, 4.5..30.0f64),
+        fov in 20.0..110.0f64,
+        (width, height) in (16u32..1400, 16u32..900),
+    ) {
+        let mut rng = seed | 1;
+        let mut next = move || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let eye = DVec3::new(pitch.cos() * yaw.cos(), pitch.sin(), pitch.cos() * yaw.sin()) * distance;
+        let mut scene = Scene::new("ball", Camera::looking_at(eye, DVec3::ZERO));
+        scene.camera.fov_y_deg = fov;
+        scene.output.width = width;
+        scene.output.height = height;
+        let m = scene.add_material("m", Material::phong(DVec3::splat(0.5), DVec3::ZERO, 1.0));
+        scene.objects.push(Object::new(Shape::Sphere { radius: 4.0, segments: 16, rings: 8 }, m, Transform::default()));
+        let mut random_point = |spread: f64| DVec3::new(next() - 0.5, next() - 0.5, next() - 0.5) * spread;
+        for _ in 0..300 {
+            let position = random_point(12.0);
+            scene.lights.push(point(position, Some(0.05 + 3.0 * (position.x + 6.0) / 12.0), 1.0));
+        }
+        for k in 0..60 {
+            let position = random_point(12.0);
+            let direction = random_point(2.0) - position * 0.1;
+            scene.lights.push(Light::Spot {
+                position,
+                direction,
+                cutoff_deg: 5.0 + k as f64,
+                exponent: 1.0,
+                color: DVec3::ONE,
+                intensity: 1.0,
+                range: Some(1.0 + (k % 7) as f64),
+                inner_cutoff_deg: None,
+                shadow: Default::default(),
+            });
+        }
+        let plan = plan(&scene);
+        let grid = plan.clusters.as_ref().expect("360 lights are clustered");
+        let view_proj = scene.camera.view_projection(width, height);
+        let inverse = view_proj.inverse();
+        let mut checked = 0;
+        for k in 0..4000 {
+            // Half random points of the ball, half points on tile edges at a random depth.
+            let p = if k % 2 == 0 {
+                random_point(8.0)
+            } else {
+                let t = grid.tile_px as f64;
+                let px = (random_point(1.0).x + 0.5) * width as f64;
+                let py = (random_point(1.0).y + 0.5) * height as f64;
+                let (px, py) = if k % 4 == 1 { ((px / t).round() * t, py) } else { (px, (py / t).round() * t) };
+                let ndc = DVec3::new(px / width as f64 * 2.0 - 1.0, 1.0 - py / height as f64 * 2.0, 0.0);
+                let (a, b) = (inverse.project_point3(ndc), inverse.project_point3(ndc.with_z(1.0)));
+                a + (b - a).normalize() * (eye.length() - 4.0 + 8.0 * (random_point(1.0).z + 0.5))
+            };
+            let clip = view_proj * p.extend(1.0);
+            let in_view = clip.w > 0.0 && clip.x.abs() <= clip.w && clip.y.abs() <= clip.w && clip.z >= 0.0 && clip.z <= clip.w;
+            if p.length() <= 4.0 && in_view {
+                assert_listed(grid, &plan.lights, p);
+                checked += 1;
+            }
+        }
+        proptest::prop_assert!(checked > 50, "only {checked} points checked");
+    }
 }

@@ -1,6 +1,7 @@
 //! Benchmarks that print ratios measured side by side in one run (`shade bench`).
 
 pub mod accuracy;
+pub mod lights;
 pub mod scaling;
 pub mod shadows;
 
@@ -137,6 +138,33 @@ pub fn median_ms(renderer: &mut Renderer, scene: &Scene, options: RenderOptions,
     }
     times.sort_by(f64::total_cmp);
     Ok((times[times.len() / 2], gpu))
+}
+
+/// Medians of `reps` renders of each `(scene, options)` job, in milliseconds (GPU
+/// timestamps where available, else wall time), the jobs interleaved — one render of each
+/// per round, after one warm-up round that compiles the pipelines — so a drift in the
+/// machine's speed falls on every job alike and their ratios stay fair.
+pub fn interleaved_medians(renderer: &mut Renderer, jobs: &[(&Scene, RenderOptions)], reps: usize) -> Result<Vec<f64>> {
+    let jobs: Vec<(&Scene, RenderOptions)> =
+        jobs.iter().map(|(s, o)| (*s, RenderOptions { timestamps: true, ..*o })).collect();
+    for (scene, options) in &jobs {
+        renderer.render_with(scene, options)?;
+    }
+    let mut times = vec![Vec::with_capacity(reps); jobs.len()];
+    for _ in 0..reps.max(1) {
+        for ((scene, options), t) in jobs.iter().zip(&mut times) {
+            let start = Instant::now();
+            let r = renderer.render_with(scene, options)?;
+            t.push(r.gpu_ms.unwrap_or_else(|| start.elapsed().as_secs_f64() * 1e3));
+        }
+    }
+    Ok(times
+        .into_iter()
+        .map(|mut t| {
+            t.sort_by(f64::total_cmp);
+            t[t.len() / 2]
+        })
+        .collect())
 }
 
 /// One row of `shade bench specialize`.

@@ -2,10 +2,12 @@
 //! cluster listing the point and spot lights whose reach can touch it, so a fragment loops
 //! over its cluster's lights only (the clustered forward shading of Olsson et al. 2012).
 //!
-//! **Grid.** Tiles of [`tile_side`] pixels (64 from 1280×720 up, 32 below), 24 slices
-//! spaced exponentially in view depth between the camera's near and far planes: slice
-//! `k` holds depths in `[near (far/near)^(k/24), near (far/near)^((k+1)/24))`, so every
-//! slice is as deep, relative to its distance, as the others.
+//! **Grid.** Tiles of [`tile_side`] pixels (16 px at 1280×720), 24 slices
+//! spaced exponentially in view depth over the depths the scene's geometry can have
+//! ([`depth_range`]: its objects' bounding spheres, clamped to the near and far planes):
+//! slice `k` holds depths in `[near (far/near)^(k/24), near (far/near)^((k+1)/24))`, so
+//! every slice is as deep, relative to its distance, as the others; the first slice
+//! reaches back to the eye and the last to infinity, so no point falls outside the grid.
 //!
 //! **Lookup** ([`ClusterGrid::cluster_of`], mirrored in the generated WGSL `cluster_cell`):
 //! a point's cluster is its projection's tile and its view depth's slice, each clamped to
@@ -32,10 +34,33 @@ pub const CLUSTER_SLICES: u32 = 24;
 /// GPU's lookup and the box-of-corners approximation at the frustum's edges).
 const MARGIN: f64 = 1e-3;
 
-/// Tile side in pixels for an image of `width × height`: 64 at 1280×720 and above
-/// (20 × 12 tiles), 32 below, so a tile holds a few thousand pixels either way.
+/// Tile side in pixels for an image of `width × height`: the power of two at or above
+/// `√(width · height / 4096)`, within 8…128, so an image has about 2 000 to 4 000 tiles
+/// whatever its size (16 px at 1280×720: 80 × 45 tiles; 8 px at 640×360; 32 px at
+/// 1920×1080). Measured on the floor of `shade bench lights` at 1280×720 under 1 024
+/// lights, where 3.2 lights reach a pixel on average: 32 px tiles list 11.6 lights per
+/// pixel, 16 px 8.3 and 8 px 6.7, for frames of 49.7, 40.1 and 38.9 ms (separate runs,
+/// ±10 %); 8 px costs 3× the assignment time of 16 px for no faster frame.
 pub fn tile_side(width: u32, height: u32) -> u32 {
-    if width as u64 * height as u64 >= 1280 * 720 { 64 } else { 32 }
+    let side = ((width as f64 * height as f64 / 4096.0).sqrt().ceil() as u32).next_power_of_two();
+    side.clamp(8, 128)
+}
+
+/// The view depths the slices span: from the nearest to the farthest point of the spheres
+/// `(centre, radius)` bounding the scene's objects, clamped to `camera`'s near and far
+/// planes; the near and far planes themselves where that leaves no depth (nothing in view).
+/// Slicing only the depths geometry can have makes each slice thinner: a cluster then
+/// spans less of the scene and lists fewer lights.
+pub fn depth_range(camera: &Camera, spheres: &[(DVec3, f64)]) -> (f64, f64) {
+    let forward = (camera.target - camera.eye).normalize();
+    let (mut near, mut far) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (centre, radius) in spheres {
+        let z = (*centre - camera.eye).dot(forward);
+        near = near.min(z - radius);
+        far = far.max(z + radius);
+    }
+    let (near, far) = (near.max(camera.near), far.min(camera.far));
+    if near < far && near.is_finite() && far.is_finite() { (near, far) } else { (camera.near, camera.far) }
 }
 
 /// The cluster grid of one frame and its light lists.
@@ -55,9 +80,9 @@ pub struct ClusterGrid {
     pub eye: DVec3,
     /// Unit forward direction.
     pub forward: DVec3,
-    /// Near and far clip distances.
+    /// The view depths the slices span (see [`depth_range`]).
     pub near: f64,
-    /// Far clip distance.
+    /// The far end of the sliced depths.
     pub far: f64,
     /// Per cluster: `[offset, points, spots, shadowed]` — its lights are `indices[offset..]`,
     /// `points` point-light indices then `spots` spot-light indices, each ascending;
@@ -68,9 +93,15 @@ pub struct ClusterGrid {
 }
 
 impl ClusterGrid {
-    /// The grid of `camera` for a `width × height` image, with `set`'s lights assigned by
-    /// their `reach`.
-    pub fn new(camera: &Camera, width: u32, height: u32, set: &LightSet, reach: &LightReach) -> Self {
+    /// The grid of `camera` for a `width × height` image, sliced over view depths
+    /// `depths` (near, far: see [`depth_range`]), with `set`'s lights assigned by their `reach`.
+    pub fn new(
+        camera: &Camera,
+        (width, height): (u32, u32),
+        depths: (f64, f64),
+        set: &LightSet,
+        reach: &LightReach,
+    ) -> Self {
         let tile_px = tile_side(width, height);
         let tiles = (width.div_ceil(tile_px), height.div_ceil(tile_px));
         let mut grid = Self {
@@ -81,40 +112,31 @@ impl ClusterGrid {
             view_proj: camera.view_projection(width, height),
             eye: camera.eye,
             forward: (camera.target - camera.eye).normalize(),
-            near: camera.near,
-            far: camera.far,
+            near: depths.0,
+            far: depths.1,
             cells: Vec::new(),
             indices: Vec::new(),
         };
-        let frustum = Frustum::of(camera, width, height);
-        let count = grid.len();
-        let mut points: Vec<Vec<u32>> = vec![Vec::new(); count];
-        let mut spots: Vec<Vec<u32>> = vec![Vec::new(); count];
+        let frustum = Frustum::of(camera, &grid);
+        // Each light's clusters, as (cluster, light) pairs in light order; a stable counting
+        // sort by cluster then gives every cluster its lights in ascending order.
+        let mut touched = Vec::new();
+        let mut point_pairs = Vec::new();
         for (i, light) in set.points.iter().enumerate() {
-            for c in grid.clusters_touched(&frustum, light.position, reach.points[i]) {
-                points[c].push(i as u32);
-            }
+            grid.clusters_touched(&frustum, light.position, reach.points[i], &mut touched);
+            point_pairs.extend(touched.iter().map(|&c| (c, i as u32)));
         }
+        let mut spot_pairs = Vec::new();
         for (i, light) in set.spots.iter().enumerate() {
-            for c in grid.clusters_touched(&frustum, light.position, reach.spots[i]) {
-                let (centre, radius) = frustum.cluster_sphere(&grid, c);
+            grid.clusters_touched(&frustum, light.position, reach.spots[i], &mut touched);
+            for &c in &touched {
+                let (centre, radius) = frustum.cluster_sphere(&grid, c as usize);
                 if spot_reaches_sphere(light, reach.spots[i], centre, radius) {
-                    spots[c].push(i as u32);
+                    spot_pairs.push((c, i as u32));
                 }
             }
         }
-        for (p, s) in points.iter().zip(&spots) {
-            let shadowed_p = p.iter().filter(|&&i| (i as usize) < set.shadowed_points).count() as u32;
-            let shadowed_s = s.iter().filter(|&&i| (i as usize) < set.shadowed_spots).count() as u32;
-            grid.cells.push([
-                grid.indices.len() as u32,
-                p.len() as u32,
-                s.len() as u32,
-                shadowed_p | (shadowed_s << 16),
-            ]);
-            grid.indices.extend_from_slice(p);
-            grid.indices.extend_from_slice(s);
-        }
+        grid.fill(&point_pairs, &spot_pairs, (set.shadowed_points as u32, set.shadowed_spots as u32));
         grid
     }
 
@@ -164,17 +186,45 @@ impl ClusterGrid {
         (listed, self.len() as u64 * (set.points.len() + set.spots.len()) as u64)
     }
 
-    /// The clusters a sphere of `radius` around `centre` can touch (`radius` infinite: all).
-    fn clusters_touched(&self, frustum: &Frustum, centre: DVec3, radius: f64) -> Vec<usize> {
-        let mut out = Vec::new();
+    /// Builds `cells` and `indices` from (cluster, light) pairs, each list in light order:
+    /// a cluster's point lights then its spot lights, with the counts of those below
+    /// `shadowed` (the shadowed lights come first in each kind).
+    fn fill(&mut self, points: &[(u32, u32)], spots: &[(u32, u32)], shadowed: (u32, u32)) {
+        let mut cells = vec![[0u32; 4]; self.len()];
+        for &(c, i) in points {
+            cells[c as usize][1] += 1;
+            cells[c as usize][3] += u32::from(i < shadowed.0);
+        }
+        for &(c, i) in spots {
+            cells[c as usize][2] += 1;
+            cells[c as usize][3] += u32::from(i < shadowed.1) << 16;
+        }
+        let mut offset = 0;
+        for cell in &mut cells {
+            cell[0] = offset;
+            offset += cell[1] + cell[2];
+        }
+        let mut cursor: Vec<u32> = cells.iter().map(|c| c[0]).collect();
+        self.indices = vec![0; offset as usize];
+        for &(c, i) in points.iter().chain(spots) {
+            self.indices[cursor[c as usize] as usize] = i;
+            cursor[c as usize] += 1;
+        }
+        self.cells = cells;
+    }
+
+    /// The clusters a sphere of `radius` around `centre` can touch (`radius` infinite: all),
+    /// into `out` (cleared first).
+    fn clusters_touched(&self, frustum: &Frustum, centre: DVec3, radius: f64, out: &mut Vec<u32>) {
+        out.clear();
         if radius <= 0.0 {
-            return out;
+            return;
         }
         let c = frustum.to_view(centre);
         let r = radius * (1.0 + MARGIN);
         let (z0, z1) = (c.z - r, c.z + r);
         if z1 < self.near || z0 > self.far {
-            return out;
+            return;
         }
         let slices = (self.slice_of(z0.max(self.near)), self.slice_of(z1.min(self.far)));
         let (xs, ys) = if radius.is_finite() && z0 > self.near {
@@ -185,14 +235,13 @@ impl ClusterGrid {
         for s in slices.0..=slices.1 {
             for ty in ys.0..=ys.1 {
                 for tx in xs.0..=xs.1 {
-                    let k = ((s * self.tiles.1 + ty) * self.tiles.0 + tx) as usize;
-                    if !radius.is_finite() || frustum.sphere_meets(self, k, c, r) {
+                    let k = (s * self.tiles.1 + ty) * self.tiles.0 + tx;
+                    if !radius.is_finite() || frustum.sphere_meets(self, k as usize, c, r) {
                         out.push(k);
                     }
                 }
             }
         }
-        out
     }
 }
 
@@ -202,12 +251,37 @@ struct Frustum {
     view: DMat4,
     tan_x: f64,
     tan_y: f64,
+    /// Per tile column, the tangents `x/z` of its left and right edges.
+    columns: Vec<(f64, f64)>,
+    /// Per tile row, the tangents `y/z` of its lower and upper edges.
+    rows: Vec<(f64, f64)>,
+    /// The slices' boundary depths: 0, the inner boundaries, ∞ (the first and last slices
+    /// reach to the eye and past the far plane, as the lookup clamps every depth into the grid).
+    depths: Vec<f64>,
 }
 
 impl Frustum {
-    fn of(camera: &Camera, width: u32, height: u32) -> Self {
+    fn of(camera: &Camera, grid: &ClusterGrid) -> Self {
         let tan_y = (camera.fov_y_deg.to_radians() / 2.0).tan();
-        Self { view: camera.view(), tan_x: tan_y * width as f64 / height as f64, tan_y }
+        let (w, h) = (grid.size.0 as f64, grid.size.1 as f64);
+        let tan_x = tan_y * w / h;
+        let t = grid.tile_px as f64;
+        // Pixel edges to tangents: ndc x = 2p/w − 1 (right), ndc y = 1 − 2p/h (up).
+        let nx = |p: f64| ((p / w) * 2.0 - 1.0) * tan_x;
+        let ny = |p: f64| (1.0 - (p / h) * 2.0) * tan_y;
+        let columns = (0..grid.tiles.0).map(|i| (nx(i as f64 * t), nx(((i + 1) as f64 * t).min(w)))).collect();
+        let rows = (0..grid.tiles.1).map(|j| (ny(((j + 1) as f64 * t).min(h)), ny(j as f64 * t))).collect();
+        let z = |k: u32| grid.near * (grid.slice_log() * k as f64).exp();
+        let mut depths: Vec<f64> = (0..=grid.slices).map(z).collect();
+        depths[0] = 0.0;
+        depths[grid.slices as usize] = f64::INFINITY;
+        Self { view: camera.view(), tan_x, tan_y, columns, rows, depths }
+    }
+
+    /// Cluster `k`'s tile column, row and slice.
+    fn coordinates(grid: &ClusterGrid, k: usize) -> (usize, usize, usize) {
+        let (tx, ty) = (grid.tiles.0 as usize, grid.tiles.1 as usize);
+        (k % tx, (k / tx) % ty, k / (tx * ty))
     }
 
     /// A world point in view space with z the (positive) view depth.
@@ -240,48 +314,55 @@ impl Frustum {
 
     /// The view-space bounding box of cluster `k`, widened by the margin.
     fn cluster_box(&self, grid: &ClusterGrid, k: usize) -> (DVec3, DVec3) {
-        let k = k as u32;
-        let (tx, ty, s) = (k % grid.tiles.0, (k / grid.tiles.0) % grid.tiles.1, k / (grid.tiles.0 * grid.tiles.1));
-        let (w, h) = (grid.size.0 as f64, grid.size.1 as f64);
-        let t = grid.tile_px as f64;
-        // The tile's edges in ndc (x right, y up), and the slice's depths.
-        let nx = |p: f64| (p / w) * 2.0 - 1.0;
-        let ny = |p: f64| 1.0 - (p / h) * 2.0;
-        let (x0, x1) = (nx(tx as f64 * t), nx(((tx + 1) as f64 * t).min(w)));
-        let (y1, y0) = (ny(ty as f64 * t), ny(((ty + 1) as f64 * t).min(h)));
-        let z = |k: u32| grid.near * (grid.slice_log() * k as f64).exp();
-        let (z0, z1) = (if s == 0 { 0.0 } else { z(s) }, if s + 1 == grid.slices { f64::INFINITY } else { z(s + 1) });
+        let (i, j, s) = Self::coordinates(grid, k);
+        let ((x0, x1), (y0, y1)) = (self.columns[i], self.rows[j]);
+        let (z0, z1) = (self.depths[s], self.depths[s + 1]);
         let z1f = if z1.is_finite() { z1 } else { grid.far };
         let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-        for &zz in &[z0.max(grid.near * 0.0), z1f] {
+        for &zz in &[z0, z1f] {
             for &xx in &[x0, x1] {
                 for &yy in &[y0, y1] {
-                    let p = DVec3::new(xx * self.tan_x * zz, yy * self.tan_y * zz, zz);
+                    let p = DVec3::new(xx * zz, yy * zz, zz);
                     lo = lo.min(p);
                     hi = hi.max(p);
                 }
             }
         }
-        // The first and last slices reach to the eye and past the far plane: the lookup
-        // clamps every depth into the grid.
-        if !z1.is_finite() {
-            hi.z = f64::INFINITY;
-        }
-        let pad = (hi - lo).abs().min(DVec3::splat(1e300)) * MARGIN + DVec3::splat(1e-12 * grid.far);
+        // The last slice ends at `far`: no point drawn lies deeper (the grid's depths bound
+        // the geometry, and the far plane clips). The box stays finite, so its padding and
+        // bounding sphere keep their precision.
+        let pad = (hi - lo).abs() * MARGIN + DVec3::splat(1e-12 * grid.far);
         (lo - pad, hi + pad)
     }
 
-    /// Whether the view-space sphere `(c, r)` meets cluster `k`'s box.
+    /// Whether the view-space sphere `(c, r)` can meet cluster `k`: it meets the cluster's
+    /// box, and lies within `r` of each of the four planes through the eye that bound the
+    /// tile (the box of a tile's frustum piece is sheared wide off the axis; the planes are
+    /// not). Both tests are conservative, so both passing is.
     fn sphere_meets(&self, grid: &ClusterGrid, k: usize, c: DVec3, r: f64) -> bool {
         let (lo, hi) = self.cluster_box(grid, k);
         let nearest = c.clamp(lo, hi);
-        (nearest - c).length_squared() <= r * r
+        if (nearest - c).length_squared() > r * r {
+            return false;
+        }
+        let ((x0, x1), (y0, y1)) = self.tile_tangents(grid, k);
+        // Signed distance of c inside the plane `a = t z` (a = x or y), with `sign` = 1 for
+        // the lower plane (inside: a ≥ t z), −1 for the upper.
+        let inside = |a: f64, t: f64, sign: f64| sign * (a - t * c.z) / (1.0 + t * t).sqrt() >= -r;
+        inside(c.x, x0, 1.0) && inside(c.x, x1, -1.0) && inside(c.y, y0, 1.0) && inside(c.y, y1, -1.0)
+    }
+
+    /// The tangents `x/z` and `y/z` that bound cluster `k`'s tile (x right, y up), each
+    /// interval widened by the margin.
+    fn tile_tangents(&self, grid: &ClusterGrid, k: usize) -> ((f64, f64), (f64, f64)) {
+        let (i, j, _) = Self::coordinates(grid, k);
+        let widen = |(a, b): (f64, f64)| (a - (b - a) * MARGIN, b + (b - a) * MARGIN);
+        (widen(self.columns[i]), widen(self.rows[j]))
     }
 
     /// Cluster `k`'s bounding sphere in world space (for the spot-cone test).
     fn cluster_sphere(&self, grid: &ClusterGrid, k: usize) -> (DVec3, f64) {
         let (lo, hi) = self.cluster_box(grid, k);
-        let hi = DVec3::new(hi.x, hi.y, hi.z.min(grid.far * (1.0 + MARGIN)));
         let centre = (lo + hi) * 0.5;
         let radius = (hi - lo).length() * 0.5;
         let v = DVec3::new(centre.x, centre.y, -centre.z);

@@ -105,14 +105,19 @@ impl FramePlan {
         };
         // Lights culled by their reach are read through lists (windowed: 1 without a range).
         features.point_ranges |= reach.points.iter().any(|r| r.is_finite());
+        let wanted = !baseline && (options.clusters || features.storage_lights);
+        let bounds: Vec<(glam::DVec3, f64)> = if options.cull_lights || wanted {
+            scene.objects.iter().zip(meshes).map(|(o, m)| bounding_sphere(m, o.transform.matrix())).collect()
+        } else {
+            Vec::new()
+        };
         let list = |i: usize| {
-            let o = &scene.objects[i];
             if options.everything {
                 // The capacity loop's view: every slot of the arrays.
                 let (points, spots) = features.light_capacity();
                 LightList::new(&lights, (0..points).collect(), (0..spots).collect())
             } else if options.cull_lights {
-                let (centre, radius) = bounding_sphere(meshes[i], o.transform.matrix());
+                let (centre, radius) = bounds[i];
                 LightList::reaching(&lights, &reach, centre, radius)
             } else {
                 LightList::all(&lights)
@@ -120,9 +125,7 @@ impl FramePlan {
         };
         let objects = variants.into_iter().enumerate().map(|(i, variant)| ObjectPlan { variant, lights: list(i) });
         let objects: Vec<ObjectPlan> = objects.collect();
-        let wanted = options.clusters || features.storage_lights;
-        let clusters =
-            if baseline || !wanted { None } else { Self::clusters(scene, &features, &lights, &reach, &objects) };
+        let clusters = if wanted { Self::clusters(scene, &features, &lights, &reach, &objects, &bounds) } else { None };
         features.clustered = clusters.is_some();
         let (shadows, casters) = if features.shadows() {
             let casting = (0..scene.objects.len()).filter(|&i| casts_shadows(scene, i));
@@ -143,13 +146,15 @@ impl FramePlan {
         lights: &LightSet,
         reach: &LightReach,
         objects: &[ObjectPlan],
+        bounds: &[(glam::DVec3, f64)],
     ) -> Option<ClusterGrid> {
         let longest = objects.iter().map(|o| o.lights.points.len() + o.lights.spots.len()).max().unwrap_or(0);
         if !features.storage_lights && (longest <= CLUSTER_MIN_LIST || !reach.any_finite()) {
             return None;
         }
         let (w, h) = (scene.output.width, scene.output.height);
-        let grid = ClusterGrid::new(&scene.camera, w, h, lights, reach);
+        let depths = clusters::depth_range(&scene.camera, bounds);
+        let grid = ClusterGrid::new(&scene.camera, (w, h), depths, lights, reach);
         let (listed, _) = grid.evaluations(lights);
         let mean = listed as f64 / grid.len().max(1) as f64;
         (features.storage_lights || 2.0 * mean < longest as f64).then_some(grid)

@@ -1,0 +1,254 @@
+//! `shade bench lights`: what many lights cost. One 30 × 30 floor under N ranged point
+//! lights on a grid (range 1: each reaches a small patch), N = 16 … 4 096, at 1280×720,
+//! side by side in one run: the clustered light lists, the floor's per-object list (every
+//! light, with its range window; within the uniform arrays), and the minimal hand-written
+//! Phong loop over every light (no window). Prints the ratio t(1 024)/t(16) of the
+//! clustered frame and the CPU time of the cluster assignment.
+
+use super::interleaved_medians;
+use crate::error::Result;
+use crate::gpu::{Probe, RenderOptions, Renderer};
+use crate::lighting::constants::UNIFORM_POINT_LIGHTS;
+use crate::lighting::f64::Material;
+use crate::plan::clusters::depth_range;
+use crate::plan::{ClusterGrid, LightReach, bounding_sphere, object_mesh};
+use crate::scene::{Camera, Light, Object, Scene, Shape, Transform};
+use glam::DVec3;
+use std::fmt::Write;
+use std::time::Instant;
+
+/// Side of the floor, in world units.
+pub const FLOOR: f64 = 30.0;
+
+/// What to run.
+#[derive(Clone, Copy, Debug)]
+pub struct Settings {
+    /// Image size.
+    pub width: u32,
+    /// Image size.
+    pub height: u32,
+    /// GPU repetitions per point (the median is kept).
+    pub reps: usize,
+    /// Fewer light counts (16, 256, 1 024).
+    pub quick: bool,
+}
+
+/// One light count, each configuration's median milliseconds per frame.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Row {
+    /// Point lights in the scene.
+    pub lights: u32,
+    /// Clustered light lists.
+    pub clustered_ms: f64,
+    /// The floor's per-object list (`None` past the uniform arrays, which are always clustered).
+    pub per_object_ms: Option<f64>,
+    /// The minimal Phong loop over every light (`None` past the uniform arrays).
+    pub minimal_ms: Option<f64>,
+    /// CPU time of the cluster assignment (median of the repetitions).
+    pub assignment_ms: f64,
+    /// Lights a pixel of the floor evaluates through its cluster, on average.
+    pub mean_pixel_lights: f64,
+    /// Lights the most crowded cluster on the floor lists.
+    pub max_pixel_lights: u32,
+    /// Lights whose range reaches a pixel of the floor, on average (what a perfect list holds).
+    pub mean_reaching_lights: f64,
+    /// Whether the GPU times are timestamps (else wall time).
+    pub gpu_timestamps: bool,
+}
+
+/// The floor under `lights` point lights of range 1 at height 0.3, on a square grid
+/// (`lights` is rounded down to a square), seen from above and in front.
+pub fn floor_scene(lights: u32, width: u32, height: u32) -> Scene {
+    let eye = DVec3::new(0.0, 24.0, 20.0);
+    let mut scene = Scene::new("many_lights_floor", Camera::looking_at(eye, DVec3::new(0.0, 0.0, 1.0)));
+    scene.camera.far = 80.0;
+    scene.output.width = width;
+    scene.output.height = height;
+    scene.output.msaa = 1;
+    let m = scene.add_material("floor", Material::phong(DVec3::splat(0.6), DVec3::splat(0.3), 24.0));
+    scene.objects.push(Object::new(Shape::Plane { size: FLOOR }, m, Transform::default()));
+    scene.lights.push(Light::Ambient { color: DVec3::splat(0.02), intensity: 1.0 });
+    let side = (lights as f64).sqrt().floor().max(1.0) as u32;
+    let step = FLOOR / side as f64;
+    for i in 0..side {
+        for j in 0..side {
+            let a = (i * side + j) as f64 * 2.399_963;
+            let at = |k: u32| (k as f64 + 0.5) * step - FLOOR / 2.0;
+            scene.lights.push(Light::Point {
+                shadow: Default::default(),
+                position: DVec3::new(at(i), 0.3, at(j)),
+                color: DVec3::new(0.5 + 0.5 * a.sin(), 0.5 + 0.5 * (a + 2.1).sin(), 0.5 + 0.5 * (a + 4.2).sin()),
+                intensity: 0.4,
+                range: Some(1.0),
+            });
+        }
+    }
+    scene
+}
+
+/// The light counts measured (squares; 121 the largest within the uniform arrays).
+pub fn counts(quick: bool) -> Vec<u32> {
+    if quick { vec![16, 256, 1024] } else { vec![16, 64, 121, 256, 1024, 4096] }
+}
+
+/// Median CPU milliseconds of assigning `scene`'s lights to its clusters, and the grid.
+fn assignment(scene: &Scene, reps: usize) -> (f64, ClusterGrid) {
+    let set = scene.light_set();
+    let reach = LightReach::ranges(&set);
+    let size = (scene.output.width, scene.output.height);
+    let meshes: Vec<_> = scene.objects.iter().map(object_mesh).collect();
+    let mut times = Vec::new();
+    let mut grid = None;
+    for _ in 0..reps.max(1) {
+        let start = Instant::now();
+        let bounds: Vec<_> =
+            scene.objects.iter().zip(&meshes).map(|(o, m)| bounding_sphere(m, o.transform.matrix())).collect();
+        let depths = depth_range(&scene.camera, &bounds);
+        grid = Some(ClusterGrid::new(&scene.camera, size, depths, &set, &reach));
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    times.sort_by(f64::total_cmp);
+    (times[times.len() / 2], grid.unwrap_or_else(|| unreachable!("one repetition at least")))
+}
+
+/// Over every 4th pixel's centre in each direction that sees the floor (the ray meets
+/// `y = 0` within the floor): the mean and largest length of its cluster's list, and the
+/// mean count of lights whose range reaches the point.
+fn floor_lists(scene: &Scene, grid: &ClusterGrid) -> (f64, u32, f64) {
+    let (w, h) = (scene.output.width, scene.output.height);
+    let inverse = scene.camera.view_projection(w, h).inverse();
+    let points = scene.light_set().points;
+    let (mut pixels, mut listed, mut most, mut reaching) = (0u64, 0u64, 0u32, 0u64);
+    for y in (0..h).step_by(4) {
+        for x in (0..w).step_by(4) {
+            let ndc = |p: u32, n: u32| (p as f64 + 0.5) / n as f64 * 2.0 - 1.0;
+            let (nx, ny) = (ndc(x, w), -ndc(y, h));
+            let a = inverse.project_point3(DVec3::new(nx, ny, 0.0));
+            let b = inverse.project_point3(DVec3::new(nx, ny, 1.0));
+            let t = a.y / (a.y - b.y);
+            let p = a + (b - a) * t;
+            if !(t > 0.0 && p.x.abs() <= FLOOR / 2.0 && p.z.abs() <= FLOOR / 2.0) {
+                continue;
+            }
+            let (list, _) = grid.lights_of(grid.cluster_of(p));
+            pixels += 1;
+            listed += list.len() as u64;
+            most = most.max(list.len() as u32);
+            reaching += points.iter().filter(|l| l.position.distance_squared(p) < l.range * l.range).count() as u64;
+        }
+    }
+    let n = pixels.max(1) as f64;
+    (listed as f64 / n, most, reaching as f64 / n)
+}
+
+/// Measures every light count, every configuration interleaved with the others (one
+/// render of each per round, see [`interleaved_medians`]).
+pub fn run(renderer: &mut Renderer, s: Settings) -> Result<Vec<Row>> {
+    let scenes: Vec<Scene> = counts(s.quick).into_iter().map(|n| floor_scene(n, s.width, s.height)).collect();
+    let per_object = RenderOptions { clusters: false, ..Default::default() };
+    let minimal =
+        RenderOptions { cull_lights: false, clusters: false, probe: Probe::MinimalPhong, ..Default::default() };
+    // Per scene: the clustered frame, and within the uniform arrays the per-object list and
+    // the minimal loop.
+    let mut jobs = Vec::new();
+    for scene in &scenes {
+        jobs.push((scene, RenderOptions::default()));
+        if scene.light_set().points.len() <= UNIFORM_POINT_LIGHTS as usize {
+            jobs.push((scene, per_object));
+            jobs.push((scene, minimal));
+        }
+    }
+    let times = interleaved_medians(renderer, &jobs, s.reps)?;
+    let gpu_timestamps =
+        renderer.render_with(&scenes[0], &RenderOptions { timestamps: true, ..Default::default() })?.gpu_ms.is_some();
+    let mut times = times.into_iter();
+    let mut rows = Vec::new();
+    for scene in &scenes {
+        let n = scene.light_set().points.len() as u32;
+        let clustered_ms = times.next().unwrap_or(f64::NAN);
+        let (per_object_ms, minimal_ms) =
+            if n <= UNIFORM_POINT_LIGHTS { (times.next(), times.next()) } else { (None, None) };
+        let (assignment_ms, grid) = assignment(scene, s.reps);
+        let (mean_pixel_lights, max_pixel_lights, mean_reaching_lights) = floor_lists(scene, &grid);
+        rows.push(Row {
+            lights: n,
+            clustered_ms,
+            per_object_ms,
+            minimal_ms,
+            assignment_ms,
+            mean_pixel_lights,
+            max_pixel_lights,
+            mean_reaching_lights,
+            gpu_timestamps,
+        });
+    }
+    Ok(rows)
+}
+
+fn ms(v: Option<f64>) -> String {
+    v.map_or_else(|| "-".into(), |v| format!("{v:.3}"))
+}
+
+/// The clustered frame's time at `n` lights over its time at `m`, where both were measured.
+pub fn ratio(rows: &[Row], n: u32, m: u32) -> Option<f64> {
+    let t = |k: u32| rows.iter().find(|r| r.lights == k).map(|r| r.clustered_ms);
+    Some(t(n)? / t(m)?)
+}
+
+/// The table, the ratio `t(1024)/t(16)` and the assignment time of the largest count.
+pub fn report(rows: &[Row], s: &Settings, adapter: &str) -> String {
+    let clock = if rows.first().is_some_and(|r| r.gpu_timestamps) { "GPU timestamps" } else { "wall time" };
+    let mut out = format!(
+        "adapter: {adapter}\none {FLOOR} x {FLOOR} floor, N point lights of range 1 on a grid, {}x{}, median ms per \
+         frame ({clock}) of {} rounds, every configuration once per round\n\n",
+        s.width, s.height, s.reps
+    );
+    out += "| lights | clustered | per-object list | minimal loop | assignment (CPU) | lights per pixel: listed mean / max, reaching |\n";
+    out += "|---:|---:|---:|---:|---:|---:|\n";
+    for r in rows {
+        let _ = writeln!(
+            out,
+            "| {} | {:.3} | {} | {} | {:.3} | {:.2} / {}, {:.2} |",
+            r.lights,
+            r.clustered_ms,
+            ms(r.per_object_ms),
+            ms(r.minimal_ms),
+            r.assignment_ms,
+            r.mean_pixel_lights,
+            r.max_pixel_lights,
+            r.mean_reaching_lights
+        );
+    }
+    if let Some(q) = ratio(rows, 1024, 16) {
+        let _ = writeln!(out, "\nratio t(1024)/t(16) clustered: {q:.2}x (goal <= 3x)");
+    }
+    if let Some(r) = rows.iter().rfind(|r| r.per_object_ms.is_some()) {
+        let _ = writeln!(
+            out,
+            "at {} lights: clustered {:.2}x faster than the per-object list, {:.2}x than the minimal loop",
+            r.lights,
+            r.per_object_ms.unwrap_or(0.0) / r.clustered_ms,
+            r.minimal_ms.unwrap_or(0.0) / r.clustered_ms
+        );
+    }
+    if let Some(r) = rows.last() {
+        let _ = writeln!(out, "cluster assignment of {} lights: {:.3} ms on the CPU", r.lights, r.assignment_ms);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_floor_has_the_lights_asked_for_on_it() {
+        for n in counts(false) {
+            let scene = floor_scene(n, 64, 36);
+            let points = scene.light_set().points;
+            assert_eq!(points.len(), n as usize);
+            let half = FLOOR / 2.0;
+            assert!(points.iter().all(|p| p.position.x.abs() < half && p.position.z.abs() < half && p.range == 1.0));
+        }
+    }
+}
