@@ -300,6 +300,43 @@ fn scenes_within_the_uniform_arrays_hold_no_cluster_code() {
 }
 
 #[test]
+fn storage_lights_that_nothing_culls_are_looped_without_lists() {
+    // 144 point lights without a range: past the uniform arrays, and none can be culled.
+    let scene = lights_over_floor(12, 8.0, 1.0, 0.01, None, 96, 64);
+    let p = plan(&scene);
+    assert!(p.features.storage_lights && !p.features.clustered && p.clusters.is_none(), "{}", p.features);
+    assert!(p.objects.iter().all(|o| o.lights.points.len() == 144), "every object lists every light (the CPU's view)");
+    assert!(p.light_report(&scene)[1].starts_with("light lists: none, every fragment loops over the storage arrays"));
+    let mut renderer = common::renderer();
+    let gpu = common::gpu(&mut renderer, &scene);
+    assert_eq!(gpu.non_finite_counts(), (0, 0));
+    let reference = common::Reference::new(&renderer, &scene, Precision::F64);
+    let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
+    let interior = reference.interior(&gpu, 1);
+    let stats =
+        common::assert_close("storage_unclustered", &gpu, reference.frame(), Some(&interior), reference.tolerance(tol));
+    assert!(stats.pixels > 2000, "only {} pixels compared", stats.pixels);
+    let lit = gpu.pixels.iter().filter(|p| p[0] > 0.02 && p[0] < 0.9).count();
+    assert!(lit > 2000, "only {lit} pixels lit and unsaturated");
+    // Lights of unlimited reach would be listed in every cluster: where those lists would
+    // pass the budget, the plan loops over the arrays instead (1280×720: 86 400 clusters,
+    // × 200 unlimited lights = 17.3 M indices > 2^24).
+    let mut mixed = floor_with_lights(60, 30.0, Some(1.0), 1280, 720);
+    let unlimited = lights_over_floor(10, 30.0, 2.0, 0.01, None, 1, 1).lights;
+    mixed.lights.extend(unlimited.into_iter().chain(lights_over_floor(10, 20.0, 2.0, 0.01, None, 1, 1).lights));
+    let p = plan(&mixed);
+    assert!(p.features.storage_lights && p.clusters.is_none(), "{}", p.features);
+    // The shader loops over the arrays: no object list (it holds 128 lights), no cluster.
+    let source = shade::shader::forward_source(&p.features, &p.objects[0].variant);
+    assert!(!source.contains("object.point_lights") && !source.contains("cluster_cell("), "{source}");
+    assert!(source.contains("let light = lights.points[i];"));
+    assert!(p.objects.iter().all(|o| o.lights.points.len() == 3800));
+    // With fewer of them the lists fit and the ranged lights are clustered.
+    mixed.lights.truncate(3600 + 100);
+    assert!(plan(&mixed).clusters.is_some());
+}
+
+#[test]
 fn lights_past_the_new_capacity_are_one_clear_error() {
     let scene = floor_with_lights(65, 30.0, Some(1.0), 64, 64); // 4 225 point lights
     let e = scene.validate().expect_err("too many");

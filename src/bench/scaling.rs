@@ -80,6 +80,9 @@ pub struct Sweep {
     pub shaded: Fit,
     /// Fit of the minimal loop's time (light sweep).
     pub minimal: Option<Fit>,
+    /// Fit of the specialised shader's time over the points the minimal loop was measured
+    /// at (within the uniform arrays): the per-light cost compared with the yardstick's.
+    pub shaded_paired: Option<Fit>,
     /// Fit of the trivial shader's time: the floor's slope.
     pub trivial: Fit,
     /// Fit of the CPU rasteriser's time.
@@ -146,6 +149,7 @@ fn sweep(name: &str, unit: &str, points: Vec<Point>) -> Sweep {
         unit: unit.into(),
         shaded: line(&|p| Some(p.shaded_ms)).unwrap_or(zero),
         minimal: line(&|p| p.minimal_ms),
+        shaded_paired: line(&|p| p.minimal_ms.map(|_| p.shaded_ms)),
         trivial: line(&|p| Some(p.trivial_ms)).unwrap_or(zero),
         cpu: line(&|p| p.cpu_ms),
         points,
@@ -154,12 +158,19 @@ fn sweep(name: &str, unit: &str, points: Vec<Point>) -> Sweep {
 
 /// Runs the three sweeps.
 pub fn run(renderer: &mut Renderer, s: Settings) -> Result<Vec<Sweep>> {
-    let capacity = crate::lighting::constants::UNIFORM_POINT_LIGHTS;
+    let uniform = crate::lighting::constants::UNIFORM_POINT_LIGHTS;
+    let most = crate::lighting::constants::MAX_POINT_LIGHTS;
     let (w, h) = if s.quick { (320, 180) } else { (640, 360) };
-    let lights: Vec<u32> = if s.quick { vec![1, 8, 32, capacity] } else { vec![1, 2, 4, 8, 16, 32, 64, capacity] };
+    let lights: Vec<u32> =
+        if s.quick { vec![1, 8, 32, uniform, most] } else { vec![1, 2, 4, 8, 16, 32, 64, uniform, 512, 1024, most] };
     let mut points = Vec::new();
     for &n in &lights {
-        points.push(measure(renderer, &scene(n, w, h, 64), &s, true, n as f64, format!("{n} lights"))?);
+        // Past the uniform arrays the lights are in storage arrays, read through clusters
+        // that list every light (no light has a range); the minimal loop reads the uniform
+        // arrays, and the CPU reference would take minutes.
+        let within = n <= uniform;
+        let settings = Settings { cpu: s.cpu && within, ..s };
+        points.push(measure(renderer, &scene(n, w, h, 64), &settings, within, n as f64, format!("{n} lights"))?);
     }
     let by_lights = sweep(&format!("point lights at {w}x{h}"), "light", points);
 
@@ -218,8 +229,9 @@ pub fn report(sweeps: &[Sweep], adapter: &str) -> String {
         if let Some(c) = &s.cpu {
             let _ = writeln!(out, "slope CPU reference: {}", line(c));
         }
-        if let Some(m) = s.minimal.filter(|m| m.slope > 0.0) {
-            let _ = writeln!(out, "per-light cost vs minimal loop: {:.2}x", s.shaded.slope / m.slope);
+        if let (Some(m), Some(p)) = (s.minimal.filter(|m| m.slope > 0.0), s.shaded_paired) {
+            let _ = writeln!(out, "slope shaded where the minimal loop runs: {}", line(&p));
+            let _ = writeln!(out, "per-light cost vs minimal loop: {:.2}x", p.slope / m.slope);
         }
         if let Some(p) = s.points.last() {
             let _ = writeln!(

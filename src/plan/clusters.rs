@@ -46,6 +46,12 @@ pub fn tile_side(width: u32, height: u32) -> u32 {
     side.clamp(8, 128)
 }
 
+/// Clusters in the grid of a `width × height` image.
+pub fn cluster_count(width: u32, height: u32) -> usize {
+    let t = tile_side(width, height);
+    width.div_ceil(t) as usize * height.div_ceil(t) as usize * CLUSTER_SLICES as usize
+}
+
 /// The view depths the slices span: from the nearest to the farthest point of the spheres
 /// `(centre, radius)` bounding the scene's objects, clamped to `camera`'s near and far
 /// planes; the near and far planes themselves where that leaves no depth (nothing in view).

@@ -79,6 +79,10 @@ pub struct FramePlan {
     pub clusters: Option<ClusterGrid>,
 }
 
+/// The most light indices the cluster lists may hold (64 MiB, half the storage binding
+/// every adapter offers).
+pub const MAX_CLUSTER_INDICES: usize = 1 << 24;
+
 /// An object list longer than this makes the plan consider clustering (a pixel of that
 /// object would evaluate this many lights).
 pub const CLUSTER_MIN_LIST: usize = 8;
@@ -124,9 +128,13 @@ impl FramePlan {
             }
         };
         let objects = variants.into_iter().enumerate().map(|(i, variant)| ObjectPlan { variant, lights: list(i) });
-        let objects: Vec<ObjectPlan> = objects.collect();
+        let mut objects: Vec<ObjectPlan> = objects.collect();
         let clusters = if wanted { Self::clusters(scene, &features, &lights, &reach, &objects, &bounds) } else { None };
         features.clustered = clusters.is_some();
+        // Storage arrays without clusters: every fragment loops over the whole arrays.
+        if features.storage_lights && !features.clustered {
+            objects.iter_mut().for_each(|o| o.lights = LightList::all(&lights));
+        }
         let (shadows, casters) = if features.shadows() {
             let casting = (0..scene.objects.len()).filter(|&i| casts_shadows(scene, i));
             (ShadowViews::of(scene, meshes), casting.map(|i| (i, Coverage::of(&objects[i].variant))).collect())
@@ -136,10 +144,13 @@ impl FramePlan {
         Self { features, lights, objects, order: draw_order(scene, meshes), shadows, casters, reach, clusters }
     }
 
-    /// The cluster grid, where clustering wins: always when the lights are too many for the
-    /// per-object lists (storage arrays), else when some object's list is longer than
-    /// [`CLUSTER_MIN_LIST`] and the clusters' lists are on average less than half as long as
-    /// the longest object list (a pixel then evaluates fewer lights through its cluster).
+    /// The cluster grid, where clustering wins: when the lights are too many for the
+    /// per-object lists (storage arrays) and some light can be culled, else when some
+    /// object's list is longer than [`CLUSTER_MIN_LIST`] and the clusters' lists are on
+    /// average less than half as long as the longest object list (a pixel then evaluates
+    /// fewer lights through its cluster). Never when the lists would pass
+    /// [`MAX_CLUSTER_INDICES`] (every light of unlimited reach is listed in every cluster):
+    /// storage scenes then loop over their arrays.
     fn clusters(
         scene: &Scene,
         features: &FeatureSet,
@@ -149,15 +160,18 @@ impl FramePlan {
         bounds: &[(glam::DVec3, f64)],
     ) -> Option<ClusterGrid> {
         let longest = objects.iter().map(|o| o.lights.points.len() + o.lights.spots.len()).max().unwrap_or(0);
-        if !features.storage_lights && (longest <= CLUSTER_MIN_LIST || !reach.any_finite()) {
+        let (w, h) = (scene.output.width, scene.output.height);
+        let unlimited = reach.points.iter().chain(&reach.spots).filter(|r| r.is_infinite()).count();
+        let too_many = unlimited.saturating_mul(clusters::cluster_count(w, h)) > MAX_CLUSTER_INDICES;
+        if !reach.any_finite() || too_many || !features.storage_lights && longest <= CLUSTER_MIN_LIST {
             return None;
         }
-        let (w, h) = (scene.output.width, scene.output.height);
         let depths = clusters::depth_range(&scene.camera, bounds);
         let grid = ClusterGrid::new(&scene.camera, (w, h), depths, lights, reach);
         let (listed, _) = grid.evaluations(lights);
         let mean = listed as f64 / grid.len().max(1) as f64;
-        (features.storage_lights || 2.0 * mean < longest as f64).then_some(grid)
+        let wins = features.storage_lights || 2.0 * mean < longest as f64;
+        (wins && grid.indices.len() <= MAX_CLUSTER_INDICES).then_some(grid)
     }
 }
 
@@ -192,6 +206,11 @@ impl FramePlan {
                     100.0 * listed as f64 / all.max(1) as f64
                 ));
             }
+            None if self.features.storage_lights => out.push(
+                "light lists: none, every fragment loops over the storage arrays (no light can be culled, or the \
+                 clusters would list more than MAX_CLUSTER_INDICES)"
+                    .into(),
+            ),
             None => {
                 let listed: usize = self.objects.iter().map(|o| o.lights.points.len() + o.lights.spots.len()).sum();
                 let all = self.objects.len() * (points + spots);
