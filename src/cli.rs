@@ -60,6 +60,10 @@ struct ViewArgs {
     /// Resize the window every N frames (soak tests).
     #[arg(long, value_name = "N")]
     resize_every: Option<u32>,
+    /// After the first frame, add N point lights as the panel's "+ 64 point lights" button
+    /// does (automated runs).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    add_lights: usize,
 }
 
 #[derive(Subcommand)]
@@ -556,5 +560,6 @@ fn view(args: ViewArgs) -> shade::Result<()> {
         size: (args.width, args.height),
         normals: args.normals,
         resize_every: args.resize_every,
+        add_lights: args.add_lights,
     })
 }

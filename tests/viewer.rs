@@ -220,3 +220,32 @@ fn the_viewer_survives_a_soak_with_resizes() {
     eprintln!("viewer soak: 2000 frames with resizes, resident growth {growth} KiB");
     assert!(growth < 5 * 1024, "resident memory grew by {growth} KiB");
 }
+
+/// Lights past the uniform arrays without a restart: the panel's "+ 64 point lights" code
+/// path (`--add-lights`) takes the default scene from 2 lights to 194 after its first frame,
+/// and the window then shows what a headless render of that scene shows; the 1 024-light
+/// example draws in the window as it does headless.
+#[test]
+fn the_viewer_takes_lights_past_the_uniform_arrays() {
+    if !viewer_runs("the many-lights viewer test") {
+        return;
+    }
+    let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
+    let (img, v) = view_with("added_lights", None, &[], &["--add-lights", "192"]);
+    let mut scene = Scene::default_scene();
+    let first = scene.lights.len();
+    scene.lights.extend(shade::viewer::scattered_lights(scene.camera.target, first, 192));
+    assert!(scene.light_set().points.len() > shade::lighting::constants::UNIFORM_POINT_LIGHTS as usize);
+    scene.output.width = v.2;
+    scene.output.height = v.3;
+    let headless = common::gpu(&mut common::renderer(), &scene);
+    common::assert_close("viewer_added_lights", &frame_of(&scene_part(&img, v)), &headless, None, tol);
+
+    let path = scene_path("many_lights");
+    let (img, v) = view("many_lights", Some(&path), &[]);
+    let mut scene = Scene::load(std::path::Path::new(&path)).expect("loads");
+    scene.output.width = v.2;
+    scene.output.height = v.3;
+    let headless = common::gpu(&mut common::renderer(), &scene);
+    common::assert_close("viewer_many_lights", &frame_of(&scene_part(&img, v)), &headless, None, tol);
+}

@@ -295,6 +295,10 @@ impl App {
             self.fps_window = (Instant::now(), 0);
         }
         self.frames += 1;
+        if self.frames == 1 && self.options.add_lights > 0 {
+            let (target, first) = (self.model.scene.camera.target, self.model.scene.lights.len());
+            self.model.add_lights(panel::scattered_lights(target, first, self.options.add_lights));
+        }
         if let Some(k) = self.options.resize_every.filter(|&k| k > 0 && self.frames.is_multiple_of(k)) {
             // Soak: alternate between three sizes, one of them tiny.
             let sizes = [
@@ -318,6 +322,10 @@ impl App {
             // For automated runs: where the scene sits in the window.
             println!("viewport {panel_px} 0 {} {height}", width - panel_px);
             println!("frames {} mean frame time {:.1} ms", self.frames, self.total_ms / self.frames as f64);
+            println!("{}", panel::light_summary(&self.model.drawn_scene()));
+            if let Some(e) = &self.model.error {
+                println!("error shown: {e}");
+            }
             event_loop.exit();
         } else {
             gpu.window.request_redraw();

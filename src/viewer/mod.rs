@@ -30,7 +30,12 @@ pub struct ViewerOptions {
     pub normals: bool,
     /// Automated runs: resize the window every this many frames (soak tests).
     pub resize_every: Option<u32>,
+    /// Automated runs: after the first frame, add this many point lights as the panel's
+    /// "+ 64 point lights" button does ([`scattered_lights`]).
+    pub add_lights: usize,
 }
+
+pub use panel::scattered_lights;
 
 /// Opens the window and runs until it is closed (or `frames` have been drawn).
 pub fn run(options: ViewerOptions) -> Result<()> {

@@ -30,7 +30,15 @@ pub struct Model {
     pub save_requested: bool,
     /// Draw each vertex normal as a short line over the scene.
     pub show_normals: bool,
+    /// The light whose controls are shown when the scene has too many to list.
+    pub selected_light: usize,
 }
+
+/// Past this many lights the panel shows one light's controls at a time.
+const LISTED_LIGHTS: usize = 12;
+
+/// How many point lights the panel's "+ 64 point lights" button adds.
+pub const SCATTER_BATCH: usize = 64;
 
 fn vec3_text(v: DVec3) -> String {
     format!("[{:?}, {:?}, {:?}]", v.x, v.y, v.z)
@@ -53,6 +61,23 @@ impl Model {
             screenshot_requested: false,
             save_requested: false,
             show_normals: false,
+            selected_light: 0,
+        }
+    }
+
+    /// Adds `lights` to the scene if it stays valid (within the light capacities), else
+    /// leaves it unchanged and shows why.
+    pub fn add_lights(&mut self, lights: Vec<Light>) {
+        let mut next = self.scene.clone();
+        let added = lights.len();
+        next.lights.extend(lights);
+        match next.validate() {
+            Ok(()) => {
+                self.scene = next;
+                self.enabled.extend(std::iter::repeat_n(true, added));
+                self.error = None;
+            }
+            Err(e) => self.error = Some(e.to_string()),
         }
     }
 
@@ -198,7 +223,17 @@ fn materials(ui: &mut egui::Ui, model: &mut Model) {
 fn lights(ui: &mut egui::Ui, model: &mut Model) {
     egui::CollapsingHeader::new("Lights").default_open(true).show(ui, |ui| {
         let mut remove = None;
-        for i in 0..model.scene.lights.len() {
+        ui.label(light_summary(&model.scene));
+        let count = model.scene.lights.len();
+        // Many lights: one at a time, picked by number (a list of thousands is no use).
+        let shown = if count > LISTED_LIGHTS {
+            model.selected_light = model.selected_light.min(count - 1);
+            ui.add(egui::DragValue::new(&mut model.selected_light).range(0..=count - 1).prefix("edit light "));
+            model.selected_light..model.selected_light + 1
+        } else {
+            0..count
+        };
+        for i in shown {
             let light = model.scene.lights[i].clone();
             let kind = match light {
                 Light::Ambient { .. } => "ambient",
@@ -262,12 +297,46 @@ fn lights(ui: &mut egui::Ui, model: &mut Model) {
             ];
             for (label, light) in add {
                 if ui.button(label).clicked() {
-                    model.scene.lights.push(light);
-                    model.enabled.push(true);
+                    model.add_lights(vec![light]);
                 }
             }
         });
+        if ui.button(format!("+ {SCATTER_BATCH} point lights (range 2)")).clicked() {
+            let lights = scattered_lights(model.scene.camera.target, model.scene.lights.len(), SCATTER_BATCH);
+            model.add_lights(lights);
+        }
     });
+}
+
+/// `count` small ranged point lights around `target`, continuing a golden-angle spiral
+/// from its `first` light (so each batch lands beside the last): 1.2 above the target,
+/// range 2, colours around the hue circle. The "+ 64 point lights" button and
+/// `shade view --add-lights` add these.
+pub fn scattered_lights(target: DVec3, first: usize, count: usize) -> Vec<Light> {
+    (first..first + count)
+        .map(|k| {
+            let a = k as f64 * 2.399_963;
+            let r = 0.6 + 0.3 * (k as f64).sqrt();
+            let hue = |shift: f64| 0.5 + 0.5 * (a + shift).cos();
+            Light::Point {
+                shadow: Default::default(),
+                position: target + DVec3::new(r * a.cos(), 1.2, r * a.sin()),
+                color: DVec3::new(hue(0.0), hue(2.094), hue(4.189)),
+                intensity: 0.6,
+                range: Some(2.0),
+            }
+        })
+        .collect()
+}
+
+/// One line on the lights: how many of each kind, and the arrays they are in.
+pub(super) fn light_summary(scene: &Scene) -> String {
+    use crate::lighting::constants::{UNIFORM_POINT_LIGHTS, UNIFORM_SPOT_LIGHTS};
+    let set = scene.light_set();
+    let (p, s, d) = (set.points.len(), set.spots.len(), set.directionals.len());
+    let storage = p > UNIFORM_POINT_LIGHTS as usize || s > UNIFORM_SPOT_LIGHTS as usize;
+    let arrays = if storage { "storage arrays" } else { "uniform arrays" };
+    format!("{} lights: {p} point, {s} spot, {d} directional ({arrays})", scene.lights.len())
 }
 
 fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light) {

@@ -54,8 +54,8 @@ pub fn assert_close(test: &str, actual: &Frame, expected: &Frame, mask: Option<&
     stats
 }
 
-/// Pixels with a neighbour (of 8) more than `steps` 8-bit steps away in some channel.
-pub fn steep(frame: &Frame, steps: u8) -> Vec<bool> {
+/// Each pixel's largest difference from a neighbour (of 8), in 8-bit steps over the channels.
+pub fn gradient(frame: &Frame) -> Vec<u8> {
     use shade::output::encode_srgb8;
     let (w, h) = (frame.width as i64, frame.height as i64);
     let code =
@@ -63,12 +63,31 @@ pub fn steep(frame: &Frame, steps: u8) -> Vec<bool> {
     (0..w * h)
         .map(|i| {
             let (x, y) = (i % w, i / w);
-            (0..3).any(|c| {
+            let channel = |c: usize| {
                 let centre = code(x, y, c);
-                (-1..=1).any(|dy| (-1..=1).any(|dx| code(x + dx, y + dy, c).abs_diff(centre) > steps))
-            })
+                (-1..=1)
+                    .flat_map(|dy| (-1..=1).map(move |dx| (dx, dy)))
+                    .map(|(dx, dy)| code(x + dx, y + dy, c).abs_diff(centre))
+                    .max()
+                    .unwrap_or(0)
+            };
+            (0..3).map(channel).max().unwrap_or(0)
         })
         .collect()
+}
+
+/// Pixels with a neighbour (of 8) more than `steps` 8-bit steps away in some channel.
+pub fn steep(frame: &Frame, steps: u8) -> Vec<bool> {
+    gradient(frame).into_iter().map(|g| g > steps).collect()
+}
+
+/// The mean error in steps that subpixel snapping alone may make over the masked pixels of
+/// `frame`: Vulkan guarantees 4 subpixel bits, so a vertex may move 1/32 pixel and the value
+/// at a pixel centre by its gradient (steps per pixel) / 32.
+pub fn snapping_mean(frame: &Frame, mask: &[bool]) -> f64 {
+    let g = gradient(frame);
+    let (sum, n) = g.iter().zip(mask).filter(|(_, m)| **m).fold((0.0, 0usize), |(s, n), (g, _)| (s + *g as f64, n + 1));
+    sum / n.max(1) as f64 / 32.0
 }
 
 /// The `n` compared pixels with the largest difference in 8-bit steps, one line each.
