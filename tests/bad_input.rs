@@ -156,6 +156,23 @@ far = 1.0"#,
         r#"s.toml: camera.far: 1 must be greater than camera.near (10)"#,
     ),
     (
+        r#"range_zero"#,
+        r#"[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+kind = "point"
+position = [0.0, 1.0, 0.0]
+range = 0.0
+[[lights]]
+kind = "spot"
+position = [0.0, 1.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+cutoff = 30.0
+range = -1.0"#,
+        r#"s.toml: lights[0].range: 0 is out of range (0, ∞)
+s.toml: lights[1].range: -1 is out of range (0, ∞)"#,
+    ),
+    (
         r#"near_zero"#,
         r#"[camera]
 eye = [0.0, 0.0, 5.0]

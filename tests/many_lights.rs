@@ -374,7 +374,7 @@ proptest::proptest! {
     #[test]
     fn a_cluster_lists_every_light_that_reaches_its_points(
         seed in 0u64..u64::MAX,
-        (yaw, pitch, distance) in (0.0..6.283f64, -1.4..1.4f64, 4.5..30.0f64),
+        (yaw, pitch, distance) in (0.0..std::f64::consts::TAU, -1.4..1.4f64, 4.5..30.0f64),
         fov in 20.0..110.0f64,
         (width, height) in (16u32..1400, 16u32..900),
     ) {
@@ -439,4 +439,82 @@ proptest::proptest! {
         }
         proptest::prop_assert!(checked > 50, "only {checked} points checked");
     }
+}
+
+/// Runs the `shade` binary; returns its exit status, stdout and stderr.
+fn shade_cli(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_shade")).args(args).output().expect("shade runs");
+    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+/// `shade info` says how the plan evaluates the lights (arrays, clusters and what culling
+/// saves, the bound, each light's reach) and `render -v` logs the same report. The reach
+/// of a light without a range is derived here from the rule of `plan/reach.rs`:
+/// r = √(L ρ / ε), ε = E / (N · 255 · 12.92), N the lights without a range.
+#[test]
+fn shade_info_and_render_v_report_each_lights_reach() {
+    let example = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/many_lights.toml");
+    let (ok, out, err) = shade_cli(&["info", example]);
+    assert!(ok, "{err}");
+    assert!(out.contains("\n  lights: 1024 point, 0 spot, 0 directional (storage arrays)\n"), "{out}");
+    assert!(out.contains("\n  light lists: clustered, 80x45 tiles of 16 px x 24 depth slices; "), "{out}");
+    assert!(out.contains(" light-cluster evaluations, ") && out.contains(": it saves "), "{out}");
+    assert_eq!(out.matches("): reach 1.2000 (its range)\n").count(), 1024);
+
+    let dir = std::env::temp_dir().join(format!("shade_reach_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("reach.toml");
+    let toml = r#"
+        [output]
+        width = 64
+        height = 48
+        light_error = 0.5
+        [camera]
+        eye = [0.0, 3.0, 4.0]
+        [materials.m]
+        diffuse = [0.8, 0.5, 0.5]
+        specular = [0.1, 0.2, 0.3]
+        [[lights]]
+        kind = "point"
+        position = [1.0, 1.0, 0.0]
+        color = [1.0, 0.5, 0.2]
+        intensity = 3.0
+        [[lights]]
+        kind = "point"
+        position = [-1.0, 1.0, 0.0]
+        intensity = 0.5
+        [[lights]]
+        kind = "point"
+        position = [0.0, 1.0, 1.0]
+        range = 2.5
+        [[objects]]
+        shape = "plane"
+        material = "m"
+        size = 4.0
+    "#;
+    std::fs::write(&path, toml).expect("scene written");
+    let path = path.to_str().expect("utf-8 path");
+    let (ok, out, err) = shade_cli(&["info", path]);
+    assert!(ok, "{err}");
+    // ρ = max(R_d + R_s) = 0.9 (the red channel), N = 2, E = 0.5.
+    let epsilon = 0.5 / (2.0 * 255.0 * 12.92);
+    let reach = |l: f64| (l * 0.9 / epsilon).sqrt();
+    assert!(
+        out.contains(&format!("point light 0 at (1.000, 1.000, 0.000): reach {:.4} (the error bound)", reach(3.0))),
+        "{out}"
+    );
+    assert!(
+        out.contains(&format!("point light 1 at (-1.000, 1.000, 0.000): reach {:.4} (the error bound)", reach(0.5))),
+        "{out}"
+    );
+    assert!(out.contains("point light 2 at (0.000, 1.000, 1.000): reach 2.5000 (its range)"), "{out}");
+    assert!(out.contains("light error bound: 0.5 steps of the 8-bit image"), "{out}");
+    // Three lights over one object: per-object lists, all three reach the plane.
+    assert!(out.contains("light lists: per object; an object lists 3.0 lights on average"), "{out}");
+
+    let png = dir.join("reach.png");
+    let (ok, _, err) = shade_cli(&["render", path, "-o", png.to_str().expect("utf-8"), "-v"]);
+    assert!(ok, "{err}");
+    assert!(err.contains("light lists: per object") && err.contains("light error bound: 0.5 steps"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -6,6 +6,7 @@ mod encode;
 pub mod layout;
 mod meshes;
 mod options;
+mod pack;
 mod pipelines;
 pub mod readback;
 mod renderer;

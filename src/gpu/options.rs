@@ -7,7 +7,8 @@ use crate::plan::{FeatureSet, PlanOptions, Variant};
 /// How to render: the switches the benchmarks and tests turn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RenderOptions {
-    /// Evaluate for each object only the lights that can reach it (default on).
+    /// Evaluate for each object (or cluster) only the lights that can reach it (default on);
+    /// off, every fragment evaluates every light.
     pub cull_lights: bool,
     /// Loop every light array to its capacity, empty slots included, every feature on (an
     /// upper bound for `shade bench specialize`; the image is the same).

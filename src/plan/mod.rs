@@ -29,7 +29,8 @@ use crate::scene::Scene;
 /// The choices that change what a frame draws (a subset of the GPU's render options).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PlanOptions {
-    /// Each object evaluates only the lights that can reach it (default on).
+    /// Each object (or cluster) evaluates only the lights that can reach it (default on);
+    /// off, every fragment evaluates every light.
     pub cull_lights: bool,
     /// The capacity loop: every light slot, empty ones included, every feature on.
     pub everything: bool,
@@ -109,7 +110,8 @@ impl FramePlan {
         };
         // Lights culled by their reach are read through lists (windowed: 1 without a range).
         features.point_ranges |= reach.points.iter().any(|r| r.is_finite());
-        let wanted = !baseline && (options.clusters || features.storage_lights);
+        // Without culling nothing is listed: storage lights are then looped over whole.
+        let wanted = !baseline && options.cull_lights && (options.clusters || features.storage_lights);
         let bounds: Vec<(glam::DVec3, f64)> = if options.cull_lights || wanted {
             scene.objects.iter().zip(meshes).map(|(o, m)| bounding_sphere(m, o.transform.matrix())).collect()
         } else {
@@ -197,13 +199,14 @@ impl FramePlan {
                 let (listed, all) = grid.evaluations(&self.lights);
                 out.push(format!(
                     "light lists: clustered, {}x{} tiles of {} px x {} depth slices; a cluster lists {:.1} lights on average \
-                     (culling keeps {listed} of {all} light-cluster evaluations, {:.2} %)",
+                     (culling keeps {listed} of {all} light-cluster evaluations, {:.2} %: it saves {})",
                     grid.tiles.0,
                     grid.tiles.1,
                     grid.tile_px,
                     grid.slices,
                     listed as f64 / grid.len().max(1) as f64,
-                    100.0 * listed as f64 / all.max(1) as f64
+                    100.0 * listed as f64 / all.max(1) as f64,
+                    all - listed
                 ));
             }
             None if self.features.storage_lights => out.push(
@@ -216,8 +219,9 @@ impl FramePlan {
                 let all = self.objects.len() * (points + spots);
                 out.push(format!(
                     "light lists: per object; an object lists {:.1} lights on average (culling keeps {listed} of {all} \
-                     light-object evaluations)",
-                    listed as f64 / self.objects.len().max(1) as f64
+                     light-object evaluations: it saves {})",
+                    listed as f64 / self.objects.len().max(1) as f64,
+                    all - listed
                 ));
             }
         }
