@@ -49,6 +49,37 @@ pub struct BatchReport {
     pub failed: Vec<(PathBuf, String)>,
     /// Wall time of the whole batch in seconds.
     pub seconds: f64,
+    /// The frame written last, where the last frame finished was written rather than failed.
+    pub last_written: Option<Written>,
+}
+
+/// One frame written.
+#[derive(Clone, Debug)]
+pub struct Written {
+    /// Where.
+    pub path: PathBuf,
+    /// Its size in pixels.
+    pub width: u32,
+    /// Its size in pixels.
+    pub height: u32,
+    /// Seconds it took: render, encode and write.
+    pub seconds: f64,
+}
+
+impl BatchReport {
+    /// Counts a frame: `result` holds its size where it was written.
+    fn record(&mut self, path: PathBuf, result: Result<(u32, u32)>, seconds: f64) {
+        match result {
+            Ok((width, height)) => {
+                self.written += 1;
+                self.last_written = Some(Written { path, width, height, seconds });
+            }
+            Err(e) => {
+                self.failed.push((path, e.to_string()));
+                self.last_written = None;
+            }
+        }
+    }
 }
 
 /// Renders `jobs` in order on `renderer`; `workers` threads encode and write
@@ -67,10 +98,9 @@ pub fn run(
     if fail_fast {
         let mut report = BatchReport::default();
         for job in jobs {
-            match renderer.render(&job.scene).and_then(|frame| frame.save(&job.path)) {
-                Ok(()) => report.written += 1,
-                Err(e) => report.failed.push((job.path.clone(), e.to_string())),
-            }
+            let begun = Instant::now();
+            let result = renderer.render(&job.scene).and_then(|f| f.save(&job.path).map(|()| (f.width, f.height)));
+            report.record(job.path.clone(), result, begun.elapsed().as_secs_f64());
             progress(&report);
             if !report.failed.is_empty() {
                 break;
@@ -80,15 +110,13 @@ pub fn run(
         return report;
     }
     let workers = workers.max(1);
-    let (tx, rx) = mpsc::sync_channel::<(PathBuf, Frame)>(2 * workers);
+    // Each frame travels with the seconds its render took.
+    let (tx, rx) = mpsc::sync_channel::<(PathBuf, Frame, f64)>(2 * workers);
     let rx = std::sync::Mutex::new(rx);
     let report = std::sync::Mutex::new(BatchReport::default());
-    let record = |path: PathBuf, result: Result<()>| {
+    let record = |path: PathBuf, result: Result<(u32, u32)>, seconds: f64| {
         let mut r = report.lock().unwrap_or_else(|e| e.into_inner());
-        match result {
-            Ok(()) => r.written += 1,
-            Err(e) => r.failed.push((path, e.to_string())),
-        }
+        r.record(path, result, seconds);
         progress(&r);
     };
     std::thread::scope(|scope| {
@@ -96,20 +124,22 @@ pub fn run(
             scope.spawn(|| {
                 loop {
                     let next = rx.lock().unwrap_or_else(|e| e.into_inner()).recv();
-                    let Ok((path, frame)) = next else { break };
-                    let result = frame.save(&path);
-                    record(path, result);
+                    let Ok((path, frame, rendering)) = next else { break };
+                    let begun = Instant::now();
+                    let result = frame.save(&path).map(|()| (frame.width, frame.height));
+                    record(path, result, rendering + begun.elapsed().as_secs_f64());
                 }
             });
         }
         for job in jobs {
+            let begun = Instant::now();
             match renderer.render(&job.scene) {
                 Ok(frame) => {
-                    if tx.send((job.path.clone(), frame)).is_err() {
+                    if tx.send((job.path.clone(), frame, begun.elapsed().as_secs_f64())).is_err() {
                         break;
                     }
                 }
-                Err(e) => record(job.path.clone(), Err(e)),
+                Err(e) => record(job.path.clone(), Err(e), begun.elapsed().as_secs_f64()),
             }
         }
         drop(tx);

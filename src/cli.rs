@@ -191,9 +191,13 @@ struct RenderArgs {
     /// Cast shadows from every directional, spot and point light (glTF lights carry no shadow setting).
     #[arg(long)]
     shadows: bool,
-    /// Set a field before rendering, as the viewer's sliders do: `lights[1].shadow_softness=3`.
+    /// Set a field before rendering, as the viewer's sliders do: `lights[1].shadow_softness=3`
+    /// (a bare word is a string: `objects[0].shading=flat`).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     sets: Vec<String>,
+    /// Print nothing on success (by default one line per image written: path, size, time).
+    #[arg(short, long)]
+    quiet: bool,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -343,6 +347,7 @@ fn render(args: RenderArgs) -> shade::Result<()> {
 }
 
 fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<()> {
+    let begun = std::time::Instant::now();
     // Refuse an unwritable output before spending time on the render.
     shade::output::check_destination(output)?;
     if args.f16 && !matches!(args.backend, Backend::Gpu) {
@@ -368,8 +373,27 @@ fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<
         }
     };
     frame.save(output)?;
-    log::info!("wrote {}", output.display());
+    if !args.quiet {
+        let written = shade::batch::Written {
+            path: output.to_owned(),
+            width: frame.width,
+            height: frame.height,
+            seconds: begun.elapsed().as_secs_f64(),
+        };
+        println!("{}", written_line(&written));
+    }
     Ok(())
+}
+
+/// `wrote PATH (W×H, SIZE) in T s`: what `shade render` prints per image.
+fn written_line(w: &shade::batch::Written) -> String {
+    let bytes = std::fs::metadata(&w.path).map_or(0, |m| m.len());
+    let size = if bytes >= 1 << 20 {
+        format!("{:.1} MiB", bytes as f64 / (1u64 << 20) as f64)
+    } else {
+        format!("{:.0} KiB", (bytes as f64 / 1024.0).ceil())
+    };
+    format!("wrote {} ({}x{}, {size}) in {:.3} s", w.path.display(), w.width, w.height, w.seconds)
 }
 
 fn render_batch(scenes: &[Scene], args: &RenderArgs) -> shade::Result<()> {
@@ -391,18 +415,27 @@ fn render_batch(scenes: &[Scene], args: &RenderArgs) -> shade::Result<()> {
         }
     }
     let mut renderer = Renderer::headless()?;
-    let bar = indicatif::ProgressBar::new(jobs.len() as u64);
+    let bar = match args.quiet {
+        true => indicatif::ProgressBar::hidden(),
+        false => indicatif::ProgressBar::new(jobs.len() as u64),
+    };
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames {per_sec} eta {eta}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let workers = std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(1, 4);
     let report = shade::batch::run(&mut renderer, &jobs, workers, args.fail_fast, |r| {
-        bar.set_position((r.written + r.failed.len()) as u64)
+        bar.set_position((r.written + r.failed.len()) as u64);
+        if let Some(w) = r.last_written.as_ref().filter(|_| !args.quiet) {
+            bar.suspend(|| println!("{}", written_line(w)));
+        }
     });
     bar.finish_and_clear();
     for (path, error) in &report.failed {
         eprintln!("error: frame {}: {error}", path.display());
+    }
+    if args.quiet && report.failed.is_empty() {
+        return Ok(());
     }
     eprintln!(
         "{} of {} frames written to {} in {:.2} s ({:.1} frames/s)",

@@ -20,6 +20,16 @@ fn set_changes_the_named_field_and_validates() {
     set(&mut scene, "lights[1].shadow_softness", "3").expect("valid");
     set(&mut scene, "lights[1].shadow_resolution", "1024").expect("valid");
     assert_eq!(scene.lights[1].shadow(), Some(&shade::scene::Shadow { enabled: true, resolution: 1024, softness: 3 }));
+    // Bare words stand for the strings they spell, as the quoted TOML does.
+    set(&mut scene, "specular_model", "phong").expect("bare word");
+    assert!(!scene.blinn());
+    set(&mut scene, "specular_model", "blinn-phong").expect("bare word with a dash");
+    assert!(scene.blinn());
+    set(&mut scene, "objects[0].shading", "flat").expect("bare word");
+    assert_eq!(scene.objects[0].shading, shade::scene::Shading::Flat);
+    set(&mut scene, "objects[0].shading", "\"gouraud\"").expect("quoted");
+    assert_eq!(scene.objects[0].shading, shade::scene::Shading::Gouraud);
+    set(&mut scene, "lights[1].shadows", "false").expect("true and false stay booleans");
     let cases = [
         // Light fields go through the scene file's own light table: the same messages as a file's.
         ("lights[0].shadows", "true", "--set: lights[0].shadows: not used by an ambient light"),
@@ -38,6 +48,14 @@ fn set_changes_the_named_field_and_validates() {
         ("camera.eye", "5", "--set: camera.eye: expected [x, y, z]"),
         ("nothing.here", "5", "--set: nothing.here: no such field"),
         ("camera.near", "[1,", "--set: camera.near: \"[1,\" is not a TOML value"),
+        // A bare word is a string: where the field wants a number, that is the complaint.
+        ("camera.near", "far", "--set: camera.near: expected a number"),
+        (
+            "objects[0].shading",
+            "smooth",
+            "--set: objects[0].shading: expected \"flat\", \"gouraud\", \"phong\" or \"raycast\"",
+        ),
+        ("camera.near", "1 2", "--set: camera.near: \"1 2\" is not a TOML value"),
     ];
     for (path, value, expected) in cases {
         let mut s = Scene::default_scene();

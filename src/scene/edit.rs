@@ -19,22 +19,19 @@ enum Value {
 }
 
 fn parse_value(path: &str, text: &str) -> Result<Value> {
-    let doc: toml::Table =
-        toml::from_str(&format!("v = {text}")).map_err(|_| invalid(path, format!("\"{text}\" is not a TOML value")))?;
     let number = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
-    match doc.get("v") {
-        Some(toml::Value::Array(a)) if a.len() == 3 => {
+    match toml_value(path, text)? {
+        toml::Value::Array(a) if a.len() == 3 => {
             let n: Vec<f64> = a.iter().filter_map(number).collect();
             (n.len() == 3)
                 .then(|| Value::Vector(DVec3::new(n[0], n[1], n[2])))
                 .ok_or_else(|| invalid(path, "expected [x, y, z]"))
         }
-        Some(toml::Value::String(s)) => Ok(Value::Text(s.clone())),
-        Some(toml::Value::Boolean(_)) => Ok(Value::Bool),
-        Some(v) => number(v)
+        toml::Value::String(s) => Ok(Value::Text(s)),
+        toml::Value::Boolean(_) => Ok(Value::Bool),
+        v => number(&v)
             .map(Value::Number)
             .ok_or_else(|| invalid(path, format!("\"{text}\" is not a number or [x, y, z]"))),
-        None => Err(invalid(path, "no value")),
     }
 }
 
@@ -167,11 +164,16 @@ fn set_light(light: &mut Light, index: usize, field: &str, text: &str) -> Result
     Ok(())
 }
 
-/// `text` as a TOML value (what follows `=` in a scene file).
+/// `text` as a TOML value (what follows `=` in a scene file); a bare word that is no TOML
+/// value (`flat`, `blinn-phong`, `aces`) is taken as the string it spells, so
+/// `--set objects[0].shading=flat` works without shell-quoted TOML quotes.
 fn toml_value(path: &str, text: &str) -> Result<toml::Value> {
-    let doc: toml::Table =
-        toml::from_str(&format!("v = {text}")).map_err(|_| invalid(path, format!("\"{text}\" is not a TOML value")))?;
-    doc.get("v").cloned().ok_or_else(|| invalid(path, "no value"))
+    let bare = !text.is_empty() && text.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    match toml::from_str::<toml::Table>(&format!("v = {text}")) {
+        Ok(doc) => doc.get("v").cloned().ok_or_else(|| invalid(path, "no value")),
+        Err(_) if bare => Ok(toml::Value::String(text.to_owned())),
+        Err(_) => Err(invalid(path, format!("\"{text}\" is not a TOML value"))),
+    }
 }
 
 pub use super::save::to_toml;
