@@ -1,15 +1,18 @@
-// Present pass of the viewer: the linear float frame, encoded to sRGB with the
-// IEC 61966-2-1 curve (the twin of `linear_to_srgb` in src/output/mod.rs), drawn
-// into the window's viewport on a non-sRGB target. shade encodes itself rather
-// than trust an sRGB render target (lavapipe's is off by one step on ~2.5 %).
+// Present pass of the viewer: the linear float frame through the display transform
+// (exposure and tone map, shaders/display.wgsl, the same numbers as the encode of image
+// files), then encoded to sRGB with the IEC 61966-2-1 curve (the twin of `linear_to_srgb`
+// in src/output/mod.rs), drawn into the window's viewport on a non-sRGB target. shade
+// encodes itself rather than trust an sRGB render target (lavapipe's is off by one step
+// on ~2.5 %).
 
-struct Viewport {
+struct Present {
     origin: vec2<f32>,  // top-left of the scene viewport, in framebuffer pixels
-    _pad: vec2<f32>,
+    scale: f32,         // exposure factor 2^EV
+    tone_map: u32,      // TONE_* code
 }
 
 @group(0) @binding(0) var frame: texture_2d<f32>;
-@group(0) @binding(1) var<uniform> viewport: Viewport;
+@group(0) @binding(1) var<uniform> present: Present;
 
 @vertex
 fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
@@ -28,7 +31,7 @@ fn linear_to_srgb(c: f32) -> f32 {
 
 @fragment
 fn fs_present(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
-    let texel = vec2<i32>(floor(position.xy - viewport.origin));
-    let c = textureLoad(frame, texel, 0);
+    let texel = vec2<i32>(floor(position.xy - present.origin));
+    let c = display_transform(textureLoad(frame, texel, 0).rgb, present.scale, present.tone_map);
     return vec4<f32>(linear_to_srgb(c.r), linear_to_srgb(c.g), linear_to_srgb(c.b), 1.0);
 }

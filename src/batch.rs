@@ -5,7 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::gpu::Renderer;
-use crate::output::{FileFormat, Frame};
+use crate::output::{Display, FileFormat, Frame};
 use crate::scene::Scene;
 use glam::{DQuat, DVec3};
 use std::path::PathBuf;
@@ -99,7 +99,9 @@ pub fn run(
         let mut report = BatchReport::default();
         for job in jobs {
             let begun = Instant::now();
-            let result = renderer.render(&job.scene).and_then(|f| f.save(&job.path).map(|()| (f.width, f.height)));
+            let display = job.scene.output.display();
+            let saved = |f: Frame| f.save_displayed(&job.path, &display).map(|()| (f.width, f.height));
+            let result = renderer.render(&job.scene).and_then(saved);
             report.record(job.path.clone(), result, begun.elapsed().as_secs_f64());
             progress(&report);
             if !report.failed.is_empty() {
@@ -110,8 +112,8 @@ pub fn run(
         return report;
     }
     let workers = workers.max(1);
-    // Each frame travels with the seconds its render took.
-    let (tx, rx) = mpsc::sync_channel::<(PathBuf, Frame, f64)>(2 * workers);
+    // Each frame travels with how it is shown and the seconds its render took.
+    let (tx, rx) = mpsc::sync_channel::<(PathBuf, Frame, Display, f64)>(2 * workers);
     let rx = std::sync::Mutex::new(rx);
     let report = std::sync::Mutex::new(BatchReport::default());
     let record = |path: PathBuf, result: Result<(u32, u32)>, seconds: f64| {
@@ -124,9 +126,9 @@ pub fn run(
             scope.spawn(|| {
                 loop {
                     let next = rx.lock().unwrap_or_else(|e| e.into_inner()).recv();
-                    let Ok((path, frame, rendering)) = next else { break };
+                    let Ok((path, frame, display, rendering)) = next else { break };
                     let begun = Instant::now();
-                    let result = frame.save(&path).map(|()| (frame.width, frame.height));
+                    let result = frame.save_displayed(&path, &display).map(|()| (frame.width, frame.height));
                     record(path, result, rendering + begun.elapsed().as_secs_f64());
                 }
             });
@@ -135,7 +137,8 @@ pub fn run(
             let begun = Instant::now();
             match renderer.render(&job.scene) {
                 Ok(frame) => {
-                    if tx.send((job.path.clone(), frame, begun.elapsed().as_secs_f64())).is_err() {
+                    let display = job.scene.output.display();
+                    if tx.send((job.path.clone(), frame, display, begun.elapsed().as_secs_f64())).is_err() {
                         break;
                     }
                 }

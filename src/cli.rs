@@ -64,6 +64,9 @@ struct ViewArgs {
     /// does (automated runs).
     #[arg(long, value_name = "N", default_value_t = 0)]
     add_lights: usize,
+    /// Exposure in EV (a factor 2^EV), as the exposure slider sets it.
+    #[arg(long, value_name = "EV", allow_hyphen_values = true)]
+    exposure: Option<f64>,
 }
 
 #[derive(Subcommand)]
@@ -170,9 +173,13 @@ struct RenderArgs {
     /// glTF: which camera.
     #[arg(long, value_name = "N")]
     camera: Option<usize>,
-    /// glTF: scale on every light's intensity.
+    /// glTF: scale on every light's intensity (candela and lux become radiance).
     #[arg(long, default_value_t = 1.0)]
-    exposure: f64,
+    light_scale: f64,
+    /// Exposure in EV (a factor 2^EV) where the image is shown (overrides the scene's
+    /// `output.exposure`; PNG only, EXR stays linear).
+    #[arg(long, value_name = "EV", allow_hyphen_values = true)]
+    exposure: Option<f64>,
     /// Image width in pixels (overrides the scene).
     #[arg(long)]
     width: Option<u32>,
@@ -289,7 +296,7 @@ fn load(path: &Path, args: &RenderArgs) -> shade::Result<Scene> {
     let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
     if matches!(ext.as_deref(), Some("gltf" | "glb")) {
         let options =
-            shade::scene::gltf::GltfOptions { scene: args.scene, camera: args.camera, exposure: args.exposure };
+            shade::scene::gltf::GltfOptions { scene: args.scene, camera: args.camera, light_scale: args.light_scale };
         return Scene::load_gltf(path, &options);
     }
     Scene::load(path)
@@ -300,6 +307,7 @@ fn apply_overrides(scene: &mut Scene, args: &RenderArgs) -> shade::Result<()> {
     out.width = args.width.unwrap_or(out.width);
     out.height = args.height.unwrap_or(out.height);
     out.msaa = args.msaa.unwrap_or(out.msaa);
+    out.exposure = args.exposure.unwrap_or(out.exposure);
     if args.shadows {
         scene.lights.iter_mut().filter_map(|l| l.shadow_mut()).for_each(|s| s.enabled = true);
     }
@@ -372,7 +380,7 @@ fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<
             shade::reference::raycast(scene)
         }
     };
-    frame.save(output)?;
+    frame.save_displayed(output, &scene.output.display())?;
     if !args.quiet {
         let written = shade::batch::Written {
             path: output.to_owned(),
@@ -584,7 +592,10 @@ fn bench(which: BenchCommand) -> shade::Result<()> {
 }
 
 fn view(args: ViewArgs) -> shade::Result<()> {
-    let sets = parse_sets(&args.sets)?;
+    let mut sets = parse_sets(&args.sets)?;
+    if let Some(ev) = args.exposure {
+        sets.insert(0, ("output.exposure".to_owned(), ev.to_string()));
+    }
     shade::viewer::run(shade::viewer::ViewerOptions {
         scene: args.scene,
         frames: args.frames,

@@ -156,6 +156,16 @@ far = 1.0"#,
         r#"s.toml: camera.far: 1 must be greater than camera.near (10)"#,
     ),
     (
+        r#"tone_map_unknown"#,
+        r#"[output]
+tone_map = "filmic"
+exposure = 25.0
+[camera]
+eye = [0.0, 0.0, 5.0]"#,
+        r#"s.toml: output.tone_map: unknown tone map "filmic"; expected one of none, reinhard, aces, neutral, agx
+s.toml: output.exposure: 25 is out of range [-20, 20]"#,
+    ),
+    (
         r#"range_zero"#,
         r#"[camera]
 eye = [0.0, 0.0, 5.0]

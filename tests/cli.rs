@@ -89,3 +89,32 @@ fn set_takes_a_bare_word_where_the_field_wants_a_string() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Exposure and tone map apply where a PNG is encoded (the same numbers as the library's
+/// display transform on the linear frame); an EXR stays linear, before them.
+#[test]
+fn exposure_and_tone_map_apply_to_png_and_leave_exr_linear() {
+    use shade::output::{Display, ToneMap};
+    let dir = temp_dir("tone");
+    let size = ["--width", "64", "--height", "48", "-q"];
+    let run = |out: &Path, extra: &[&str]| {
+        let mut args = vec!["render", "-o", out.to_str().expect("utf-8")];
+        args.extend(size);
+        args.extend(extra);
+        let (ok, _, err) = shade(&args);
+        assert!(ok, "{args:?}: {err}");
+    };
+    let toned = ["--set", "output.tone_map=aces", "--exposure", "1.5"];
+    let (exr, exr_toned, png_toned) = (dir.join("plain.exr"), dir.join("toned.exr"), dir.join("toned.png"));
+    run(&exr, &[]);
+    run(&exr_toned, &toned);
+    run(&png_toned, &toned);
+    let linear = shade::Frame::load(&exr).expect("exr");
+    assert_eq!(shade::Frame::load(&exr_toned).expect("exr").pixels, linear.pixels, "EXR stays linear");
+    let expected = linear.to_srgb8_displayed(&Display { exposure: 1.5, tone_map: ToneMap::Aces });
+    assert_eq!(image::open(&png_toned).expect("png").to_rgb8(), expected, "PNG = display transform, then encode");
+    assert_ne!(expected, linear.to_srgb8(), "the tone map changed the picture");
+    // A negative exposure is a value, not a flag.
+    run(&dir.join("dark.png"), &["--exposure", "-2"]);
+    std::fs::remove_dir_all(&dir).ok();
+}

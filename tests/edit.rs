@@ -30,6 +30,13 @@ fn set_changes_the_named_field_and_validates() {
     set(&mut scene, "objects[0].shading", "\"gouraud\"").expect("quoted");
     assert_eq!(scene.objects[0].shading, shade::scene::Shading::Gouraud);
     set(&mut scene, "lights[1].shadows", "false").expect("true and false stay booleans");
+    // The display transform: set, saved and loaded back.
+    set(&mut scene, "output.tone_map", "agx").expect("a tone map");
+    set(&mut scene, "output.exposure", "-1.5").expect("an exposure");
+    let text = to_toml(&scene).expect("saves");
+    assert!(text.contains("tone_map = \"agx\"") && text.contains("exposure = -1.5"), "{text}");
+    let back = Scene::from_toml_str(&text, "saved.toml", "saved").expect("loads back");
+    assert_eq!(back.output, scene.output);
     let cases = [
         // Light fields go through the scene file's own light table: the same messages as a file's.
         ("lights[0].shadows", "true", "--set: lights[0].shadows: not used by an ambient light"),
@@ -56,6 +63,8 @@ fn set_changes_the_named_field_and_validates() {
             "--set: objects[0].shading: expected \"flat\", \"gouraud\", \"phong\" or \"raycast\"",
         ),
         ("camera.near", "1 2", "--set: camera.near: \"1 2\" is not a TOML value"),
+        ("output.tone_map", "filmic", "--set: output.tone_map: expected one of none, reinhard, aces, neutral, agx"),
+        ("output.exposure", "21", "--set: output.exposure: 21 is out of range [-20, 20]"),
     ];
     for (path, value, expected) in cases {
         let mut s = Scene::default_scene();

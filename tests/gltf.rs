@@ -127,7 +127,7 @@ fn hierarchy_lights_and_cameras_are_imported() {
       "ignored": [ 0"#;
     let text = triangle_gltf("", false, ", 1, 2", extra, 4, Some(&[0, 1, 2]));
     let p = write(&d, "n.gltf", &text);
-    let scene = import(&p, &GltfOptions { exposure: 0.5, ..Default::default() }).expect("imports").0;
+    let scene = import(&p, &GltfOptions { light_scale: 0.5, ..Default::default() }).expect("imports").0;
     assert_eq!(scene.camera.eye, DVec3::new(0.0, 0.0, 4.0));
     assert!((scene.camera.fov_y_deg - 0.8f64.to_degrees()).abs() < 1e-5);
     let Light::Point { position, intensity, range, color, .. } = scene.lights[0] else {

@@ -14,7 +14,6 @@ use glam::Vec3;
 use shade::gpu::layout::{ParityInputRaw, ParityOutputRaw};
 use shade::lighting::f32::{self as lit, Material, PointLight, SpotLight};
 use shade::shader::parity_source;
-use wgpu::util::DeviceExt;
 
 fn unit(v: [f32; 3]) -> [f32; 3] {
     Vec3::from(v).normalize().into()
@@ -188,60 +187,9 @@ fn rust_row(p: &ParityInputRaw) -> ParityOutputRaw {
 }
 
 fn run_on_gpu(rows: &[ParityInputRaw]) -> Vec<ParityOutputRaw> {
-    let renderer = common::renderer();
-    let ctx = renderer.context();
-    let device = &ctx.device;
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("parity"),
-        source: wgpu::ShaderSource::Wgsl(parity_source().into()),
-    });
-    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some("parity"),
-        layout: None,
-        module: &module,
-        entry_point: Some("parity_main"),
-        compilation_options: Default::default(),
-        cache: None,
-    });
-    let input = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("inputs"),
-        contents: bytemuck::cast_slice(rows),
-        usage: wgpu::BufferUsages::STORAGE,
-    });
-    let size = (rows.len() * std::mem::size_of::<ParityOutputRaw>()) as u64;
-    let output = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("outputs"),
-        size,
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-        mapped_at_creation: false,
-    });
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback"),
-        size,
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: None,
-        layout: &pipeline.get_bind_group_layout(0),
-        entries: &[
-            wgpu::BindGroupEntry { binding: 0, resource: input.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: output.as_entire_binding() },
-        ],
-    });
-    let mut encoder = device.create_command_encoder(&Default::default());
-    {
-        let mut pass = encoder.begin_compute_pass(&Default::default());
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &group, &[]);
-        pass.dispatch_workgroups((rows.len() as u32).div_ceil(64), 1, 1);
-    }
-    encoder.copy_buffer_to_buffer(&output, 0, &readback, 0, size);
-    ctx.queue.submit([encoder.finish()]);
-    readback.slice(..).map_async(wgpu::MapMode::Read, |r| r.expect("readback maps"));
-    device.poll(wgpu::PollType::wait_indefinitely()).expect("device alive");
-    let view = readback.slice(..).get_mapped_range().expect("mapped");
-    bytemuck::pod_collect_to_vec(&view)
+    let size = rows.len() * std::mem::size_of::<ParityOutputRaw>();
+    let bytes = common::run_compute(&parity_source(), "parity_main", bytemuck::cast_slice(rows), rows.len(), size);
+    bytemuck::pod_collect_to_vec(&bytes)
 }
 
 fn scalars(o: &ParityOutputRaw) -> Vec<(&'static str, f32)> {

@@ -44,6 +44,8 @@ fn rust_and_wgsl_layouts_agree() {
     let (parity, _) = shader::validate(&shader::parity_source()).expect("parity shader validates");
     check::<ParityInputRaw>(&parity);
     check::<ParityOutputRaw>(&parity);
+    let (present, _) = shader::validate(&shader::present_source()).expect("present shader validates");
+    check::<PresentRaw>(&present);
 }
 
 #[test]

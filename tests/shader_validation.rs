@@ -153,9 +153,10 @@ fn every_draw_variant_validates() {
     assert!(errors.is_empty(), "{} of 98 variants fail validation:\n{}", errors.len(), errors.join("\n"));
 }
 
-/// The WGSL lighting and shadow functions and their Rust twins keep their names in step:
-/// every `pub fn` of `src/lighting/{maths,shadow}.rs` has a WGSL function of that name and
-/// every WGSL function of `shaders/{lighting,shadow}.wgsl` a Rust one, except the named few
+/// The WGSL lighting, shadow and display functions and their Rust twins keep their names in
+/// step: every `pub fn` of `src/lighting/{maths,shadow}.rs` and `src/output/display.rs` has a
+/// WGSL function of that name and every WGSL function of `shaders/{lighting,shadow,display}.wgsl`
+/// a Rust one, except the named few
 /// that exist on one side by design.
 #[test]
 fn the_wgsl_and_rust_twins_have_the_same_names() {
@@ -167,13 +168,16 @@ fn the_wgsl_and_rust_twins_have_the_same_names() {
     };
     let dir = env!("CARGO_MANIFEST_DIR");
     let read = |p: &str| std::fs::read_to_string(format!("{dir}/{p}")).expect("readable");
-    for (rust, wgsl) in
-        [("src/lighting/maths.rs", "shaders/lighting.wgsl"), ("src/lighting/shadow.rs", "shaders/shadow.wgsl")]
-    {
+    for (rust, wgsl) in [
+        ("src/lighting/maths.rs", "shaders/lighting.wgsl"),
+        ("src/lighting/shadow.rs", "shaders/shadow.wgsl"),
+        ("src/output/display.rs", "shaders/display.wgsl"),
+    ] {
         let (r, w) = (names(&read(rust), "pub fn "), names(&read(wgsl), "fn "));
         // `shade` and `shade_visible` are generated per feature set on the GPU (src/shader/specialize.rs);
         // the `*_shadowed` lookups read the frame's maps, which the CPU reads in src/reference/shadow.rs.
-        let rust_only = ["shade", "shade_visible"];
+        // `wgsl_constants` writes the WGSL's constants.
+        let rust_only = ["shade", "shade_visible", "wgsl_constants"];
         let wgsl_only = ["point_shadowed", "spot_shadowed", "directional_shadowed"];
         let missing_wgsl: Vec<_> = r.iter().filter(|n| !w.contains(*n) && !rust_only.contains(&n.as_str())).collect();
         let missing_rust: Vec<_> = w.iter().filter(|n| !r.contains(*n) && !wgsl_only.contains(&n.as_str())).collect();

@@ -249,3 +249,36 @@ fn the_viewer_takes_lights_past_the_uniform_arrays() {
     let headless = common::gpu(&mut common::renderer(), &scene);
     common::assert_close("viewer_many_lights", &frame_of(&scene_part(&img, v)), &headless, None, tol);
 }
+
+/// Exposure and tone maps in the window: the present pass (the WGSL twins) shows what the
+/// encode of a PNG (the Rust ones) writes, for each operator, and `--exposure` is the
+/// exposure slider's field.
+#[test]
+fn the_viewer_shows_exposure_and_tone_maps_as_files_do() {
+    if !viewer_runs("the tone-map viewer test") {
+        return;
+    }
+    let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
+    let path = scene_path("all_lights");
+    let mut changed = 0;
+    for tone in ["reinhard", "aces", "neutral", "agx"] {
+        let set = format!("output.tone_map={tone}");
+        let (img, v) = view_with(&format!("tone_{tone}"), Some(&path), &[&set], &["--exposure", "1.5"]);
+        let mut scene = Scene::load(std::path::Path::new(&path)).expect("loads");
+        set_field(&mut scene, &set);
+        scene.output.exposure = 1.5;
+        scene.output.width = v.2;
+        scene.output.height = v.3;
+        let headless = common::gpu(&mut common::renderer(), &scene);
+        let expected = headless.to_srgb8_displayed(&scene.output.display());
+        let window = scene_part(&img, v);
+        common::assert_close(&format!("viewer_tone_{tone}"), &frame_of(&window), &frame_of(&expected), None, tol);
+        changed += usize::from(expected != headless.to_srgb8());
+    }
+    assert_eq!(changed, 4, "every operator changes the picture");
+}
+
+fn set_field(scene: &mut Scene, assignment: &str) {
+    let (p, value) = assignment.split_once('=').expect("PATH=VALUE");
+    set(scene, p, value).expect("valid edit");
+}

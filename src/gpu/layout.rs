@@ -300,3 +300,15 @@ pub struct VertexRaw {
     /// Linear RGBA vertex colour (white where the mesh has none).
     pub color: [f32; 4],
 }
+
+gpu_struct! {
+    /// The viewer's present pass: where the scene viewport starts and how it is shown.
+    PresentRaw => "Present" {
+        /// Top-left of the scene viewport, in framebuffer pixels.
+        origin: [f32; 2],
+        /// The exposure factor `2^EV`.
+        scale: f32,
+        /// The tone map's code ([`crate::output::ToneMap::code`]).
+        tone_map: u32,
+    }
+}

@@ -5,7 +5,10 @@
 //! `.exr` (linear 32-bit float) through a temporary file renamed into place, so a
 //! failed write never leaves a truncated image under the final name.
 
+pub mod display;
+
 use crate::error::{Error, Result};
+pub use display::{Display, ToneMap};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
@@ -104,8 +107,19 @@ impl Frame {
 
     /// 8-bit sRGB RGB bytes through [`encode_srgb8`] (the background is opaque).
     pub fn to_srgb8(&self) -> image::RgbImage {
-        let bytes =
-            self.pixels.iter().flat_map(|p| [encode_srgb8(p[0]), encode_srgb8(p[1]), encode_srgb8(p[2])]).collect();
+        self.to_srgb8_displayed(&Display::default())
+    }
+
+    /// 8-bit sRGB RGB bytes of the frame as `display` shows it: exposure and tone map,
+    /// then [`encode_srgb8`] (exactly [`Frame::to_srgb8`] where `display` is the identity).
+    pub fn to_srgb8_displayed(&self, display: &Display) -> image::RgbImage {
+        let encode = |p: &[f32; 4]| [encode_srgb8(p[0]), encode_srgb8(p[1]), encode_srgb8(p[2])];
+        let bytes = if display.is_identity() {
+            self.pixels.iter().flat_map(encode).collect()
+        } else {
+            let shown = |p: &[f32; 4]| display.apply(glam::Vec3::new(p[0], p[1], p[2])).extend(1.0).to_array();
+            self.pixels.iter().flat_map(|p| encode(&shown(p))).collect()
+        };
         image::RgbImage::from_raw(self.width, self.height, bytes).unwrap_or_default()
     }
 
@@ -139,13 +153,29 @@ impl Frame {
 
     /// Writes the frame to `path` (`.png` or `.exr`), atomically.
     pub fn save(&self, path: impl AsRef<Path>) -> Result<()> {
+        self.save_displayed(path, &Display::default())
+    }
+
+    /// Writes the frame to `path` as `display` shows it (`.png`; `.exr` stays linear: the
+    /// display transform is for screens), atomically.
+    pub fn save_displayed(&self, path: impl AsRef<Path>, display: &Display) -> Result<()> {
         let path = path.as_ref();
         let format = FileFormat::from_path(path)?;
-        write_atomically(path, |out| self.encode(format, out).map_err(|e| e.to_string()))
+        write_atomically(path, |out| self.encode_displayed(format, out, display).map_err(|e| e.to_string()))
     }
 
     /// Encodes the frame in `format` into a seekable writer.
     pub fn encode<W: Write + std::io::Seek>(&self, format: FileFormat, out: &mut W) -> image::ImageResult<()> {
+        self.encode_displayed(format, out, &Display::default())
+    }
+
+    /// Encodes the frame in `format` as `display` shows it (PNG; EXR stays linear).
+    pub fn encode_displayed<W: Write + std::io::Seek>(
+        &self,
+        format: FileFormat,
+        out: &mut W,
+        display: &Display,
+    ) -> image::ImageResult<()> {
         match format {
             FileFormat::Png => {
                 // Fast deflate: batch writing keeps up with rendering; the file is still lossless.
@@ -154,7 +184,7 @@ impl Frame {
                     image::codecs::png::CompressionType::Fast,
                     image::codecs::png::FilterType::Adaptive,
                 );
-                self.to_srgb8().write_with_encoder(encoder)
+                self.to_srgb8_displayed(display).write_with_encoder(encoder)
             }
             FileFormat::Exr => {
                 let floats: Vec<f32> = self.pixels.iter().flatten().copied().collect();

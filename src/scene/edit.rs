@@ -4,6 +4,7 @@
 
 use super::{Light, Scene, Shading, SpecularModel};
 use crate::error::{Error, FieldError, Result};
+use crate::output::ToneMap;
 use glam::DVec3;
 
 fn invalid(path: &str, message: impl Into<String>) -> Error {
@@ -117,6 +118,15 @@ pub fn set(scene: &mut Scene, path: &str, text: &str) -> Result<()> {
                 "msaa" => scene.output.msaa = whole?,
                 "background" => scene.output.background = vector(path, &value)?,
                 "light_error" => scene.output.light_error = number(path, &value)?,
+                "exposure" => scene.output.exposure = number(path, &value)?,
+                "tone_map" => {
+                    let names: Vec<&str> = ToneMap::ALL.iter().map(|t| t.name()).collect();
+                    let expected = || invalid(path, format!("expected one of {}", names.join(", ")));
+                    scene.output.tone_map = match &value {
+                        Value::Text(t) => ToneMap::from_name(t).ok_or_else(expected)?,
+                        _ => return Err(expected()),
+                    }
+                }
                 _ => return Err(unknown()),
             }
         }

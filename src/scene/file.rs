@@ -11,6 +11,7 @@ use super::{
 };
 use crate::error::{Error, FieldError, Result};
 use crate::lighting::f64 as lit;
+use crate::output::ToneMap;
 use crate::texture::{Filter, Sampler, Texture, TextureMap, Wrap};
 use glam::DVec3;
 use std::collections::BTreeMap;
@@ -140,7 +141,7 @@ fn convert(raw: RawScene, name: &str, dir: &Path, errors: &mut Vec<FieldError>) 
         }
     };
     let camera = convert_camera(raw.camera, errors);
-    let output = convert_output(raw.output);
+    let output = convert_output(raw.output, errors);
     let mut textures = TextureCache { dir, loaded: BTreeMap::new() };
     let mut materials: Vec<NamedMaterial> =
         raw.materials.into_iter().map(|(name, m)| convert_material(name, m, &mut textures, errors)).collect();
@@ -173,10 +174,20 @@ fn convert_camera(raw: Option<RawCamera>, errors: &mut Vec<FieldError>) -> Optio
     })
 }
 
-fn convert_output(raw: Option<RawOutput>) -> Output {
+fn convert_output(raw: Option<RawOutput>, errors: &mut Vec<FieldError>) -> Output {
     let default = Output::default();
     let Some(raw) = raw else { return default };
+    let tone_map = match raw.tone_map.as_deref() {
+        None => default.tone_map,
+        Some(word) => ToneMap::from_name(word).unwrap_or_else(|| {
+            let names: Vec<&str> = ToneMap::ALL.iter().map(|t| t.name()).collect();
+            errors.push(unknown_choice("output.tone_map".into(), "tone map", word, &names));
+            default.tone_map
+        }),
+    };
     Output {
+        exposure: raw.exposure.unwrap_or(default.exposure),
+        tone_map,
         width: raw.width.unwrap_or(default.width),
         height: raw.height.unwrap_or(default.height),
         msaa: raw.msaa.unwrap_or(default.msaa),

@@ -17,7 +17,7 @@
 //!   used as `alphaMode` says (`MASK` with `alphaCutoff`, `BLEND` sorted back to front);
 //!   `doubleSided: false` culls back faces;
 //! - `KHR_lights_punctual`: point and spot intensity (candela) and directional
-//!   intensity (lux) become `L = colour · intensity · exposure`; `range` is kept;
+//!   intensity (lux) become `L = colour · intensity · light_scale`; `range` is kept;
 //!   a spot's outer cone angle becomes the cutoff and its inner angle the inner
 //!   cutoff, with the specification's falloff between them (`t²`, t linear in cos φ)
 //!   and spot exponent 0; with no lights, a
@@ -58,12 +58,12 @@ pub struct GltfOptions {
     /// Which camera (default: the first camera in the scene, else one framing the bounds).
     pub camera: Option<usize>,
     /// Scale on every light's intensity.
-    pub exposure: f64,
+    pub light_scale: f64,
 }
 
 impl Default for GltfOptions {
     fn default() -> Self {
-        Self { scene: None, camera: None, exposure: 1.0 }
+        Self { scene: None, camera: None, light_scale: 1.0 }
     }
 }
 
@@ -683,7 +683,7 @@ impl Walk<'_> {
     fn light(&mut self, light: &gltf::khr_lights_punctual::Light<'_>, world: DMat4) {
         use gltf::khr_lights_punctual::Kind;
         let color = DVec3::from_array(light.color().map(|v| v as f64));
-        let intensity = light.intensity() as f64 * self.options.exposure;
+        let intensity = light.intensity() as f64 * self.options.light_scale;
         let position = world.transform_point3(DVec3::ZERO);
         let direction = world.transform_vector3(DVec3::NEG_Z).normalize_or(DVec3::NEG_Z);
         let range = light.range().map(|r| r as f64);

@@ -33,11 +33,30 @@ pub struct Output {
     /// without a range get a reach past which they are not evaluated, chosen so that what is
     /// left out at any pixel sums to less than this ([`crate::plan::reach`]). 0: exact.
     pub light_error: f64,
+    /// Exposure in EV (a factor `2^EV`), applied where the frame is shown.
+    pub exposure: f64,
+    /// The tone map applied where the frame is shown ([`crate::output::display`]).
+    pub tone_map: crate::output::ToneMap,
+}
+
+impl Output {
+    /// How the frame is shown: its exposure and tone map.
+    pub fn display(&self) -> crate::output::Display {
+        crate::output::Display { exposure: self.exposure, tone_map: self.tone_map }
+    }
 }
 
 impl Default for Output {
     fn default() -> Self {
-        Self { width: 800, height: 600, msaa: 4, background: DVec3::ZERO, light_error: 0.0 }
+        Self {
+            width: 800,
+            height: 600,
+            msaa: 4,
+            background: DVec3::ZERO,
+            light_error: 0.0,
+            exposure: 0.0,
+            tone_map: crate::output::ToneMap::None,
+        }
     }
 }
 

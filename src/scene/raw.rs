@@ -40,6 +40,10 @@ pub(super) struct RawOutput {
     pub(super) background: Option<V3>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) light_error: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) exposure: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) tone_map: Option<String>,
 }
 
 #[derive(Deserialize, Serialize, Default)]

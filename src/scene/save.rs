@@ -39,6 +39,8 @@ pub(super) fn raw_scene(scene: &Scene) -> Result<RawScene> {
             msaa: Some(o.msaa),
             background: v(o.background),
             light_error: (o.light_error != 0.0).then_some(o.light_error),
+            exposure: (o.exposure != 0.0).then_some(o.exposure),
+            tone_map: (o.tone_map != crate::output::ToneMap::None).then(|| o.tone_map.name().to_owned()),
         }),
         camera: Some(RawCamera {
             eye: v(c.eye),

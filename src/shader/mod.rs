@@ -32,6 +32,16 @@ pub fn library_source() -> String {
     [prelude().as_str(), TYPES_WGSL, LIGHTING_WGSL].join("\n")
 }
 
+/// The display transform: its generated constants and `shaders/display.wgsl`.
+pub fn display_source() -> String {
+    [crate::output::display::wgsl_constants().as_str(), DISPLAY_WGSL].join("\n")
+}
+
+/// The viewer's present pass: the display transform, then the sRGB encode.
+pub fn present_source() -> String {
+    [display_source().as_str(), PRESENT_WGSL].join("\n")
+}
+
 /// The shadow pass's shader; `textured`: alpha-masked casters read their base texture's alpha.
 pub fn shadow_pass_source(textured: bool) -> String {
     let base_alpha = if textured { fragments::BASE_ALPHA_TEXTURED } else { fragments::BASE_ALPHA_NONE };
@@ -133,7 +143,8 @@ pub fn all_sources() -> Vec<(&'static str, String)> {
         ("shadow_pass", shadow_pass_source(false)),
         ("shadow_pass_textured", shadow_pass_source(true)),
         ("shadows", forward_source_shadows()),
-        ("present", PRESENT_WGSL.to_owned()),
+        ("display", display_source()),
+        ("present", present_source()),
         ("lines", LINES_WGSL.to_owned()),
     ]
 }

@@ -24,7 +24,10 @@ pub const PROBES_WGSL: &str = include_str!("../../shaders/probes.wgsl");
 /// `shaders/parity.wgsl`: the compute harness of the lighting parity test.
 pub const PARITY_WGSL: &str = include_str!("../../shaders/parity.wgsl");
 
-/// `shaders/present.wgsl`: the viewer's sRGB present pass (standalone).
+/// `shaders/display.wgsl`: exposure and tone maps (after [`crate::output::display::wgsl_constants`]).
+pub const DISPLAY_WGSL: &str = include_str!("../../shaders/display.wgsl");
+
+/// `shaders/present.wgsl`: the viewer's present pass (after the display transform).
 pub const PRESENT_WGSL: &str = include_str!("../../shaders/present.wgsl");
 
 /// `shaders/lines.wgsl`: the viewer's normals overlay (standalone).

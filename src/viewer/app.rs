@@ -202,7 +202,7 @@ impl App {
             match gpu.renderer.render_texture(&scene, &options) {
                 Ok((texture, _, gpu_ms)) => {
                     self.model.gpu_ms = gpu_ms;
-                    Some(texture)
+                    Some(Shown { texture, display: scene.output.display() })
                 }
                 Err(e) => {
                     self.model.error = Some(e.to_string());
@@ -333,14 +333,21 @@ impl App {
     }
 }
 
-/// Scene (sRGB-encoded into its viewport) and panel into `target`.
+/// A rendered scene texture and how it is shown (exposure, tone map).
+struct Shown {
+    texture: wgpu::Texture,
+    display: crate::output::Display,
+}
+
+/// Scene (through the display transform, sRGB-encoded into its viewport) and panel into
+/// `target`.
 #[allow(clippy::too_many_arguments)]
 fn compose(
     gpu: &mut Gpu,
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     target: &wgpu::TextureView,
-    frame: Option<&wgpu::Texture>,
+    frame: Option<&Shown>,
     overlay: Option<&(glam::Mat4, Vec<[f32; 3]>)>,
     panel_px: u32,
     paint_jobs: &[egui::ClippedPrimitive],
@@ -368,7 +375,7 @@ fn compose(
             })
             .forget_lifetime();
         if let Some(frame) = frame {
-            gpu.present.draw(device, queue, &mut pass, frame, (panel_px, 0));
+            gpu.present.draw(device, queue, &mut pass, &frame.texture, (panel_px, 0), &frame.display);
             if let Some((view_proj, segments)) = overlay {
                 gpu.normals.draw(device, queue, &mut pass, *view_proj, segments);
             }
@@ -386,7 +393,7 @@ fn screenshot(
     gpu: &mut Gpu,
     device: &wgpu::Device,
     queue: &wgpu::Queue,
-    frame: Option<&wgpu::Texture>,
+    frame: Option<&Shown>,
     overlay: Option<&(glam::Mat4, Vec<[f32; 3]>)>,
     panel_px: u32,
     paint_jobs: &[egui::ClippedPrimitive],

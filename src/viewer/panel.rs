@@ -187,6 +187,24 @@ fn render_settings(ui: &mut egui::Ui, model: &mut Model) {
                 }
             }
         });
+        display_settings(ui, model);
+    });
+}
+
+/// Exposure (EV) and the tone map: how the frame is shown, not how it is lit.
+fn display_settings(ui: &mut egui::Ui, model: &mut Model) {
+    use crate::output::{ToneMap, display::MAX_EXPOSURE_EV};
+    let ev = model.scene.output.exposure;
+    if let Some(v) = slider(ui, "exposure (EV)", ev, -10.0_f64.max(-MAX_EXPOSURE_EV)..=10.0, false) {
+        model.apply("output.exposure", &format!("{v:?}"));
+    }
+    let current = model.scene.output.tone_map;
+    egui::ComboBox::from_label("tone map").selected_text(current.name()).show_ui(ui, |ui| {
+        for t in ToneMap::ALL {
+            if ui.selectable_label(t == current, t.name()).clicked() {
+                model.apply("output.tone_map", t.name());
+            }
+        }
     });
 }
 

@@ -19,7 +19,7 @@ fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGrou
 /// What an overlay pass draws with: one bind group, no depth, one colour target.
 struct PassSpec<'a> {
     label: &'static str,
-    source: &'static str,
+    source: &'a str,
     entries: &'a [wgpu::BindGroupLayoutEntry],
     /// Vertex and fragment entry points.
     entry_points: (&'static str, &'static str),
@@ -92,7 +92,7 @@ impl Present {
         };
         let spec = PassSpec {
             label: "present",
-            source: crate::shader::PRESENT_WGSL,
+            source: &crate::shader::present_source(),
             entries: &[frame, uniform_entry(1, wgpu::ShaderStages::FRAGMENT)],
             entry_points: ("vs_fullscreen", "fs_present"),
             buffers: &[],
@@ -110,6 +110,7 @@ impl Present {
         pass: &mut wgpu::RenderPass<'_>,
         frame: &wgpu::Texture,
         origin: (u32, u32),
+        display: &crate::output::Display,
     ) {
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("viewport"),
@@ -117,7 +118,12 @@ impl Present {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        queue.write_buffer(&uniform, 0, bytemuck::cast_slice(&[origin.0 as f32, origin.1 as f32, 0.0, 0.0]));
+        let raw = crate::gpu::layout::PresentRaw {
+            origin: [origin.0 as f32, origin.1 as f32],
+            scale: display.scale(),
+            tone_map: display.tone_map.code(),
+        };
+        queue.write_buffer(&uniform, 0, bytemuck::bytes_of(&raw));
         let view = frame.create_view(&Default::default());
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("present"),

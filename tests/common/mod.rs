@@ -242,3 +242,64 @@ impl Reference {
         }
     }
 }
+
+/// Runs compute entry point `entry` of `source` over `rows` invocations (workgroups of 64)
+/// with `input` at binding 0 (read-only storage) and an output buffer of `output_size`
+/// bytes at binding 1; returns the output's bytes.
+pub fn run_compute(source: &str, entry: &str, input: &[u8], rows: usize, output_size: usize) -> Vec<u8> {
+    use wgpu::util::DeviceExt;
+    let renderer = renderer();
+    let ctx = renderer.context();
+    let device = &ctx.device;
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(entry),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(entry),
+        layout: None,
+        module: &module,
+        entry_point: Some(entry),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let input = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("inputs"),
+        contents: input,
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    let size = output_size as u64;
+    let output = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("outputs"),
+        size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: None,
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[
+            wgpu::BindGroupEntry { binding: 0, resource: input.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: output.as_entire_binding() },
+        ],
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &group, &[]);
+        pass.dispatch_workgroups((rows as u32).div_ceil(64), 1, 1);
+    }
+    encoder.copy_buffer_to_buffer(&output, 0, &readback, 0, size);
+    ctx.queue.submit([encoder.finish()]);
+    readback.slice(..).map_async(wgpu::MapMode::Read, |r| r.expect("readback maps"));
+    device.poll(wgpu::PollType::wait_indefinitely()).expect("device alive");
+    let view = readback.slice(..).get_mapped_range().expect("mapped");
+    view.to_vec()
+}

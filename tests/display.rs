@@ -1,0 +1,161 @@
+//! The display transform (exposure and tone maps, `src/output/display.rs`): closed forms
+//! worked out here from each operator's source, the hard cases (0, the largest radiance at
+//! the exposure limits, monotone and continuous along grey ramps), the WGSL twins in a
+//! compute pass, the identity leaving images bit-identical, and the encode of files.
+
+mod common;
+
+use glam::Vec3;
+use shade::output::display::{self, Display, MAX_DISPLAY_INPUT, MAX_EXPOSURE_EV, ToneMap};
+use shade::{Frame, Scene};
+
+fn grey(x: f32) -> Vec3 {
+    Vec3::splat(x)
+}
+
+fn close(a: f32, b: f32, tol: f32, what: &str) {
+    assert!((a - b).abs() <= tol, "{what}: {a} vs {b} (tolerance {tol})");
+}
+
+#[test]
+fn each_operator_matches_its_closed_form() {
+    let at = |t: ToneMap, x: f32| Display { exposure: 0.0, tone_map: t }.apply(grey(x)).x;
+    // Reinhard 2002, L/(1 + L): 1 → 1/2, 3 → 3/4.
+    close(at(ToneMap::Reinhard, 1.0), 0.5, 1e-7, "reinhard(1)");
+    close(at(ToneMap::Reinhard, 3.0), 0.75, 1e-7, "reinhard(3)");
+    // Narkowicz 2016: f(1) = (2.51 + 0.03) / (2.43 + 0.59 + 0.14) = 2.54 / 3.16.
+    close(at(ToneMap::Aces, 1.0), 2.54 / 3.16, 1e-6, "aces(1)");
+    // f(x) → 2.51 / 2.43 > 1 at large x: clamped to 1.
+    assert_eq!(at(ToneMap::Aces, 1e6), 1.0);
+    // Khronos PBR Neutral on grey: 0.5 loses the 0.04 offset and is below 0.76, so 0.46;
+    // 0.05 loses 0.05 − 6.25 · 0.05² = 0.034375; 10 → 1 − 0.24² / (9.96 + 0.24 − 0.76).
+    close(at(ToneMap::Neutral, 0.5), 0.46, 1e-6, "neutral(0.5)");
+    close(at(ToneMap::Neutral, 0.05), 0.05 - 0.034375, 1e-7, "neutral(0.05)");
+    close(at(ToneMap::Neutral, 10.0), 1.0 - 0.0576 / 9.44, 1e-6, "neutral(10)");
+    // Neutral keeps the hue below the knee: a colour moves by one offset on every channel.
+    let c = Display { exposure: 0.0, tone_map: ToneMap::Neutral }.apply(Vec3::new(0.6, 0.3, 0.1));
+    assert!((c - Vec3::new(0.56, 0.26, 0.06)).abs().max_element() < 1e-6, "{c}");
+    // AgX on 0.18 grey: the inset's rows sum to 1 (to 1e-4), so log₂ 0.18 = −2.4739 maps
+    // to t = (−2.4739 + 12.47393) / 16.5 = 0.60606; the fit there, through the outset
+    // (rows summing to 1) and the 2.2 power.
+    let t: f64 = (0.18f64.log2() + 12.47393) / (4.026069 + 12.47393);
+    let fit =
+        15.5 * t.powi(6) - 40.14 * t.powi(5) + 31.96 * t.powi(4) - 6.868 * t.powi(3) + 0.4298 * t * t + 0.1191 * t
+            - 0.00232;
+    close(at(ToneMap::Agx, 0.18), fit.powf(2.2) as f32, 2e-4, "agx(0.18)");
+    // Exposure: 2^EV before the operator.
+    let d = Display { exposure: 1.0, tone_map: ToneMap::Reinhard };
+    close(d.apply(grey(1.5)).x, 0.75, 1e-7, "reinhard(2 · 1.5)");
+    let d = Display { exposure: -2.0, tone_map: ToneMap::None };
+    assert_eq!(d.apply(grey(2.0)).x, 0.5);
+}
+
+#[test]
+fn operators_are_finite_monotone_and_continuous_on_the_hard_cases() {
+    for t in ToneMap::ALL {
+        let show = |ev: f64, x: f32| Display { exposure: ev, tone_map: t }.apply(grey(x));
+        // Black stays black (AgX's toe of −0.00232 is clamped).
+        assert!(show(0.0, 0.0).max_element().abs() < 1e-6, "{t:?}(0) = {}", show(0.0, 0.0));
+        // The largest radiance at both exposure limits, and the smallest positive value.
+        for ev in [-MAX_EXPOSURE_EV, 0.0, MAX_EXPOSURE_EV] {
+            for x in [0.0, f32::MIN_POSITIVE, 1e-30, 1.0, 65504.0] {
+                let y = show(ev, x);
+                assert!(y.is_finite(), "{t:?} at EV {ev}, {x}: {y}");
+                if t != ToneMap::None {
+                    assert!(y.min_element() >= 0.0 && y.max_element() <= 1.01, "{t:?} at EV {ev}, {x}: {y}");
+                }
+            }
+        }
+        // Non-decreasing along a grey ramp from 1e-6 to the largest input, and continuous:
+        // a 0.1 % step in the input moves the output by at most 0.2 % of the range.
+        let mut x = 1e-6f32;
+        let mut last = show(0.0, x).x;
+        while x < MAX_DISPLAY_INPUT {
+            let next = x * 1.001;
+            let y = show(0.0, next).x;
+            assert!(y >= last - 1e-7, "{t:?} decreases at {x}: {last} → {y}");
+            if t != ToneMap::None {
+                assert!(y - last <= 2e-3, "{t:?} jumps at {x}: {last} → {y}");
+            }
+            (x, last) = (next, y);
+        }
+    }
+    // Negative and NaN inputs (never in a frame) still give black, not NaN.
+    let d = Display { exposure: 0.0, tone_map: ToneMap::Aces };
+    assert_eq!(d.apply(Vec3::new(-1.0, f32::NAN, 0.0)), Vec3::ZERO);
+}
+
+#[test]
+fn the_identity_leaves_8_bit_images_bit_identical() {
+    let pixels = vec![[0.0, 0.001, 0.5, 1.0], [1.0, 2.0, 65504.0, 1.0], [-0.5, 0.0031308, 0.2, 0.0]];
+    let frame = Frame { width: 3, height: 1, pixels };
+    assert_eq!(frame.to_srgb8_displayed(&Display::default()), frame.to_srgb8());
+    assert!(Display::default().is_identity());
+    assert!(Scene::default_scene().output.display().is_identity());
+    let tone = Display { exposure: 0.0, tone_map: ToneMap::Reinhard };
+    assert_ne!(frame.to_srgb8_displayed(&tone), frame.to_srgb8());
+}
+
+/// Inputs for the WGSL twins: grey ramps, colours and the hard cases, each with every
+/// operator at several exposures.
+fn parity_rows() -> Vec<[f32; 4]> {
+    let mut colours: Vec<Vec3> = vec![Vec3::ZERO, grey(65504.0), Vec3::new(65504.0, 0.0, 1e-6)];
+    colours.extend((0..60).map(|k| grey(1e-4 * 1.25f32.powi(k))));
+    let mut rng = common::Rng(0x2545_F491_4F6C_DD1D);
+    colours.extend((0..200).map(|_| Vec3::new(rng.unit_f32(), rng.unit_f32(), rng.unit_f32()) * 8.0));
+    let mut rows = Vec::new();
+    for c in colours {
+        for t in ToneMap::ALL {
+            for ev in [-4.0f32, 0.0, 2.5] {
+                // Input colour, and the exposure factor with the operator's code in one lane.
+                rows.push([c.x, c.y, c.z, ev.exp2()]);
+                rows.push([f32::from_bits(t.code()), 0.0, 0.0, 0.0]);
+            }
+        }
+    }
+    rows
+}
+
+const PARITY_MAIN: &str = r#"
+@group(0) @binding(0) var<storage, read> inputs: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> outputs: array<vec4<f32>>;
+
+@compute @workgroup_size(64)
+fn display_main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    if 2u * i + 1u >= arrayLength(&inputs) {
+        return;
+    }
+    let c = inputs[2u * i];
+    let op = bitcast<u32>(inputs[2u * i + 1u].x);
+    outputs[i] = vec4<f32>(display_transform(c.rgb, c.w, op), 0.0);
+}
+"#;
+
+#[test]
+fn wgsl_display_transform_matches_rust() {
+    let rows = parity_rows();
+    let n = rows.len() / 2;
+    let source = [shade::shader::display_source().as_str(), PARITY_MAIN].join("\n");
+    shade::shader::validate(&source).expect("the parity harness validates");
+    let bytes = common::run_compute(&source, "display_main", bytemuck::cast_slice(&rows), n, n * 16);
+    let gpu: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
+    // Bounds: a few ulps of a value ≤ 1 (or of the value, for 'none'); AgX evaluates a
+    // sixth-order polynomial whose terms cancel (Σ|c_k| = 95.4 on [0, 1]): its rounding,
+    // 95.4 · 2⁻²³ (GPU and CPU may fuse differently), grows 2.2× through the power.
+    let agx_bound = 2.2 * display::AGX_CURVE.iter().map(|c| c.abs()).sum::<f32>() * 2f32.powi(-23);
+    let mut worst = [(0.0f32, String::new()), (0.0f32, String::new())];
+    for (i, out) in gpu.iter().enumerate() {
+        let (c, op) = (rows[2 * i], rows[2 * i + 1][0].to_bits());
+        let rust = display::display_transform(Vec3::new(c[0], c[1], c[2]), c[3], op);
+        let gpu = Vec3::new(out[0], out[1], out[2]);
+        let err = ((gpu - rust).abs() / rust.abs().max(Vec3::ONE)).max_element();
+        let slot = &mut worst[usize::from(op == ToneMap::Agx.code())];
+        if err > slot.0 || err.is_nan() {
+            *slot = (err, format!("op {op}, input {c:?}: GPU {gpu}, Rust {rust}"));
+        }
+    }
+    println!("display parity: worst {:.2e} ({}); AgX {:.2e} ({})", worst[0].0, worst[0].1, worst[1].0, worst[1].1);
+    assert!(worst[0].0 <= 5e-7, "display parity: {:.2e} at {}", worst[0].0, worst[0].1);
+    assert!(worst[1].0 <= agx_bound, "AgX parity: {:.2e} > {agx_bound:.2e} at {}", worst[1].0, worst[1].1);
+}
