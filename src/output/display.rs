@@ -34,7 +34,8 @@ pub const AGX_MIN_EV: f32 = -12.47393;
 pub const AGX_MAX_EV: f32 = 4.026069;
 /// AgX's sigmoid fit, coefficients of x⁰ … x⁶.
 pub const AGX_CURVE: [f32; 7] = [-0.00232, 0.1191, 0.4298, -6.868, 31.96, -40.14, 15.5];
-/// AgX's inset matrix, column by column.
+/// AgX's inset matrix, column by column (digits as published, past f32's precision).
+#[allow(clippy::excessive_precision)]
 pub const AGX_INSET: [f32; 9] = [
     0.842479062253094,
     0.0423282422610123,
@@ -47,6 +48,7 @@ pub const AGX_INSET: [f32; 9] = [
     0.879142973793104,
 ];
 /// AgX's outset matrix (the inverse of the inset), column by column.
+#[allow(clippy::excessive_precision)]
 pub const AGX_OUTSET: [f32; 9] = [
     1.19687900512017,
     -0.0528968517574562,
