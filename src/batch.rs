@@ -40,6 +40,49 @@ pub fn orbit_jobs(scene: &Scene, n: u32, dir: &std::path::Path, format: FileForm
         .collect()
 }
 
+/// One machine's part of a batch: shard `index` of `count` (0-based, as Slurm array task
+/// ids and Kubernetes completion indices are).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// Which shard, `0 ≤ index < count`.
+    pub index: u32,
+    /// How many shards the batch is split into.
+    pub count: u32,
+}
+
+impl Shard {
+    /// Parses `I/N`.
+    pub fn parse(text: &str) -> Result<Self> {
+        let bad = || Error::Unsupported(format!("--shard {text}: expected I/N with 0 <= I < N, e.g. 0/4"));
+        let (i, n) = text.split_once('/').ok_or_else(bad)?;
+        let (index, count): (u32, u32) = (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+        if index >= count {
+            return Err(bad());
+        }
+        Ok(Self { index, count })
+    }
+
+    /// The jobs this shard renders: every `count`-th one from `index` on (a turntable's
+    /// costly stretch is spread over the shards). The shards of a batch are disjoint and
+    /// together hold every job, and each frame is the frame an unsharded run renders.
+    pub fn select(self, jobs: Vec<Job>) -> Vec<Job> {
+        jobs.into_iter()
+            .enumerate()
+            .filter(|(k, _)| *k as u64 % self.count as u64 == self.index as u64)
+            .map(|(_, j)| j)
+            .collect()
+    }
+}
+
+/// Whether `job`'s file is already there whole: it decodes, at the job's size. Files are
+/// written atomically (a temporary file renamed into place), so a killed batch leaves none
+/// half-written; decoding also catches a damaged file, and the size a frame left by a run
+/// with other settings.
+pub fn already_written(job: &Job) -> bool {
+    let size = (job.scene.output.width, job.scene.output.height);
+    image::open(&job.path).is_ok_and(|img| (img.width(), img.height()) == size)
+}
+
 /// What a batch did.
 #[derive(Clone, Debug, Default)]
 pub struct BatchReport {

@@ -167,6 +167,14 @@ struct RenderArgs {
     /// Stop a batch at the first failed frame (default: report it and carry on).
     #[arg(long)]
     fail_fast: bool,
+    /// Render only shard I of N of a batch or turntable (0 <= I < N): every N-th frame from
+    /// the I-th, so N machines together write exactly the frames of one run.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+    /// Skip frames whose file is already there whole (it decodes, at the frame's size): a
+    /// stopped batch goes on where it stopped.
+    #[arg(long)]
+    resume: bool,
     /// glTF: which scene of the file.
     #[arg(long, value_name = "N")]
     scene: Option<usize>,
@@ -343,7 +351,11 @@ fn render(args: RenderArgs) -> shade::Result<()> {
     }
     if scenes.len() == 1 && args.orbit.is_none() {
         let output = args.output.clone().unwrap_or_else(|| PathBuf::from("shade.png"));
-        return render_one(&scenes[0], &output, &args);
+        let job = shade::batch::Job { scene: scenes[0].clone(), path: output.clone() };
+        return match this_runs_jobs(vec![job], &args)? {
+            Some(_) => render_one(&scenes[0], &output, &args),
+            None => Ok(()),
+        };
     }
     if !matches!(args.backend, Backend::Gpu) {
         return Err(shade::Error::Unsupported("batches render on the GPU backend only".into()));
@@ -404,6 +416,25 @@ fn written_line(w: &shade::batch::Written) -> String {
     format!("wrote {} ({}x{}, {size}) in {:.3} s", w.path.display(), w.width, w.height, w.seconds)
 }
 
+/// The jobs this run renders: its shard's (`--shard`), less those already written
+/// (`--resume`); `None`, after saying so, where that leaves none.
+fn this_runs_jobs(jobs: Vec<shade::batch::Job>, args: &RenderArgs) -> shade::Result<Option<Vec<shade::batch::Job>>> {
+    let total = jobs.len();
+    let mut jobs = match args.shard.as_deref().map(shade::batch::Shard::parse).transpose()? {
+        Some(shard) => shard.select(jobs),
+        None => jobs,
+    };
+    let assigned = jobs.len();
+    if args.resume {
+        jobs.retain(|j| !shade::batch::already_written(j));
+    }
+    if jobs.is_empty() && !args.quiet {
+        let skipped = assigned - jobs.len();
+        eprintln!("nothing to render: {assigned} of {total} frames are this run's, {skipped} of them already written");
+    }
+    Ok((!jobs.is_empty()).then_some(jobs))
+}
+
 fn render_batch(scenes: &[Scene], args: &RenderArgs) -> shade::Result<()> {
     let dir = args.output.clone().unwrap_or_else(|| PathBuf::from("."));
     std::fs::create_dir_all(&dir).map_err(|source| shade::Error::Io { path: dir.clone(), source })?;
@@ -422,6 +453,7 @@ fn render_batch(scenes: &[Scene], args: &RenderArgs) -> shade::Result<()> {
             }),
         }
     }
+    let Some(jobs) = this_runs_jobs(jobs, args)? else { return Ok(()) };
     let mut renderer = Renderer::headless()?;
     let bar = match args.quiet {
         true => indicatif::ProgressBar::hidden(),
