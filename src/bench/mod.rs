@@ -2,6 +2,7 @@
 
 pub mod accuracy;
 pub mod lights;
+pub mod plot;
 pub mod scaling;
 pub mod shadows;
 
