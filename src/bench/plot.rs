@@ -71,7 +71,7 @@ fn label(r: &Row) -> String {
 /// Where the `k`-th label along a front goes: alternately above and below its point, so
 /// neighbours on a steep front do not print over each other.
 fn label_at(k: usize, (x, y): (f64, f64)) -> (f64, f64) {
-    (x * 1.05, if k % 2 == 0 { y * 1.25 } else { y / 1.6 })
+    (x * 1.05, if k.is_multiple_of(2) { y * 1.25 } else { y / 1.6 })
 }
 
 fn ranges(points: impl Iterator<Item = (f64, f64)> + Clone) -> ((f64, f64), (f64, f64)) {
