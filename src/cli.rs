@@ -67,6 +67,10 @@ struct ViewArgs {
     /// Exposure in EV (a factor 2^EV), as the exposure slider sets it.
     #[arg(long, value_name = "EV", allow_hyphen_values = true)]
     exposure: Option<f64>,
+    /// Start with the error view on (the frame against the analytic ray-caster); with
+    /// --frames, the last frame waits for its map and the numbers are printed at exit.
+    #[arg(long)]
+    error_view: bool,
 }
 
 #[derive(Subcommand)]
@@ -637,5 +641,6 @@ fn view(args: ViewArgs) -> shade::Result<()> {
         normals: args.normals,
         resize_every: args.resize_every,
         add_lights: args.add_lights,
+        error_view: args.error_view,
     })
 }

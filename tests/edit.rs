@@ -30,6 +30,9 @@ fn set_changes_the_named_field_and_validates() {
     set(&mut scene, "objects[0].shading", "\"gouraud\"").expect("quoted");
     assert_eq!(scene.objects[0].shading, shade::scene::Shading::Gouraud);
     set(&mut scene, "lights[1].shadows", "false").expect("true and false stay booleans");
+    // Tessellation (the viewer's segments slider): rings follow at half.
+    set(&mut scene, "objects[0].segments", "12").expect("a sphere's segments");
+    assert!(matches!(scene.objects[0].shape, shade::scene::Shape::Sphere { segments: 12, rings: 6, .. }));
     // The display transform: set, saved and loaded back.
     set(&mut scene, "output.tone_map", "agx").expect("a tone map");
     set(&mut scene, "output.exposure", "-1.5").expect("an exposure");
@@ -65,6 +68,8 @@ fn set_changes_the_named_field_and_validates() {
         ("camera.near", "1 2", "--set: camera.near: \"1 2\" is not a TOML value"),
         ("output.tone_map", "filmic", "--set: output.tone_map: expected one of none, reinhard, aces, neutral, agx"),
         ("output.exposure", "21", "--set: output.exposure: 21 is out of range [-20, 20]"),
+        ("objects[0].segments", "2", "--set: objects[0].segments: 2 is out of range [3, 4096]"),
+        ("objects[0].segments", "1.5", "--set: objects[0].segments: expected a whole number"),
     ];
     for (path, value, expected) in cases {
         let mut s = Scene::default_scene();

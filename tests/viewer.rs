@@ -58,6 +58,17 @@ fn view_with(
     sets: &[&str],
     flags: &[&str],
 ) -> (image::RgbImage, (u32, u32, u32, u32)) {
+    let (img, v, _) = view_logged(name, scene, sets, flags);
+    (img, v)
+}
+
+/// [`view_with`], with what the viewer wrote to stderr.
+fn view_logged(
+    name: &str,
+    scene: Option<&str>,
+    sets: &[&str],
+    flags: &[&str],
+) -> (image::RgbImage, (u32, u32, u32, u32), String) {
     let dir = common::output_dir("viewer");
     std::fs::create_dir_all(&dir).expect("output folder");
     let shot = dir.join(format!("{name}.png"));
@@ -94,7 +105,7 @@ fn view_with(
         .unwrap_or_default();
     assert_eq!(viewport.len(), 4, "{name}: no viewport line in {stdout}");
     let img = image::open(&shot).expect("screenshot decodes").to_rgb8();
-    (img, (viewport[0], viewport[1], viewport[2], viewport[3]))
+    (img, (viewport[0], viewport[1], viewport[2], viewport[3]), String::from_utf8_lossy(&out.stderr).into_owned())
 }
 
 fn scene_part(img: &image::RgbImage, v: (u32, u32, u32, u32)) -> image::RgbImage {
@@ -281,4 +292,33 @@ fn the_viewer_shows_exposure_and_tone_maps_as_files_do() {
 fn set_field(scene: &mut Scene, assignment: &str) {
     let (p, value) = assignment.split_once('=').expect("PATH=VALUE");
     set(scene, p, value).expect("valid edit");
+}
+
+/// The error view: the window shows the false-colour map of the frame against the analytic
+/// ray-caster (the map computed here from a headless render and the ray-caster, 8 steps at
+/// full scale), and the numbers it reports are the comparison's.
+#[test]
+fn the_error_view_shows_the_frames_error_against_the_ray_caster() {
+    if !viewer_runs("the error-view test") {
+        return;
+    }
+    let sets = ["objects[0].shading=flat"];
+    let (img, v, stderr) = view_logged("error_view", None, &sets, &["--error-view"]);
+    let mut scene = Scene::default_scene();
+    for s in sets {
+        set_field(&mut scene, s);
+    }
+    scene.output.width = v.2;
+    scene.output.height = v.3;
+    let gpu = common::gpu(&mut common::renderer(), &scene);
+    let truth = shade::reference::raycast(&scene);
+    let stats = shade::compare::compare(&gpu, &truth, None, 1);
+    let expected = shade::compare::heatmap(&gpu, &truth, shade::viewer::error_view::FULL_SCALE);
+    let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
+    common::assert_close("viewer_error_view", &frame_of(&scene_part(&img, v)), &frame_of(&expected), None, tol);
+    let line =
+        format!("error view: mean {:.4}, p99 {}, max {} steps", stats.mean_steps, stats.p99_steps, stats.max_steps);
+    assert!(stderr.contains(&line), "expected {line:?} in {stderr}");
+    // A flat-shaded sphere is visibly wrong: the map is not black.
+    assert!(stats.max_steps > 8 && count(&scene_part(&img, v), |p| p[0] > 200) > 100);
 }

@@ -255,27 +255,37 @@ fn trace(scene: &Scene, world: &World, origin: DVec3, dir: DVec3) -> Option<DVec
 /// is for the lighting and geometry). Lights with shadows on are tested with an exact
 /// shadow ray per shading point (hard shadows: a point light has no extent).
 pub fn raycast(scene: &Scene) -> Frame {
+    raycast_counting(scene, &std::sync::atomic::AtomicUsize::new(0))
+}
+
+/// [`raycast`], adding one to `rows_done` as each row of pixels is finished (progress for
+/// a caller on another thread, such as the viewer's error view).
+pub fn raycast_counting(scene: &Scene, rows_done: &std::sync::atomic::AtomicUsize) -> Frame {
     let (w, h) = (scene.output.width, scene.output.height);
     let objects = prepare(scene);
     let casters = objects.iter().filter(|o| !scene.materials[o.object.material].blends()).cloned().collect();
     let world = World { objects, casters, lights: scene.light_set() };
     let background = scene.output.background;
     let samples = sample_positions(scene.output.msaa);
-    let pixels = (0..w as usize * h as usize)
+    let pixel = |x: f64, y: f64| {
+        let (mut sum, mut hits) = (DVec3::ZERO, 0);
+        for &(sx, sy) in samples {
+            let (o, d) = scene.camera.ray(w, h, x + sx, y + sy);
+            let hit = trace(scene, &world, o, d);
+            hits += hit.is_some() as u32;
+            sum += hit.unwrap_or(background);
+        }
+        let n = samples.len() as f64;
+        let c = sum / n;
+        [c.x as f32, c.y as f32, c.z as f32, (hits as f64 / n) as f32]
+    };
+    let rows: Vec<Vec<[f32; 4]>> = (0..h)
         .into_par_iter()
-        .map(|i| {
-            let (x, y) = ((i % w as usize) as f64, (i / w as usize) as f64);
-            let (mut sum, mut hits) = (DVec3::ZERO, 0);
-            for &(sx, sy) in samples {
-                let (o, d) = scene.camera.ray(w, h, x + sx, y + sy);
-                let hit = trace(scene, &world, o, d);
-                hits += hit.is_some() as u32;
-                sum += hit.unwrap_or(background);
-            }
-            let n = samples.len() as f64;
-            let c = sum / n;
-            [c.x as f32, c.y as f32, c.z as f32, (hits as f64 / n) as f32]
+        .map(|y| {
+            let row = (0..w).map(|x| pixel(x as f64, y as f64)).collect();
+            rows_done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            row
         })
         .collect();
-    Frame { width: w, height: h, pixels }
+    Frame { width: w, height: h, pixels: rows.concat() }
 }

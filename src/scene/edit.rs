@@ -137,6 +137,19 @@ pub fn set(scene: &mut Scene, path: &str, text: &str) -> Result<()> {
                 _ => return Err(invalid(path, "expected \"phong\" or \"blinn-phong\"")),
             }
         }
+        [object, "segments"] if indexed(object).0 == "objects" => {
+            let i = indexed(object).1.ok_or_else(unknown)?;
+            let count = scene.objects.len();
+            let o = scene.objects.get_mut(i).ok_or_else(|| invalid(path, format!("there are {count} objects")))?;
+            let n = whole(path, &value)?;
+            // Rings follow, pole to pole or around the tube: half the segments, at least 2.
+            match &mut o.shape {
+                super::Shape::Sphere { segments, rings, .. } | super::Shape::Torus { segments, rings, .. } => {
+                    (*segments, *rings) = (n, (n / 2).max(2));
+                }
+                _ => return Err(invalid(path, "only spheres and tori have segments")),
+            }
+        }
         [object, "shading"] if indexed(object).0 == "objects" => {
             let i = indexed(object).1.ok_or_else(unknown)?;
             let count = scene.objects.len();

@@ -67,6 +67,7 @@ impl App {
         };
         let mut model = Model::new(scene);
         model.show_normals = options.normals;
+        model.error_view.on = options.error_view;
         for (path, value) in &options.sets {
             model.apply(path, value);
             if let Some(e) = model.error.take() {
@@ -88,6 +89,10 @@ impl App {
 
     /// The outcome once the event loop has returned.
     pub fn finish(self) -> Result<()> {
+        if let Some(m) = self.model.error_view.last() {
+            let s = &m.stats;
+            eprintln!("error view: mean {:.4}, p99 {}, max {} steps", s.mean_steps, s.p99_steps, s.max_steps);
+        }
         self.result
     }
 
@@ -212,6 +217,9 @@ impl App {
         } else {
             None
         };
+        let last = self.options.frames.is_some_and(|n| self.frames + 1 >= n);
+        let automated = self.options.frames.is_some();
+        let frame = error_map(&mut self.model, automated, gpu, &scene, last).or(frame);
         let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [width, height], pixels_per_point: ppp };
         let overlay = (self.model.show_normals && scene.output.width > 0).then(|| {
             (scene.camera.view_projection(scene.output.width, scene.output.height).as_mat4(), normal_segments(&scene))
@@ -225,7 +233,6 @@ impl App {
         }
         gpu.pending_free.extend(full.textures_delta.free.iter().copied());
         full.textures_delta.clear();
-        let last = self.options.frames.is_some_and(|n| self.frames + 1 >= n);
         let want_shot = self.model.screenshot_requested || (last && self.options.screenshot.is_some());
         if want_shot {
             let path = self
@@ -331,6 +338,25 @@ impl App {
             gpu.window.request_redraw();
         }
     }
+}
+
+/// The error view's map of `scene`, where the view is on and the map is current; updates
+/// the view (starting the ray-caster once the scene settles; `automated` runs start it at
+/// once and wait for it before the `last` frame).
+fn error_map(model: &mut Model, automated: bool, gpu: &mut Gpu, scene: &Scene, last: bool) -> Option<Shown> {
+    if scene.output.width == 0 {
+        return None;
+    }
+    let renderer = &mut gpu.renderer;
+    let view = &mut model.error_view;
+    view.update(scene, automated, || renderer.render_with(scene, &RenderOptions::default()).map(|r| r.frame));
+    if last && view.on {
+        view.wait();
+    }
+    model.error_status = view.status(scene);
+    let ctx = gpu.renderer.context();
+    let map = view.map_for(scene)?;
+    Some(Shown { texture: super::present::upload(&ctx.device, &ctx.queue, map), display: Default::default() })
 }
 
 /// A rendered scene texture and how it is shown (exposure, tone map).

@@ -6,6 +6,7 @@
 //! `R` resets the camera. Dropping a `.toml`, `.gltf` or `.glb` file opens it.
 
 mod app;
+pub mod error_view;
 mod orbit;
 mod panel;
 mod present;
@@ -33,6 +34,8 @@ pub struct ViewerOptions {
     /// Automated runs: after the first frame, add this many point lights as the panel's
     /// "+ 64 point lights" button does ([`scattered_lights`]).
     pub add_lights: usize,
+    /// Start with the error view on; automated runs wait for its map before the last frame.
+    pub error_view: bool,
 }
 
 pub use panel::scattered_lights;

@@ -32,6 +32,10 @@ pub struct Model {
     pub show_normals: bool,
     /// The light whose controls are shown when the scene has too many to list.
     pub selected_light: usize,
+    /// The error view: the frame against the analytic ray-caster.
+    pub error_view: super::error_view::ErrorView,
+    /// The error view's line for the panel (set by the frame loop, which knows the size).
+    pub error_status: String,
 }
 
 /// Past this many lights the panel shows one light's controls at a time.
@@ -62,6 +66,8 @@ impl Model {
             save_requested: false,
             show_normals: false,
             selected_light: 0,
+            error_view: Default::default(),
+            error_status: String::new(),
         }
     }
 
@@ -139,6 +145,10 @@ pub fn show(ui: &mut egui::Ui, model: &mut Model) {
     ui.heading(format!("shade — {}", model.scene.name));
     let gpu = model.gpu_ms.map(|g| format!(", scene {g:.1} ms GPU")).unwrap_or_default();
     ui.label(format!("frame {:.1} ms CPU{gpu}, {:.1} fps", model.frame_ms, model.fps));
+    ui.checkbox(&mut model.error_view.on, "error view (against the analytic ray-caster)");
+    if model.error_view.on {
+        ui.label(&model.error_status);
+    }
     if let Some(e) = &model.error {
         ui.colored_label(egui::Color32::from_rgb(255, 110, 90), e);
     }
@@ -178,6 +188,7 @@ fn render_settings(ui: &mut egui::Ui, model: &mut Model) {
                 model.apply("specular_model", "\"blinn-phong\"");
             }
         });
+        tessellation(ui, model);
         ui.checkbox(&mut model.show_normals, "normals overlay");
         ui.horizontal(|ui| {
             ui.label("MSAA");
@@ -189,6 +200,24 @@ fn render_settings(ui: &mut egui::Ui, model: &mut Model) {
         });
         display_settings(ui, model);
     });
+}
+
+/// One segments slider for every sphere and torus (rings follow at half): tessellation
+/// against time, with the error view on.
+fn tessellation(ui: &mut egui::Ui, model: &mut Model) {
+    use crate::scene::Shape;
+    let curved: Vec<(usize, u32)> = (model.scene.objects.iter().enumerate())
+        .filter_map(|(i, o)| match o.shape {
+            Shape::Sphere { segments, .. } | Shape::Torus { segments, .. } => Some((i, segments)),
+            _ => None,
+        })
+        .collect();
+    let Some(&(_, first)) = curved.first() else { return };
+    if let Some(v) = slider(ui, "segments (spheres, tori)", first as f64, 3.0..=512.0, true) {
+        for (i, _) in curved {
+            model.apply(&format!("objects[{i}].segments"), &(v.round() as u32).to_string());
+        }
+    }
 }
 
 /// Exposure (EV) and the tone map: how the frame is shown, not how it is lit.

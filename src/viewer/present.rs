@@ -77,6 +77,28 @@ pub struct Present {
     layout: wgpu::BindGroupLayout,
 }
 
+/// A linear frame as a float texture the present pass can draw (the error view's map).
+pub fn upload(device: &wgpu::Device, queue: &wgpu::Queue, frame: &crate::Frame) -> wgpu::Texture {
+    let size = wgpu::Extent3d { width: frame.width, height: frame.height, depth_or_array_layers: 1 };
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("error map"),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba32Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    queue.write_texture(
+        texture.as_image_copy(),
+        bytemuck::cast_slice(&frame.pixels),
+        wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(16 * frame.width), rows_per_image: None },
+        size,
+    );
+    texture
+}
+
 impl Present {
     /// Builds the pipeline for `format` (a non-sRGB 8-bit format).
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Result<Self> {
