@@ -68,6 +68,17 @@ fn label(r: &Row) -> String {
     format!("{}{segments} ×{}{half}{blinn}", r.shading, r.msaa)
 }
 
+/// The points of a front that get a label: at most [`LABELS`], evenly spread, the last
+/// (most accurate) always.
+fn thinned<'a, T>(front: &'a [&'a T]) -> impl Iterator<Item = (usize, &'a T)> + 'a {
+    let step = front.len().div_ceil(LABELS).max(1);
+    let last = front.len().saturating_sub(1);
+    front.iter().enumerate().filter(move |(k, _)| k % step == 0 || *k == last).map(|(k, r)| (k, *r))
+}
+
+/// Labels per front, at most.
+const LABELS: usize = 7;
+
 /// Where the `k`-th label along a front goes: alternately above and below its point, so
 /// neighbours on a steep front do not print over each other.
 fn label_at(k: usize, (x, y): (f64, f64)) -> (f64, f64) {
@@ -107,6 +118,8 @@ fn scene_panel(
         .map_err(|e| e.to_string())?;
     chart
         .configure_mesh()
+        .x_labels(5)
+        .y_labels(6)
         .x_desc("GPU ms per frame")
         .y_desc(y_desc)
         .x_label_formatter(&|v| format!("{v:.1}"))
@@ -135,7 +148,7 @@ fn scene_panel(
     if metric == Metric::Rmse {
         let font = ("sans-serif", 13).into_font().color(&BLACK);
         let at = |k: usize, r: &Row| label_at(k, (r.gpu_ms, y(r)));
-        let labels = on_front.iter().enumerate().map(|(k, r)| Text::new(label(r), at(k, r), font.clone()));
+        let labels = thinned(&on_front).map(|(k, r)| Text::new(label(r), at(k, r), font.clone()));
         chart.draw_series(labels).map_err(|e| e.to_string())?;
     }
     if legend {
@@ -175,6 +188,8 @@ fn shadow_panel(area: &Area, rows: &[ShadowRow], metric: Metric) -> std::result:
         .map_err(|e| e.to_string())?;
     chart
         .configure_mesh()
+        .x_labels(5)
+        .y_labels(6)
         .x_desc("GPU ms per frame")
         .y_desc(y_desc)
         .x_label_formatter(&|v| format!("{v:.1}"))
@@ -207,7 +222,7 @@ fn shadow_panel(area: &Area, rows: &[ShadowRow], metric: Metric) -> std::result:
             .map_err(|e| e.to_string())?;
         if metric == Metric::Rmse {
             let font = ("sans-serif", 13).into_font().color(&BLACK);
-            let labels = front.iter().enumerate().map(|(k, r)| {
+            let labels = thinned(&front).map(|(k, r)| {
                 Text::new(format!("{} r{}", r.resolution, r.softness), label_at(k, (r.gpu_ms, y(r))), font.clone())
             });
             chart.draw_series(labels).map_err(|e| e.to_string())?;
