@@ -120,3 +120,48 @@ fn a_multi_scene_batch_splits_by_scene_and_refuses_a_bad_shard() {
     let _ = std::fs::remove_dir_all(&whole);
     let _ = std::fs::remove_dir_all(&sharded);
 }
+
+/// The Kubernetes example's command, as its manifest writes it, for each completion index
+/// of its Indexed Job (paths mapped from the image onto this checkout; the frames made
+/// small): the four pods together write the whole turntable. No cluster is needed to
+/// check that the command the pods run does what the manifest says.
+#[test]
+fn the_kubernetes_indexed_job_command_renders_the_whole_turntable() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let manifest =
+        std::fs::read_to_string(format!("{root}/examples/batch/turntable-indexed-job.yaml")).expect("manifest");
+    let completions: u32 = manifest
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("completions:"))
+        .and_then(|v| v.trim().parse().ok())
+        .expect("completions");
+    assert!(manifest.contains("completionMode: Indexed"));
+    // The container's shell command: the `args` item, folded over its lines as YAML does.
+    let start = manifest.find("- exec shade render").expect("the pod's command");
+    let block: Vec<&str> = manifest[start..].lines().take_while(|l| !l.trim().ends_with(':')).collect();
+    let command = block.join(" ").trim_start_matches(['-', ' ']).split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(command.contains(&format!("--shard \"${{JOB_COMPLETION_INDEX}}/{completions}\"")), "{command}");
+    let frames = fresh("k8s");
+    let local = command
+        .replace("exec shade", &format!("exec {}", env!("CARGO_BIN_EXE_shade")))
+        .replace("/opt/shade/", &format!("{root}/"))
+        .replace("-o /frames", &format!("-o {}", frames.display()));
+    for index in 0..completions {
+        let out = Command::new("sh")
+            .args(["-c", &format!("{local} --width 32 --height 24 -q")])
+            .env("JOB_COMPLETION_INDEX", index.to_string())
+            .output()
+            .expect("sh runs");
+        assert!(out.status.success(), "pod {index}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let orbit: usize = command
+        .split("--orbit ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .expect("--orbit N");
+    let written = files(&frames);
+    assert_eq!(written.len(), orbit, "the pods wrote every frame once");
+    assert!((1..=orbit).all(|k| written.contains_key(&format!("frame_{k:04}.png"))));
+    let _ = std::fs::remove_dir_all(&frames);
+}
