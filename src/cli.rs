@@ -560,6 +560,8 @@ fn bench(which: BenchCommand) -> shade::Result<()> {
                 shade::bench::accuracy::run(&mut renderer, shade::bench::accuracy::Settings { quick, reps })?;
             let shadows = shade::bench::shadows::run(&mut renderer, quick, reps)?;
             shade::bench::accuracy::write(&out, &rows, &cpu, &shadows, &adapter)?;
+            let front = shade::bench::accuracy::pareto(&rows);
+            shade::bench::plot::study(&out.join("accuracy.png"), &rows, &front, &shadows)?;
             println!("{} configurations and {} shadow settings measured on {adapter}", rows.len(), shadows.len());
             println!("wrote {0}/accuracy.csv, {0}/accuracy.md, {0}/accuracy.png, {0}/shadows.csv", out.display());
             Ok(())

@@ -256,7 +256,8 @@ fn cells(r: &Row, precise: bool, pareto: &str) -> Vec<String> {
     ]
 }
 
-/// Writes `accuracy.csv`, `accuracy.md`, `accuracy.png` and `shadows.csv` into `dir`.
+/// Writes `accuracy.csv`, `accuracy.md` and `shadows.csv` into `dir` (the plot is
+/// [`super::plot::study`]'s).
 pub fn write(dir: &Path, rows: &[Row], cpu: &str, shadows: &[super::shadows::ShadowRow], adapter: &str) -> Result<()> {
     let io = |source| Error::Io { path: dir.to_owned(), source };
     std::fs::create_dir_all(dir).map_err(io)?;
@@ -282,6 +283,5 @@ pub fn write(dir: &Path, rows: &[Row], cpu: &str, shadows: &[super::shadows::Sha
     };
     write_text("accuracy.csv", &csv)?;
     write_text("accuracy.md", &md)?;
-    write_text("shadows.csv", &shadow_csv)?;
-    super::plot::study(&dir.join("accuracy.png"), rows, &front, shadows)
+    write_text("shadows.csv", &shadow_csv)
 }
