@@ -92,6 +92,38 @@ fn ranges(points: impl Iterator<Item = (f64, f64)> + Clone) -> ((f64, f64), (f64
     (fold(&|p| p.0), fold(&|p| p.1))
 }
 
+type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<LogCoord<f64>, LogCoord<f64>>>;
+
+/// A panel's log-log axes over the data's time and error ranges (padded), with its caption
+/// and grid; RMSE labelled in powers of ten, other metrics with `decimals`.
+fn axes<'a, 'b>(
+    area: &'a Area<'b>,
+    caption: &str,
+    ((t0, t1), (e0, e1)): ((f64, f64), (f64, f64)),
+    y_desc: &str,
+    metric: Metric,
+    decimals: usize,
+) -> std::result::Result<Chart<'a, 'b>, String> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 18))
+        .margin(8)
+        .x_label_area_size(36)
+        .y_label_area_size(62)
+        .build_cartesian_2d((t0 * 0.8..t1 * 1.25).log_scale(), (e0 * 0.6..e1 * 1.6).log_scale())
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_labels(5)
+        .y_labels(6)
+        .x_desc("GPU ms per frame")
+        .y_desc(y_desc)
+        .x_label_formatter(&|v| format!("{v:.1}"))
+        .y_label_formatter(&|v| if metric == Metric::Rmse { format!("{v:.0e}") } else { format!("{v:.decimals$}") })
+        .draw()
+        .map_err(|e| e.to_string())?;
+    Ok(chart)
+}
+
 fn scene_panel(
     area: &Area,
     scene: &str,
@@ -109,23 +141,7 @@ fn scene_panel(
         Metric::Rmse => "RMSE (linear light)",
         Metric::P99 => "p99 error (8-bit steps; 0 drawn at ½)",
     };
-    let mut chart = ChartBuilder::on(area)
-        .caption(scene, ("sans-serif", 18))
-        .margin(8)
-        .x_label_area_size(36)
-        .y_label_area_size(62)
-        .build_cartesian_2d((t0 * 0.8..t1 * 1.25).log_scale(), (e0 * 0.6..e1 * 1.6).log_scale())
-        .map_err(|e| e.to_string())?;
-    chart
-        .configure_mesh()
-        .x_labels(5)
-        .y_labels(6)
-        .x_desc("GPU ms per frame")
-        .y_desc(y_desc)
-        .x_label_formatter(&|v| format!("{v:.1}"))
-        .y_label_formatter(&|v| if metric == Metric::Rmse { format!("{v:.0e}") } else { format!("{v:.1}") })
-        .draw()
-        .map_err(|e| e.to_string())?;
+    let mut chart = axes(area, scene, ((t0, t1), (e0, e1)), y_desc, metric, 1)?;
     for shading in ["flat", "gouraud", "phong", "raycast"] {
         let mine: Vec<&Row> = rows.iter().map(|(_, r)| *r).filter(|r| r.shading == shading).collect();
         if mine.is_empty() {
@@ -179,23 +195,7 @@ fn shadow_panel(area: &Area, rows: &[ShadowRow], metric: Metric) -> std::result:
         Metric::Rmse => "RMSE vs exact shadow rays",
         Metric::P99 => "% of pixels > 8 steps off",
     };
-    let mut chart = ChartBuilder::on(area)
-        .caption("shadows (map side, PCF radius)", ("sans-serif", 18))
-        .margin(8)
-        .x_label_area_size(36)
-        .y_label_area_size(62)
-        .build_cartesian_2d((t0 * 0.8..t1 * 1.25).log_scale(), (e0 * 0.6..e1 * 1.6).log_scale())
-        .map_err(|e| e.to_string())?;
-    chart
-        .configure_mesh()
-        .x_labels(5)
-        .y_labels(6)
-        .x_desc("GPU ms per frame")
-        .y_desc(y_desc)
-        .x_label_formatter(&|v| format!("{v:.1}"))
-        .y_label_formatter(&|v| if metric == Metric::Rmse { format!("{v:.0e}") } else { format!("{v:.2}") })
-        .draw()
-        .map_err(|e| e.to_string())?;
+    let mut chart = axes(area, "shadows (map side, PCF radius)", ((t0, t1), (e0, e1)), y_desc, metric, 2)?;
     let mut scenes: Vec<&str> = lit.iter().map(|r| r.scene.as_str()).collect();
     scenes.dedup();
     let palette = [RGBColor(200, 90, 20), RGBColor(20, 130, 160), RGBColor(120, 60, 170)];

@@ -63,8 +63,7 @@ impl ErrorView {
             self.collect();
         }
         let fresh = self.last.as_ref().is_some_and(|m| &m.scene == scene);
-        let busy = self.running.as_ref().is_some_and(|r| &r.scene == scene);
-        let due = self.on && !fresh && !busy && (now || self.unchanged >= SETTLE_FRAMES) && self.running.is_none();
+        let due = self.on && !fresh && (now || self.unchanged >= SETTLE_FRAMES) && self.running.is_none();
         if due && let Ok(gpu) = frame() {
             self.start(scene.clone(), gpu);
         }
