@@ -32,6 +32,10 @@ enum Command {
     Info {
         /// A scene whose feature set to print.
         scene: Option<PathBuf>,
+        /// Also print the plan for this error budget (steps): each object's and light's choice,
+        /// predicted error and cost.
+        #[arg(long, value_name = "E")]
+        max_error: Option<f64>,
     },
 }
 
@@ -54,6 +58,10 @@ struct ViewArgs {
     /// Window height.
     #[arg(long, default_value_t = 720)]
     height: u32,
+    /// Draw to an error budget of E steps (as `shade render --max-error`), re-planned as the
+    /// view and the sliders change.
+    #[arg(long, value_name = "E")]
+    max_error: Option<f64>,
     /// Start with the normals overlay on.
     #[arg(long)]
     normals: bool,
@@ -115,6 +123,34 @@ enum BenchCommand {
         #[arg(long)]
         no_cpu: bool,
         /// Print JSON instead of the tables.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Rendering to an error budget: planned frames against the fastest grid configuration
+    /// meeting each E, on the reference scenes and seeded random ones.
+    Budget {
+        /// Seeded random scenes besides the three reference scenes.
+        #[arg(long, default_value_t = 20)]
+        scenes: u64,
+        /// First seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Frame width.
+        #[arg(long, default_value_t = 320)]
+        width: u32,
+        /// Frame height.
+        #[arg(long, default_value_t = 240)]
+        height: u32,
+        /// Timed repetitions per render (median reported).
+        #[arg(long, default_value_t = 5)]
+        reps: usize,
+        /// A smaller grid (16, 64, 256 segments).
+        #[arg(long)]
+        quick: bool,
+        /// Print the error models' calibration ratios instead (seeded scenes from --seed).
+        #[arg(long)]
+        calibrate: bool,
+        /// Print JSON instead of the table.
         #[arg(long)]
         json: bool,
     },
@@ -214,6 +250,11 @@ struct RenderArgs {
     /// (a bare word is a string: `objects[0].shading=flat`).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     sets: Vec<String>,
+    /// Render to an error budget: the cheapest settings whose interior pixels stay within E
+    /// 8-bit steps of the analytic truth at the 99th percentile (overrides `output.max_error`;
+    /// `-v` prints the plan).
+    #[arg(long, value_name = "E")]
+    max_error: Option<f64>,
     /// Print nothing on success (by default one line per image written: path, size, time).
     #[arg(short, long)]
     quiet: bool,
@@ -282,7 +323,7 @@ pub fn run() -> ExitCode {
         Command::View(args) => view(args),
         Command::Compare(args) => compare(args),
         Command::Bench { which } => bench(which),
-        Command::Info { scene } => info(scene.as_deref()),
+        Command::Info { scene, max_error } => info(scene.as_deref(), max_error),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -320,6 +361,7 @@ fn apply_overrides(scene: &mut Scene, args: &RenderArgs) -> shade::Result<()> {
     out.height = args.height.unwrap_or(out.height);
     out.msaa = args.msaa.unwrap_or(out.msaa);
     out.exposure = args.exposure.unwrap_or(out.exposure);
+    out.max_error = args.max_error.unwrap_or(out.max_error);
     if args.shadows {
         scene.lights.iter_mut().filter_map(|l| l.shadow_mut()).for_each(|s| s.enabled = true);
     }
@@ -364,6 +406,12 @@ fn render(args: RenderArgs) -> shade::Result<()> {
     if !matches!(args.backend, Backend::Gpu) {
         return Err(shade::Error::Unsupported("batches render on the GPU backend only".into()));
     }
+    // A batch is planned scene by scene (a turntable from its first camera), in f32.
+    for scene in &mut scenes {
+        if let Some(budget) = planned(scene, shade::plan::budget::Capabilities::default()) {
+            *scene = budget.scene;
+        }
+    }
     if args.f16 {
         return Err(shade::Error::Unsupported("--f16 renders one scene at a time, not batches".into()));
     }
@@ -381,13 +429,19 @@ fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<
         Backend::Gpu => {
             let mut renderer = Renderer::headless()?;
             log::info!("rendering {} on {}", scene.name, renderer.context().adapter.get_info().name);
+            let half = renderer.context().device.features().contains(wgpu::Features::SHADER_F16);
+            let budget = planned(scene, shade::plan::budget::Capabilities { half });
+            let (scene, half) = budget.as_ref().map_or((scene, args.f16), |b| (&b.scene, b.half || args.f16));
             for line in shade::plan::FramePlan::of(scene).light_report(scene) {
                 log::info!("{line}");
             }
-            let options = shade::gpu::RenderOptions { half: args.f16, ..Default::default() };
+            let options = shade::gpu::RenderOptions { half, ..Default::default() };
             renderer.render_with(scene, &options)?.frame
         }
-        Backend::Cpu => shade::reference::rasterize(scene, shade::reference::Precision::F64),
+        Backend::Cpu => {
+            let budget = planned(scene, shade::plan::budget::Capabilities::default());
+            shade::reference::rasterize(budget.as_ref().map_or(scene, |b| &b.scene), shade::reference::Precision::F64)
+        }
         Backend::Raycast => {
             let f = shade::plan::FeatureSet::of(scene);
             if f.textures || f.vertex_colors || f.alpha_mask || f.alpha_blend {
@@ -407,6 +461,15 @@ fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<
         println!("{}", written_line(&written));
     }
     Ok(())
+}
+
+/// The scene planned to its error budget (`None` without one), the plan logged (`-v`).
+fn planned(scene: &Scene, caps: shade::plan::budget::Capabilities) -> Option<shade::plan::budget::Budget> {
+    let budget = shade::plan::budget::plan(scene, &shade::plan::budget::CostModel::default(), caps)?;
+    for line in budget.report() {
+        log::info!("{line}");
+    }
+    Some(budget)
 }
 
 /// `wrote PATH (W×H, SIZE) in T s`: what `shade render` prints per image.
@@ -496,8 +559,12 @@ fn render_batch(scenes: &[Scene], args: &RenderArgs) -> shade::Result<()> {
     }
 }
 
-fn info(scene: Option<&Path>) -> shade::Result<()> {
-    let scene = scene.map(Scene::load).transpose()?;
+fn info(scene: Option<&Path>, max_error: Option<f64>) -> shade::Result<()> {
+    let mut scene = scene.map(Scene::load).transpose()?;
+    if let (Some(scene), Some(e)) = (scene.as_mut(), max_error) {
+        scene.output.max_error = e;
+        scene.validate()?;
+    }
     let renderer = Renderer::headless()?;
     println!("{}", renderer.context().describe());
     println!("frame format:         {:?}", renderer.color_format());
@@ -506,6 +573,13 @@ fn info(scene: Option<&Path>) -> shade::Result<()> {
         println!("scene {}: {}", scene.name, plan.features);
         for line in plan.light_report(&scene).into_iter().chain(plan.reach_report()) {
             println!("  {line}");
+        }
+        let half = renderer.context().device.features().contains(wgpu::Features::SHADER_F16);
+        let caps = shade::plan::budget::Capabilities { half };
+        if let Some(budget) = shade::plan::budget::plan(&scene, &shade::plan::budget::CostModel::default(), caps) {
+            for line in budget.report() {
+                println!("  {line}");
+            }
         }
     }
     Ok(())
@@ -601,6 +675,24 @@ fn bench(which: BenchCommand) -> shade::Result<()> {
             }
             Ok(())
         }
+        BenchCommand::Budget { scenes, seed, width, height, reps, quick, calibrate, json } => {
+            let mut renderer = Renderer::headless()?;
+            let info = renderer.context().adapter.get_info();
+            let adapter = format!("{} ({})", info.name, info.driver_info);
+            let settings = shade::bench::budget::Settings { scenes, seed, size: (width, height), reps, quick };
+            if calibrate {
+                print!("{}", shade::bench::budget::calibrate(&mut renderer, settings)?);
+                return Ok(());
+            }
+            let cost = shade::plan::budget::CostModel::default();
+            let rows = shade::bench::budget::run(&mut renderer, settings, &cost, &|name| eprintln!("{name}"))?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&rows).unwrap_or_default());
+            } else {
+                print!("{}", shade::bench::budget::report(&rows, &adapter));
+            }
+            Ok(())
+        }
         BenchCommand::Lights { width, height, reps, quick, json } => {
             let mut renderer = Renderer::headless()?;
             let info = renderer.context().adapter.get_info();
@@ -633,6 +725,9 @@ fn view(args: ViewArgs) -> shade::Result<()> {
     let mut sets = parse_sets(&args.sets)?;
     if let Some(ev) = args.exposure {
         sets.insert(0, ("output.exposure".to_owned(), ev.to_string()));
+    }
+    if let Some(e) = args.max_error {
+        sets.insert(0, ("output.max_error".to_owned(), e.to_string()));
     }
     shade::viewer::run(shade::viewer::ViewerOptions {
         scene: args.scene,

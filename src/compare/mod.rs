@@ -196,3 +196,41 @@ pub fn write_report(dir: &Path, actual: &Frame, expected: &Frame) -> crate::Resu
         .map_err(|e| crate::Error::Image { path: diff.clone(), message: e.to_string() })?;
     Ok(dir.to_owned())
 }
+
+/// The error-budget statistic ([`crate::plan::budget`]) of `frame` against `truth`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct BudgetError {
+    /// Pixels compared: covered, interior, away from occlusion edges.
+    pub pixels: usize,
+    /// 99th percentile of the per-pixel error: what `max_error` promises.
+    pub p99: f64,
+    /// Largest per-pixel error.
+    pub max: f64,
+    /// Mean per-pixel error.
+    pub mean: f64,
+}
+
+/// The per-pixel error of the budget: the largest channel's `255 |srgb(a) − srgb(b)|`, both
+/// clamped to `[0, 1]`, unquantised (in 8-bit steps, before rounding).
+pub fn unquantised_steps(a: [f32; 4], b: [f32; 4]) -> f64 {
+    let enc = |x: f32| crate::output::linear_to_srgb(if x.is_nan() { 0.0 } else { (x as f64).clamp(0.0, 1.0) });
+    (0..3).map(|c| 255.0 * (enc(a[c]) - enc(b[c])).abs()).fold(0.0, f64::max)
+}
+
+/// [`BudgetError`] over the pixels of [`covered_interior_mask`] (radius 1) less the occlusion
+/// edges of `ids` (each pixel's object, `u32::MAX` for none: [`exclude_id_edges`], radius 1).
+pub fn budget_error(frame: &Frame, truth: &Frame, ids: &[u32]) -> BudgetError {
+    let mut mask = covered_interior_mask(frame, truth, 1);
+    exclude_id_edges(&mut mask, ids, frame.width, 1);
+    let mut errors: Vec<f64> = (frame.pixels.iter().zip(&truth.pixels).zip(&mask))
+        .filter(|(_, m)| **m)
+        .map(|((a, b), _)| unquantised_steps(*a, *b))
+        .collect();
+    if errors.is_empty() {
+        return BudgetError::default();
+    }
+    errors.sort_by(f64::total_cmp);
+    let n = errors.len();
+    let rank = ((0.99 * n as f64).ceil() as usize).clamp(1, n);
+    BudgetError { pixels: n, p99: errors[rank - 1], max: errors[n - 1], mean: errors.iter().sum::<f64>() / n as f64 }
+}

@@ -10,4 +10,4 @@ pub mod shadow;
 mod triangles;
 
 pub use raster::{NO_OBJECT, Precision, Traced, rasterize, rasterize_traced, rasterize_with_ids};
-pub use raycast::{Hit, intersect_scene, raycast};
+pub use raycast::{Hit, intersect_scene, object_ids, raycast};

@@ -258,6 +258,21 @@ pub fn raycast(scene: &Scene) -> Frame {
     raycast_counting(scene, &std::sync::atomic::AtomicUsize::new(0))
 }
 
+/// The object seen through each pixel's centre (`u32::MAX` where none), row-major: what the
+/// error budget's occlusion edges are found from.
+pub fn object_ids(scene: &Scene) -> Vec<u32> {
+    let (w, h) = (scene.output.width, scene.output.height);
+    let objects = prepare(scene);
+    let forward = (scene.camera.target - scene.camera.eye).normalize();
+    let id = |i: u32| {
+        let (o, d) = scene.camera.ray(w, h, (i % w) as f64 + 0.5, (i / w) as f64 + 0.5);
+        let cos = d.dot(forward);
+        let hit = nearest(&objects, o, d, scene.camera.near / cos, scene.camera.far / cos);
+        hit.map_or(u32::MAX, |hit| hit.object as u32)
+    };
+    (0..w * h).into_par_iter().map(id).collect()
+}
+
 /// [`raycast`], adding one to `rows_done` as each row of pixels is finished (progress for
 /// a caller on another thread, such as the viewer's error view).
 pub fn raycast_counting(scene: &Scene, rows_done: &std::sync::atomic::AtomicUsize) -> Frame {

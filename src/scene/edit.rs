@@ -118,6 +118,7 @@ pub fn set(scene: &mut Scene, path: &str, text: &str) -> Result<()> {
                 "msaa" => scene.output.msaa = whole?,
                 "background" => scene.output.background = vector(path, &value)?,
                 "light_error" => scene.output.light_error = number(path, &value)?,
+                "max_error" => scene.output.max_error = number(path, &value)?,
                 "exposure" => scene.output.exposure = number(path, &value)?,
                 "tone_map" => {
                     let names: Vec<&str> = ToneMap::ALL.iter().map(|t| t.name()).collect();

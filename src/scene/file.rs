@@ -193,6 +193,7 @@ fn convert_output(raw: Option<RawOutput>, errors: &mut Vec<FieldError>) -> Outpu
         msaa: raw.msaa.unwrap_or(default.msaa),
         background: v3(raw.background, default.background),
         light_error: raw.light_error.unwrap_or(default.light_error),
+        max_error: raw.max_error.unwrap_or(default.max_error),
     }
 }
 

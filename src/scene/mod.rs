@@ -33,6 +33,12 @@ pub struct Output {
     /// without a range get a reach past which they are not evaluated, chosen so that what is
     /// left out at any pixel sums to less than this ([`crate::plan::reach`]). 0: exact.
     pub light_error: f64,
+    /// The error budget, in 8-bit steps of the final image: the 99th percentile, over the
+    /// covered interior pixels, of the largest channel's unquantised difference from the
+    /// analytic ray-caster ([`crate::plan::budget`]). Set, the planner replaces the scene's
+    /// tessellation, shading, light reach, shadow maps, MSAA and precision with the cheapest
+    /// that meet it; 0 (the default): the scene is drawn as written.
+    pub max_error: f64,
     /// Exposure in EV (a factor `2^EV`), applied where the frame is shown.
     pub exposure: f64,
     /// The tone map applied where the frame is shown ([`crate::output::display`]).
@@ -54,6 +60,7 @@ impl Default for Output {
             msaa: 4,
             background: DVec3::ZERO,
             light_error: 0.0,
+            max_error: 0.0,
             exposure: 0.0,
             tone_map: crate::output::ToneMap::None,
         }

@@ -41,6 +41,8 @@ pub(super) struct RawOutput {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) light_error: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) max_error: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) exposure: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) tone_map: Option<String>,

@@ -39,6 +39,7 @@ pub(super) fn raw_scene(scene: &Scene) -> Result<RawScene> {
             msaa: Some(o.msaa),
             background: v(o.background),
             light_error: (o.light_error != 0.0).then_some(o.light_error),
+            max_error: (o.max_error != 0.0).then_some(o.max_error),
             exposure: (o.exposure != 0.0).then_some(o.exposure),
             tone_map: (o.tone_map != crate::output::ToneMap::None).then(|| o.tone_map.name().to_owned()),
         }),

@@ -108,6 +108,7 @@ impl Scene {
         }
         c.colour("output.background".into(), o.background);
         c.number("output.light_error".into(), o.light_error, 0.0, true, f64::MAX);
+        c.number("output.max_error".into(), o.max_error, 0.0, true, f64::MAX);
         let ev = crate::output::display::MAX_EXPOSURE_EV;
         c.number("output.exposure".into(), o.exposure, -ev, true, ev);
     }

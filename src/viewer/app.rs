@@ -202,8 +202,16 @@ impl App {
         let mut scene = self.model.drawn_scene();
         scene.output.width = width - panel_px;
         scene.output.height = height;
+        // An error budget is re-planned every frame: the view and the sliders move the choices.
+        let f16 = gpu.renderer.context().device.features().contains(wgpu::Features::SHADER_F16);
+        let caps = crate::plan::budget::Capabilities { half: f16 };
+        let budget = crate::plan::budget::plan(&scene, &crate::plan::budget::CostModel::default(), caps);
+        let half = budget.as_ref().is_some_and(|b| b.half);
+        if let Some(b) = budget {
+            scene = b.scene;
+        }
         let frame = if scene.output.width > 0 {
-            let options = RenderOptions { timestamps: true, ..Default::default() };
+            let options = RenderOptions { timestamps: true, half, ..Default::default() };
             match gpu.renderer.render_texture(&scene, &options) {
                 Ok((texture, _, gpu_ms)) => {
                     self.model.gpu_ms = gpu_ms;

@@ -1,0 +1,458 @@
+//! `shade bench budget`: the proof of [`crate::plan::budget`]. Each scene — the accuracy
+//! study's reference scenes and seeded random ones — is rendered on the GPU at every
+//! configuration of the accuracy study's grid (segments × shading, ray-cast spheres, and for
+//! shadowed scenes three shadow-map settings; MSAA 1, f32) and as planned for each
+//! `E ∈ {0.5, 1, 2, 4}`. Per scene and `E` it prints the budgeted frame's error against the
+//! ray-caster ([`crate::compare::budget_error`]), whether it met `E`, its GPU time, and the
+//! oracle: the fastest grid configuration that also meets `E`.
+
+use crate::compare::{BudgetError, budget_error};
+use crate::error::Result;
+use crate::gpu::{RenderOptions, Renderer};
+use crate::lighting::f64::Material;
+use crate::output::Frame;
+use crate::plan::budget::{self, Capabilities, CostModel};
+use crate::reference::{object_ids, raycast};
+use crate::scene::{Camera, Light, Object, Scene, Shading, Shadow, Shape, Transform};
+use glam::DVec3;
+use std::fmt::Write;
+
+/// The budgets the proof runs.
+pub const BUDGETS: [f64; 4] = [0.5, 1.0, 2.0, 4.0];
+
+/// SplitMix64: a small seeded generator (the scenes must be the same on every machine).
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator from `seed`.
+    pub fn new(seed: u64) -> Self {
+        Self(seed ^ 0x9E37_79B9_7F4A_7C15)
+    }
+
+    /// Uniform in `[0, 1)`.
+    pub fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
+    }
+
+    /// Uniform in `[a, b)`.
+    pub fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.unit()
+    }
+
+    /// Log-uniform in `[a, b)`.
+    pub fn log(&mut self, a: f64, b: f64) -> f64 {
+        (a.ln() + (b.ln() - a.ln()) * self.unit()).exp()
+    }
+
+    /// A unit vector, uniform on the sphere.
+    pub fn direction(&mut self) -> DVec3 {
+        let z = self.range(-1.0, 1.0);
+        let a = self.range(0.0, std::f64::consts::TAU);
+        let r = (1.0 - z * z).sqrt();
+        DVec3::new(r * a.cos(), r * a.sin(), z)
+    }
+}
+
+/// A seeded random scene at `width × height`: a floor (half of them), one to four spheres,
+/// tori and cubes with materials of shininess 1 … 10 000 (log-uniform), an ambient light and
+/// one to three point, spot or directional lights, one of them shadowed in 40 % of the scenes;
+/// the camera looks at the middle from 4 to 8 units. Objects keep shade's defaults (64
+/// segments, per-pixel Phong, MSAA 4): the settings a user who sets nothing gets.
+pub fn random_scene(seed: u64, width: u32, height: u32) -> Scene {
+    let mut rng = Rng::new(seed);
+    let mut up = rng.direction();
+    up.y = up.y.abs().max(0.3);
+    let eye = up.normalize() * rng.range(4.0, 8.0);
+    let mut scene = Scene::new(format!("random_{seed}"), Camera::looking_at(eye, DVec3::ZERO));
+    scene.output.width = width;
+    scene.output.height = height;
+    let floor = rng.unit() < 0.5;
+    if floor {
+        let m = scene.add_material("floor", Material::phong(DVec3::new(0.5, 0.5, 0.45), DVec3::splat(0.1), 8.0));
+        let t = Transform { translate: DVec3::Y * -1.0, ..Default::default() };
+        scene.objects.push(Object::new(Shape::Plane { size: 8.0 }, m, t));
+    }
+    let count = 1 + (rng.unit() * 4.0) as usize;
+    for k in 0..count {
+        let colour = DVec3::new(rng.range(0.1, 0.9), rng.range(0.1, 0.9), rng.range(0.1, 0.9));
+        let material = Material {
+            ambient: colour,
+            diffuse: colour * rng.range(0.3, 1.0),
+            specular: DVec3::splat(rng.range(0.1, 1.0)),
+            shininess: rng.log(1.0, 10_000.0),
+            emissive: DVec3::ZERO,
+        };
+        let m = scene.add_material(format!("m{k}"), material);
+        let shape = match (rng.unit() * 10.0) as u32 {
+            0..=4 => Shape::Sphere { radius: 1.0, segments: 64, rings: 32 },
+            5..=7 => Shape::Torus { major: 1.0, minor: rng.range(0.2, 0.5), segments: 64, rings: 32 },
+            _ => Shape::Cube { size: 1.4 },
+        };
+        let transform = Transform {
+            translate: DVec3::new(rng.range(-2.0, 2.0), rng.range(-0.2, 1.5), rng.range(-2.0, 2.0)),
+            rotate_deg: DVec3::new(rng.range(0.0, 90.0), rng.range(0.0, 90.0), 0.0),
+            scale: DVec3::splat(rng.range(0.3, 1.1)),
+            ..Default::default()
+        };
+        scene.objects.push(Object::new(shape, m, transform));
+    }
+    scene.lights.push(Light::Ambient { color: DVec3::splat(rng.range(0.0, 0.08)), intensity: 1.0 });
+    let shadowed = rng.unit() < 0.4;
+    for k in 0..1 + (rng.unit() * 3.0) as usize {
+        let shadow = if shadowed && k == 0 { Shadow::on() } else { Shadow::default() };
+        let color = DVec3::new(rng.range(0.6, 1.0), rng.range(0.6, 1.0), rng.range(0.6, 1.0));
+        let mut at = rng.direction();
+        at.y = at.y.abs().max(0.4);
+        let position = at.normalize() * rng.range(3.0, 6.0);
+        scene.lights.push(match (rng.unit() * 3.0) as u32 {
+            0 => Light::Point { shadow, position, color, intensity: rng.range(5.0, 30.0), range: None },
+            1 => Light::Spot {
+                shadow,
+                position,
+                direction: -position + DVec3::new(rng.range(-1.0, 1.0), 0.0, rng.range(-1.0, 1.0)),
+                cutoff_deg: rng.range(15.0, 45.0),
+                exponent: rng.range(0.0, 20.0),
+                color,
+                intensity: rng.range(10.0, 40.0),
+                range: None,
+                inner_cutoff_deg: None,
+            },
+            _ => Light::Directional { shadow, direction: -at, color, intensity: rng.range(0.3, 1.0) },
+        });
+    }
+    scene
+}
+
+/// The scene with every object at one grid configuration: `segments` (rings half) and
+/// `shading` (ray-cast: spheres ray-cast, the rest per-pixel Phong), MSAA 1, and where
+/// `shadow` is given every shadowed light's map at that `(resolution, softness)`.
+pub fn configured(scene: &Scene, segments: u32, shading: Shading, shadow: Option<(u32, u32)>) -> Scene {
+    let mut s = scene.clone();
+    s.output.msaa = 1;
+    s.output.max_error = 0.0;
+    for o in &mut s.objects {
+        let sphere = matches!(o.shape, Shape::Sphere { .. });
+        match &mut o.shape {
+            Shape::Sphere { segments: n, rings, .. } | Shape::Torus { segments: n, rings, .. } => {
+                (*n, *rings) = (segments, (segments / 2).max(2));
+            }
+            _ => {}
+        }
+        o.shading = match shading {
+            Shading::Raycast if !sphere => Shading::Phong,
+            Shading::Gouraud | Shading::Flat if !matches!(o.shape, Shape::Sphere { .. } | Shape::Torus { .. }) => {
+                Shading::Phong
+            }
+            s => s,
+        };
+    }
+    if let Some((resolution, softness)) = shadow {
+        for l in s.lights.iter_mut().filter_map(Light::shadow_mut).filter(|s| s.enabled) {
+            (l.resolution, l.softness) = (resolution, softness);
+        }
+    }
+    s
+}
+
+/// One grid configuration measured.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct GridPoint {
+    /// `segments / shading / shadow map`.
+    pub label: String,
+    /// Median GPU ms.
+    pub ms: f64,
+    /// Its error.
+    pub error: BudgetError,
+}
+
+/// One scene at one budget.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Row {
+    /// Scene name.
+    pub scene: String,
+    /// The budget `E`.
+    pub max_error: f64,
+    /// The budgeted frame's error.
+    pub error: BudgetError,
+    /// Whether `error.p99 ≤ E`.
+    pub met: bool,
+    /// The budgeted frame's median GPU ms.
+    pub ms: f64,
+    /// The fastest grid configuration meeting `E`, and its ms (`None`: none does).
+    pub oracle: Option<(String, f64)>,
+    /// The scene's own settings: ms and error.
+    pub defaults: (f64, f64),
+    /// The planner's notes.
+    pub notes: Vec<String>,
+}
+
+/// What to run.
+#[derive(Clone, Copy, Debug)]
+pub struct Settings {
+    /// Seeded scenes (besides the three reference scenes).
+    pub scenes: u64,
+    /// First seed.
+    pub seed: u64,
+    /// Image size.
+    pub size: (u32, u32),
+    /// Timed repetitions per render (median).
+    pub reps: usize,
+    /// A smaller grid.
+    pub quick: bool,
+}
+
+/// The scenes of the proof.
+pub fn proof_scenes(s: &Settings) -> Vec<Scene> {
+    let (w, h) = s.size;
+    let mut scenes = super::accuracy::scenes(64, w, h);
+    scenes.extend((s.seed..s.seed + s.scenes).map(|k| random_scene(k, w, h)));
+    scenes
+}
+
+/// The grid's configurations for `scene`.
+pub fn grid(scene: &Scene, quick: bool) -> Vec<(String, Scene)> {
+    let segments: &[u32] = if quick { &[16, 64, 256] } else { &[8, 16, 32, 64, 128, 256, 512] };
+    let shadowed = scene.lights.iter().any(Light::casts_shadows);
+    let shadows: Vec<Option<(u32, u32)>> =
+        if shadowed { vec![None, Some((1024, 0)), Some((4096, 0))] } else { vec![None] };
+    let mut out = Vec::new();
+    for &shadow in &shadows {
+        let tag = shadow.map_or(String::new(), |(r, s)| format!(" / shadow {r} pcf {s}"));
+        for &n in segments {
+            for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Raycast] {
+                let name = format!("{n} / {}{tag}", format!("{shading:?}").to_lowercase());
+                out.push((name, configured(scene, n, shading, shadow)));
+            }
+        }
+    }
+    out
+}
+
+/// Error of `frame` against the truth of `scene` (MSAA 1).
+pub struct Truth {
+    frame: Frame,
+    ids: Vec<u32>,
+}
+
+impl Truth {
+    /// The ray-cast truth of `scene` at MSAA 1.
+    pub fn of(scene: &Scene) -> Self {
+        let mut s = scene.clone();
+        s.output.msaa = 1;
+        Self { frame: raycast(&s), ids: object_ids(&s) }
+    }
+
+    /// The budget statistic of `frame`.
+    pub fn error(&self, frame: &Frame) -> BudgetError {
+        budget_error(frame, &self.frame, &self.ids)
+    }
+
+    /// The statistic restricted to object `i`'s pixels.
+    pub fn object_error(&self, frame: &Frame, i: usize) -> BudgetError {
+        let ids: Vec<u32> = self.ids.iter().map(|&id| if id == i as u32 { 0 } else { 1 }).collect();
+        let mut masked = frame.clone();
+        let mut truth = self.frame.clone();
+        // Other objects' pixels count as background in both: out of the covered mask.
+        for ((p, t), &id) in masked.pixels.iter_mut().zip(&mut truth.pixels).zip(&ids) {
+            if id != 0 {
+                *p = [0.0; 4];
+                *t = [0.0; 4];
+            }
+        }
+        budget_error(&masked, &truth, &self.ids)
+    }
+}
+
+fn measure(renderer: &mut Renderer, scene: &Scene, half: bool, reps: usize) -> Result<(f64, Frame)> {
+    let options = RenderOptions { half, ..Default::default() };
+    let (ms, _) = super::median_ms(renderer, scene, options, reps)?;
+    Ok((ms, renderer.render_with(scene, &options)?.frame))
+}
+
+/// Runs the proof: every scene's grid, its defaults and its budgeted frames.
+pub fn run(renderer: &mut Renderer, s: Settings, cost: &CostModel, progress: &dyn Fn(&str)) -> Result<Vec<Row>> {
+    let caps = Capabilities { half: renderer.context().device.features().contains(wgpu::Features::SHADER_F16) };
+    let mut rows = Vec::new();
+    for scene in proof_scenes(&s) {
+        progress(&scene.name);
+        let truth = Truth::of(&scene);
+        let mut points = Vec::new();
+        for (label, config) in grid(&scene, s.quick) {
+            let (ms, frame) = measure(renderer, &config, false, s.reps)?;
+            points.push(GridPoint { label, ms, error: truth.error(&frame) });
+        }
+        let (default_ms, frame) = measure(renderer, &scene, false, s.reps)?;
+        let mut one = scene.clone();
+        one.output.msaa = 1;
+        let default_error = truth.error(&renderer.render(&one)?);
+        let _ = frame;
+        for e in BUDGETS {
+            let plan = budget::plan_to(&scene, e, cost, caps);
+            if std::env::var_os("SHADE_BUDGET_DEBUG").is_some() {
+                plan.report().iter().for_each(|l| eprintln!("  E={e} {l}"));
+            }
+            let (ms, frame) = measure(renderer, &plan.scene, plan.half, s.reps)?;
+            let error = truth.error(&frame);
+            let oracle = points
+                .iter()
+                .filter(|p| p.error.p99 <= e)
+                .min_by(|a, b| a.ms.total_cmp(&b.ms))
+                .map(|p| (p.label.clone(), p.ms));
+            rows.push(Row {
+                scene: scene.name.clone(),
+                max_error: e,
+                met: error.p99 <= e,
+                error,
+                ms,
+                oracle,
+                defaults: (default_ms, default_error.p99),
+                notes: plan.notes.clone(),
+            });
+        }
+    }
+    Ok(rows)
+}
+
+/// The summary figures: share of rows that met `E`, mean time ratio to the oracle (over the
+/// rows with one), and how many rows beat the defaults where the defaults were more accurate
+/// than asked (of how many).
+pub fn summary(rows: &[Row]) -> (f64, f64, usize, usize) {
+    let met = rows.iter().filter(|r| r.met).count() as f64 / rows.len().max(1) as f64;
+    let ratios: Vec<f64> = rows.iter().filter_map(|r| r.oracle.as_ref().map(|o| r.ms / o.1)).collect();
+    let ratio = ratios.iter().sum::<f64>() / ratios.len().max(1) as f64;
+    let over: Vec<&Row> = rows.iter().filter(|r| r.defaults.1 <= r.max_error).collect();
+    let faster = over.iter().filter(|r| r.ms < r.defaults.0).count();
+    (met, ratio, faster, over.len())
+}
+
+/// The table and the summary lines.
+pub fn report(rows: &[Row], adapter: &str) -> String {
+    let mut out = format!(
+        "adapter: {adapter}\nerror: p99 over covered interior pixels of the largest channel's unquantised difference \
+         from the ray-caster, 8-bit steps; time: median GPU ms\n\n\
+         | scene | E | p99 | met | GPU ms | oracle | oracle ms | ratio | defaults ms (p99) |\n\
+         |---|---:|---:|---|---:|---|---:|---:|---:|\n"
+    );
+    for r in rows {
+        let (oracle, oms, ratio) = match &r.oracle {
+            Some((l, ms)) => (l.clone(), format!("{ms:.2}"), format!("{:.2}", r.ms / ms)),
+            None => ("none meets E".into(), "-".into(), "-".into()),
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {} | {:.3} | {} | {:.2} | {oracle} | {oms} | {ratio} | {:.2} ({:.2}) |",
+            r.scene,
+            r.max_error,
+            r.error.p99,
+            if r.met { "yes" } else { "**no**" },
+            r.ms,
+            r.defaults.0,
+            r.defaults.1
+        );
+    }
+    let (met, ratio, faster, over) = summary(rows);
+    let _ = writeln!(out, "\nE met: {:.1} % of {} (scene, E) pairs", 100.0 * met, rows.len());
+    let _ = writeln!(out, "time / oracle's: {ratio:.2} on average (where some grid configuration meets E)");
+    let _ =
+        writeln!(out, "faster than the scene's defaults where those are more accurate than asked: {faster} of {over}");
+    for r in rows.iter().filter(|r| !r.notes.is_empty()) {
+        for n in &r.notes {
+            let _ = writeln!(out, "note {} E={}: {n}", r.scene, r.max_error);
+        }
+    }
+    out
+}
+
+/// Calibration: per object and grid configuration of the seeded scenes from `seed`, the
+/// measured p99 over the model's raw prediction, per shading frequency — the largest and the
+/// 95th percentile — what [`crate::plan::budget::model::CALIBRATION`] is set from.
+pub fn calibrate(renderer: &mut Renderer, s: Settings) -> Result<String> {
+    let mut ratios: [Vec<f64>; 3] = Default::default();
+    let mut misses = [0usize; 3];
+    let (w, h) = s.size;
+    let mut scenes = super::accuracy::scenes(64, w, h);
+    scenes.extend((s.seed..s.seed + s.scenes).map(|k| random_scene(k, w, h)));
+    for scene in scenes {
+        let truth = Truth::of(&scene);
+        let set = scene.light_set();
+        for (_, config) in grid(&scene, s.quick).into_iter().filter(|(l, _)| !l.contains("shadow")) {
+            let frame = renderer.render(&config)?;
+            for (i, o) in config.objects.iter().enumerate() {
+                let k = match o.shading {
+                    Shading::Flat => 0,
+                    Shading::Gouraud => 1,
+                    Shading::Phong => 2,
+                    Shading::Raycast => continue,
+                };
+                let (n, rings, sphere) = match o.shape {
+                    Shape::Sphere { segments, rings, .. } => (segments, rings, true),
+                    Shape::Torus { segments, rings, .. } => (segments, rings, false),
+                    _ => continue,
+                };
+                let measured = truth.object_error(&frame, i);
+                if measured.pixels < 50 {
+                    continue;
+                }
+                let e = budget::exposure(&config, o, &set);
+                let r = budget::projected_radius(&config, budget::bounds(o));
+                let raw = budget::model::raw_error(&e, o.shading, budget::model::facet_angle(n, rings, sphere), r);
+                if let Some(dir) = std::env::var_os("SHADE_CALIBRATE_DEBUG") {
+                    let dir = std::path::Path::new(&dir).join(format!("{}_{i}_{n}_{:?}", scene.name, o.shading));
+                    crate::compare::write_report(&dir, &frame, &truth.frame)?;
+                    eprintln!(
+                        "{} obj {i} {} n={n} {:?} r={r:.0}px measured p99 {:.3} (px {}) raw {raw:.3} ratio {:.2} e={e:?}",
+                        scene.name,
+                        kind_of(&o.shape),
+                        o.shading,
+                        measured.p99,
+                        measured.pixels,
+                        (measured.p99 - budget::model::FLOOR_STEPS).max(0.0) / raw
+                    );
+                }
+                let h = budget::model::facet_angle(n, rings, sphere);
+                let predicted = budget::model::predicted(&e, o.shading, h, r);
+                misses[k] += (measured.p99 > predicted) as usize;
+                let jumps = budget::model::band(o.shading, h, r) > budget::model::BAND_LIMIT
+                    && budget::model::steps(e.base, e.jump) > 0.1;
+                if measured.p99 > predicted && std::env::var_os("SHADE_CALIBRATE_MISSES").is_some() {
+                    eprintln!(
+                        "miss {} obj {i} {} n={n} {:?} r={r:.0}px measured {:.3} predicted {predicted:.3} jump {:.2} steps, {e:?}",
+                        scene.name,
+                        kind_of(&o.shape),
+                        o.shading,
+                        measured.p99,
+                        budget::model::steps(e.base, e.jump)
+                    );
+                }
+                // The regime budgets live in: errors of a few steps (coarser ones saturate the curve).
+                if raw > 1e-3 && !jumps && measured.p99 < 8.0 {
+                    ratios[k].push((measured.p99 - budget::model::FLOOR_STEPS).max(0.0) / raw);
+                }
+            }
+        }
+    }
+    let mut out = String::new();
+    for (k, name) in ["flat", "gouraud", "phong"].iter().enumerate() {
+        let r = &mut ratios[k];
+        r.sort_by(f64::total_cmp);
+        let at = |q: f64| r.get(((q * r.len() as f64) as usize).min(r.len().saturating_sub(1))).copied().unwrap_or(0.0);
+        let _ = writeln!(
+            out,
+            "{name}: {} samples without a discontinuity, measured/raw max {:.3}, p95 {:.3}, median {:.3}; {} samples over the prediction",
+            r.len(),
+            r.last().copied().unwrap_or(0.0),
+            at(0.95),
+            at(0.5),
+            misses[k]
+        );
+    }
+    Ok(out)
+}
+
+fn kind_of(shape: &Shape) -> &'static str {
+    if matches!(shape, Shape::Sphere { .. }) { "sphere" } else { "torus" }
+}

@@ -1,0 +1,434 @@
+//! Rendering to an error budget: `[output] max_error = E` (or `--max-error E`) and shade
+//! picks, per object and light, the cheapest settings whose predicted error meets it.
+//!
+//! **The promise.** `E` is in 8-bit steps of the final image (exposure 0, no tone map): the
+//! 99th percentile, over the covered interior pixels (fully covered, more than one pixel from
+//! a silhouette or an occlusion edge), of the largest channel's difference from the analytic
+//! ray-caster, before rounding to 8 bits ([`crate::compare::budget_error`]). An unquantised
+//! difference under `E` puts the 8-bit codes at most `⌊E⌋ + 1` apart.
+//!
+//! **How `E` is split.** Errors at one pixel come from its object's shading, the lights
+//! culled away and the precision: a pixel shows one object, so each object gets the whole
+//! shading share. With more than [`super::CLUSTER_MIN_LIST`] point or spot lights without a
+//! range (fewer: a pixel evaluates them all faster than lists would save), culling gets `E/4` (through
+//! [`super::reach`]'s bound) and shading `3E/4`; otherwise shading gets all of `E`. f16 takes
+//! its floor ([`model::HALF_FLOOR_STEPS`]) out of the shading share, and only where the cost
+//! model says it is faster and at most half the share is spent on it.
+//!
+//! **Per object**: spheres may be ray-cast or tessellated with 8 … 1024 segments, flat,
+//! Gouraud or per-pixel; tori tessellated likewise; planes and cubes are drawn per pixel
+//! (their normals are exact); meshes from files keep their tessellation and shading. The
+//! cheapest candidate ([`cost::CostModel`]) whose prediction ([`model::predicted`]) meets the
+//! share wins; an object with no interior pixel (under 2 px in radius) takes the cheapest; where
+//! no candidate meets the share the most accurate is taken and a note says so.
+//!
+//! **Per shadowed light**: the shadow map's texel, projected on the nearest receiver, is at
+//! most `k = clamp(E, 1/2, 4)` times that receiver's pixel footprint (resolution the next power
+//! of two, 256 … 4096), with a single bilinear comparison (PCF radius 0: the ray-caster's
+//! shadows are hard). **MSAA** is 1: the samples of a covered pixel share its shading, so
+//! MSAA changes only the silhouettes the promise leaves out.
+
+pub mod cost;
+pub mod model;
+
+pub use cost::CostModel;
+pub use model::Exposure;
+
+use super::lights::{LightList, LightReach};
+use crate::lighting::f64::LightSet;
+use crate::scene::{Light, Object, Scene, Shading, Shape};
+use glam::DVec3;
+
+/// The largest shadow map the planner picks (8192² depth maps cost more than any edge gains).
+pub const MAX_BUDGET_SHADOW: u32 = 4096;
+
+/// The tessellations a tessellated shape may be given (rings: half of them).
+pub const SEGMENTS: [u32; 15] = [8, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256, 384, 512, 768, 1024];
+
+/// One configuration of one object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config {
+    /// Shading frequency.
+    pub shading: Shading,
+    /// Segments around (rings: half); 0 where there is no tessellation to choose.
+    pub segments: u32,
+}
+
+/// A candidate with its prediction (`None`: not modelled) and cost.
+type Priced = (Config, Option<f64>, f64);
+
+/// What the planner chose for one object.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectChoice {
+    /// Index in the scene's objects.
+    pub index: usize,
+    /// The shape's kind (`sphere`, `torus`, …).
+    pub kind: &'static str,
+    /// Projected radius in pixels (∞: the camera is inside its bounds).
+    pub radius_px: f64,
+    /// The configuration chosen.
+    pub config: Config,
+    /// Its predicted error in steps (`None`: not modelled — a mesh from a file).
+    pub predicted: Option<f64>,
+    /// Its predicted cost in GPU milliseconds.
+    pub cost_ms: f64,
+    /// Why it is not simply the cheapest that meets the share, where that is so.
+    pub note: Option<String>,
+}
+
+/// What the planner chose for one shadowed light.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShadowChoice {
+    /// Index in the scene's lights.
+    pub light: usize,
+    /// Shadow-map side in texels.
+    pub resolution: u32,
+    /// A texel's footprint on the nearest receiver, in that receiver's pixels.
+    pub texel_px: f64,
+}
+
+/// A scene planned to an error budget: the scene to draw and what was chosen.
+#[derive(Clone, Debug)]
+pub struct Budget {
+    /// `E`, steps.
+    pub max_error: f64,
+    /// The scene with the chosen settings (its `max_error` kept).
+    pub scene: Scene,
+    /// Reflectance in f16.
+    pub half: bool,
+    /// The share of `E` each object's shading may spend.
+    pub shading_share: f64,
+    /// The share of `E` light culling may spend (the scene's `light_error`).
+    pub light_share: f64,
+    /// Per object, in scene order.
+    pub objects: Vec<ObjectChoice>,
+    /// Per shadowed light.
+    pub shadows: Vec<ShadowChoice>,
+    /// Notes: what could not be met, what the promise does not cover in this scene.
+    pub notes: Vec<String>,
+}
+
+/// What the adapter offers the planner.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Capabilities {
+    /// shader-f16.
+    pub half: bool,
+}
+
+/// Plans `scene` to its `output.max_error`; `None` where it has none (the scene is then drawn
+/// exactly as written).
+pub fn plan(scene: &Scene, cost: &CostModel, caps: Capabilities) -> Option<Budget> {
+    let e = scene.output.max_error;
+    (e > 0.0).then(|| plan_to(scene, e, cost, caps))
+}
+
+/// Plans `scene` to the budget `e` steps.
+pub fn plan_to(scene: &Scene, e: f64, cost: &CostModel, caps: Capabilities) -> Budget {
+    let set = scene.light_set();
+    let ranges = set.points.iter().map(|p| p.range).chain(set.spots.iter().map(|s| s.range));
+    let unranged = ranges.filter(|&r| r <= 0.0).count();
+    // Culling pays where a pixel would otherwise evaluate many lights.
+    let light_share = if unranged > super::CLUSTER_MIN_LIST { e / 4.0 } else { 0.0 };
+    let mut shading_share = e - light_share;
+    let half = caps.half && cost.half_factor < 1.0 && model::HALF_FLOOR_STEPS <= shading_share / 2.0;
+    if half {
+        shading_share -= model::HALF_FLOOR_STEPS;
+    }
+    let mut out = scene.clone();
+    out.output.light_error = light_share;
+    out.output.msaa = 1;
+    let reach = super::reach::reach(&out, &set, light_share);
+    let mut notes = Vec::new();
+    let objects: Vec<ObjectChoice> = (0..scene.objects.len())
+        .map(|i| choose(scene, i, &set, &reach, shading_share, cost, half, &mut notes))
+        .collect();
+    for c in &objects {
+        apply(&mut out.objects[c.index], c.config);
+    }
+    let shadows = shadow_choices(scene, e);
+    for s in &shadows {
+        if let Some(shadow) = out.lights[s.light].shadow_mut() {
+            shadow.resolution = s.resolution;
+            shadow.softness = 0;
+        }
+    }
+    if scene.materials.iter().any(|m| m.maps.base_color.is_some() || m.maps.emissive.is_some()) {
+        notes.push("textures: the promise covers the lighting; the ray-caster draws surfaces untextured".into());
+    }
+    if scene.output.exposure != 0.0 || scene.output.tone_map != crate::output::ToneMap::None {
+        notes.push("exposure and tone map: the budget is in steps of the linear frame's sRGB encoding".into());
+    }
+    Budget { max_error: e, scene: out, half, shading_share, light_share, objects, shadows, notes }
+}
+
+fn apply(object: &mut Object, config: Config) {
+    object.shading = config.shading;
+    let n = config.segments;
+    match &mut object.shape {
+        Shape::Sphere { segments, rings, .. } | Shape::Torus { segments, rings, .. } if n > 0 => {
+            (*segments, *rings) = (n, (n / 2).max(2));
+        }
+        _ => {}
+    }
+}
+
+/// The object's bounding sphere in world space, from its shape (not its mesh).
+pub fn bounds(object: &Object) -> (DVec3, f64) {
+    let local = match &object.shape {
+        Shape::Sphere { radius, .. } => (DVec3::ZERO, *radius),
+        Shape::Torus { major, minor, .. } => (DVec3::ZERO, major + minor),
+        Shape::Plane { size } => (DVec3::ZERO, size * std::f64::consts::FRAC_1_SQRT_2),
+        Shape::Cube { size } => (DVec3::ZERO, size * 3f64.sqrt() / 2.0),
+        Shape::Mesh { mesh, .. } => super::lights::bounding_sphere(mesh, glam::DMat4::IDENTITY),
+    };
+    let m = object.transform.matrix();
+    let scale = m.x_axis.truncate().length().max(m.y_axis.truncate().length()).max(m.z_axis.truncate().length());
+    (m.transform_point3(local.0), local.1 * scale)
+}
+
+/// The projected radius in pixels of the sphere `(centre, radius)`: `f tan(asin(r/d))`, with
+/// `f` the focal length in pixels; ∞ with the eye inside it.
+pub fn projected_radius(scene: &Scene, (centre, radius): (DVec3, f64)) -> f64 {
+    let d = centre.distance(scene.camera.eye);
+    if d <= radius {
+        return f64::INFINITY;
+    }
+    let f = scene.output.height as f64 / 2.0 / (scene.camera.fov_y_deg.to_radians() / 2.0).tan();
+    f * radius / (d * d - radius * radius).sqrt()
+}
+
+/// The light `object` receives at its bounds' nearest point: `Σ R L / d²` (cones, windows
+/// and `n·l` at most 1), the ambient and emitted floor, its shininess.
+pub fn exposure(scene: &Scene, object: &Object, set: &LightSet) -> Exposure {
+    let m = &scene.materials[object.material].material;
+    let (centre, radius) = bounds(object);
+    let at = |p: DVec3| 1.0 / (p.distance(centre) - radius).max(1e-3).powi(2);
+    let points = set.points.iter().map(|l| l.radiance.max_element() * at(l.position));
+    // A spot whose cone misses the bounds (φ_centre − asin(r/d) > cutoff) delivers nothing.
+    let inside = |l: &crate::lighting::f64::SpotLight| {
+        let d = centre.distance(l.position);
+        let phi = l.axis.dot((centre - l.position) / d.max(1e-12)).clamp(-1.0, 1.0).acos();
+        d <= radius || phi - (radius / d).min(1.0).asin() <= l.cos_cutoff.clamp(-1.0, 1.0).acos()
+    };
+    let spots = set.spots.iter().map(|l| if inside(l) { l.radiance.max_element() * at(l.position) } else { 0.0 });
+    let directionals = set.directionals.iter().map(|l| l.radiance.max_element());
+    let incident: f64 = points.clone().chain(spots.clone()).chain(directionals.clone()).sum();
+    // Towards the light from the object and towards the eye: r = −l on the terminator.
+    let v = (scene.camera.eye - centre).normalize_or_zero();
+    let to = |p: DVec3| (p - centre).normalize_or_zero();
+    let dirs = set.points.iter().map(|l| to(l.position)).chain(set.spots.iter().map(|l| to(l.position)));
+    let dirs = dirs.chain(set.directionals.iter().map(|l| l.to_light));
+    let radiance = points.chain(spots.clone()).chain(directionals);
+    let gate =
+        |(l, radiance): (DVec3, f64)| radiance * m.specular.max_element() * (-v.dot(l)).max(0.0).powf(m.shininess);
+    let gate = dirs.zip(radiance).map(gate).fold(0.0, f64::max);
+    // A hard cone edge matters where it crosses the object: |φ_centre − cutoff| ≤ asin(r/d).
+    let crosses = |l: &crate::lighting::f64::SpotLight| {
+        let d = centre.distance(l.position);
+        let phi = l.axis.dot((centre - l.position) / d.max(1e-12)).clamp(-1.0, 1.0).acos();
+        d <= radius || (phi - l.cos_cutoff.clamp(-1.0, 1.0).acos()).abs() <= (radius / d).min(1.0).asin()
+    };
+    let hard = set.spots.iter().zip(spots).filter(|(l, _)| l.cos_inner <= l.cos_cutoff && crosses(l));
+    let cone = hard.map(|(l, radiance)| {
+        radiance * l.cos_cutoff.max(0.0).powf(l.exponent) * (m.diffuse + m.specular).max_element()
+    });
+    Exposure {
+        jump: gate.max(cone.fold(0.0, f64::max)),
+        diffuse: incident * m.diffuse.max_element(),
+        specular: incident * m.specular.max_element(),
+        base: (m.ambient * set.ambient).max_element() + m.emissive.max_element(),
+        shininess: m.shininess,
+    }
+}
+
+/// The configurations an object may take.
+fn candidates(object: &Object) -> Vec<Config> {
+    let tessellated = |shadings: &[Shading]| {
+        SEGMENTS
+            .iter()
+            .flat_map(|&segments| shadings.iter().map(move |&shading| Config { shading, segments }))
+            .collect()
+    };
+    let mesh = [Shading::Flat, Shading::Gouraud, Shading::Phong];
+    match object.shape {
+        Shape::Sphere { .. } => {
+            let mut all: Vec<Config> = tessellated(&mesh);
+            all.push(Config { shading: Shading::Raycast, segments: 0 });
+            all
+        }
+        Shape::Torus { .. } => tessellated(&mesh),
+        Shape::Plane { .. } | Shape::Cube { .. } => {
+            let flat = object.shading == Shading::Flat;
+            vec![Config { shading: if flat { Shading::Flat } else { Shading::Phong }, segments: 0 }]
+        }
+        Shape::Mesh { .. } => vec![Config { shading: object.shading, segments: 0 }],
+    }
+}
+
+fn kind(shape: &Shape) -> &'static str {
+    match shape {
+        Shape::Sphere { .. } => "sphere",
+        Shape::Torus { .. } => "torus",
+        Shape::Plane { .. } => "plane",
+        Shape::Cube { .. } => "cube",
+        Shape::Mesh { .. } => "mesh",
+    }
+}
+
+/// The predicted error of `config` (`None`: not modelled).
+fn predict(object: &Object, config: Config, e: &Exposure, radius_px: f64) -> Option<f64> {
+    let n = config.segments;
+    match object.shape {
+        Shape::Sphere { .. } if config.shading == Shading::Raycast => Some(model::FLOOR_STEPS),
+        Shape::Sphere { .. } => {
+            Some(model::predicted(e, config.shading, model::facet_angle(n, n / 2, true), radius_px))
+        }
+        Shape::Torus { .. } => {
+            Some(model::predicted(e, config.shading, model::facet_angle(n, n / 2, false), radius_px))
+        }
+        Shape::Plane { .. } | Shape::Cube { .. } => Some(model::FLOOR_STEPS),
+        Shape::Mesh { .. } => None,
+    }
+}
+
+/// `(triangles, vertices)` of a configuration.
+fn work(object: &Object, config: Config) -> (f64, f64) {
+    let n = config.segments as f64;
+    match &object.shape {
+        Shape::Sphere { .. } if config.shading == Shading::Raycast => (12.0, 24.0),
+        Shape::Sphere { .. } | Shape::Torus { .. } => (n * n, n * n / 2.0),
+        Shape::Plane { .. } => (2.0, 4.0),
+        Shape::Cube { .. } => (12.0, 24.0),
+        Shape::Mesh { mesh, .. } => (mesh.triangle_count() as f64, mesh.positions.len() as f64),
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn choose(
+    scene: &Scene,
+    index: usize,
+    set: &LightSet,
+    reach: &LightReach,
+    share: f64,
+    cost: &CostModel,
+    half: bool,
+    notes: &mut Vec<String>,
+) -> ObjectChoice {
+    let object = &scene.objects[index];
+    let sphere = bounds(object);
+    let radius_px = projected_radius(scene, sphere);
+    let frame = scene.output.width as f64 * scene.output.height as f64;
+    let pixels = (std::f64::consts::PI * radius_px * radius_px).min(frame);
+    let listed = LightList::reaching(set, reach, sphere.0, sphere.1);
+    let lights = (listed.points.len() + listed.spots.len() + set.directionals.len()) as f64;
+    let lights = if half { lights * cost.half_factor } else { lights };
+    let e = exposure(scene, object, set);
+    let priced = candidates(object).into_iter().map(|c| {
+        let (tris, verts) = work(object, c);
+        (c, predict(object, c, &e, radius_px), cost.object_ms(c.shading, tris, verts, pixels, lights))
+    });
+    let priced: Vec<Priced> = priced.collect();
+    let cheapest =
+        |ok: &dyn Fn(&Priced) -> bool| priced.iter().filter(|p| ok(p)).min_by(|a, b| a.2.total_cmp(&b.2)).cloned();
+    let name = kind(&object.shape);
+    let mut note = None;
+    let (config, predicted, cost_ms) = if radius_px < 2.0 {
+        note = Some(format!("{radius_px:.1} px in radius: no interior pixel, the cheapest settings"));
+        cheapest(&|_| true)
+    } else {
+        cheapest(&|p| p.1.is_none_or(|err| err <= share)).or_else(|| {
+            let best = priced.iter().filter_map(|p| p.1).fold(f64::INFINITY, f64::min);
+            let chosen = cheapest(&|p| p.1 == Some(best));
+            notes.push(format!(
+                "object {index} ({name}): even its most accurate settings predict {best:.3} steps, over its share \
+                 {share:.3} of the budget: drawn with those, the budget may be missed"
+            ));
+            note = Some("cannot meet its share: the most accurate settings".into());
+            chosen
+        })
+    }
+    .unwrap_or((Config { shading: object.shading, segments: 0 }, None, 0.0));
+    if predicted.is_none() {
+        notes.push(format!("object {index} (mesh): its tessellation is the file's; its error is not modelled"));
+    }
+    ObjectChoice { index, kind: name, radius_px, config, predicted, cost_ms, note }
+}
+
+/// Each shadowed light's map resolution: its texel on every receiver at most
+/// `clamp(E, 1/2, 4)` times the receiver's pixel (see the module's rule).
+pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
+    let k = e.clamp(0.5, 4.0);
+    let tan = (scene.camera.fov_y_deg.to_radians() / 2.0).tan();
+    let pixel_at = |(c, r): (DVec3, f64)| {
+        (c.distance(scene.camera.eye) - r).max(scene.camera.near) * 2.0 * tan / scene.output.height as f64
+    };
+    let receivers: Vec<(DVec3, f64)> = scene.objects.iter().map(bounds).collect();
+    let all = scene_sphere(&receivers);
+    scene
+        .lights
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| l.casts_shadows())
+        .map(|(i, light)| {
+            // World size of one texel over a map of side 1, at a receiver.
+            let texel = |rc: (DVec3, f64)| match *light {
+                Light::Directional { .. } => 2.0 * all.1,
+                Light::Spot { position, cutoff_deg, .. } if light.shadow_views() == 1 => {
+                    2.0 * (position.distance(rc.0) + rc.1) * cutoff_deg.to_radians().tan()
+                }
+                Light::Point { position, .. } | Light::Spot { position, .. } => 2.0 * (position.distance(rc.0) + rc.1),
+                Light::Ambient { .. } => 0.0,
+            };
+            let needed = receivers.iter().map(|&rc| texel(rc) / (k * pixel_at(rc))).fold(1.0, f64::max);
+            let resolution = (needed.ceil() as u32).next_power_of_two().clamp(256, MAX_BUDGET_SHADOW);
+            let texel_px = receivers.iter().map(|&rc| texel(rc) / resolution as f64 / pixel_at(rc)).fold(0.0, f64::max);
+            ShadowChoice { light: i, resolution, texel_px }
+        })
+        .collect()
+}
+
+/// A sphere around `spheres` (centred on their centres' mean).
+fn scene_sphere(spheres: &[(DVec3, f64)]) -> (DVec3, f64) {
+    let n = spheres.len().max(1) as f64;
+    let centre = spheres.iter().map(|s| s.0).sum::<DVec3>() / n;
+    (centre, spheres.iter().map(|(c, r)| c.distance(centre) + r).fold(0.0, f64::max))
+}
+
+impl Budget {
+    /// The plan, a line each: the budget and its split, each object's choice, each
+    /// shadowed light's map, then the notes.
+    pub fn report(&self) -> Vec<String> {
+        let precision = if self.half { "f16" } else { "f32" };
+        let mut out = vec![format!(
+            "budget: E = {} steps (p99 of the covered interior pixels against the ray-caster); shading share {:.3}, \
+             light culling {:.3}; MSAA 1, {precision}; predicted cost {:.2} ms",
+            self.max_error,
+            self.shading_share,
+            self.light_share,
+            self.objects.iter().map(|o| o.cost_ms).sum::<f64>()
+        )];
+        for o in &self.objects {
+            let how = match o.config {
+                Config { shading: Shading::Raycast, .. } => "ray-cast".to_string(),
+                Config { shading, segments: 0 } => format!("{shading:?}").to_lowercase(),
+                Config { shading, segments } => {
+                    format!("{segments} segments, {}", format!("{shading:?}").to_lowercase())
+                }
+            };
+            let predicted = o.predicted.map_or("not modelled".into(), |p| format!("{p:.3} steps"));
+            let note = o.note.as_ref().map_or(String::new(), |n| format!(" ({n})"));
+            out.push(format!(
+                "object {} {} ({:.0} px radius): {how}, predicted {predicted}, cost {:.3} ms{note}",
+                o.index, o.kind, o.radius_px, o.cost_ms
+            ));
+        }
+        for s in &self.shadows {
+            out.push(format!(
+                "light {} shadow map: {} texels, PCF radius 0, a texel is {:.2} px on its nearest receiver",
+                s.light, s.resolution, s.texel_px
+            ));
+        }
+        out.extend(self.notes.iter().map(|n| format!("note: {n}")));
+        out
+    }
+}

@@ -1,0 +1,209 @@
+//! Rendering to an error budget (`max_error`): the statistic against a hand-computed value,
+//! the planner's choices monotone in `E`, `E` met on a fixed seeded set on the GPU and the CPU
+//! rasteriser, and the hard cases (α = 10⁶, one pixel wide, filling the screen, E = 0.01).
+
+mod common;
+
+use glam::DVec3;
+use shade::bench::budget::{Truth, random_scene};
+use shade::lighting::f64::Material;
+use shade::plan::budget::{Budget, Capabilities, CostModel, plan, plan_to};
+use shade::reference::{Precision, rasterize};
+use shade::scene::{Camera, Light, Object, Scene, Shading, Shape, Transform};
+use shade::{Frame, Renderer};
+
+fn planned(scene: &Scene, e: f64) -> Budget {
+    plan_to(scene, e, &CostModel::default(), Capabilities::default())
+}
+
+/// One glossy sphere of shininess `alpha`, `radius` units at the origin, under a point light.
+fn sphere_scene(alpha: f64, radius: f64, eye: DVec3) -> Scene {
+    let mut scene = Scene::new("sphere", Camera::looking_at(eye, DVec3::ZERO));
+    (scene.output.width, scene.output.height) = (160, 120);
+    let m = scene.add_material("m", Material::phong(DVec3::new(0.7, 0.3, 0.2), DVec3::splat(0.8), alpha));
+    let shape = Shape::Sphere { radius, segments: 64, rings: 32 };
+    scene.objects.push(Object::new(shape, m, Transform::default()));
+    scene.lights.push(Light::Ambient { color: DVec3::splat(0.03), intensity: 1.0 });
+    let position = DVec3::new(2.0, 2.5, 3.0);
+    scene.lights.push(Light::Point {
+        shadow: Default::default(),
+        position,
+        color: DVec3::ONE,
+        intensity: 15.0,
+        range: None,
+    });
+    scene
+}
+
+#[test]
+fn the_statistic_is_the_p99_of_the_largest_channels_unquantised_step() {
+    // A 5×5 covered frame: the truth 0.5 everywhere; the frame 0.51 in one channel of one pixel.
+    let truth = Frame { width: 5, height: 5, pixels: vec![[0.5, 0.5, 0.5, 1.0]; 25] };
+    let mut frame = truth.clone();
+    frame.pixels[12][1] = 0.51;
+    // sRGB: 1.055 c^(1/2.4) − 0.055 (IEC 61966-2-1), in steps of 1/255; 25 pixels: the p99 is the largest.
+    let expected = 255.0 * 1.055 * (0.51f64.powf(1.0 / 2.4) - 0.5f64.powf(1.0 / 2.4));
+    let e = shade::compare::budget_error(&frame, &truth, &[0; 25]);
+    assert_eq!(e.pixels, 25);
+    assert!((e.p99 - expected).abs() < 1e-4 && (e.max - expected).abs() < 1e-4, "{e:?}, expected {expected}");
+    assert!((e.mean - expected / 25.0).abs() < 1e-5, "{e:?}");
+    // An occlusion edge (two objects' ids) is left out with its neighbours.
+    let mut ids = vec![0; 25];
+    ids[13] = 1;
+    let e = shade::compare::budget_error(&frame, &truth, &ids);
+    assert_eq!(e.p99, 0.0, "the pixel beside the edge is out: {e:?}");
+}
+
+#[test]
+fn without_a_budget_the_scene_is_drawn_as_written() {
+    let scene = Scene::default_scene();
+    assert_eq!(scene.output.max_error, 0.0);
+    assert!(plan(&scene, &CostModel::default(), Capabilities::default()).is_none());
+}
+
+#[test]
+fn a_smaller_budget_never_picks_a_cheaper_configuration() {
+    let budgets = [8.0, 4.0, 2.0, 1.0, 0.5, 0.25, 0.1, 0.03];
+    for seed in 0..12 {
+        let scene = random_scene(seed, 320, 240);
+        let plans: Vec<Budget> = budgets.iter().map(|&e| planned(&scene, e)).collect();
+        for pair in plans.windows(2) {
+            let (looser, tighter) = (&pair[0], &pair[1]);
+            for (a, b) in looser.objects.iter().zip(&tighter.objects) {
+                assert!(
+                    b.cost_ms >= a.cost_ms,
+                    "seed {seed} object {}: E {} chose {:?} at {} ms, E {} chose {:?} at {} ms",
+                    a.index,
+                    looser.max_error,
+                    a.config,
+                    a.cost_ms,
+                    tighter.max_error,
+                    b.config,
+                    b.cost_ms
+                );
+            }
+            for (a, b) in looser.shadows.iter().zip(&tighter.shadows) {
+                assert!(b.resolution >= a.resolution, "seed {seed}: shadow map {a:?} then {b:?}");
+            }
+        }
+    }
+}
+
+/// The budget's error of `frame` (the planned scene's) against the ray-caster.
+fn error_of(scene: &Scene, frame: &Frame) -> f64 {
+    Truth::of(scene).error(frame).p99
+}
+
+#[test]
+fn the_budget_is_met_on_a_seeded_set_on_the_gpu_and_the_cpu_rasteriser() {
+    let mut renderer: Renderer = common::renderer();
+    let mut report = Vec::new();
+    let mut checked = 0;
+    for seed in [3, 7, 11, 21] {
+        let scene = random_scene(seed, 200, 150);
+        for e in [1.0, 4.0] {
+            let budget = planned(&scene, e);
+            let options = shade::gpu::RenderOptions { half: budget.half, ..Default::default() };
+            let gpu = renderer.render_with(&budget.scene, &options).expect("renders").frame;
+            let cpu = rasterize(&budget.scene, Precision::F64);
+            let (g, c) = (error_of(&budget.scene, &gpu), error_of(&budget.scene, &cpu));
+            report.push(format!("seed {seed} E {e}: GPU p99 {g:.3}, CPU p99 {c:.3}"));
+            checked += 1;
+            assert!(g <= e && c <= e, "{}\n{}", report.join("\n"), budget.report().join("\n"));
+        }
+    }
+    assert_eq!(checked, 8);
+}
+
+#[test]
+fn a_mirror_like_sphere_is_ray_cast_and_meets_the_budget() {
+    // α = 10⁶: the highlight is 10⁻³ rad wide; no tessellation up to 1024 segments resolves it.
+    let scene = sphere_scene(1e6, 1.0, DVec3::new(0.0, 0.4, 3.4));
+    let budget = planned(&scene, 1.0);
+    assert_eq!(budget.objects[0].config.shading, Shading::Raycast, "{:?}", budget.report());
+    let mut renderer = common::renderer();
+    let frame = renderer.render(&budget.scene).expect("renders");
+    let e = error_of(&budget.scene, &frame);
+    assert!(e <= 1.0 && frame.pixels.iter().all(|p| p.iter().all(|c| c.is_finite())), "p99 {e}");
+}
+
+#[test]
+fn a_mirror_like_torus_gets_the_most_accurate_settings_and_a_note() {
+    let mut scene = sphere_scene(1e6, 1.0, DVec3::new(0.0, 2.0, 3.5));
+    scene.objects[0].shape = Shape::Torus { major: 1.0, minor: 0.4, segments: 64, rings: 32 };
+    let budget = planned(&scene, 0.01);
+    let torus = &budget.objects[0];
+    assert_eq!((torus.config.segments, torus.config.shading), (1024, Shading::Phong), "{:?}", budget.report());
+    assert_eq!(torus.note.as_deref(), Some("cannot meet its share: the most accurate settings"));
+    assert!(
+        budget.notes.iter().any(|n| n.starts_with("object 0 (torus): even its most accurate settings predict")),
+        "{:?}",
+        budget.notes
+    );
+    assert!(budget.report().iter().any(|l| l.starts_with("note: object 0 (torus)")));
+}
+
+#[test]
+fn e_of_a_hundredth_takes_the_most_accurate_settings_and_says_so() {
+    let scene = random_scene(5, 320, 240);
+    let budget = planned(&scene, 0.01);
+    for o in &budget.objects {
+        match o.kind {
+            // Ray-casting and exact normals sit at the floor (0.02 steps): over 0.01, said.
+            "sphere" => assert_eq!(o.config.shading, Shading::Raycast),
+            "torus" => assert_eq!((o.config.segments, o.config.shading), (1024, Shading::Phong)),
+            _ => {}
+        }
+        let predicted = o.predicted.expect("modelled");
+        assert!(predicted > 0.01 && o.note.is_some(), "{o:?}");
+    }
+    assert_eq!(budget.notes.len(), budget.objects.len(), "one note per object: {:?}", budget.notes);
+}
+
+#[test]
+fn an_object_one_pixel_wide_takes_the_cheapest_settings() {
+    // A sphere of radius 0.01 at distance 10 is ~0.1 px: it has no interior pixel to miss E on.
+    let mut scene = sphere_scene(50.0, 1.0, DVec3::new(0.0, 0.0, 10.0));
+    let m = scene.objects[0].material;
+    let t = Transform { translate: DVec3::new(1.0, 0.0, 0.0), ..Default::default() };
+    scene.objects.push(Object::new(Shape::Sphere { radius: 0.01, segments: 64, rings: 32 }, m, t));
+    let budget = planned(&scene, 0.5);
+    let tiny = &budget.objects[1];
+    assert!(tiny.radius_px < 1.0, "{tiny:?}");
+    assert!(tiny.note.as_deref().is_some_and(|n| n.ends_with("no interior pixel, the cheapest settings")), "{tiny:?}");
+    let cheapest = budget.objects[1].cost_ms;
+    assert!(planned(&scene, 4.0).objects[1].cost_ms == cheapest);
+    let mut renderer = common::renderer();
+    let frame = renderer.render(&budget.scene).expect("renders");
+    assert!(error_of(&budget.scene, &frame) <= 0.5);
+}
+
+#[test]
+fn an_object_filling_the_screen_is_planned_and_meets_the_budget() {
+    // The eye 1.3 radii from the centre of a radius-1 sphere: it spans asin(1/1.3) = 50° around
+    // the view axis, more than the frame's 22.5° half-height and 29° half-width.
+    let scene = sphere_scene(30.0, 1.0, DVec3::new(0.0, 0.0, 1.3));
+    let budget = planned(&scene, 2.0);
+    // Projected radius f/√(1.3² − 1) with f = 60/tan 22.5° = 144.9 px: 174 px, past the corners (100 px).
+    let expected = 60.0 / 22.5f64.to_radians().tan() / (1.3f64 * 1.3 - 1.0).sqrt();
+    assert!((budget.objects[0].radius_px - expected).abs() < 1e-6 && expected > 100.0, "{:?}", budget.objects[0]);
+    let mut renderer = common::renderer();
+    let frame = renderer.render(&budget.scene).expect("renders");
+    let covered = frame.pixels.iter().filter(|p| p[3] == 1.0).count();
+    assert_eq!(covered, frame.pixels.len(), "the sphere fills the frame");
+    let e = error_of(&budget.scene, &frame);
+    assert!(e <= 2.0, "p99 {e}: {:?}", budget.report());
+    // The camera inside the bounds: the projected size is unbounded, and the plan still holds.
+    let inside = sphere_scene(30.0, 1.0, DVec3::new(0.0, 0.0, 0.5));
+    assert!(planned(&inside, 2.0).objects[0].radius_px.is_infinite());
+}
+
+#[test]
+fn a_small_far_sphere_needs_no_more_than_a_large_near_one() {
+    let near = planned(&sphere_scene(200.0, 1.0, DVec3::new(0.0, 0.0, 2.5)), 1.0);
+    let far = planned(&sphere_scene(200.0, 1.0, DVec3::new(0.0, 0.0, 25.0)), 1.0);
+    let (n, f) = (&near.objects[0], &far.objects[0]);
+    assert!(n.radius_px > 5.0 * f.radius_px, "{n:?} {f:?}");
+    assert!(f.config.segments <= n.config.segments || n.config.shading == Shading::Raycast, "{n:?} {f:?}");
+    assert!(f.predicted.unwrap_or(0.0) <= 1.0 && n.predicted.unwrap_or(0.0) <= 1.0);
+}
