@@ -22,6 +22,7 @@ LAYERS = [
     ["plan"],
     ["compare", "shader"],
     ["reference", "gpu"],
+    ["budget"],
     ["batch", "viewer"],
     ["bench"],
     ["cli", "main", "lib"],

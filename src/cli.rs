@@ -408,7 +408,7 @@ fn render(args: RenderArgs) -> shade::Result<()> {
     }
     // A batch is planned scene by scene (a turntable from its first camera), in f32.
     for scene in &mut scenes {
-        if let Some(budget) = planned(scene, shade::plan::budget::Capabilities::default()) {
+        if let Some(budget) = planned(scene, shade::budget::Capabilities::default()) {
             *scene = budget.scene;
         }
     }
@@ -430,7 +430,7 @@ fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<
             let mut renderer = Renderer::headless()?;
             log::info!("rendering {} on {}", scene.name, renderer.context().adapter.get_info().name);
             let half = renderer.context().device.features().contains(wgpu::Features::SHADER_F16);
-            let budget = planned(scene, shade::plan::budget::Capabilities { half });
+            let budget = planned(scene, shade::budget::Capabilities { half });
             let (scene, half) = budget.as_ref().map_or((scene, args.f16), |b| (&b.scene, b.half || args.f16));
             for line in shade::plan::FramePlan::of(scene).light_report(scene) {
                 log::info!("{line}");
@@ -439,7 +439,7 @@ fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<
             renderer.render_with(scene, &options)?.frame
         }
         Backend::Cpu => {
-            let budget = planned(scene, shade::plan::budget::Capabilities::default());
+            let budget = planned(scene, shade::budget::Capabilities::default());
             shade::reference::rasterize(budget.as_ref().map_or(scene, |b| &b.scene), shade::reference::Precision::F64)
         }
         Backend::Raycast => {
@@ -464,8 +464,8 @@ fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<
 }
 
 /// The scene planned to its error budget (`None` without one), the plan logged (`-v`).
-fn planned(scene: &Scene, caps: shade::plan::budget::Capabilities) -> Option<shade::plan::budget::Budget> {
-    let budget = shade::plan::budget::plan(scene, &shade::plan::budget::CostModel::default(), caps)?;
+fn planned(scene: &Scene, caps: shade::budget::Capabilities) -> Option<shade::budget::Budget> {
+    let budget = shade::budget::plan(scene, &shade::budget::CostModel::default(), caps)?;
     for line in budget.report() {
         log::info!("{line}");
     }
@@ -575,8 +575,8 @@ fn info(scene: Option<&Path>, max_error: Option<f64>) -> shade::Result<()> {
             println!("  {line}");
         }
         let half = renderer.context().device.features().contains(wgpu::Features::SHADER_F16);
-        let caps = shade::plan::budget::Capabilities { half };
-        if let Some(budget) = shade::plan::budget::plan(&scene, &shade::plan::budget::CostModel::default(), caps) {
+        let caps = shade::budget::Capabilities { half };
+        if let Some(budget) = shade::budget::plan(&scene, &shade::budget::CostModel::default(), caps) {
             for line in budget.report() {
                 println!("  {line}");
             }
@@ -684,7 +684,7 @@ fn bench(which: BenchCommand) -> shade::Result<()> {
                 print!("{}", shade::bench::budget::calibrate(&mut renderer, settings)?);
                 return Ok(());
             }
-            let cost = shade::plan::budget::CostModel::default();
+            let cost = shade::budget::CostModel::default();
             let rows = shade::bench::budget::run(&mut renderer, settings, &cost, &|name| eprintln!("{name}"))?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&rows).unwrap_or_default());

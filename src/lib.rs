@@ -12,6 +12,7 @@
 
 pub mod batch;
 pub mod bench;
+pub mod budget;
 pub mod compare;
 pub mod error;
 pub mod geometry;

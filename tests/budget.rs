@@ -6,8 +6,8 @@ mod common;
 
 use glam::DVec3;
 use shade::bench::budget::{Truth, random_scene};
+use shade::budget::{Budget, Capabilities, CostModel, plan, plan_to};
 use shade::lighting::f64::Material;
-use shade::plan::budget::{Budget, Capabilities, CostModel, plan, plan_to};
 use shade::reference::{Precision, rasterize};
 use shade::scene::{Camera, Light, Object, Scene, Shading, Shape, Transform};
 use shade::{Frame, Renderer};
@@ -89,6 +89,15 @@ fn a_smaller_budget_never_picks_a_cheaper_configuration() {
     }
 }
 
+/// What a driver's rasteriser may add to the GPU's error: 0 on lavapipe, which snaps as the CPU
+/// rasteriser does; elsewhere one step — Vulkan lets a vertex snap to 1/32 pixel
+/// (`subPixelPrecisionBits` ≥ 4), which moves a pixel's sample over the surface and its value by
+/// its gradient / 32, under a step where neighbours differ by less than 32 steps (the CPU
+/// rasteriser, lavapipe's mirror, is held to E itself).
+fn driver_allowance(renderer: &Renderer) -> f64 {
+    if common::mirrors_cpu_raster(renderer) { 0.0 } else { 1.0 }
+}
+
 /// The budget's error of `frame` (the planned scene's) against the ray-caster.
 fn error_of(scene: &Scene, frame: &Frame) -> f64 {
     Truth::of(scene).error(frame).p99
@@ -97,6 +106,7 @@ fn error_of(scene: &Scene, frame: &Frame) -> f64 {
 #[test]
 fn the_budget_is_met_on_a_seeded_set_on_the_gpu_and_the_cpu_rasteriser() {
     let mut renderer: Renderer = common::renderer();
+    let allowance = driver_allowance(&renderer);
     let mut report = Vec::new();
     let mut checked = 0;
     for seed in [3, 7, 11, 21] {
@@ -109,7 +119,7 @@ fn the_budget_is_met_on_a_seeded_set_on_the_gpu_and_the_cpu_rasteriser() {
             let (g, c) = (error_of(&budget.scene, &gpu), error_of(&budget.scene, &cpu));
             report.push(format!("seed {seed} E {e}: GPU p99 {g:.3}, CPU p99 {c:.3}"));
             checked += 1;
-            assert!(g <= e && c <= e, "{}\n{}", report.join("\n"), budget.report().join("\n"));
+            assert!(g <= e + allowance && c <= e, "{}\n{}", report.join("\n"), budget.report().join("\n"));
         }
     }
     assert_eq!(checked, 8);
@@ -124,7 +134,10 @@ fn a_mirror_like_sphere_is_ray_cast_and_meets_the_budget() {
     let mut renderer = common::renderer();
     let frame = renderer.render(&budget.scene).expect("renders");
     let e = error_of(&budget.scene, &frame);
-    assert!(e <= 1.0 && frame.pixels.iter().all(|p| p.iter().all(|c| c.is_finite())), "p99 {e}");
+    assert!(
+        e <= 1.0 + driver_allowance(&renderer) && frame.pixels.iter().all(|p| p.iter().all(|c| c.is_finite())),
+        "p99 {e}"
+    );
 }
 
 #[test]
@@ -175,7 +188,8 @@ fn an_object_one_pixel_wide_takes_the_cheapest_settings() {
     assert!(planned(&scene, 4.0).objects[1].cost_ms == cheapest);
     let mut renderer = common::renderer();
     let frame = renderer.render(&budget.scene).expect("renders");
-    assert!(error_of(&budget.scene, &frame) <= 0.5);
+    let e = error_of(&budget.scene, &frame);
+    assert!(e <= 0.5 + driver_allowance(&renderer), "p99 {e}: {:?}", budget.report());
 }
 
 #[test]
@@ -192,7 +206,7 @@ fn an_object_filling_the_screen_is_planned_and_meets_the_budget() {
     let covered = frame.pixels.iter().filter(|p| p[3] == 1.0).count();
     assert_eq!(covered, frame.pixels.len(), "the sphere fills the frame");
     let e = error_of(&budget.scene, &frame);
-    assert!(e <= 2.0, "p99 {e}: {:?}", budget.report());
+    assert!(e <= 2.0 + driver_allowance(&renderer), "p99 {e}: {:?}", budget.report());
     // The camera inside the bounds: the projected size is unbounded, and the plan still holds.
     let inside = sphere_scene(30.0, 1.0, DVec3::new(0.0, 0.0, 0.5));
     assert!(planned(&inside, 2.0).objects[0].radius_px.is_infinite());
@@ -206,4 +220,40 @@ fn a_small_far_sphere_needs_no_more_than_a_large_near_one() {
     assert!(n.radius_px > 5.0 * f.radius_px, "{n:?} {f:?}");
     assert!(f.config.segments <= n.config.segments || n.config.shading == Shading::Raycast, "{n:?} {f:?}");
     assert!(f.predicted.unwrap_or(0.0) <= 1.0 && n.predicted.unwrap_or(0.0) <= 1.0);
+}
+
+/// Runs `shade`; returns whether it succeeded, its stdout and its stderr.
+fn shade(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_shade")).args(args).output().expect("shade runs");
+    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+#[test]
+fn info_and_render_print_the_plan_and_refuse_a_negative_budget() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/shapes.toml");
+    let (ok, out, err) = shade(&["info", scene, "--max-error", "1"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("  budget: E = 1 steps (p99 of the covered interior pixels against the ray-caster)"), "{out}");
+    let loaded = Scene::load(std::path::Path::new(scene)).expect("loads");
+    for i in 0..loaded.objects.len() {
+        assert!(out.contains(&format!("  object {i} ")), "object {i} missing:\n{out}");
+    }
+    let png = std::env::temp_dir().join(format!("shade_budget_{}.png", std::process::id()));
+    let (ok, _, err) = shade(&["render", scene, "--max-error", "2", "-v", "-o", png.to_str().expect("utf-8")]);
+    assert!(ok && err.contains("budget: E = 2 steps") && png.exists(), "{err}");
+    let _ = std::fs::remove_file(&png);
+    let (ok, _, err) = shade(&["render", "--max-error=-1", "-o", "never.png"]);
+    assert!(!ok);
+    assert_eq!(err.trim(), "error: <default>: output.max_error: -1 is out of range [0, ∞)");
+}
+
+#[test]
+fn max_error_round_trips_through_a_scene_file_and_set() {
+    let mut scene = Scene::default_scene();
+    shade::scene::edit::set(&mut scene, "output.max_error", "0.5").expect("settable");
+    assert_eq!(scene.output.max_error, 0.5);
+    let text = shade::scene::edit::to_toml(&scene).expect("saves");
+    assert!(text.contains("max_error = 0.5"), "{text}");
+    let back = Scene::from_toml_str(&text, "saved.toml", "saved").expect("loads back");
+    assert_eq!(back.output.max_error, 0.5);
 }

@@ -1,4 +1,4 @@
-//! `shade bench budget`: the proof of [`crate::plan::budget`]. Each scene — the accuracy
+//! `shade bench budget`: the proof of [`crate::budget`]. Each scene — the accuracy
 //! study's reference scenes and seeded random ones — is rendered on the GPU at every
 //! configuration of the accuracy study's grid (segments × shading, ray-cast spheres, and for
 //! shadowed scenes three shadow-map settings; MSAA 1, f32) and as planned for each
@@ -6,12 +6,12 @@
 //! ray-caster ([`crate::compare::budget_error`]), whether it met `E`, its GPU time, and the
 //! oracle: the fastest grid configuration that also meets `E`.
 
+use crate::budget::{self, Capabilities, CostModel};
 use crate::compare::{BudgetError, budget_error};
 use crate::error::Result;
 use crate::gpu::{RenderOptions, Renderer};
 use crate::lighting::f64::Material;
 use crate::output::Frame;
-use crate::plan::budget::{self, Capabilities, CostModel};
 use crate::reference::{object_ids, raycast};
 use crate::scene::{Camera, Light, Object, Scene, Shading, Shadow, Shape, Transform};
 use glam::DVec3;
@@ -292,11 +292,19 @@ pub fn run(renderer: &mut Renderer, s: Settings, cost: &CostModel, progress: &dy
         let _ = frame;
         for e in BUDGETS {
             let plan = budget::plan_to(&scene, e, cost, caps);
-            if std::env::var_os("SHADE_BUDGET_DEBUG").is_some() {
+            let debug = std::env::var_os("SHADE_BUDGET_DEBUG");
+            if debug.is_some() {
                 plan.report().iter().for_each(|l| eprintln!("  E={e} {l}"));
             }
             let (ms, frame) = measure(renderer, &plan.scene, plan.half, s.reps)?;
             let error = truth.error(&frame);
+            if let Some(dir) = debug.filter(|_| error.p99 > e) {
+                crate::compare::write_report(
+                    &std::path::Path::new(&dir).join(format!("{}_{e}", scene.name)),
+                    &frame,
+                    &truth.frame,
+                )?;
+            }
             let oracle = points
                 .iter()
                 .filter(|p| p.error.p99 <= e)
@@ -317,16 +325,35 @@ pub fn run(renderer: &mut Renderer, s: Settings, cost: &CostModel, progress: &dy
     Ok(rows)
 }
 
-/// The summary figures: share of rows that met `E`, mean time ratio to the oracle (over the
-/// rows with one), and how many rows beat the defaults where the defaults were more accurate
-/// than asked (of how many).
-pub fn summary(rows: &[Row]) -> (f64, f64, usize, usize) {
+/// The summary of some rows: the share that met `E`, the mean and median time ratio to the
+/// oracle (over the rows with one), and how many rows beat the defaults where the defaults
+/// were more accurate than asked (of how many).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Summary {
+    /// Rows.
+    pub rows: usize,
+    /// Share of rows whose p99 met `E`.
+    pub met: f64,
+    /// Mean of budgeted ms / oracle ms.
+    pub mean_ratio: f64,
+    /// Median of budgeted ms / oracle ms.
+    pub median_ratio: f64,
+    /// Rows faster than the scene's defaults, where those met `E` too.
+    pub faster: usize,
+    /// Rows where the defaults met `E`.
+    pub defaults_met: usize,
+}
+
+/// [`Summary`] of `rows`.
+pub fn summary(rows: &[Row]) -> Summary {
     let met = rows.iter().filter(|r| r.met).count() as f64 / rows.len().max(1) as f64;
-    let ratios: Vec<f64> = rows.iter().filter_map(|r| r.oracle.as_ref().map(|o| r.ms / o.1)).collect();
-    let ratio = ratios.iter().sum::<f64>() / ratios.len().max(1) as f64;
+    let mut ratios: Vec<f64> = rows.iter().filter_map(|r| r.oracle.as_ref().map(|o| r.ms / o.1)).collect();
+    ratios.sort_by(f64::total_cmp);
+    let mean_ratio = ratios.iter().sum::<f64>() / ratios.len().max(1) as f64;
+    let median_ratio = ratios.get(ratios.len() / 2).copied().unwrap_or(0.0);
     let over: Vec<&Row> = rows.iter().filter(|r| r.defaults.1 <= r.max_error).collect();
     let faster = over.iter().filter(|r| r.ms < r.defaults.0).count();
-    (met, ratio, faster, over.len())
+    Summary { rows: rows.len(), met, mean_ratio, median_ratio, faster, defaults_met: over.len() }
 }
 
 /// The table and the summary lines.
@@ -354,11 +381,27 @@ pub fn report(rows: &[Row], adapter: &str) -> String {
             r.defaults.1
         );
     }
-    let (met, ratio, faster, over) = summary(rows);
-    let _ = writeln!(out, "\nE met: {:.1} % of {} (scene, E) pairs", 100.0 * met, rows.len());
-    let _ = writeln!(out, "time / oracle's: {ratio:.2} on average (where some grid configuration meets E)");
-    let _ =
-        writeln!(out, "faster than the scene's defaults where those are more accurate than asked: {faster} of {over}");
+    out += "\n| E | scenes | met | time / oracle's, mean | median | faster than the defaults (where they meet E) |\n\
+            |---:|---:|---:|---:|---:|---:|\n";
+    let mut budgets: Vec<f64> = rows.iter().map(|r| r.max_error).collect();
+    budgets.sort_by(f64::total_cmp);
+    budgets.dedup();
+    let line = |label: String, s: Summary| {
+        format!(
+            "| {label} | {} | {:.1} % | {:.2} | {:.2} | {} of {} |\n",
+            s.rows,
+            100.0 * s.met,
+            s.mean_ratio,
+            s.median_ratio,
+            s.faster,
+            s.defaults_met
+        )
+    };
+    for e in budgets {
+        let of: Vec<Row> = rows.iter().filter(|r| r.max_error == e).cloned().collect();
+        out += &line(e.to_string(), summary(&of));
+    }
+    out += &line("all".into(), summary(rows));
     for r in rows.iter().filter(|r| !r.notes.is_empty()) {
         for n in &r.notes {
             let _ = writeln!(out, "note {} E={}: {n}", r.scene, r.max_error);
@@ -368,81 +411,68 @@ pub fn report(rows: &[Row], adapter: &str) -> String {
 }
 
 /// Calibration: per object and grid configuration of the seeded scenes from `seed`, the
-/// measured p99 over the model's raw prediction, per shading frequency — the largest and the
-/// 95th percentile — what [`crate::plan::budget::model::CALIBRATION`] is set from.
+/// measured p99 over the model's raw prediction, per surface and shading frequency — the
+/// largest, the 95th percentile and the median — what
+/// [`crate::budget::model::CALIBRATION`] is set from (its 95th percentile × 1.25).
+/// `SHADE_CALIBRATE_DEBUG=DIR` writes each case's images and numbers.
 pub fn calibrate(renderer: &mut Renderer, s: Settings) -> Result<String> {
-    let mut ratios: [Vec<f64>; 3] = Default::default();
-    let mut misses = [0usize; 3];
+    use budget::model::{self, Surface};
+    let mut ratios: [Vec<f64>; 6] = Default::default();
+    let mut misses = [0usize; 6];
+    let debug = std::env::var_os("SHADE_CALIBRATE_DEBUG");
     let (w, h) = s.size;
-    let mut scenes = super::accuracy::scenes(64, w, h);
-    scenes.extend((s.seed..s.seed + s.scenes).map(|k| random_scene(k, w, h)));
-    for scene in scenes {
+    for scene in (s.seed..s.seed + s.scenes).map(|k| random_scene(k, w, h)) {
         let truth = Truth::of(&scene);
         let set = scene.light_set();
         for (_, config) in grid(&scene, s.quick).into_iter().filter(|(l, _)| !l.contains("shadow")) {
             let frame = renderer.render(&config)?;
             for (i, o) in config.objects.iter().enumerate() {
-                let k = match o.shading {
-                    Shading::Flat => 0,
-                    Shading::Gouraud => 1,
-                    Shading::Phong => 2,
-                    Shading::Raycast => continue,
-                };
-                let (n, rings, sphere) = match o.shape {
-                    Shape::Sphere { segments, rings, .. } => (segments, rings, true),
-                    Shape::Torus { segments, rings, .. } => (segments, rings, false),
+                let (surface, n, rings) = match o.shape {
+                    Shape::Sphere { segments, rings, .. } => (Surface::Sphere, segments, rings),
+                    Shape::Torus { segments, rings, .. } => (Surface::Torus, segments, rings),
                     _ => continue,
                 };
+                let Some(column) =
+                    [Shading::Flat, Shading::Gouraud, Shading::Phong].iter().position(|&x| x == o.shading)
+                else {
+                    continue;
+                };
+                let k = 3 * (surface == Surface::Torus) as usize + column;
                 let measured = truth.object_error(&frame, i);
                 if measured.pixels < 50 {
                     continue;
                 }
                 let e = budget::exposure(&config, o, &set);
                 let r = budget::projected_radius(&config, budget::bounds(o));
-                let raw = budget::model::raw_error(&e, o.shading, budget::model::facet_angle(n, rings, sphere), r);
-                if let Some(dir) = std::env::var_os("SHADE_CALIBRATE_DEBUG") {
-                    let dir = std::path::Path::new(&dir).join(format!("{}_{i}_{n}_{:?}", scene.name, o.shading));
-                    crate::compare::write_report(&dir, &frame, &truth.frame)?;
-                    eprintln!(
-                        "{} obj {i} {} n={n} {:?} r={r:.0}px measured p99 {:.3} (px {}) raw {raw:.3} ratio {:.2} e={e:?}",
-                        scene.name,
-                        kind_of(&o.shape),
-                        o.shading,
-                        measured.p99,
-                        measured.pixels,
-                        (measured.p99 - budget::model::FLOOR_STEPS).max(0.0) / raw
-                    );
-                }
-                let h = budget::model::facet_angle(n, rings, sphere);
-                let predicted = budget::model::predicted(&e, o.shading, h, r);
+                let h = model::facet_angle(surface, n, rings);
+                let raw = model::raw_error(&e, o.shading, h, r);
+                let predicted = model::predicted(&e, surface, o.shading, h, r);
                 misses[k] += (measured.p99 > predicted) as usize;
-                let jumps = budget::model::band(o.shading, h, r) > budget::model::BAND_LIMIT
-                    && budget::model::steps(e.base, e.jump) > 0.1;
-                if measured.p99 > predicted && std::env::var_os("SHADE_CALIBRATE_MISSES").is_some() {
-                    eprintln!(
-                        "miss {} obj {i} {} n={n} {:?} r={r:.0}px measured {:.3} predicted {predicted:.3} jump {:.2} steps, {e:?}",
-                        scene.name,
-                        kind_of(&o.shape),
-                        o.shading,
-                        measured.p99,
-                        budget::model::steps(e.base, e.jump)
+                let jumps = model::band(o.shading, h, r) > e.spare / 3.0 && model::steps(e.base, e.jump) > 0.1;
+                if let Some(dir) = &debug {
+                    let dir = std::path::Path::new(dir).join(format!("{}_{i}_{n}_{:?}", scene.name, o.shading));
+                    crate::compare::write_report(&dir, &frame, &truth.frame)?;
+                    let text = format!(
+                        "{surface:?} r={r:.0}px measured {measured:?} raw {raw:.3} predicted {predicted:.3} {e:?}\n"
                     );
+                    std::fs::write(dir.join("numbers.txt"), text)
+                        .map_err(|source| crate::Error::Io { path: dir.clone(), source })?;
                 }
-                // The regime budgets live in: errors of a few steps (coarser ones saturate the curve).
-                if raw > 1e-3 && !jumps && measured.p99 < 8.0 {
-                    ratios[k].push((measured.p99 - budget::model::FLOOR_STEPS).max(0.0) / raw);
+                // The regime budgets live in: a few steps (coarser errors saturate the curve).
+                if raw > 1e-3 && !jumps && (0.1..8.0).contains(&measured.p99) {
+                    ratios[k].push(measured.p99 / raw);
                 }
             }
         }
     }
     let mut out = String::new();
-    for (k, name) in ["flat", "gouraud", "phong"].iter().enumerate() {
-        let r = &mut ratios[k];
+    for (k, r) in ratios.iter_mut().enumerate() {
+        let name = format!("{} {}", ["sphere", "torus"][k / 3], ["flat", "gouraud", "phong"][k % 3]);
         r.sort_by(f64::total_cmp);
         let at = |q: f64| r.get(((q * r.len() as f64) as usize).min(r.len().saturating_sub(1))).copied().unwrap_or(0.0);
         let _ = writeln!(
             out,
-            "{name}: {} samples without a discontinuity, measured/raw max {:.3}, p95 {:.3}, median {:.3}; {} samples over the prediction",
+            "{name}: {} samples, measured/raw max {:.3}, p95 {:.3}, median {:.3}; {} samples over the prediction",
             r.len(),
             r.last().copied().unwrap_or(0.0),
             at(0.95),
@@ -451,8 +481,4 @@ pub fn calibrate(renderer: &mut Renderer, s: Settings) -> Result<String> {
         );
     }
     Ok(out)
-}
-
-fn kind_of(shape: &Shape) -> &'static str {
-    if matches!(shape, Shape::Sphere { .. }) { "sphere" } else { "torus" }
 }

@@ -14,6 +14,9 @@ use glam::DVec3;
 use std::fmt::Write;
 use std::time::Instant;
 
+/// The point lights of the resolution and triangle sweeps.
+pub const SWEEP_LIGHTS: u32 = 8;
+
 /// What to run.
 #[derive(Clone, Copy, Debug)]
 pub struct Settings {
@@ -182,14 +185,14 @@ pub fn run(renderer: &mut Renderer, s: Settings) -> Result<Vec<Sweep>> {
     let mut points = Vec::new();
     for &(w, h) in sizes {
         let mp = (w * h) as f64 / 1e6;
-        points.push(measure(renderer, &scene(8, w, h, 64), &s, false, mp, format!("{w}x{h}"))?);
+        points.push(measure(renderer, &scene(SWEEP_LIGHTS, w, h, 64), &s, false, mp, format!("{w}x{h}"))?);
     }
     let by_pixels = sweep("resolution, 8 point lights", "megapixel", points);
 
     let segments: &[u32] = if s.quick { &[16, 128, 512] } else { &[16, 32, 64, 128, 256, 512, 1024] };
     let mut points = Vec::new();
     for &seg in segments {
-        let scene = scene(8, w, h, seg);
+        let scene = scene(SWEEP_LIGHTS, w, h, seg);
         let triangles: usize = scene.objects.iter().map(|o| crate::geometry::mesh_for(&o.shape).triangle_count()).sum();
         points.push(measure(renderer, &scene, &s, false, triangles as f64 / 1e3, format!("{triangles} triangles"))?);
     }
@@ -243,7 +246,24 @@ pub fn report(sweeps: &[Sweep], adapter: &str) -> String {
             );
         }
     }
+    if let Some(m) = cost_model(sweeps) {
+        let _ = writeln!(
+            out,
+            "\ncost model for the error budget (ms): {:.4} per k triangles + {:.5} per k triangles per light, \
+             {:.3} per Mpx + {:.3} per Mpx per light",
+            m.ms_per_ktri, m.ms_per_ktri_light, m.ms_per_mpx, m.ms_per_mpx_light
+        );
+    }
     out
+}
+
+/// The error budget's cost model fitted to the resolution and triangle sweeps (both with
+/// [`SWEEP_LIGHTS`] lights): lit and floor slopes per megapixel and per thousand triangles.
+pub fn cost_model(sweeps: &[Sweep]) -> Option<crate::budget::CostModel> {
+    let [_, pixels, triangles] = sweeps else { return None };
+    let slopes = |s: &Sweep| (s.shaded.slope, s.trivial.slope);
+    let base = crate::budget::CostModel::default();
+    Some(base.fitted(slopes(triangles), slopes(pixels), SWEEP_LIGHTS as f64))
 }
 
 #[cfg(test)]

@@ -197,7 +197,7 @@ pub fn write_report(dir: &Path, actual: &Frame, expected: &Frame) -> crate::Resu
     Ok(dir.to_owned())
 }
 
-/// The error-budget statistic ([`crate::plan::budget`]) of `frame` against `truth`.
+/// The error-budget statistic ([`crate::budget`]) of `frame` against `truth`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct BudgetError {
     /// Pixels compared: covered, interior, away from occlusion edges.

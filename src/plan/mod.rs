@@ -7,7 +7,6 @@
 //! and which objects cast into them (with their coverage rule); the multisample positions
 //! and meshes as drawn come from [`samples`] and [`objects`].
 
-pub mod budget;
 pub mod clusters;
 pub mod features;
 pub mod lights;

@@ -35,7 +35,7 @@ pub struct Output {
     pub light_error: f64,
     /// The error budget, in 8-bit steps of the final image: the 99th percentile, over the
     /// covered interior pixels, of the largest channel's unquantised difference from the
-    /// analytic ray-caster ([`crate::plan::budget`]). Set, the planner replaces the scene's
+    /// analytic ray-caster ([`crate::budget`]). Set, the planner replaces the scene's
     /// tessellation, shading, light reach, shadow maps, MSAA and precision with the cheapest
     /// that meet it; 0 (the default): the scene is drawn as written.
     pub max_error: f64,

@@ -204,8 +204,8 @@ impl App {
         scene.output.height = height;
         // An error budget is re-planned every frame: the view and the sliders move the choices.
         let f16 = gpu.renderer.context().device.features().contains(wgpu::Features::SHADER_F16);
-        let caps = crate::plan::budget::Capabilities { half: f16 };
-        let budget = crate::plan::budget::plan(&scene, &crate::plan::budget::CostModel::default(), caps);
+        let caps = crate::budget::Capabilities { half: f16 };
+        let budget = crate::budget::plan(&scene, &crate::budget::CostModel::default(), caps);
         let half = budget.as_ref().is_some_and(|b| b.half);
         if let Some(b) = budget {
             scene = b.scene;

@@ -9,9 +9,9 @@
 //!
 //! **How `E` is split.** Errors at one pixel come from its object's shading, the lights
 //! culled away and the precision: a pixel shows one object, so each object gets the whole
-//! shading share. With more than [`super::CLUSTER_MIN_LIST`] point or spot lights without a
+//! shading share. With more than [`crate::plan::CLUSTER_MIN_LIST`] point or spot lights without a
 //! range (fewer: a pixel evaluates them all faster than lists would save), culling gets `E/4` (through
-//! [`super::reach`]'s bound) and shading `3E/4`; otherwise shading gets all of `E`. f16 takes
+//! [`crate::plan::reach`]'s bound) and shading `3E/4`; otherwise shading gets all of `E`. f16 takes
 //! its floor ([`model::HALF_FLOOR_STEPS`]) out of the shading share, and only where the cost
 //! model says it is faster and at most half the share is spent on it.
 //!
@@ -23,7 +23,7 @@
 //! no candidate meets the share the most accurate is taken and a note says so.
 //!
 //! **Per shadowed light**: the shadow map's texel, projected on the nearest receiver, is at
-//! most `k = clamp(E, 1/2, 4)` times that receiver's pixel footprint (resolution the next power
+//! most `k = clamp(E, 1/2, 1)` times that receiver's pixel footprint (resolution the next power
 //! of two, 256 … 4096), with a single bilinear comparison (PCF radius 0: the ray-caster's
 //! shadows are hard). **MSAA** is 1: the samples of a covered pixel share its shading, so
 //! MSAA changes only the silhouettes the promise leaves out.
@@ -32,10 +32,10 @@ pub mod cost;
 pub mod model;
 
 pub use cost::CostModel;
-pub use model::Exposure;
+pub use model::{Exposure, Surface};
 
-use super::lights::{LightList, LightReach};
 use crate::lighting::f64::LightSet;
+use crate::plan::{LightList, LightReach};
 use crate::scene::{Light, Object, Scene, Shading, Shape};
 use glam::DVec3;
 
@@ -128,7 +128,7 @@ pub fn plan_to(scene: &Scene, e: f64, cost: &CostModel, caps: Capabilities) -> B
     let ranges = set.points.iter().map(|p| p.range).chain(set.spots.iter().map(|s| s.range));
     let unranged = ranges.filter(|&r| r <= 0.0).count();
     // Culling pays where a pixel would otherwise evaluate many lights.
-    let light_share = if unranged > super::CLUSTER_MIN_LIST { e / 4.0 } else { 0.0 };
+    let light_share = if unranged > crate::plan::CLUSTER_MIN_LIST { e / 4.0 } else { 0.0 };
     let mut shading_share = e - light_share;
     let half = caps.half && cost.half_factor < 1.0 && model::HALF_FLOOR_STEPS <= shading_share / 2.0;
     if half {
@@ -137,10 +137,11 @@ pub fn plan_to(scene: &Scene, e: f64, cost: &CostModel, caps: Capabilities) -> B
     let mut out = scene.clone();
     out.output.light_error = light_share;
     out.output.msaa = 1;
-    let reach = super::reach::reach(&out, &set, light_share);
+    let reach = crate::plan::reach::reach(&out, &set, light_share);
     let mut notes = Vec::new();
+    let spares = spare_shares(scene, &coverage(scene));
     let objects: Vec<ObjectChoice> = (0..scene.objects.len())
-        .map(|i| choose(scene, i, &set, &reach, shading_share, cost, half, &mut notes))
+        .map(|i| choose(scene, i, &set, &reach, (shading_share, spares[i]), cost, half, &mut notes))
         .collect();
     for c in &objects {
         apply(&mut out.objects[c.index], c.config);
@@ -161,6 +162,53 @@ pub fn plan_to(scene: &Scene, e: f64, cost: &CostModel, caps: Capabilities) -> B
     Budget { max_error: e, scene: out, half, shading_share, light_share, objects, shadows, notes }
 }
 
+/// The share of the frame's covered pixels the curved objects' predictions may leave out
+/// together (their highlights' cores, terminators, discontinuities): see [`model::DEFAULT_SPARE`].
+pub const CURVED_SPARE: f64 = 0.008;
+
+/// Each object's spare ([`Exposure::spare`]): the curved objects (spheres, tori) split
+/// [`CURVED_SPARE`] of the frame evenly, so an object covering `s` of the frame may leave out
+/// `CURVED_SPARE / (n s)` of its own pixels (at most 30 %; `s` counted one coarse sample
+/// larger than measured, for the estimate's granularity): an object that is a small part of
+/// the frame can leave out more of itself. Others keep [`model::DEFAULT_SPARE`] (unused:
+/// their error is not modelled by bands).
+pub fn spare_shares(scene: &Scene, coverage: &Coverage) -> Vec<f64> {
+    let curved = |o: &Object| matches!(o.shape, Shape::Sphere { .. } | Shape::Torus { .. });
+    let n = scene.objects.iter().filter(|o| curved(o)).count().max(1) as f64;
+    let own = |s: f64| (CURVED_SPARE / (n * (s + coverage.sample))).clamp(0.0, 0.3);
+    scene
+        .objects
+        .iter()
+        .zip(&coverage.shares)
+        .map(|(o, &s)| if curved(o) { own(s) } else { model::DEFAULT_SPARE })
+        .collect()
+}
+
+/// Each object's share of the frame's covered pixels, occlusion included: the ray-caster's
+/// object through the centres of a grid of a quarter of the frame's resolution.
+pub fn coverage(scene: &Scene) -> Coverage {
+    let mut coarse = scene.clone();
+    coarse.output.width = scene.output.width.div_ceil(4);
+    coarse.output.height = scene.output.height.div_ceil(4);
+    let ids = crate::reference::object_ids(&coarse);
+    let n = scene.objects.len();
+    let mut counts = vec![0usize; n];
+    for &id in ids.iter().filter(|&&id| (id as usize) < n) {
+        counts[id as usize] += 1;
+    }
+    let covered = counts.iter().sum::<usize>().max(1) as f64;
+    Coverage { shares: counts.iter().map(|&c| c as f64 / covered).collect(), sample: 1.0 / covered }
+}
+
+/// Each object's share of the frame's covered pixels ([`coverage`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Coverage {
+    /// Per object, in scene order (they sum to 1 where anything is covered).
+    pub shares: Vec<f64>,
+    /// The share one sample of the estimate stands for.
+    pub sample: f64,
+}
+
 fn apply(object: &mut Object, config: Config) {
     object.shading = config.shading;
     let n = config.segments;
@@ -179,7 +227,7 @@ pub fn bounds(object: &Object) -> (DVec3, f64) {
         Shape::Torus { major, minor, .. } => (DVec3::ZERO, major + minor),
         Shape::Plane { size } => (DVec3::ZERO, size * std::f64::consts::FRAC_1_SQRT_2),
         Shape::Cube { size } => (DVec3::ZERO, size * 3f64.sqrt() / 2.0),
-        Shape::Mesh { mesh, .. } => super::lights::bounding_sphere(mesh, glam::DMat4::IDENTITY),
+        Shape::Mesh { mesh, .. } => crate::plan::bounding_sphere(mesh, glam::DMat4::IDENTITY),
     };
     let m = object.transform.matrix();
     let scale = m.x_axis.truncate().length().max(m.y_axis.truncate().length()).max(m.z_axis.truncate().length());
@@ -238,14 +286,20 @@ pub fn exposure(scene: &Scene, object: &Object, set: &LightSet) -> Exposure {
         specular: incident * m.specular.max_element(),
         base: (m.ambient * set.ambient).max_element() + m.emissive.max_element(),
         shininess: m.shininess,
+        spare: model::DEFAULT_SPARE,
     }
 }
 
 /// The configurations an object may take.
-fn candidates(object: &Object) -> Vec<Config> {
+fn candidates(object: &Object, radius_px: f64) -> Vec<Config> {
+    let surface = if matches!(object.shape, Shape::Torus { .. }) { Surface::Torus } else { Surface::Sphere };
     let tessellated = |shadings: &[Shading]| {
+        // Within the models' domain; where none is (a surface filling the view), the finest.
+        let finest = SEGMENTS[SEGMENTS.len() - 1];
+        let modelled = |&&n: &&u32| n == finest || model::modelled(model::facet_angle(surface, n, n / 2), radius_px);
         SEGMENTS
             .iter()
+            .filter(modelled)
             .flat_map(|&segments| shadings.iter().map(move |&shading| Config { shading, segments }))
             .collect()
     };
@@ -281,10 +335,12 @@ fn predict(object: &Object, config: Config, e: &Exposure, radius_px: f64) -> Opt
     match object.shape {
         Shape::Sphere { .. } if config.shading == Shading::Raycast => Some(model::FLOOR_STEPS),
         Shape::Sphere { .. } => {
-            Some(model::predicted(e, config.shading, model::facet_angle(n, n / 2, true), radius_px))
+            let h = model::facet_angle(Surface::Sphere, n, n / 2);
+            Some(model::predicted(e, Surface::Sphere, config.shading, h, radius_px))
         }
         Shape::Torus { .. } => {
-            Some(model::predicted(e, config.shading, model::facet_angle(n, n / 2, false), radius_px))
+            let h = model::facet_angle(Surface::Torus, n, n / 2);
+            Some(model::predicted(e, Surface::Torus, config.shading, h, radius_px))
         }
         Shape::Plane { .. } | Shape::Cube { .. } => Some(model::FLOOR_STEPS),
         Shape::Mesh { .. } => None,
@@ -309,7 +365,7 @@ fn choose(
     index: usize,
     set: &LightSet,
     reach: &LightReach,
-    share: f64,
+    (share, spare): (f64, f64),
     cost: &CostModel,
     half: bool,
     notes: &mut Vec<String>,
@@ -322,8 +378,8 @@ fn choose(
     let listed = LightList::reaching(set, reach, sphere.0, sphere.1);
     let lights = (listed.points.len() + listed.spots.len() + set.directionals.len()) as f64;
     let lights = if half { lights * cost.half_factor } else { lights };
-    let e = exposure(scene, object, set);
-    let priced = candidates(object).into_iter().map(|c| {
+    let e = Exposure { spare, ..exposure(scene, object, set) };
+    let priced = candidates(object, radius_px).into_iter().map(|c| {
         let (tris, verts) = work(object, c);
         (c, predict(object, c, &e, radius_px), cost.object_ms(c.shading, tris, verts, pixels, lights))
     });
@@ -355,9 +411,10 @@ fn choose(
 }
 
 /// Each shadowed light's map resolution: its texel on every receiver at most
-/// `clamp(E, 1/2, 4)` times the receiver's pixel (see the module's rule).
+/// `clamp(E, 1/2, 1)` times the receiver's pixel (see the module's rule): a shadow edge is a
+/// step of the whole light, so a texel wider than a pixel puts whole pixels on its wrong side.
 pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
-    let k = e.clamp(0.5, 4.0);
+    let k = e.clamp(0.5, 1.0);
     let tan = (scene.camera.fov_y_deg.to_radians() / 2.0).tan();
     let pixel_at = |(c, r): (DVec3, f64)| {
         (c.distance(scene.camera.eye) - r).max(scene.camera.near) * 2.0 * tan / scene.output.height as f64

@@ -1,0 +1,90 @@
+//! The cost model: GPU milliseconds a configuration of one object adds to a frame, from
+//! the slopes `shade bench scaling` fits (triangles, pixels, lights) and two shading
+//! factors from the accuracy study.
+//!
+//! ```text
+//! cost = (t_tri + t_tri_light · lights) · triangles + (t_px + t_px_light · lights) · pixels
+//!   ray-cast: t_tri · 12 + f_ray · (t_px + t_px_light · lights) · proxy pixels
+//!   Gouraud:  t_tri · triangles + t_px · pixels + t_vertex_light · vertices · lights
+//! ```
+//!
+//! with `pixels` the object's projected area (ray-cast, its proxy cube's: on average a
+//! quarter of its surface, `6 (2r)²/4 = 6r²` for the disc's `πr²`, by Cauchy's formula).
+
+use crate::scene::Shading;
+
+/// Milliseconds per unit of work on one adapter.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CostModel {
+    /// Per thousand triangles, trivially shaded (the triangle sweep's floor slope).
+    pub ms_per_ktri: f64,
+    /// Per thousand triangles per light: the lit fragment work small triangles add (a SIMD
+    /// quad shades partly covered pixels too) — the triangle sweep's lit slope over its floor's,
+    /// per light.
+    pub ms_per_ktri_light: f64,
+    /// Per megapixel, trivially shaded (the resolution sweep's floor slope).
+    pub ms_per_mpx: f64,
+    /// Per megapixel per light evaluated (the resolution sweep's lit slope over its floor's,
+    /// per light).
+    pub ms_per_mpx_light: f64,
+    /// A ray-cast fragment's cost over a mesh fragment's (the intersection and depth write;
+    /// `shade bench accuracy`: ray-cast sphere against the 8-segment mesh).
+    pub raycast_factor: f64,
+    /// Per thousand vertices per light, lit in the vertex shader (Gouraud).
+    pub ms_per_kvertex_light: f64,
+    /// f16 reflectance's per-light cost over f32's (1: no faster, f16 is never chosen;
+    /// `shade bench accuracy` on lavapipe: 12.6 against 7.5 ms).
+    pub half_factor: f64,
+}
+
+impl Default for CostModel {
+    /// [`CostModel::fitted`] to `shade bench scaling --quick` on lavapipe (llvmpipe, LLVM 15,
+    /// 2 cores): triangles 0.123 ms/k trivially shaded and 0.171 lit with 8 lights, pixels
+    /// 5.8 ms/Mpx trivially shaded and 20.7 lit with 8 lights; the ray-cast factor from
+    /// `shade bench accuracy` on the same machine.
+    fn default() -> Self {
+        Self {
+            ms_per_ktri: 0.123,
+            ms_per_ktri_light: 0.006,
+            ms_per_mpx: 5.8,
+            ms_per_mpx_light: 1.86,
+            raycast_factor: 1.4,
+            ms_per_kvertex_light: 0.006,
+            half_factor: 1.0,
+        }
+    }
+}
+
+impl CostModel {
+    /// The model from `shade bench scaling`'s sweeps, each as `(lit slope, floor slope)`:
+    /// the triangle sweep's per thousand triangles and the resolution sweep's per megapixel,
+    /// both with `lights` lights; the shading factors are kept.
+    pub fn fitted(&self, triangles: (f64, f64), pixels: (f64, f64), lights: f64) -> Self {
+        let per_light = |(lit, floor): (f64, f64)| ((lit - floor) / lights.max(1.0)).max(0.0);
+        Self {
+            ms_per_ktri: triangles.1.max(0.0),
+            ms_per_ktri_light: per_light(triangles),
+            ms_per_mpx: pixels.1.max(0.0),
+            ms_per_mpx_light: per_light(pixels),
+            ..*self
+        }
+    }
+
+    /// The cost of drawing `triangles` (with `vertices`) over `pixels` with `lights`
+    /// evaluated per fragment (or per vertex), shaded `shading`.
+    pub fn object_ms(&self, shading: Shading, triangles: f64, vertices: f64, pixels: f64, lights: f64) -> f64 {
+        let (ktri, mpx) = (triangles / 1e3, pixels / 1e6);
+        let lit = |mpx: f64| mpx * (self.ms_per_mpx + self.ms_per_mpx_light * lights);
+        match shading {
+            Shading::Raycast => {
+                // The proxy cube covers 6/π of the disc on average (Cauchy: a quarter of its surface).
+                let proxy = mpx * 6.0 / std::f64::consts::PI;
+                self.ms_per_ktri * ktri + self.raycast_factor * lit(proxy)
+            }
+            Shading::Gouraud => {
+                self.ms_per_ktri * ktri + mpx * self.ms_per_mpx + self.ms_per_kvertex_light * vertices / 1e3 * lights
+            }
+            Shading::Flat | Shading::Phong => (self.ms_per_ktri + self.ms_per_ktri_light * lights) * ktri + lit(mpx),
+        }
+    }
+}
