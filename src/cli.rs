@@ -429,8 +429,7 @@ fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<
         Backend::Gpu => {
             let mut renderer = Renderer::headless()?;
             log::info!("rendering {} on {}", scene.name, renderer.context().adapter.get_info().name);
-            let half = renderer.context().device.features().contains(wgpu::Features::SHADER_F16);
-            let budget = planned(scene, shade::budget::Capabilities { half });
+            let budget = planned(scene, shade::budget::Capabilities::of(&renderer));
             let (scene, half) = budget.as_ref().map_or((scene, args.f16), |b| (&b.scene, b.half || args.f16));
             for line in shade::plan::FramePlan::of(scene).light_report(scene) {
                 log::info!("{line}");
@@ -574,8 +573,7 @@ fn info(scene: Option<&Path>, max_error: Option<f64>) -> shade::Result<()> {
         for line in plan.light_report(&scene).into_iter().chain(plan.reach_report()) {
             println!("  {line}");
         }
-        let half = renderer.context().device.features().contains(wgpu::Features::SHADER_F16);
-        let caps = shade::budget::Capabilities { half };
+        let caps = shade::budget::Capabilities::of(&renderer);
         if let Some(budget) = shade::budget::plan(&scene, &shade::budget::CostModel::default(), caps) {
             for line in budget.report() {
                 println!("  {line}");

@@ -275,7 +275,8 @@ fn measure(renderer: &mut Renderer, scene: &Scene, half: bool, reps: usize) -> R
 
 /// Runs the proof: every scene's grid, its defaults and its budgeted frames.
 pub fn run(renderer: &mut Renderer, s: Settings, cost: &CostModel, progress: &dyn Fn(&str)) -> Result<Vec<Row>> {
-    let caps = Capabilities { half: renderer.context().device.features().contains(wgpu::Features::SHADER_F16) };
+    let caps = Capabilities::of(renderer);
+    let debug = std::env::var_os("SHADE_BUDGET_DEBUG");
     let mut rows = Vec::new();
     for scene in proof_scenes(&s) {
         progress(&scene.name);
@@ -285,20 +286,19 @@ pub fn run(renderer: &mut Renderer, s: Settings, cost: &CostModel, progress: &dy
             let (ms, frame) = measure(renderer, &config, false, s.reps)?;
             points.push(GridPoint { label, ms, error: truth.error(&frame) });
         }
-        let (default_ms, frame) = measure(renderer, &scene, false, s.reps)?;
+        // The defaults' time as written (MSAA 4), their interior error at MSAA 1 (the truth's).
+        let (default_ms, _) = super::median_ms(renderer, &scene, RenderOptions::default(), s.reps)?;
         let mut one = scene.clone();
         one.output.msaa = 1;
         let default_error = truth.error(&renderer.render(&one)?);
-        let _ = frame;
         for e in BUDGETS {
             let plan = budget::plan_to(&scene, e, cost, caps);
-            let debug = std::env::var_os("SHADE_BUDGET_DEBUG");
             if debug.is_some() {
                 plan.report().iter().for_each(|l| eprintln!("  E={e} {l}"));
             }
             let (ms, frame) = measure(renderer, &plan.scene, plan.half, s.reps)?;
             let error = truth.error(&frame);
-            if let Some(dir) = debug.filter(|_| error.p99 > e) {
+            if let Some(dir) = debug.as_ref().filter(|_| error.p99 > e) {
                 crate::compare::write_report(
                     &std::path::Path::new(&dir).join(format!("{}_{e}", scene.name)),
                     &frame,

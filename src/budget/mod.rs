@@ -115,6 +115,13 @@ pub struct Capabilities {
     pub half: bool,
 }
 
+impl Capabilities {
+    /// What `renderer`'s device offers.
+    pub fn of(renderer: &crate::gpu::Renderer) -> Self {
+        Self { half: renderer.context().device.features().contains(wgpu::Features::SHADER_F16) }
+    }
+}
+
 /// Plans `scene` to its `output.max_error`; `None` where it has none (the scene is then drawn
 /// exactly as written).
 pub fn plan(scene: &Scene, cost: &CostModel, caps: Capabilities) -> Option<Budget> {
@@ -252,12 +259,15 @@ pub fn exposure(scene: &Scene, object: &Object, set: &LightSet) -> Exposure {
     let (centre, radius) = bounds(object);
     let at = |p: DVec3| 1.0 / (p.distance(centre) - radius).max(1e-3).powi(2);
     let points = set.points.iter().map(|l| l.radiance.max_element() * at(l.position));
-    // A spot whose cone misses the bounds (φ_centre − asin(r/d) > cutoff) delivers nothing.
-    let inside = |l: &crate::lighting::f64::SpotLight| {
+    // The bounds seen from a spot: `None` with the spot inside them, else the angle of their
+    // centre off the axis, the cone's half-angle and the bounds' angular radius.
+    let angles = |l: &crate::lighting::f64::SpotLight| {
         let d = centre.distance(l.position);
         let phi = l.axis.dot((centre - l.position) / d.max(1e-12)).clamp(-1.0, 1.0).acos();
-        d <= radius || phi - (radius / d).min(1.0).asin() <= l.cos_cutoff.clamp(-1.0, 1.0).acos()
+        (d > radius).then(|| (phi, l.cos_cutoff.clamp(-1.0, 1.0).acos(), (radius / d).min(1.0).asin()))
     };
+    // A spot whose cone misses the bounds (φ_centre − asin(r/d) > cutoff) delivers nothing.
+    let inside = |l| angles(l).is_none_or(|(phi, cutoff, r)| phi - r <= cutoff);
     let spots = set.spots.iter().map(|l| if inside(l) { l.radiance.max_element() * at(l.position) } else { 0.0 });
     let directionals = set.directionals.iter().map(|l| l.radiance.max_element());
     let incident: f64 = points.clone().chain(spots.clone()).chain(directionals.clone()).sum();
@@ -271,11 +281,7 @@ pub fn exposure(scene: &Scene, object: &Object, set: &LightSet) -> Exposure {
         |(l, radiance): (DVec3, f64)| radiance * m.specular.max_element() * (-v.dot(l)).max(0.0).powf(m.shininess);
     let gate = dirs.zip(radiance).map(gate).fold(0.0, f64::max);
     // A hard cone edge matters where it crosses the object: |φ_centre − cutoff| ≤ asin(r/d).
-    let crosses = |l: &crate::lighting::f64::SpotLight| {
-        let d = centre.distance(l.position);
-        let phi = l.axis.dot((centre - l.position) / d.max(1e-12)).clamp(-1.0, 1.0).acos();
-        d <= radius || (phi - l.cos_cutoff.clamp(-1.0, 1.0).acos()).abs() <= (radius / d).min(1.0).asin()
-    };
+    let crosses = |l| angles(l).is_none_or(|(phi, cutoff, r)| (phi - cutoff).abs() <= r);
     let hard = set.spots.iter().zip(spots).filter(|(l, _)| l.cos_inner <= l.cos_cutoff && crosses(l));
     let cone = hard.map(|(l, radiance)| {
         radiance * l.cos_cutoff.max(0.0).powf(l.exponent) * (m.diffuse + m.specular).max_element()

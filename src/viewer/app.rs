@@ -50,6 +50,26 @@ pub struct App {
     total_ms: f64,
     /// Resident memory after 50 frames (soak reporting).
     rss_after_warmup: u64,
+    /// The last drawn scene and its plan to the error budget (`None`: it has none).
+    budget: Option<(Scene, Option<(Scene, bool)>)>,
+}
+
+/// `scene` as drawn — planned to its error budget where it has one, with f16 where the plan
+/// takes it — re-planned only when the drawn scene changes (the view, a slider), since a plan
+/// ray-casts the objects' coverage.
+fn budgeted(
+    cache: &mut Option<(Scene, Option<(Scene, bool)>)>,
+    scene: Scene,
+    caps: crate::budget::Capabilities,
+) -> (Scene, bool) {
+    if cache.as_ref().is_none_or(|(drawn, _)| *drawn != scene) {
+        let plan = crate::budget::plan(&scene, &crate::budget::CostModel::default(), caps);
+        *cache = Some((scene.clone(), plan.map(|b| (b.scene, b.half))));
+    }
+    match cache {
+        Some((_, Some((planned, half)))) => (planned.clone(), *half),
+        _ => (scene, false),
+    }
 }
 
 /// Resident set size of this process in bytes (Linux; 0 elsewhere).
@@ -84,6 +104,7 @@ impl App {
             fps_window: (Instant::now(), 0),
             total_ms: 0.0,
             rss_after_warmup: 0,
+            budget: None,
         })
     }
 
@@ -202,14 +223,7 @@ impl App {
         let mut scene = self.model.drawn_scene();
         scene.output.width = width - panel_px;
         scene.output.height = height;
-        // An error budget is re-planned every frame: the view and the sliders move the choices.
-        let f16 = gpu.renderer.context().device.features().contains(wgpu::Features::SHADER_F16);
-        let caps = crate::budget::Capabilities { half: f16 };
-        let budget = crate::budget::plan(&scene, &crate::budget::CostModel::default(), caps);
-        let half = budget.as_ref().is_some_and(|b| b.half);
-        if let Some(b) = budget {
-            scene = b.scene;
-        }
+        let (scene, half) = budgeted(&mut self.budget, scene, crate::budget::Capabilities::of(&gpu.renderer));
         let frame = if scene.output.width > 0 {
             let options = RenderOptions { timestamps: true, half, ..Default::default() };
             match gpu.renderer.render_texture(&scene, &options) {
