@@ -411,25 +411,27 @@ pub fn report(rows: &[Row], adapter: &str) -> String {
 }
 
 /// Calibration: per object and grid configuration of the seeded scenes from `seed`, the
-/// measured p99 over the model's raw prediction, per surface and shading frequency — the
-/// largest, the 95th percentile and the median — what
-/// [`crate::budget::model::CALIBRATION`] is set from (its 95th percentile × 1.25).
-/// `SHADE_CALIBRATE_DEBUG=DIR` writes each case's images and numbers.
+/// scale on the normal's error at which the model's 99th percentile equals the measured one
+/// (bisection over 0.01 … 10), per surface and shading frequency — the largest, the 95th and
+/// 90th percentiles and the median — what [`crate::budget::model::CALIBRATION`] is set from.
+/// Cases under 0.1 steps (the floor) or over 8 (coarser errors saturate the curve) are left
+/// out, and the scenes' shadows turned off. `SHADE_CALIBRATE_DEBUG=DIR` writes each case's images and numbers.
 pub fn calibrate(renderer: &mut Renderer, s: Settings) -> Result<String> {
     use budget::model::{self, Surface};
-    let mut ratios: [Vec<f64>; 6] = Default::default();
-    let mut misses = [0usize; 6];
+    let mut scales: [Vec<f64>; 6] = Default::default();
     let debug = std::env::var_os("SHADE_CALIBRATE_DEBUG");
     let (w, h) = s.size;
-    for scene in (s.seed..s.seed + s.scenes).map(|k| random_scene(k, w, h)) {
+    for mut scene in (s.seed..s.seed + s.scenes).map(|k| random_scene(k, w, h)) {
+        // Shadow edges are the shadow map's, not the tessellation's: left out.
+        scene.lights.iter_mut().filter_map(Light::shadow_mut).for_each(|shadow| shadow.enabled = false);
         let truth = Truth::of(&scene);
         let set = scene.light_set();
-        for (_, config) in grid(&scene, s.quick).into_iter().filter(|(l, _)| !l.contains("shadow")) {
+        for (_, config) in grid(&scene, s.quick) {
             let frame = renderer.render(&config)?;
             for (i, o) in config.objects.iter().enumerate() {
-                let (surface, n, rings) = match o.shape {
-                    Shape::Sphere { segments, rings, .. } => (Surface::Sphere, segments, rings),
-                    Shape::Torus { segments, rings, .. } => (Surface::Torus, segments, rings),
+                let (surface, n) = match o.shape {
+                    Shape::Sphere { segments, .. } => (Surface::Sphere, segments),
+                    Shape::Torus { segments, .. } => (Surface::Torus, segments),
                     _ => continue,
                 };
                 let Some(column) =
@@ -437,48 +439,106 @@ pub fn calibrate(renderer: &mut Renderer, s: Settings) -> Result<String> {
                 else {
                     continue;
                 };
-                let k = 3 * (surface == Surface::Torus) as usize + column;
                 let measured = truth.object_error(&frame, i);
-                if measured.pixels < 50 {
+                if measured.pixels < 50 || !(0.1..8.0).contains(&measured.p99) {
                     continue;
                 }
-                let e = budget::exposure(&config, o, &set);
+                // The object's own 99th percentile: a spare of 1 %.
+                let e = budget::Exposure { spare: 0.01, ..budget::exposure(&config, o, set.clone()) };
                 let r = budget::projected_radius(&config, budget::bounds(o));
-                let h = model::facet_angle(surface, n, rings);
-                let raw = model::raw_error(&e, o.shading, h, r);
-                let predicted = model::predicted(&e, surface, o.shading, h, r);
-                misses[k] += (measured.p99 > predicted) as usize;
-                let jumps = model::band(o.shading, h, r) > e.spare / 3.0 && model::steps(e.base, e.jump) > 0.1;
+                let Some(facets) = budget::facets(o, n, r) else { continue };
+                let samples = model::Samples::new(e, r, model::GRID);
+                let at = |c: f64| samples.raw_error(o.shading, facets, c) + model::FLOOR_STEPS;
+                let scale = solve_scale(&at, measured.p99);
                 if let Some(dir) = &debug {
                     let dir = std::path::Path::new(dir).join(format!("{}_{i}_{n}_{:?}", scene.name, o.shading));
                     crate::compare::write_report(&dir, &frame, &truth.frame)?;
                     let text = format!(
-                        "{surface:?} r={r:.0}px measured {measured:?} raw {raw:.3} predicted {predicted:.3} {e:?}\n"
+                        "{surface:?} r={r:.0}px measured {measured:?} scale {scale:.3} {:?}\n",
+                        samples.exposure()
                     );
                     std::fs::write(dir.join("numbers.txt"), text)
                         .map_err(|source| crate::Error::Io { path: dir.clone(), source })?;
                 }
-                // The regime budgets live in: a few steps (coarser errors saturate the curve).
-                if raw > 1e-3 && !jumps && (0.1..8.0).contains(&measured.p99) {
-                    ratios[k].push(measured.p99 / raw);
-                }
+                scales[3 * (surface == Surface::Torus) as usize + column].push(scale);
             }
         }
     }
     let mut out = String::new();
-    for (k, r) in ratios.iter_mut().enumerate() {
+    for (k, c) in scales.iter_mut().enumerate() {
         let name = format!("{} {}", ["sphere", "torus"][k / 3], ["flat", "gouraud", "phong"][k % 3]);
-        r.sort_by(f64::total_cmp);
-        let at = |q: f64| r.get(((q * r.len() as f64) as usize).min(r.len().saturating_sub(1))).copied().unwrap_or(0.0);
+        c.sort_by(f64::total_cmp);
+        let at = |q: f64| c.get(((q * c.len() as f64) as usize).min(c.len().saturating_sub(1))).copied().unwrap_or(0.0);
         let _ = writeln!(
             out,
-            "{name}: {} samples, measured/raw max {:.3}, p95 {:.3}, median {:.3}; {} samples over the prediction",
-            r.len(),
-            r.last().copied().unwrap_or(0.0),
+            "{name}: {} samples, scale max {:.3}, p95 {:.3}, p90 {:.3}, median {:.3}",
+            c.len(),
+            c.last().copied().unwrap_or(0.0),
             at(0.95),
-            at(0.5),
-            misses[k]
+            at(0.9),
+            at(0.5)
         );
     }
+    out.push_str(&light_list_costs(renderer, s.size)?);
     Ok(out)
+}
+
+/// What a light list costs per object and shading: three spheres
+/// 0.4 in radius lit by a directional light, with one spot light added against without,
+/// interleaved medians of 15 ([`crate::budget::cost`]'s `t_*_listed`).
+pub fn light_list_costs(renderer: &mut Renderer, (w, h): (u32, u32)) -> Result<String> {
+    let scene = |shading: Shading, spot: bool| {
+        let mut scene = Scene::new("listed", Camera::looking_at(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO));
+        (scene.output.width, scene.output.height, scene.output.msaa) = (w, h, 1);
+        let m = scene.add_material("m", Material::phong(DVec3::splat(0.5), DVec3::splat(0.5), 32.0));
+        for k in 0..3 {
+            let t = Transform { translate: DVec3::new(-1.5 + 1.5 * k as f64, 0.0, 0.0), ..Default::default() };
+            let mut o = Object::new(Shape::Sphere { radius: 0.4, segments: 16, rings: 8 }, m, t);
+            o.shading = shading;
+            scene.objects.push(o);
+        }
+        let (shadow, color) = (Shadow::default(), DVec3::ONE);
+        scene.lights.push(Light::Directional { shadow, direction: -DVec3::ONE, color, intensity: 1.0 });
+        if spot {
+            let (position, direction) = (DVec3::new(-1.0, 2.0, 3.0), DVec3::new(0.3, -2.0, -3.0));
+            let (cutoff_deg, exponent, intensity) = (30.0, 5.0, 10.0);
+            let (range, inner_cutoff_deg) = (None, None);
+            let spot = Light::Spot {
+                shadow,
+                position,
+                direction,
+                cutoff_deg,
+                exponent,
+                color,
+                intensity,
+                range,
+                inner_cutoff_deg,
+            };
+            scene.lights.push(spot);
+        }
+        scene
+    };
+    let shadings = [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Raycast];
+    let scenes: Vec<Scene> = shadings.iter().flat_map(|&s| [scene(s, false), scene(s, true)]).collect();
+    let jobs: Vec<(&Scene, RenderOptions)> = scenes.iter().map(|s| (s, RenderOptions::default())).collect();
+    let ms = super::interleaved_medians(renderer, &jobs, 15)?;
+    let per = |k: usize| (ms[2 * k + 1] - ms[2 * k]) / 3.0;
+    Ok(format!(
+        "a light list, ms per object: flat {:.3}, gouraud {:.3}, phong {:.3}, ray-cast {:.3}\n",
+        per(0),
+        per(1),
+        per(2),
+        per(3)
+    ))
+}
+
+/// The scale `c` in 0.01 … 10 at which `at(c)` (rising in `c`) reaches `measured`: bisection
+/// on `log c`.
+fn solve_scale(at: &dyn Fn(f64) -> f64, measured: f64) -> f64 {
+    let (mut lo, mut hi) = (0.01f64.ln(), 10f64.ln());
+    for _ in 0..24 {
+        let mid = (lo + hi) / 2.0;
+        if at(mid.exp()) < measured { lo = mid } else { hi = mid }
+    }
+    hi.exp()
 }

@@ -4,12 +4,18 @@
 //!
 //! ```text
 //! cost = (t_tri + t_tri_light · lights) · triangles + (t_px + t_px_light · lights) · pixels
-//!   ray-cast: t_tri · 12 + f_ray · (t_px + t_px_light · lights) · proxy pixels
-//!   Gouraud:  t_tri · triangles + t_px · pixels + t_vertex_light · vertices · lights
+//!   ray-cast: t_tri · 12 + f_ray · (t_px + t_px_light · lights) · proxy pixels + t_ray_list · lists
+//!   Gouraud:  t_tri · triangles + t_px · pixels + t_vertex_light · vertices · lights + t_gouraud_list · lists
+//!   per-pixel meshes add t_mesh_list · lists
 //! ```
 //!
 //! with `pixels` the object's projected area (ray-cast, its proxy cube's: on average a
-//! quarter of its surface, `6 (2r)²/4 = 6r²` for the disc's `πr²`, by Cauchy's formula).
+//! quarter of its surface, `6 (2r)²/4 = 6r²` for the disc's `πr²`, by Cauchy's formula), and
+//! `lists` the light lists the object's shader loops over (spot lights; point lights where any
+//! has a range). On lavapipe a list's loop costs a Gouraud or ray-cast object about a
+//! millisecond whatever its size and however many lights it holds — one spot, two, or one
+//! whose cone misses every object cost the same — a per-pixel mesh a seventh of that (`shade
+//! bench budget --calibrate` measures it: three spheres with one spot against none).
 
 use crate::scene::Shading;
 
@@ -32,6 +38,12 @@ pub struct CostModel {
     pub raycast_factor: f64,
     /// Per thousand vertices per light, lit in the vertex shader (Gouraud).
     pub ms_per_kvertex_light: f64,
+    /// Per light list per per-pixel (flat or Phong) mesh object (see the module's text).
+    pub mesh_ms_per_list: f64,
+    /// Per light list per Gouraud object (see the module's text).
+    pub gouraud_ms_per_list: f64,
+    /// Per light list per ray-cast object (see the module's text).
+    pub raycast_ms_per_list: f64,
     /// f16 reflectance's per-light cost over f32's (1: no faster, f16 is never chosen;
     /// `shade bench accuracy` on lavapipe: 12.6 against 7.5 ms).
     pub half_factor: f64,
@@ -41,7 +53,8 @@ impl Default for CostModel {
     /// [`CostModel::fitted`] to `shade bench scaling --quick` on lavapipe (llvmpipe, LLVM 15,
     /// 2 cores): triangles 0.123 ms/k trivially shaded and 0.171 lit with 8 lights, pixels
     /// 5.8 ms/Mpx trivially shaded and 20.7 lit with 8 lights; the ray-cast factor from
-    /// `shade bench accuracy` on the same machine.
+    /// `shade bench accuracy` on the same machine; the light lists' from `shade bench budget
+    /// --calibrate` (0.15 per-pixel, 0.9 Gouraud, 1.2 ray-cast ms).
     fn default() -> Self {
         Self {
             ms_per_ktri: 0.123,
@@ -50,6 +63,9 @@ impl Default for CostModel {
             ms_per_mpx_light: 1.86,
             raycast_factor: 1.4,
             ms_per_kvertex_light: 0.006,
+            mesh_ms_per_list: 0.15,
+            gouraud_ms_per_list: 0.9,
+            raycast_ms_per_list: 1.2,
             half_factor: 1.0,
         }
     }
@@ -71,20 +87,30 @@ impl CostModel {
     }
 
     /// The cost of drawing `triangles` (with `vertices`) over `pixels` with `lights`
-    /// evaluated per fragment (or per vertex), shaded `shading`.
-    pub fn object_ms(&self, shading: Shading, triangles: f64, vertices: f64, pixels: f64, lights: f64) -> f64 {
+    /// evaluated per fragment (or per vertex), `lists` light lists looped over, shaded `shading`.
+    pub fn object_ms(
+        &self,
+        shading: Shading,
+        (triangles, vertices): (f64, f64),
+        pixels: f64,
+        (lights, lists): (f64, f64),
+    ) -> f64 {
         let (ktri, mpx) = (triangles / 1e3, pixels / 1e6);
         let lit = |mpx: f64| mpx * (self.ms_per_mpx + self.ms_per_mpx_light * lights);
         match shading {
             Shading::Raycast => {
                 // The proxy cube covers 6/π of the disc on average (Cauchy: a quarter of its surface).
                 let proxy = mpx * 6.0 / std::f64::consts::PI;
-                self.ms_per_ktri * ktri + self.raycast_factor * lit(proxy)
+                self.ms_per_ktri * ktri + self.raycast_factor * lit(proxy) + self.raycast_ms_per_list * lists
             }
             Shading::Gouraud => {
-                self.ms_per_ktri * ktri + mpx * self.ms_per_mpx + self.ms_per_kvertex_light * vertices / 1e3 * lights
+                let per_vertex = self.ms_per_kvertex_light * vertices / 1e3 * lights;
+                self.ms_per_ktri * ktri + mpx * self.ms_per_mpx + per_vertex + self.gouraud_ms_per_list * lists
             }
-            Shading::Flat | Shading::Phong => (self.ms_per_ktri + self.ms_per_ktri_light * lights) * ktri + lit(mpx),
+            Shading::Flat | Shading::Phong => {
+                let per_triangle = (self.ms_per_ktri + self.ms_per_ktri_light * lights) * ktri;
+                per_triangle + lit(mpx) + self.mesh_ms_per_list * lists
+            }
         }
     }
 }

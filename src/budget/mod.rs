@@ -18,7 +18,7 @@
 //! **Per object**: spheres may be ray-cast or tessellated with 8 … 1024 segments, flat,
 //! Gouraud or per-pixel; tori tessellated likewise; planes and cubes are drawn per pixel
 //! (their normals are exact); meshes from files keep their tessellation and shading. The
-//! cheapest candidate ([`cost::CostModel`]) whose prediction ([`model::predicted`]) meets the
+//! cheapest candidate ([`cost::CostModel`]) whose prediction ([`model::Samples::predicted`]) meets the
 //! share wins; an object with no interior pixel (under 2 px in radius) takes the cheapest; where
 //! no candidate meets the share the most accurate is taken and a note says so.
 //!
@@ -32,7 +32,7 @@ pub mod cost;
 pub mod model;
 
 pub use cost::CostModel;
-pub use model::{Exposure, Surface};
+pub use model::{Exposure, Facets, Samples, Surface};
 
 use crate::lighting::f64::LightSet;
 use crate::plan::{LightList, LightReach};
@@ -53,9 +53,6 @@ pub struct Config {
     /// Segments around (rings: half); 0 where there is no tessellation to choose.
     pub segments: u32,
 }
-
-/// A candidate with its prediction (`None`: not modelled) and cost.
-type Priced = (Config, Option<f64>, f64);
 
 /// What the planner chose for one object.
 #[derive(Clone, Debug, PartialEq)]
@@ -146,9 +143,13 @@ pub fn plan_to(scene: &Scene, e: f64, cost: &CostModel, caps: Capabilities) -> B
     out.output.msaa = 1;
     let reach = crate::plan::reach::reach(&out, &set, light_share);
     let mut notes = Vec::new();
-    let spares = spare_shares(scene, &coverage(scene));
+    let coverage = coverage(scene);
+    let spares = spare_shares(scene, &coverage);
     let objects: Vec<ObjectChoice> = (0..scene.objects.len())
-        .map(|i| choose(scene, i, &set, &reach, (shading_share, spares[i]), cost, half, &mut notes))
+        .map(|i| {
+            let share = Share { error: shading_share, spare: spares[i], coverage: coverage.shares[i] };
+            choose(scene, i, &set, &reach, share, cost, half, &mut notes)
+        })
         .collect();
     for c in &objects {
         apply(&mut out.objects[c.index], c.config);
@@ -252,57 +253,42 @@ pub fn projected_radius(scene: &Scene, (centre, radius): (DVec3, f64)) -> f64 {
     f * radius / (d * d - radius * radius).sqrt()
 }
 
-/// The light `object` receives at its bounds' nearest point: `Σ R L / d²` (cones, windows
-/// and `n·l` at most 1), the ambient and emitted floor, its shininess.
-pub fn exposure(scene: &Scene, object: &Object, set: &LightSet) -> Exposure {
-    let m = &scene.materials[object.material].material;
+/// What `object` is lit by ([`Exposure`]): the lights of `set` (those reaching it), the eye,
+/// its bounds, and the largest hard cone edge across it (a spot's `cos^e(cutoff)` step at the
+/// bounds' nearest point, `L/d²`, where the cone's edge crosses the bounds).
+pub fn exposure(scene: &Scene, object: &Object, set: LightSet) -> Exposure {
+    let material = scene.materials[object.material].material;
     let (centre, radius) = bounds(object);
-    let at = |p: DVec3| 1.0 / (p.distance(centre) - radius).max(1e-3).powi(2);
-    let points = set.points.iter().map(|l| l.radiance.max_element() * at(l.position));
-    // The bounds seen from a spot: `None` with the spot inside them, else the angle of their
-    // centre off the axis, the cone's half-angle and the bounds' angular radius.
-    let angles = |l: &crate::lighting::f64::SpotLight| {
+    // The bounds seen from a spot: `None` with the spot inside them, else whether the cone's
+    // edge crosses them: |φ_centre − cutoff| ≤ asin(r/d).
+    let crosses = |l: &crate::lighting::f64::SpotLight| {
         let d = centre.distance(l.position);
         let phi = l.axis.dot((centre - l.position) / d.max(1e-12)).clamp(-1.0, 1.0).acos();
-        (d > radius).then(|| (phi, l.cos_cutoff.clamp(-1.0, 1.0).acos(), (radius / d).min(1.0).asin()))
+        d <= radius || (phi - l.cos_cutoff.clamp(-1.0, 1.0).acos()).abs() <= (radius / d).min(1.0).asin()
     };
-    // A spot whose cone misses the bounds (φ_centre − asin(r/d) > cutoff) delivers nothing.
-    let inside = |l| angles(l).is_none_or(|(phi, cutoff, r)| phi - r <= cutoff);
-    let spots = set.spots.iter().map(|l| if inside(l) { l.radiance.max_element() * at(l.position) } else { 0.0 });
-    let directionals = set.directionals.iter().map(|l| l.radiance.max_element());
-    let incident: f64 = points.clone().chain(spots.clone()).chain(directionals.clone()).sum();
-    // Towards the light from the object and towards the eye: r = −l on the terminator.
-    let v = (scene.camera.eye - centre).normalize_or_zero();
-    let to = |p: DVec3| (p - centre).normalize_or_zero();
-    let dirs = set.points.iter().map(|l| to(l.position)).chain(set.spots.iter().map(|l| to(l.position)));
-    let dirs = dirs.chain(set.directionals.iter().map(|l| l.to_light));
-    let radiance = points.chain(spots.clone()).chain(directionals);
-    let gate =
-        |(l, radiance): (DVec3, f64)| radiance * m.specular.max_element() * (-v.dot(l)).max(0.0).powf(m.shininess);
-    let gate = dirs.zip(radiance).map(gate).fold(0.0, f64::max);
-    // A hard cone edge matters where it crosses the object: |φ_centre − cutoff| ≤ asin(r/d).
-    let crosses = |l| angles(l).is_none_or(|(phi, cutoff, r)| (phi - cutoff).abs() <= r);
-    let hard = set.spots.iter().zip(spots).filter(|(l, _)| l.cos_inner <= l.cos_cutoff && crosses(l));
-    let cone = hard.map(|(l, radiance)| {
-        radiance * l.cos_cutoff.max(0.0).powf(l.exponent) * (m.diffuse + m.specular).max_element()
+    let hard = set.spots.iter().filter(|l| l.cos_inner <= l.cos_cutoff && crosses(l));
+    let cone = hard.map(|l| {
+        let near = (l.position.distance(centre) - radius).max(1e-3);
+        let edge = l.radiance / (near * near) * l.cos_cutoff.max(0.0).powf(l.exponent);
+        (edge * (material.diffuse + material.specular)).max_element()
     });
     Exposure {
-        jump: gate.max(cone.fold(0.0, f64::max)),
-        diffuse: incident * m.diffuse.max_element(),
-        specular: incident * m.specular.max_element(),
-        base: (m.ambient * set.ambient).max_element() + m.emissive.max_element(),
-        shininess: m.shininess,
+        material,
+        cone: cone.fold(0.0, f64::max),
+        lights: set,
+        eye: scene.camera.eye,
+        bounds: (centre, radius),
+        blinn: scene.blinn(),
         spare: model::DEFAULT_SPARE,
     }
 }
 
 /// The configurations an object may take.
 fn candidates(object: &Object, radius_px: f64) -> Vec<Config> {
-    let surface = if matches!(object.shape, Shape::Torus { .. }) { Surface::Torus } else { Surface::Sphere };
     let tessellated = |shadings: &[Shading]| {
         // Within the models' domain; where none is (a surface filling the view), the finest.
         let finest = SEGMENTS[SEGMENTS.len() - 1];
-        let modelled = |&&n: &&u32| n == finest || model::modelled(model::facet_angle(surface, n, n / 2), radius_px);
+        let modelled = |&&n: &&u32| n == finest || facets(object, n, radius_px).is_some_and(|f| f.modelled());
         SEGMENTS
             .iter()
             .filter(modelled)
@@ -335,21 +321,30 @@ fn kind(shape: &Shape) -> &'static str {
     }
 }
 
-/// The predicted error of `config` (`None`: not modelled).
-fn predict(object: &Object, config: Config, e: &Exposure, radius_px: f64) -> Option<f64> {
-    let n = config.segments;
+/// The facets of `object` tessellated with `segments` (rings half) drawn `R` pixels in radius
+/// (`None`: not a sphere or torus).
+pub fn facets(object: &Object, segments: u32, radius_px: f64) -> Option<model::Facets> {
+    let n = (segments, (segments / 2).max(2));
     match object.shape {
-        Shape::Sphere { .. } if config.shading == Shading::Raycast => Some(model::FLOOR_STEPS),
-        Shape::Sphere { .. } => {
-            let h = model::facet_angle(Surface::Sphere, n, n / 2);
-            Some(model::predicted(e, Surface::Sphere, config.shading, h, radius_px))
+        Shape::Sphere { .. } => Some(model::Facets::of(Surface::Sphere, n, radius_px, radius_px)),
+        Shape::Torus { major, minor, .. } => {
+            let tube = radius_px * minor / (major + minor).max(1e-12);
+            Some(model::Facets::of(Surface::Torus, n, radius_px, tube))
         }
-        Shape::Torus { .. } => {
-            let h = model::facet_angle(Surface::Torus, n, n / 2);
-            Some(model::predicted(e, Surface::Torus, config.shading, h, radius_px))
+        _ => None,
+    }
+}
+
+/// The predicted error of `config` (`None`: not modelled).
+fn predict(object: &Object, config: Config, samples: Option<&model::Samples>, radius_px: f64) -> Option<f64> {
+    let surface = if matches!(object.shape, Shape::Torus { .. }) { Surface::Torus } else { Surface::Sphere };
+    match (&object.shape, samples) {
+        (Shape::Mesh { .. }, _) => None,
+        (Shape::Sphere { .. } | Shape::Torus { .. }, Some(samples)) if config.shading != Shading::Raycast => {
+            let facets = facets(object, config.segments, radius_px)?;
+            Some(samples.predicted(surface, config.shading, facets))
         }
-        Shape::Plane { .. } | Shape::Cube { .. } => Some(model::FLOOR_STEPS),
-        Shape::Mesh { .. } => None,
+        _ => Some(model::FLOOR_STEPS),
     }
 }
 
@@ -365,13 +360,25 @@ fn work(object: &Object, config: Config) -> (f64, f64) {
     }
 }
 
+/// What one object may spend: the shading's share of `E`, the share of its pixels its
+/// prediction may leave out ([`spare_shares`]) and its share of the frame ([`coverage`]).
+#[derive(Clone, Copy, Debug)]
+struct Share {
+    error: f64,
+    spare: f64,
+    coverage: f64,
+}
+
+/// Lights above which an object's error is sampled on a coarser grid (the planner's time).
+const MANY_LIGHTS: usize = 32;
+
 #[allow(clippy::too_many_arguments)]
 fn choose(
     scene: &Scene,
     index: usize,
     set: &LightSet,
     reach: &LightReach,
-    (share, spare): (f64, f64),
+    share: Share,
     cost: &CostModel,
     half: bool,
     notes: &mut Vec<String>,
@@ -382,34 +389,53 @@ fn choose(
     let frame = scene.output.width as f64 * scene.output.height as f64;
     let pixels = (std::f64::consts::PI * radius_px * radius_px).min(frame);
     let listed = LightList::reaching(set, reach, sphere.0, sphere.1);
-    let lights = (listed.points.len() + listed.spots.len() + set.directionals.len()) as f64;
-    let lights = if half { lights * cost.half_factor } else { lights };
-    let e = Exposure { spare, ..exposure(scene, object, set) };
-    let priced = candidates(object, radius_px).into_iter().map(|c| {
-        let (tris, verts) = work(object, c);
-        (c, predict(object, c, &e, radius_px), cost.object_ms(c.shading, tris, verts, pixels, lights))
-    });
-    let priced: Vec<Priced> = priced.collect();
-    let cheapest =
-        |ok: &dyn Fn(&Priced) -> bool| priced.iter().filter(|p| ok(p)).min_by(|a, b| a.2.total_cmp(&b.2)).cloned();
+    let count = listed.points.len() + listed.spots.len() + set.directionals.len();
+    let lights = if half { count as f64 * cost.half_factor } else { count as f64 };
+    // The light lists its shader loops over: spots, and point lights where any has a range.
+    let ranged = set.points.iter().any(|p| p.range > 0.0);
+    let lists = (!set.spots.is_empty() as u32 + ranged as u32) as f64;
+    let mut priced: Vec<(Config, f64)> = candidates(object, radius_px)
+        .into_iter()
+        .map(|c| (c, cost.object_ms(c.shading, work(object, c), pixels, (lights, lists))))
+        .collect();
+    priced.sort_by(|a, b| a.1.total_cmp(&b.1));
     let name = kind(&object.shape);
+    // Hidden: no coverage sample on an object large enough to hold several.
+    let hidden = share.coverage == 0.0 && radius_px >= 8.0;
+    let curved = matches!(object.shape, Shape::Sphere { .. } | Shape::Torus { .. });
+    let samples = (curved && radius_px >= 2.0 && !hidden).then(|| {
+        let e = Exposure { spare: share.spare, ..exposure(scene, object, listed.select(set)) };
+        model::Samples::new(e, radius_px, if count > MANY_LIGHTS { model::GRID / 2 } else { model::GRID })
+    });
+    let predict = |c: Config| predict(object, c, samples.as_ref(), radius_px);
     let mut note = None;
-    let (config, predicted, cost_ms) = if radius_px < 2.0 {
-        note = Some(format!("{radius_px:.1} px in radius: no interior pixel, the cheapest settings"));
-        cheapest(&|_| true)
+    let found = if radius_px < 2.0 || hidden {
+        note = Some(if hidden {
+            "not in view: the cheapest settings".to_string()
+        } else {
+            format!("{radius_px:.1} px in radius: no interior pixel, the cheapest settings")
+        });
+        // Not in view: the cheapest mesh (an unseen ray-cast sphere's proxy still cost 1.2 ms on
+        // lavapipe where a 16-segment mesh cost 0.3: `bench budget`'s random_1037).
+        let mesh = priced.iter().find(|p| !hidden || p.0.shading != Shading::Raycast);
+        mesh.or(priced.first()).map(|&(c, ms)| (c, predict(c), ms))
     } else {
-        cheapest(&|p| p.1.is_none_or(|err| err <= share)).or_else(|| {
-            let best = priced.iter().filter_map(|p| p.1).fold(f64::INFINITY, f64::min);
-            let chosen = cheapest(&|p| p.1 == Some(best));
+        // The cheapest first: the first whose prediction meets the share.
+        priced.iter().map(|&(c, ms)| (c, predict(c), ms)).find(|p| p.1.is_none_or(|err| err <= share.error))
+    };
+    let (config, predicted, cost_ms) = found
+        .or_else(|| {
+            let all: Vec<_> = priced.iter().map(|&(c, ms)| (c, predict(c), ms)).collect();
+            let best = all.iter().filter_map(|p| p.1).fold(f64::INFINITY, f64::min);
             notes.push(format!(
                 "object {index} ({name}): even its most accurate settings predict {best:.3} steps, over its share \
-                 {share:.3} of the budget: drawn with those, the budget may be missed"
+                 {:.3} of the budget: drawn with those, the budget may be missed",
+                share.error
             ));
             note = Some("cannot meet its share: the most accurate settings".into());
-            chosen
+            all.into_iter().find(|p| p.1 == Some(best))
         })
-    }
-    .unwrap_or((Config { shading: object.shading, segments: 0 }, None, 0.0));
+        .unwrap_or((Config { shading: object.shading, segments: 0 }, None, 0.0));
     if predicted.is_none() {
         notes.push(format!("object {index} (mesh): its tessellation is the file's; its error is not modelled"));
     }

@@ -2,57 +2,68 @@
 //! final image, for one configuration (tessellation and shading frequency).
 //!
 //! **What is predicted.** The largest channel's unquantised difference from the analytic
-//! ray-caster at the object's 99th-percentile pixel, away from silhouettes. The model is
-//! the worst case of a closed-form error over the surface, scaled by one constant per shading
-//! frequency fitted on the accuracy study ([`CALIBRATION`]).
+//! ray-caster at the object's `(1 − spare)` quantile pixel, away from silhouettes
+//! ([`Exposure::spare`]: the share of its pixels the frame's 99th percentile lets the object
+//! leave out). The model evaluates the error at samples of the visible surface and takes that
+//! quantile, so a highlight's core, a terminator or a cone edge counts only where it covers
+//! more than the spare share, by as much as it covers.
+//!
+//! **The samples.** A sphere seen from `v` shows its normals uniformly over the projected disc:
+//! the point `(x, y)` of the unit disc has the normal `x t₁ + y t₂ + √(1 − x² − y²) v`. The
+//! samples are the centres of a [`GRID`]² grid over the disc, up to 1.5 px from the silhouette
+//! of `R` pixels (the promise leaves the outer pixel out), each at the point of the object's
+//! bounding sphere with that normal; a torus is modelled by the same normals (its outer half
+//! shows them; its inner half repeats them). At each sample the shading is the lighting maths
+//! itself ([`crate::lighting::f64::shade`], per channel: falloff, cones and windows where the
+//! sample is, the viewer where the eye is; shadows left out).
 //!
 //! **The maths.** A mesh of `N` segments spans `h = 2π/N` radians of its surface per facet
 //! (a sphere's rings span `π/rings`, a torus's tube `2π/rings`: `h` is the larger). Its facets
-//! are chords, `s = r h²/8` inside the surface (the sagitta), so a pixel sees a point of the
-//! chord whose radial direction is off the true hit's by `δ_g = (h²/8) tan θ_v`, `θ_v` the view
-//! angle: at the pixels 1.5 px from a silhouette of a sphere `R` pixels in radius,
-//! `tan θ_v ≈ √(R/3)`. Per shading frequency, the normal (or the value) then errs by
+//! are chords, `r h²/8` inside the surface (the sagitta), so a pixel at view angle `θ_v` sees a
+//! point of the chord whose radial direction is off the true hit's by `g = (h²/8) tan θ_v`,
+//! towards the rim (`tan θ_v ≈ √(R/3)` at the outermost sample, `R` the radius in pixels of the
+//! curvature the facets span: a torus's tube is `R r/(R₀ + r)` of its outline's; [`Facets`]).
+//! Per shading frequency:
 //!
-//! - **per-pixel Phong** (interpolated normals): `δ = (h²/8)(1 + √(R/3))` — second order in
-//!   `1/N` (interpolating unit normals across a facet errs by `h²/8` too);
-//! - **Gouraud**: the same `δ_g`, plus the interpolation of the value across a facet, whose
-//!   error is `h²/8` times the value's second derivative: `D` for the diffuse term and
-//!   `S α (2h)²/8` for the lobe, capped at the whole lobe `S` once the facet is wider than the
-//!   highlight (`≈ 1/√α`): there Gouraud misses the highlight;
-//! - **flat**: `δ = 0.6 h + δ_g` (the facet normal is off by up to half a facet's diagonal:
+//! - **per-pixel Phong** (interpolated normals): the normal errs by `δ = h²/8 + g` — second
+//!   order in `1/N` (interpolating unit normals across a facet errs by `h²/8`); the pixel's
+//!   error is the largest change of the encoded shading over normals `δ` away (four directions);
+//! - **flat**: `δ = 0.6 h + g` (the facet normal is off by up to half a facet's diagonal:
 //!   first order);
+//! - **Gouraud**: the shading interpolated between vertices `h/2` either side, against its
+//!   value at the midpoint (`(f(n₋) + f(n₊))/2 − f(n)`, the larger of two directions), plus the
+//!   grazing change over `g`; a highlight narrower than a facet (`≈ 1/√α`) is missed whole;
 //! - **ray-cast** spheres: exact (the floor [`FLOOR_STEPS`] only).
 //!
-//! A normal off by `δ` moves the diffuse term `D cos θ` by `D δ sin θ`, and the Phong lobe
-//! `S cos^α ψ` by `2 δ S α cos^{α−1}ψ sin ψ` (the reflected ray turns by `2δ`; Blinn-Phong's
-//! half vector by `δ`, counted as Phong's), where `D = Σ R_d L` and `S = Σ R_s L` over the
-//! lights at the object's nearest point (falloff `1/d²`, cones and windows ≤ 1). The value
-//! error becomes steps through the sRGB curve at the value it sits on: `255 (srgb(v + Δ) −
-//! srgb(v))` with `v` the ambient and emitted floor plus the term, maximised over `θ` and `ψ`.
+//! The terminator's gate (`n·l > 0` cuts the lobe off) needs no rule of its own: a sample
+//! within `δ` of the terminator sees the step. A spot cone's hard edge depends on the position,
+//! not the normal: the chord moves it by the sagitta, a share `h²/8` of the pixels (Gouraud: the
+//! cone is evaluated per vertex, a share `h`), each off by the whole step
+//! ([`Exposure::cone`]) — a mass added to the samples' distribution.
 
+use crate::lighting::f64::{LightSet, Material, shade};
 use crate::output::linear_to_srgb;
 use crate::scene::Shading;
+use glam::DVec3;
 
 /// The error of a perfect configuration: f32 shading, vertex snapping to 1/256 pixel and
 /// the rasteriser's interpolation, in steps (measured: ray-cast spheres and planes against
 /// the f64 ray-caster stay under it at the 99th percentile).
 pub const FLOOR_STEPS: f64 = 0.02;
 
-/// The models' scale, per surface (sphere, torus) and shading frequency (flat, Gouraud,
-/// Phong), fitted in two steps on seeded scenes kept apart from the proof's (seeds 1000 …):
-///
-/// 1. per object: `shade bench budget --calibrate` measures each object's p99 over the raw
-///    model on every grid configuration (p99 between 0.1 and 8 steps, no discontinuity);
-///    the 95th percentile of that ratio × 1.25 on lavapipe is sphere 0.51 / 0.49 / 0.45,
-///    torus 0.41 / 0.14 / 0.25 (the raw model is conservative on most objects: medians
-///    0.04 … 0.14);
-/// 2. per frame: those × κ. A frame's 99th percentile is over all its pixels, so an object's
-///    worst pixels are diluted by the others' and the per-object scale is conservative for
-///    frames. On the 20 scenes from seed 1000, κ = 0.25 met E on 98.9 % of the (scene, E)
-///    pairs and 0.18 on 95.7 %; but 0.25 met only 82.6 % of the proof's scenes (seeds 0 …):
-///    20 calibration scenes were too few, and the choice was looked at on the proof's. κ = 0.35
-///    met 100 % of 40 calibration scenes (seeds 1000 … 1039) and is kept.
-pub const CALIBRATION: [[f64; 3]; 2] = [[0.179, 0.172, 0.158], [0.144, 0.049, 0.088]];
+/// Samples per side of the grid over the projected disc (about 1 260 inside it; fewer with
+/// many lights, see [`crate::budget`]).
+pub const GRID: usize = 40;
+
+/// The models' scale on the normal's error `δ` (Gouraud: on the interpolation's), per surface
+/// (sphere, torus) and shading frequency (flat, Gouraud, Phong): `δ` above is the worst over a
+/// facet, most pixels see less. Fitted by `shade bench budget --calibrate` on seeded scenes kept
+/// apart from the proof's (seeds 1000 … 1039, shadows off): per object and grid configuration
+/// with a measured p99 between 0.1 and 8 steps, the scale at which the model's p99 equals the
+/// measured one; these are the 95th percentiles (medians 0.55 / 0.63 / 0.71 and 0.45 / 0.46 /
+/// 0.67: the spread the quantile model leaves is under 3×). No frame-level factor: the frame's
+/// share of pixels is handled by the spare ([`crate::budget::spare_shares`]).
+pub const CALIBRATION: [[f64; 3]; 2] = [[0.74, 1.49, 1.09], [0.81, 1.13, 1.43]];
 
 /// The coarsest facet the models are used for, radians: the calibration's errors fall as
 /// `h²` from there on, and grow faster on coarser meshes (a 16-segment torus's tube has
@@ -63,16 +74,9 @@ pub const MAX_FACET_ANGLE: f64 = 0.4;
 /// The largest sagitta, in pixels, the models are used for: a facet's chord lies `R h²/8`
 /// pixels inside the silhouette of a surface `R` pixels in radius; past a quarter of a pixel
 /// the polygonal outline puts pixels near the rim on flattened facets, which the second-order
-/// model does not describe (the proof's misses at E = 4 were there with half a pixel). With
-/// [`MAX_FACET_ANGLE`] this is where the projected size enters the choice most: a sphere 60 px
-/// in radius needs 48 segments at least, 300 px 96, 10 px 16.
+/// model does not describe. With [`MAX_FACET_ANGLE`] this is where the projected size enters
+/// the choice most: a sphere 60 px in radius needs 48 segments at least, 300 px 96, 10 px 16.
 pub const MAX_SAGITTA_PX: f64 = 0.25;
-
-/// Whether a tessellation of facet angle `h` drawn `R` pixels in radius is within the
-/// models' domain ([`MAX_FACET_ANGLE`], [`MAX_SAGITTA_PX`]).
-pub fn modelled(h: f64, radius_px: f64) -> bool {
-    h <= MAX_FACET_ANGLE && radius_px * h * h / 8.0 <= MAX_SAGITTA_PX
-}
 
 /// A tessellated surface the models know.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -85,132 +89,226 @@ pub enum Surface {
 
 /// The share of an object's pixels its prediction may leave out, by default: the frame's
 /// 99th percentile leaves 1 % of its pixels; the curved objects share 0.8 % of the frame
-/// ([`crate::budget::spare_shares`]), 0.2 % kept. An object's share is split in three: its
-/// highlight's core, its terminator and its discontinuities ([`Exposure::spare`]).
+/// ([`crate::budget::spare_shares`]), 0.2 % kept.
 pub const DEFAULT_SPARE: f64 = 0.008;
 
-/// `ψ` (between `v` and `r`) under which a third of `spare` of the pixels lie: a pixel's `ψ`
-/// is under `Ψ` where its normal is within `Ψ/2` of the half vector, a cap whose projection is
-/// `≈ (Ψ/2)²` of the object's disc, so `Ψ = 2√(spare/3)`; the lobe is sampled from there.
-pub fn highlight_psi(spare: f64) -> f64 {
-    2.0 * (spare / 3.0).sqrt()
-}
-
-/// `n·l` under which a third of `spare` of the pixels lie: `n·l < c` is a band of angular
-/// width `c` along the terminator, at most `2c/π` of the disc (seen face-on), so
-/// `c = (spare/3) π/2`; the diffuse term is sampled from there.
-pub fn terminator_cos(spare: f64) -> f64 {
-    spare / 3.0 * std::f64::consts::FRAC_PI_2
-}
-
-/// The light an object receives, per channel at its brightest, in linear radiance.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// What an object is lit by and how it is seen: what its shading is evaluated from.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Exposure {
-    /// `Σ R_d L` over the lights (the diffuse term at `n·l = 1`).
-    pub diffuse: f64,
-    /// `Σ R_s L` over the lights (the lobe's peak).
-    pub specular: f64,
-    /// The value everywhere: `R_a L_a` + emission.
-    pub base: f64,
-    /// The material's shininess `α`.
-    pub shininess: f64,
-    /// The largest step in the shading across the surface, linear: the lobe cut off where
-    /// `n·l` turns negative (`S max(−v·l, 0)^α` along the terminator, where `r = −l`) and a
-    /// spot cone's hard edge (`L cos^e(cutoff) (R_d + R_s)`).
-    pub jump: f64,
-    /// The share of the object's pixels the prediction may leave out ([`DEFAULT_SPARE`]): a
-    /// third each to its highlight's core, its terminator and its discontinuities.
+    /// Its material.
+    pub material: Material,
+    /// The lights reaching it (shadows are not modelled: they only darken).
+    pub lights: LightSet,
+    /// Where the eye is.
+    pub eye: DVec3,
+    /// Its bounding sphere, `(centre, radius)`, world units.
+    pub bounds: (DVec3, f64),
+    /// The Blinn-Phong lobe instead of Phong's.
+    pub blinn: bool,
+    /// The largest hard spot-cone edge across the object, linear, largest channel:
+    /// `L cos^e(cutoff) (R_d + R_s)` at its nearest point.
+    pub cone: f64,
+    /// The share of the object's pixels the prediction may leave out ([`DEFAULT_SPARE`]).
     pub spare: f64,
 }
 
-/// The share of an object's pixels on the wrong side of a discontinuity (terminator, cone
-/// edge): the edge moves by the angle the shading errs by — `δ` for per-pixel shading, a
-/// whole facet `h` for Gouraud (the gate is per vertex, interpolated across a facet) and
-/// flat (the facet normal decides) — and sweeps `δ R` pixels of an edge `≈ π R` long, of
-/// `π R²`: a share `δ`, whatever the size.
-pub fn band(shading: Shading, h: f64, radius_px: f64) -> f64 {
-    match shading {
-        Shading::Raycast => 0.0,
-        Shading::Phong => h * h / 8.0 * (1.0 + (radius_px.max(1.0) / 3.0).sqrt()),
-        Shading::Flat | Shading::Gouraud => h,
+impl Exposure {
+    /// The value everywhere, linear: `R_a L_a` + emission.
+    pub fn base(&self) -> DVec3 {
+        self.material.ambient * self.lights.ambient + self.material.emissive
     }
 }
 
-/// The facet angle `h` of a surface tessellated with `segments` around and `rings` across
-/// (a sphere's rings span `π`, a torus's tube `2π`).
-pub fn facet_angle(surface: Surface, segments: u32, rings: u32) -> f64 {
-    let across = if surface == Surface::Sphere { std::f64::consts::PI } else { std::f64::consts::TAU };
-    (std::f64::consts::TAU / segments.max(1) as f64).max(across / rings.max(1) as f64)
+/// A tessellation as the models see it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Facets {
+    /// The largest facet angle `h`, radians.
+    pub h: f64,
+    /// The grazing normal error at the outermost sample, radians: the larger over the two
+    /// directions of `(h_i²/8) √(R_i/3)`.
+    pub graze: f64,
+    /// The largest sagitta in pixels, `R_i h_i²/8`.
+    pub sagitta_px: f64,
 }
 
-/// `255 (srgb(v + Δ) − srgb(v))`, both clamped to `[0, 1]`: a linear error `Δ` at value `v`, in steps.
+impl Facets {
+    /// `segments` around (spanning the outline of `radius_px`) and `rings` across (a sphere's
+    /// span `π` of the same outline, a torus's `2π` of its tube, `tube_px` in radius).
+    pub fn of(surface: Surface, (segments, rings): (u32, u32), radius_px: f64, tube_px: f64) -> Self {
+        let (across, across_px) = match surface {
+            Surface::Sphere => (std::f64::consts::PI, radius_px),
+            Surface::Torus => (std::f64::consts::TAU, tube_px),
+        };
+        let spans =
+            [(std::f64::consts::TAU / segments.max(1) as f64, radius_px), (across / rings.max(1) as f64, across_px)];
+        let fold = |f: &dyn Fn(f64, f64) -> f64| spans.iter().map(|&(h, r)| f(h, r.max(1.0))).fold(0.0, f64::max);
+        Self {
+            h: fold(&|h, _| h),
+            graze: fold(&|h, r| h * h / 8.0 * (r / 3.0).sqrt()),
+            sagitta_px: fold(&|h, r| r * h * h / 8.0),
+        }
+    }
+
+    /// Whether the models describe it ([`MAX_FACET_ANGLE`], [`MAX_SAGITTA_PX`]).
+    pub fn modelled(&self) -> bool {
+        self.h <= MAX_FACET_ANGLE && self.sagitta_px <= MAX_SAGITTA_PX
+    }
+}
+
+/// The share of an object's pixels on the wrong side of a spot cone's hard edge: the chord
+/// moves the surface by its sagitta, `R h²/8` px along an edge `≈ 2R` long, of `π R²` (per-pixel
+/// shading, flat or Phong: a share `≈ h²/8`); Gouraud evaluates the cone per vertex and spreads
+/// the edge over a facet (a share `h`).
+pub fn cone_band(shading: Shading, h: f64) -> f64 {
+    match shading {
+        Shading::Raycast => 0.0,
+        Shading::Phong | Shading::Flat => h * h / 8.0,
+        Shading::Gouraud => h,
+    }
+}
+
+/// `255 |srgb(v ± Δ) − srgb(v)|`, the larger side, all clamped to `[0, 1]`: a linear error `Δ`
+/// at value `v`, in steps.
 pub fn steps(v: f64, delta: f64) -> f64 {
     let enc = |x: f64| linear_to_srgb(x.clamp(0.0, 1.0));
-    255.0 * (enc(v + delta.abs()) - enc(v)).abs()
+    let d = delta.abs();
+    255.0 * (enc(v + d) - enc(v)).max(enc(v) - enc(v - d))
 }
 
-/// The worst case over `θ` of a diffuse error: `D δ sin θ` (plus `D c cos θ`, the Gouraud
-/// interpolation term) at the value `base + D cos θ`.
-fn diffuse_worst(e: &Exposure, delta: f64, curvature: f64) -> f64 {
-    (0..=64)
-        .map(|k| {
-            let c0 = terminator_cos(e.spare);
-            let c = c0 + (1.0 - c0) * k as f64 / 64.0;
-            let s = (1.0 - c * c).sqrt();
-            steps(e.base + e.diffuse * c, e.diffuse * (delta * s + curvature * c))
-        })
-        .fold(0.0, f64::max)
+/// One sample of the visible surface: where it is, its normal, two tangents (`t₁` towards
+/// the rim), towards the eye, `tan θ_v` and the shading there.
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    x: DVec3,
+    n: DVec3,
+    rim: DVec3,
+    across: DVec3,
+    v: DVec3,
+    tan_view: f64,
+    value: DVec3,
 }
 
-/// The worst case over `ψ` of the lobe's error for a normal off by `δ`:
-/// `2 δ S α cos^{α−1}ψ sin ψ` at the value `base + S cos^α ψ`.
-fn lobe_worst(e: &Exposure, delta: f64) -> f64 {
-    let alpha = e.shininess.max(0.0);
-    // ψ is sampled over [ψ_min, max(4/√α, 2ψ_min)] (past 4/√α the lobe is e^{-8} of its peak).
-    let core = highlight_psi(e.spare).min(std::f64::consts::FRAC_PI_4);
-    let width = (4.0 / alpha.max(1e-6).sqrt()).clamp(2.0 * core, std::f64::consts::FRAC_PI_2);
-    (0..=128)
-        .map(|k| {
-            let psi = core + (width - core) * k as f64 / 128.0;
-            let lobe = psi.cos().max(0.0).powf(alpha);
-            let slope = alpha * psi.cos().max(0.0).powf((alpha - 1.0).max(0.0)) * psi.sin();
-            // The lobe's change is at most what is on either side of it: the peak and 0.
-            let change = (2.0 * delta * e.specular * slope).min(e.specular);
-            steps(e.base + e.specular * lobe, change)
-        })
-        .fold(0.0, f64::max)
+/// An object's samples (see the module's text), evaluated once for all its configurations.
+#[derive(Clone, Debug)]
+pub struct Samples {
+    exposure: Exposure,
+    samples: Vec<Sample>,
+    /// `tan θ_v` at the outermost sample.
+    tan_reach: f64,
 }
 
-/// The predicted error, in steps, of a mesh with facet angle `h` drawn `R` pixels in radius
-/// with `shading` (ray-cast: the floor). The model of the module's table, before calibration.
-pub fn raw_error(e: &Exposure, shading: Shading, h: f64, radius_px: f64) -> f64 {
-    let graze = h * h / 8.0 * (radius_px.max(1.0) / 3.0).sqrt();
-    match shading {
-        Shading::Raycast => 0.0,
-        Shading::Phong => {
-            let delta = h * h / 8.0 + graze;
-            diffuse_worst(e, delta, 0.0).max(lobe_worst(e, delta))
+impl Samples {
+    /// The samples of `exposure`'s object drawn `R` pixels in radius, on a `grid`² grid.
+    pub fn new(exposure: Exposure, radius_px: f64, grid: usize) -> Self {
+        let (centre, radius) = exposure.bounds;
+        let view = (exposure.eye - centre).normalize_or(DVec3::Z);
+        let (t1, t2) = view.any_orthonormal_pair();
+        let reach = (1.0 - 1.5 / radius_px.max(1.5)).max(0.0);
+        let cell = 2.0 / grid as f64;
+        let at = |i: usize| -1.0 + (i as f64 + 0.5) * cell;
+        let disc = (0..grid).flat_map(|i| (0..grid).map(move |j| (at(i), at(j))));
+        let inside = disc.filter(|&(x, y)| x * x + y * y <= reach * reach);
+        let samples = inside
+            .map(|(x, y)| {
+                let rho = (x * x + y * y).sqrt();
+                let z = (1.0 - rho * rho).sqrt();
+                let n = t1 * x + t2 * y + view * z;
+                let radial = (t1 * x + t2 * y).try_normalize().unwrap_or(t1);
+                // Towards the rim in the surface's tangent plane.
+                let rim = (radial * z - view * rho).normalize_or(t1);
+                let p = centre + n * radius;
+                let v = (exposure.eye - p).normalize_or(view);
+                let value = shade_at(&exposure, p, n, v);
+                Sample { x: p, n, rim, across: n.cross(rim), v, tan_view: rho / z.max(1e-9), value }
+            })
+            .collect();
+        Self { exposure, samples, tan_reach: reach / (1.0 - reach * reach).sqrt().max(1e-9) }
+    }
+
+    /// The exposure sampled.
+    pub fn exposure(&self) -> &Exposure {
+        &self.exposure
+    }
+
+    /// The error at one sample, in steps, of `facets` shaded `shading` (`scale`: the calibration).
+    fn error(&self, s: &Sample, shading: Shading, facets: Facets, scale: f64) -> f64 {
+        let e = &self.exposure;
+        let f = |n: DVec3| shade_at(e, s.x, n, s.v);
+        let h = facets.h;
+        let graze = scale * facets.graze * s.tan_view / self.tan_reach;
+        let normal_error = |own: f64| {
+            let (along, across) = (own + graze, own);
+            let turns = [(s.rim, along), (-s.rim, along), (s.across, across), (-s.across, across)];
+            turns.iter().map(|&(t, a)| encoded_gap(f(turned(s.n, t, a)), s.value)).fold(0.0, f64::max)
+        };
+        match shading {
+            Shading::Raycast => 0.0,
+            Shading::Phong => normal_error(scale * h * h / 8.0),
+            Shading::Flat => normal_error(scale * 0.6 * h),
+            Shading::Gouraud => {
+                let mid = |t: DVec3| (f(turned(s.n, t, h / 2.0)) + f(turned(s.n, -t, h / 2.0))) / 2.0;
+                let interp = (mid(s.rim) - s.value).abs().max((mid(s.across) - s.value).abs()) * scale;
+                let grazing = (f(turned(s.n, s.rim, graze)) - s.value).abs();
+                steps3(s.value, interp + grazing)
+            }
         }
-        Shading::Flat => {
-            let delta = 0.6 * h + graze;
-            diffuse_worst(e, delta, 0.0).max(lobe_worst(e, delta))
+    }
+
+    /// The predicted error, in steps, of `facets` shaded `shading` at `scale` times the normal
+    /// error: the `(1 − spare)` quantile of the samples' errors and the cone edge's band.
+    pub fn raw_error(&self, shading: Shading, facets: Facets, scale: f64) -> f64 {
+        if shading == Shading::Raycast {
+            return 0.0;
         }
-        Shading::Gouraud => {
-            // The lobe interpolated across a facet: S α (2h)²/8, the whole lobe once h ≥ 1/√α.
-            let missed = (e.shininess * h * h / 2.0).min(1.0);
-            let lobe = steps(e.base, e.specular * missed).max(lobe_worst(e, graze));
-            diffuse_worst(e, graze, h * h / 8.0).max(lobe)
-        }
+        let e = &self.exposure;
+        // The cone edge's share of the pixels, each off by the whole step; the samples share the rest.
+        let band = if e.cone > 0.0 { cone_band(shading, scale * facets.h).min(1.0) } else { 0.0 };
+        let each = (1.0 - band) / self.samples.len().max(1) as f64;
+        let errors = self.samples.iter().map(|s| (self.error(s, shading, facets, scale), each));
+        let mut weighted: Vec<(f64, f64)> = errors.collect();
+        weighted.push((steps3(e.base(), DVec3::splat(e.cone)), band));
+        quantile(weighted, e.spare)
+    }
+
+    /// The calibrated prediction: [`Self::raw_error`] at the [`CALIBRATION`] scale, plus [`FLOOR_STEPS`].
+    pub fn predicted(&self, surface: Surface, shading: Shading, facets: Facets) -> f64 {
+        self.raw_error(shading, facets, scale(surface, shading)) + FLOOR_STEPS
     }
 }
 
-/// The calibrated prediction: `CALIBRATION[shading] × raw + FLOOR_STEPS`, and at least the
-/// discontinuity's step (doubled: the step is estimated from the object's centre, and a
-/// non-convex torus sees it from more sides) where it sweeps more than a third of [`Exposure::spare`] of the pixels.
-pub fn predicted(e: &Exposure, surface: Surface, shading: Shading, h: f64, radius_px: f64) -> f64 {
-    let swept = band(shading, h, radius_px) > e.spare / 3.0;
-    let jump = if swept { steps(e.base, 2.0 * e.jump) } else { 0.0 };
-    (scale(surface, shading) * raw_error(e, shading, h, radius_px) + FLOOR_STEPS).max(jump)
+/// The shading at `x` with normal `n` seen along `v`, linear, per channel: the lighting maths.
+fn shade_at(e: &Exposure, x: DVec3, n: DVec3, v: DVec3) -> DVec3 {
+    shade(&e.material, &e.lights, x, n, v, e.blinn)
+}
+
+/// `n` turned by `angle` towards the unit tangent `t`.
+fn turned(n: DVec3, t: DVec3, angle: f64) -> DVec3 {
+    n * angle.cos() + t * angle.sin()
+}
+
+/// The largest channel's `255 |srgb(a) − srgb(b)|`.
+fn encoded_gap(a: DVec3, b: DVec3) -> f64 {
+    let enc = |x: f64| linear_to_srgb(x.clamp(0.0, 1.0));
+    (0..3).map(|c| 255.0 * (enc(a[c]) - enc(b[c])).abs()).fold(0.0, f64::max)
+}
+
+/// The largest channel's [`steps`] of the linear errors `delta` at `v`.
+fn steps3(v: DVec3, delta: DVec3) -> f64 {
+    (0..3).map(|c| steps(v[c], delta[c])).fold(0.0, f64::max)
+}
+
+/// The `(1 − spare)` quantile of a distribution given as weighted `(error, weight)` pairs
+/// (weights summing to 1): the largest error with more than `spare` of the weight at or above it.
+fn quantile(mut weighted: Vec<(f64, f64)>, spare: f64) -> f64 {
+    weighted.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut above = 0.0;
+    weighted
+        .into_iter()
+        .find(|&(_, w)| {
+            above += w;
+            above > spare
+        })
+        .map_or(0.0, |(x, _)| x)
 }
 
 /// The calibration constant of `surface` shaded `shading` ([`CALIBRATION`]; ray-cast: 0).
@@ -227,3 +325,19 @@ pub fn scale(surface: Surface, shading: Shading) -> f64 {
 /// The floor of f16 reflectance, in steps: its ~3·10⁻³ relative error through the sRGB
 /// curve, whose `v · srgb'(v)` is at most `1.055/2.4 ≈ 0.44` (at `v = 1`).
 pub const HALF_FLOOR_STEPS: f64 = 255.0 * 0.44 * 3e-3;
+
+#[cfg(test)]
+mod tests {
+    use super::quantile;
+
+    #[test]
+    fn the_quantile_is_the_largest_error_with_more_than_the_spare_at_or_above_it() {
+        let d = vec![(1.0, 0.5), (5.0, 0.2), (3.0, 0.3)];
+        // Above 5: 0.2; at or above 3: 0.5; at or above 1: 1.
+        assert_eq!(quantile(d.clone(), 0.1), 5.0);
+        assert_eq!(quantile(d.clone(), 0.2), 3.0);
+        assert_eq!(quantile(d.clone(), 0.25), 3.0);
+        assert_eq!(quantile(d.clone(), 0.6), 1.0);
+        assert_eq!(quantile(d, 1.0), 0.0);
+    }
+}
