@@ -11,6 +11,10 @@ struct Cli {
     /// Print progress and wgpu logs to stderr.
     #[arg(short, long, global = true)]
     verbose: bool,
+    /// The error budget's cost model for this adapter (TOML, as `shade bench scaling
+    /// --write-cost-model` writes it; default: lavapipe's).
+    #[arg(long, global = true, value_name = "FILE")]
+    cost_model: Option<PathBuf>,
     #[command(subcommand)]
     command: Command,
 }
@@ -125,6 +129,10 @@ enum BenchCommand {
         /// Print JSON instead of the tables.
         #[arg(long)]
         json: bool,
+        /// Write the error budget's cost model fitted to the sweeps (the triangle and pixel slopes;
+        /// the rest from `--cost-model` or lavapipe's) to FILE, for `--cost-model FILE`.
+        #[arg(long, value_name = "FILE")]
+        write_cost_model: Option<PathBuf>,
     },
     /// Rendering to an error budget: planned frames against the fastest grid configuration
     /// meeting each E, on the reference scenes and seeded random ones.
@@ -318,13 +326,15 @@ struct CompareArgs {
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
     init_logging(cli.verbose);
-    let result = match cli.command {
-        Command::Render(args) => render(args),
-        Command::View(args) => view(args),
+    let cost =
+        cli.cost_model.as_deref().map_or(Ok(shade::budget::CostModel::default()), shade::budget::CostModel::load);
+    let result = cost.and_then(|cost| match cli.command {
+        Command::Render(args) => render(args, &cost),
+        Command::View(args) => view(args, cost),
         Command::Compare(args) => compare(args),
-        Command::Bench { which } => bench(which),
-        Command::Info { scene, max_error } => info(scene.as_deref(), max_error),
-    };
+        Command::Bench { which } => bench(which, &cost),
+        Command::Info { scene, max_error } => info(scene.as_deref(), max_error, &cost),
+    });
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -383,7 +393,7 @@ fn parse_sets(sets: &[String]) -> shade::Result<Vec<(String, String)>> {
         .collect()
 }
 
-fn render(args: RenderArgs) -> shade::Result<()> {
+fn render(args: RenderArgs, cost: &shade::budget::CostModel) -> shade::Result<()> {
     let mut scenes = Vec::new();
     if args.scenes.is_empty() {
         scenes.push(Scene::default_scene());
@@ -399,7 +409,7 @@ fn render(args: RenderArgs) -> shade::Result<()> {
         let output = args.output.clone().unwrap_or_else(|| PathBuf::from("shade.png"));
         let job = shade::batch::Job { scene: scenes[0].clone(), path: output.clone() };
         return match this_runs_jobs(vec![job], &args)? {
-            Some(_) => render_one(&scenes[0], &output, &args),
+            Some(_) => render_one(&scenes[0], &output, &args, cost),
             None => Ok(()),
         };
     }
@@ -408,7 +418,7 @@ fn render(args: RenderArgs) -> shade::Result<()> {
     }
     // A batch is planned scene by scene (a turntable from its first camera), in f32.
     for scene in &mut scenes {
-        if let Some(budget) = planned(scene, shade::budget::Capabilities::default()) {
+        if let Some(budget) = planned(scene, cost, shade::budget::Capabilities::default()) {
             *scene = budget.scene;
         }
     }
@@ -418,7 +428,7 @@ fn render(args: RenderArgs) -> shade::Result<()> {
     render_batch(&scenes, &args)
 }
 
-fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<()> {
+fn render_one(scene: &Scene, output: &Path, args: &RenderArgs, cost: &shade::budget::CostModel) -> shade::Result<()> {
     let begun = std::time::Instant::now();
     // Refuse an unwritable output before spending time on the render.
     shade::output::check_destination(output)?;
@@ -429,7 +439,7 @@ fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<
         Backend::Gpu => {
             let mut renderer = Renderer::headless()?;
             log::info!("rendering {} on {}", scene.name, renderer.context().adapter.get_info().name);
-            let budget = planned(scene, shade::budget::Capabilities::of(&renderer));
+            let budget = planned(scene, cost, shade::budget::Capabilities::of(&renderer));
             let (scene, half) = budget.as_ref().map_or((scene, args.f16), |b| (&b.scene, b.half || args.f16));
             for line in shade::plan::FramePlan::of(scene).light_report(scene) {
                 log::info!("{line}");
@@ -438,7 +448,7 @@ fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<
             renderer.render_with(scene, &options)?.frame
         }
         Backend::Cpu => {
-            let budget = planned(scene, shade::budget::Capabilities::default());
+            let budget = planned(scene, cost, shade::budget::Capabilities::default());
             shade::reference::rasterize(budget.as_ref().map_or(scene, |b| &b.scene), shade::reference::Precision::F64)
         }
         Backend::Raycast => {
@@ -463,8 +473,12 @@ fn render_one(scene: &Scene, output: &Path, args: &RenderArgs) -> shade::Result<
 }
 
 /// The scene planned to its error budget (`None` without one), the plan logged (`-v`).
-fn planned(scene: &Scene, caps: shade::budget::Capabilities) -> Option<shade::budget::Budget> {
-    let budget = shade::budget::plan(scene, &shade::budget::CostModel::default(), caps)?;
+fn planned(
+    scene: &Scene,
+    cost: &shade::budget::CostModel,
+    caps: shade::budget::Capabilities,
+) -> Option<shade::budget::Budget> {
+    let budget = shade::budget::plan(scene, cost, caps)?;
     for line in budget.report() {
         log::info!("{line}");
     }
@@ -558,7 +572,7 @@ fn render_batch(scenes: &[Scene], args: &RenderArgs) -> shade::Result<()> {
     }
 }
 
-fn info(scene: Option<&Path>, max_error: Option<f64>) -> shade::Result<()> {
+fn info(scene: Option<&Path>, max_error: Option<f64>, cost: &shade::budget::CostModel) -> shade::Result<()> {
     let mut scene = scene.map(Scene::load).transpose()?;
     if let (Some(scene), Some(e)) = (scene.as_mut(), max_error) {
         scene.output.max_error = e;
@@ -574,7 +588,7 @@ fn info(scene: Option<&Path>, max_error: Option<f64>) -> shade::Result<()> {
             println!("  {line}");
         }
         let caps = shade::budget::Capabilities::of(&renderer);
-        if let Some(budget) = shade::budget::plan(&scene, &shade::budget::CostModel::default(), caps) {
+        if let Some(budget) = shade::budget::plan(&scene, cost, caps) {
             for line in budget.report() {
                 println!("  {line}");
             }
@@ -621,7 +635,7 @@ fn compare(args: CompareArgs) -> shade::Result<()> {
     Ok(())
 }
 
-fn bench(which: BenchCommand) -> shade::Result<()> {
+fn bench(which: BenchCommand, cost: &shade::budget::CostModel) -> shade::Result<()> {
     match which {
         BenchCommand::Accuracy { quick, out, reps } => {
             let mut renderer = Renderer::headless()?;
@@ -659,13 +673,19 @@ fn bench(which: BenchCommand) -> shade::Result<()> {
             println!("batch rate / rendering rate: {:.2}x", r_batch / r_alone);
             Ok(())
         }
-        BenchCommand::Scaling { quick, reps, no_cpu, json } => {
+        BenchCommand::Scaling { quick, reps, no_cpu, json, write_cost_model } => {
             let mut renderer = Renderer::headless()?;
             let info = renderer.context().adapter.get_info();
             let adapter = format!("{} ({})", info.name, info.driver_info);
             let reps = if quick { reps.min(3) } else { reps };
             let settings = shade::bench::scaling::Settings { quick, reps, cpu: !no_cpu };
             let sweeps = shade::bench::scaling::run(&mut renderer, settings)?;
+            if let Some(path) = &write_cost_model {
+                let fitted = shade::bench::scaling::cost_model(&sweeps, cost)
+                    .ok_or_else(|| shade::Error::Unsupported("the sweeps give no cost model".into()))?;
+                std::fs::write(path, fitted.to_toml())
+                    .map_err(|source| shade::Error::Io { path: path.clone(), source })?;
+            }
             if json {
                 println!("{}", serde_json::to_string_pretty(&sweeps).unwrap_or_default());
             } else {
@@ -682,8 +702,7 @@ fn bench(which: BenchCommand) -> shade::Result<()> {
                 print!("{}", shade::bench::budget::calibrate(&mut renderer, settings)?);
                 return Ok(());
             }
-            let cost = shade::budget::CostModel::default();
-            let rows = shade::bench::budget::run(&mut renderer, settings, &cost, &|name| eprintln!("{name}"))?;
+            let rows = shade::bench::budget::run(&mut renderer, settings, cost, &|name| eprintln!("{name}"))?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&rows).unwrap_or_default());
             } else {
@@ -719,7 +738,7 @@ fn bench(which: BenchCommand) -> shade::Result<()> {
     }
 }
 
-fn view(args: ViewArgs) -> shade::Result<()> {
+fn view(args: ViewArgs, cost: shade::budget::CostModel) -> shade::Result<()> {
     let mut sets = parse_sets(&args.sets)?;
     if let Some(ev) = args.exposure {
         sets.insert(0, ("output.exposure".to_owned(), ev.to_string()));
@@ -737,5 +756,6 @@ fn view(args: ViewArgs) -> shade::Result<()> {
         resize_every: args.resize_every,
         add_lights: args.add_lights,
         error_view: args.error_view,
+        cost,
     })
 }

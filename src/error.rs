@@ -40,6 +40,15 @@ pub enum Error {
         /// Every problem found, in file order.
         errors: Vec<FieldError>,
     },
+    /// A settings file (a cost model) that parsed but holds values out of range; every problem
+    /// found is listed.
+    #[error("{}", list_errors(file, errors))]
+    InvalidFile {
+        /// The file.
+        file: String,
+        /// Every problem found, in file order.
+        errors: Vec<FieldError>,
+    },
     /// A scene file that is not valid TOML or has a value of the wrong type.
     #[error("{file}:{line}:{column}: {message}")]
     Parse {

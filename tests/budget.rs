@@ -347,3 +347,43 @@ fn a_larger_spare_never_predicts_more() {
         last = e;
     }
 }
+
+#[test]
+fn a_cost_model_file_round_trips_changes_the_plan_and_names_what_is_wrong() {
+    let dir = std::env::temp_dir().join(format!("shade_cost_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = |name: &str| dir.join(name).to_str().expect("utf-8").to_owned();
+    // Round trip: every field written, read back equal; a missing field keeps the default.
+    let mut model = CostModel { raycast_ms_per_list: 50.0, ..CostModel::default() };
+    std::fs::write(path("full.toml"), model.to_toml()).expect("writes");
+    assert_eq!(CostModel::load(path("full.toml")).expect("loads"), model);
+    std::fs::write(path("one.toml"), "raycast_factor = 1e6\n").expect("writes");
+    model = CostModel { raycast_factor: 1e6, ..CostModel::default() };
+    assert_eq!(CostModel::load(path("one.toml")).expect("loads"), model);
+    // The default scene's sphere is ray-cast under lavapipe's model; a ray-cast fragment a
+    // million times dearer makes it a mesh.
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/default.toml");
+    let sphere = |out: &str| out.lines().find(|l| l.starts_with("  object 0 sphere")).unwrap_or_default().to_owned();
+    let (ok, out, err) = shade(&["info", scene, "--max-error", "1"]);
+    assert!(ok && sphere(&out).contains("): ray-cast"), "{out}{err}");
+    let (ok, out, err) = shade(&["info", scene, "--max-error", "1", "--cost-model", &path("one.toml")]);
+    assert!(ok && sphere(&out).contains(" segments, "), "{out}{err}");
+    // What is wrong, one line each: the file, the field, the value.
+    std::fs::write(path("bad.toml"), "ms_per_mpx = -2.0\nhalf_factor = 0.0\n").expect("writes");
+    let (ok, _, err) = shade(&["info", "--cost-model", &path("bad.toml")]);
+    assert!(!ok);
+    let bad = path("bad.toml");
+    assert_eq!(
+        err.trim(),
+        format!(
+            "error: {bad}: ms_per_mpx: -2 is out of range [0, ∞)\nerror: {bad}: half_factor: 0 is out of range (0, ∞)"
+        )
+    );
+    std::fs::write(path("typo.toml"), "ms_per_ktris = 0.1\n").expect("writes");
+    let (ok, _, err) = shade(&["render", "--cost-model", &path("typo.toml"), "-o", "never.png"]);
+    let typo = path("typo.toml");
+    assert!(!ok);
+    assert!(err.trim().starts_with(&format!("error: {typo}:1:1: ms_per_ktris: unknown field `ms_per_ktris`")), "{err}");
+    assert!(err.trim().ends_with("(did you mean `ms_per_ktri`?)") && err.trim().lines().count() == 1, "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

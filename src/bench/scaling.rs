@@ -246,7 +246,7 @@ pub fn report(sweeps: &[Sweep], adapter: &str) -> String {
             );
         }
     }
-    if let Some(m) = cost_model(sweeps) {
+    if let Some(m) = cost_model(sweeps, &crate::budget::CostModel::default()) {
         let _ = writeln!(
             out,
             "\ncost model for the error budget (ms): {:.4} per k triangles + {:.5} per k triangles per light, \
@@ -258,11 +258,11 @@ pub fn report(sweeps: &[Sweep], adapter: &str) -> String {
 }
 
 /// The error budget's cost model fitted to the resolution and triangle sweeps (both with
-/// [`SWEEP_LIGHTS`] lights): lit and floor slopes per megapixel and per thousand triangles.
-pub fn cost_model(sweeps: &[Sweep]) -> Option<crate::budget::CostModel> {
+/// [`SWEEP_LIGHTS`] lights): lit and floor slopes per megapixel and per thousand triangles,
+/// the other fields from `base`.
+pub fn cost_model(sweeps: &[Sweep], base: &crate::budget::CostModel) -> Option<crate::budget::CostModel> {
     let [_, pixels, triangles] = sweeps else { return None };
     let slopes = |s: &Sweep| (s.shaded.slope, s.trivial.slope);
-    let base = crate::budget::CostModel::default();
     Some(base.fitted(slopes(triangles), slopes(pixels), SWEEP_LIGHTS as f64))
 }
 

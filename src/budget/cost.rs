@@ -19,8 +19,11 @@
 
 use crate::scene::Shading;
 
-/// Milliseconds per unit of work on one adapter.
+/// Milliseconds per unit of work on one adapter. As a file (`--cost-model FILE`, TOML, what
+/// `shade bench scaling --write-cost-model FILE` writes): these fields, each optional (a missing
+/// one keeps lavapipe's [`Default`]).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct CostModel {
     /// Per thousand triangles, trivially shaded (the triangle sweep's floor slope).
     pub ms_per_ktri: f64,
@@ -72,6 +75,46 @@ impl Default for CostModel {
 }
 
 impl CostModel {
+    /// The model in `path` (TOML, see [`CostModel`]): every field finite and ≥ 0, f16's factor > 0.
+    pub fn load(path: impl AsRef<std::path::Path>) -> crate::Result<Self> {
+        let path = path.as_ref();
+        let text =
+            std::fs::read_to_string(path).map_err(|source| crate::Error::Io { path: path.to_owned(), source })?;
+        let file = path.display().to_string();
+        let model: Self = crate::scene::parse_toml(&text, &file)?;
+        let errors = model.check();
+        if errors.is_empty() { Ok(model) } else { Err(crate::Error::InvalidFile { file, errors }) }
+    }
+
+    /// The model as TOML ([`CostModel::load`] reads it back).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+
+    /// What is out of range: negative, infinite or NaN costs, a non-positive f16 factor.
+    pub fn check(&self) -> Vec<crate::FieldError> {
+        let fields = [
+            ("ms_per_ktri", self.ms_per_ktri),
+            ("ms_per_ktri_light", self.ms_per_ktri_light),
+            ("ms_per_mpx", self.ms_per_mpx),
+            ("ms_per_mpx_light", self.ms_per_mpx_light),
+            ("raycast_factor", self.raycast_factor),
+            ("ms_per_kvertex_light", self.ms_per_kvertex_light),
+            ("mesh_ms_per_list", self.mesh_ms_per_list),
+            ("gouraud_ms_per_list", self.gouraud_ms_per_list),
+            ("raycast_ms_per_list", self.raycast_ms_per_list),
+        ];
+        let mut errors: Vec<crate::FieldError> = fields
+            .iter()
+            .filter(|(_, v)| !(v.is_finite() && *v >= 0.0))
+            .map(|(name, v)| crate::FieldError::new(*name, format!("{v} is out of range [0, ∞)")))
+            .collect();
+        if !(self.half_factor.is_finite() && self.half_factor > 0.0) {
+            errors.push(crate::FieldError::new("half_factor", format!("{} is out of range (0, ∞)", self.half_factor)));
+        }
+        errors
+    }
+
     /// The model from `shade bench scaling`'s sweeps, each as `(lit slope, floor slope)`:
     /// the triangle sweep's per thousand triangles and the resolution sweep's per megapixel,
     /// both with `lights` lights; the shading factors are kept.

@@ -76,6 +76,11 @@ impl Scene {
 }
 
 fn parse(text: &str, source: &str) -> Result<RawScene> {
+    parse_toml(text, source)
+}
+
+/// `text` (read from `source`) as a `T`: an error names the line, the column and the field.
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, source: &str) -> Result<T> {
     let located = |span: Option<std::ops::Range<usize>>, message: String| {
         let (line, column) = line_column(text, span.map_or(0, |s| s.start));
         Error::Parse { file: source.to_owned(), line, column, message }

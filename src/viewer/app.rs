@@ -60,10 +60,10 @@ pub struct App {
 fn budgeted(
     cache: &mut Option<(Scene, Option<(Scene, bool)>)>,
     scene: Scene,
-    caps: crate::budget::Capabilities,
+    (cost, caps): (&crate::budget::CostModel, crate::budget::Capabilities),
 ) -> (Scene, bool) {
     if cache.as_ref().is_none_or(|(drawn, _)| *drawn != scene) {
-        let plan = crate::budget::plan(&scene, &crate::budget::CostModel::default(), caps);
+        let plan = crate::budget::plan(&scene, cost, caps);
         *cache = Some((scene.clone(), plan.map(|b| (b.scene, b.half))));
     }
     match cache {
@@ -223,7 +223,8 @@ impl App {
         let mut scene = self.model.drawn_scene();
         scene.output.width = width - panel_px;
         scene.output.height = height;
-        let (scene, half) = budgeted(&mut self.budget, scene, crate::budget::Capabilities::of(&gpu.renderer));
+        let caps = crate::budget::Capabilities::of(&gpu.renderer);
+        let (scene, half) = budgeted(&mut self.budget, scene, (&self.options.cost, caps));
         let frame = if scene.output.width > 0 {
             let options = RenderOptions { timestamps: true, half, ..Default::default() };
             match gpu.renderer.render_texture(&scene, &options) {

@@ -36,6 +36,8 @@ pub struct ViewerOptions {
     pub add_lights: usize,
     /// Start with the error view on; automated runs wait for its map before the last frame.
     pub error_view: bool,
+    /// The error budget's cost model (`--cost-model`).
+    pub cost: crate::budget::CostModel,
 }
 
 pub use panel::scattered_lights;
