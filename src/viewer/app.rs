@@ -50,25 +50,31 @@ pub struct App {
     total_ms: f64,
     /// Resident memory after 50 frames (soak reporting).
     rss_after_warmup: u64,
-    /// The last drawn scene and its plan to the error budget (`None`: it has none).
-    budget: Option<(Scene, Option<(Scene, bool)>)>,
+    /// The last drawn scene and its plan to the error budget.
+    budget: Option<Planned>,
+}
+
+/// A drawn scene and its plan to the error budget (`None`: it has none).
+struct Planned {
+    drawn: Scene,
+    budget: Option<crate::budget::Budget>,
 }
 
 /// `scene` as drawn — planned to its error budget where it has one, with f16 where the plan
 /// takes it — re-planned only when the drawn scene changes (the view, a slider), since a plan
 /// ray-casts the objects' coverage.
 fn budgeted(
-    cache: &mut Option<(Scene, Option<(Scene, bool)>)>,
+    cache: &mut Option<Planned>,
     scene: Scene,
     (cost, caps): (&crate::budget::CostModel, crate::budget::Capabilities),
 ) -> (Scene, bool) {
-    if cache.as_ref().is_none_or(|(drawn, _)| *drawn != scene) {
-        let plan = crate::budget::plan(&scene, cost, caps);
-        *cache = Some((scene.clone(), plan.map(|b| (b.scene, b.half))));
+    if cache.as_ref().is_none_or(|p| p.drawn != scene) {
+        let budget = crate::budget::plan(&scene, cost, caps);
+        *cache = Some(Planned { drawn: scene.clone(), budget });
     }
-    match cache {
-        Some((_, Some((planned, half)))) => (planned.clone(), *half),
-        _ => (scene, false),
+    match cache.as_ref().and_then(|p| p.budget.as_ref()) {
+        Some(b) => (b.scene.clone(), b.half),
+        None => (scene, false),
     }
 }
 
@@ -225,6 +231,8 @@ impl App {
         scene.output.height = height;
         let caps = crate::budget::Capabilities::of(&gpu.renderer);
         let (scene, half) = budgeted(&mut self.budget, scene, (&self.options.cost, caps));
+        let plan = self.budget.as_ref().and_then(|p| p.budget.as_ref());
+        self.model.plan = plan.map_or_else(Vec::new, |b| b.report());
         let frame = if scene.output.width > 0 {
             let options = RenderOptions { timestamps: true, half, ..Default::default() };
             match gpu.renderer.render_texture(&scene, &options) {

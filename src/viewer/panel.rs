@@ -36,6 +36,8 @@ pub struct Model {
     pub error_view: super::error_view::ErrorView,
     /// The error view's line for the panel (set by the frame loop, which knows the size).
     pub error_status: String,
+    /// The error budget's plan for the last frame, a line each (empty: no budget).
+    pub plan: Vec<String>,
 }
 
 /// Past this many lights the panel shows one light's controls at a time.
@@ -68,6 +70,7 @@ impl Model {
             selected_light: 0,
             error_view: Default::default(),
             error_status: String::new(),
+            plan: Vec::new(),
         }
     }
 
@@ -198,8 +201,29 @@ fn render_settings(ui: &mut egui::Ui, model: &mut Model) {
                 }
             }
         });
+        error_budget(ui, model);
         display_settings(ui, model);
     });
+}
+
+/// Rendering to an error budget (`output.max_error`): on or off, `E`, and the plan — what the
+/// planner chose in place of the shading, segments and MSAA above.
+fn error_budget(ui: &mut egui::Ui, model: &mut Model) {
+    let e = model.scene.output.max_error;
+    let mut on = e > 0.0;
+    if ui.checkbox(&mut on, "error budget (steps from the ray-caster, p99)").changed() {
+        model.apply("output.max_error", if on { "1.0" } else { "0.0" });
+    }
+    if e <= 0.0 {
+        return;
+    }
+    if let Some(v) = slider(ui, "max error (8-bit steps)", e, 0.1..=8.0, true) {
+        model.apply("output.max_error", &format!("{v:?}"));
+    }
+    ui.label("planned (in place of the shading, segments and MSAA above):");
+    for line in &model.plan {
+        ui.label(egui::RichText::new(line).small());
+    }
 }
 
 /// One segments slider for every sphere and torus (rings follow at half): tessellation
