@@ -322,3 +322,27 @@ fn the_error_view_shows_the_frames_error_against_the_ray_caster() {
     // A flat-shaded sphere is visibly wrong: the map is not black.
     assert!(stats.max_steps > 8 && count(&scene_part(&img, v), |p| p[0] > 200) > 100);
 }
+
+/// `--max-error`: the window draws the planned scene (a headless render of the plan at the
+/// viewport's size), logs the plan (`-v`) and shows it in the panel.
+#[test]
+fn the_viewer_draws_and_reports_the_scene_planned_to_an_error_budget() {
+    if !viewer_runs("the error-budget viewer test") {
+        return;
+    }
+    let (img, v, stderr) = view_logged("budget", None, &[], &["--max-error", "1", "-v"]);
+    let mut scene = Scene::default_scene();
+    (scene.output.width, scene.output.height) = (v.2, v.3);
+    scene.output.max_error = 1.0;
+    let caps = shade::budget::Capabilities::of(&common::renderer());
+    let budget = shade::budget::plan(&scene, &shade::budget::CostModel::default(), caps).expect("a budget");
+    for line in budget.report() {
+        assert!(stderr.contains(&line), "expected {line:?} in {stderr}");
+    }
+    let expected = common::gpu(&mut common::renderer(), &budget.scene).to_srgb8();
+    let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
+    common::assert_close("viewer_budget", &frame_of(&scene_part(&img, v)), &frame_of(&expected), None, tol);
+    // Planned differently from the scene as written (MSAA 4, 64 segments): the defaults drawn
+    // would not match.
+    assert_ne!(budget.scene, scene);
+}

@@ -62,7 +62,7 @@ struct Planned {
 
 /// `scene` as drawn — planned to its error budget where it has one, with f16 where the plan
 /// takes it — re-planned only when the drawn scene changes (the view, a slider), since a plan
-/// ray-casts the objects' coverage.
+/// ray-casts the objects' coverage; each new plan is logged (`-v`).
 fn budgeted(
     cache: &mut Option<Planned>,
     scene: Scene,
@@ -70,6 +70,7 @@ fn budgeted(
 ) -> (Scene, bool) {
     if cache.as_ref().is_none_or(|p| p.drawn != scene) {
         let budget = crate::budget::plan(&scene, cost, caps);
+        budget.iter().flat_map(|b| b.report()).for_each(|line| log::info!("{line}"));
         *cache = Some(Planned { drawn: scene.clone(), budget });
     }
     match cache.as_ref().and_then(|p| p.budget.as_ref()) {
