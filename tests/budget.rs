@@ -210,9 +210,18 @@ fn an_object_filling_the_screen_is_planned_and_meets_the_budget() {
     assert_eq!(covered, frame.pixels.len(), "the sphere fills the frame");
     let e = error_of(&budget.scene, &frame);
     assert!(e <= 2.0 + driver_allowance(&renderer), "p99 {e}: {:?}", budget.report());
-    // The camera inside the bounds: the projected size is unbounded, and the plan still holds.
-    let inside = sphere_scene(30.0, 1.0, DVec3::new(0.0, 0.0, 0.5));
-    assert!(planned(&inside, 2.0).objects[0].radius_px.is_infinite());
+    // The camera inside the sphere: the projected size is unbounded; the ray-cast proxy cannot
+    // draw a sphere from within (its rays start inside), so it is a mesh, and the plan holds.
+    let inside = planned(&sphere_scene(30.0, 1.0, DVec3::new(0.0, 0.0, 0.5)), 2.0);
+    let object = &inside.objects[0];
+    assert!(object.radius_px.is_infinite() && object.config.shading != Shading::Raycast, "{:?}", inside.report());
+    let frame = renderer.render(&inside.scene).expect("renders");
+    let truth = shade::reference::raycast(&inside.scene);
+    for (what, f) in [("the mesh", &frame), ("the truth", &truth)] {
+        assert_eq!(f.pixels.iter().filter(|p| p[3] == 1.0).count(), f.pixels.len(), "{what} covers the frame");
+    }
+    let e = error_of(&inside.scene, &frame);
+    assert!(e <= 2.0 + driver_allowance(&renderer), "inside: p99 {e}: {:?}", inside.report());
 }
 
 #[test]

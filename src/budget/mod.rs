@@ -19,7 +19,8 @@
 //! Gouraud or per-pixel; tori tessellated likewise; planes and cubes are drawn per pixel
 //! (their normals are exact); meshes from files keep their tessellation and shading. The
 //! cheapest candidate ([`cost::CostModel`]) whose prediction ([`model::Samples::predicted`]) meets the
-//! share wins; an object with no interior pixel (under 2 px in radius) takes the cheapest; where
+//! share wins; an object with no interior pixel (under 2 px in radius) takes the cheapest, one
+//! out of view (no coverage sample on an object 8 px or more in radius) the cheapest mesh; where
 //! no candidate meets the share the most accurate is taken and a note says so.
 //!
 //! **Per shadowed light**: the shadow map's texel, projected on the nearest receiver, is at
@@ -394,8 +395,14 @@ fn choose(
     // The light lists its shader loops over: spots, and point lights where any has a range.
     let ranged = set.points.iter().any(|p| p.range > 0.0);
     let lists = (!set.spots.is_empty() as u32 + ranged as u32) as f64;
-    let mut priced: Vec<(Config, f64)> = candidates(object, radius_px)
+    // The eye inside the bounds: the ray-cast proxy cannot draw the sphere from within, and the
+    // models take the surface as large as the frame (its half-diagonal, not ∞).
+    let inside = radius_px.is_infinite();
+    let (w, h) = (scene.output.width as f64, scene.output.height as f64);
+    let model_px = if inside { w.hypot(h) / 2.0 } else { radius_px };
+    let mut priced: Vec<(Config, f64)> = candidates(object, model_px)
         .into_iter()
+        .filter(|c| !(inside && c.shading == Shading::Raycast))
         .map(|c| (c, cost.object_ms(c.shading, work(object, c), pixels, (lights, lists))))
         .collect();
     priced.sort_by(|a, b| a.1.total_cmp(&b.1));
@@ -405,9 +412,9 @@ fn choose(
     let curved = matches!(object.shape, Shape::Sphere { .. } | Shape::Torus { .. });
     let samples = (curved && radius_px >= 2.0 && !hidden).then(|| {
         let e = Exposure { spare: share.spare, ..exposure(scene, object, listed.select(set)) };
-        model::Samples::new(e, radius_px, if count > MANY_LIGHTS { model::GRID / 2 } else { model::GRID })
+        model::Samples::new(e, model_px, if count > MANY_LIGHTS { model::GRID / 2 } else { model::GRID })
     });
-    let predict = |c: Config| predict(object, c, samples.as_ref(), radius_px);
+    let predict = |c: Config| predict(object, c, samples.as_ref(), model_px);
     let mut note = None;
     let found = if radius_px < 2.0 || hidden {
         note = Some(if hidden {
