@@ -239,7 +239,7 @@ impl Samples {
         let normal_error = |own: f64| {
             let (along, across) = (own + graze, own);
             let turns = [(s.rim, along), (-s.rim, along), (s.across, across), (-s.across, across)];
-            turns.iter().map(|&(t, a)| encoded_gap(f(turned(s.n, t, a)), s.value)).fold(0.0, f64::max)
+            turns.iter().map(|&(t, a)| encoded_gap(f(turned(s.n, t, a)), s.value)).fold(0.0, worst)
         };
         match shading {
             Shading::Raycast => 0.0,
@@ -286,15 +286,20 @@ fn turned(n: DVec3, t: DVec3, angle: f64) -> DVec3 {
     n * angle.cos() + t * angle.sin()
 }
 
-/// The largest channel's `255 |srgb(a) − srgb(b)|`.
+/// The largest channel's `255 |srgb(a) − srgb(b)|` (∞ where a value is NaN).
 fn encoded_gap(a: DVec3, b: DVec3) -> f64 {
     let enc = |x: f64| linear_to_srgb(x.clamp(0.0, 1.0));
-    (0..3).map(|c| 255.0 * (enc(a[c]) - enc(b[c])).abs()).fold(0.0, f64::max)
+    (0..3).map(|c| 255.0 * (enc(a[c]) - enc(b[c])).abs()).fold(0.0, worst)
 }
 
-/// The largest channel's [`steps`] of the linear errors `delta` at `v`.
+/// The largest channel's [`steps`] of the linear errors `delta` at `v` (∞ where one is NaN).
 fn steps3(v: DVec3, delta: DVec3) -> f64 {
-    (0..3).map(|c| steps(v[c], delta[c])).fold(0.0, f64::max)
+    (0..3).map(|c| steps(v[c], delta[c])).fold(0.0, worst)
+}
+
+/// The larger error, a NaN counted as ∞ (`f64::max` would drop it and read it as no error).
+fn worst(a: f64, b: f64) -> f64 {
+    if b.is_nan() { f64::INFINITY } else { a.max(b) }
 }
 
 /// The `(1 − spare)` quantile of a distribution given as weighted `(error, weight)` pairs
@@ -329,6 +334,15 @@ pub const HALF_FLOOR_STEPS: f64 = 255.0 * 0.44 * 3e-3;
 #[cfg(test)]
 mod tests {
     use super::quantile;
+
+    #[test]
+    fn a_nan_is_the_worst_error_not_none() {
+        assert_eq!(super::worst(1.0, f64::NAN), f64::INFINITY);
+        assert_eq!(super::worst(f64::INFINITY, 2.0), f64::INFINITY);
+        assert_eq!(super::worst(1.0, 2.0), 2.0);
+        let nan = glam::DVec3::new(0.5, f64::NAN, 0.5);
+        assert_eq!(super::encoded_gap(nan, glam::DVec3::splat(0.5)), f64::INFINITY);
+    }
 
     #[test]
     fn the_quantile_is_the_largest_error_with_more_than_the_spare_at_or_above_it() {
