@@ -62,15 +62,17 @@ struct Planned {
 
 /// `scene` as drawn — planned to its error budget where it has one, with f16 where the plan
 /// takes it — re-planned only when the drawn scene changes (the view, a slider), since a plan
-/// ray-casts the objects' coverage; each new plan is logged (`-v`).
+/// ray-casts the objects' coverage; each new plan's report goes to `report` and the log (`-v`).
 fn budgeted(
     cache: &mut Option<Planned>,
     scene: Scene,
     (cost, caps): (&crate::budget::CostModel, crate::budget::Capabilities),
+    report: &mut Vec<String>,
 ) -> (Scene, bool) {
     if cache.as_ref().is_none_or(|p| p.drawn != scene) {
         let budget = crate::budget::plan(&scene, cost, caps);
-        budget.iter().flat_map(|b| b.report()).for_each(|line| log::info!("{line}"));
+        *report = budget.as_ref().map_or_else(Vec::new, |b| b.report());
+        report.iter().for_each(|line| log::info!("{line}"));
         *cache = Some(Planned { drawn: scene.clone(), budget });
     }
     match cache.as_ref().and_then(|p| p.budget.as_ref()) {
@@ -231,9 +233,7 @@ impl App {
         scene.output.width = width - panel_px;
         scene.output.height = height;
         let caps = crate::budget::Capabilities::of(&gpu.renderer);
-        let (scene, half) = budgeted(&mut self.budget, scene, (&self.options.cost, caps));
-        let plan = self.budget.as_ref().and_then(|p| p.budget.as_ref());
-        self.model.plan = plan.map_or_else(Vec::new, |b| b.report());
+        let (scene, half) = budgeted(&mut self.budget, scene, (&self.options.cost, caps), &mut self.model.plan);
         let frame = if scene.output.width > 0 {
             let options = RenderOptions { timestamps: true, half, ..Default::default() };
             match gpu.renderer.render_texture(&scene, &options) {
