@@ -3,9 +3,11 @@
 //! `light_sphere.toml`, a twin of Bevy's `many_lights` stress scene (100 000 point lights of
 //! range 0.3 inside a sphere of radius 50, seen from its centre at 1024 × 768), and
 //! `lit_floor_100k.toml`, the floor of `shade bench lights` under 99 856 lights at the
-//! lights per pixel of its 1 024 (range √(1024 / N)). `generate_scenes [N]` sets N.
+//! lights per pixel of its 1 024 (range √(1024 / N)); and the long street of shadows with one
+//! map (`street.toml`) and with four cascades (`street_cascades.toml`), 4096² each.
+//! `generate_scenes [N]` sets N.
 
-use shade::scene::generate::{light_sphere, lit_floor};
+use shade::scene::generate::{light_sphere, lit_floor, street};
 
 fn main() -> Result<(), shade::Error> {
     let n = match std::env::args().nth(1).map(|n| n.parse::<u32>()) {
@@ -18,11 +20,17 @@ fn main() -> Result<(), shade::Error> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/generated");
     std::fs::create_dir_all(&dir).map_err(|source| shade::Error::Io { path: dir.clone(), source })?;
     let floor = lit_floor(n, (1024.0 / n.max(1) as f64).sqrt(), 1280, 720);
-    for (name, scene) in [("light_sphere.toml", light_sphere(n, 1)), ("lit_floor_100k.toml", floor)] {
+    let scenes = [
+        ("light_sphere.toml", light_sphere(n, 1)),
+        ("lit_floor_100k.toml", floor),
+        ("street.toml", street(1, 4096)),
+        ("street_cascades.toml", street(4, 4096)),
+    ];
+    for (name, scene) in scenes {
         let path = dir.join(name);
         let text = shade::scene::edit::to_toml(&scene)?;
         std::fs::write(&path, text).map_err(|source| shade::Error::Io { path: path.clone(), source })?;
-        println!("wrote {} ({} lights)", path.display(), scene.lights.len() - 1);
+        println!("wrote {} ({} lights, {} objects)", path.display(), scene.lights.len() - 1, scene.objects.len());
     }
     Ok(())
 }

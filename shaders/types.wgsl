@@ -31,9 +31,9 @@ struct SpotLight {
 
 struct DirectionalLight {
     to_light: vec3<f32>,  // unit, towards the light
-    shadow: u32,          // its shadow view (shadowed lights only)
+    shadow: u32,          // its (first) shadow view (shadowed lights only)
     radiance: vec3<f32>,
-    _pad1: f32,
+    cascades: u32,        // its shadow's cascades from `shadow` on (shadowed lights only)
 }
 
 struct Material {

@@ -81,6 +81,7 @@ fn spot_light_matches_analytic() {
 #[test]
 fn directional_light_matches_analytic() {
     let light = Light::Directional {
+        cascades: Default::default(),
         shadow: Default::default(),
         direction: DVec3::new(-1.0, -1.0, -1.0),
         color: DVec3::ONE,

@@ -314,7 +314,7 @@ direction = [0.0, 0.0, 0.0]"#,
                 r#"kind = "point"
 positon = [0.0, 1.0, 0.0]"#,
             ),
-            r#"s.toml:5:1: lights[0].positon: unknown field `positon`, expected one of `kind`, `position`, `direction`, `cutoff`, `inner_cutoff`, `exponent`, `color`, `intensity`, `range`, `shadows`, `shadow_resolution`, `shadow_softness` (did you mean `position`?)"#,
+            r#"s.toml:5:1: lights[0].positon: unknown field `positon`, expected one of `kind`, `position`, `direction`, `cutoff`, `inner_cutoff`, `exponent`, `color`, `intensity`, `range`, `shadows`, `shadow_resolution`, `shadow_softness`, `cascades`, `cascade_far`, `cascade_split_lambda` (did you mean `position`?)"#,
         ),
         case(
             "shininess_negative",
@@ -377,6 +377,65 @@ shadow_softness = 9"#,
             r#"s.toml: lights[0].shadow_softness: 9 is out of range [0, 8]"#,
         ),
         case(
+            "cascades_too_many",
+            SceneText::new().light(
+                r#"kind = "directional"
+direction = [0.0, -1.0, 0.0]
+shadows = true
+cascades = 5"#,
+            ),
+            r#"s.toml: lights[0].cascades: 5 is out of range [1, 4]"#,
+        ),
+        case(
+            "cascades_none",
+            SceneText::new().light(
+                r#"kind = "directional"
+direction = [0.0, -1.0, 0.0]
+cascades = 0"#,
+            ),
+            r#"s.toml: lights[0].cascades: 0 is out of range [1, 4]"#,
+        ),
+        case(
+            "cascade_far_not_positive",
+            SceneText::new().light(
+                r#"kind = "directional"
+direction = [0.0, -1.0, 0.0]
+cascades = 2
+cascade_far = 0.0"#,
+            ),
+            r#"s.toml: lights[0].cascade_far: 0 is out of range (0, ∞)"#,
+        ),
+        case(
+            "cascade_split_lambda_past_one",
+            SceneText::new().light(
+                r#"kind = "directional"
+direction = [0.0, -1.0, 0.0]
+cascades = 2
+cascade_split_lambda = 1.5"#,
+            ),
+            r#"s.toml: lights[0].cascade_split_lambda: 1.5 is out of range [0, 1]"#,
+        ),
+        case(
+            "cascades_on_a_point_light",
+            SceneText::new().light(
+                r#"kind = "point"
+position = [0.0, 2.0, 0.0]
+cascades = 2"#,
+            ),
+            r#"s.toml: lights[0].cascades: not used by a point light"#,
+        ),
+        case(
+            "cascades_on_a_spot_light",
+            SceneText::new().light(
+                r#"kind = "spot"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+cutoff = 30.0
+cascade_far = 20.0"#,
+            ),
+            r#"s.toml: lights[0].cascade_far: not used by a spot light"#,
+        ),
+        case(
             "shadows_not_a_boolean",
             SceneText::new().light(
                 r#"kind = "point"
@@ -399,7 +458,7 @@ shadow_softness = -1"#,
             (0..6).fold(SceneText::new(), |text, x| {
                 text.light(format!("kind = \"point\"\nposition = [{x}.0, 2.0, 0.0]\nshadows = true"))
             }),
-            r#"s.toml: lights: the shadowed lights need 36 shadow views, more than the capacity of 32 (a directional or spot light takes 1, a point light or a spot light wider than 60° takes 6)"#,
+            r#"s.toml: lights: the shadowed lights need 36 shadow views, more than the capacity of 32 (a spot light takes 1, a directional light 1 per cascade, a point light or a spot light wider than 60° takes 6)"#,
         ),
         case(
             "raycast_not_a_sphere",

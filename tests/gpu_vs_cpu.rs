@@ -118,6 +118,7 @@ fn lights() -> Vec<(&'static str, Light)> {
         (
             "directional",
             Light::Directional {
+                cascades: Default::default(),
                 shadow: Default::default(),
                 direction: DVec3::new(-1.0, -1.5, -1.0),
                 color: DVec3::ONE,

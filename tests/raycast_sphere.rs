@@ -23,6 +23,7 @@ fn sphere_scene(distance: f64, fov: f64) -> Scene {
     scene.lights = vec![
         Light::Ambient { color: DVec3::splat(0.05), intensity: 1.0 },
         Light::Directional {
+            cascades: Default::default(),
             shadow: Default::default(),
             direction: DVec3::new(-1.0, -1.0, -1.0),
             color: DVec3::ONE,

@@ -94,6 +94,7 @@ fn every_specialisation_validates() {
                         shadowed_points: if on(1) { point_lights.min(2) } else { 0 },
                         shadowed_spots: if on(2) { spot_lights.min(1) } else { 0 },
                         shadowed_directionals: if on(0) { directional_lights.min(1) } else { 0 },
+                        cascades: on(0) && on(4) && directional_lights > 0,
                         storage_lights: false,
                         clustered: false,
                         runtime: false,
@@ -171,15 +172,17 @@ fn the_wgsl_and_rust_twins_have_the_same_names() {
     let read = |p: &str| std::fs::read_to_string(format!("{dir}/{p}")).expect("readable");
     for (rust, wgsl) in [
         ("src/lighting/maths.rs", "shaders/lighting.wgsl"),
-        ("src/lighting/shadow.rs", "shaders/shadow.wgsl"),
+        ("src/lighting/shadow.rs", "shaders/shadow.wgsl shaders/fragments/cascades.wgsl"),
         ("src/output/display.rs", "shaders/display.wgsl"),
     ] {
-        let (r, w) = (names(&read(rust), "pub fn "), names(&read(wgsl), "fn "));
+        let wgsl_text: String = wgsl.split(' ').map(read).collect();
+        let (r, w) = (names(&read(rust), "pub fn "), names(&wgsl_text, "fn "));
         // `shade` and `shade_visible` are generated per feature set on the GPU (src/shader/specialize.rs);
         // the `*_shadowed` lookups read the frame's maps, which the CPU reads in src/reference/shadow.rs.
-        // `wgsl_constants` writes the WGSL's constants.
-        let rust_only = ["shade", "shade_visible", "wgsl_constants"];
-        let wgsl_only = ["point_shadowed", "spot_shadowed", "directional_shadowed"];
+        // `wgsl_constants` writes the WGSL's constants. `cascade_blend`'s loop is written out in
+        // `directional_cascaded`, the cascades' lookup.
+        let rust_only = ["shade", "shade_visible", "wgsl_constants", "cascade_blend"];
+        let wgsl_only = ["point_shadowed", "spot_shadowed", "directional_shadowed", "directional_cascaded"];
         let missing_wgsl: Vec<_> = r.iter().filter(|n| !w.contains(*n) && !rust_only.contains(&n.as_str())).collect();
         let missing_rust: Vec<_> = w.iter().filter(|n| !r.contains(*n) && !wgsl_only.contains(&n.as_str())).collect();
         assert!(missing_wgsl.is_empty(), "{rust} functions without a twin in {wgsl}: {missing_wgsl:?}");

@@ -266,7 +266,13 @@ fn ranged_gouraud_and_raycast() -> Scene {
         range: None,
         inner_cutoff_deg: None,
     });
-    scene.lights.push(Light::Directional { shadow, direction: DVec3::new(-1.0, -1.0, -0.5), color, intensity: 0.4 });
+    scene.lights.push(Light::Directional {
+        cascades: Default::default(),
+        shadow,
+        direction: DVec3::new(-1.0, -1.0, -0.5),
+        color,
+        intensity: 0.4,
+    });
     scene
 }
 

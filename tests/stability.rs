@@ -301,6 +301,7 @@ fn hard_scenes_render_without_nan_or_inf_on_every_path() {
         (
             "grazing",
             vec![Light::Directional {
+                cascades: Default::default(),
                 shadow: Default::default(),
                 direction: DVec3::new(-1.0, -1e-7, 0.0),
                 color: DVec3::ONE,

@@ -107,6 +107,7 @@ pub fn scenes(segments: u32, width: u32, height: u32) -> Vec<Scene> {
             inner_cutoff_deg: None,
         },
         Light::Directional {
+            cascades: Default::default(),
             shadow: Default::default(),
             direction: DVec3::new(1.0, -1.0, -0.5),
             color: DVec3::splat(0.4),

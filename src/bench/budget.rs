@@ -86,7 +86,13 @@ pub fn random_scene(seed: u64, width: u32, height: u32) -> Scene {
                 range: None,
                 inner_cutoff_deg: None,
             },
-            _ => Light::Directional { shadow, direction: -at, color, intensity: rng.range(0.3, 1.0) },
+            _ => Light::Directional {
+                cascades: Default::default(),
+                shadow,
+                direction: -at,
+                color,
+                intensity: rng.range(0.3, 1.0),
+            },
         });
     }
     scene
@@ -647,7 +653,13 @@ fn listed_scene((w, h): (u32, u32), shading: Shading, spot: bool) -> Scene {
         scene.objects.push(o);
     }
     let (shadow, color) = (Shadow::default(), DVec3::ONE);
-    scene.lights.push(Light::Directional { shadow, direction: -DVec3::ONE, color, intensity: 1.0 });
+    scene.lights.push(Light::Directional {
+        cascades: Default::default(),
+        shadow,
+        direction: -DVec3::ONE,
+        color,
+        intensity: 1.0,
+    });
     if spot {
         scene.lights.push(Light::Spot {
             shadow,

@@ -45,6 +45,7 @@ fn base(name: &str) -> (Scene, usize) {
 pub fn directional_only() -> Scene {
     let (mut scene, _) = base("directional_only");
     scene.lights.push(Light::Directional {
+        cascades: Default::default(),
         shadow: Default::default(),
         direction: DVec3::new(-1.0, -2.0, -1.0),
         color: DVec3::ONE,
@@ -92,6 +93,7 @@ pub fn all_kinds() -> Scene {
         inner_cutoff_deg: None,
     });
     scene.lights.push(Light::Directional {
+        cascades: Default::default(),
         shadow: Default::default(),
         direction: DVec3::new(-1.0, -2.0, -1.0),
         color: DVec3::ONE,

@@ -82,7 +82,7 @@ fn spot(position: DVec3, target: DVec3, cutoff_deg: f64, shadow: Shadow) -> Ligh
 }
 
 fn directional(direction: DVec3, shadow: Shadow) -> Light {
-    Light::Directional { shadow, direction, color: DVec3::ONE, intensity: 0.8 }
+    Light::Directional { cascades: Default::default(), shadow, direction, color: DVec3::ONE, intensity: 0.8 }
 }
 
 /// A floor plane of side `size` at height `y`, in its own diffuse material.

@@ -35,6 +35,7 @@ pub mod model;
 pub use cost::CostModel;
 pub use model::{Exposure, Facets, Samples, Surface};
 
+use crate::lighting::constants::CASCADE_BLEND;
 use crate::lighting::f64::LightSet;
 pub use crate::plan::Capabilities;
 use crate::plan::{LightList, LightReach};
@@ -474,29 +475,48 @@ fn choose(
 pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
     let k = e.clamp(0.5, 1.0);
     let tan = (scene.camera.fov_y_deg.to_radians() / 2.0).tan();
-    let pixel_at = |(c, r): (DVec3, f64)| {
-        (c.distance(scene.camera.eye) - r).max(scene.camera.near) * 2.0 * tan / scene.output.height as f64
-    };
+    let pixel_at_distance = |z: f64| z.max(scene.camera.near) * 2.0 * tan / scene.output.height as f64;
+    let pixel_at = |(c, r): (DVec3, f64)| pixel_at_distance(c.distance(scene.camera.eye) - r);
     let receivers: Vec<(DVec3, f64)> = scene.objects.iter().map(bounds).collect();
     let all = scene_sphere(&receivers);
+    let aspect = f64::from(scene.output.width) / f64::from(scene.output.height);
+    let forward = (scene.camera.target - scene.camera.eye).normalize();
     scene
         .lights
         .iter()
         .enumerate()
         .filter(|(_, l)| l.casts_shadows())
         .map(|(i, light)| {
-            // World size of one texel over a map of side 1, at a receiver.
-            let texel = |rc: (DVec3, f64)| match *light {
-                Light::Directional { .. } => 2.0 * all.1,
-                Light::Spot { position, cutoff_deg, .. } if light.shadow_views() == 1 => {
-                    2.0 * (position.distance(rc.0) + rc.1) * cutoff_deg.to_radians().tan()
+            let slices = match light {
+                Light::Directional { cascades, .. } if cascades.count > 1 => {
+                    crate::plan::cascade_slices(cascades, (&scene.camera, aspect), all)
                 }
-                Light::Point { position, .. } | Light::Spot { position, .. } => 2.0 * (position.distance(rc.0) + rc.1),
+                _ => Vec::new(),
+            };
+            // World size of one texel over a map of side 1, at a receiver, over that receiver's pixel:
+            // for cascades, the worst of the slices the receiver reaches into, at its nearest point there.
+            let ratio = |rc: (DVec3, f64)| match *light {
+                Light::Directional { .. } if !slices.is_empty() => {
+                    let z = forward.dot(rc.0 - scene.camera.eye);
+                    let (near, far) = (z - rc.1, z + rc.1);
+                    slices
+                        .iter()
+                        .filter(|s| s.far >= near && s.near <= far)
+                        .map(|s| 2.0 * s.radius / (1.0 - CASCADE_BLEND) / pixel_at_distance(near.max(s.near)))
+                        .fold(0.0, f64::max)
+                }
+                Light::Directional { .. } => 2.0 * all.1 / pixel_at(rc),
+                Light::Spot { position, cutoff_deg, .. } if light.shadow_views() == 1 => {
+                    2.0 * (position.distance(rc.0) + rc.1) * cutoff_deg.to_radians().tan() / pixel_at(rc)
+                }
+                Light::Point { position, .. } | Light::Spot { position, .. } => {
+                    2.0 * (position.distance(rc.0) + rc.1) / pixel_at(rc)
+                }
                 Light::Ambient { .. } => 0.0,
             };
-            let needed = receivers.iter().map(|&rc| texel(rc) / (k * pixel_at(rc))).fold(1.0, f64::max);
+            let needed = receivers.iter().map(|&rc| ratio(rc) / k).fold(1.0, f64::max);
             let resolution = (needed.ceil() as u32).next_power_of_two().clamp(256, MAX_BUDGET_SHADOW);
-            let texel_px = receivers.iter().map(|&rc| texel(rc) / resolution as f64 / pixel_at(rc)).fold(0.0, f64::max);
+            let texel_px = receivers.iter().map(|&rc| ratio(rc) / resolution as f64).fold(0.0, f64::max);
             ShadowChoice { light: i, resolution, texel_px }
         })
         .collect()

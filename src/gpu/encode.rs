@@ -58,12 +58,16 @@ pub(super) fn record(
             },
         })
         .collect();
-    // The last frame's maps serve while lights and casters are unchanged.
-    let shadow_key = frame.shadow_key().filter(|key| !(options.reuse_shadows && shadows.holds(key)));
-    let draws_shadows = shadow_key.is_some();
-    if let Some(key) = shadow_key.cloned() {
+    // The last frame's maps serve while their views and the casters are unchanged.
+    let views = &plan.shadows.views[..];
+    let stale = frame.shadow_key().map(|key| match options.reuse_shadows {
+        true => shadows.stale(key),
+        false => vec![true; views.len()],
+    });
+    let draws_shadows = stale.iter().flatten().any(|&s| s);
+    if let (true, Some(key), Some(stale)) = (draws_shadows, frame.shadow_key(), &stale) {
         let draws = (&res.object_group, &casters[..]);
-        shadows.encode(ctx, &mut encoder, &plan.shadows.views, draws, timer.as_ref(), key)?;
+        shadows.encode(ctx, &mut encoder, (views, stale), draws, timer.as_ref(), key.clone())?;
     }
     {
         let bg = scene.output.background;

@@ -94,12 +94,12 @@ gpu_struct! {
     DirectionalLightRaw => "DirectionalLight" {
         /// Unit vector towards the light.
         to_light: [f32; 3],
-        /// Its shadow view (shadowed lights only).
+        /// Its (first) shadow view (shadowed lights only).
         shadow: u32,
         /// `L`.
         radiance: [f32; 3],
-        /// Padding.
-        _pad1: f32,
+        /// Its shadow's cascades, from `shadow` on (shadowed lights only; 1: one map).
+        cascades: u32,
     }
 }
 

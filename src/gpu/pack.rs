@@ -99,8 +99,8 @@ fn directional_lights<'a>(
     shadows: &'a crate::plan::ShadowViews,
 ) -> impl Iterator<Item = DirectionalLightRaw> + 'a {
     set.directionals.iter().enumerate().map(|(i, d)| {
-        let shadow = shadows.directionals.get(i).copied().unwrap_or(0);
-        DirectionalLightRaw { to_light: d.to_light.into(), shadow, radiance: d.radiance.into(), _pad1: 0.0 }
+        let (shadow, cascades) = shadows.directionals.get(i).copied().unwrap_or((0, 0));
+        DirectionalLightRaw { to_light: d.to_light.into(), shadow, radiance: d.radiance.into(), cascades }
     })
 }
 

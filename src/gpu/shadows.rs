@@ -124,9 +124,9 @@ impl ShadowPass {
         self.maps.as_ref().map(|m| &m.array)
     }
 
-    /// Whether the maps already hold what `key` describes (their passes can be skipped).
-    pub fn holds(&self, key: &ShadowKey) -> bool {
-        self.key.as_ref() == Some(key)
+    /// Per view of `key`, whether its map must be rendered: the maps hold the others already.
+    pub fn stale(&self, key: &ShadowKey) -> Vec<bool> {
+        key.stale_views(self.key.as_ref())
     }
 
     /// Forgets what the maps hold (after a frame that may not have completed).
@@ -134,12 +134,13 @@ impl ShadowPass {
         self.key = None;
     }
 
-    /// Records one depth pass per view, drawing every caster, for the maps to hold `key`.
+    /// Records one depth pass per `stale` view, drawing every caster, for the maps to hold
+    /// `key` (the other views' maps hold theirs already).
     pub fn encode(
         &mut self,
         ctx: &super::context::Context,
         encoder: &mut wgpu::CommandEncoder,
-        views: &[ShadowView],
+        (views, stale): (&[ShadowView], &[bool]),
         (object_group, casters): (&wgpu::BindGroup, &[Caster<'_>]),
         timer: Option<&super::timing::PassTimer>,
         key: ShadowKey,
@@ -147,7 +148,8 @@ impl ShadowPass {
         let raws: Vec<ShadowViewRaw> = views.iter().map(ShadowViewRaw::new).collect();
         let (group, stride) = super::uniforms::dynamic_uniforms(ctx, "shadow-views", &self.view_layout, &raws);
         let maps = self.maps.as_ref().ok_or(Error::Internal("shadow maps were not prepared"))?;
-        for (i, view) in views.iter().enumerate() {
+        let first = stale.iter().position(|&s| s);
+        for (i, view) in views.iter().enumerate().filter(|&(i, _)| stale.get(i).copied().unwrap_or(true)) {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("shadow"),
                 color_attachments: &[],
@@ -157,7 +159,7 @@ impl ShadowPass {
                     stencil_ops: None,
                 }),
                 // The frame's time starts with its first shadow pass.
-                timestamp_writes: timer.filter(|_| i == 0).map(|t| t.span(true, false)),
+                timestamp_writes: timer.filter(|_| Some(i) == first).map(|t| t.span(true, false)),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });

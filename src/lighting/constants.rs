@@ -22,6 +22,11 @@ pub const UNIFORM_SPOT_LIGHTS: u32 = 64;
 /// Capacity of the shadow-view array: one view per directional or narrow spot light,
 /// six (a cube) per point or wide spot light.
 pub const MAX_SHADOW_VIEWS: u32 = 32;
+/// Most cascades a directional light's shadow may be split into.
+pub const MAX_CASCADES: u32 = 4;
+/// Width of the band over which a cascade blends into the next, as a fraction of its
+/// half-width: a cascade's slice of the view lies inside `1 − CASCADE_BLEND` of its map.
+pub const CASCADE_BLEND: f64 = 0.1;
 /// Largest PCF radius in texels (a `(2r+2)²` texel footprint).
 pub const MAX_SHADOW_SOFTNESS: u32 = 8;
 /// Smallest shadow-map side in texels.
@@ -65,6 +70,7 @@ pub fn wgsl_constants() -> Vec<(&'static str, &'static str, String)> {
         ("POINT_LIST_VEC4S", "u32", format!("{}u", UNIFORM_POINT_LIGHTS / 4)),
         ("SPOT_LIST_VEC4S", "u32", format!("{}u", UNIFORM_SPOT_LIGHTS / 4)),
         ("MAX_SHADOW_VIEWS", "u32", format!("{MAX_SHADOW_VIEWS}u")),
+        ("CASCADE_BLEND", "f32", format!("{CASCADE_BLEND:?}")),
         ("SHADOW_NORMAL_OFFSET", "f32", format!("{SHADOW_NORMAL_OFFSET:?}")),
         ("SHADOW_SLOPE_BIAS", "f32", format!("{SHADOW_SLOPE_BIAS:?}")),
         ("SHADOW_DEPTH_BIAS", "f32", format!("{SHADOW_DEPTH_BIAS:e}")),

@@ -15,11 +15,20 @@
 //! - **bias**: `SHADOW_DEPTH_BIAS + SHADOW_SLOPE_BIAS · (|∂z/∂u| + |∂z/∂v|)`, covering
 //!   f32 rounding and the curvature of tessellated surfaces.
 //!
+//! A directional light with cascades has one view per slice of the camera's view
+//! (`plan::shadows`); a point is looked up in the finest cascade whose map holds it, and
+//! where it lies in that map's blend band, also in the next: the visibility is
+//! `Σ_i w_i ∏_{j<i} (1 − w_j) V_i + ∏_j (1 − w_j)`, `w_i` the [`cascade_weight`] (1 in the
+//! cascade's core, falling linearly to 0 across its band), so past the last cascade a
+//! point is lit, and every weight is exactly 0 or 1 away from the bands.
+//!
 //! The filter is percentage-closer filtering with a box of `(2r+1)²` bilinear taps
 //! (`r` the softness), summed as one separable weight grid over `(2r+2)²` texels.
 
 use super::{Mat4, Real, Vec2, Vec3, Vec4};
-use crate::lighting::constants::{SHADOW_DEPTH_BIAS, SHADOW_MAX_SLOPE, SHADOW_NORMAL_OFFSET, SHADOW_SLOPE_BIAS};
+use crate::lighting::constants::{
+    CASCADE_BLEND, SHADOW_DEPTH_BIAS, SHADOW_MAX_SLOPE, SHADOW_NORMAL_OFFSET, SHADOW_SLOPE_BIAS,
+};
 
 /// One shadow view: a depth map rendered from a light.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -118,6 +127,39 @@ pub fn view_visibility(view: &ShadowView, x: Vec3, g: Vec3, fetch: impl Fn(u32, 
     // Summing the occluded weight keeps a fully lit point at exactly 1.
     let taps = (2 * r + 1) as Real;
     (1.0 - occluded / (taps * taps)).max(0.0)
+}
+
+/// Weight in `[0, 1]` of the cascade `view` (orthographic) at `x`: with `e` the larger of
+/// `|x_ndc|`, `|y_ndc|` and `c = 1 − 2(r + 2)/resolution` the map's edge inside its filter
+/// margin, `clamp((c − e) / (CASCADE_BLEND · c), 0, 1)`: 1 where the cascade's slice lies
+/// (inside `(1 − CASCADE_BLEND) · c`), 0 at and past the edge and outside the depth range.
+pub fn cascade_weight(view: &ShadowView, x: Vec3) -> Real {
+    let ndc = view.view_proj * x.extend(1.0);
+    // Guards receivers outside the view's depth range (and NaN): the map knows nothing there.
+    if !(ndc.z >= 0.0 && ndc.z <= 1.0) {
+        return 0.0;
+    }
+    let e = ndc.x.abs().max(ndc.y.abs());
+    let core = 1.0 - 2.0 * (view.softness as Real + 2.0) / view.resolution;
+    ((core - e) / (CASCADE_BLEND as Real * core)).clamp(0.0, 1.0)
+}
+
+/// Visibility through `count` cascades: `Σ_i w_i ∏_{j<i} (1 − w_j) V_i + ∏_j (1 − w_j)`
+/// with `w_i = weight(i)` ([`cascade_weight`]) and `V_i = visibility(i)`, read only where
+/// its weight is above 0, in the order and with the operations of the WGSL loop
+/// (`directional_cascaded`).
+pub fn cascade_blend(count: u32, weight: impl Fn(u32) -> Real, visibility: impl Fn(u32) -> Real) -> Real {
+    let (mut sum, mut rest): (Real, Real) = (0.0, 1.0);
+    let mut c = 0;
+    while c < count && rest > 0.0 {
+        let w = weight(c) * rest;
+        if w > 0.0 {
+            sum += w * visibility(c);
+            rest -= w;
+        }
+        c += 1;
+    }
+    sum + rest
 }
 
 /// The geometric normal `g` turned to face the light direction `l`.

@@ -5,7 +5,7 @@ use crate::lighting::constants::{
     storage_capacity,
 };
 use crate::lighting::f64::LightSet;
-use crate::scene::{AlphaMode, Object, Scene, Shading, Shape};
+use crate::scene::{AlphaMode, Light, Object, Scene, Shading, Shape};
 use glam::DVec3;
 use std::fmt;
 
@@ -52,6 +52,9 @@ pub struct FeatureSet {
     pub shadowed_spots: u32,
     /// Directional lights that cast shadows (the first of the directional array).
     pub shadowed_directionals: u32,
+    /// Any shadowed directional light with more than one cascade (the lookup then blends
+    /// cascades, `shaders/fragments/cascades.wgsl`).
+    pub cascades: bool,
     /// More point or spot lights than the uniform arrays hold: the light arrays are a
     /// read-only storage buffer (capacity `MAX_…_LIGHTS`) instead of a uniform one.
     pub storage_lights: bool,
@@ -162,6 +165,7 @@ impl FeatureSet {
             shadowed_points: set.shadowed_points as u32,
             shadowed_spots: set.shadowed_spots as u32,
             shadowed_directionals: set.shadowed_directionals as u32,
+            cascades: scene.lights.iter().any(|l| l.shadow_views() > 1 && matches!(l, Light::Directional { .. })),
             storage_lights: set.needs_storage(),
             clustered: false,
             runtime: false,

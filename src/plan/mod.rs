@@ -26,7 +26,7 @@ pub use meshes::{DrawnMesh, MeshCache, MeshKey};
 pub use objects::{Coverage, casts_shadows, draw_order, object_mesh, shadow_caster};
 pub use occupancy::{Drawn, Occupancy};
 pub use samples::{MSAA4_POSITIONS, sample_positions};
-pub use shadows::{ShadowKey, ShadowViews};
+pub use shadows::{CascadeSlice, ShadowKey, ShadowViews, cascade_slices, cascade_splits, slice_sphere};
 
 use crate::geometry::CpuMesh;
 use crate::lighting::f64::LightSet;

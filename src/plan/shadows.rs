@@ -1,7 +1,18 @@
 //! Where shadow maps look from: the views of each shadowed light, fitted to the scene.
 //!
 //! - **Directional** lights: one orthographic view along the light, fitted to the
-//!   bounding sphere of every object (so the whole scene is covered at one texel size).
+//!   bounding sphere of every object (so the whole scene is covered at one texel size); or,
+//!   with [`Cascades`] of `N > 1`, *cascaded shadow maps*: the camera's view from its near
+//!   plane to `far` is cut into `N` slices by the practical split scheme
+//!   (`z_i = λ n (f/n)^(i/N) + (1 − λ)(n + (f − n) i/N)`), and slice `i` gets an orthographic
+//!   view fitted to the slice's bounding sphere, widened so that the sphere lies inside
+//!   `1 − CASCADE_BLEND` of the map (the rest is the band where a cascade blends into the
+//!   next, [`crate::lighting::f64::cascade_weight`]). A sphere's radius depends only on the
+//!   field of view, the aspect and the split distances, so a cascade keeps its size as the
+//!   camera turns, and its centre is snapped to whole texels of a light space that does not
+//!   move with the camera: as the camera moves, a cascade's texels stay where they are in
+//!   the world and its shadows do not swim. Every cascade's depth range is the scene's, so
+//!   any caster between the light and a receiver is in the map.
 //! - **Spot** lights with a cutoff up to [`SPOT_CUBE_CUTOFF_DEG`](crate::lighting::constants::SPOT_CUBE_CUTOFF_DEG): one perspective view
 //!   down the axis, its field of view the cone's.
 //! - **Point** lights (and wider spots): a cube of six 90° perspective views (+X, −X, +Y,
@@ -15,8 +26,9 @@
 //! bounds so that `z` keeps as much precision as it can.
 
 use super::objects::Coverage;
+use crate::lighting::constants::CASCADE_BLEND;
 use crate::lighting::f64::ShadowView;
-use crate::scene::{Light, Scene, Shadow};
+use crate::scene::{Camera, Cascades, Light, Scene, Shadow};
 use glam::dcamera::rh::proj::directx as proj;
 use glam::dcamera::rh::view::look_at_mat4;
 use glam::{DMat4, DVec3};
@@ -30,8 +42,8 @@ pub struct ShadowViews {
     pub points: Vec<u32>,
     /// Per shadowed spot light: its first view and whether it is a cube of six.
     pub spots: Vec<(u32, bool)>,
-    /// Per shadowed directional light, its view.
-    pub directionals: Vec<u32>,
+    /// Per shadowed directional light: its first view and how many cascades follow from it.
+    pub directionals: Vec<(u32, u32)>,
 }
 
 impl ShadowViews {
@@ -45,8 +57,13 @@ impl ShadowViews {
         for light in scene.lights_in_order().filter(|l| l.casts_shadows()) {
             let first = out.views.len() as u32;
             match *light {
+                Light::Directional { direction, shadow, cascades, .. } if cascades.count > 1 => {
+                    let aspect = f64::from(scene.output.width) / f64::from(scene.output.height);
+                    out.directionals.push((first, cascades.count));
+                    out.views.extend(cascade_views(direction, &cascades, (&scene.camera, aspect), bounds, &shadow));
+                }
                 Light::Directional { direction, shadow, .. } => {
-                    out.directionals.push(first);
+                    out.directionals.push((first, 1));
                     out.views.push(directional_view(direction, bounds, &shadow));
                 }
                 Light::Spot { position, direction, cutoff_deg, shadow, .. } if light.shadow_views() == 1 => {
@@ -113,6 +130,97 @@ fn directional_view(direction: DVec3, (c, r): (DVec3, f64), shadow: &Shadow) -> 
     let projection = proj::orthographic(-h, h, -h, h, r, 3.0 * r);
     let view_proj = projection * look_at_mat4(eye, c, up_for(d));
     view(view_proj, 2.0 * h / shadow.resolution as f64, shadow)
+}
+
+/// One cascade's slice of the camera's view: view distances `near..far` along the camera's
+/// axis, and its bounding sphere (centre at `centre` along the axis, `radius`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CascadeSlice {
+    /// Where the slice starts, along the camera's axis (world units).
+    pub near: f64,
+    /// Where it ends.
+    pub far: f64,
+    /// Its bounding sphere's centre, along the axis from the eye.
+    pub centre: f64,
+    /// Its bounding sphere's radius: the cascade's map covers `2 · radius / (1 − CASCADE_BLEND)`
+    /// inside its filter margin.
+    pub radius: f64,
+}
+
+/// The slices of `cascades` for a camera drawing at `aspect` (width / height) a scene whose
+/// bounds are the sphere `(c, r)` (it sets the default far end, [`default_cascade_far`]),
+/// from the camera's near plane to the far end (at most the camera's far, at least twice
+/// its near).
+pub fn cascade_slices(
+    cascades: &Cascades,
+    (camera, aspect): (&Camera, f64),
+    (c, r): (DVec3, f64),
+) -> Vec<CascadeSlice> {
+    let far =
+        cascades.far.unwrap_or_else(|| default_cascade_far(camera.eye, (c, r))).min(camera.far).max(camera.near * 2.0);
+    let slope = (camera.fov_y_deg.to_radians() * 0.5).tan() * (1.0 + aspect * aspect).sqrt();
+    let splits = cascade_splits(camera.near, far, cascades.count, cascades.split_lambda);
+    splits
+        .windows(2)
+        .map(|z| {
+            let (centre, radius) = slice_sphere(z[0], z[1], slope);
+            CascadeSlice { near: z[0], far: z[1], centre, radius }
+        })
+        .collect()
+}
+
+/// Where the last cascade ends by default: past the scene's farthest point from the eye,
+/// `|eye − c| + r`, rounded up to a power of two so that the slices (and so the cascades'
+/// sizes) stay put while the camera moves or turns, changing only where it crosses one.
+pub fn default_cascade_far(eye: DVec3, (c, r): (DVec3, f64)) -> f64 {
+    (eye.distance(c) + r).log2().ceil().exp2()
+}
+
+/// The views of a directional light's cascades: one per slice of the camera's view, each
+/// fitted to its slice's bounding sphere and snapped to whole texels (see the module doc).
+fn cascade_views(
+    direction: DVec3,
+    cascades: &Cascades,
+    (camera, aspect): (&Camera, f64),
+    (c, r): (DVec3, f64),
+    shadow: &Shadow,
+) -> Vec<ShadowView> {
+    let d = direction.normalize();
+    let forward = (camera.target - camera.eye).normalize();
+    // The light's space is the scene's (as for one map): it does not move with the camera.
+    let light_view = look_at_mat4(c - d * (2.0 * r), c, up_for(d));
+    cascade_slices(cascades, (camera, aspect), (c, r))
+        .iter()
+        .map(|slice| {
+            let h = slice.radius / (1.0 - CASCADE_BLEND) * margin(shadow);
+            let texel = 2.0 * h / shadow.resolution as f64;
+            let at = light_view.transform_point3(camera.eye + forward * slice.centre);
+            let (x, y) = ((at.x / texel).round() * texel, (at.y / texel).round() * texel);
+            let projection = proj::orthographic(x - h, x + h, y - h, y + h, r, 3.0 * r);
+            view(projection * light_view, texel, shadow)
+        })
+        .collect()
+}
+
+/// The `count + 1` view distances bounding the slices of `[near, far]` by the practical
+/// split scheme: `λ · near · (far/near)^(i/count) + (1 − λ) · (near + (far − near) · i/count)`.
+pub fn cascade_splits(near: f64, far: f64, count: u32, lambda: f64) -> Vec<f64> {
+    (0..=count)
+        .map(|i| {
+            let t = f64::from(i) / f64::from(count);
+            lambda * near * (far / near).powf(t) + (1.0 - lambda) * (near + (far - near) * t)
+        })
+        .collect()
+}
+
+/// The smallest sphere around the slice of a view frustum between view distances `z0` and
+/// `z1`, whose corners lie `slope · z` off the axis (`slope = tan(fov_y/2) · √(1 + aspect²)`):
+/// `(distance of its centre along the axis, radius)`. The centre is where the near and far
+/// corners are equally far, `z = (z0 + z1)(1 + slope²)/2`, or the far end if that lies past it.
+pub fn slice_sphere(z0: f64, z1: f64, slope: f64) -> (f64, f64) {
+    let z = ((z0 + z1) * 0.5 * (1.0 + slope * slope)).min(z1);
+    let corner = |zi: f64| (z - zi).hypot(zi * slope);
+    (z, corner(z0).max(corner(z1)))
 }
 
 /// Near and far planes for perspective views from `eye` covering the sphere `(c, r)`.
@@ -190,11 +298,27 @@ impl ShadowKey {
     }
 }
 
+impl ShadowKey {
+    /// Per view of this key, whether it must be rendered when the maps hold `held`: every
+    /// view where nothing is held, the views are not as many, or a caster changed; else only
+    /// the views that changed (a cascade that followed the camera, a light that moved).
+    pub fn stale_views(&self, held: Option<&ShadowKey>) -> Vec<bool> {
+        match held {
+            Some(h) if h.views.len() == self.views.len() && h.same_casters(self) => {
+                self.views.iter().zip(&h.views).map(|(a, b)| a != b).collect()
+            }
+            _ => vec![true; self.views.len()],
+        }
+    }
+
+    fn same_casters(&self, other: &Self) -> bool {
+        self.casters.len() == other.casters.len() && self.casters.iter().zip(&other.casters).all(|(a, b)| a.same(b))
+    }
+}
+
 impl PartialEq for ShadowKey {
     fn eq(&self, other: &Self) -> bool {
-        self.views == other.views
-            && self.casters.len() == other.casters.len()
-            && self.casters.iter().zip(&other.casters).all(|(a, b)| a.same(b))
+        self.views == other.views && self.same_casters(other)
     }
 }
 

@@ -67,13 +67,25 @@ impl ShadowMaps {
                 let (first, cube) = self.views.spots[i];
                 first + if cube { lit::cube_face(x - set.spots[i].position) } else { 0 }
             }
-            LightRef::Directional(i) if i < set.shadowed_directionals => self.views.directionals[i],
+            LightRef::Directional(i) if i < set.shadowed_directionals => {
+                let (first, count) = self.views.directionals[i];
+                if count > 1 {
+                    let views = &self.views.views[first as usize..][..count as usize];
+                    let weight = |c: u32| lit::cascade_weight(&views[c as usize], x);
+                    let facing = lit::facing_light(g, incident.l);
+                    return lit::cascade_blend(count, weight, |c| self.view_visibility(first + c, x, facing));
+                }
+                first
+            }
             _ => return 1.0,
-        } as usize;
-        let (v, map) = (&self.views.views[view], &self.maps[view]);
+        };
+        self.view_visibility(view, x, lit::facing_light(g, incident.l))
+    }
+
+    /// Visibility at `x` (geometric normal `g` facing the light) in view `view`.
+    fn view_visibility(&self, view: u32, x: DVec3, g: DVec3) -> f64 {
+        let (v, map) = (&self.views.views[view as usize], &self.maps[view as usize]);
         let side = v.resolution as usize;
-        lit::view_visibility(v, x, lit::facing_light(g, incident.l), |col, row| {
-            map[row as usize * side + col as usize] as f64
-        })
+        lit::view_visibility(v, x, g, |col, row| map[row as usize * side + col as usize] as f64)
     }
 }

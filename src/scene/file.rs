@@ -6,7 +6,7 @@
 
 use super::raw::{RawCamera, RawLight, RawMaterial, RawObject, RawOutput, RawScale, RawScene, V3};
 use super::{
-    AlphaMode, Camera, Light, MaterialMaps, NamedMaterial, Object, Output, Scene, Shading, Shadow, Shape,
+    AlphaMode, Camera, Cascades, Light, MaterialMaps, NamedMaterial, Object, Output, Scene, Shading, Shadow, Shape,
     SpecularModel, Transform, default_material,
 };
 use crate::error::{Error, FieldError, Result};
@@ -342,6 +342,11 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
         ("exponent", raw.exponent.is_some()),
     ];
     let range_field = [("range", raw.range.is_some())];
+    let cascade_fields = [
+        ("cascades", raw.cascades.is_some()),
+        ("cascade_far", raw.cascade_far.is_some()),
+        ("cascade_split_lambda", raw.cascade_split_lambda.is_some()),
+    ];
     let shadow_fields = [
         ("shadows", raw.shadows.is_some()),
         ("shadow_resolution", raw.shadow_resolution.is_some()),
@@ -359,14 +364,19 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
             reject_unused(
                 &path,
                 "an ambient light",
-                &[&unused[..], &spot_fields[..], &range_field[..], &shadow_fields[..]].concat(),
+                &[&unused[..], &spot_fields[..], &range_field[..], &shadow_fields[..], &cascade_fields[..]].concat(),
                 errors,
             );
             Some(Light::Ambient { color, intensity })
         }
         "point" => {
             let unused = [("direction", raw.direction.is_some())];
-            reject_unused(&path, "a point light", &[&unused[..], &spot_fields[..]].concat(), errors);
+            reject_unused(
+                &path,
+                "a point light",
+                &[&unused[..], &spot_fields[..], &cascade_fields[..]].concat(),
+                errors,
+            );
             let position = required(raw.position, &path, "position", "a point light needs a position", errors)?;
             Some(Light::Point { shadow, position: DVec3::from_array(position), color, intensity, range: raw.range })
         }
@@ -374,6 +384,7 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
             let position = required(raw.position, &path, "position", "a spot light needs a position", errors);
             let direction = required(raw.direction, &path, "direction", "a spot light needs a direction", errors);
             let cutoff = required(raw.cutoff, &path, "cutoff", "a spot light needs a cutoff angle", errors);
+            reject_unused(&path, "a spot light", &cascade_fields, errors);
             Some(Light::Spot {
                 shadow,
                 position: DVec3::from_array(position?),
@@ -396,7 +407,13 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
             );
             let why = "a directional light needs the direction it travels";
             let direction = required(raw.direction, &path, "direction", why, errors)?;
-            Some(Light::Directional { shadow, direction: DVec3::from_array(direction), color, intensity })
+            let defaults = Cascades::default();
+            let cascades = Cascades {
+                count: raw.cascades.unwrap_or(defaults.count),
+                far: raw.cascade_far,
+                split_lambda: raw.cascade_split_lambda.unwrap_or(defaults.split_lambda),
+            };
+            Some(Light::Directional { shadow, cascades, direction: DVec3::from_array(direction), color, intensity })
         }
         other => {
             errors.push(unknown_choice(format!("{path}.kind"), "light kind", other, LIGHT_KINDS));

@@ -1,7 +1,8 @@
-//! Scenes made by code rather than files: the many-light stress scenes the benches and tests
-//! draw, and that `cargo run --example generate_scenes` writes to `assets/scenes/generated`.
+//! Scenes made by code rather than files: the many-light stress scenes and the long street of
+//! shadows the benches and tests draw, and that `cargo run --example generate_scenes` writes
+//! to `assets/scenes/generated`.
 
-use super::{Camera, Light, Object, Scene, Shape, Transform};
+use super::{Camera, Cascades, Light, Object, Scene, Shadow, Shape, Transform};
 use crate::lighting::f64::Material;
 use crate::random::Rng;
 use glam::DVec3;
@@ -77,6 +78,48 @@ pub fn light_sphere(lights: u32, seed: u64) -> Scene {
             range: Some(0.3),
         });
     }
+    scene
+}
+
+/// Length of [`street`]'s floor along the street, in world units.
+pub const STREET_LENGTH: f64 = 400.0;
+
+/// The long street of shadows: 80 posts (0.3 × 3 × 0.3, 10 units apart in two rows 6 apart)
+/// along a 400-unit floor under a low directional sun that throws their shadows across the
+/// street, the camera low among the first posts looking down the street (640 × 360, MSAA 1).
+/// The sun has a `resolution`² map with PCF radius 0 and `cascades` cascades (default far
+/// end and split). One map over the whole street gives a texel of 400 / `resolution` units,
+/// tens of pixels at the camera's feet.
+pub fn street(cascades: u32, resolution: u32) -> Scene {
+    let eye = DVec3::new(0.4, 1.6, 1.0);
+    let mut scene = Scene::new("street", Camera::looking_at(eye, DVec3::new(0.0, 0.6, -30.0)));
+    scene.camera.far = 2.0 * STREET_LENGTH;
+    scene.output.width = 640;
+    scene.output.height = 360;
+    scene.output.msaa = 1;
+    let floor = scene.add_material("asphalt", Material::phong(DVec3::splat(0.55), DVec3::splat(0.05), 8.0));
+    let post = scene.add_material("post", Material::phong(DVec3::new(0.7, 0.45, 0.3), DVec3::splat(0.2), 32.0));
+    let half = STREET_LENGTH / 2.0;
+    let at = |x: f64, y: f64, z: f64, scale: DVec3| Transform {
+        translate: DVec3::new(x, y, z),
+        scale,
+        ..Default::default()
+    };
+    scene.objects.push(Object::new(Shape::Plane { size: STREET_LENGTH }, floor, at(0.0, 0.0, 2.0 - half, DVec3::ONE)));
+    for i in 0..40 {
+        for x in [-3.0, 3.0] {
+            let z = -2.0 - 10.0 * f64::from(i);
+            scene.objects.push(Object::new(Shape::Cube { size: 1.0 }, post, at(x, 1.5, z, DVec3::new(0.3, 3.0, 0.3))));
+        }
+    }
+    scene.lights.push(Light::Ambient { color: DVec3::splat(0.08), intensity: 1.0 });
+    scene.lights.push(Light::Directional {
+        shadow: Shadow { enabled: true, resolution, softness: 0 },
+        cascades: Cascades { count: cascades, ..Default::default() },
+        direction: DVec3::new(-1.0, -0.55, -0.35),
+        color: DVec3::new(1.0, 0.95, 0.85),
+        intensity: 1.0,
+    });
     scene
 }
 

@@ -688,7 +688,13 @@ impl Walk<'_> {
         let direction = world.transform_vector3(DVec3::NEG_Z).normalize_or(DVec3::NEG_Z);
         let range = light.range().map(|r| r as f64);
         self.scene.lights.push(match light.kind() {
-            Kind::Directional => Light::Directional { shadow: Default::default(), direction, color, intensity },
+            Kind::Directional => Light::Directional {
+                cascades: Default::default(),
+                shadow: Default::default(),
+                direction,
+                color,
+                intensity,
+            },
             Kind::Point => Light::Point { shadow: Default::default(), position, color, intensity, range },
             Kind::Spot { inner_cone_angle, outer_cone_angle } => {
                 let outer = (outer_cone_angle as f64).clamp(1e-3, std::f64::consts::FRAC_PI_2);
@@ -779,5 +785,11 @@ fn add_default_rig(scene: &mut Scene) {
     let up = right.cross(view);
     scene.lights.push(Light::Ambient { color: DVec3::splat(0.15), intensity: 1.0 });
     let direction = (view - right * 0.5 - up * 0.6).normalize();
-    scene.lights.push(Light::Directional { shadow: Default::default(), direction, color: DVec3::ONE, intensity: 1.0 });
+    scene.lights.push(Light::Directional {
+        cascades: Default::default(),
+        shadow: Default::default(),
+        direction,
+        color: DVec3::ONE,
+        intensity: 1.0,
+    });
 }

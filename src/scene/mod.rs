@@ -125,6 +125,8 @@ pub enum Light {
         intensity: f64,
         /// Shadow-map settings.
         shadow: Shadow,
+        /// How the shadow map is split along the view (one map by default).
+        cascades: Cascades,
     },
 }
 
@@ -148,6 +150,33 @@ pub struct Shadow {
 impl Default for Shadow {
     fn default() -> Self {
         Self { enabled: false, resolution: DEFAULT_SHADOW_RESOLUTION, softness: DEFAULT_SHADOW_SOFTNESS }
+    }
+}
+
+/// Default λ of the practical split scheme (see [`Cascades::split_lambda`]).
+pub const DEFAULT_CASCADE_SPLIT_LAMBDA: f64 = 0.8;
+
+/// A directional light's cascaded shadow maps: the view from the camera's near plane to
+/// `far` is cut into `count` slices, each covered by its own map (see `plan::shadows`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cascades {
+    /// Slices, 1 to [`MAX_CASCADES`](crate::lighting::constants::MAX_CASCADES); 1 is one map
+    /// fitted to the whole scene, as without cascades.
+    pub count: u32,
+    /// View distance (world units along the camera's axis) where the last slice ends;
+    /// `None`: past the scene's bounds seen from the camera, rounded up to a power of two so
+    /// that it stays put as the camera moves (`plan::shadows::default_cascade_far`; at most
+    /// `camera.far`).
+    pub far: Option<f64>,
+    /// λ ∈ [0, 1] of the practical split scheme: slice `i` of `N` ends at
+    /// `λ·n·(f/n)^(i/N) + (1 − λ)·(n + (f − n)·i/N)` (`n` the camera's near, `f` the far
+    /// above): 1 is logarithmic (even texel density in perspective), 0 uniform.
+    pub split_lambda: f64,
+}
+
+impl Default for Cascades {
+    fn default() -> Self {
+        Self { count: 1, far: None, split_lambda: DEFAULT_CASCADE_SPLIT_LAMBDA }
     }
 }
 
@@ -184,8 +213,8 @@ impl Light {
         self.shadow().is_some_and(|s| s.enabled)
     }
 
-    /// How many shadow-map views the light takes: 0 without shadows, 1 for a directional or
-    /// narrow spot light, 6 (a cube) for a point light or a spot wider than
+    /// How many shadow-map views the light takes: 0 without shadows, 1 for a narrow spot
+    /// light, one per cascade for a directional light, 6 (a cube) for a point light or a spot wider than
     /// [`SPOT_CUBE_CUTOFF_DEG`](crate::lighting::constants::SPOT_CUBE_CUTOFF_DEG).
     pub fn shadow_views(&self) -> u32 {
         use crate::lighting::constants::SPOT_CUBE_CUTOFF_DEG;
@@ -193,6 +222,7 @@ impl Light {
             _ if !self.casts_shadows() => 0,
             Light::Point { .. } => 6,
             Light::Spot { cutoff_deg, .. } if *cutoff_deg > SPOT_CUBE_CUTOFF_DEG => 6,
+            Light::Directional { cascades, .. } => cascades.count,
             _ => 1,
         }
     }

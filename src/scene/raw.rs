@@ -122,6 +122,12 @@ pub(super) struct RawLight {
     pub(super) shadow_resolution: Option<u32>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) shadow_softness: Option<u32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) cascades: Option<u32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) cascade_far: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) cascade_split_lambda: Option<f64>,
 }
 
 #[derive(Deserialize, Serialize)]

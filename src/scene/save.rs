@@ -4,7 +4,7 @@
 //! otherwise read another default (a material's ambient colour, say).
 
 use super::raw::{RawCamera, RawLight, RawMaterial, RawObject, RawOutput, RawScale, RawScene, V3};
-use super::{AlphaMode, Light, NamedMaterial, Scene, Shading, Shadow, Shape, SpecularModel};
+use super::{AlphaMode, Cascades, Light, NamedMaterial, Scene, Shading, Shadow, Shape, SpecularModel};
 use crate::error::{Error, Result};
 use crate::texture::{Filter, TextureMap, Wrap};
 use glam::DVec3;
@@ -96,9 +96,13 @@ pub(super) fn raw_light(light: &Light) -> RawLight {
                 ..raw
             };
         }
-        Light::Directional { direction, color, intensity, .. } => {
+        Light::Directional { direction, color, intensity, cascades, .. } => {
+            let defaults = Cascades::default();
             raw = RawLight {
                 kind: "directional".into(),
+                cascades: (cascades.count != defaults.count).then_some(cascades.count),
+                cascade_far: cascades.far,
+                cascade_split_lambda: (cascades.split_lambda != defaults.split_lambda).then_some(cascades.split_lambda),
                 direction: v(direction),
                 color: v(color),
                 intensity: Some(intensity),

@@ -3,8 +3,8 @@
 use super::{Light, Scene, Shape};
 use crate::error::{Error, FieldError, Result};
 use crate::lighting::constants::{
-    MAX_DIRECTIONAL_LIGHTS, MAX_LIGHTS_PER_KIND, MAX_SHADOW_RESOLUTION, MAX_SHADOW_SOFTNESS, MAX_SHADOW_VIEWS,
-    MIN_SHADOW_RESOLUTION,
+    MAX_CASCADES, MAX_DIRECTIONAL_LIGHTS, MAX_LIGHTS_PER_KIND, MAX_SHADOW_RESOLUTION, MAX_SHADOW_SOFTNESS,
+    MAX_SHADOW_VIEWS, MIN_SHADOW_RESOLUTION,
 };
 use glam::DVec3;
 
@@ -172,7 +172,7 @@ impl Scene {
                 "lights",
                 format!(
                     "the shadowed lights need {views} shadow views, more than the capacity of {MAX_SHADOW_VIEWS} \
-                     (a directional or spot light takes 1, a point light or a spot light wider than 60° takes 6)"
+                     (a spot light takes 1, a directional light 1 per cascade, a point light or a spot light wider than 60° takes 6)"
                 ),
             );
         }
@@ -252,8 +252,15 @@ fn check_light(c: &mut Checker, index: usize, light: &Light) {
             c.number(p("exponent"), *exponent, 0.0, true, f64::MAX);
             (color, intensity)
         }
-        Light::Directional { direction, color, intensity, .. } => {
+        Light::Directional { direction, color, intensity, cascades, .. } => {
             c.direction(p("direction"), *direction);
+            if !(1..=MAX_CASCADES).contains(&cascades.count) {
+                c.fail(p("cascades"), format!("{} is out of range [1, {MAX_CASCADES}]", cascades.count));
+            }
+            if let Some(far) = cascades.far {
+                c.number(p("cascade_far"), far, 0.0, false, f64::MAX);
+            }
+            c.number(p("cascade_split_lambda"), cascades.split_lambda, 0.0, true, 1.0);
             (color, intensity)
         }
     };

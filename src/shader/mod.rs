@@ -95,6 +95,7 @@ pub fn forward_source_example() -> String {
         shadowed_points: 0,
         shadowed_spots: 0,
         shadowed_directionals: 0,
+        cascades: false,
         storage_lights: false,
         clustered: false,
         runtime: false,
@@ -109,12 +110,14 @@ pub fn forward_source_example() -> String {
     forward_source(&f, &variant)
 }
 
-/// The forward shader with every kind of shadowed light (for tests that need one module).
+/// The forward shader with every kind of shadowed light, cascades included (for tests that
+/// need one module).
 pub fn forward_source_shadows() -> String {
     let f = FeatureSet {
         shadowed_points: 1,
         shadowed_spots: 1,
         shadowed_directionals: 1,
+        cascades: true,
         point_lights: 2,
         spot_lights: 2,
         directional_lights: 2,

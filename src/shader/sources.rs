@@ -85,9 +85,11 @@ pub mod fragments {
     pub const BASE_ALPHA_NONE: &str = include_str!("../../shaders/fragments/base_alpha_none.wgsl");
     /// Clustered scenes: the cluster grid's bindings and `cluster_cell`.
     pub const CLUSTERS: &str = include_str!("../../shaders/fragments/clusters.wgsl");
+    /// Directional lights with cascades: `cascade_weight` and `directional_cascaded`.
+    pub const CASCADES: &str = include_str!("../../shaders/fragments/cascades.wgsl");
 
     /// Every fragment by name (its file stem), for the tests.
-    pub const ALL: [(&str, &str); 9] = [
+    pub const ALL: [(&str, &str); 10] = [
         ("alpha_mask", ALPHA_MASK),
         ("alpha_none", ALPHA_NONE),
         ("derivatives_shadowed", DERIVATIVES_SHADOWED),
@@ -97,5 +99,6 @@ pub mod fragments {
         ("base_alpha_textured", BASE_ALPHA_TEXTURED),
         ("base_alpha_none", BASE_ALPHA_NONE),
         ("clusters", CLUSTERS),
+        ("cascades", CASCADES),
     ];
 }

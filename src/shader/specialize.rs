@@ -26,6 +26,10 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         s.push('\n');
         s.push_str(&file("fragments/clusters.wgsl", fragments::CLUSTERS));
     }
+    if f.cascades {
+        s.push('\n');
+        s.push_str(&file("fragments/cascades.wgsl", fragments::CASCADES));
+    }
     s.push_str(&interface_wgsl(variant));
     if f.half {
         s.push_str(&super::half::half_library());
@@ -97,6 +101,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         // With ranges, point lights are read through each object's culled list.
         KindLoops {
             kind: "point",
+            lookup: "point_shadowed",
             array: points,
             incident: "point_incident(light, x, n)",
             source: culled,
@@ -108,6 +113,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         // array is looped over directly, without a window.
         KindLoops {
             kind: "point",
+            lookup: "point_shadowed",
             array: points,
             incident: "point_incident_unlimited(light, x, n)",
             source: Source::Array,
@@ -117,6 +123,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         },
         KindLoops {
             kind: "spot",
+            lookup: "spot_shadowed",
             array: spots,
             incident: "spot_incident(light, x)",
             source: culled,
@@ -126,6 +133,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         },
         KindLoops {
             kind: "directional",
+            lookup: if f.cascades { "directional_cascaded" } else { "directional_shadowed" },
             array: directionals,
             incident: "directional_incident(light)",
             source: Source::Array,
@@ -156,8 +164,10 @@ enum Source {
 /// array, and of each object's list) with a visibility lookup, then the rest; without
 /// shadowed lights, one plain loop.
 struct KindLoops<'a> {
-    /// `point`, `spot` or `directional` (the lookup is `{kind}_shadowed`).
+    /// `point`, `spot` or `directional`.
     kind: &'a str,
+    /// The shadowed lights' lookup (`{kind}_shadowed`, or `directional_cascaded`).
+    lookup: &'a str,
     /// The uniform array.
     array: &'a str,
     /// The incident light of `light` at `x`.
@@ -210,7 +220,7 @@ impl KindLoops<'_> {
                 (format!("var i = 0u; i < {k}u; i++"), format!("var i = {k}u; i < {bound}; i++"), String::new())
             }
         };
-        let shadowed = format!("{}_shadowed(light, {}, x, n, g)", self.kind, self.incident);
+        let shadowed = format!("{}(light, {}, x, n, g)", self.lookup, self.incident);
         for (range, term, wanted) in [(shadowed_range, shadowed, k > 0), (plain_range, self.incident.into(), k < n)] {
             if wanted {
                 let _ = writeln!(s, "    for ({range}) {{\n{head}        let light = {}[i];", self.array);

@@ -372,6 +372,7 @@ fn add_light_buttons(ui: &mut egui::Ui, model: &mut Model) {
             (
                 "+ directional",
                 Light::Directional {
+                    cascades: Default::default(),
                     shadow: Default::default(),
                     direction: DVec3::new(-1.0, -1.0, -1.0),
                     color: DVec3::ONE,

@@ -6,6 +6,7 @@ const UNIFORM_SPOT_LIGHTS: u32 = 64u;
 const POINT_LIST_VEC4S: u32 = 32u;
 const SPOT_LIST_VEC4S: u32 = 16u;
 const MAX_SHADOW_VIEWS: u32 = 32u;
+const CASCADE_BLEND: f32 = 0.1;
 const SHADOW_NORMAL_OFFSET: f32 = 1.0;
 const SHADOW_SLOPE_BIAS: f32 = 0.5;
 const SHADOW_DEPTH_BIAS: f32 = 9.5367431640625e-7;
@@ -48,9 +49,9 @@ struct SpotLight {
 
 struct DirectionalLight {
     to_light: vec3<f32>,  // unit, towards the light
-    shadow: u32,          // its shadow view (shadowed lights only)
+    shadow: u32,          // its (first) shadow view (shadowed lights only)
     radiance: vec3<f32>,
-    _pad1: f32,
+    cascades: u32,        // its shadow's cascades from `shadow` on (shadowed lights only)
 }
 
 struct Material {
