@@ -4,10 +4,11 @@
 //! range 0.3 inside a sphere of radius 50, seen from its centre at 1024 × 768), and
 //! `lit_floor_100k.toml`, the floor of `shade bench lights` under 99 856 lights at the
 //! lights per pixel of its 1 024 (range √(1024 / N)); and the long street of shadows with one
-//! map (`street.toml`) and with four cascades (`street_cascades.toml`), 4096² each.
+//! map (`street.toml`) and with four cascades (`street_cascades.toml`), 4096² each; and the
+//! shadow yard of 32 shadowed point and 64 shadowed spot lights (`shadow_yard.toml`, 256 views).
 //! `generate_scenes [N]` sets N.
 
-use shade::scene::generate::{light_sphere, lit_floor, street};
+use shade::scene::generate::{light_sphere, lit_floor, shadow_yard, street};
 
 fn main() -> Result<(), shade::Error> {
     let n = match std::env::args().nth(1).map(|n| n.parse::<u32>()) {
@@ -25,6 +26,7 @@ fn main() -> Result<(), shade::Error> {
         ("lit_floor_100k.toml", floor),
         ("street.toml", street(1, 4096)),
         ("street_cascades.toml", street(4, 4096)),
+        ("shadow_yard.toml", shadow_yard(32, 64, 2048)),
     ];
     for (name, scene) in scenes {
         let path = dir.join(name);

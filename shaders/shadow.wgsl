@@ -50,6 +50,7 @@ fn facing_light(g: vec3<f32>, l: vec3<f32>) -> vec3<f32> {
 
 // Visibility at x (geometric normal g facing the light) in shadow view `index`: 1 − the
 // PCF mean of [z_plane − bias > z_stored] (occluded taps); exactly 1 unoccluded or outside.
+// Texels are clamped to the view's map, then read at its tile of the atlas.
 fn view_visibility(index: u32, x: vec3<f32>, g: vec3<f32>) -> f32 {
     let view = shadow_views.views[index];
     let w = (view.view_proj * vec4<f32>(x, 1.0)).w;
@@ -82,7 +83,7 @@ fn view_visibility(index: u32, x: vec3<f32>, g: vec3<f32>) -> f32 {
             let tx = u0 - f32(r) + f32(i);
             let z = ndc.z + slope.x * (tx - u) + slope.y * (ty - v);
             let texel = vec2<i32>(clamp(vec2<f32>(tx, ty), vec2<f32>(0.0), vec2<f32>(max_texel)));
-            let stored = textureLoad(shadow_maps, texel, i32(index), 0);
+            let stored = textureLoad(shadow_maps, texel + vec2<i32>(view.origin), i32(view.layer), 0);
             if !(z - bias <= stored) {
                 occluded += pcf_weight(i, last, u - u0) * wy;
             }

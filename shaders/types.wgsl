@@ -65,7 +65,9 @@ struct ShadowView {
     texel: f32,              // world size of a texel per unit of clip w
     resolution: f32,         // map side in texels
     softness: u32,           // PCF radius r in texels
-    _pad0: f32,
+    layer: u32,              // the atlas layer holding its map
+    origin: vec2<u32>,       // its map's first texel in the layer (column, row)
+    _pad0: vec2<u32>,
 }
 
 struct ShadowViews {

@@ -455,10 +455,10 @@ shadow_softness = -1"#,
         ),
         case(
             "too_many_shadow_views",
-            (0..6).fold(SceneText::new(), |text, x| {
+            (0..43).fold(SceneText::new(), |text, x| {
                 text.light(format!("kind = \"point\"\nposition = [{x}.0, 2.0, 0.0]\nshadows = true"))
             }),
-            r#"s.toml: lights: the shadowed lights need 36 shadow views, more than the capacity of 32 (a spot light takes 1, a directional light 1 per cascade, a point light or a spot light wider than 60° takes 6)"#,
+            r#"s.toml: lights: the shadowed lights need 258 shadow views, more than the capacity of 256 (a spot light takes 1, a directional light 1 per cascade, a point light or a spot light wider than 60° takes 6)"#,
         ),
         case(
             "raycast_not_a_sphere",

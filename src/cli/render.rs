@@ -88,7 +88,12 @@ fn draw(scene: &Scene, args: &RenderArgs, request: &Request) -> Result<Frame> {
             log::info!("rendering {} on {}", scene.name, renderer.context().adapter.get_info().name);
             let frame = renderer.prepare(scene, request)?;
             log(&frame);
-            Ok(renderer.draw(&frame, &Recording::default())?.frame)
+            let drawn = renderer.draw(&frame, &Recording::default())?.frame;
+            if frame.plan().features.shadows() {
+                let views = frame.plan().shadows.views.len();
+                log::info!("shadow maps drawn this frame: {} of {views}", renderer.shadow_maps_drawn());
+            }
+            Ok(drawn)
         }
         Backend::Cpu => {
             let frame = Prepared::new(scene, request, &Capabilities::CPU)?;
@@ -227,6 +232,12 @@ pub fn info(scene: Option<&Path>, max_error: Option<f64>, cost: &CostModel) -> R
     let (points, spots) = renderer.light_capacity();
     let storage = renderer.capabilities().max_storage_bytes >> 20;
     println!("light capacity:       {points} point or {spots} spot lights ({storage} MiB storage binding)");
+    println!(
+        "shadow capacity:      {} shadow views (a spot light 1, a directional light 1 per cascade, a point light 6) in an \
+         atlas of at most {} MiB; past it, maps are sized by their light's screen coverage",
+        shade::lighting::constants::MAX_SHADOW_VIEWS,
+        shade::plan::SHADOW_MEMORY_BUDGET >> 20
+    );
     let Some(path) = scene else { return Ok(()) };
     let mut scene = Scene::load(path)?;
     if let Some(e) = max_error {

@@ -65,9 +65,11 @@ pub(super) fn record(
         false => vec![true; views.len()],
     });
     let draws_shadows = stale.iter().flatten().any(|&s| s);
+    shadows.last = 0;
     if let (true, Some(key), Some(stale)) = (draws_shadows, frame.shadow_key(), &stale) {
         let draws = (&res.object_group, &casters[..]);
-        shadows.encode(ctx, &mut encoder, (views, stale), draws, timer.as_ref(), key.clone())?;
+        let atlas = &plan.shadows.atlas;
+        shadows.encode(ctx, &mut encoder, (views, atlas, stale), draws, timer.as_ref(), key.clone())?;
     }
     {
         let bg = scene.output.background;

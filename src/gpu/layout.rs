@@ -194,8 +194,12 @@ gpu_struct! {
         resolution: f32,
         /// PCF radius in texels.
         softness: u32,
+        /// The atlas layer holding its map.
+        layer: u32,
+        /// Its map's first texel in the layer (column, row).
+        origin: [u32; 2],
         /// Padding.
-        _pad0: f32,
+        _pad0: [u32; 2],
     }
 }
 

@@ -123,25 +123,27 @@ impl ClustersRaw {
 impl ShadowViewsRaw {
     /// Packs a frame's shadow views in `f32` (views past the capacity are dropped:
     /// validation refuses them first).
-    pub fn new(views: &[crate::lighting::f64::ShadowView]) -> Self {
+    pub fn new(shadows: &crate::plan::ShadowViews) -> Self {
         let mut raw = Self::zeroed();
-        for (slot, v) in raw.views.iter_mut().zip(views) {
-            *slot = ShadowViewRaw::new(v);
+        for (slot, (v, t)) in raw.views.iter_mut().zip(shadows.views.iter().zip(&shadows.atlas.tiles)) {
+            *slot = ShadowViewRaw::new(v, t);
         }
         raw
     }
 }
 
 impl ShadowViewRaw {
-    /// One view in `f32`.
-    pub fn new(v: &crate::lighting::f64::ShadowView) -> Self {
+    /// One view in `f32`, its map at `tile` of the atlas.
+    pub fn new(v: &crate::lighting::f64::ShadowView, tile: &crate::plan::Tile) -> Self {
         Self {
             view_proj: v.view_proj.as_mat4().to_cols_array_2d(),
             inverse: v.inverse.as_mat4().to_cols_array_2d(),
             texel: v.texel as f32,
             resolution: v.resolution as f32,
             softness: v.softness,
-            _pad0: 0.0,
+            layer: tile.layer,
+            origin: [tile.x, tile.y],
+            _pad0: [0; 2],
         }
     }
 }

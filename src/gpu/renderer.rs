@@ -212,7 +212,7 @@ impl Renderer {
         let drawn = scene.objects.iter().map(|o| &scene.materials[o.material]);
         self.textures.prepare(&self.ctx.device, &self.ctx.queue, drawn)?;
         if plan.features.shadows() {
-            self.shadows.maps(&self.ctx.device, &plan.shadows.views)?;
+            self.shadows.maps(&self.ctx.device, &plan.shadows.atlas)?;
         }
         let layout =
             self.pipelines.frame_layout(&self.ctx.device, super::pipelines::FrameKind::of(&plan.features)).clone();
@@ -255,6 +255,11 @@ impl Renderer {
     /// without shadowed lights adds none.
     pub fn shadow_passes(&self) -> u64 {
         self.shadows.passes
+    }
+
+    /// Shadow maps (views) the last frame drew: 0 where it kept every map of the frame before.
+    pub fn shadow_maps_drawn(&self) -> u64 {
+        self.shadows.last
     }
 
     /// Meshes held on the GPU (those the last frame drew).

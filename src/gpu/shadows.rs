@@ -1,19 +1,16 @@
-//! The shadow pass: one depth-only render per shadow view into a layer of one
-//! `Depth32Float` array (every layer the side of the largest view; smaller views draw
-//! into their top-left corner), read back by the forward pass with `textureLoad`.
+//! The shadow pass: one depth-only render per shadow view into its tile of the shadow
+//! atlas (`plan::shadows::Atlas`: one `Depth32Float` array, every layer the side of the
+//! largest tile), read back by the forward pass with `textureLoad`. A layer is cleared and
+//! drawn whole (its tiles one by one, each in its viewport) when any of its tiles is stale.
 
 use super::layout::ShadowViewRaw;
 use crate::error::{Error, Result};
 use crate::lighting::f64::ShadowView;
-use crate::plan::ShadowKey;
+use crate::plan::{Atlas, SHADOW_MEMORY_BUDGET, ShadowKey};
 use crate::shader;
 
 /// The depth format of shadow maps.
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-
-/// Shadow maps live at most this many bytes (all layers): beyond it a scene is refused
-/// with a clear message rather than left to fail allocation.
-pub const SHADOW_MEMORY_BUDGET: u64 = 1 << 30;
 
 /// The pass's pipelines and the maps it renders into (kept while their size fits).
 pub(crate) struct ShadowPass {
@@ -27,6 +24,8 @@ pub(crate) struct ShadowPass {
     key: Option<ShadowKey>,
     /// Shadow passes encoded so far (one per view a frame renders).
     pub passes: u64,
+    /// Views drawn by the last frame recorded (0 where it kept every map).
+    pub last: u64,
 }
 
 /// The map array and its views.
@@ -101,14 +100,13 @@ impl ShadowPass {
             maps: None,
             key: None,
             passes: 0,
+            last: 0,
         }
     }
 
-    /// Maps for `views`, reusing the last frame's while they are the same size.
-    pub fn maps(&mut self, device: &wgpu::Device, views: &[ShadowView]) -> Result<&Maps> {
-        let side = views.iter().map(|v| v.resolution as u32).max().unwrap_or(1);
-        let layers = views.len().max(1) as u32;
-        let bytes = side as u64 * side as u64 * 4 * layers as u64;
+    /// Maps for `atlas`, reusing the last frame's while they are the same size.
+    pub fn maps(&mut self, device: &wgpu::Device, atlas: &Atlas) -> Result<&Maps> {
+        let (side, layers, bytes) = (atlas.side, atlas.layers, atlas.bytes());
         if bytes > SHADOW_MEMORY_BUDGET {
             return Err(Error::ShadowBudget { mib: bytes >> 20, layers, side, budget_mib: SHADOW_MEMORY_BUDGET >> 20 });
         }
@@ -134,57 +132,78 @@ impl ShadowPass {
         self.key = None;
     }
 
-    /// Records one depth pass per `stale` view, drawing every caster, for the maps to hold
-    /// `key` (the other views' maps hold theirs already).
+    /// Records one depth pass per atlas layer holding a `stale` view, drawing every caster
+    /// into each of the layer's tiles, for the maps to hold `key` (the other layers hold
+    /// theirs already). Returns the views drawn.
     pub fn encode(
         &mut self,
         ctx: &super::context::Context,
         encoder: &mut wgpu::CommandEncoder,
-        (views, stale): (&[ShadowView], &[bool]),
+        (views, atlas, stale): (&[ShadowView], &Atlas, &[bool]),
         (object_group, casters): (&wgpu::BindGroup, &[Caster<'_>]),
         timer: Option<&super::timing::PassTimer>,
         key: ShadowKey,
-    ) -> Result<()> {
-        let raws: Vec<ShadowViewRaw> = views.iter().map(ShadowViewRaw::new).collect();
+    ) -> Result<u64> {
+        let raws: Vec<ShadowViewRaw> = views.iter().zip(&atlas.tiles).map(|(v, t)| ShadowViewRaw::new(v, t)).collect();
         let (group, stride) = super::uniforms::dynamic_uniforms(ctx, "shadow-views", &self.view_layout, &raws);
         let maps = self.maps.as_ref().ok_or(Error::Internal("shadow maps were not prepared"))?;
-        let first = stale.iter().position(|&s| s);
-        for (i, view) in views.iter().enumerate().filter(|&(i, _)| stale.get(i).copied().unwrap_or(true)) {
+        let stale_layer = |layer: u32| atlas.tiles.iter().zip(stale).any(|(t, &s)| s && t.layer == layer);
+        let mut drawn = 0;
+        for layer in (0..atlas.layers).filter(|&l| stale_layer(l)) {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("shadow"),
                 color_attachments: &[],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &maps.layer_views[i],
+                    view: &maps.layer_views[layer as usize],
                     depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
                     stencil_ops: None,
                 }),
                 // The frame's time starts with its first shadow pass.
-                timestamp_writes: timer.filter(|_| Some(i) == first).map(|t| t.span(true, false)),
+                timestamp_writes: timer.filter(|_| drawn == 0).map(|t| t.span(true, false)),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            let side = view.resolution as f32;
-            pass.set_viewport(0.0, 0.0, side, side, 0.0, 1.0);
-            pass.set_scissor_rect(0, 0, side as u32, side as u32);
-            pass.set_bind_group(0, &group, &[(i as u64 * stride) as u32]);
-            for c in casters {
-                match c.coverage {
-                    Coverage::Opaque => pass.set_pipeline(&self.opaque),
-                    Coverage::Masked(None) => pass.set_pipeline(&self.masked[0]),
-                    Coverage::Masked(Some(textures)) => {
-                        pass.set_pipeline(&self.masked[1]);
-                        pass.set_bind_group(2, textures, &[]);
-                    }
-                }
-                pass.set_bind_group(1, object_group, &[c.object_offset]);
-                pass.set_vertex_buffer(0, c.vertices.slice(..));
-                pass.set_index_buffer(c.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..c.index_count, 0, 0..1);
+            for (i, (view, tile)) in views.iter().zip(&atlas.tiles).enumerate().filter(|(_, (_, t))| t.layer == layer) {
+                draw_tile(&mut pass, (view, tile), (&group, (i as u64 * stride) as u32), (object_group, casters), self);
+                drawn += 1;
             }
-            self.passes += 1;
         }
+        self.passes += drawn;
+        self.last = drawn;
         self.key = Some(key);
-        Ok(())
+        Ok(drawn)
+    }
+
+    fn pipeline(&self, coverage: &Coverage<'_>) -> &wgpu::RenderPipeline {
+        match coverage {
+            Coverage::Opaque => &self.opaque,
+            Coverage::Masked(None) => &self.masked[0],
+            Coverage::Masked(Some(_)) => &self.masked[1],
+        }
+    }
+}
+
+/// Draws every caster into one view's tile (its viewport and scissor).
+fn draw_tile(
+    pass: &mut wgpu::RenderPass<'_>,
+    (view, tile): (&ShadowView, &crate::plan::Tile),
+    (group, offset): (&wgpu::BindGroup, u32),
+    (object_group, casters): (&wgpu::BindGroup, &[Caster<'_>]),
+    shadows: &ShadowPass,
+) {
+    let side = view.resolution as f32;
+    pass.set_viewport(tile.x as f32, tile.y as f32, side, side, 0.0, 1.0);
+    pass.set_scissor_rect(tile.x, tile.y, side as u32, side as u32);
+    pass.set_bind_group(0, group, &[offset]);
+    for c in casters {
+        pass.set_pipeline(shadows.pipeline(&c.coverage));
+        if let Coverage::Masked(Some(textures)) = c.coverage {
+            pass.set_bind_group(2, textures, &[]);
+        }
+        pass.set_bind_group(1, object_group, &[c.object_offset]);
+        pass.set_vertex_buffer(0, c.vertices.slice(..));
+        pass.set_index_buffer(c.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..c.index_count, 0, 0..1);
     }
 }
 

@@ -79,7 +79,7 @@ pub(super) fn frame_bind_group(
     let mut buffers = vec![(0, camera), (1, lights)];
     let maps = maps.filter(|_| plan.features.shadows());
     if maps.is_some() {
-        let raw = ShadowViewsRaw::new(&plan.shadows.views);
+        let raw = ShadowViewsRaw::new(&plan.shadows);
         buffers.push((2, upload(ctx, "shadow-views", bytemuck::bytes_of(&raw), wgpu::BufferUsages::STORAGE)));
     }
     if let Some(grid) = &plan.clusters {

@@ -19,9 +19,9 @@ pub const UNIFORM_POINT_LIGHTS: u32 = 128;
 /// Spot lights that fit the uniform light array (and an object's light list).
 pub const UNIFORM_SPOT_LIGHTS: u32 = 64;
 
-/// Capacity of the shadow-view array: one view per directional or narrow spot light,
-/// six (a cube) per point or wide spot light.
-pub const MAX_SHADOW_VIEWS: u32 = 32;
+/// Capacity of the shadow-view array (the atlas's tiles): one view per narrow spot light,
+/// one per cascade of a directional light, six (a cube) per point or wide spot light.
+pub const MAX_SHADOW_VIEWS: u32 = 256;
 /// Most cascades a directional light's shadow may be split into.
 pub const MAX_CASCADES: u32 = 4;
 /// Width of the band over which a cascade blends into the next, as a fraction of its

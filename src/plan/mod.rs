@@ -26,7 +26,10 @@ pub use meshes::{DrawnMesh, MeshCache, MeshKey};
 pub use objects::{Coverage, casts_shadows, draw_order, object_mesh, shadow_caster};
 pub use occupancy::{Drawn, Occupancy};
 pub use samples::{MSAA4_POSITIONS, sample_positions};
-pub use shadows::{CascadeSlice, ShadowKey, ShadowViews, cascade_slices, cascade_splits, slice_sphere};
+pub use shadows::{
+    Atlas, CascadeSlice, MIN_COVERAGE_SIDE, SHADOW_MEMORY_BUDGET, ShadowKey, ShadowViews, Tile, cascade_slices,
+    cascade_splits, coverage_side, default_cascade_far, slice_sphere,
+};
 
 use crate::geometry::CpuMesh;
 use crate::lighting::f64::LightSet;
@@ -54,6 +57,10 @@ pub struct PlanOptions {
     /// arrays instead ([`lights::reads_arrays`], default on); off, they read their lists
     /// (the same bits, slower on lavapipe: what the test of that compares).
     pub arrays_for_exact_lists: bool,
+    /// Shadow maps share the atlas's layers (default on); off, each view has a layer of
+    /// its own, its map in the top-left corner (the map array before the atlas: what the
+    /// test of the atlas compares with).
+    pub shadow_atlas: bool,
 }
 
 impl Default for PlanOptions {
@@ -66,6 +73,7 @@ impl Default for PlanOptions {
             clusters: true,
             depth_slices: true,
             arrays_for_exact_lists: true,
+            shadow_atlas: true,
         }
     }
 }
@@ -215,7 +223,10 @@ impl FramePlan {
         }
         let (shadows, casters) = if features.shadows() {
             let casting = (0..scene.objects.len()).filter(|&i| casts_shadows(scene, i));
-            (ShadowViews::of(scene, bounds), casting.map(|i| (i, Coverage::of(&objects[i].variant))).collect())
+            (
+                ShadowViews::of(scene, bounds, options.shadow_atlas),
+                casting.map(|i| (i, Coverage::of(&objects[i].variant))).collect(),
+            )
         } else {
             (ShadowViews::default(), Vec::new())
         };
@@ -279,6 +290,29 @@ impl FramePlan {
 pub const REACH_LINES: usize = 16;
 
 impl FramePlan {
+    /// The shadow maps, in one line (none without shadowed lights): the views, the atlas and
+    /// its tiles' sides.
+    pub fn shadow_report(&self) -> Option<String> {
+        let s = &self.shadows;
+        let (lo, hi) = s.views.iter().fold((u32::MAX, 0), |(lo, hi), v| {
+            let side = v.resolution as u32;
+            (lo.min(side), hi.max(side))
+        });
+        let cascades: u32 = s.directionals.iter().map(|&(_, n)| n).filter(|&n| n > 1).sum();
+        let cascades = if cascades > 0 { format!(", {cascades} of them cascades") } else { String::new() };
+        let tiles = if lo == hi { format!("{hi}²") } else { format!("{lo}² to {hi}²") };
+        (!s.views.is_empty()).then(|| {
+            format!(
+                "shadow maps: {} views{cascades} (capacity {}), tiles of {tiles} in an atlas of {} layers of {}² ({} MiB)",
+                s.views.len(),
+                crate::lighting::constants::MAX_SHADOW_VIEWS,
+                s.atlas.layers,
+                s.atlas.side,
+                s.atlas.bytes() >> 20
+            )
+        })
+    }
+
     /// How the plan evaluates lights, a line each: the arrays, the lists (per object or
     /// clustered, with how much culling keeps), and the error bound.
     pub fn light_report(&self) -> Vec<String> {

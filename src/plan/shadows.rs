@@ -24,20 +24,40 @@
 //!
 //! Every view is also widened by that margin, and depth ranges are fitted to the scene's
 //! bounds so that `z` keeps as much precision as it can.
+//!
+//! **The shadow atlas.** Every view's map is a square tile of one `Depth32Float` array whose
+//! layers are the side of the largest tile ([`Atlas`]): tiles take power-of-two slots
+//! (a map of side `s` the slot `s.next_power_of_two()`), packed largest first in Z-order, so
+//! a layer holds one tile of its side, or four of half of it, and so on, with no gaps. Views
+//! of one size each fill a layer of their own, as a map array would. Maps have the
+//! resolution their lights ask for while the atlas fits [`SHADOW_MEMORY_BUDGET`]; past it,
+//! each light's tiles are sized by its screen coverage ([`coverage_side`]: the side of a
+//! square of the pixels its reach covers, rounded up to a power of two, at least
+//! [`MIN_COVERAGE_SIDE`]), and halved, largest first, until the atlas fits.
 
 use super::objects::Coverage;
-use crate::lighting::constants::CASCADE_BLEND;
+use crate::lighting::constants::{CASCADE_BLEND, MIN_SHADOW_RESOLUTION};
 use crate::lighting::f64::ShadowView;
 use crate::scene::{Camera, Cascades, Light, Scene, Shadow};
 use glam::dcamera::rh::proj::directx as proj;
 use glam::dcamera::rh::view::look_at_mat4;
 use glam::{DMat4, DVec3};
 
+/// Shadow maps live at most this many bytes (the whole atlas): past it, tiles are sized
+/// by their lights' screen coverage, and a scene whose smallest tiles still do not fit is
+/// refused with a clear message rather than left to fail allocation.
+pub const SHADOW_MEMORY_BUDGET: u64 = 1 << 30;
+
+/// The smallest tile a light's screen coverage sizes (texels a side).
+pub const MIN_COVERAGE_SIDE: u32 = 64;
+
 /// The shadow views of a scene and which belong to which light.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ShadowViews {
     /// Every view, the lights' in [`Scene::lights_in_order`].
     pub views: Vec<ShadowView>,
+    /// Where each view's map lies in the shadow atlas.
+    pub atlas: Atlas,
     /// Per shadowed point light (the first of the light set's points), its first view.
     pub points: Vec<u32>,
     /// Per shadowed spot light: its first view and whether it is a cube of six.
@@ -47,42 +67,168 @@ pub struct ShadowViews {
 }
 
 impl ShadowViews {
-    /// The views of `scene`'s shadowed lights, fitted to the objects' world `bounds`.
-    pub fn of(scene: &Scene, bounds: &[(DVec3, f64)]) -> Self {
-        let mut out = Self::default();
+    /// The views of `scene`'s shadowed lights, fitted to the objects' world `bounds`, and
+    /// their places in the atlas (tiles sized as the module doc says; without `shared`
+    /// layers, a layer each).
+    pub fn of(scene: &Scene, bounds: &[(DVec3, f64)], shared: bool) -> Self {
         if !scene.lights.iter().any(Light::casts_shadows) {
-            return out;
+            return Self::default();
         }
         let bounds = scene_bounds(bounds);
-        for light in scene.lights_in_order().filter(|l| l.casts_shadows()) {
-            let first = out.views.len() as u32;
-            match *light {
-                Light::Directional { direction, shadow, cascades, .. } if cascades.count > 1 => {
-                    let aspect = f64::from(scene.output.width) / f64::from(scene.output.height);
-                    out.directionals.push((first, cascades.count));
-                    out.views.extend(cascade_views(direction, &cascades, (&scene.camera, aspect), bounds, &shadow));
-                }
-                Light::Directional { direction, shadow, .. } => {
-                    out.directionals.push((first, 1));
-                    out.views.push(directional_view(direction, bounds, &shadow));
-                }
-                Light::Spot { position, direction, cutoff_deg, shadow, .. } if light.shadow_views() == 1 => {
-                    out.spots.push((first, false));
-                    out.views.push(spot_view(position, direction, cutoff_deg, bounds, &shadow));
-                }
-                Light::Spot { position, shadow, .. } => {
-                    out.spots.push((first, true));
-                    out.views.extend(cube_views(position, bounds, &shadow));
-                }
-                Light::Point { position, shadow, .. } => {
-                    out.points.push(first);
-                    out.views.extend(cube_views(position, bounds, &shadow));
-                }
-                Light::Ambient { .. } => {}
+        let shadowed: Vec<&Light> = scene.lights_in_order().filter(|l| l.casts_shadows()).collect();
+        let requested: Vec<u32> = shadowed.iter().map(|l| l.shadow().map_or(0, |s| s.resolution)).collect();
+        let mut sides = requested.clone();
+        if Atlas::of_lights(&shadowed, &sides).bytes() > SHADOW_MEMORY_BUDGET {
+            sides = shadowed.iter().zip(&requested).map(|(l, &r)| coverage_side(scene, l, bounds).min(r)).collect();
+            while Atlas::of_lights(&shadowed, &sides).bytes() > SHADOW_MEMORY_BUDGET {
+                let Some(largest) = sides.iter_mut().filter(|s| **s > MIN_SHADOW_RESOLUTION).max() else { break };
+                *largest = (*largest / 2).max(MIN_SHADOW_RESOLUTION);
             }
         }
+        let mut out = Self::default();
+        for (light, &side) in shadowed.iter().zip(&sides) {
+            out.push(scene, light, side, bounds);
+        }
+        let sides: Vec<u32> = out.views.iter().map(|v| v.resolution as u32).collect();
+        out.atlas = if shared { Atlas::pack(&sides) } else { Atlas::layer_each(&sides) };
         out
     }
+
+    /// Adds the views of `light` (shadowed), their maps `side` texels wide.
+    fn push(&mut self, scene: &Scene, light: &Light, side: u32, bounds: (DVec3, f64)) {
+        let first = self.views.len() as u32;
+        let Some(&shadow) = light.shadow() else { return };
+        let shadow = Shadow { resolution: side, ..shadow };
+        match *light {
+            Light::Directional { direction, cascades, .. } if cascades.count > 1 => {
+                let aspect = f64::from(scene.output.width) / f64::from(scene.output.height);
+                self.directionals.push((first, cascades.count));
+                self.views.extend(cascade_views(direction, &cascades, (&scene.camera, aspect), bounds, &shadow));
+            }
+            Light::Directional { direction, .. } => {
+                self.directionals.push((first, 1));
+                self.views.push(directional_view(direction, bounds, &shadow));
+            }
+            Light::Spot { position, direction, cutoff_deg, .. } if light.shadow_views() == 1 => {
+                self.spots.push((first, false));
+                self.views.push(spot_view(position, direction, cutoff_deg, bounds, &shadow));
+            }
+            Light::Spot { position, .. } => {
+                self.spots.push((first, true));
+                self.views.extend(cube_views(position, bounds, &shadow));
+            }
+            Light::Point { position, .. } => {
+                self.points.push(first);
+                self.views.extend(cube_views(position, bounds, &shadow));
+            }
+            Light::Ambient { .. } => {}
+        }
+    }
+}
+
+/// Where a view's map lies in the atlas: a layer of the map array and the texel offset of
+/// its top-left corner there.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Tile {
+    /// The layer.
+    pub layer: u32,
+    /// Column of the tile's first texel.
+    pub x: u32,
+    /// Row of the tile's first texel.
+    pub y: u32,
+}
+
+/// The shadow atlas: `layers` layers of `side`² texels holding every view's map as a tile.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Atlas {
+    /// Side of a layer in texels (the largest tile's slot).
+    pub side: u32,
+    /// Layers.
+    pub layers: u32,
+    /// Per view, its tile.
+    pub tiles: Vec<Tile>,
+}
+
+impl Atlas {
+    /// Packs square maps of the given sides: each takes the slot `side.next_power_of_two()`;
+    /// slots go largest first (ties in view order) to the next free place along the Z-order
+    /// curve of the layers, which, the slots being powers of two taken in falling order, is
+    /// always aligned to the slot and leaves no gap.
+    pub fn pack(sides: &[u32]) -> Self {
+        let slots: Vec<u64> = sides.iter().map(|&s| u64::from(s.max(1).next_power_of_two())).collect();
+        let side = slots.iter().copied().max().unwrap_or(1);
+        let mut order: Vec<usize> = (0..slots.len()).collect();
+        order.sort_by(|&a, &b| slots[b].cmp(&slots[a]));
+        let mut tiles = vec![Tile::default(); slots.len()];
+        let mut used = 0u64;
+        for i in order {
+            let (area, layer_area) = (slots[i] * slots[i], side * side);
+            let (x, y) = morton_xy((used % layer_area) / area);
+            tiles[i] = Tile { layer: (used / layer_area) as u32, x: (x * slots[i]) as u32, y: (y * slots[i]) as u32 };
+            used += area;
+        }
+        let layers = used.div_ceil(side * side).max(1) as u32;
+        Self { side: side as u32, layers, tiles }
+    }
+
+    /// A layer for each map, at its top-left corner (the side of the largest).
+    pub fn layer_each(sides: &[u32]) -> Self {
+        let tiles = (0..sides.len() as u32).map(|layer| Tile { layer, x: 0, y: 0 }).collect();
+        Self { side: sides.iter().copied().max().unwrap_or(1), layers: sides.len().max(1) as u32, tiles }
+    }
+
+    /// The atlas of `lights`' views with maps of `sides` texels (light by light).
+    fn of_lights(lights: &[&Light], sides: &[u32]) -> Self {
+        let per_view = lights.iter().zip(sides).flat_map(|(l, &s)| std::iter::repeat_n(s, l.shadow_views() as usize));
+        Self::pack(&per_view.collect::<Vec<_>>())
+    }
+
+    /// Its size in bytes (`Depth32Float`).
+    pub fn bytes(&self) -> u64 {
+        u64::from(self.side) * u64::from(self.side) * 4 * u64::from(self.layers)
+    }
+}
+
+/// The column and row of the `m`-th cell along the Z-order (Morton) curve: the even bits of
+/// `m` make the column, the odd bits the row.
+fn morton_xy(m: u64) -> (u64, u64) {
+    let pick = |shift: u32| (0..32).fold(0, |acc, bit| acc | (((m >> (2 * bit + shift)) & 1) << bit));
+    (pick(0), pick(1))
+}
+
+/// The side of a tile sized by `light`'s screen coverage: the pixels of the frame its reach
+/// covers (its range's sphere; the scene's bounds `(c, r)` without a range, and for
+/// directional lights the whole frame), as a square, rounded up to a power of two, at least
+/// [`MIN_COVERAGE_SIDE`]. A sphere of radius `R` at distance `d > R` covers a disc of radius
+/// `f R / √(d² − R²)` pixels (`f` the focal length in pixels); one around the eye, the frame;
+/// one wholly behind the camera, none.
+pub fn coverage_side(scene: &Scene, light: &Light, (c, r): (DVec3, f64)) -> u32 {
+    let (w, h) = (f64::from(scene.output.width), f64::from(scene.output.height));
+    let reach = match *light {
+        Light::Point { position, range: Some(range), .. } | Light::Spot { position, range: Some(range), .. } => {
+            Some((position, range))
+        }
+        Light::Point { .. } | Light::Spot { .. } => Some((c, r)),
+        _ => None,
+    };
+    let pixels = match reach {
+        Some((centre, radius)) => {
+            let cam = &scene.camera;
+            let d = centre.distance(cam.eye);
+            let behind = (cam.target - cam.eye).normalize().dot(centre - cam.eye) < -radius;
+            let f = h / 2.0 / (cam.fov_y_deg.to_radians() / 2.0).tan();
+            match (behind, d > radius) {
+                (true, _) => 0.0,
+                (false, true) => {
+                    let rho = f * radius / (d * d - radius * radius).sqrt();
+                    (std::f64::consts::PI * rho * rho).min(w * h)
+                }
+                (false, false) => w * h,
+            }
+        }
+        None => w * h,
+    };
+    (pixels.sqrt().ceil() as u32).next_power_of_two().max(MIN_COVERAGE_SIDE)
 }
 
 /// The sphere `(centre, radius)` around every object's bounds (an object without vertices

@@ -124,7 +124,7 @@ impl Prepared {
     pub fn report(&self) -> Vec<String> {
         let budget = self.budget.iter().flat_map(Budget::report);
         let lists = self.list_stats(LIST_SAMPLE_STEP).map(|s| s.line());
-        budget.chain(self.plan.light_report()).chain(lists).collect()
+        budget.chain(self.plan.light_report()).chain(lists).chain(self.plan.shadow_report()).collect()
     }
 
     /// The point and spot lights a fragment evaluates at each of a sample of the frame's shaded

@@ -123,6 +123,59 @@ pub fn street(cascades: u32, resolution: u32) -> Scene {
     scene
 }
 
+/// Side of [`shadow_yard`]'s floor, in world units.
+pub const YARD: f64 = 40.0;
+
+/// Many shadowed lights over a floor with casters: `points` point lights (range 6, 2.5 above
+/// the floor) and `spots` spot lights (range 9, 5 above, pointing down, 40° cutoff) on two
+/// interleaved grids over a 40 × 40 floor with an 8 × 8 grid of boxes (0.8 wide, 1.6 tall),
+/// seen from above and in front at 640 × 360 (MSAA 1). Every light casts shadows with maps of
+/// `resolution` texels asked for (PCF radius 1): 32 points and 64 spots make 256 views.
+pub fn shadow_yard(points: u32, spots: u32, resolution: u32) -> Scene {
+    let eye = DVec3::new(0.0, 26.0, 30.0);
+    let mut scene = Scene::new("shadow_yard", Camera::looking_at(eye, DVec3::new(0.0, 0.0, 2.0)));
+    scene.output.width = 640;
+    scene.output.height = 360;
+    scene.output.msaa = 1;
+    let floor = scene.add_material("floor", Material::phong(DVec3::splat(0.6), DVec3::splat(0.1), 16.0));
+    let boxes = scene.add_material("box", Material::phong(DVec3::new(0.5, 0.55, 0.7), DVec3::splat(0.3), 32.0));
+    scene.objects.push(Object::new(Shape::Plane { size: YARD }, floor, Transform::default()));
+    let at = |k: u32, n: u32| (f64::from(k) + 0.5) * YARD / f64::from(n) - YARD / 2.0;
+    for i in 0..8 {
+        for j in 0..8 {
+            let place = Transform {
+                translate: DVec3::new(at(i, 8), 0.8, at(j, 8)),
+                scale: DVec3::new(0.8, 1.6, 0.8),
+                ..Default::default()
+            };
+            scene.objects.push(Object::new(Shape::Cube { size: 1.0 }, boxes, place));
+        }
+    }
+    scene.lights.push(Light::Ambient { color: DVec3::splat(0.03), intensity: 1.0 });
+    let shadow = Shadow { enabled: true, resolution, softness: 1 };
+    let grid = |n: u32| (f64::from(n).sqrt().ceil() as u32).max(1);
+    let (gp, gs) = (grid(points), grid(spots));
+    for k in 0..points {
+        let position = DVec3::new(at(k % gp, gp) + 0.7, 2.5, at(k / gp, gp) - 0.4);
+        let color = hue(f64::from(k) * 47.0) * 0.5 + DVec3::splat(0.5);
+        scene.lights.push(Light::Point { shadow, position, color, intensity: 6.0, range: Some(6.0) });
+    }
+    for k in 0..spots {
+        scene.lights.push(Light::Spot {
+            shadow,
+            position: DVec3::new(at(k % gs, gs) - 0.3, 5.0, at(k / gs, gs) + 0.6),
+            direction: DVec3::new(0.1, -1.0, 0.05),
+            cutoff_deg: 40.0,
+            exponent: 2.0,
+            color: hue(f64::from(k) * 29.0 + 180.0) * 0.5 + DVec3::splat(0.5),
+            intensity: 10.0,
+            range: Some(9.0),
+            inner_cutoff_deg: None,
+        });
+    }
+    scene
+}
+
 /// The fully saturated colour of `degrees` hue (HSL with S = 1, L = 0.5), linear RGB: with
 /// h = degrees / 60°, each channel is clamp(|(h + k) mod 6 − 3| − 1, 0, 1), k = 0, 4, 2 for
 /// red, green, blue (red at 0°, green at 120°, blue at 240°).

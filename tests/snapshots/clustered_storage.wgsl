@@ -5,7 +5,7 @@ const UNIFORM_POINT_LIGHTS: u32 = 128u;
 const UNIFORM_SPOT_LIGHTS: u32 = 64u;
 const POINT_LIST_VEC4S: u32 = 32u;
 const SPOT_LIST_VEC4S: u32 = 16u;
-const MAX_SHADOW_VIEWS: u32 = 32u;
+const MAX_SHADOW_VIEWS: u32 = 256u;
 const CASCADE_BLEND: f32 = 0.1;
 const SHADOW_NORMAL_OFFSET: f32 = 1.0;
 const SHADOW_SLOPE_BIAS: f32 = 0.5;
@@ -83,7 +83,9 @@ struct ShadowView {
     texel: f32,              // world size of a texel per unit of clip w
     resolution: f32,         // map side in texels
     softness: u32,           // PCF radius r in texels
-    _pad0: f32,
+    layer: u32,              // the atlas layer holding its map
+    origin: vec2<u32>,       // its map's first texel in the layer (column, row)
+    _pad0: vec2<u32>,
 }
 
 struct ShadowViews {

@@ -5,7 +5,7 @@ const UNIFORM_POINT_LIGHTS: u32 = 128u;
 const UNIFORM_SPOT_LIGHTS: u32 = 64u;
 const POINT_LIST_VEC4S: u32 = 32u;
 const SPOT_LIST_VEC4S: u32 = 16u;
-const MAX_SHADOW_VIEWS: u32 = 32u;
+const MAX_SHADOW_VIEWS: u32 = 256u;
 const CASCADE_BLEND: f32 = 0.1;
 const SHADOW_NORMAL_OFFSET: f32 = 1.0;
 const SHADOW_SLOPE_BIAS: f32 = 0.5;
@@ -83,7 +83,9 @@ struct ShadowView {
     texel: f32,              // world size of a texel per unit of clip w
     resolution: f32,         // map side in texels
     softness: u32,           // PCF radius r in texels
-    _pad0: f32,
+    layer: u32,              // the atlas layer holding its map
+    origin: vec2<u32>,       // its map's first texel in the layer (column, row)
+    _pad0: vec2<u32>,
 }
 
 struct ShadowViews {
@@ -320,6 +322,7 @@ fn facing_light(g: vec3<f32>, l: vec3<f32>) -> vec3<f32> {
 
 // Visibility at x (geometric normal g facing the light) in shadow view `index`: 1 − the
 // PCF mean of [z_plane − bias > z_stored] (occluded taps); exactly 1 unoccluded or outside.
+// Texels are clamped to the view's map, then read at its tile of the atlas.
 fn view_visibility(index: u32, x: vec3<f32>, g: vec3<f32>) -> f32 {
     let view = shadow_views.views[index];
     let w = (view.view_proj * vec4<f32>(x, 1.0)).w;
@@ -352,7 +355,7 @@ fn view_visibility(index: u32, x: vec3<f32>, g: vec3<f32>) -> f32 {
             let tx = u0 - f32(r) + f32(i);
             let z = ndc.z + slope.x * (tx - u) + slope.y * (ty - v);
             let texel = vec2<i32>(clamp(vec2<f32>(tx, ty), vec2<f32>(0.0), vec2<f32>(max_texel)));
-            let stored = textureLoad(shadow_maps, texel, i32(index), 0);
+            let stored = textureLoad(shadow_maps, texel + vec2<i32>(view.origin), i32(view.layer), 0);
             if !(z - bias <= stored) {
                 occluded += pcf_weight(i, last, u - u0) * wy;
             }
