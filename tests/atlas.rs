@@ -131,14 +131,17 @@ fn tiles_in_shared_layers_draw_what_a_layer_each_draws() {
     assert_eq!(differ, 0, "{differ} pixels differ between the packed atlas and a layer per map");
 }
 
-/// The yard's 256 views on the GPU against the CPU rasteriser, which renders each view as a
-/// map of its own at the tile's resolution and reads it with the Rust twins of the lookup.
+/// The yard's 256 views (tiles sized by coverage, most of them sharing layers) on the GPU
+/// against the CPU rasteriser, which renders each view as a map of its own at the tile's
+/// resolution and reads it with the Rust twins of the lookup.
 #[test]
 fn the_atlas_on_the_gpu_matches_the_cpu_rasteriser() {
     const MIRRORED: Tolerance =
         Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 255, over_fraction: 0.002, threshold: 3 };
-    let mut scene = shadow_yard(32, 64, 512);
+    let mut scene = shadow_yard(32, 64, 2048);
     (scene.output.width, scene.output.height) = (320, 180);
+    let tiles = plan(&scene, PlanOptions::default()).shadows.atlas.tiles;
+    assert!(tiles.iter().filter(|t| t.x > 0 || t.y > 0).count() > 100, "tiles at offsets in shared layers");
     let gpu = common::gpu(&mut common::renderer(), &scene);
     let (cpu, ids) = rasterize_with_ids(&scene, Precision::F64).expect("prepares");
     let mut mask = shade::compare::interior_mask(&cpu, &cpu, 2);
