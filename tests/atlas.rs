@@ -149,3 +149,30 @@ fn the_atlas_on_the_gpu_matches_the_cpu_rasteriser() {
     let stats = assert_close("atlas_cpu", &gpu, &cpu, Some(&mask), MIRRORED);
     println!("{stats}");
 }
+
+/// A map whose view is unchanged but whose tile moved in the atlas (another light's map
+/// shrank, so the packing changed) is drawn again: kept maps draw what a fresh renderer
+/// draws. Ten spots asking for 512, 512 and eight 256: layers Z | A | B C D E | F G H I;
+/// A shrinks to 256: Z | A B C D | E F G H | I, so I moves within the last layer, which holds
+/// no other map, and the atlas keeps its size (a resized atlas redraws everything anyway).
+#[test]
+fn a_map_that_moved_in_the_atlas_is_drawn_again() {
+    let mut scene = shadow_yard(0, 10, 512);
+    (scene.output.width, scene.output.height) = (160, 90);
+    let set = |scene: &mut Scene, sides: &[u32]| {
+        for (light, &side) in scene.lights.iter_mut().filter_map(Light::shadow_mut).zip(sides) {
+            light.resolution = side;
+        }
+    };
+    set(&mut scene, &[512, 512, 256, 256, 256, 256, 256, 256, 256, 256]);
+    let before = plan(&scene, PlanOptions::default()).shadows.atlas;
+    let mut renderer = common::renderer();
+    common::gpu(&mut renderer, &scene);
+    set(&mut scene, &[512, 256, 256, 256, 256, 256, 256, 256, 256, 256]);
+    let after = plan(&scene, PlanOptions::default()).shadows.atlas;
+    assert_eq!((before.side, before.layers), (after.side, after.layers));
+    assert_eq!((before.tiles[9], after.tiles[9]), (Tile { layer: 3, x: 256, y: 256 }, Tile { layer: 3, x: 0, y: 0 }));
+    let kept = common::gpu(&mut renderer, &scene);
+    let fresh = common::gpu(&mut common::renderer(), &scene);
+    assert!(kept.pixels == fresh.pixels, "a moved tile was read where its map no longer is");
+}

@@ -8,6 +8,7 @@ pub mod optimum;
 pub mod outside;
 pub mod plot;
 pub mod scaling;
+pub mod shadow_scale;
 pub mod shadows;
 pub mod truth;
 

@@ -103,6 +103,19 @@ pub enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Shadows at scale: 256 shadow views over a turntable (maps kept while static, every map
+    /// drawn every frame, none), and the long street with one map against four cascades.
+    Shadows {
+        /// Timed rounds (median reported).
+        #[arg(long, default_value_t = 7)]
+        reps: usize,
+        /// A smaller yard image and at most 5 rounds.
+        #[arg(long)]
+        quick: bool,
+        /// Print JSON instead of the tables.
+        #[arg(long)]
+        json: bool,
+    },
     /// Specialised pipelines and light culling against the all-features shader.
     Specialize {
         /// Frame width.
@@ -130,6 +143,7 @@ impl BenchCommand {
         use BenchCommand::*;
         match self {
             Scaling { json, .. } | Budget { json, .. } | Lights { json, .. } | Specialize { json, .. } => *json,
+            Shadows { json, .. } => *json,
             Accuracy { .. } | Batch { .. } => false,
         }
     }
@@ -163,6 +177,10 @@ impl BenchCommand {
                 let settings = bench::lights::Settings { width, height, reps, quick };
                 let rows = bench::lights::run(renderer, settings)?;
                 Ok(output(json, &rows, |r| bench::lights::report(r, &settings)))
+            }
+            Shadows { reps, quick, json } => {
+                let report = bench::shadow_scale::run(renderer, bench::shadow_scale::Settings { reps, quick })?;
+                Ok(output(json, &report, bench::shadow_scale::report))
             }
             Specialize { width, height, reps, json } => {
                 let rows = bench::specialize(renderer, width, height, reps)?;

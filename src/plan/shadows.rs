@@ -401,7 +401,8 @@ fn cube_views(eye: DVec3, bounds: (DVec3, f64), shadow: &Shadow) -> Vec<ShadowVi
 /// are held (`Arc`) and compared by identity, so an address cannot be reused under the key.
 #[derive(Clone, Debug)]
 pub struct ShadowKey {
-    views: Vec<ShadowView>,
+    /// Each view and where its map lies in the atlas.
+    views: Vec<(ShadowView, Tile)>,
     casters: Vec<CasterKey>,
 }
 
@@ -417,11 +418,11 @@ struct CasterKey {
 impl ShadowKey {
     /// The key of the shadow maps `plan` draws for `scene` (`None` without shadowed lights).
     pub fn of(scene: &Scene, plan: &super::FramePlan) -> Option<Self> {
-        plan.features.shadows().then(|| Self::new(scene, &plan.shadows.views, &plan.casters))
+        plan.features.shadows().then(|| Self::new(scene, &plan.shadows, &plan.casters))
     }
 
     /// The key of `scene`'s shadow maps: `views`, and the objects `casting` with their coverage.
-    fn new(scene: &Scene, views: &[ShadowView], casting: &[(usize, Coverage)]) -> Self {
+    fn new(scene: &Scene, shadows: &ShadowViews, casting: &[(usize, Coverage)]) -> Self {
         let casters = casting
             .iter()
             .map(|&(i, coverage)| {
@@ -440,14 +441,16 @@ impl ShadowKey {
                 }
             })
             .collect();
-        Self { views: views.to_vec(), casters }
+        let views = shadows.views.iter().copied().zip(shadows.atlas.tiles.iter().copied()).collect();
+        Self { views, casters }
     }
 }
 
 impl ShadowKey {
     /// Per view of this key, whether it must be rendered when the maps hold `held`: every
     /// view where nothing is held, the views are not as many, or a caster changed; else only
-    /// the views that changed (a cascade that followed the camera, a light that moved).
+    /// the views that changed (a cascade that followed the camera, a light that moved) or
+    /// whose map moved in the atlas.
     pub fn stale_views(&self, held: Option<&ShadowKey>) -> Vec<bool> {
         match held {
             Some(h) if h.views.len() == self.views.len() && h.same_casters(self) => {
