@@ -176,3 +176,31 @@ fn a_map_that_moved_in_the_atlas_is_drawn_again() {
     let fresh = common::gpu(&mut common::renderer(), &scene);
     assert!(kept.pixels == fresh.pixels, "a moved tile was read where its map no longer is");
 }
+
+/// Each view draws only the casters that reach into its frustum and its light's range: the
+/// yard's 256 views draw a small part of 256 × 65 caster draws, and the image is the one every
+/// caster in every view draws, bit for bit (here no receiver sits at a range's very end).
+#[test]
+fn culling_casters_per_view_changes_no_pixel() {
+    let mut scene = shadow_yard(32, 64, 2048);
+    (scene.output.width, scene.output.height) = (320, 180);
+    let all = PlanOptions { cull_shadow_casters: false, ..Default::default() };
+    let (culled, every) = (plan(&scene, PlanOptions::default()), plan(&scene, all));
+    let draws = |p: &FramePlan| p.shadows.casters.iter().map(Vec::len).sum::<usize>();
+    assert_eq!(draws(&every), 256 * 65);
+    println!("caster draws: {} culled, {} every", draws(&culled), draws(&every));
+    assert!(draws(&culled) * 5 < draws(&every), "culling kept {} of {}", draws(&culled), draws(&every));
+    let mut renderer = common::renderer();
+    let mut draw = |options: PlanOptions| {
+        let frame = renderer.prepare(&scene, &options.into()).expect("prepares");
+        renderer.draw(&frame, &Default::default()).expect("draws").frame
+    };
+    let (a, b) = (draw(PlanOptions::default()), draw(all));
+    let differ = a.pixels.iter().zip(&b.pixels).filter(|(x, y)| x != y).count();
+    assert_eq!(differ, 0, "{differ} pixels differ with every caster drawn");
+    // The long street's cascades too.
+    let street = shade::scene::generate::street(4, 1024);
+    let (p, q) = (plan(&street, PlanOptions::default()), plan(&street, all));
+    println!("street caster draws: {} culled, {} every", draws(&p), draws(&q));
+    assert!(draws(&p) < draws(&q));
+}

@@ -62,19 +62,26 @@ pub struct Yard {
     pub ms_per_view: f64,
 }
 
-/// The long street, one map against four cascades.
+/// The long street: one 4096² map, four cascades of 2048² (the same texels) and of 4096².
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Street {
-    /// One map's frame, ms (median).
-    pub single_ms: f64,
-    /// Four cascades' frame, ms.
-    pub cascaded_ms: f64,
-    /// `cascaded_ms / single_ms` (goal ≤ 1.5).
+    /// One row per configuration, the one map first.
+    pub rows: Vec<StreetRow>,
+}
+
+/// One configuration of the long street.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct StreetRow {
+    /// Cascades.
+    pub cascades: u32,
+    /// Map side per cascade.
+    pub resolution: u32,
+    /// Frame, ms (median), maps drawn every frame.
+    pub ms: f64,
+    /// Over the one map's frame (goal for four cascades of the same texels: ≤ 1.5).
     pub ratio: f64,
-    /// One map: fraction of pixels > 8 steps off exact shadows, near, middle, far third.
-    pub single_off: [f64; 3],
-    /// Four cascades: the same.
-    pub cascaded_off: [f64; 3],
+    /// Fraction of pixels > 8 steps off exact shadows, near, middle, far third of the rows.
+    pub off: [f64; 3],
 }
 
 /// Runs both parts.
@@ -168,22 +175,23 @@ fn off_by_rows(frame: &crate::Frame, exact: &crate::Frame) -> [f64; 3] {
 }
 
 fn street_part(renderer: &mut Renderer, settings: Settings) -> Result<Street> {
-    let (one, four) = (street(1, 4096), street(4, 4096));
-    let exact = crate::reference::raycast(&one);
-    let frames = [renderer.prepare(&one, &Default::default())?, renderer.prepare(&four, &Default::default())?];
+    let configs = [(1, 4096), (4, 2048), (4, 4096)];
+    let exact = crate::reference::raycast(&street(1, 4096));
+    let frames: Vec<Prepared> = configs
+        .iter()
+        .map(|&(n, res)| renderer.prepare(&street(n, res), &Default::default()))
+        .collect::<Result<_>>()?;
     let drawn = Recording { reuse_shadows: false, ..Default::default() };
     let jobs: Vec<(&Prepared, Recording)> = frames.iter().map(|f| (f, drawn)).collect();
     let reps = if settings.quick { settings.reps.min(5) } else { settings.reps };
     let times = super::interleaved_medians(renderer, &jobs, reps)?;
-    let single = renderer.draw(&frames[0], &drawn)?.frame;
-    let cascaded = renderer.draw(&frames[1], &drawn)?.frame;
-    Ok(Street {
-        single_ms: times[0],
-        cascaded_ms: times[1],
-        ratio: times[1] / times[0],
-        single_off: off_by_rows(&single, &exact),
-        cascaded_off: off_by_rows(&cascaded, &exact),
-    })
+    let mut rows = Vec::new();
+    for ((frame, &(cascades, resolution)), &ms) in frames.iter().zip(&configs).zip(&times) {
+        let image = renderer.draw(frame, &drawn)?.frame;
+        let off = off_by_rows(&image, &exact);
+        rows.push(StreetRow { cascades, resolution, ms, ratio: ms / times[0], off });
+    }
+    Ok(Street { rows })
 }
 
 /// The report as text.
@@ -208,19 +216,19 @@ pub fn report(r: &Report) -> String {
         y.views as u32 * TURNTABLE,
         y.ms_per_view,
     );
-    let st = &r.street;
     let pct = |v: [f64; 3]| v.map(|f| format!("{:.2} %", f * 100.0)).join(" / ");
-    let _ = write!(
-        s,
-        "\nlong street (80 posts, 400 units, 640x360, 4096² maps, PCF 0, maps drawn every frame):\n\
-         | shadow | ms | pixels > 8 steps off exact shadows, near / middle / far third of the rows |\n|---|---:|---|\n\
-         | one map | {:.2} | {} |\n| 4 cascades | {:.2} | {} |\n\
-         4 cascades / one map: {:.2}x (goal <= 1.5)\n",
-        st.single_ms,
-        pct(st.single_off),
-        st.cascaded_ms,
-        pct(st.cascaded_off),
-        st.ratio
+    s.push_str(
+        "\nlong street (80 posts, 400 units, 640x360, PCF 0, maps drawn every frame: a moving camera):\n\
+         | shadow | ms | x one map | pixels > 8 steps off exact shadows, near / middle / far third of the rows |\n\
+         |---|---:|---:|---|\n",
     );
+    for row in &r.street.rows {
+        let what = match row.cascades {
+            1 => format!("one {}² map", row.resolution),
+            n => format!("{n} cascades of {}²", row.resolution),
+        };
+        let _ = writeln!(s, "| {what} | {:.2} | {:.2} | {} |", row.ms, row.ratio, pct(row.off));
+    }
+    s.push_str("goal: 4 cascades of the same texels as the one map (2048² each) <= 1.5x its frame\n");
     s
 }

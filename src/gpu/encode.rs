@@ -68,8 +68,7 @@ pub(super) fn record(
     shadows.last = 0;
     if let (true, Some(key), Some(stale)) = (draws_shadows, frame.shadow_key(), &stale) {
         let draws = (&res.object_group, &casters[..]);
-        let atlas = &plan.shadows.atlas;
-        shadows.encode(ctx, &mut encoder, (views, atlas, stale), draws, timer.as_ref(), key.clone())?;
+        shadows.encode(ctx, &mut encoder, (&plan.shadows, stale), draws, timer.as_ref(), key.clone())?;
     }
     {
         let bg = scene.output.background;

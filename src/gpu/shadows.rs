@@ -132,18 +132,19 @@ impl ShadowPass {
         self.key = None;
     }
 
-    /// Records one depth pass per atlas layer holding a `stale` view, drawing every caster
-    /// into each of the layer's tiles, for the maps to hold `key` (the other layers hold
-    /// theirs already). Returns the views drawn.
+    /// Records one depth pass per atlas layer holding a `stale` view, drawing the view's
+    /// casters into each of the layer's tiles, for the maps to hold `key` (the other layers
+    /// hold theirs already). Returns the views drawn.
     pub fn encode(
         &mut self,
         ctx: &super::context::Context,
         encoder: &mut wgpu::CommandEncoder,
-        (views, atlas, stale): (&[ShadowView], &Atlas, &[bool]),
+        (shadows, stale): (&crate::plan::ShadowViews, &[bool]),
         (object_group, casters): (&wgpu::BindGroup, &[Caster<'_>]),
         timer: Option<&super::timing::PassTimer>,
         key: ShadowKey,
     ) -> Result<u64> {
+        let (views, atlas) = (&shadows.views, &shadows.atlas);
         let raws: Vec<ShadowViewRaw> = views.iter().zip(&atlas.tiles).map(|(v, t)| ShadowViewRaw::new(v, t)).collect();
         let (group, stride) = super::uniforms::dynamic_uniforms(ctx, "shadow-views", &self.view_layout, &raws);
         let maps = self.maps.as_ref().ok_or(Error::Internal("shadow maps were not prepared"))?;
@@ -164,7 +165,9 @@ impl ShadowPass {
                 multiview_mask: None,
             });
             for (i, (view, tile)) in views.iter().zip(&atlas.tiles).enumerate().filter(|(_, (_, t))| t.layer == layer) {
-                draw_tile(&mut pass, (view, tile), (&group, (i as u64 * stride) as u32), (object_group, casters), self);
+                let culled = shadows.casters.get(i).map_or(&[][..], |c| &c[..]);
+                let casters = (object_group, casters, culled);
+                draw_tile(&mut pass, (view, tile), (&group, (i as u64 * stride) as u32), casters, self);
                 drawn += 1;
             }
         }
@@ -183,19 +186,20 @@ impl ShadowPass {
     }
 }
 
-/// Draws every caster into one view's tile (its viewport and scissor).
+/// Draws the view's casters (`culled`: indices into `casters`) into its tile (its viewport
+/// and scissor).
 fn draw_tile(
     pass: &mut wgpu::RenderPass<'_>,
     (view, tile): (&ShadowView, &crate::plan::Tile),
     (group, offset): (&wgpu::BindGroup, u32),
-    (object_group, casters): (&wgpu::BindGroup, &[Caster<'_>]),
+    (object_group, casters, culled): (&wgpu::BindGroup, &[Caster<'_>], &[u32]),
     shadows: &ShadowPass,
 ) {
     let side = view.resolution as f32;
     pass.set_viewport(tile.x as f32, tile.y as f32, side, side, 0.0, 1.0);
     pass.set_scissor_rect(tile.x, tile.y, side as u32, side as u32);
     pass.set_bind_group(0, group, &[offset]);
-    for c in casters {
+    for c in culled.iter().filter_map(|&k| casters.get(k as usize)) {
         pass.set_pipeline(shadows.pipeline(&c.coverage));
         if let Coverage::Masked(Some(textures)) = c.coverage {
             pass.set_bind_group(2, textures, &[]);

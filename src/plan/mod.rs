@@ -61,6 +61,9 @@ pub struct PlanOptions {
     /// its own, its map in the top-left corner (the map array before the atlas: what the
     /// test of the atlas compares with).
     pub shadow_atlas: bool,
+    /// Each shadow view draws only the casters that can reach into it (default on,
+    /// [`ShadowViews::cull`]); off, every caster in every view (what the test of it compares).
+    pub cull_shadow_casters: bool,
 }
 
 impl Default for PlanOptions {
@@ -74,6 +77,7 @@ impl Default for PlanOptions {
             depth_slices: true,
             arrays_for_exact_lists: true,
             shadow_atlas: true,
+            cull_shadow_casters: true,
         }
     }
 }
@@ -223,10 +227,13 @@ impl FramePlan {
         }
         let (shadows, casters) = if features.shadows() {
             let casting = (0..scene.objects.len()).filter(|&i| casts_shadows(scene, i));
-            (
-                ShadowViews::of(scene, bounds, options.shadow_atlas),
-                casting.map(|i| (i, Coverage::of(&objects[i].variant))).collect(),
-            )
+            let casters: Vec<(usize, Coverage)> = casting.map(|i| (i, Coverage::of(&objects[i].variant))).collect();
+            let mut shadows = ShadowViews::of(scene, bounds, options.shadow_atlas);
+            match options.cull_shadow_casters {
+                true => shadows.cull(&casters, bounds),
+                false => shadows.casters = vec![(0..casters.len() as u32).collect(); shadows.views.len()],
+            }
+            (shadows, casters)
         } else {
             (ShadowViews::default(), Vec::new())
         };

@@ -58,6 +58,12 @@ pub struct ShadowViews {
     pub views: Vec<ShadowView>,
     /// Where each view's map lies in the shadow atlas.
     pub atlas: Atlas,
+    /// Per view, the casters drawn into it (indices into the plan's casters): those whose
+    /// bounding sphere reaches into the view's frustum and, for a light with a range, into
+    /// its range ([`ShadowViews::cull`]).
+    pub casters: Vec<Vec<u32>>,
+    /// Per view, its light's reach `(position, range)` where the light has a range.
+    pub reach: Vec<Option<(DVec3, f64)>>,
     /// Per shadowed point light (the first of the light set's points), its first view.
     pub points: Vec<u32>,
     /// Per shadowed spot light: its first view and whether it is a cube of six.
@@ -94,8 +100,43 @@ impl ShadowViews {
         out
     }
 
+    /// Keeps, per view, the casters (the plan's, with their objects' world `bounds`) that can
+    /// draw anything that matters into it: a caster wholly outside the view's frustum draws
+    /// no fragment there, and one wholly past its light's range cannot stand between the light
+    /// and a receiver it lights (any point between them is nearer the light than the
+    /// receiver, so within the range); only a PCF tap beside a receiver at the range's very
+    /// end, where the light's window has fallen to almost 0, may read past it. Objects
+    /// without bounds (no vertices) are kept.
+    pub fn cull(&mut self, casters: &[(usize, Coverage)], bounds: &[(DVec3, f64)]) {
+        self.casters = self
+            .views
+            .iter()
+            .zip(&self.reach)
+            .map(|(view, reach)| {
+                let planes = frustum_planes(view.view_proj);
+                let wanted = |&(c, r): &(DVec3, f64)| {
+                    let in_frustum = planes.iter().all(|p| !(p.truncate().dot(c) + p.w < -r * p.truncate().length()));
+                    let in_range = reach.is_none_or(|(at, range)| !(at.distance(c) - r > range));
+                    in_frustum && in_range
+                };
+                (0..casters.len() as u32).filter(|&k| wanted(&bounds[casters[k as usize].0])).collect()
+            })
+            .collect();
+    }
+
     /// Adds the views of `light` (shadowed), their maps `side` texels wide.
     fn push(&mut self, scene: &Scene, light: &Light, side: u32, bounds: (DVec3, f64)) {
+        self.push_views(scene, light, side, bounds);
+        let reach = match *light {
+            Light::Point { position, range: Some(range), .. } | Light::Spot { position, range: Some(range), .. } => {
+                Some((position, range))
+            }
+            _ => None,
+        };
+        self.reach.resize(self.views.len(), reach);
+    }
+
+    fn push_views(&mut self, scene: &Scene, light: &Light, side: u32, bounds: (DVec3, f64)) {
         let first = self.views.len() as u32;
         let Some(&shadow) = light.shadow() else { return };
         let shadow = Shadow { resolution: side, ..shadow };
@@ -229,6 +270,13 @@ pub fn coverage_side(scene: &Scene, light: &Light, (c, r): (DVec3, f64)) -> u32 
         None => w * h,
     };
     (pixels.sqrt().ceil() as u32).next_power_of_two().max(MIN_COVERAGE_SIDE)
+}
+
+/// The six planes `(a, b, c, d)` of a view's frustum (`a x + b y + c z + d ≥ 0` inside), from
+/// the rows of its world → clip matrix (clip space `−w ≤ x, y ≤ w`, `0 ≤ z ≤ w`).
+fn frustum_planes(m: DMat4) -> [glam::DVec4; 6] {
+    let (x, y, z, w) = (m.row(0), m.row(1), m.row(2), m.row(3));
+    [w + x, w - x, w + y, w - y, z, w - z]
 }
 
 /// The sphere `(centre, radius)` around every object's bounds (an object without vertices

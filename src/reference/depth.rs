@@ -10,6 +10,7 @@ use rayon::prelude::*;
 
 /// A shadow caster for [`depth_raster`]: its model matrix, mesh and, for alpha-masked
 /// ones, the material whose alpha decides coverage.
+#[derive(Clone, Copy)]
 pub(super) struct DepthCaster<'a> {
     pub model: DMat4,
     pub mesh: &'a CpuMesh,

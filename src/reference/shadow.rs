@@ -41,7 +41,12 @@ impl ShadowMaps {
             })
             .collect();
         let views = plan.shadows.clone();
-        let maps = views.views.iter().map(|v| depth_raster(v.view_proj, v.resolution as u32, &casters)).collect();
+        let maps = (views.views.iter().zip(&views.casters))
+            .map(|(v, culled)| {
+                let drawn: Vec<DepthCaster<'_>> = culled.iter().map(|&k| casters[k as usize]).collect();
+                depth_raster(v.view_proj, v.resolution as u32, &drawn)
+            })
+            .collect();
         Self { views, maps }
     }
 
