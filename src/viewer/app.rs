@@ -188,6 +188,8 @@ fn render(gpu: &mut Gpu, model: &mut Model, frame: Option<&Prepared>, harness: &
     let shown = match gpu.renderer.draw_texture(frame, &Recording::timed()) {
         Ok((texture, gpu_ms)) => {
             model.gpu_ms = gpu_ms;
+            let views = frame.plan().shadows.views.len();
+            model.shadow_maps = frame.plan().features.shadows().then(|| (gpu.renderer.shadow_maps_drawn(), views));
             Some(Shown { texture, display: frame.scene().output.display() })
         }
         Err(e) => {

@@ -1,7 +1,7 @@
 //! The side panel: every edit goes through [`Model::apply`], i.e. through
 //! [`crate::scene::edit::set`], the same path `shade view --set` takes.
 
-use crate::lighting::constants::MAX_SHADOW_SOFTNESS;
+use crate::lighting::constants::{MAX_CASCADES, MAX_SHADOW_SOFTNESS};
 use crate::scene::edit::set;
 use crate::scene::{Camera, Light, Scene, Shading, Shadow, SpecularModel};
 use glam::DVec3;
@@ -24,6 +24,8 @@ pub struct Model {
     pub fps: f64,
     /// GPU time of the scene pass (timestamp queries), where the adapter has them.
     pub gpu_ms: Option<f64>,
+    /// Shadow maps the last frame drew, and the frame's shadow views (`None` without shadows).
+    pub shadow_maps: Option<(u64, usize)>,
     /// Set by the panel: save a screenshot after this frame.
     pub screenshot_requested: bool,
     /// Set by the panel: save the scene as TOML.
@@ -66,6 +68,7 @@ impl Model {
             frame_ms: 0.0,
             fps: 0.0,
             gpu_ms: None,
+            shadow_maps: None,
             screenshot_requested: false,
             save_requested: false,
             show_normals: false,
@@ -151,6 +154,9 @@ pub fn show(ui: &mut egui::Ui, model: &mut Model) {
     ui.heading(format!("shade — {}", model.scene.name));
     let gpu = model.gpu_ms.map(|g| format!(", scene {g:.1} ms GPU")).unwrap_or_default();
     ui.label(format!("frame {:.1} ms CPU{gpu}, {:.1} fps", model.frame_ms, model.fps));
+    if let Some((drawn, views)) = model.shadow_maps {
+        ui.label(format!("shadow maps drawn this frame: {drawn} of {views}"));
+    }
     ui.checkbox(&mut model.error_view.on, "error view (against the analytic ray-caster)");
     if model.error_view.on {
         ui.label(&model.error_status);
@@ -451,6 +457,13 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
     }
     if let Some(shadow) = light.shadow() {
         shadow_controls(ui, model, &path, shadow);
+    }
+    if let Light::Directional { shadow, cascades, .. } = light {
+        let mut count = cascades.count;
+        let r = ui.add_enabled(shadow.enabled, egui::Slider::new(&mut count, 1..=MAX_CASCADES).text("shadow cascades"));
+        if r.changed() {
+            model.apply(&path("cascades"), &count.to_string());
+        }
     }
 }
 
