@@ -54,6 +54,8 @@ pub struct Yard {
     pub kept_ms: f64,
     /// With shadows, every map drawn every frame.
     pub drawn_ms: f64,
+    /// With shadows, the camera still: the first frame's maps kept for all 8 (the lookups' cost).
+    pub still_ms: f64,
     /// Maps the kept turntable drew (the first frame's, and those whose view changed).
     pub kept_maps_drawn: u64,
     /// `kept_ms / off_ms` (goal ≤ 2).
@@ -132,18 +134,20 @@ fn yard(renderer: &mut Renderer, settings: Settings) -> Result<Yard> {
     let (views, atlas_mib) = (on[0].plan().shadows.views.len(), on[0].plan().shadows.atlas.bytes() >> 20);
     let kept = Recording::default();
     let drawn = Recording { reuse_shadows: false, ..Default::default() };
-    let (mut t_off, mut t_kept, mut t_drawn, mut kept_maps) = (vec![], vec![], vec![], 0);
+    let still: Vec<Prepared> = std::iter::repeat_n(on[0].clone(), on.len()).collect();
+    let (mut t_off, mut t_kept, mut t_drawn, mut t_still, mut kept_maps) = (vec![], vec![], vec![], vec![], 0);
     // One warm-up round compiles the pipelines.
     for round in 0..=settings.reps.max(1) {
         let a = draw_all(renderer, &off, kept)?;
         let b = draw_all(renderer, &on, kept)?;
         let c = draw_all(renderer, &on, drawn)?;
+        let d = draw_all(renderer, &still, kept)?;
         if round > 0 {
-            (t_off.push(a.0), t_kept.push(b.0), t_drawn.push(c.0));
+            (t_off.push(a.0), t_kept.push(b.0), t_drawn.push(c.0), t_still.push(d.0));
             kept_maps = b.1;
         }
     }
-    let (off_ms, kept_ms, drawn_ms) = (median(t_off), median(t_kept), median(t_drawn));
+    let (off_ms, kept_ms, drawn_ms, still_ms) = (median(t_off), median(t_kept), median(t_drawn), median(t_still));
     let per_view = (drawn_ms - off_ms) / (views as f64 * f64::from(TURNTABLE)).max(1.0);
     Ok(Yard {
         views,
@@ -151,6 +155,7 @@ fn yard(renderer: &mut Renderer, settings: Settings) -> Result<Yard> {
         off_ms,
         kept_ms,
         drawn_ms,
+        still_ms,
         kept_maps_drawn: kept_maps,
         kept_ratio: kept_ms / off_ms,
         ms_per_view: per_view,
@@ -203,6 +208,7 @@ pub fn report(r: &Report) -> String {
          | shadows | ms | x without |\n|---|---:|---:|\n\
          | off | {:.1} | 1.00 |\n| on, maps kept while static | {:.1} | {:.2} (goal <= 2) |\n\
          | on, every map drawn every frame | {:.1} | {:.2} |\n\
+         | on, the camera still (maps drawn once, then the lookups alone) | {:.1} | {:.2} |\n\
          maps drawn: {} in the kept turntable (the limit: those whose view changed), {} when every map is drawn; \
          {:.3} ms per shadow view drawn\n",
         y.views,
@@ -212,6 +218,8 @@ pub fn report(r: &Report) -> String {
         y.kept_ratio,
         y.drawn_ms,
         y.drawn_ms / y.off_ms,
+        y.still_ms,
+        y.still_ms / y.off_ms,
         y.kept_maps_drawn,
         y.views as u32 * TURNTABLE,
         y.ms_per_view,
