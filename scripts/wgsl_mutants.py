@@ -83,6 +83,14 @@ TESTS = {
     "display.wgsl": [
         ("display", []),
     ],
+    "fragments/cascades.wgsl": [("lighting_parity", ["wgsl_cascade_weight_matches_rust"])]
+    + each(
+        "cascades",
+        "the_cpu_rasteriser_mirrors_the_gpu_cascades",
+        "the_far_cascades_mirror_the_cpu_rasteriser",
+        "four_cascades_keep_every_third_of_the_long_street_within_half_a_percent_of_exact_shadows",
+        "only_the_cascades_whose_view_changed_are_rendered_again",
+    ),
     "fragments/clusters.wgsl": each(
         "many_lights",
         "clustering_and_per_object_lists_draw_the_same_pixels",

@@ -236,6 +236,39 @@ fn the_cpu_rasteriser_mirrors_the_gpu_cascades() {
     println!("{stats}");
 }
 
+/// The far cascades: the street seen from above and down its length, so that most pixels lie
+/// past the first cascade's slice (26 units), against the CPU rasteriser, at most 0.05 % of
+/// pixels more than 3 steps apart (a lookup in the wrong cascade, or none, misplaces the
+/// shadow of every post past the first slice).
+#[test]
+fn the_far_cascades_mirror_the_cpu_rasteriser() {
+    const FAR: Tolerance =
+        Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 255, over_fraction: 5e-4, threshold: 3 };
+    let mut scene = street(4, 1024);
+    (scene.output.width, scene.output.height) = (320, 180);
+    scene.camera.eye = DVec3::new(0.4, 14.0, 1.0);
+    scene.camera.target = DVec3::new(0.0, 0.0, -90.0);
+    let views = views(&scene);
+    let far = (0..scene.output.width * scene.output.height)
+        .filter(|i| {
+            let (eye, d) = scene.camera.ray(
+                scene.output.width,
+                scene.output.height,
+                (i % 320) as f64 + 0.5,
+                (i / 320) as f64 + 0.5,
+            );
+            let t = -eye.y / d.y;
+            t > 0.0 && cascade_weight(&views[0], eye + d * t) < 1.0
+        })
+        .count();
+    assert!(far > 320 * 180 / 3, "only {far} pixels past the first cascade");
+    let gpu = common::gpu(&mut common::renderer(), &scene);
+    let (cpu, ids) = rasterize_with_ids(&scene, Precision::F64).expect("prepares");
+    let mut mask = shade::compare::interior_mask(&cpu, &cpu, 2);
+    shade::compare::exclude_id_edges(&mut mask, &ids, cpu.width, 2);
+    println!("{}", assert_close("far_cascades_cpu", &gpu, &cpu, Some(&mask), FAR));
+}
+
 /// A scene that does not ask for cascades plans exactly one view for its directional light.
 #[test]
 fn one_cascade_is_one_map_over_the_scene() {

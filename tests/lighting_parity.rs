@@ -387,3 +387,100 @@ fn wgsl_shadow_lookup_matches_rust() {
         assert_eq!(Vec3::new(turned[0], turned[1], turned[2]), *facing, "facing_light, {what}");
     }
 }
+
+/// `shaders/fragments/cascades.wgsl` as the shaders are built from it (the test hook's file
+/// where there is one, as for [`shadow_wgsl`]).
+fn cascades_wgsl() -> String {
+    std::env::var_os("SHADE_SHADER_DIR")
+        .and_then(|dir| std::fs::read_to_string(std::path::Path::new(&dir).join("fragments/cascades.wgsl")).ok())
+        .unwrap_or_else(|| shade::shader::fragments::CASCADES.to_owned())
+}
+
+const CASCADE_PARITY_MAIN: &str = r#"
+@group(0) @binding(0) var<storage, read> cascade_inputs: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> cascade_outputs: array<vec4<f32>>;
+
+// Per row, in: the four columns of view_proj, (x, resolution), (softness, 0, 0, 0); out:
+// (cascade_weight(view, x), 0, 0, 0).
+@compute @workgroup_size(64)
+fn cascade_parity_main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    if 6u * i + 5u >= arrayLength(&cascade_inputs) {
+        return;
+    }
+    let m = mat4x4<f32>(cascade_inputs[6u * i], cascade_inputs[6u * i + 1u], cascade_inputs[6u * i + 2u],
+        cascade_inputs[6u * i + 3u]);
+    let x = cascade_inputs[6u * i + 4u];
+    let s = cascade_inputs[6u * i + 5u];
+    let view = ShadowView(m, m, 0.0, x.w, u32(s.x), 0u, vec2<u32>(0u), vec2<u32>(0u));
+    cascade_outputs[i] = vec4<f32>(cascade_weight(view, x.xyz), 0.0, 0.0, 0.0);
+}
+"#;
+
+/// `cascade_weight` of `shaders/fragments/cascades.wgsl` against its Rust twin, on the long
+/// street's four cascade views (and narrow ones with PCF radius 8): points through every
+/// cascade's core, its blend band, its filter margin and past it, along both axes and the
+/// diagonals, and points before and past its depth range. To 1e-4 (the weight's slope is
+/// 1 / (CASCADE_BLEND · core) ≈ 10 per unit of NDC, f32 matrix products differ by ~1e-7).
+#[test]
+fn wgsl_cascade_weight_matches_rust() {
+    use shade::lighting::f32::ShadowView;
+    let scene = shade::scene::generate::street(4, 1024);
+    let plan = shade::prepare::Prepared::new(&scene, &Default::default(), &shade::plan::Capabilities::CPU)
+        .expect("prepares")
+        .plan()
+        .clone();
+    let mut views: Vec<ShadowView> = plan
+        .shadows
+        .views
+        .iter()
+        .map(|v| ShadowView {
+            view_proj: v.view_proj.as_mat4(),
+            inverse: v.inverse.as_mat4(),
+            texel: v.texel as f32,
+            resolution: v.resolution as f32,
+            softness: v.softness,
+        })
+        .collect();
+    let narrow: Vec<ShadowView> = views.iter().map(|v| ShadowView { softness: 8, resolution: 64.0, ..*v }).collect();
+    views.extend(narrow);
+    let mut inputs: Vec<[f32; 4]> = Vec::new();
+    let mut expected = Vec::new();
+    for view in &views {
+        let inverse = view.view_proj.inverse();
+        // NDC points: x and y from the centre past the edge, on the axes and diagonals; z inside,
+        // just before 0 and past 1 (outside the depth range).
+        for step in 0..=60 {
+            let e = step as f32 / 50.0;
+            for (dx, dy) in [(1.0, 0.0), (0.0, -1.0), (0.7, 1.0), (-1.0, -0.4)] {
+                for z in [0.5f32, -0.01, 1.01, 1.5] {
+                    let ndc = glam::Vec4::new(e * dx, e * dy, z, 1.0);
+                    let w = inverse * ndc;
+                    let x = w.truncate() / w.w;
+                    let c = view.view_proj.to_cols_array_2d();
+                    inputs.extend(c);
+                    inputs.push([x.x, x.y, x.z, view.resolution]);
+                    inputs.push([view.softness as f32, 0.0, 0.0, 0.0]);
+                    expected.push(lit::cascade_weight(view, x));
+                }
+            }
+        }
+    }
+    let n = expected.len();
+    let source =
+        [shade::shader::library_source(), shadow_wgsl(), cascades_wgsl(), CASCADE_PARITY_MAIN.to_owned()].join("\n");
+    shade::shader::validate("cascade parity", &source).expect("the cascade parity harness validates");
+    let bytes = common::run_compute(&source, "cascade_parity_main", bytemuck::cast_slice(&inputs), n, n * 16);
+    let gpu: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
+    let (mut inside, mut band, mut outside) = (0, 0, 0);
+    for (i, &want) in expected.iter().enumerate() {
+        let got = gpu[i][0];
+        assert!((got - want).abs() <= 1e-4, "row {i}: gpu {got}, rust {want}, x {:?}", inputs[6 * i + 4]);
+        match want {
+            1.0 => inside += 1,
+            0.0 => outside += 1,
+            _ => band += 1,
+        }
+    }
+    assert!(inside > 100 && band > 100 && outside > 100, "{inside} in cores, {band} in bands, {outside} outside");
+}
