@@ -88,6 +88,7 @@ TESTS = {
         "cascades",
         "the_cpu_rasteriser_mirrors_the_gpu_cascades",
         "the_far_cascades_mirror_the_cpu_rasteriser",
+        "mixed_cascade_counts_and_a_near_far_end_mirror_the_cpu_rasteriser",
         "four_cascades_keep_every_third_of_the_long_street_within_half_a_percent_of_exact_shadows",
         "only_the_cascades_whose_view_changed_are_rendered_again",
     ),

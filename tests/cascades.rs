@@ -269,6 +269,39 @@ fn the_far_cascades_mirror_the_cpu_rasteriser() {
     println!("{}", assert_close("far_cascades_cpu", &gpu, &cpu, Some(&mask), FAR));
 }
 
+/// Three suns of 3, 1 and 2 cascades (each its own path: the single map, the loop), the
+/// first and last ending at `cascade_far` = 40 (past it their light is unshadowed), seen from
+/// above down the street, against the CPU rasteriser (at most 0.05 % of pixels > 3 steps).
+#[test]
+fn mixed_cascade_counts_and_a_near_far_end_mirror_the_cpu_rasteriser() {
+    const STRICT: Tolerance =
+        Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 255, over_fraction: 5e-4, threshold: 3 };
+    let mut scene = street(3, 1024);
+    (scene.output.width, scene.output.height) = (320, 180);
+    scene.camera.eye = DVec3::new(0.4, 14.0, 1.0);
+    scene.camera.target = DVec3::new(0.0, 0.0, -90.0);
+    let sun = scene.lights[1].clone();
+    for (count, direction, intensity) in [(1, DVec3::new(0.8, -0.6, -0.2), 0.4), (2, DVec3::new(0.3, -0.5, 0.9), 0.3)] {
+        let mut light = sun.clone();
+        if let shade::scene::Light::Directional { cascades, direction: d, intensity: i, .. } = &mut light {
+            (cascades.count, *d, *i) = (count, direction, intensity);
+        }
+        scene.lights.push(light);
+    }
+    for light in &mut scene.lights {
+        if let shade::scene::Light::Directional { cascades, .. } = light {
+            cascades.far = (cascades.count > 1).then_some(40.0);
+        }
+    }
+    let p = plan(&scene);
+    assert_eq!(p.shadows.directionals, vec![(0, 3), (3, 1), (4, 2)]);
+    let gpu = common::gpu(&mut common::renderer(), &scene);
+    let (cpu, ids) = rasterize_with_ids(&scene, Precision::F64).expect("prepares");
+    let mut mask = shade::compare::interior_mask(&cpu, &cpu, 2);
+    shade::compare::exclude_id_edges(&mut mask, &ids, cpu.width, 2);
+    println!("{}", assert_close("mixed_cascades_cpu", &gpu, &cpu, Some(&mask), STRICT));
+}
+
 /// A scene that does not ask for cascades plans exactly one view for its directional light.
 #[test]
 fn one_cascade_is_one_map_over_the_scene() {
