@@ -143,7 +143,9 @@ fn yard(renderer: &mut Renderer, settings: Settings) -> Result<Yard> {
         let c = draw_all(renderer, &on, drawn)?;
         let d = draw_all(renderer, &still, kept)?;
         if round > 0 {
-            (t_off.push(a.0), t_kept.push(b.0), t_drawn.push(c.0), t_still.push(d.0));
+            for (times, ms) in [(&mut t_off, a.0), (&mut t_kept, b.0), (&mut t_drawn, c.0), (&mut t_still, d.0)] {
+                times.push(ms);
+            }
             kept_maps = b.1;
         }
     }
