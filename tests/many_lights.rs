@@ -95,19 +95,8 @@ fn four_thousand_ranged_lights_render_on_both_backends_and_agree() {
     let gpu = common::gpu(&mut renderer, &scene);
     assert_eq!(gpu.non_finite_counts(), (0, 0));
     let reference = common::Reference::new(&renderer, &scene, Precision::F64);
-    let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
-    let stats = common::assert_close(
-        "many_lights_4096",
-        &gpu,
-        reference.frame(),
-        Some(&reference.interior(&gpu, 1)),
-        reference.tolerance(tol),
-    );
+    let stats = reference.assert_within("many_lights_4096", &gpu, None);
     println!("4096 point + 1024 spot lights, GPU vs CPU: {stats}");
-    // Most of the 64 000 pixels are compared; elsewhere than on lavapipe the reference also
-    // leaves out steep pixels (the pools' rims: 23 158 compared on SwiftShader).
-    let least = if reference.exact_raster { 40_000 } else { 15_000 };
-    assert!(stats.pixels > least, "only {} pixels compared", stats.pixels);
     // The lights are really there: the floor is lit in a pattern of thousands of pools.
     let lit = gpu.pixels.iter().filter(|p| p[0] > 0.02).count();
     assert!(lit > 10_000, "only {lit} lit pixels");
@@ -358,11 +347,7 @@ fn storage_lights_that_nothing_culls_are_looped_without_lists() {
     let gpu = common::gpu(&mut renderer, &scene);
     assert_eq!(gpu.non_finite_counts(), (0, 0));
     let reference = common::Reference::new(&renderer, &scene, Precision::F64);
-    let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
-    let interior = reference.interior(&gpu, 1);
-    let stats =
-        common::assert_close("storage_unclustered", &gpu, reference.frame(), Some(&interior), reference.tolerance(tol));
-    assert!(stats.pixels > 2000, "only {} pixels compared", stats.pixels);
+    reference.assert_within("storage_unclustered", &gpu, None);
     let lit = gpu.pixels.iter().filter(|p| p[0] > 0.02 && p[0] < 0.9).count();
     assert!(lit > 2000, "only {lit} pixels lit and unsaturated");
     // Lights of unlimited reach would be listed in every cluster that holds geometry: where
@@ -1061,14 +1046,8 @@ fn a_hundred_thousand_lights_render_and_agree_with_the_cpu_rasteriser() {
         let lit = gpu.pixels.iter().filter(|p| p[0].max(p[1]).max(p[2]) > 0.05).count();
         assert!(lit > least_lit, "{name}: only {lit} lit pixels");
         let reference = common::Reference::new(&renderer, &scene, Precision::F64);
-        let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 1.0, threshold: 1 };
-        let interior = reference.interior(&gpu, 1);
-        let stats = assert_close(name, &gpu, reference.frame(), Some(&interior), reference.tolerance(tol));
+        let stats = reference.assert_within(name, &gpu, None);
         println!("{name}: {} lights, GPU vs CPU: {stats}", plan.lights.points.len());
-        // Elsewhere than on lavapipe the reference leaves out the pools' steep rims and the
-        // facet edges (the sphere has 65 536 triangles): 361 224 and 60 203 compared on SwiftShader.
-        let least = if reference.exact_raster { 500_000 } else { 50_000 };
-        assert!(stats.pixels > least, "{name}: only {} pixels compared", stats.pixels);
     }
 }
 

@@ -104,6 +104,19 @@ impl Reference {
     pub fn tolerance(&self, tol: Tolerance) -> Tolerance {
         tol
     }
+
+    pub fn assert_within(&self, _: &str, _: &Frame, _: Option<&[bool]>) -> BoundStats {
+        panic!("{NO_GPU}")
+    }
+}
+
+/// What `tests/common`'s per-pixel bound comparison reports (never made here: no GPU).
+pub struct BoundStats;
+
+impl std::fmt::Display for BoundStats {
+    fn fmt(&self, _: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        Ok(())
+    }
 }
 
 pub struct Rng(pub u64);

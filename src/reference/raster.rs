@@ -130,8 +130,11 @@ fn tinted(m: &lit64::Material, rgb: DVec3) -> lit64::Material {
     lit64::Material { diffuse: m.diffuse * rgb, ambient: m.ambient * rgb, ..*m }
 }
 
-/// Every object's triangles, transformed, clipped and set up for rasterisation, in the plan's draw order.
-fn setup(shader: &Shader<'_>, plan: &FramePlan, meshes: &[DrawnMesh]) -> Vec<ScreenTriangle> {
+/// Every object's triangles, transformed, clipped and set up for rasterisation, in the plan's
+/// draw order; with `sliver` (in fixed-point units), also the culled back faces no higher than
+/// that, drawn as front faces: slivers seen edge on, whose winding a vertex moved by that much
+/// relative to the opposite edge turns.
+fn setup(shader: &Shader<'_>, plan: &FramePlan, meshes: &[DrawnMesh], sliver: Option<f64>) -> Vec<ScreenTriangle> {
     let scene = shader.scene;
     let (w, h) = (scene.output.width, scene.output.height);
     let view_proj = scene.camera.view_projection(w, h);
@@ -171,6 +174,13 @@ fn setup(shader: &Shader<'_>, plan: &FramePlan, meshes: &[DrawnMesh]) -> Vec<Scr
             let poly = clip_polygon([0, 1, 2].map(|k| vertices[tri[k] as usize]));
             for k in 1..poly.len().saturating_sub(1) {
                 out.extend(screen_triangle([poly[0], poly[k], poly[k + 1]], w, h, index, mode));
+                let Some(most) = sliver.filter(|_| mode.cull_back && !mode.raycast) else { continue };
+                let flipped = screen_triangle([poly[0], poly[k + 1], poly[k]], w, h, index, mode);
+                out.extend(flipped.filter(|t| {
+                    let [a, b, c] = t.fixed.map(|(x, y)| glam::DVec2::new(x as f64, y as f64));
+                    let longest = a.distance(b).max(b.distance(c)).max(c.distance(a));
+                    t.area as f64 <= most * longest
+                }));
             }
         }
     }
@@ -268,6 +278,11 @@ pub struct Traced {
     pub objects: Vec<u32>,
     /// The triangle per pixel (an index unique in the frame): facet edges lie where it changes.
     pub facets: Vec<u32>,
+    /// Per pixel, whether a fragment that wrote a sample was shaded at a centre farther
+    /// outside its triangle than the triangle is high across the nearest edge (a barycentric
+    /// below −1; MSAA: the attributes extrapolated, as the GPU's are, with weights beyond the
+    /// interpolation's own range, so a rounding error grows with them: slivers).
+    pub extrapolated: Vec<bool>,
 }
 
 /// [`rasterize`], also returning what covers each pixel.
@@ -279,6 +294,18 @@ pub fn rasterize_traced(scene: &Scene, precision: Precision) -> Result<Traced> {
 /// Rasterises a prepared frame, with what covers each pixel: the CPU twin of
 /// [`crate::gpu::Renderer::draw`], drawing the same plan, meshes and shadow views.
 pub fn draw(frame: &Prepared, precision: Precision) -> Traced {
+    let mut frames = draw_moved(frame, precision, &[glam::DVec2::ZERO], 0.0);
+    frames.swap_remove(0)
+}
+
+/// [`draw`] once per entry of `moves`, every vertex moved by it (in pixels, rounded to the
+/// 1/256-pixel grid the vertices snap to) after snapping: what a driver that snaps onto
+/// another point of a coarser grid draws (the Vulkan specification allows 1/16 pixel). The
+/// moved frames (not one moved by zero) also draw, as front faces, the culled back faces whose
+/// smallest height is at most `sliver` pixels: where vertices may move that much apart, such
+/// a sliver's winding may turn. The shadow maps and light lists are made once; ray-cast
+/// spheres' surfaces do not move (their rays go through the pixels), their proxies' coverage does.
+pub fn draw_moved(frame: &Prepared, precision: Precision, moves: &[glam::DVec2], sliver: f64) -> Vec<Traced> {
     let (scene, plan) = (frame.scene(), frame.plan());
     let (w, h) = (scene.output.width, scene.output.height);
     let set = std::sync::Arc::new(plan.lights.clone());
@@ -292,7 +319,9 @@ pub fn draw(frame: &Prepared, precision: Precision) -> Traced {
     });
     let shadows = ShadowMaps::render(frame);
     let shader = Shader { scene, lights: &lights, clusters, shadows: &shadows, precision };
-    let triangles = setup(&shader, plan, frame.meshes());
+    let snapped = setup(&shader, plan, frame.meshes(), None);
+    let slivers = moves.iter().any(|m| *m != glam::DVec2::ZERO) && sliver > 0.0;
+    let with_slivers = slivers.then(|| setup(&shader, plan, frame.meshes(), Some(sliver * SUBPIXEL)));
     let spheres = RaySpheres::new(scene);
     let offsets: Vec<(i64, i64)> = sample_positions(scene.output.msaa)
         .iter()
@@ -300,21 +329,41 @@ pub fn draw(frame: &Prepared, precision: Precision) -> Traced {
         .collect();
     let bg = scene.output.background;
     let clear = [bg.x as f32, bg.y as f32, bg.z as f32, 0.0];
-    let bands: Vec<Traced> = (0..h.div_ceil(BAND))
-        .into_par_iter()
-        .map(|band| {
-            let (y0, y1) = (band * BAND, ((band + 1) * BAND).min(h));
-            let ctx = Band { shader: &shader, offsets: &offsets, width: w, y0, y1, spheres: &spheres };
-            ctx.render(&triangles, clear)
+    let draw = |triangles: &[ScreenTriangle], by: glam::DVec2| {
+        let bands: Vec<Traced> = (0..h.div_ceil(BAND))
+            .into_par_iter()
+            .map(|band| {
+                let (y0, y1) = (band * BAND, ((band + 1) * BAND).min(h));
+                let ctx = Band { shader: &shader, offsets: &offsets, width: w, y0, y1, spheres: &spheres, by };
+                ctx.render(triangles, clear)
+            })
+            .collect();
+        let mut traced = Traced {
+            frame: Frame { width: w, height: h, pixels: vec![] },
+            objects: vec![],
+            facets: vec![],
+            extrapolated: vec![],
+        };
+        for band in bands {
+            traced.frame.pixels.extend(band.frame.pixels);
+            traced.objects.extend(band.objects);
+            traced.facets.extend(band.facets);
+            traced.extrapolated.extend(band.extrapolated);
+        }
+        traced
+    };
+    moves
+        .iter()
+        .map(|by| {
+            let fixed = ((by.x * SUBPIXEL).round() as i64, (by.y * SUBPIXEL).round() as i64);
+            if fixed == (0, 0) {
+                return draw(&snapped, glam::DVec2::ZERO);
+            }
+            let all = with_slivers.as_ref().unwrap_or(&snapped);
+            let moved: Vec<ScreenTriangle> = all.iter().map(|t| t.moved(fixed, w, h)).collect();
+            draw(&moved, glam::DVec2::new(fixed.0 as f64, fixed.1 as f64) / SUBPIXEL)
         })
-        .collect();
-    let mut traced = Traced { frame: Frame { width: w, height: h, pixels: vec![] }, objects: vec![], facets: vec![] };
-    for band in bands {
-        traced.frame.pixels.extend(band.frame.pixels);
-        traced.objects.extend(band.objects);
-        traced.facets.extend(band.facets);
-    }
-    traced
+        .collect()
 }
 
 /// The rows `y0..y1` of the image, rendered independently of other bands.
@@ -325,6 +374,8 @@ struct Band<'a> {
     y0: u32,
     y1: u32,
     spheres: &'a RaySpheres,
+    /// How far the geometry is moved (pixels): ray-cast spheres' rays move the other way.
+    by: glam::DVec2,
 }
 
 /// What ray-cast spheres' fragments need: the inverse view-projection (pixel → ray)
@@ -367,7 +418,7 @@ impl RaySpheres {
     fn fragment(&self, band: &Band<'_>, object: usize, x: i64, y: i64) -> Option<([f32; 4], f64, u32)> {
         let (model, inverse, normal_matrix, r) = self.objects[object]?;
         let scene = band.shader.scene;
-        let (px, py) = (x as f64, y as f64);
+        let (px, py) = (x as f64 - band.by.x, y as f64 - band.by.y);
         let (o, mut d) = self.ray(scene, &inverse, px + 0.5, py + 0.5);
         let mut t = sphere_hit(o, d, r);
         let mut mask = 0u32;
@@ -412,6 +463,7 @@ impl Band<'_> {
         let mut depth = vec![1.0f64; pixels * n];
         let mut ids = vec![NO_OBJECT; pixels];
         let mut facets = vec![NO_OBJECT; pixels];
+        let mut extrapolated = vec![false; pixels];
         let s = SUBPIXEL as i64;
         for (index, t) in triangles.iter().enumerate() {
             let (ya, yb) = (t.min.1.max(self.y0 as i64), t.max.1.min(self.y1 as i64 - 1));
@@ -447,6 +499,7 @@ impl Band<'_> {
                         let centre = (x * s + s / 2, y * s + s / 2);
                         let fragment = *shaded.get_or_insert_with(|| {
                             let b = barycentrics(t, centre);
+                            extrapolated[base / n] |= !t.raycast && b.iter().any(|&w| w < -1.0);
                             shade_fragment(self.shader, t, (x, y), b).map(|c| (c, z))
                         });
                         let Some((c, _)) = fragment else { break };
@@ -466,7 +519,7 @@ impl Band<'_> {
         }
         let height = self.y1 - self.y0;
         let frame = Frame { width: self.width, height, pixels: color.chunks_exact(n).map(resolve).collect() };
-        Traced { frame, objects: ids, facets }
+        Traced { frame, objects: ids, facets, extrapolated }
     }
 }
 

@@ -40,6 +40,7 @@ impl ClipVertex {
 }
 
 /// A triangle in screen space, ready for edge tests.
+#[derive(Clone)]
 pub(super) struct ScreenTriangle {
     /// Vertices on the fixed-point grid, ordered so edge functions are positive inside.
     pub(super) fixed: [(i64, i64); 3],
@@ -66,6 +67,20 @@ pub(super) struct ScreenTriangle {
     /// Pixel bounds (inclusive).
     pub(super) min: (i64, i64),
     pub(super) max: (i64, i64),
+}
+
+impl ScreenTriangle {
+    /// The triangle with its vertices moved by `by` fixed-point units (1/`SUBPIXEL` pixel),
+    /// as a driver snapping them onto another point of its grid draws it: attributes stay,
+    /// coverage and the barycentrics at every sample move; the pixel bounds follow.
+    pub(super) fn moved(&self, by: (i64, i64), width: u32, height: u32) -> Self {
+        let fixed = self.fixed.map(|p| (p.0 + by.0, p.1 + by.1));
+        let s = SUBPIXEL as i64;
+        let (xs, ys) = (fixed.map(|p| p.0), fixed.map(|p| p.1));
+        let lo = |v: [i64; 3]| v[0].min(v[1]).min(v[2]).div_euclid(s).max(0);
+        let hi = |v: [i64; 3], side: u32| v[0].max(v[1]).max(v[2]).div_euclid(s).min(side as i64 - 1);
+        Self { fixed, min: (lo(xs), lo(ys)), max: (hi(xs, width), hi(ys, height)), ..self.clone() }
+    }
 }
 
 /// Clips a triangle against `0 ≤ z ≤ w` (the near and far planes in wgpu's clip space).

@@ -271,22 +271,40 @@ pub fn mirrors_cpu_raster(renderer: &Renderer) -> bool {
     info.name.contains("llvmpipe") || info.driver.contains("llvmpipe")
 }
 
-/// The CPU rasteriser's frame, what covers each pixel, and the masks a comparison with the
-/// GPU uses: silhouettes and occlusion edges always left out of the interior, facet edges
-/// too where the driver's rasteriser is not the one the CPU mirrors ([`mirrors_cpu_raster`]).
+/// The CPU rasteriser's frame and what covers each pixel, for a comparison with the GPU
+/// under the specification's per-pixel bound ([`Reference::bound`], [`Reference::assert_within`]).
 pub struct Reference {
     /// The traced CPU frame.
     pub traced: shade::reference::Traced,
-    /// Whether the GPU snaps and fills as the CPU does.
+    /// The CPU frames with every vertex moved by [`SNAP_PX`] diagonally in each of the four
+    /// directions (`shade::reference::raster::draw_moved`).
+    pub moved: Vec<Frame>,
+    /// Whether the GPU snaps and fills as the CPU does (lavapipe). The bound does not depend
+    /// on it: it is what any conformant driver must meet.
     pub exact_raster: bool,
+    /// Whether the scene samples textures (their lookups' precision adds to the bound).
+    pub textured: bool,
 }
 
 impl Reference {
-    /// Rasterises `scene` on the CPU for comparison with `renderer`'s frames.
+    /// Rasterises `scene` on the CPU for comparison with `renderer`'s frames, as drawn and
+    /// with its vertices moved by the snapping a driver may do.
     pub fn new(renderer: &Renderer, scene: &Scene, precision: shade::reference::Precision) -> Self {
+        use shade::plan::Capabilities;
+        use shade::prepare::{Prepared, Request};
+        let prepared = Prepared::new(scene, &Request::default(), &Capabilities::CPU).expect("the scene prepares");
+        let s = SNAP_PX;
+        let moves = [(0.0, 0.0), (-s, -s), (s, -s), (-s, s), (s, s)].map(|(x, y)| glam::DVec2::new(x, y));
+        // Each vertex may move SNAP_PX along each axis, so one may come 2√2·SNAP_PX nearer the
+        // line through the other two.
+        let sliver = 2.0 * std::f64::consts::SQRT_2 * s;
+        let mut frames = shade::reference::raster::draw_moved(&prepared, precision, &moves, sliver).into_iter();
+        let traced = frames.next().expect("the frame as drawn");
         Self {
-            traced: shade::reference::rasterize_traced(scene, precision).expect("the scene prepares"),
+            traced,
+            moved: frames.map(|t| t.frame).collect(),
             exact_raster: mirrors_cpu_raster(renderer),
+            textured: shade::plan::FeatureSet::of(scene).textures,
         }
     }
 
@@ -294,6 +312,105 @@ impl Reference {
     pub fn frame(&self) -> &Frame {
         &self.traced.frame
     }
+
+    /// Per pixel and channel, the largest difference in 8-bit steps (of the sRGB-encoded
+    /// value, before rounding) a conformant driver may show: [`pixel_bound`], as the truth
+    /// makes it (`truth_raster.rs`, `Raster::judge`), with
+    ///
+    /// - the snapping term: the largest change of the pixel's value when every vertex moves
+    ///   by [`SNAP_PX`] diagonally in each of the four directions (on a box a linear value and
+    ///   a straight edge both show their extremes at the corners) — the CPU rasteriser drawn
+    ///   with its vertices moved, so coverage changes (a facet edge, silhouette or occlusion
+    ///   edge crossing a sample, another MSAA sample covered) and shading discontinuities
+    ///   (a hard cone edge, the specular gate) within that distance are in it; the moved
+    ///   frames also draw the back faces seen edge on whose winding vertices moved
+    ///   independently (each by up to `SNAP_PX` per axis) could turn;
+    /// - in textured scenes, the lookups' precision: with 4 sub-texel bits
+    ///   (`subTexelPrecisionBits` ≥ 4) a bilinear weight is the exact one at a position up to
+    ///   1/16 texel away (within a pixel for texels up to 16 px wide), and another level of
+    ///   detail blends the same neighbourhood's texels, so the value stays within what its 8
+    ///   neighbours show: the largest difference to one of them.
+    ///
+    /// Every pixel has a bound: nothing is left out, and on every driver the same.
+    pub fn bound(&self) -> Vec<[f64; 3]> {
+        let frame = self.frame();
+        let (w, h) = (frame.width as i64, frame.height as i64);
+        let e = |p: &[f32; 4]| [0, 1, 2].map(|c| srgb_steps(p[c]));
+        let steps: Vec<[f64; 3]> = frame.pixels.iter().map(e).collect();
+        let at = |x: i64, y: i64| (x >= 0 && y >= 0 && x < w && y < h).then(|| (y * w + x) as usize);
+        (0..w * h)
+            .map(|i| {
+                let (x, y, i) = (i % w, i / w, i as usize);
+                let c = steps[i];
+                let mut spread = [0.0f64; 3];
+                for m in &self.moved {
+                    let p = e(&m.pixels[i]);
+                    for k in 0..3 {
+                        spread[k] = spread[k].max((p[k] - c[k]).abs());
+                    }
+                }
+                let mut reach = [0.0f64; 3];
+                if self.textured {
+                    for j in (-1..=1).flat_map(|dy| (-1..=1).filter_map(move |dx| at(x + dx, y + dy))) {
+                        for k in 0..3 {
+                            reach[k] = reach[k].max((steps[j][k] - c[k]).abs());
+                        }
+                    }
+                }
+                std::array::from_fn(|k| pixel_bound(spread[k], reach[k]))
+            })
+            .collect()
+    }
+
+    /// Asserts that `gpu` lies within [`Self::bound`] of the CPU frame at every pixel (of
+    /// `mask` where given), and that at least half the pixels the CPU covers were compared;
+    /// otherwise writes the images under `target/test-output/<test>/` and panics.
+    pub fn assert_within(&self, test: &str, gpu: &Frame, mask: Option<&[bool]>) -> BoundStats {
+        let bound: Vec<Option<[f64; 3]>> =
+            self.bound().into_iter().enumerate().map(|(i, b)| mask.is_none_or(|m| m[i]).then_some(b)).collect();
+        let frame = self.frame();
+        let w = frame.width as i64;
+        let explain = |x: u32, y: u32| {
+            let (x, y) = (x as i64, y as i64);
+            let mut s = String::from("  the CPU's 3×3 neighbourhood (sRGB steps; triangle):\n");
+            for dy in -1..=1 {
+                let row: Vec<String> = (-1..=1)
+                    .map(|dx| {
+                        let (px, py) = (x + dx, y + dy);
+                        if px < 0 || py < 0 || px >= w || py >= frame.height as i64 {
+                            return "       -".into();
+                        }
+                        let i = (py * w + px) as usize;
+                        let p = frame.pixels[i];
+                        let v = [0, 1, 2].map(|c| format!("{:.1}", srgb_steps(p[c])));
+                        format!("{} ({})", v.join("/"), self.traced.facets[i] as i32)
+                    })
+                    .collect();
+                s += &format!("    {}\n", row.join("  "));
+            }
+            s
+        };
+        let stats = assert_within_bounds(test, gpu, frame, &bound, explain);
+        let hits = self.traced.objects.iter().filter(|&&o| o != shade::reference::NO_OBJECT).count();
+        let compared_hits = bound
+            .iter()
+            .zip(&self.traced.objects)
+            .filter(|(b, o)| b.is_some() && **o != shade::reference::NO_OBJECT)
+            .count();
+        assert!(
+            2 * compared_hits >= hits && stats.compared > 0,
+            "{test}: only {compared_hits} of the {hits} pixels the CPU covers compared"
+        );
+        stats
+    }
+
+    // The old masks and tolerances, still used by tests/gpu_vs_cpu.rs, gltf.rs,
+    // raycast_sphere.rs, stability.rs, tessellation.rs, textures.rs and shadows.rs (the shadow
+    // work's file): they leave steep pixels and facet edges out and allow a 255-step maximum
+    // elsewhere than on lavapipe. Those tests do not yet meet `assert_within` on both drivers:
+    // on SwiftShader texture lookups differ beyond the neighbourhood term (level of detail),
+    // ray-cast silhouettes and MSAA extrapolation at slivers disagree; on lavapipe a hard spot
+    // cone at a cube's silhouette (MSAA) and a shadow-map edge do.
 
     /// Interior pixels: no coverage edge in either frame and no occlusion edge within
     /// `radius`; on other drivers also no facet edge within one pixel, and not steep: where
