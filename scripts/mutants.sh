@@ -87,6 +87,7 @@ esac
 tree="$root/target/mutants-core-tree"
 scratch_tree "$tree" "$root/mutants/core/Cargo.toml" "$root/mutants/core/core.rs"
 cp "$root/mutants/core/common.rs" "$tree/tests/common/mod.rs"
+cp "$root/mutants/core/common.toml" "$tree/tests/common/Cargo.toml"
 cp "$root/mutants/core/main.rs" "$tree/main.rs"
 # The two wgpu error types of src/error.rs, replaced by a stand-in of the same names.
 sed -i '0,/^use std::fmt;/s//use std::fmt;\n\n\/\/\/ Stand-ins for the wgpu errors (mutation harness).\nmod wgpu {\n    #[derive(Debug, thiserror::Error)]\n    #[error("wgpu stand-in")]\n    pub struct Error;\n    pub type RequestDeviceError = Error;\n}/' \

@@ -1,7 +1,7 @@
 //! A sphere lit by each light kind: GPU interior pixels against the analytic f64
 //! ray-caster, within a few times the measured tessellation error.
 
-mod common;
+use shade_test_common as common;
 
 use common::{Tolerance, assert_close, gpu, renderer};
 use glam::DVec3;

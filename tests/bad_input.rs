@@ -7,7 +7,7 @@
 //! filled in after the top-level keys and `[output]`, before every other table. So a line
 //! number in a message counts the camera's two lines: `.light(…)`'s first line is line 4.
 
-mod common;
+use shade_test_common as common;
 
 use common::scenes::SceneText;
 use std::process::Command;

@@ -2,7 +2,7 @@
 //! same image as the specialised shader (so comparing their per-light cost is fair), the
 //! trivial shader draws the same coverage, and the empty pass draws nothing.
 
-mod common;
+use shade_test_common as common;
 
 use shade::gpu::{Probe, Recording};
 use shade::plan::PlanOptions;

@@ -2,7 +2,7 @@
 //! the planner's choices monotone in `E`, `E` met on a fixed seeded set on the GPU and the CPU
 //! rasteriser, and the hard cases (α = 10⁶, one pixel wide, filling the screen, E = 0.01).
 
-mod common;
+use shade_test_common as common;
 
 use glam::DVec3;
 use shade::bench::budget::{self as bench, Truth, random_scene};

@@ -1,7 +1,7 @@
 //! The CI's skip policy (`tests/common/skip.rs`): `.ci/allowed-skips` is well formed, and its
 //! lines match tests by name or prefix, per driver, only with a reason.
 
-mod common;
+use shade_test_common as common;
 
 use common::skip::allows;
 

@@ -5,7 +5,7 @@
 //! the exposure limits, monotone and continuous along grey ramps), the WGSL twins in a
 //! compute pass, the identity leaving images bit-identical, and the encode of files.
 
-mod common;
+use shade_test_common as common;
 
 use glam::Vec3;
 use shade::output::display::{self, Display, MAX_DISPLAY_INPUT, MAX_EXPOSURE_EV, ToneMap};

@@ -1,7 +1,7 @@
 //! Editing by field path (what the viewer's sliders and `--set` use) and saving
 //! scenes as TOML that load back to the same image.
 
-mod common;
+use shade_test_common as common;
 
 use shade::Scene;
 use shade::scene::edit::{set, to_toml};

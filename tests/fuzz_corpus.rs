@@ -3,7 +3,7 @@
 //! of deterministic mutations of each (byte flips, insertions, truncations) go
 //! through the scene parser and the glTF importer without a panic.
 
-mod common;
+use shade_test_common as common;
 
 use common::Rng;
 use std::path::Path;

@@ -2,7 +2,7 @@
 //! for each feature and each kind of bad input, and every real sample model in
 //! `../shared/gltf/` rendered on the GPU and the CPU rasteriser.
 
-mod common;
+use shade_test_common as common;
 
 use common::{b64, f32s};
 use glam::DVec3;

@@ -1,7 +1,7 @@
 //! glTF textures, samplers, COLOR_0 and alpha modes, from a file written here: imported
 //! as the specification says and rendered alike on the GPU and the CPU rasteriser.
 
-mod common;
+use shade_test_common as common;
 
 use common::{b64, f32s};
 use shade::scene::gltf::{GltfOptions, import};

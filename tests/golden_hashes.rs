@@ -6,7 +6,7 @@
 //! `SHADE_BLESS=1 cargo test --test golden_hashes` records the current hashes, after the
 //! oracle tests (`tests/oracle.rs`, `tests/truth.rs`) have explained the change.
 
-mod common;
+use shade_test_common as common;
 
 use shade::{Frame, Scene};
 use std::collections::BTreeMap;

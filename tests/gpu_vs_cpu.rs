@@ -8,7 +8,7 @@
 //! Scenes with shadows: interior mean ≤ 0.05 step, p99 ≤ 1, ≤ 0.02 % of pixels over 1 step
 //! (a filter tap's comparison can flip at a shadow's edge), float frames within 2e-2 relative.
 
-mod common;
+use shade_test_common as common;
 
 use common::{Tolerance, assert_close, gpu, renderer};
 use glam::DVec3;

@@ -1,7 +1,7 @@
 //! f16 shading (PlanOptions::half): the reflectance in half precision renders the same
 //! scenes as f32 within f16's resolution, finite, on adapters with shader-f16.
 
-mod common;
+use shade_test_common as common;
 
 use shade::plan::PlanOptions;
 

@@ -8,7 +8,7 @@
 //! bases, light at the point, cone edge, l = −v) must agree exactly in kind: zero
 //! where Rust gives zero, finite everywhere.
 
-mod common;
+use shade_test_common as common;
 
 use glam::Vec3;
 use shade::gpu::layout::{ParityInputRaw, ParityOutputRaw};

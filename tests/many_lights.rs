@@ -13,7 +13,7 @@
 //!   with 1 024 and 4 096 lights without a range;
 //! - only where asked: scenes within the uniform arrays keep them and hold no cluster code.
 
-mod common;
+use shade_test_common as common;
 
 use common::{Tolerance, assert_close};
 use glam::DVec3;

@@ -10,7 +10,7 @@
 //! "Scene format" (camera, transforms), glTF 2.0's KHR_lights_punctual (spot edge), and
 //! IEC 61966-2-1 (sRGB).
 
-mod common;
+use shade_test_common as common;
 #[path = "common/truth.rs"]
 mod truth;
 

@@ -3,7 +3,7 @@
 //! (the GPU renderer, the CPU rasteriser, a batch), and the CLI's exit status says what kind
 //! of failure stopped it.
 
-mod common;
+use shade_test_common as common;
 
 use shade::counters::{self, Counts};
 use shade::plan::Capabilities;

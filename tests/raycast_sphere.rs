@@ -1,7 +1,7 @@
 //! Ray-cast spheres (`shading = "raycast"`): exact silhouette, normals and depth at any
 //! distance, against the analytic f64 ray-caster and the CPU rasteriser.
 
-mod common;
+use shade_test_common as common;
 
 use common::{Tolerance, assert_close};
 use glam::DVec3;

@@ -2,7 +2,7 @@
 //! only complete images, a failing frame does not stop the batch, failed writes
 //! leave nothing behind, a lost device is an error, and a long run does not grow.
 
-mod common;
+use shade_test_common as common;
 
 use shade::batch::{Job, orbit_jobs, run};
 use shade::output::{FileFormat, write_atomically};

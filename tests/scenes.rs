@@ -1,7 +1,7 @@
 //! Every scene in assets/scenes/ loads, renders on the GPU with no NaN or Inf,
 //! covers pixels, and writes PNG and EXR through the output path.
 
-mod common;
+use shade_test_common as common;
 
 use shade::Scene;
 use std::path::PathBuf;

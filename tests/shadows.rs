@@ -2,7 +2,7 @@
 //! them through the same lookup) and against exact shadow rays; no acne on lit surfaces,
 //! no light leaking at contact points, and no shadow work for lights that do not ask.
 
-mod common;
+use shade_test_common as common;
 
 use common::{Tolerance, assert_close};
 use shade::compare::{compare, interior_mask};

@@ -6,7 +6,7 @@
 //! frames are then owned by that user). Skipped (`common::skip`; under CI an error) where
 //! Slurm cannot start here (not installed, not root); `.ci/test` installs `slurm-wlm` and `munge`.
 
-mod common;
+use shade_test_common as common;
 
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -2,7 +2,7 @@
 //! code for unused features (checked through naga), culling and specialisation
 //! leave every pixel unchanged (bit-exact), and pipelines are cached per feature set.
 
-mod common;
+use shade_test_common as common;
 
 use glam::DVec3;
 use shade::bench::{all_kinds, directional_only, many_lights_with_range, point_only};

@@ -3,7 +3,7 @@
 //! checks the float result (not only the PNG): no NaN, no Inf, values within
 //! [0, MAX_RADIANCE], and continuity where the maths is continuous.
 
-mod common;
+use shade_test_common as common;
 
 use glam::{DVec3, Vec3};
 use shade::Frame;

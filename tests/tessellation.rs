@@ -1,7 +1,7 @@
 //! GPU against the analytic ray-caster as a function of tessellation: the error
 //! must shrink as segments grow, and stay under a stated bound at each level.
 
-mod common;
+use shade_test_common as common;
 
 use glam::DVec3;
 use shade::compare::{compare, covered_interior_mask};

@@ -1,7 +1,7 @@
 //! Textures, vertex colours and alpha modes: GPU against the CPU rasteriser (which reads
 //! the same mip chain through `Texture::sample`), on scenes written by the test itself.
 
-mod common;
+use shade_test_common as common;
 
 use common::{Tolerance, assert_close};
 use shade::reference::{Precision, rasterize};

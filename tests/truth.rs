@@ -18,7 +18,7 @@
 //!   edges (a shadow map is not a shadow ray; `tests/shadows.rs` measures those) and masked
 //!   fragments whose alpha the texture's precision may put either side of the cutoff.
 
-mod common;
+use shade_test_common as common;
 #[path = "common/truth.rs"]
 mod truth;
 

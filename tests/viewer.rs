@@ -3,7 +3,7 @@
 //! sliders' code path and saves the window. Skipped with a notice where `xvfb-run`
 //! is missing (`.ci/test` installs it).
 
-mod common;
+use shade_test_common as common;
 
 use shade::Scene;
 use shade::scene::edit::set;

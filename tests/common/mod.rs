@@ -1,4 +1,5 @@
-//! Helpers shared by the integration tests.
+//! Helpers shared by the integration tests: the crate `shade-test-common` (this folder's
+//! Cargo.toml), which each test names `common` (`use shade_test_common as common;`).
 #![allow(dead_code)]
 pub mod scenes;
 
@@ -6,7 +7,13 @@ pub mod skip;
 
 use shade::compare::{Stats, compare, write_report};
 use shade::{Frame, Renderer, Scene};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+/// The repository's root: this crate lies in `tests/common/`.
+pub fn root() -> &'static Path {
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    here.parent().and_then(Path::parent).unwrap_or(here)
+}
 
 /// A headless renderer on the test machine's adapter (lavapipe in CI).
 pub fn renderer() -> Renderer {
@@ -27,14 +34,14 @@ pub fn renderer_with_storage(bytes: u64) -> Renderer {
 
 /// Folder for a test's images: `target/test-output/<test>/`.
 pub fn output_dir(test: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/test-output").join(test)
+    root().join("target/test-output").join(test)
 }
 
 /// The example scenes: the `.toml` files directly in `assets/scenes/`, sorted (not
 /// `assets/scenes/generated/`, the 100 000-light scenes `examples/generate_scenes` writes).
 #[allow(dead_code)]
 pub fn example_scenes() -> Vec<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+    let dir = root().join("assets/scenes");
     let entries = std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
     let mut files: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))

@@ -32,7 +32,7 @@ pub fn allows(line: &str, test: &str, driver: &str) -> bool {
 
 /// Whether `.ci/allowed-skips` lets `test` skip on `driver`.
 pub fn allowed(test: &str, driver: &str) -> bool {
-    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/.ci/allowed-skips");
+    let file = crate::root().join(".ci/allowed-skips");
     let text = std::fs::read_to_string(file).unwrap_or_default();
     text.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with('#')).any(|l| allows(l, test, driver))
 }
