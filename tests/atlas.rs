@@ -4,7 +4,7 @@
 //! layers of their own draw (bit for bit), and the GPU against the CPU rasteriser, which
 //! renders every view as a map of its own.
 
-mod common;
+use shade_test_common as common;
 
 use common::{Tolerance, assert_close};
 use glam::DVec3;

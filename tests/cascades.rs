@@ -13,7 +13,7 @@
 //! - the split scheme and the slices' bounding spheres against values worked out by hand;
 //! - the CPU rasteriser mirrors the GPU's cascades.
 
-mod common;
+use shade_test_common as common;
 #[path = "common/truth.rs"]
 mod truth;
 
