@@ -22,6 +22,8 @@ pub mod output;
 pub mod plan;
 #[path = "../src/prepare/mod.rs"]
 pub mod prepare;
+#[path = "../src/random.rs"]
+pub mod random;
 #[path = "../src/reference/mod.rs"]
 pub mod reference;
 #[path = "../src/scene/mod.rs"]
