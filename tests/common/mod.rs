@@ -284,8 +284,12 @@ pub struct Reference {
     /// The traced CPU frame.
     pub traced: shade::reference::Traced,
     /// The CPU frames with every vertex moved by [`SNAP_PX`] diagonally in each of the four
-    /// directions (`shade::reference::raster::draw_moved`).
-    pub moved: Vec<Frame>,
+    /// directions (`shade::reference::raster::draw_moved`), drawn when [`Reference::bound`]
+    /// first needs them (the comparisons still on the older rule never do).
+    moved: std::cell::OnceCell<Vec<Frame>>,
+    /// The frame as prepared, and the precision, for drawing the moved frames.
+    prepared: shade::prepare::Prepared,
+    precision: shade::reference::Precision,
     /// Whether the GPU snaps and fills as the CPU does (lavapipe). The bound does not depend
     /// on it: it is what any conformant driver must meet.
     pub exact_raster: bool,
@@ -300,19 +304,28 @@ impl Reference {
         use shade::plan::Capabilities;
         use shade::prepare::{Prepared, Request};
         let prepared = Prepared::new(scene, &Request::default(), &Capabilities::CPU).expect("the scene prepares");
-        let s = SNAP_PX;
-        let moves = [(0.0, 0.0), (-s, -s), (s, -s), (-s, s), (s, s)].map(|(x, y)| glam::DVec2::new(x, y));
-        // Each vertex may move SNAP_PX along each axis, so one may come 2√2·SNAP_PX nearer the
-        // line through the other two.
-        let sliver = 2.0 * std::f64::consts::SQRT_2 * s;
-        let mut frames = shade::reference::raster::draw_moved(&prepared, precision, &moves, sliver).into_iter();
-        let traced = frames.next().expect("the frame as drawn");
+        let traced = shade::reference::raster::draw(&prepared, precision);
         Self {
             traced,
-            moved: frames.map(|t| t.frame).collect(),
+            moved: std::cell::OnceCell::new(),
+            prepared,
+            precision,
             exact_raster: mirrors_cpu_raster(renderer),
             textured: shade::plan::FeatureSet::of(scene).textures,
         }
+    }
+
+    /// The CPU frames with every vertex moved by [`SNAP_PX`] diagonally each way.
+    fn moved(&self) -> &[Frame] {
+        self.moved.get_or_init(|| {
+            let s = SNAP_PX;
+            let moves = [(-s, -s), (s, -s), (-s, s), (s, s)].map(|(x, y)| glam::DVec2::new(x, y));
+            // Each vertex may move SNAP_PX along each axis, so one may come 2√2·SNAP_PX nearer
+            // the line through the other two.
+            let sliver = 2.0 * std::f64::consts::SQRT_2 * s;
+            let frames = shade::reference::raster::draw_moved(&self.prepared, self.precision, &moves, sliver);
+            frames.into_iter().map(|t| t.frame).collect()
+        })
     }
 
     /// The CPU frame.
@@ -350,7 +363,7 @@ impl Reference {
                 let (x, y, i) = (i % w, i / w, i as usize);
                 let c = steps[i];
                 let mut spread = [0.0f64; 3];
-                for m in &self.moved {
+                for m in self.moved() {
                     let p = e(&m.pixels[i]);
                     for k in 0..3 {
                         spread[k] = spread[k].max((p[k] - c[k]).abs());
