@@ -255,17 +255,10 @@ pub fn coverage_side(scene: &Scene, light: &Light, (c, r): (DVec3, f64)) -> u32 
     let pixels = match reach {
         Some((centre, radius)) => {
             let cam = &scene.camera;
-            let d = centre.distance(cam.eye);
             let behind = (cam.target - cam.eye).normalize().dot(centre - cam.eye) < -radius;
-            let f = h / 2.0 / (cam.fov_y_deg.to_radians() / 2.0).tan();
-            match (behind, d > radius) {
-                (true, _) => 0.0,
-                (false, true) => {
-                    let rho = f * radius / (d * d - radius * radius).sqrt();
-                    (std::f64::consts::PI * rho * rho).min(w * h)
-                }
-                (false, false) => w * h,
-            }
+            // ∞ with the eye inside the sphere: the whole frame.
+            let rho = crate::budget::projected_radius(scene, (centre, radius));
+            if behind { 0.0 } else { (std::f64::consts::PI * rho * rho).min(w * h) }
         }
         None => w * h,
     };
