@@ -206,7 +206,7 @@ fov_y = 180.0"#,
         case(
             "light_kind_typo",
             SceneText::new().light(r#"kind = "spto""#),
-            r#"s.toml: lights[0].kind: unknown light kind "spto" (did you mean "spot"?); expected one of ambient, point, spot, directional"#,
+            r#"s.toml: lights[0].kind: unknown light kind "spto" (did you mean "spot"?); expected one of ambient, point, spot, directional, rect"#,
         ),
         case(
             "light_kind_missing",
@@ -314,7 +314,7 @@ direction = [0.0, 0.0, 0.0]"#,
                 r#"kind = "point"
 positon = [0.0, 1.0, 0.0]"#,
             ),
-            r#"s.toml:5:1: lights[0].positon: unknown field `positon`, expected one of `kind`, `position`, `direction`, `cutoff`, `inner_cutoff`, `exponent`, `color`, `intensity`, `range`, `shadows`, `shadow_resolution`, `shadow_softness`, `cascades`, `cascade_far`, `cascade_split_lambda` (did you mean `position`?)"#,
+            r#"s.toml:5:1: lights[0].positon: unknown field `positon`, expected one of `kind`, `position`, `direction`, `cutoff`, `inner_cutoff`, `exponent`, `color`, `intensity`, `range`, `shadows`, `shadow_resolution`, `shadow_softness`, `cascades`, `cascade_far`, `cascade_split_lambda`, `tangent`, `width`, `height` (did you mean `position`?)"#,
         ),
         case(
             "shininess_negative",
@@ -414,6 +414,63 @@ cascades = 2
 cascade_split_lambda = 1.5"#,
             ),
             r#"s.toml: lights[0].cascade_split_lambda: 1.5 is out of range [0, 1]"#,
+        ),
+        case(
+            "rect_light_without_a_size",
+            SceneText::new().light(
+                r#"kind = "rect"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+tangent = [1.0, 0.0, 0.0]
+width = 2.0"#,
+            ),
+            r#"s.toml: lights[0].height: missing: a rect light needs a height"#,
+        ),
+        case(
+            "rect_light_tangent_along_its_normal",
+            SceneText::new().light(
+                r#"kind = "rect"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+tangent = [0.0, 2.0, 0.0]
+width = 2.0
+height = 1.0"#,
+            ),
+            r#"s.toml: lights[0].tangent: must not be parallel to the direction (it gives the width's direction in the light's plane)"#,
+        ),
+        case(
+            "rect_light_zero_width",
+            SceneText::new().light(
+                r#"kind = "rect"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+tangent = [1.0, 0.0, 0.0]
+width = 0.0
+height = 1.0"#,
+            ),
+            r#"s.toml: lights[0].width: 0 is out of range (0, ∞)"#,
+        ),
+        case(
+            "rect_light_with_shadows",
+            SceneText::new().light(
+                r#"kind = "rect"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+tangent = [1.0, 0.0, 0.0]
+width = 2.0
+height = 1.0
+shadows = true"#,
+            ),
+            r#"s.toml: lights[0].shadows: not used by a rect light (area lights cast no shadows yet)"#,
+        ),
+        case(
+            "width_on_a_point_light",
+            SceneText::new().light(
+                r#"kind = "point"
+position = [0.0, 2.0, 0.0]
+width = 2.0"#,
+            ),
+            r#"s.toml: lights[0].width: not used by a point light"#,
         ),
         case(
             "cascades_on_a_point_light",

@@ -78,6 +78,8 @@ fn every_specialisation_validates() {
                         point_ranges: on(5),
                         spot_lights,
                         directional_lights,
+                        // Rect lights with and without specular, per pixel and per vertex.
+                        rect_lights: if on(2) && on(4) != on(5) { 3 } else { 0 },
                         ambient: on(0),
                         specular: on(1),
                         emission: on(2),

@@ -4,7 +4,9 @@
 //! `tests/shader_layout.rs` can compare them with naga's layout of the WGSL; `pack.rs`
 //! fills them from the frame's values.
 
-use crate::lighting::constants::{MAX_DIRECTIONAL_LIGHTS, MAX_SHADOW_VIEWS, UNIFORM_POINT_LIGHTS, UNIFORM_SPOT_LIGHTS};
+use crate::lighting::constants::{
+    LTC_VEC4S, MAX_DIRECTIONAL_LIGHTS, MAX_RECT_LIGHTS, MAX_SHADOW_VIEWS, UNIFORM_POINT_LIGHTS, UNIFORM_SPOT_LIGHTS,
+};
 use bytemuck::{Pod, Zeroable};
 
 /// A Rust struct that mirrors a WGSL struct.
@@ -100,6 +102,38 @@ gpu_struct! {
         radiance: [f32; 3],
         /// Its shadow's cascades, from `shadow` on (shadowed lights only; 1: one map).
         cascades: u32,
+    }
+}
+
+gpu_struct! {
+    /// One rect light.
+    RectLightRaw => "RectLight" {
+        /// Centre.
+        centre: [f32; 3],
+        /// Padding.
+        _pad0: f32,
+        /// Half the width, along the tangent.
+        half_width: [f32; 3],
+        /// Padding.
+        _pad1: f32,
+        /// Half the height; `half_width × half_height` points to the lit side.
+        half_height: [f32; 3],
+        /// Padding.
+        _pad2: f32,
+        /// `L`.
+        radiance: [f32; 3],
+        /// Padding.
+        _pad3: f32,
+    }
+}
+
+gpu_struct! {
+    /// The rect lights and the LTC table of the scene's lobe (a storage buffer, in frames with area lights).
+    AreaLightsRaw => "AreaLights" {
+        /// Rect lights.
+        rects: [RectLightRaw; MAX_RECT_LIGHTS as usize],
+        /// The LTC table, two 4-vectors a node.
+        ltc: [[f32; 4]; LTC_VEC4S as usize],
     }
 }
 

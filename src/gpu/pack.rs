@@ -104,6 +104,25 @@ fn directional_lights<'a>(
     })
 }
 
+impl AreaLightsRaw {
+    /// Packs a light set's rect lights and the LTC table of its lobe (`blinn`: Blinn-Phong).
+    pub fn new(set: &lit::LightSet, blinn: bool) -> Self {
+        let mut raw = Self::zeroed();
+        fill(
+            &mut raw.rects,
+            set.rects.iter().map(|r| RectLightRaw {
+                centre: r.centre.into(),
+                half_width: r.half_width.into(),
+                half_height: r.half_height.into(),
+                radiance: r.radiance.into(),
+                ..RectLightRaw::zeroed()
+            }),
+        );
+        fill(&mut raw.ltc, lit::ltc_table(blinn).iter().map(|&e| e.into()));
+        raw
+    }
+}
+
 impl ClustersRaw {
     /// Packs a cluster grid's parameters.
     pub fn new(grid: &crate::plan::ClusterGrid) -> Self {

@@ -35,18 +35,25 @@ pub(super) fn uniform_entry(binding: u32, dynamic: bool) -> wgpu::BindGroupLayou
 }
 
 /// What group 0 (the frame's bindings) holds: camera and lights (uniform or storage), the
-/// shadow views and maps where lights cast shadows, the cluster grid where the plan clusters.
+/// shadow views and maps where lights cast shadows, the cluster grid where the plan clusters,
+/// the rect lights and their LTC table where the scene has area lights.
 #[derive(Clone, Copy, Debug, Hash, PartialEq, Eq)]
 pub(super) struct FrameKind {
     pub shadowed: bool,
     pub storage_lights: bool,
     pub clustered: bool,
+    pub area_lights: bool,
 }
 
 impl FrameKind {
     /// The kind a feature set draws with.
     pub fn of(f: &FeatureSet) -> Self {
-        Self { shadowed: f.shadows(), storage_lights: f.storage_lights, clustered: f.clustered }
+        Self {
+            shadowed: f.shadows(),
+            storage_lights: f.storage_lights,
+            clustered: f.clustered,
+            area_lights: f.rect_lights > 0,
+        }
     }
 
     fn entries(self) -> Vec<wgpu::BindGroupLayoutEntry> {
@@ -57,6 +64,9 @@ impl FrameKind {
         }
         if self.clustered {
             entries.extend([uniform_entry(4, false), storage_entry(5), storage_entry(6)]);
+        }
+        if self.area_lights {
+            entries.push(storage_entry(7));
         }
         entries
     }

@@ -2,7 +2,7 @@
 //! at the dynamic-offset stride, and the buffers they are written to.
 
 use super::context::Context;
-use super::layout::{CameraRaw, ClustersRaw, LightsRaw, ObjectRaw, ShadowViewsRaw};
+use super::layout::{AreaLightsRaw, CameraRaw, ClustersRaw, LightsRaw, ObjectRaw, ShadowViewsRaw};
 use crate::plan::FramePlan;
 use crate::scene::{AlphaMode, NamedMaterial, Object, Scene, Shape};
 use glam::{Mat3, Mat4};
@@ -55,7 +55,8 @@ pub(super) fn dynamic_uniforms<T: bytemuck::Pod>(
 
 /// The frame group (group 0, `layout`): camera and lights (uniform arrays, or a storage
 /// buffer past their capacity); with shadowed lights their views and the maps (`maps`);
-/// in clustered frames the grid's parameters, cells and light indices.
+/// in clustered frames the grid's parameters, cells and light indices; with rect lights those
+/// and the LTC table.
 pub(super) fn frame_bind_group(
     ctx: &Context,
     layout: &wgpu::BindGroupLayout,
@@ -77,6 +78,10 @@ pub(super) fn frame_bind_group(
         upload(ctx, "lights", bytemuck::bytes_of(&raw), wgpu::BufferUsages::UNIFORM)
     };
     let mut buffers = vec![(0, camera), (1, lights)];
+    if plan.features.rect_lights > 0 {
+        let raw = AreaLightsRaw::new(&plan.lights.to_f32(), plan.features.blinn);
+        buffers.push((7, upload(ctx, "area-lights", bytemuck::bytes_of(&raw), wgpu::BufferUsages::STORAGE)));
+    }
     let maps = maps.filter(|_| plan.features.shadows());
     if maps.is_some() {
         let raw = ShadowViewsRaw::new(&plan.shadows);

@@ -46,6 +46,18 @@ pub const SHADOW_DEPTH_BIAS: f64 = 9.5367431640625e-7;
 /// Largest receiver-plane depth slope per texel (a surface seen almost edge-on by the light).
 pub const SHADOW_MAX_SLOPE: f64 = 0.25;
 
+/// Rect lights a scene may have (area lights are evaluated at every shaded point, unculled).
+pub const MAX_RECT_LIGHTS: u32 = 16;
+/// The largest shininess the area lights' LTC tables cover (the viewer's slider's range);
+/// past it the last row is used.
+pub const LTC_MAX_SHININESS: f64 = 10000.0;
+/// Shininess rows of an LTC table (`crate::lighting::ltc`).
+pub const LTC_SHININESS_NODES: u32 = 32;
+/// View-angle columns of an LTC table.
+pub const LTC_VIEW_NODES: u32 = 32;
+/// An LTC table's size in 4-vectors as the GPU holds it (two per node).
+pub const LTC_VEC4S: u32 = 2 * LTC_SHININESS_NODES * LTC_VIEW_NODES;
+
 /// Lower bound on `d²` (length²) in the inverse-square falloff, so a light at
 /// the shaded point gives a large but finite value.
 pub const MIN_DIST_SQ: f64 = 1e-12;
@@ -69,6 +81,11 @@ pub fn wgsl_constants() -> Vec<(&'static str, &'static str, String)> {
         ("UNIFORM_SPOT_LIGHTS", "u32", format!("{UNIFORM_SPOT_LIGHTS}u")),
         ("POINT_LIST_VEC4S", "u32", format!("{}u", UNIFORM_POINT_LIGHTS / 4)),
         ("SPOT_LIST_VEC4S", "u32", format!("{}u", UNIFORM_SPOT_LIGHTS / 4)),
+        ("MAX_RECT_LIGHTS", "u32", format!("{MAX_RECT_LIGHTS}u")),
+        ("LTC_MAX_SHININESS", "f32", format!("{LTC_MAX_SHININESS:?}")),
+        ("LTC_SHININESS_NODES", "u32", format!("{LTC_SHININESS_NODES}u")),
+        ("LTC_VIEW_NODES", "u32", format!("{LTC_VIEW_NODES}u")),
+        ("LTC_VEC4S", "u32", format!("{}u", LTC_VEC4S)),
         ("MAX_SHADOW_VIEWS", "u32", format!("{MAX_SHADOW_VIEWS}u")),
         ("CASCADE_BLEND", "f32", format!("{CASCADE_BLEND:?}")),
         ("SHADOW_NORMAL_OFFSET", "f32", format!("{SHADOW_NORMAL_OFFSET:?}")),
@@ -78,5 +95,6 @@ pub fn wgsl_constants() -> Vec<(&'static str, &'static str, String)> {
         ("MIN_DIST_SQ", "f32", format!("{MIN_DIST_SQ:e}")),
         ("MIN_VEC_LEN_SQ", "f32", format!("{MIN_VEC_LEN_SQ:e}")),
         ("MAX_RADIANCE", "f32", format!("{MAX_RADIANCE:?}")),
+        ("PI", "f32", format!("{:?}", std::f64::consts::PI)),
     ]
 }

@@ -11,9 +11,12 @@ pub type Vec4 = glam::DVec4;
 /// The 4×4 matrix type.
 pub type Mat4 = glam::DMat4;
 
+#[path = "area.rs"]
+mod area;
 #[path = "maths.rs"]
 mod maths;
 #[path = "shadow.rs"]
 mod shadow;
+pub use area::*;
 pub use maths::*;
 pub use shadow::*;

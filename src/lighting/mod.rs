@@ -7,6 +7,7 @@ pub mod constants;
 
 pub mod f32;
 pub mod f64;
+pub mod ltc;
 
 /// A light of a lighting-maths `LightSet`, by kind and index (what a shadow lookup is asked about).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -57,6 +58,16 @@ impl f64::LightSet {
                 .directionals
                 .iter()
                 .map(|d| f32::DirectionalLight { to_light: d.to_light.as_vec3(), radiance: finite_f32(d.radiance) })
+                .collect(),
+            rects: self
+                .rects
+                .iter()
+                .map(|r| f32::RectLight {
+                    centre: r.centre.as_vec3(),
+                    half_width: r.half_width.as_vec3(),
+                    half_height: r.half_height.as_vec3(),
+                    radiance: finite_f32(r.radiance),
+                })
                 .collect(),
             shadowed_points: self.shadowed_points,
             shadowed_spots: self.shadowed_spots,

@@ -22,6 +22,8 @@ pub struct FeatureSet {
     pub spot_lights: u32,
     /// Directional lights in the scene.
     pub directional_lights: u32,
+    /// Rect lights in the scene (each evaluated at every shaded point: `fragments/area.wgsl`).
+    pub rect_lights: u32,
     /// Any ambient light.
     pub ambient: bool,
     /// Any drawn material with a specular colour.
@@ -150,6 +152,7 @@ impl FeatureSet {
             point_ranges: set.has_ranged_points(),
             spot_lights: set.spots.len() as u32,
             directional_lights: set.directionals.len() as u32,
+            rect_lights: set.rects.len() as u32,
             ambient: set.ambient != DVec3::ZERO,
             specular: used().any(|m| m.specular != DVec3::ZERO),
             emission: used().any(|m| m.emissive != DVec3::ZERO),
@@ -230,12 +233,13 @@ impl fmt::Display for FeatureSet {
         let on = |b: bool| if b { "yes" } else { "no" };
         write!(
             f,
-            "point lights {}, spot lights {}, directional lights {}, ambient {}, specular {} ({}), emission {}, \
+            "point lights {}, spot lights {}, directional lights {}, rect lights {}, ambient {}, specular {} ({}), emission {}, \
              shading {}{}per-pixel, textures {}, vertex colours {}, alpha {}, shadows {}, MSAA {}x, \
              {} light arrays, {} light lists",
             self.point_lights,
             self.spot_lights,
             self.directional_lights,
+            self.rect_lights,
             on(self.ambient),
             on(self.specular),
             if self.blinn { "Blinn-Phong" } else { "Phong" },

@@ -72,6 +72,7 @@ impl LightList {
             points: self.points.iter().map(|&i| set.points[i as usize]).collect(),
             spots: self.spots.iter().map(|&i| set.spots[i as usize]).collect(),
             directionals: set.directionals.clone(),
+            rects: set.rects.clone(),
             shadowed_points: self.shadowed_points as usize,
             shadowed_spots: self.shadowed_spots as usize,
             shadowed_directionals: set.shadowed_directionals,

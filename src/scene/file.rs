@@ -18,7 +18,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
 
-const LIGHT_KINDS: &[&str] = &["ambient", "point", "spot", "directional"];
+const LIGHT_KINDS: &[&str] = &["ambient", "point", "spot", "directional", "rect"];
 const ALPHA_MODES: &[&str] = &["opaque", "mask", "blend"];
 const TEXTURE_WRAPS: &[&str] = &["repeat", "mirror", "clamp"];
 const TEXTURE_FILTERS: &[&str] = &["trilinear", "bilinear", "nearest"];
@@ -352,6 +352,11 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
         ("shadow_resolution", raw.shadow_resolution.is_some()),
         ("shadow_softness", raw.shadow_softness.is_some()),
     ];
+    let rect_fields =
+        [("tangent", raw.tangent.is_some()), ("width", raw.width.is_some()), ("height", raw.height.is_some())];
+    if raw.kind != "rect" {
+        reject_unused(&path, &format!("a {} light", raw.kind), &rect_fields, errors);
+    }
     let defaults = Shadow::default();
     let shadow = Shadow {
         enabled: raw.shadows.unwrap_or(false),
@@ -414,6 +419,27 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
                 split_lambda: raw.cascade_split_lambda.unwrap_or(defaults.split_lambda),
             };
             Some(Light::Directional { shadow, cascades, direction: DVec3::from_array(direction), color, intensity })
+        }
+        "rect" => {
+            let unused = [&spot_fields[..], &range_field[..], &cascade_fields[..]].concat();
+            reject_unused(&path, "a rect light", &unused, errors);
+            reject_unused(&path, "a rect light (area lights cast no shadows yet)", &shadow_fields, errors);
+            let position = required(raw.position, &path, "position", "a rect light needs its centre", errors);
+            let why = "a rect light needs the direction it emits to";
+            let direction = required(raw.direction, &path, "direction", why, errors);
+            let why = "a rect light needs the direction of its width";
+            let tangent = required(raw.tangent, &path, "tangent", why, errors);
+            let width = required(raw.width, &path, "width", "a rect light needs a width", errors);
+            let height = required(raw.height, &path, "height", "a rect light needs a height", errors);
+            Some(Light::Rect {
+                position: DVec3::from_array(position?),
+                direction: DVec3::from_array(direction?),
+                tangent: DVec3::from_array(tangent?),
+                width: width?,
+                height: height?,
+                color,
+                intensity,
+            })
         }
         other => {
             errors.push(unknown_choice(format!("{path}.kind"), "light kind", other, LIGHT_KINDS));

@@ -128,6 +128,25 @@ pub enum Light {
         /// How the shadow map is split along the view (one map by default).
         cascades: Cascades,
     },
+    /// A one-sided rectangular area light of radiance `L` (its surface's): a Lambertian point
+    /// receives `R_d L ∫ cos θ cos θ′ / d² dA` from it, so far away it acts as a point light of
+    /// intensity `L · A · cos θ′` (see `lighting::f64::rect_contribution`). Casts no shadows yet.
+    Rect {
+        /// The rectangle's centre.
+        position: DVec3,
+        /// The side it emits to: its normal (need not be unit).
+        direction: DVec3,
+        /// The width's direction, projected onto the light's plane (need not be unit).
+        tangent: DVec3,
+        /// Extent along the tangent (world units).
+        width: f64,
+        /// Extent along `direction × tangent`.
+        height: f64,
+        /// Linear RGB colour.
+        color: DVec3,
+        /// Scale on `color`: `L = color · intensity`, the radiance of its surface.
+        intensity: f64,
+    },
 }
 
 /// Default side of a shadow map in texels.
@@ -191,7 +210,7 @@ impl Light {
     /// The light's shadow settings (`None` for ambient light, which casts none).
     pub fn shadow(&self) -> Option<&Shadow> {
         match self {
-            Light::Ambient { .. } => None,
+            Light::Ambient { .. } | Light::Rect { .. } => None,
             Light::Point { shadow, .. } | Light::Spot { shadow, .. } | Light::Directional { shadow, .. } => {
                 Some(shadow)
             }
@@ -201,7 +220,7 @@ impl Light {
     /// Mutable shadow settings (`None` for ambient light).
     pub fn shadow_mut(&mut self) -> Option<&mut Shadow> {
         match self {
-            Light::Ambient { .. } => None,
+            Light::Ambient { .. } | Light::Rect { .. } => None,
             Light::Point { shadow, .. } | Light::Spot { shadow, .. } | Light::Directional { shadow, .. } => {
                 Some(shadow)
             }
@@ -226,6 +245,14 @@ impl Light {
             _ => 1,
         }
     }
+}
+
+/// A rect light's maths form: the tangent made perpendicular to the unit normal `N`, half the width
+/// along it, half the height along `N × T` (so that `half_width × half_height` points along `N`).
+pub fn rect_light(position: DVec3, direction: DVec3, tangent: DVec3, width: f64, height: f64, radiance: DVec3) -> lit::RectLight {
+    let n = direction.normalize();
+    let t = (tangent - n * n.dot(tangent)).normalize();
+    lit::RectLight { centre: position, half_width: t * (0.5 * width), half_height: n.cross(t) * (0.5 * height), radiance }
 }
 
 /// How often the lighting model is evaluated.
@@ -459,6 +486,9 @@ impl Scene {
                     set.shadowed_directionals += shadowed;
                     set.directionals
                         .push(lit::DirectionalLight { to_light: -direction.normalize(), radiance: color * intensity })
+                }
+                Light::Rect { position, direction, tangent, width, height, color, intensity } => {
+                    set.rects.push(rect_light(position, direction, tangent, width, height, color * intensity))
                 }
             }
         }

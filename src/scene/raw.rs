@@ -128,6 +128,12 @@ pub(super) struct RawLight {
     pub(super) cascade_far: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) cascade_split_lambda: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) tangent: Option<V3>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) width: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) height: Option<f64>,
 }
 
 #[derive(Deserialize, Serialize)]

@@ -109,6 +109,19 @@ pub(super) fn raw_light(light: &Light) -> RawLight {
                 ..raw
             };
         }
+        Light::Rect { position, direction, tangent, width, height, color, intensity } => {
+            raw = RawLight {
+                kind: "rect".into(),
+                position: v(position),
+                direction: v(direction),
+                tangent: v(tangent),
+                width: Some(width),
+                height: Some(height),
+                color: v(color),
+                intensity: Some(intensity),
+                ..raw
+            };
+        }
     }
     raw
 }

@@ -3,7 +3,7 @@
 use super::{Light, Scene, Shape};
 use crate::error::{Error, FieldError, Result};
 use crate::lighting::constants::{
-    MAX_CASCADES, MAX_DIRECTIONAL_LIGHTS, MAX_LIGHTS_PER_KIND, MAX_SHADOW_RESOLUTION, MAX_SHADOW_SOFTNESS,
+    MAX_CASCADES, MAX_DIRECTIONAL_LIGHTS, MAX_RECT_LIGHTS, MAX_LIGHTS_PER_KIND, MAX_SHADOW_RESOLUTION, MAX_SHADOW_SOFTNESS,
     MAX_SHADOW_VIEWS, MIN_SHADOW_RESOLUTION,
 };
 use glam::DVec3;
@@ -181,6 +181,7 @@ impl Scene {
             ("point", count(|l| matches!(l, Light::Point { .. })), MAX_LIGHTS_PER_KIND),
             ("spot", count(|l| matches!(l, Light::Spot { .. })), MAX_LIGHTS_PER_KIND),
             ("directional", count(|l| matches!(l, Light::Directional { .. })), MAX_DIRECTIONAL_LIGHTS),
+            ("rect", count(|l| matches!(l, Light::Rect { .. })), MAX_RECT_LIGHTS),
         ] {
             if n > max as usize {
                 c.fail("lights", format!("{n} {kind} lights exceed the capacity of {max}"));
@@ -261,6 +262,18 @@ fn check_light(c: &mut Checker, index: usize, light: &Light) {
                 c.number(p("cascade_far"), far, 0.0, false, f64::MAX);
             }
             c.number(p("cascade_split_lambda"), cascades.split_lambda, 0.0, true, 1.0);
+            (color, intensity)
+        }
+        Light::Rect { position, direction, tangent, width, height, color, intensity } => {
+            c.finite_vec(p("position"), *position);
+            c.direction(p("direction"), *direction);
+            c.direction(p("tangent"), *tangent);
+            let n = direction.normalize_or_zero();
+            if n != DVec3::ZERO && tangent.is_finite() && (*tangent - n * n.dot(*tangent)).length_squared() < 1e-12 * tangent.length_squared() {
+                c.fail(p("tangent"), "must not be parallel to the direction (it gives the width's direction in the light's plane)");
+            }
+            c.number(p("width"), *width, 0.0, false, f64::MAX);
+            c.number(p("height"), *height, 0.0, false, f64::MAX);
             (color, intensity)
         }
     };

@@ -80,6 +80,7 @@ pub fn forward_source_example() -> String {
         point_ranges: true,
         spot_lights: 2,
         directional_lights: 1,
+        rect_lights: 1,
         ambient: true,
         specular: true,
         emission: true,

@@ -87,9 +87,11 @@ pub mod fragments {
     pub const CLUSTERS: &str = include_str!("../../shaders/fragments/clusters.wgsl");
     /// Directional lights with cascades: `cascade_weight` and `directional_cascaded`.
     pub const CASCADES: &str = include_str!("../../shaders/fragments/cascades.wgsl");
+    /// Scenes with rect lights: Lambert's polygon formula and the LTC specular.
+    pub const AREA: &str = include_str!("../../shaders/fragments/area.wgsl");
 
     /// Every fragment by name (its file stem), for the tests.
-    pub const ALL: [(&str, &str); 10] = [
+    pub const ALL: [(&str, &str); 11] = [
         ("alpha_mask", ALPHA_MASK),
         ("alpha_none", ALPHA_NONE),
         ("derivatives_shadowed", DERIVATIVES_SHADOWED),
@@ -100,5 +102,6 @@ pub mod fragments {
         ("base_alpha_none", BASE_ALPHA_NONE),
         ("clusters", CLUSTERS),
         ("cascades", CASCADES),
+        ("area", AREA),
     ];
 }

@@ -30,6 +30,10 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         s.push('\n');
         s.push_str(&file("fragments/cascades.wgsl", fragments::CASCADES));
     }
+    if f.rect_lights > 0 {
+        s.push_str("\n@group(0) @binding(7) var<storage, read> area_lights: AreaLights;\n");
+        s.push_str(&file("fragments/area.wgsl", fragments::AREA));
+    }
     s.push_str(&interface_wgsl(variant));
     if f.half {
         s.push_str(&super::half::half_library());
@@ -144,6 +148,15 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
     ];
     for lights in kinds {
         lights.write(&mut s, &add);
+    }
+    if f.rect_lights > 0 {
+        // Area lights: diffuse from Lambert's polygon formula, specular through the LTC table.
+        let term = if f.specular || f.runtime { "rect_contribution" } else { "rect_contribution_diffuse" };
+        let _ = writeln!(
+            s,
+            "    for (var i = 0u; i < {}u; i++) {{\n        sum += {term}(material, area_lights.rects[i], x, n, v);\n    }}",
+            f.rect_lights
+        );
     }
     s.push_str("    return clamp_radiance(sum);\n}\n");
     s

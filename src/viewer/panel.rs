@@ -320,6 +320,7 @@ fn lights(ui: &mut egui::Ui, model: &mut Model) {
                 Light::Point { .. } => "point",
                 Light::Spot { .. } => "spot",
                 Light::Directional { .. } => "directional",
+                Light::Rect { .. } => "rect",
             };
             egui::CollapsingHeader::new(format!("{i}: {kind}")).id_salt(("light", i)).default_open(true).show(
                 ui,
@@ -421,7 +422,8 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
         Light::Ambient { color, intensity }
         | Light::Point { color, intensity, .. }
         | Light::Spot { color, intensity, .. }
-        | Light::Directional { color, intensity, .. } => (*color, *intensity),
+        | Light::Directional { color, intensity, .. }
+        | Light::Rect { color, intensity, .. } => (*color, *intensity),
     };
     if let Some(v) = slider(ui, "intensity", intensity, 0.0..=1000.0, true) {
         model.apply(&path("intensity"), &format!("{v:?}"));
@@ -429,12 +431,12 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
     if let Some(c) = colour(ui, "colour", color) {
         model.apply(&path("color"), &vec3_text(c));
     }
-    if let Light::Point { position, .. } | Light::Spot { position, .. } = light
+    if let Light::Point { position, .. } | Light::Spot { position, .. } | Light::Rect { position, .. } = light
         && let Some(p) = xyz(ui, "position", *position, 0.05)
     {
         model.apply(&path("position"), &vec3_text(p));
     }
-    if let Light::Spot { direction, .. } | Light::Directional { direction, .. } = light
+    if let Light::Spot { direction, .. } | Light::Directional { direction, .. } | Light::Rect { direction, .. } = light
         && let Some(d) = xyz(ui, "direction", *direction, 0.02)
     {
         model.apply(&path("direction"), &vec3_text(d));
@@ -453,6 +455,14 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
         let inner = inner_cutoff_deg.unwrap_or(*cutoff_deg);
         if let Some(v) = slider(ui, "soft edge from °", inner, 0.0..=*cutoff_deg, false) {
             model.apply(&path("inner_cutoff"), &format!("{v:?}"));
+        }
+    }
+    if let Light::Rect { width, height, .. } = light {
+        // The light's size: its radiance stays, so a larger light delivers more.
+        for (field, value) in [("width", *width), ("height", *height)] {
+            if let Some(v) = slider(ui, field, value, 0.01..=20.0, true) {
+                model.apply(&path(field), &format!("{v:?}"));
+            }
         }
     }
     if let Some(shadow) = light.shadow() {

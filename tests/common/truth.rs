@@ -236,6 +236,16 @@ enum Lamp {
         radiance: DVec3,
         shadows: bool,
     },
+    /// A one-sided rectangle `centre + s t + u b`, |s| ≤ half_w, |u| ≤ half_h, emitting to `normal`.
+    Rect {
+        centre: DVec3,
+        normal: DVec3,
+        t: DVec3,
+        b: DVec3,
+        half_w: f64,
+        half_h: f64,
+        radiance: DVec3,
+    },
 }
 
 /// What the truth found along one camera ray.
@@ -252,6 +262,10 @@ pub struct Sample {
     /// Bit `i` set where the `i`-th shadowed light is blocked (shadow edges lie between
     /// pixels whose masks differ).
     pub shadowed: u64,
+    /// The area lights' quadrature error, estimated per channel of `rgb` (linear): a third of
+    /// the difference between the `k × k` and `k/2 × k/2` midpoint rules (the rule's error
+    /// goes as `h²`). 0 without area lights.
+    pub area_error: DVec3,
 }
 
 /// A scene prepared for the independent ray-caster.
@@ -375,6 +389,12 @@ impl Truth {
                 Light::Directional { direction, radiance, shadows } => {
                     Lamp::Directional { to_light: -direction.normalize(), radiance, shadows: shadows.is_some() }
                 }
+                Light::Rect { position, direction, tangent, width, height, radiance } => {
+                    let normal = direction.normalize();
+                    let t = (tangent - normal * normal.dot(tangent)).normalize();
+                    let b = normal.cross(t);
+                    Lamp::Rect { centre: position, normal, t, b, half_w: width / 2.0, half_h: height / 2.0, radiance }
+                }
             });
         }
         let mut t = Truth::with_camera(scene.camera, scene.width, scene.height);
@@ -422,7 +442,14 @@ impl Truth {
         let m = &self.materials[self.bodies[object].material];
         let mut rgb = m.emissive + m.ambient * self.ambient;
         let mut shadowed = 0;
+        let mut area_error = DVec3::ZERO;
         for (i, lamp) in self.lamps.iter().enumerate() {
+            if let Lamp::Rect { .. } = lamp {
+                let (fine, coarse) = (self.rect_term(lamp, m, point, n, v, 1), self.rect_term(lamp, m, point, n, v, 2));
+                rgb += fine;
+                area_error += (fine - coarse).abs() / 3.0;
+                continue;
+            }
             let (l, radiance, reach, shadows) = self.incident(lamp, point);
             let n_dot_l = n.dot(l);
             if n_dot_l <= 0.0 || radiance == DVec3::ZERO {
@@ -443,7 +470,45 @@ impl Truth {
             };
             rgb += radiance * (m.diffuse * n_dot_l + m.specular * lobe);
         }
-        Some(Sample { rgb: rgb.clamp(DVec3::ZERO, DVec3::splat(65504.0)), object, point, normal: n, shadowed })
+        Some(Sample { rgb: rgb.clamp(DVec3::ZERO, DVec3::splat(65504.0)), object, point, normal: n, shadowed, area_error })
+    }
+
+    /// A rect light's `L (R_d ∫ cos θ dω + R_s ∫ [n·l > 0] lobe dω)` at `x`, integrated over its
+    /// area (`dω = cos θ′ dA / d²`) by the midpoint rule on a grid of `k / coarsen` cells a side,
+    /// `k` fine enough for the lobe: 8 cells across its width `√(2/(α + 1))` rad seen from the
+    /// light's plane's distance (16 to 512).
+    fn rect_term(&self, lamp: &Lamp, m: &scene::Material, x: DVec3, n: DVec3, v: DVec3, coarsen: usize) -> DVec3 {
+        let Lamp::Rect { centre, normal, t, b, half_w, half_h, radiance } = *lamp else { return DVec3::ZERO };
+        let height = (x - centre).dot(normal);
+        if height <= 0.0 {
+            return DVec3::ZERO;
+        }
+        let lobe_width = (2.0 / (m.shininess + 1.0)).sqrt();
+        let cells = 8.0 * 2.0 * half_w.max(half_h) / (height * lobe_width);
+        let k = (cells.ceil() as usize).clamp(16, 512).div_ceil(2) * 2 / coarsen;
+        let cell = 4.0 * half_w * half_h / (k * k) as f64;
+        let (mut diffuse, mut specular) = (0.0, 0.0);
+        for i in 0..k {
+            for j in 0..k {
+                let s = ((i as f64 + 0.5) / k as f64 * 2.0 - 1.0) * half_w;
+                let u = ((j as f64 + 0.5) / k as f64 * 2.0 - 1.0) * half_h;
+                let to = centre + t * s + b * u - x;
+                let d2 = to.length_squared();
+                let l = to / d2.sqrt();
+                let (cos_light, cos_surface) = (-l.dot(normal), n.dot(l));
+                if cos_light <= 0.0 || cos_surface <= 0.0 {
+                    continue;
+                }
+                let solid_angle = cos_light * cell / d2;
+                diffuse += cos_surface * solid_angle;
+                if m.specular != DVec3::ZERO {
+                    let base = if self.blinn { n.dot((l + v).normalize()) } else { v.dot(n * (2.0 * cos_surface) - l) };
+                    let lobe = if m.shininess == 0.0 { 1.0 } else { base.max(0.0).powf(m.shininess) };
+                    specular += lobe * solid_angle;
+                }
+            }
+        }
+        radiance * (m.diffuse * diffuse + m.specular * specular)
     }
 
     /// `(l, att · L, distance to the light, casts shadows)` at `x` (README's light table).
@@ -467,6 +532,7 @@ impl Truth {
                 (l, radiance * (cone * window(d, range) / (d * d)), d, shadows)
             }
             Lamp::Directional { to_light, radiance, shadows } => (to_light, radiance, f64::INFINITY, shadows),
+            Lamp::Rect { .. } => (DVec3::ZERO, DVec3::ZERO, 0.0, false),
         }
     }
 

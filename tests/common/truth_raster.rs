@@ -740,6 +740,7 @@ impl Raster {
                 Light::Directional { direction, radiance, shadows } => {
                     Lamp::Directional { to_light: -direction.normalize(), radiance, shadows }
                 }
+                Light::Rect { .. } => return Err("rect lights (the analytic truth models them)".into()),
             });
         }
         let shadows = lamps.iter().any(|l| l.incident(DVec3::ZERO).3);

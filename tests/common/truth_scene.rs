@@ -304,6 +304,15 @@ pub enum Light {
         radiance: DVec3,
         shadows: Option<ShadowMap>,
     },
+    /// README's rect light: centre, the side it emits to, the width's direction, its size.
+    Rect {
+        position: DVec3,
+        direction: DVec3,
+        tangent: DVec3,
+        width: f64,
+        height: f64,
+        radiance: DVec3,
+    },
 }
 
 /// How often an object is lit.
@@ -646,6 +655,14 @@ fn light(l: &Table) -> Light {
             shadows,
         },
         "directional" => Light::Directional { direction: get_v3(l, "direction", DVec3::NEG_Y), radiance, shadows },
+        "rect" => Light::Rect {
+            position: get_v3(l, "position", DVec3::ZERO),
+            direction: get_v3(l, "direction", DVec3::NEG_Y),
+            tangent: get_v3(l, "tangent", DVec3::X),
+            width: get_f(l, "width", f64::NAN),
+            height: get_f(l, "height", f64::NAN),
+            radiance,
+        },
         other => panic!("unknown light kind {other}"),
     }
 }

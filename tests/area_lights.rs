@@ -1,0 +1,322 @@
+//! Rect area lights (`kind = "rect"`):
+//! - the diffuse factor (Lambert's polygon formula, `lighting::*::rect_diffuse`) against the
+//!   classical form factor of a rectangle seen from a point under one of its corners, derived by
+//!   hand below, by superposition for any parallel rectangle; the far-field limit (a point light
+//!   of intensity `L · A · cos θ′`); the delicate cases (clipped by the horizon, a vertex on it,
+//!   the receiver in the light's plane or behind it, a light filling the sky);
+//! - the LTC tables: entries re-fitted here equal the shipped ones, and the specular factor
+//!   meets a midpoint-rule integral of the lobe written here, over random lights and views;
+//! - the GPU against the CPU rasteriser, and against the independent truth (`common/truth.rs`,
+//!   which integrates the light's area itself) on the example scene at α ∈ {1, 32, 1000},
+//!   Phong and Blinn-Phong.
+
+use shade_test_common as common;
+#[path = "common/truth.rs"]
+mod truth;
+
+use glam::{DVec3, Vec3};
+use shade::Scene;
+use shade::lighting::f64::{RectLight, ltc_lookup, ltc_specular, ltc_table, rect_diffuse};
+use shade::lighting::ltc::{Lobe, fit, node_cos_view, node_shininess, shipped};
+use std::f64::consts::PI;
+use std::path::Path;
+
+/// Form factor from a point to a parallel `a × b` rectangle at height `h` with one corner straight
+/// above it (Hottel's formula, from integrating `cos θ cos θ′ / (π d²)` over the rectangle):
+/// `F = (1/2π) [X/√(1+X²) atan(Y/√(1+X²)) + Y/√(1+Y²) atan(X/√(1+Y²))]`, `X = a/h`, `Y = b/h`.
+fn corner_form_factor(a: f64, b: f64, h: f64) -> f64 {
+    let (x, y) = (a / h, b / h);
+    let (sx, sy) = ((1.0 + x * x).sqrt(), (1.0 + y * y).sqrt());
+    (x / sx * (y / sx).atan() + y / sy * (x / sy).atan()) / (2.0 * PI)
+}
+
+/// `∫ cos θ dω` at the origin (normal +y) of the rectangle `[x0, x1] × [z0, z1]` at height `h`
+/// facing down: `π F`, `F` summed over its corners with signs (each corner's rectangle to the axes).
+fn parallel_rectangle(x0: f64, x1: f64, z0: f64, z1: f64, h: f64) -> f64 {
+    let g = |x: f64, z: f64| x.signum() * z.signum() * corner_form_factor(x.abs(), z.abs(), h);
+    PI * (g(x1, z1) - g(x0, z1) - g(x1, z0) + g(x0, z0))
+}
+
+/// The rect light over `[x0, x1] × [z0, z1]` at height `h`, facing down.
+fn ceiling_light(x0: f64, x1: f64, z0: f64, z1: f64, h: f64) -> RectLight {
+    RectLight {
+        centre: DVec3::new((x0 + x1) / 2.0, h, (z0 + z1) / 2.0),
+        half_width: DVec3::new((x1 - x0) / 2.0, 0.0, 0.0),
+        half_height: DVec3::new(0.0, 0.0, (z1 - z0) / 2.0),
+        radiance: DVec3::ONE,
+    }
+}
+
+fn to_f32(l: &RectLight) -> shade::lighting::f32::RectLight {
+    shade::lighting::f32::RectLight {
+        centre: l.centre.as_vec3(),
+        half_width: l.half_width.as_vec3(),
+        half_height: l.half_height.as_vec3(),
+        radiance: l.radiance.as_vec3(),
+    }
+}
+
+#[test]
+fn lambert_formula_matches_the_rectangle_form_factor_by_hand() {
+    let cases = [
+        (-1.0, 1.0, -0.5, 0.5, 1.5),
+        (0.3, 1.2, -0.4, 0.8, 0.7),
+        (-3.0, -1.0, 2.0, 2.5, 0.2),
+        (-0.01, 0.01, -0.01, 0.01, 10.0),
+        (-50.0, 50.0, -50.0, 50.0, 0.01),
+    ];
+    for (x0, x1, z0, z1, h) in cases {
+        let expected = parallel_rectangle(x0, x1, z0, z1, h);
+        let light = ceiling_light(x0, x1, z0, z1, h);
+        let e64 = rect_diffuse(&light, DVec3::ZERO, DVec3::Y);
+        assert!((e64 - expected).abs() <= 1e-12 * expected, "{x0} {x1} {z0} {z1} {h}: {e64} vs {expected}");
+        let e32 = shade::lighting::f32::rect_diffuse(&to_f32(&light), Vec3::ZERO, Vec3::Y) as f64;
+        assert!((e32 - expected).abs() <= 2e-6 * expected, "f32 {x0} {x1} {z0} {z1} {h}: {e32} vs {expected}");
+    }
+    // A light filling the sky above: the whole hemisphere, π.
+    let e = rect_diffuse(&ceiling_light(-1e4, 1e4, -1e4, 1e4, 1e-3), DVec3::ZERO, DVec3::Y);
+    assert!((e - PI).abs() < 1e-6, "{e}");
+}
+
+#[test]
+fn a_far_light_acts_as_a_point_light_of_intensity_l_a_cos() {
+    // A 0.5 × 0.25 light 100 away, turned 40° from the line to the receiver, which is turned 25°.
+    let d = 100.0;
+    let to_light = DVec3::new(0.3, 1.0, -0.2).normalize();
+    let normal = -to_light; // the light's own normal, before the turn
+    let axis = normal.any_orthonormal_vector();
+    let turn = glam::DQuat::from_axis_angle(axis, 40f64.to_radians());
+    let (n_light, t) = (turn * normal, turn * normal.any_orthonormal_vector());
+    let t = (t - n_light * n_light.dot(t)).normalize();
+    let light = RectLight {
+        centre: to_light * d,
+        half_width: t * 0.25,
+        half_height: n_light.cross(t) * 0.125,
+        radiance: DVec3::ONE,
+    };
+    let n = glam::DQuat::from_axis_angle(to_light.any_orthonormal_vector(), 25f64.to_radians()) * to_light;
+    let expected = 0.125 * 40f64.to_radians().cos() * 25f64.to_radians().cos() / (d * d);
+    let e = rect_diffuse(&light, DVec3::ZERO, n);
+    assert!((e - expected).abs() < 1e-5 * expected, "{e} vs {expected}");
+}
+
+/// `(∫ cos θ dω, ∫ [n·l > 0] lobe dω)` over `light` at `x` by the midpoint rule on `k × k` cells
+/// (written here, from the definition: `dω = cos θ′ dA / d²`).
+fn quadrature(light: &RectLight, x: DVec3, n: DVec3, v: DVec3, lobe: Option<(Lobe, f64)>, k: usize) -> (f64, f64) {
+    let normal = light.half_width.cross(light.half_height).normalize();
+    let cell = 4.0 * light.half_width.length() * light.half_height.length() / (k * k) as f64;
+    let (mut diffuse, mut specular) = (0.0, 0.0);
+    for i in 0..k {
+        for j in 0..k {
+            let (s, u) = ((i as f64 + 0.5) / k as f64 * 2.0 - 1.0, (j as f64 + 0.5) / k as f64 * 2.0 - 1.0);
+            let to = light.centre + light.half_width * s + light.half_height * u - x;
+            let d2 = to.length_squared();
+            let l = to / d2.sqrt();
+            let (cos_light, cos) = (-l.dot(normal), n.dot(l));
+            if cos_light <= 0.0 || cos <= 0.0 {
+                continue;
+            }
+            let w = cos_light * cell / d2;
+            diffuse += cos * w;
+            if let Some((lobe, alpha)) = lobe {
+                let base = match lobe {
+                    Lobe::Phong => v.dot(n * (2.0 * cos) - l),
+                    Lobe::Blinn => n.dot((l + v).normalize()),
+                };
+                specular += if alpha == 0.0 { 1.0 } else { base.max(0.0).powf(alpha) } * w;
+            }
+        }
+    }
+    (diffuse, specular)
+}
+
+#[test]
+fn delicate_cases_stay_exact_and_finite() {
+    let (x, n) = (DVec3::ZERO, DVec3::Y);
+    // A light standing on the horizon's far side, cut by the receiver's plane (a wall light
+    // reaching below the floor): clipped, against the quadrature.
+    let wall = RectLight {
+        centre: DVec3::new(0.0, 0.2, -1.0),
+        half_width: DVec3::new(-0.8, 0.0, 0.0),
+        half_height: DVec3::new(0.0, 0.6, 0.0),
+        radiance: DVec3::ONE,
+    };
+    // A vertex exactly on the horizon: the same wall raised so its lower corners sit at y = 0.
+    let on_horizon = RectLight { centre: DVec3::new(0.3, 0.6, -1.0), ..wall };
+    for (name, light) in [("clipped", wall), ("vertex on the horizon", on_horizon)] {
+        let e = rect_diffuse(&light, x, n);
+        let (q, _) = quadrature(&light, x, n, n, None, 2000);
+        assert!(e.is_finite() && (e - q).abs() < 1e-5 * q, "{name}: {e} vs quadrature {q}");
+        let e32 = shade::lighting::f32::rect_diffuse(&to_f32(&light), Vec3::ZERO, Vec3::Y) as f64;
+        assert!((e32 - q).abs() < 1e-5 * q, "{name} (f32): {e32} vs quadrature {q}");
+    }
+    // Wholly below the horizon, behind the light, in its plane: exactly 0.
+    let below = RectLight { centre: DVec3::new(0.0, -1.0, -1.0), ..wall };
+    assert_eq!(rect_diffuse(&below, x, n), 0.0);
+    let behind = RectLight { half_width: -wall.half_width, ..wall };
+    assert_eq!(rect_diffuse(&behind, x, n), 0.0);
+    let in_plane = DVec3::new(3.0, 0.5, -1.0);
+    assert_eq!(rect_diffuse(&wall, in_plane, DVec3::Z), 0.0);
+    // Edge-on from just in front, and touching: small, finite, never negative, and as the
+    // receiver nears the plane the light's share falls linearly with the distance.
+    let near = |eps: f64| rect_diffuse(&wall, DVec3::new(3.0, 0.5, -1.0 + eps), DVec3::X.normalize());
+    let (a, b) = (near(1e-6), near(2e-6));
+    assert!(a > 0.0 && a.is_finite() && (b / a - 2.0).abs() < 1e-3, "edge-on: {a}, {b}");
+    // A receiver on the light's surface (its centre, just in front): the whole hemisphere but
+    // for the light's edges' far side, finite; the specular factor too.
+    let table = ltc_table(false);
+    for eps in [1e-3, 1e-9, 0.0] {
+        let p = wall.centre + DVec3::Z * eps;
+        let e = rect_diffuse(&wall, p, DVec3::Z);
+        let s = ltc_specular(&wall, table, p, DVec3::Z, DVec3::Z, 32.0);
+        assert!(e.is_finite() && s.is_finite() && (0.0..=PI).contains(&e) && s >= 0.0, "touching {eps}: {e}, {s}");
+    }
+}
+
+#[test]
+fn shipped_ltc_tables_are_what_the_fit_gives() {
+    for lobe in [Lobe::Phong, Lobe::Blinn] {
+        let table = shipped(lobe);
+        let columns = shade::lighting::constants::LTC_VIEW_NODES as usize;
+        for (i, j) in [(0, 0), (5, 9), (17, 30), (31, 31)] {
+            let node = &table[i * columns + j];
+            let start = (j > 0).then(|| {
+                let prev = &table[i * columns + j - 1];
+                [prev[6], prev[7], prev[8]]
+            });
+            let f = fit(lobe, node_shininess(i), node_cos_view(j), start);
+            let got = [f.inverse[0], f.inverse[1], f.inverse[2], f.inverse[3], f.norm];
+            for (k, (g, s)) in got.iter().zip(&node[..5]).enumerate() {
+                assert!((g - s).abs() <= 1e-9 * s.abs().max(1e-6), "{lobe:?} node ({i}, {j}) entry {k}: refit {g}, shipped {s}");
+            }
+        }
+    }
+}
+
+#[test]
+fn ltc_specular_meets_the_lobe_integrated_over_the_light() {
+    let mut rng = common::Rng::new(7);
+    let mut r = || rng.unit_f32() as f64;
+    for lobe in [Lobe::Phong, Lobe::Blinn] {
+        for alpha in [0.0, 1.0, 32.0, 1000.0, 10000.0] {
+            let table = ltc_table(lobe == Lobe::Blinn);
+            let (mut sum, mut worst, mut count) = (0.0, 0.0f64, 0);
+            for _ in 0..24 {
+                let light = RectLight {
+                    centre: DVec3::new(r() * 2.0 - 1.0, 1.5 + r(), r() * 2.0 - 1.0),
+                    half_width: DVec3::new(0.2 + r(), 0.0, 0.0),
+                    half_height: DVec3::new(0.0, 0.0, 0.2 + r() * 0.5),
+                    radiance: DVec3::ONE,
+                };
+                let x = DVec3::new(r() * 4.0 - 2.0, 0.0, r() * 4.0 - 2.0);
+                let v = (DVec3::new(r() * 6.0 - 3.0, 0.3 + r() * 3.0, r() * 6.0 - 3.0) - x).normalize();
+                // Cells a tenth of the lobe's width seen from the light's distance, at least 200.
+                let k = ((20.0 / (light.centre.y * (2.0 / (alpha + 1.0)).sqrt())) as usize).clamp(200, 3000);
+                let (_, expected) = quadrature(&light, x, DVec3::Y, v, Some((lobe, alpha)), k);
+                let s = ltc_specular(&light, table, x, DVec3::Y, v, alpha);
+                // Relative to the whole lobe's integral: the brightest the highlight gets.
+                let err = (s - expected).abs() / ltc_lookup(table, alpha, v.y).1;
+                sum += err;
+                worst = worst.max(err);
+                count += 1;
+            }
+            let mean = sum / count as f64;
+            println!("{lobe:?} α = {alpha}: |LTC − integral| / lobe integral mean {mean:.4}, worst {worst:.4}");
+            assert!(mean <= 0.012 && worst <= 0.06, "{lobe:?} α = {alpha}: mean {mean:.4}, worst {worst:.4}");
+        }
+    }
+}
+
+fn example(width: u32, height: u32) -> Scene {
+    let path = common::root().join("assets/scenes/area/rect_light.toml");
+    let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    (scene.output.width, scene.output.height) = (width, height);
+    scene
+}
+
+#[test]
+fn gpu_matches_the_cpu_rasteriser() {
+    let mut renderer = common::renderer();
+    let scene = example(240, 160);
+    let gpu = common::gpu(&mut renderer, &scene);
+    let cpu = shade::reference::rasterize(&scene, shade::reference::Precision::F32).expect("the CPU draws it");
+    let tol = common::Tolerance { mean_steps: 0.01, p99_steps: 0, max_steps: 2, over_fraction: 0.0, threshold: 2 };
+    common::assert_close("area_gpu_vs_cpu", &gpu, &cpu, None, tol);
+}
+
+/// The example with both materials at shininess `alpha` (and specular `specular`), the
+/// Blinn-Phong lobe if `blinn`, the ball ray-cast (an exact sphere, as the truth's).
+fn variant(alpha: f64, blinn: bool, specular: f64) -> String {
+    let text = std::fs::read_to_string(common::root().join("assets/scenes/area/rect_light.toml")).expect("example");
+    let text = text.replace("shininess = 32.0", &format!("shininess = {alpha:?}"));
+    let text = text.replace("shininess = 200.0", &format!("shininess = {alpha:?}"));
+    let text = text.replace("specular = [0.5, 0.5, 0.5]", &format!("specular = [{specular:?}, {specular:?}, {specular:?}]"));
+    let text = text.replace("segments = 96\nrings = 48\n", "shading = \"raycast\"\n");
+    let text = text.replace("width = 480\nheight = 320", "width = 240\nheight = 160");
+    let top = if blinn { "specular_model = \"blinn-phong\"\n" } else { "" };
+    format!("{top}{text}")
+}
+
+/// The GPU against the truth at every third pixel (both ways) whose 3 × 3 neighbourhood the CPU
+/// rasteriser draws with one object: per channel, |steps(gpu) − steps(truth)| unquantised.
+/// Returns (mean, p99) and the truth's own estimated error at p99 and max, in steps.
+fn against_truth(text: &str, name: &str) -> (f64, f64, f64, f64) {
+    let product = Scene::from_toml_str_in(text, name, name, Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
+    let desc = truth::scene::Scene::from_toml(text, name, Path::new("."));
+    let t = truth::Truth::from_scene(&desc).expect("the truth models the scene");
+    let mut renderer = common::renderer();
+    let gpu = common::gpu(&mut renderer, &product);
+    let (_, ids) =
+        shade::reference::rasterize_with_ids(&product, shade::reference::Precision::F32).expect("the CPU draws it");
+    let (w, h) = (product.output.width as i64, product.output.height as i64);
+    let id = |x: i64, y: i64| ids[(y.clamp(0, h - 1) * w + x.clamp(0, w - 1)) as usize];
+    let pixels: Vec<(i64, i64)> = (1..h - 1)
+        .step_by(3)
+        .flat_map(|y| (1..w - 1).step_by(3).map(move |x| (x, y)))
+        .filter(|&(x, y)| id(x, y) != u32::MAX && (-1..=1).all(|dy| (-1..=1).all(|dx| id(x + dx, y + dy) == id(x, y))))
+        .collect();
+    use rayon::prelude::*;
+    let found: Vec<(f64, f64)> = pixels
+        .par_iter()
+        .flat_map_iter(|&(x, y)| {
+            let s = t.sample(x as f64 + 0.5, y as f64 + 0.5).expect("an interior pixel hits");
+            let g = gpu.pixels[(y * w + x) as usize];
+            let steps = |v: f64| common::srgb_steps(v as f32);
+            (0..3).map(move |c| {
+                let diff = (steps(g[c] as f64) - steps(s.rgb[c])).abs();
+                let own = (steps(s.rgb[c] + s.area_error[c]) - steps(s.rgb[c])).abs();
+                (diff, own)
+            })
+        })
+        .collect();
+    let mut diffs: Vec<f64> = found.iter().map(|f| f.0).collect();
+    let mut own: Vec<f64> = found.iter().map(|f| f.1).collect();
+    diffs.sort_by(f64::total_cmp);
+    own.sort_by(f64::total_cmp);
+    let p99 = |v: &[f64]| v[(v.len() as f64 * 0.99) as usize];
+    let mean = diffs.iter().sum::<f64>() / diffs.len() as f64;
+    (mean, p99(&diffs), p99(&own), *own.last().expect("pixels"))
+}
+
+#[test]
+fn diffuse_meets_the_independent_truth_within_a_step() {
+    let (mean, p99, own_p99, own_max) = against_truth(&variant(32.0, false, 0.0), "area_diffuse");
+    println!("diffuse only: mean {mean:.3}, p99 {p99:.3} steps; truth's own error p99 {own_p99:.4}, max {own_max:.4}");
+    assert!(own_p99 < 0.1, "the truth's quadrature error {own_p99} steps at p99");
+    assert!(p99 <= 1.0 && mean <= 0.5, "diffuse: mean {mean:.3}, p99 {p99:.3} steps");
+}
+
+#[test]
+fn diffuse_and_specular_meet_the_independent_truth() {
+    for blinn in [false, true] {
+        for alpha in [1.0, 32.0, 1000.0] {
+            let name = format!("area_{}_{alpha}", if blinn { "blinn" } else { "phong" });
+            let (mean, p99, own_p99, own_max) = against_truth(&variant(alpha, blinn, 0.5), &name);
+            println!(
+                "{name}: mean {mean:.3}, p99 {p99:.3} steps; truth's own error p99 {own_p99:.4}, max {own_max:.4}"
+            );
+            assert!(own_p99 < 0.1, "{name}: the truth's quadrature error {own_p99} steps at p99");
+            assert!(mean <= 1.0 && p99 <= 3.0, "{name}: mean {mean:.3}, p99 {p99:.3} steps");
+        }
+    }
+}
