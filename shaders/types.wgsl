@@ -36,25 +36,6 @@ struct DirectionalLight {
     cascades: u32,        // its shadow's cascades from `shadow` on (shadowed lights only)
 }
 
-// A one-sided rect light: centre ± half_width ± half_height, emitting to half_width × half_height.
-struct RectLight {
-    centre: vec3<f32>,
-    _pad0: f32,
-    half_width: vec3<f32>,
-    _pad1: f32,
-    half_height: vec3<f32>,
-    _pad2: f32,
-    radiance: vec3<f32>,  // L, the radiance of its surface
-    _pad3: f32,
-}
-
-// The rect lights and the LTC table of the scene's lobe (src/lighting/ltc.rs): per node
-// (shininess row, view column) [i00, i02, i20, i22] of M⁻¹, then [norm, 0, 0, 0].
-struct AreaLights {
-    rects: array<RectLight, MAX_RECT_LIGHTS>,
-    ltc: array<vec4<f32>, LTC_VEC4S>,
-}
-
 struct Material {
     ambient: vec3<f32>,
     shininess: f32,

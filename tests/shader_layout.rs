@@ -28,6 +28,8 @@ fn rust_and_wgsl_layouts_agree() {
     check::<SpotLightRaw>(&module);
     check::<DirectionalLightRaw>(&module);
     check::<LightsRaw>(&module);
+    check::<RectLightRaw>(&module);
+    check::<AreaLightsRaw>(&module);
     check::<MaterialRaw>(&module);
     check::<ObjectRaw>(&module);
     let (shadows, _) =

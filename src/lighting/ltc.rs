@@ -248,7 +248,9 @@ fn nelder_mead(f: impl Fn([f64; 3]) -> f64, x0: [f64; 3], step: [f64; 3], iterat
             (x, f(x))
         })
         .collect();
-    let lerp = |a: [f64; 3], b: [f64; 3], t: f64| [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t];
+    let lerp = |a: [f64; 3], b: [f64; 3], t: f64| {
+        [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t]
+    };
     for _ in 0..iterations {
         simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
         if (simplex[3].1 - simplex[0].1).abs() <= 1e-12 * simplex[0].1.abs().max(1e-30) {
@@ -296,7 +298,9 @@ pub fn table_text(lobe: Lobe, rows: &[Vec<Fit>]) -> String {
             let [i00, i02, i20, i22] = f.inverse;
             let [a, c, b] = f.params;
             let (alpha, cv, norm, err) = (node_shininess(i), node_cos_view(j), f.norm, f.error);
-            s += &format!("{i} {j} {alpha:?} {cv:?} {i00:?} {i02:?} {i20:?} {i22:?} {norm:?} {err:?} {a:?} {c:?} {b:?}\n");
+            s += &format!(
+                "{i} {j} {alpha:?} {cv:?} {i00:?} {i02:?} {i20:?} {i22:?} {norm:?} {err:?} {a:?} {c:?} {b:?}\n"
+            );
         }
     }
     s

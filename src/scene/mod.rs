@@ -249,10 +249,22 @@ impl Light {
 
 /// A rect light's maths form: the tangent made perpendicular to the unit normal `N`, half the width
 /// along it, half the height along `N × T` (so that `half_width × half_height` points along `N`).
-pub fn rect_light(position: DVec3, direction: DVec3, tangent: DVec3, width: f64, height: f64, radiance: DVec3) -> lit::RectLight {
+pub fn rect_light(
+    position: DVec3,
+    direction: DVec3,
+    tangent: DVec3,
+    width: f64,
+    height: f64,
+    radiance: DVec3,
+) -> lit::RectLight {
     let n = direction.normalize();
     let t = (tangent - n * n.dot(tangent)).normalize();
-    lit::RectLight { centre: position, half_width: t * (0.5 * width), half_height: n.cross(t) * (0.5 * height), radiance }
+    lit::RectLight {
+        centre: position,
+        half_width: t * (0.5 * width),
+        half_height: n.cross(t) * (0.5 * height),
+        radiance,
+    }
 }
 
 /// How often the lighting model is evaluated.

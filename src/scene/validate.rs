@@ -3,8 +3,8 @@
 use super::{Light, Scene, Shape};
 use crate::error::{Error, FieldError, Result};
 use crate::lighting::constants::{
-    MAX_CASCADES, MAX_DIRECTIONAL_LIGHTS, MAX_RECT_LIGHTS, MAX_LIGHTS_PER_KIND, MAX_SHADOW_RESOLUTION, MAX_SHADOW_SOFTNESS,
-    MAX_SHADOW_VIEWS, MIN_SHADOW_RESOLUTION,
+    MAX_CASCADES, MAX_DIRECTIONAL_LIGHTS, MAX_LIGHTS_PER_KIND, MAX_RECT_LIGHTS, MAX_SHADOW_RESOLUTION,
+    MAX_SHADOW_SOFTNESS, MAX_SHADOW_VIEWS, MIN_SHADOW_RESOLUTION,
 };
 use glam::DVec3;
 
@@ -269,8 +269,14 @@ fn check_light(c: &mut Checker, index: usize, light: &Light) {
             c.direction(p("direction"), *direction);
             c.direction(p("tangent"), *tangent);
             let n = direction.normalize_or_zero();
-            if n != DVec3::ZERO && tangent.is_finite() && (*tangent - n * n.dot(*tangent)).length_squared() < 1e-12 * tangent.length_squared() {
-                c.fail(p("tangent"), "must not be parallel to the direction (it gives the width's direction in the light's plane)");
+            if n != DVec3::ZERO
+                && tangent.is_finite()
+                && (*tangent - n * n.dot(*tangent)).length_squared() < 1e-12 * tangent.length_squared()
+            {
+                c.fail(
+                    p("tangent"),
+                    "must not be parallel to the direction (it gives the width's direction in the light's plane)",
+                );
             }
             c.number(p("width"), *width, 0.0, false, f64::MAX);
             c.number(p("height"), *height, 0.0, false, f64::MAX);

@@ -31,8 +31,9 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         s.push_str(&file("fragments/cascades.wgsl", fragments::CASCADES));
     }
     if f.rect_lights > 0 {
-        s.push_str("\n@group(0) @binding(7) var<storage, read> area_lights: AreaLights;\n");
+        s.push('\n');
         s.push_str(&file("fragments/area.wgsl", fragments::AREA));
+        s.push_str("\n@group(0) @binding(7) var<storage, read> area_lights: AreaLights;\n");
     }
     s.push_str(&interface_wgsl(variant));
     if f.half {
@@ -151,10 +152,14 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
     }
     if f.rect_lights > 0 {
         // Area lights: diffuse from Lambert's polygon formula, specular through the LTC table.
-        let term = if f.specular || f.runtime { "rect_contribution" } else { "rect_contribution_diffuse" };
+        let term = if f.specular || f.runtime {
+            "rect_contribution(material, light, x, n, v)"
+        } else {
+            "rect_contribution_diffuse(material, light, x, n)"
+        };
         let _ = writeln!(
             s,
-            "    for (var i = 0u; i < {}u; i++) {{\n        sum += {term}(material, area_lights.rects[i], x, n, v);\n    }}",
+            "    for (var i = 0u; i < {}u; i++) {{\n        let light = area_lights.rects[i];\n        sum += {term};\n    }}",
             f.rect_lights
         );
     }

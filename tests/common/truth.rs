@@ -470,13 +470,20 @@ impl Truth {
             };
             rgb += radiance * (m.diffuse * n_dot_l + m.specular * lobe);
         }
-        Some(Sample { rgb: rgb.clamp(DVec3::ZERO, DVec3::splat(65504.0)), object, point, normal: n, shadowed, area_error })
+        Some(Sample {
+            rgb: rgb.clamp(DVec3::ZERO, DVec3::splat(65504.0)),
+            object,
+            point,
+            normal: n,
+            shadowed,
+            area_error,
+        })
     }
 
     /// A rect light's `L (R_d ∫ cos θ dω + R_s ∫ [n·l > 0] lobe dω)` at `x`, integrated over its
     /// area (`dω = cos θ′ dA / d²`) by the midpoint rule on a grid of `k / coarsen` cells a side,
     /// `k` fine enough for the lobe: 8 cells across its width `√(2/(α + 1))` rad seen from the
-    /// light's plane's distance (16 to 512).
+    /// light's plane's distance (64 to 512).
     fn rect_term(&self, lamp: &Lamp, m: &scene::Material, x: DVec3, n: DVec3, v: DVec3, coarsen: usize) -> DVec3 {
         let Lamp::Rect { centre, normal, t, b, half_w, half_h, radiance } = *lamp else { return DVec3::ZERO };
         let height = (x - centre).dot(normal);
@@ -485,7 +492,7 @@ impl Truth {
         }
         let lobe_width = (2.0 / (m.shininess + 1.0)).sqrt();
         let cells = 8.0 * 2.0 * half_w.max(half_h) / (height * lobe_width);
-        let k = (cells.ceil() as usize).clamp(16, 512).div_ceil(2) * 2 / coarsen;
+        let k = (cells.ceil() as usize).clamp(64, 512).div_ceil(2) * 2 / coarsen;
         let cell = 4.0 * half_w * half_h / (k * k) as f64;
         let (mut diffuse, mut specular) = (0.0, 0.0);
         for i in 0..k {
