@@ -342,13 +342,13 @@ fn diffuse_and_specular_meet_the_independent_truth() {
 }
 
 /// Mean and p99 (steps) each case is held to: #28's goal (mean 1, p99 3) where the tables meet
-/// it; at α = 1 the lobe's support (the lune where both n·ω and r·ω are positive) is not the
-/// half-space an LTC has, and the measured figures (Phong 1.60 / 7.57, Blinn 1.76 / 3.24 on
-/// lavapipe) are held with a margin until the fit handles it (the note).
+/// it; at α = 1 the lobe, wide and cut by the horizon, is not the shape of a transformed
+/// cosine, and the measured figures (Phong 0.98 / 5.82, Blinn 1.51 / 3.38 on lavapipe) are
+/// held with a margin until the fit does better there (the note).
 fn measured(name: &str) -> (f64, f64) {
     match name {
-        "area_phong_1" => (1.8, 8.5),
-        "area_blinn_1" => (2.0, 3.6),
+        "area_phong_1" => (1.1, 6.5),
+        "area_blinn_1" => (1.7, 3.8),
         _ => (1.0, 3.0),
     }
 }

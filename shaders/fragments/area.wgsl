@@ -24,9 +24,9 @@ struct AreaLights {
     ltc: array<vec4<f32>, LTC_VEC4S>,
 }
 
-// A polygon of up to 5 vertices: a quad clipped to a horizon.
+// A polygon of up to 6 vertices: a quad clipped to two horizons.
 struct Polygon {
-    vertices: array<vec3<f32>, 5>,
+    vertices: array<vec3<f32>, 6>,
     count: u32,
 }
 
@@ -43,13 +43,19 @@ fn rect_faces(light: RectLight, x: vec3<f32>) -> bool {
     return dot(x - light.centre, cross(light.half_width, light.half_height)) > 0.0;
 }
 
+// The quad p as a polygon.
+fn quad(p: array<vec3<f32>, 4>) -> Polygon {
+    let zero = vec3<f32>(0.0);
+    return Polygon(array<vec3<f32>, 6>(p[0], p[1], p[2], p[3], zero, zero), 4u);
+}
+
 // The part of p on or above the plane n·ω = 0 (Sutherland–Hodgman).
-fn clip_to_horizon(p: array<vec3<f32>, 4>, n: vec3<f32>) -> Polygon {
+fn clip_to_horizon(p: Polygon, n: vec3<f32>) -> Polygon {
     var out: Polygon;
     out.count = 0u;
-    for (var i = 0u; i < 4u; i++) {
-        let a = p[i];
-        let b = p[(i + 1u) % 4u];
+    for (var i = 0u; i < p.count; i++) {
+        let a = p.vertices[i];
+        let b = p.vertices[(i + 1u) % p.count];
         let ha = dot(n, a);
         let hb = dot(n, b);
         if ha >= 0.0 {
@@ -77,7 +83,7 @@ fn edge_integral(a: vec3<f32>, b: vec3<f32>, n: vec3<f32>) -> f32 {
 }
 
 // ∫ max(n·ω, 0) dω over the polygon p clipped to n·ω ≥ 0: ½ Σ θᵢ (n·Γᵢ).
-fn polygon_cosine(p: array<vec3<f32>, 4>, n: vec3<f32>) -> f32 {
+fn polygon_cosine(p: Polygon, n: vec3<f32>) -> f32 {
     let q = clip_to_horizon(p, n);
     var sum = 0.0;
     for (var i = 0u; i < q.count; i++) {
@@ -92,7 +98,7 @@ fn rect_diffuse(light: RectLight, x: vec3<f32>, n: vec3<f32>) -> f32 {
     if !rect_faces(light, x) {
         return 0.0;
     }
-    return polygon_cosine(rect_corners(light, x), n);
+    return polygon_cosine(quad(rect_corners(light, x)), n);
 }
 
 // A unit vector perpendicular to unit n.
@@ -141,7 +147,8 @@ struct LtcEntry {
     norm: f32,
 }
 
-// S ≈ ∫_P [n·ω > 0] lobe dω = norm · E(M⁻¹ P) / π in the frame (tangent towards v, bitangent, n).
+// S ≈ ∫_P [n·ω > 0] lobe dω = norm · E(M⁻¹ (P ∩ H)) / π in the frame (tangent towards v,
+// bitangent, n), the polygon clipped to the surface's horizon H before the transform.
 fn ltc_specular(light: RectLight, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>, shininess: f32) -> f32 {
     if !rect_faces(light, x) {
         return 0.0;
@@ -152,14 +159,13 @@ fn ltc_specular(light: RectLight, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>, shin
     let b = cross(n, t);
     let e = ltc_lookup(shininess, cos_view);
     let m = e.inverse;
-    let corners = rect_corners(light, x);
-    var p: array<vec3<f32>, 4>;
-    for (var k = 0u; k < 4u; k++) {
-        let c = corners[k];
+    var p = clip_to_horizon(quad(rect_corners(light, x)), n);
+    for (var k = 0u; k < p.count; k++) {
+        let c = p.vertices[k];
         let lx = dot(c, t);
         let ly = dot(c, b);
         let lz = dot(c, n);
-        p[k] = vec3<f32>(m.x * lx + m.y * lz, ly, m.z * lx + m.w * lz);
+        p.vertices[k] = vec3<f32>(m.x * lx + m.y * lz, ly, m.z * lx + m.w * lz);
     }
     return e.norm * polygon_cosine(p, vec3<f32>(0.0, 0.0, 1.0)) / PI;
 }

@@ -26,8 +26,8 @@ pub struct RectLight {
     pub radiance: Vec3,
 }
 
-/// Vertices a rect light's polygon can have once clipped to a horizon (a quad cut by a plane).
-pub const CLIPPED_VERTICES: usize = 5;
+/// Vertices a rect light's polygon can have once clipped to two horizons (a quad cut twice).
+pub const CLIPPED_VERTICES: usize = 6;
 
 /// A polygon of up to [`CLIPPED_VERTICES`] vertices (directions from the shaded point).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,12 +52,17 @@ pub fn rect_faces(light: &RectLight, x: Vec3) -> bool {
     (x - light.centre).dot(light.half_width.cross(light.half_height)) > 0.0
 }
 
+/// The quad `p` as a polygon.
+pub fn quad(p: &[Vec3; 4]) -> Polygon {
+    Polygon { vertices: [p[0], p[1], p[2], p[3], Vec3::ZERO, Vec3::ZERO], count: 4 }
+}
+
 /// The part of the polygon `p` on or above the plane `n·ω = 0` (Sutherland–Hodgman):
-/// a vertex on the plane counts as above.
-pub fn clip_to_horizon(p: &[Vec3; 4], n: Vec3) -> Polygon {
+/// a vertex on the plane counts as above. A quad clipped twice keeps at most 6 vertices.
+pub fn clip_to_horizon(p: &Polygon, n: Vec3) -> Polygon {
     let mut out = Polygon { vertices: [Vec3::ZERO; CLIPPED_VERTICES], count: 0 };
-    for i in 0..4 {
-        let (a, b) = (p[i], p[(i + 1) % 4]);
+    for i in 0..p.count {
+        let (a, b) = (p.vertices[i], p.vertices[(i + 1) % p.count]);
         let (ha, hb) = (n.dot(a), n.dot(b));
         if ha >= 0.0 {
             out.vertices[out.count] = a;
@@ -88,7 +93,7 @@ pub fn edge_integral(a: Vec3, b: Vec3, n: Vec3) -> Real {
 /// `∫ max(n·ω, 0) dω` over the spherical polygon `p` (clipped to `n·ω ≥ 0` first), in
 /// steradians: Lambert's formula `½ Σ θᵢ (n·Γᵢ)` (`Γᵢ` the unit normal of edge `i`'s great
 /// circle). `π` for a polygon covering the whole upper hemisphere.
-pub fn polygon_cosine(p: &[Vec3; 4], n: Vec3) -> Real {
+pub fn polygon_cosine(p: &Polygon, n: Vec3) -> Real {
     let q = clip_to_horizon(p, n);
     let mut sum: Real = 0.0;
     for i in 0..q.count {
@@ -103,7 +108,7 @@ pub fn rect_diffuse(light: &RectLight, x: Vec3, n: Vec3) -> Real {
     if !rect_faces(light, x) {
         return 0.0;
     }
-    polygon_cosine(&rect_corners(light, x), n)
+    polygon_cosine(&quad(&rect_corners(light, x)), n)
 }
 
 /// A unit vector perpendicular to unit `n`.
@@ -147,8 +152,10 @@ pub fn ltc_lookup(table: &[Vec4], shininess: Real, cos_view: Real) -> (Vec4, Rea
 }
 
 /// The specular factor `S ≈ ∫_P [n·ω > 0] lobe(ω) dω` of a rect light at `x` (0 behind it):
-/// the polygon in the frame (tangent towards `v`, bitangent, `n`), transformed by the table's
-/// `M⁻¹` to where the lobe is a clamped cosine, integrated there: `S = norm · E(M⁻¹ P) / π`.
+/// the polygon in the frame (tangent towards `v`, bitangent, `n`), clipped to the surface's
+/// horizon (the lobe is 0 below it, so the fit need not shape the LTC there), transformed by
+/// the table's `M⁻¹` to where the lobe is a clamped cosine, integrated there:
+/// `S = norm · E(M⁻¹ (P ∩ H)) / π`.
 pub fn ltc_specular(light: &RectLight, table: &[Vec4], x: Vec3, n: Vec3, v: Vec3, shininess: Real) -> Real {
     if !rect_faces(light, x) {
         return 0.0;
@@ -158,11 +165,11 @@ pub fn ltc_specular(light: &RectLight, table: &[Vec4], x: Vec3, n: Vec3, v: Vec3
     let t = super::maths::normalize_or(v - n * cos_view, perpendicular(n));
     let b = n.cross(t);
     let (m, norm) = ltc_lookup(table, shininess, cos_view);
-    let corners = rect_corners(light, x);
-    let mut p = [Vec3::ZERO; 4];
-    for (q, c) in p.iter_mut().zip(corners) {
+    let mut p = clip_to_horizon(&quad(&rect_corners(light, x)), n);
+    for k in 0..p.count {
+        let c = p.vertices[k];
         let (lx, ly, lz) = (c.dot(t), c.dot(b), c.dot(n));
-        *q = Vec3::new(m.x * lx + m.y * lz, ly, m.z * lx + m.w * lz);
+        p.vertices[k] = Vec3::new(m.x * lx + m.y * lz, ly, m.z * lx + m.w * lz);
     }
     norm * polygon_cosine(&p, Vec3::Z) / ::core::f64::consts::PI as Real
 }

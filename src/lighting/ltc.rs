@@ -15,7 +15,10 @@
 //!
 //! **The fit.** In the frame `n = z`, `v = (sin θ_v, 0, cos θ_v)`: `M = [X Y Z] · [[a, 0, b], [0, c, 0], [0, 0, 1]]`
 //! with `Z` the lobe's mean direction and `X` in the plane of `n` and `v`; `(ln a, ln c, b)` minimise
-//! the triangular discrimination `∫ (D − f/norm)² / (D + f/norm) dω` (scale-free in α, at most 2),
+//! the triangular discrimination `∫ (D − f/norm)² / (D + f/norm) dω` (scale-free in α, at most 2)
+//! with `D` taken as 0 below the horizon (where the light's polygon is clipped before the
+//! transform: the LTC's own support, a half-space, cannot be the lobe's lune `n·ω > 0, r·ω > 0`;
+//! a fourth parameter, `M`'s `d` tilting `X` towards `Z`, was tried and drew the example worse),
 //! estimated with fixed stratified samples from both the lobe and `D` (multiple importance
 //! sampling), by Nelder–Mead from the previous view angle's fit (the first from a scan of widths).
 //! `cargo run --release --example fit_ltc` writes `assets/ltc/{phong,blinn}.txt`.
@@ -193,9 +196,12 @@ impl Target {
         if !inverse.is_finite() || self.norm <= 0.0 {
             return f64::INFINITY;
         }
+        // The LTC above the horizon only: the light's polygon is clipped to it before the transform.
         let term = |w: DVec3| {
-            let (d, f) = (ltc_density(&inverse, w), lobe_value(self.lobe, self.alpha, self.v, w) / self.norm);
-            let q = 0.5 * (d + lobe_pdf(self.lobe, self.alpha, self.v, w));
+            let density = ltc_density(&inverse, w);
+            let d = if w.z > 0.0 { density } else { 0.0 };
+            let f = lobe_value(self.lobe, self.alpha, self.v, w) / self.norm;
+            let q = 0.5 * (density + lobe_pdf(self.lobe, self.alpha, self.v, w));
             if d + f > 0.0 && q > 0.0 { (d - f) * (d - f) / (d + f) / q } else { 0.0 }
         };
         let from_lobe: f64 = self.samples.iter().map(|&w| term(w)).sum();
