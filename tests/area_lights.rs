@@ -69,7 +69,8 @@ fn lambert_formula_matches_the_rectangle_form_factor_by_hand() {
         let expected = parallel_rectangle(x0, x1, z0, z1, h);
         let light = ceiling_light(x0, x1, z0, z1, h);
         let e64 = rect_diffuse(&light, DVec3::ZERO, DVec3::Y);
-        assert!((e64 - expected).abs() <= 1e-12 * expected, "{x0} {x1} {z0} {z1} {h}: {e64} vs {expected}");
+        // The edge angles' polynomial is within 5.0e-8 rad of atan (ATAN_POLY): ½ Σ over 4 edges.
+        assert!((e64 - expected).abs() <= 0.5 * 4.0 * 5.0e-8 + 1e-13, "{x0} {x1} {z0} {z1} {h}: {e64} vs {expected}");
         let e32 = shade::lighting::f32::rect_diffuse(&to_f32(&light), Vec3::ZERO, Vec3::Y) as f64;
         // f32: E is a difference of edge terms up to ~1 each, so its error is relative to those.
         assert!(
@@ -80,6 +81,26 @@ fn lambert_formula_matches_the_rectangle_form_factor_by_hand() {
     // A light filling the sky above: the whole hemisphere, π.
     let e = rect_diffuse(&ceiling_light(-1e4, 1e4, -1e4, 1e4, 1e-3), DVec3::ZERO, DVec3::Y);
     assert!((e - PI).abs() < 1e-6, "{e}");
+}
+
+#[test]
+fn edge_angles_are_within_the_polynomials_bound_of_atan2() {
+    use shade::lighting::{f32::edge_angle as angle32, f64::edge_angle as angle64};
+    let mut worst = (0.0f64, 0.0f64);
+    for i in 1..=400 {
+        for j in -400..=400 {
+            let (s, c) = (i as f64 / 400.0, j as f64 / 400.0);
+            let exact = s.atan2(c);
+            worst.0 = worst.0.max((angle64(s, c) - exact).abs());
+            worst.1 =
+                worst.1.max((angle32(s as f32, c as f32) as f64 - (s as f32 as f64).atan2(c as f32 as f64)).abs());
+        }
+    }
+    // f64: the fit's own bound; f32: that plus the rounding of a few operations near π (ulp 2.4e-7).
+    assert!(worst.0 <= 5.0e-8 && worst.1 <= 5.0e-8 + 8.0 * 2.4e-7, "worst {worst:?}");
+    // Small angles keep their relative precision (c₀ = 1).
+    let tiny = angle64(1e-9, 1.0);
+    assert!((tiny - 1e-9).abs() <= 1e-24, "{tiny}");
 }
 
 #[test]

@@ -24,12 +24,6 @@ struct AreaLights {
     ltc: array<vec4<f32>, LTC_VEC4S>,
 }
 
-// A polygon of up to 6 vertices: a quad clipped to two horizons.
-struct Polygon {
-    vertices: array<vec3<f32>, 6>,
-    count: u32,
-}
-
 // The light's corners relative to x, wound so that Lambert's sum is positive on its lit side.
 fn rect_corners(light: RectLight, x: vec3<f32>) -> array<vec3<f32>, 4> {
     let c = light.centre - x;
@@ -43,52 +37,115 @@ fn rect_faces(light: RectLight, x: vec3<f32>) -> bool {
     return dot(x - light.centre, cross(light.half_width, light.half_height)) > 0.0;
 }
 
-// The quad p as a polygon.
-fn quad(p: array<vec3<f32>, 4>) -> Polygon {
-    let zero = vec3<f32>(0.0);
-    return Polygon(array<vec3<f32>, 6>(p[0], p[1], p[2], p[3], zero, zero), 4u);
-}
-
-// The part of p on or above the plane n·ω = 0 (Sutherland–Hodgman).
-fn clip_to_horizon(p: Polygon, n: vec3<f32>) -> Polygon {
-    var out: Polygon;
-    out.count = 0u;
-    for (var i = 0u; i < p.count; i++) {
-        let a = p.vertices[i];
-        let b = p.vertices[(i + 1u) % p.count];
-        let ha = dot(n, a);
-        let hb = dot(n, b);
-        if ha >= 0.0 {
-            out.vertices[out.count] = a;
-            out.count += 1u;
-        }
-        // The edge crosses the plane: its point there.
-        if (ha >= 0.0) != (hb >= 0.0) {
-            out.vertices[out.count] = a + (b - a) * (ha / (ha - hb));
-            out.count += 1u;
-        }
-    }
-    return out;
+// atan2(s, c) for s > 0: the octant's atan t (t ≤ 1) by the polynomial ATAN_POLY, reflected.
+fn edge_angle(s: f32, c: f32) -> f32 {
+    let small = min(s, abs(c));
+    let big = max(s, abs(c));
+    let t = small / big;
+    let t2 = t * t;
+    let p = t * (ATAN_POLY[0] + t2 * (ATAN_POLY[1] + t2 * (ATAN_POLY[2] + t2 * (ATAN_POLY[3] + t2 * (ATAN_POLY[4]
+        + t2 * (ATAN_POLY[5] + t2 * (ATAN_POLY[6] + t2 * ATAN_POLY[7])))))));
+    let half_pi = 0.5 * PI;
+    let a = select(p, half_pi - p, s > abs(c));
+    return select(a, 2.0 * half_pi - a, c < 0.0);
 }
 
 // θ (n·(a × b)) / |a × b|, θ = atan2(|a × b|, a·b): one edge of Lambert's formula.
 fn edge_integral(a: vec3<f32>, b: vec3<f32>, n: vec3<f32>) -> f32 {
     let c = cross(a, b);
     let s = length(c);
-    // Guards a degenerate edge (a ∥ b, or a vertex at the point).
-    if !(s > 0.0) {
-        return 0.0;
-    }
-    return atan2(s, dot(a, b)) * (dot(n, c) / s);
+    // Guards a degenerate edge (a ∥ b, or a vertex at the point): the unselected value may be NaN.
+    return select(edge_angle(s, dot(a, b)) * (dot(n, c) / s), 0.0, !(s > 0.0));
 }
 
-// ∫ max(n·ω, 0) dω over the polygon p clipped to n·ω ≥ 0: ½ Σ θᵢ (n·Γᵢ).
-fn polygon_cosine(p: Polygon, n: vec3<f32>) -> f32 {
-    let q = clip_to_horizon(p, n);
-    var sum = 0.0;
-    for (var i = 0u; i < q.count; i++) {
-        sum += edge_integral(q.vertices[i], q.vertices[(i + 1u) % q.count], n);
+// Lambert's sum over a convex polygon clipped to n·ω ≥ 0, fed one edge at a time.
+struct EdgeSum {
+    n: vec3<f32>,
+    sum: f32,
+    exit: vec3<f32>,
+    entry: vec3<f32>,
+    crossed: bool,
+}
+
+fn edge_sum(n: vec3<f32>) -> EdgeSum {
+    return EdgeSum(n, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), false);
+}
+
+// The part of edge a → b (heights ha, hb) on or above a plane: start, end, crossing point,
+// and whether any of it is visible. Branch-free: lanes run one path.
+struct Clipped {
+    start: vec3<f32>,
+    end: vec3<f32>,
+    p: vec3<f32>,
+    visible: bool,
+}
+
+fn clip_edge(a: vec3<f32>, b: vec3<f32>, ha: f32, hb: f32) -> Clipped {
+    let a_in = ha >= 0.0;
+    let b_in = hb >= 0.0;
+    // Guards the division of an edge that does not cross.
+    let t = select(0.0, ha / (ha - hb), a_in != b_in);
+    let p = a + (b - a) * t;
+    return Clipped(select(p, a, a_in), select(p, b, b_in), p, a_in || b_in);
+}
+
+// Adds the part of edge a → b on or above acc.n's plane.
+fn add_edge(acc: ptr<function, EdgeSum>, a: vec3<f32>, b: vec3<f32>) {
+    let n = (*acc).n;
+    let ha = dot(n, a);
+    let hb = dot(n, b);
+    let c = clip_edge(a, b, ha, hb);
+    (*acc).sum += select(0.0, edge_integral(c.start, c.end, n), c.visible);
+    track_crossing(acc, c.p, ha >= 0.0, hb >= 0.0);
+}
+
+// Records where a boundary edge leaves (exit) or enters (entry) the upper side at p.
+fn track_crossing(acc: ptr<function, EdgeSum>, p: vec3<f32>, a_in: bool, b_in: bool) {
+    (*acc).exit = select((*acc).exit, p, a_in && !b_in);
+    (*acc).entry = select((*acc).entry, p, b_in && !a_in);
+    (*acc).crossed = (*acc).crossed || a_in != b_in;
+}
+
+// ½ Σ θᵢ (n·Γᵢ) of the polygon fed to acc, the plane's edge closed.
+fn edge_sum_cosine(acc: EdgeSum) -> f32 {
+    let closing = select(0.0, edge_integral(acc.exit, acc.entry, acc.n), acc.crossed);
+    // Guards rounding turning a vanishing polygon slightly negative.
+    return max(0.5 * (acc.sum + closing), 0.0);
+}
+
+// Feeds the quad q to acc, clipped first to the heights h above a second plane.
+fn add_clipped_quad(acc: ptr<function, EdgeSum>, q: array<vec3<f32>, 4>, h: vec4<f32>) {
+    var first = edge_sum(vec3<f32>(0.0));
+    for (var i = 0u; i < 4u; i++) {
+        let ha = h[i];
+        let hb = h[(i + 1u) % 4u];
+        // An edge wholly below comes out as a point (start = end), which adds nothing.
+        let c = clip_edge(q[i], q[(i + 1u) % 4u], ha, hb);
+        add_edge(acc, c.start, c.end);
+        track_crossing(&first, c.p, ha >= 0.0, hb >= 0.0);
     }
+    // Without a crossing, exit = entry = 0: an empty edge.
+    add_edge(acc, first.exit, first.entry);
+}
+
+// ∫ max(n·ω, 0) dω over the quad p clipped to n·ω ≥ 0.
+fn polygon_cosine(p: array<vec3<f32>, 4>, n: vec3<f32>) -> f32 {
+    // The common case, wholly above: no clipping.
+    let h = vec4<f32>(dot(n, p[0]), dot(n, p[1]), dot(n, p[2]), dot(n, p[3]));
+    if all(h >= vec4<f32>(0.0)) {
+        return quad_cosine(p, n);
+    }
+    var acc = edge_sum(n);
+    for (var i = 0u; i < 4u; i++) {
+        add_edge(&acc, p[i], p[(i + 1u) % 4u]);
+    }
+    return edge_sum_cosine(acc);
+}
+
+// ½ Σ θᵢ (n·Γᵢ) over the quad p, wholly on or above n·ω = 0.
+fn quad_cosine(p: array<vec3<f32>, 4>, n: vec3<f32>) -> f32 {
+    let sum = edge_integral(p[0], p[1], n) + edge_integral(p[1], p[2], n) + edge_integral(p[2], p[3], n)
+        + edge_integral(p[3], p[0], n);
     // Guards rounding turning a vanishing polygon slightly negative.
     return max(0.5 * sum, 0.0);
 }
@@ -98,7 +155,7 @@ fn rect_diffuse(light: RectLight, x: vec3<f32>, n: vec3<f32>) -> f32 {
     if !rect_faces(light, x) {
         return 0.0;
     }
-    return polygon_cosine(quad(rect_corners(light, x)), n);
+    return polygon_cosine(rect_corners(light, x), n);
 }
 
 // A unit vector perpendicular to unit n.
@@ -159,15 +216,25 @@ fn ltc_specular(light: RectLight, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>, shin
     let b = cross(n, t);
     let e = ltc_lookup(shininess, cos_view);
     let m = e.inverse;
-    var p = clip_to_horizon(quad(rect_corners(light, x)), n);
-    for (var k = 0u; k < p.count; k++) {
-        let c = p.vertices[k];
+    let corners = rect_corners(light, x);
+    var q: array<vec3<f32>, 4>;
+    for (var k = 0u; k < 4u; k++) {
+        let c = corners[k];
         let lx = dot(c, t);
         let ly = dot(c, b);
         let lz = dot(c, n);
-        p.vertices[k] = vec3<f32>(m.x * lx + m.y * lz, ly, m.z * lx + m.w * lz);
+        q[k] = vec3<f32>(m.x * lx + m.y * lz, ly, m.z * lx + m.w * lz);
     }
-    return e.norm * polygon_cosine(p, vec3<f32>(0.0, 0.0, 1.0)) / PI;
+    // Clipped to the surface's horizon (heights n·c), then to the clamped cosine's.
+    let h = vec4<f32>(dot(corners[0], n), dot(corners[1], n), dot(corners[2], n), dot(corners[3], n));
+    let z = vec3<f32>(0.0, 0.0, 1.0);
+    // The common case, wholly above both horizons: no clipping.
+    if all(h >= vec4<f32>(0.0)) && all(vec4<f32>(q[0].z, q[1].z, q[2].z, q[3].z) >= vec4<f32>(0.0)) {
+        return e.norm * quad_cosine(q, z) / PI;
+    }
+    var acc = edge_sum(z);
+    add_clipped_quad(&acc, q, h);
+    return e.norm * edge_sum_cosine(acc) / PI;
 }
 
 // L ⊙ (R_d E + R_s S).

@@ -1,6 +1,7 @@
 //! Benchmarks that print ratios measured side by side in one run (`shade bench`).
 
 pub mod accuracy;
+pub mod area;
 pub mod budget;
 pub mod density;
 pub mod lights;

@@ -116,6 +116,19 @@ pub enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Area lights: a rect light's cost per shaded pixel against a point light's, and its LTC
+    /// evaluation against the rect sampled by 1 to 256 spot lights, each against a converged image.
+    Area {
+        /// Timed rounds (median reported).
+        #[arg(long, default_value_t = 9)]
+        reps: usize,
+        /// 320x200 and grids to 8x8.
+        #[arg(long)]
+        quick: bool,
+        /// Print JSON instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Specialised pipelines and light culling against the all-features shader.
     Specialize {
         /// Frame width.
@@ -143,7 +156,7 @@ impl BenchCommand {
         use BenchCommand::*;
         match self {
             Scaling { json, .. } | Budget { json, .. } | Lights { json, .. } | Specialize { json, .. } => *json,
-            Shadows { json, .. } => *json,
+            Shadows { json, .. } | Area { json, .. } => *json,
             Accuracy { .. } | Batch { .. } => false,
         }
     }
@@ -181,6 +194,10 @@ impl BenchCommand {
             Shadows { reps, quick, json } => {
                 let report = bench::shadow_scale::run(renderer, bench::shadow_scale::Settings { reps, quick })?;
                 Ok(output(json, &report, bench::shadow_scale::report))
+            }
+            Area { reps, quick, json } => {
+                let report = bench::area::run(renderer, quick, reps)?;
+                Ok(output(json, &report, bench::area::report))
             }
             Specialize { width, height, reps, json } => {
                 let rows = bench::specialize(renderer, width, height, reps)?;

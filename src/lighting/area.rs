@@ -26,18 +26,6 @@ pub struct RectLight {
     pub radiance: Vec3,
 }
 
-/// Vertices a rect light's polygon can have once clipped to two horizons (a quad cut twice).
-pub const CLIPPED_VERTICES: usize = 6;
-
-/// A polygon of up to [`CLIPPED_VERTICES`] vertices (directions from the shaded point).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Polygon {
-    /// The vertices, `count` of them used, in order.
-    pub vertices: [Vec3; CLIPPED_VERTICES],
-    /// How many there are (0: nothing above the horizon).
-    pub count: usize,
-}
-
 /// The light's corners relative to `x`, wound clockwise seen from its emitting side (so that
 /// Lambert's sum, [`polygon_cosine`], is positive there).
 pub fn rect_corners(light: &RectLight, x: Vec3) -> [Vec3; 4] {
@@ -52,29 +40,18 @@ pub fn rect_faces(light: &RectLight, x: Vec3) -> bool {
     (x - light.centre).dot(light.half_width.cross(light.half_height)) > 0.0
 }
 
-/// The quad `p` as a polygon.
-pub fn quad(p: &[Vec3; 4]) -> Polygon {
-    Polygon { vertices: [p[0], p[1], p[2], p[3], Vec3::ZERO, Vec3::ZERO], count: 4 }
-}
-
-/// The part of the polygon `p` on or above the plane `n·ω = 0` (Sutherland–Hodgman):
-/// a vertex on the plane counts as above. A quad clipped twice keeps at most 6 vertices.
-pub fn clip_to_horizon(p: &Polygon, n: Vec3) -> Polygon {
-    let mut out = Polygon { vertices: [Vec3::ZERO; CLIPPED_VERTICES], count: 0 };
-    for i in 0..p.count {
-        let (a, b) = (p.vertices[i], p.vertices[(i + 1) % p.count]);
-        let (ha, hb) = (n.dot(a), n.dot(b));
-        if ha >= 0.0 {
-            out.vertices[out.count] = a;
-            out.count += 1;
-        }
-        // The edge crosses the plane: its point there (the division is by a non-zero difference).
-        if (ha >= 0.0) != (hb >= 0.0) {
-            out.vertices[out.count] = a + (b - a) * (ha / (ha - hb));
-            out.count += 1;
-        }
-    }
-    out
+/// `atan2(s, c)` for `s > 0`, in `[0, π]`: the octant's `atan t` (`t ≤ 1`) by the polynomial
+/// [`ATAN_POLY`](crate::lighting::constants::ATAN_POLY), then reflected (within 5.0e-8 rad).
+pub fn edge_angle(s: Real, c: Real) -> Real {
+    use crate::lighting::constants::ATAN_POLY;
+    let k = |i: usize| ATAN_POLY[i] as Real;
+    let (small, big) = (s.min(c.abs()), s.max(c.abs()));
+    let t = small / big;
+    let t2 = t * t;
+    let p = t * (k(0) + t2 * (k(1) + t2 * (k(2) + t2 * (k(3) + t2 * (k(4) + t2 * (k(5) + t2 * (k(6) + t2 * k(7))))))));
+    let half_pi = ::core::f64::consts::FRAC_PI_2 as Real;
+    let a = if s > c.abs() { half_pi - p } else { p };
+    if c < 0.0 { 2.0 * half_pi - a } else { a }
 }
 
 /// One edge's term of Lambert's formula, `θ (n·(a × b)) / |a × b|` with `θ = atan2(|a × b|, a·b)`
@@ -87,19 +64,111 @@ pub fn edge_integral(a: Vec3, b: Vec3, n: Vec3) -> Real {
     if !(s > 0.0) {
         return 0.0;
     }
-    s.atan2(a.dot(b)) * (n.dot(c) / s)
+    edge_angle(s, a.dot(b)) * (n.dot(c) / s)
 }
 
-/// `∫ max(n·ω, 0) dω` over the spherical polygon `p` (clipped to `n·ω ≥ 0` first), in
-/// steradians: Lambert's formula `½ Σ θᵢ (n·Γᵢ)` (`Γᵢ` the unit normal of edge `i`'s great
-/// circle). `π` for a polygon covering the whole upper hemisphere.
-pub fn polygon_cosine(p: &Polygon, n: Vec3) -> Real {
-    let q = clip_to_horizon(p, n);
-    let mut sum: Real = 0.0;
-    for i in 0..q.count {
-        sum += edge_integral(q.vertices[i], q.vertices[(i + 1) % q.count], n);
+/// Lambert's sum over a convex spherical polygon clipped to `n·ω ≥ 0`, fed one edge at a time
+/// (no vertex list: each edge's part above the plane is added as it comes, and the plane's own
+/// edge, from where the boundary leaves the upper side to where it comes back, at the end).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeSum {
+    /// The clipping plane's normal (and the cosine's axis).
+    pub n: Vec3,
+    /// `Σ θᵢ (n·Γᵢ)` so far.
+    pub sum: Real,
+    /// Where the boundary went below the plane.
+    pub exit: Vec3,
+    /// Where it came back above.
+    pub entry: Vec3,
+    /// Whether it crossed the plane.
+    pub crossed: bool,
+}
+
+impl EdgeSum {
+    /// An empty sum for the plane `n·ω = 0`.
+    pub fn new(n: Vec3) -> Self {
+        Self { n, sum: 0.0, exit: Vec3::ZERO, entry: Vec3::ZERO, crossed: false }
     }
+}
+
+/// Where the edge `a → b` with heights `ha`, `hb` above a plane runs on or above it: its part
+/// there, as `(start, end, crossing point, visible)` (a vertex on the plane counts as above;
+/// the crossing point is `a` where the edge does not cross). Written without branches on the
+/// GPU, whose lanes would otherwise run every case.
+pub fn clip_edge(a: Vec3, b: Vec3, ha: Real, hb: Real) -> (Vec3, Vec3, Vec3, bool) {
+    let (a_in, b_in) = (ha >= 0.0, hb >= 0.0);
+    // Guards the division of an edge that does not cross (ha − hb may be 0 there).
+    let t = if a_in != b_in { ha / (ha - hb) } else { 0.0 };
+    let p = a + (b - a) * t;
+    (if a_in { a } else { p }, if b_in { b } else { p }, p, a_in || b_in)
+}
+
+/// Adds the part of edge `a → b` on or above `acc.n`'s plane.
+pub fn add_edge(acc: &mut EdgeSum, a: Vec3, b: Vec3) {
+    let (ha, hb) = (acc.n.dot(a), acc.n.dot(b));
+    let (start, end, p, visible) = clip_edge(a, b, ha, hb);
+    if visible {
+        acc.sum += edge_integral(start, end, acc.n);
+    }
+    track_crossing(acc, p, ha >= 0.0, hb >= 0.0);
+}
+
+/// Records where a boundary edge from a point above (`a_in`) or below leaves or enters at `p`.
+pub fn track_crossing(acc: &mut EdgeSum, p: Vec3, a_in: bool, b_in: bool) {
+    if a_in && !b_in {
+        acc.exit = p;
+    }
+    if b_in && !a_in {
+        acc.entry = p;
+    }
+    acc.crossed = acc.crossed || a_in != b_in;
+}
+
+/// `∫ max(n·ω, 0) dω` of the polygon fed to `acc`, in steradians: Lambert's formula
+/// `½ Σ θᵢ (n·Γᵢ)` (`Γᵢ` the unit normal of edge `i`'s great circle), the plane's edge closed.
+/// `π` for a polygon covering the whole upper hemisphere.
+pub fn edge_sum_cosine(acc: &EdgeSum) -> Real {
+    let closing = if acc.crossed { edge_integral(acc.exit, acc.entry, acc.n) } else { 0.0 };
     // Guards winding or rounding turning a vanishing polygon slightly negative.
+    (0.5 * (acc.sum + closing)).max(0.0)
+}
+
+/// Feeds the quad `q` to `acc`, clipped first to the heights `h` (`h[i]` the height of `q[i]`
+/// above a second plane, which maps linearly with `q`): the quad `q` cut by both planes.
+pub fn add_clipped_quad(acc: &mut EdgeSum, q: &[Vec3; 4], h: Vec4) {
+    let h = [h.x, h.y, h.z, h.w];
+    let mut first = EdgeSum::new(Vec3::ZERO);
+    for i in 0..4 {
+        let (a, b, ha, hb) = (q[i], q[(i + 1) % 4], h[i], h[(i + 1) % 4]);
+        // An edge wholly below comes out as a point (start = end), which adds nothing.
+        let (start, end, p, _) = clip_edge(a, b, ha, hb);
+        add_edge(acc, start, end);
+        track_crossing(&mut first, p, ha >= 0.0, hb >= 0.0);
+    }
+    // Without a crossing, exit = entry = 0: an empty edge.
+    add_edge(acc, first.exit, first.entry);
+}
+
+/// `∫ max(n·ω, 0) dω` over the quad `p` (directions from the point) clipped to `n·ω ≥ 0`.
+pub fn polygon_cosine(p: &[Vec3; 4], n: Vec3) -> Real {
+    // The common case, wholly above: no clipping.
+    if p.iter().all(|&c| n.dot(c) >= 0.0) {
+        return quad_cosine(p, n);
+    }
+    let mut acc = EdgeSum::new(n);
+    for i in 0..4 {
+        add_edge(&mut acc, p[i], p[(i + 1) % 4]);
+    }
+    edge_sum_cosine(&acc)
+}
+
+/// Lambert's formula over the quad `p`, wholly on or above `n·ω = 0`: `½ Σ θᵢ (n·Γᵢ)`.
+pub fn quad_cosine(p: &[Vec3; 4], n: Vec3) -> Real {
+    let sum = edge_integral(p[0], p[1], n)
+        + edge_integral(p[1], p[2], n)
+        + edge_integral(p[2], p[3], n)
+        + edge_integral(p[3], p[0], n);
+    // Guards rounding turning a vanishing polygon slightly negative.
     (0.5 * sum).max(0.0)
 }
 
@@ -108,7 +177,7 @@ pub fn rect_diffuse(light: &RectLight, x: Vec3, n: Vec3) -> Real {
     if !rect_faces(light, x) {
         return 0.0;
     }
-    polygon_cosine(&quad(&rect_corners(light, x)), n)
+    polygon_cosine(&rect_corners(light, x), n)
 }
 
 /// A unit vector perpendicular to unit `n`.
@@ -165,13 +234,23 @@ pub fn ltc_specular(light: &RectLight, table: &[Vec4], x: Vec3, n: Vec3, v: Vec3
     let t = super::maths::normalize_or(v - n * cos_view, perpendicular(n));
     let b = n.cross(t);
     let (m, norm) = ltc_lookup(table, shininess, cos_view);
-    let mut p = clip_to_horizon(&quad(&rect_corners(light, x)), n);
-    for k in 0..p.count {
-        let c = p.vertices[k];
+    let corners = rect_corners(light, x);
+    let mut q = [Vec3::ZERO; 4];
+    for (q, c) in q.iter_mut().zip(corners) {
         let (lx, ly, lz) = (c.dot(t), c.dot(b), c.dot(n));
-        p.vertices[k] = Vec3::new(m.x * lx + m.y * lz, ly, m.z * lx + m.w * lz);
+        *q = Vec3::new(m.x * lx + m.y * lz, ly, m.z * lx + m.w * lz);
     }
-    norm * polygon_cosine(&p, Vec3::Z) / ::core::f64::consts::PI as Real
+    // Clipped to the surface's horizon (heights n·c, carried through the linear map), then to
+    // the clamped cosine's.
+    let h = Vec4::new(corners[0].dot(n), corners[1].dot(n), corners[2].dot(n), corners[3].dot(n));
+    let pi = ::core::f64::consts::PI as Real;
+    // The common case, wholly above both horizons: no clipping.
+    if h.min_element() >= 0.0 && q.iter().all(|c| c.z >= 0.0) {
+        return norm * quad_cosine(&q, Vec3::Z) / pi;
+    }
+    let mut acc = EdgeSum::new(Vec3::Z);
+    add_clipped_quad(&mut acc, &q, h);
+    norm * edge_sum_cosine(&acc) / pi
 }
 
 /// A rect light's contribution at `x`: `L ⊙ (R_d E + R_s S)` (`S` only where the material has a

@@ -58,6 +58,21 @@ pub const LTC_VIEW_NODES: u32 = 32;
 /// An LTC table's size in 4-vectors as the GPU holds it (two per node).
 pub const LTC_VEC4S: u32 = 2 * LTC_SHININESS_NODES * LTC_VIEW_NODES;
 
+/// `atan t ≈ t Σ cₖ t²ᵏ` on `[0, 1]` (odd degree 15, `c₀ = 1` so small angles keep their relative
+/// precision): within 5.0e-8 rad (2.5e-7 relative) of `atan`, below an `f32` ulp of angles near 1.
+/// Fitted by iteratively reweighted least squares on Chebyshev nodes; what the area lights'
+/// edge angles use on both twins (the GPU's own `atan2` costs several times more on lavapipe).
+pub const ATAN_POLY: [f64; 8] = [
+    1.0,
+    -3.3331659205e-01,
+    1.9962706795e-01,
+    -1.3976598326e-01,
+    9.7942787998e-02,
+    -5.7774212621e-02,
+    2.3040573143e-02,
+    -4.3555269538e-03,
+];
+
 /// Lower bound on `d²` (length²) in the inverse-square falloff, so a light at
 /// the shaded point gives a large but finite value.
 pub const MIN_DIST_SQ: f64 = 1e-12;
@@ -96,5 +111,9 @@ pub fn wgsl_constants() -> Vec<(&'static str, &'static str, String)> {
         ("MIN_VEC_LEN_SQ", "f32", format!("{MIN_VEC_LEN_SQ:e}")),
         ("MAX_RADIANCE", "f32", format!("{MAX_RADIANCE:?}")),
         ("PI", "f32", format!("{:?}", std::f64::consts::PI)),
+        ("ATAN_POLY", "array<f32, 8>", {
+            let c: Vec<String> = ATAN_POLY.iter().map(|c| format!("{c:?}")).collect();
+            format!("array<f32, 8>({})", c.join(", "))
+        }),
     ]
 }

@@ -1,0 +1,215 @@
+//! `shade bench area`: what a rect light costs and what its LTC evaluation buys.
+//!
+//! The example (`assets/scenes/area/rect_light.toml`, a floor and a ball under a 2 × 1 rect
+//! light) drawn, in interleaved rounds (GPU timestamps), with:
+//! - ambient light alone (the frame's cost without the light: raster, ambient, output);
+//! - one point light at the rect's centre (intensity `L · A`, the far-field equivalent): the
+//!   light an area light replaces;
+//! - the rect light (Lambert's polygon formula and the LTC specular);
+//! - the rect sampled by `n = k²` spot lights on a stratified grid (exponent 1, cutoff 90°:
+//!   each `L · A / n · cos θ′ / d²`) — what an engine without area lights draws, converging to
+//!   the exact integral as `n` grows (a Monte Carlo evaluation with the same `n` samples at
+//!   every pixel).
+//! A light's cost per shaded pixel is its frame's time less the ambient frame's, measured with
+//! [`COPIES`] copies of it (and per light); the rect's is given as a multiple of the point
+//! light's (#28's goal ≤ 4), diffuse-only materials beside. Each image's error is against a
+//! converged one: the CPU rasteriser with a 64 × 64 grid (the 32 × 32 grid's distance from it
+//! printed beside, the reference's own convergence).
+
+use crate::compare::compare;
+use crate::error::Result;
+use crate::gpu::{Recording, Renderer};
+use crate::output::Frame;
+use crate::prepare::Prepared;
+use crate::scene::{Light, Scene};
+use glam::DVec3;
+use std::fmt::Write;
+
+/// The example scene.
+const EXAMPLE: &str = include_str!("../../assets/scenes/area/rect_light.toml");
+
+/// One drawn variant.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Row {
+    /// What lights the frame.
+    pub method: String,
+    /// Lights evaluated per shaded point.
+    pub lights: usize,
+    /// Median GPU ms per frame.
+    pub gpu_ms: f64,
+    /// `(ms − ambient ms)`: the light's cost, and that over the point light's.
+    pub light_ms: f64,
+    /// `light_ms` per light evaluated over one point light's (diffuse-only rows: over one
+    /// diffuse-only point light's).
+    pub x_point: f64,
+    /// Mean 8-bit steps from the converged image (NaN for the cost rows, which hold copies).
+    pub mean_steps: f64,
+    /// 99th percentile of the steps.
+    pub p99_steps: u32,
+}
+
+/// What `shade bench area` measured.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Report {
+    /// Image size.
+    pub size: (u32, u32),
+    /// The frame without the light.
+    pub ambient_ms: f64,
+    /// Every variant.
+    pub rows: Vec<Row>,
+    /// Mean steps between the 32 × 32 and the 64 × 64 grids on the CPU (the reference's own
+    /// convergence).
+    pub reference_mean_steps: f64,
+}
+
+/// The example at `size` with MSAA 1.
+fn example(size: (u32, u32)) -> Result<Scene> {
+    let mut scene = Scene::from_toml_str(EXAMPLE, "<area example>", "area")?;
+    (scene.output.width, scene.output.height, scene.output.msaa) = (size.0, size.1, 1);
+    Ok(scene)
+}
+
+/// `scene` with its rect light replaced by `lights` (nothing: ambient alone).
+fn with_lights(scene: &Scene, lights: Vec<Light>) -> Scene {
+    let mut s = scene.clone();
+    s.lights.retain(|l| !matches!(l, Light::Rect { .. }));
+    s.lights.extend(lights);
+    s
+}
+
+/// The rect light of the example as `(centre, normal, half width, half height, L · colour, area)`.
+fn rect_of(scene: &Scene) -> (DVec3, DVec3, DVec3, DVec3, DVec3, f64) {
+    let set = scene.light_set();
+    let r = set.rects[0];
+    let area = 4.0 * r.half_width.length() * r.half_height.length();
+    (r.centre, r.half_width.cross(r.half_height).normalize(), r.half_width, r.half_height, r.radiance, area)
+}
+
+/// The rect as `k × k` spot lights at its cells' centres, each `L · A / k²` with cutoff 90°
+/// and exponent 1 (`cos θ′`).
+pub fn spot_grid(scene: &Scene, k: u32) -> Vec<Light> {
+    let (c, n, w, h, radiance, area) = rect_of(scene);
+    let power = radiance * (area / f64::from(k * k));
+    let intensity = power.max_element();
+    let color = if intensity > 0.0 { power / intensity } else { DVec3::ZERO };
+    let at = |i: u32| (f64::from(i) + 0.5) / f64::from(k) * 2.0 - 1.0;
+    (0..k * k)
+        .map(|i| Light::Spot {
+            position: c + w * at(i % k) + h * at(i / k),
+            direction: n,
+            cutoff_deg: 90.0,
+            exponent: 1.0,
+            color,
+            intensity,
+            range: None,
+            inner_cutoff_deg: None,
+            shadow: Default::default(),
+        })
+        .collect()
+}
+
+/// Copies of the light in the cost rows: the light's share of a frame then stands well above the
+/// machine's noise (on lavapipe one point light is a tenth of a millisecond of a 4 ms frame).
+pub const COPIES: usize = 8;
+
+/// Measures every variant (`quick`: 320 × 200, grids to 8 × 8).
+pub fn run(renderer: &mut Renderer, quick: bool, reps: usize) -> Result<Report> {
+    let size = if quick { (320, 200) } else { (640, 400) };
+    let scene = example(size)?;
+    let (c, _, _, _, radiance, area) = rect_of(&scene);
+    let power = radiance * area;
+    let point = Light::Point {
+        position: c,
+        color: power / power.max_element(),
+        intensity: power.max_element(),
+        range: None,
+        shadow: Default::default(),
+    };
+    let rect = scene.lights.iter().find(|l| matches!(l, Light::Rect { .. })).cloned().expect("the example's rect");
+    let mut matte = scene.clone();
+    for m in &mut matte.materials {
+        m.material.specular = DVec3::ZERO;
+    }
+    let copies = |l: &Light| vec![l.clone(); COPIES];
+    let grids: &[u32] = if quick { &[1, 2, 4, 8] } else { &[1, 2, 4, 8, 16] };
+    let mut variants: Vec<(String, usize, Scene)> = vec![
+        ("ambient alone".into(), 0, with_lights(&scene, vec![])),
+        (format!("{COPIES} point lights"), COPIES, with_lights(&scene, copies(&point))),
+        (format!("{COPIES} rect lights (polygon formula + LTC)"), COPIES, with_lights(&scene, copies(&rect))),
+        (format!("{COPIES} point lights, diffuse only"), COPIES, with_lights(&matte, copies(&point))),
+        (format!("{COPIES} rect lights, diffuse only (polygon formula)"), COPIES, with_lights(&matte, copies(&rect))),
+        ("point light (L·A at the centre)".into(), 1, with_lights(&scene, vec![point])),
+        ("rect light".into(), 1, scene.clone()),
+    ];
+    for &k in grids {
+        variants.push((format!("{k}x{k} spot lights"), (k * k) as usize, with_lights(&scene, spot_grid(&scene, k))));
+    }
+    let prepared: Vec<Prepared> =
+        variants.iter().map(|(_, _, s)| super::prepare(renderer, s, Default::default())).collect::<Result<_>>()?;
+    let recording = Recording::default();
+    let jobs: Vec<(&Prepared, Recording)> = prepared.iter().map(|p| (p, recording)).collect();
+    let ms = super::interleaved_medians(renderer, &jobs, reps)?;
+    let frames: Vec<Frame> =
+        prepared.iter().map(|p| renderer.draw(p, &recording).map(|r| r.frame)).collect::<Result<_>>()?;
+    let cpu = |k: u32| {
+        crate::reference::rasterize(&with_lights(&scene, spot_grid(&scene, k)), crate::reference::Precision::F64)
+    };
+    let reference = cpu(64)?;
+    let reference_mean_steps = compare(&cpu(32)?, &reference, None, 1).mean_steps;
+    let ambient_ms = ms[0];
+    // Each light's cost over one point light's (the 8 point lights' share, per light), with
+    // the diffuse-only rows over the diffuse-only point lights.
+    let point_ms = |i: usize| (ms[if i == 3 || i == 4 { 3 } else { 1 }] - ambient_ms) / COPIES as f64;
+    let rows = variants
+        .iter()
+        .zip(&ms)
+        .zip(&frames)
+        .enumerate()
+        .skip(1)
+        .map(|(i, (((method, lights, scene), &gpu_ms), frame))| {
+            // The cost rows' images hold 8 copies: no error against the one light's reference.
+            let single = scene.lights.iter().filter(|l| !matches!(l, Light::Ambient { .. })).count() != COPIES || i > 4;
+            let stats = single.then(|| compare(frame, &reference, None, 1));
+            let light_ms = gpu_ms - ambient_ms;
+            Row {
+                method: method.clone(),
+                lights: *lights,
+                gpu_ms,
+                light_ms,
+                x_point: light_ms / *lights.max(&1) as f64 / point_ms(i),
+                mean_steps: stats.as_ref().map_or(f64::NAN, |s| s.mean_steps),
+                p99_steps: stats.map_or(0, |s| s.p99_steps),
+            }
+        })
+        .collect();
+    Ok(Report { size, ambient_ms, rows, reference_mean_steps })
+}
+
+/// The report as a table.
+pub fn report(r: &Report) -> String {
+    let mut s = format!(
+        "rect light over the example ({}x{}, MSAA 1; GPU ms, medians of interleaved rounds); ambient alone {:.3} ms\n\
+         | lights | evaluated | ms | lights' ms | per light, x one point light | mean steps off converged | p99 |\n\
+         |---|---:|---:|---:|---:|---:|---:|\n",
+        r.size.0, r.size.1, r.ambient_ms
+    );
+    for row in &r.rows {
+        let error = if row.mean_steps.is_nan() {
+            "| - | - |".to_string()
+        } else {
+            format!("| {:.3} | {} |", row.mean_steps, row.p99_steps)
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.3} | {:.3} | {:.2} {error}",
+            row.method, row.lights, row.gpu_ms, row.light_ms, row.x_point
+        );
+    }
+    let _ = writeln!(
+        s,
+        "goal (#28): a rect light <= 4x a point light per shaded pixel; converged: the CPU rasteriser with 64x64 spot lights \
+         (32x32 is {:.3} steps from it on average)",
+        r.reference_mean_steps
+    );
+    s
+}
