@@ -83,6 +83,7 @@ TESTS = {
     "display.wgsl": [
         ("display", []),
     ],
+    "fragments/area.wgsl": [("area_lights", [])],
     "fragments/cascades.wgsl": [("lighting_parity", ["wgsl_cascade_weight_matches_rust"])]
     + each(
         "cascades",

@@ -10,6 +10,7 @@
 //!   each `L · A / n · cos θ′ / d²`) — what an engine without area lights draws, converging to
 //!   the exact integral as `n` grows (a Monte Carlo evaluation with the same `n` samples at
 //!   every pixel).
+//!
 //! A light's cost per shaded pixel is its frame's time less the ambient frame's, measured with
 //! [`COPIES`] copies of it (and per light); the rect's is given as a multiple of the point
 //! light's (#28's goal ≤ 4), diffuse-only materials beside. Each image's error is against a
