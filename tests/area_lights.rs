@@ -373,3 +373,106 @@ fn measured(name: &str) -> (f64, f64) {
         _ => (1.0, 3.0),
     }
 }
+
+/// The parity harness: `rect_diffuse` and `ltc_specular` of `shaders/fragments/area.wgsl` on a
+/// grid of points, normals, views and shininesses built from integers (exact on both sides),
+/// for each of 16 rect lights (binding 0, as the renderer binds them, with the Phong table).
+const AREA_PARITY_MAIN: &str = r#"
+@group(0) @binding(0) var<storage, read> area_lights: AreaLights;
+@group(0) @binding(1) var<storage, read_write> parity_out: array<vec4<f32>>;
+
+const PARITY_ALPHAS = array<f32, 5>(0.0, 1.0, 32.0, 1000.0, 10000.0);
+
+@compute @workgroup_size(64)
+fn area_parity_main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    if i >= arrayLength(&parity_out) {
+        return;
+    }
+    let light = area_lights.rects[i % 16u];
+    let x = vec3<f32>(f32((i / 16u) % 9u) * 0.5 - 2.0, 0.0, f32((i / 144u) % 9u) * 0.5 - 2.0);
+    let n = normalize(vec3<f32>(f32((i / 1296u) % 3u) * 0.5 - 0.5, 1.0, 0.25));
+    let v = normalize(vec3<f32>(1.0, 0.5 + f32((i / 3888u) % 2u) * 2.0, 3.0) - x);
+    let alpha = PARITY_ALPHAS[(i / 7776u) % 5u];
+    parity_out[i] = vec4<f32>(rect_diffuse(light, x, n), ltc_specular(light, x, n, v, alpha), 0.0, 0.0);
+}
+"#;
+
+/// The same inputs in Rust.
+fn parity_inputs(i: u32) -> (usize, Vec3, Vec3, Vec3, f32) {
+    let x = Vec3::new(((i / 16) % 9) as f32 * 0.5 - 2.0, 0.0, ((i / 144) % 9) as f32 * 0.5 - 2.0);
+    let n = Vec3::new(((i / 1296) % 3) as f32 * 0.5 - 0.5, 1.0, 0.25).normalize();
+    let v = (Vec3::new(1.0, 0.5 + ((i / 3888) % 2) as f32 * 2.0, 3.0) - x).normalize();
+    (i as usize % 16, x, n, v, [0.0, 1.0, 32.0, 1000.0, 10000.0][(i as usize / 7776) % 5])
+}
+
+/// 16 rect lights: overhead facing down, tilted, walls cut by the floor's horizon, one edge on
+/// the floor, small and far, large and near, facing away.
+fn parity_lights() -> Vec<shade::lighting::f32::RectLight> {
+    let rect = |c: [f32; 3], w: [f32; 3], h: [f32; 3]| shade::lighting::f32::RectLight {
+        centre: c.into(),
+        half_width: w.into(),
+        half_height: h.into(),
+        radiance: Vec3::ONE,
+    };
+    let mut lights = vec![
+        rect([0.0, 1.5, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.5]),
+        rect([0.5, 0.8, -0.5], [0.3, 0.0, 0.0], [0.0, 0.1, 0.3]),
+        rect([0.0, 0.2, -1.0], [0.8, 0.0, 0.0], [0.0, 0.6, 0.0]),
+        rect([1.0, 0.6, 0.3], [0.0, 0.0, -0.7], [0.0, 0.6, 0.0]),
+        rect([-0.7, 0.4, 1.2], [0.0, 0.0, 0.5], [0.0, 0.4, 0.0]),
+        rect([0.0, 8.0, 0.0], [0.05, 0.0, 0.0], [0.0, 0.0, 0.05]),
+        rect([0.0, 0.05, 0.0], [4.0, 0.0, 0.0], [0.0, 0.0, 4.0]),
+        rect([0.3, 1.0, 0.0], [0.5, 0.0, 0.0], [0.0, 0.0, -0.5]),
+    ];
+    // The same, turned about the vertical by 30° and moved: other edges cross the horizon.
+    let turn = glam::Quat::from_rotation_y(0.5);
+    let more: Vec<_> = lights
+        .iter()
+        .map(|l| shade::lighting::f32::RectLight {
+            centre: turn * l.centre + Vec3::new(0.4, 0.1, -0.3),
+            half_width: turn * l.half_width,
+            half_height: turn * l.half_height,
+            radiance: Vec3::ONE,
+        })
+        .collect();
+    lights.extend(more);
+    lights
+}
+
+#[test]
+fn wgsl_area_functions_match_their_rust_twins() {
+    use shade::gpu::layout::AreaLightsRaw;
+    use shade::lighting::f32 as lit;
+    let lights = parity_lights();
+    let set = lit::LightSet { rects: lights.clone(), ..Default::default() };
+    let raw = AreaLightsRaw::new(&set, false);
+    assert_eq!(raw.rects.len(), lights.len());
+    let rows = 5 * 7776;
+    let source =
+        [shade::shader::library_source(), shade::shader::fragments::AREA.to_owned(), AREA_PARITY_MAIN.to_owned()]
+            .join("\n");
+    shade::shader::validate("area parity", &source).expect("the area parity harness validates");
+    let bytes = common::run_compute(&source, "area_parity_main", bytemuck::bytes_of(&raw), rows, rows * 16);
+    let gpu: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
+    let table = lit::ltc_table(false);
+    let (mut worst, mut clipped) = ([0.0f32; 2], 0);
+    for (i, got) in gpu.iter().enumerate() {
+        let (k, x, n, v, alpha) = parity_inputs(i as u32);
+        let light = &lights[k];
+        let want = [lit::rect_diffuse(light, x, n), lit::ltc_specular(light, table, x, n, v, alpha)];
+        clipped += usize::from(lit::rect_corners(light, x).iter().any(|c| c.dot(n) < 0.0));
+        for c in 0..2 {
+            // f32 on both sides, in a different order of operations: relative to the edge terms'
+            // size (up to π), not to a sum that may nearly cancel.
+            let err = (got[c] - want[c]).abs();
+            worst[c] = worst[c].max(err / (1e-3 + want[c].abs()));
+            // The diffuse term has measured bit-identical on lavapipe and SwiftShader; the
+            // specular one goes through log2, sqrt and the table's interpolation.
+            let bound = if c == 0 { 1e-6 + 1e-5 * want[c].abs() } else { 2e-5 + 2e-4 * want[c].abs() };
+            assert!(err <= bound, "row {i} ({k}, {x}, α {alpha}) term {c}: gpu {}, rust {}", got[c], want[c]);
+        }
+    }
+    println!("worst relative differences: diffuse {:.2e}, specular {:.2e}; {clipped} rows clipped", worst[0], worst[1]);
+    assert!(clipped > rows / 10, "{clipped} of {rows} rows cross the horizon");
+}

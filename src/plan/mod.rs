@@ -325,8 +325,12 @@ impl FramePlan {
     pub fn light_report(&self) -> Vec<String> {
         let (points, spots) = (self.lights.points.len(), self.lights.spots.len());
         let arrays = if self.features.storage_lights { "storage arrays" } else { "uniform arrays" };
+        let rects = match self.lights.rects.len() {
+            0 => String::new(),
+            n => format!(", {n} rect (every one at every shaded point)"),
+        };
         let mut out = vec![format!(
-            "lights: {points} point, {spots} spot, {} directional ({arrays})",
+            "lights: {points} point, {spots} spot, {} directional{rects} ({arrays})",
             self.lights.directionals.len()
         )];
         match &self.clusters {

@@ -178,7 +178,8 @@ fn lights_line(frame: &Prepared) -> String {
     let (lights, plan) = (&frame.plan().lights, frame.plan());
     let (p, s, d) = (lights.points.len(), lights.spots.len(), lights.directionals.len());
     let arrays = if plan.features.storage_lights { "storage arrays" } else { "uniform arrays" };
-    format!("{} lights: {p} point, {s} spot, {d} directional ({arrays})", frame.scene().lights.len())
+    let rects = if lights.rects.is_empty() { String::new() } else { format!(", {} rect", lights.rects.len()) };
+    format!("{} lights: {p} point, {s} spot, {d} directional{rects} ({arrays})", frame.scene().lights.len())
 }
 
 /// The prepared frame drawn into a texture (its GPU time to the panel), or the error view's
