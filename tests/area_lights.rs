@@ -16,7 +16,9 @@ mod truth;
 
 use glam::{DVec3, Vec3};
 use shade::Scene;
-use shade::lighting::f64::{RectLight, ltc_lookup, ltc_specular, ltc_table, rect_diffuse};
+use shade::lighting::f64::{
+    RectLight, SphereLight, ltc_lookup, ltc_specular, ltc_table, rect_diffuse, sphere_diffuse, sphere_specular,
+};
 use shade::lighting::ltc::{Lobe, fit, node_cos_view, node_shininess, shipped};
 use std::f64::consts::PI;
 use std::path::Path;
@@ -255,8 +257,8 @@ fn ltc_specular_meets_the_lobe_integrated_over_the_light() {
     }
 }
 
-fn example(width: u32, height: u32) -> Scene {
-    let path = common::root().join("assets/scenes/area/rect_light.toml");
+fn example_named(name: &str, width: u32, height: u32) -> Scene {
+    let path = common::root().join(format!("assets/scenes/area/{name}.toml"));
     let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
     (scene.output.width, scene.output.height) = (width, height);
     scene
@@ -265,19 +267,136 @@ fn example(width: u32, height: u32) -> Scene {
 #[test]
 fn gpu_matches_the_cpu_rasteriser() {
     let mut renderer = common::renderer();
-    let scene = example(240, 160);
-    let gpu = common::gpu(&mut renderer, &scene);
-    let cpu = common::Reference::new(&renderer, &scene, shade::reference::Precision::F32);
-    // Lavapipe: at most 2 steps anywhere; other drivers rasterise silhouettes their own way
-    // (`Reference::tolerance`: outliers there on at most 1/2000 of the pixels).
-    let tol = common::Tolerance { mean_steps: 0.01, p99_steps: 0, max_steps: 2, over_fraction: 1e-4, threshold: 2 };
-    common::assert_close("area_gpu_vs_cpu", &gpu, cpu.frame(), None, cpu.tolerance(tol));
+    for name in ["rect_light", "sphere_light"] {
+        let scene = example_named(name, 240, 160);
+        let gpu = common::gpu(&mut renderer, &scene);
+        let cpu = common::Reference::new(&renderer, &scene, shade::reference::Precision::F32);
+        // Lavapipe: at most 2 steps anywhere; other drivers rasterise silhouettes their own way
+        // (`Reference::tolerance`: outliers there on at most 1/5000 of the pixels).
+        let tol = common::Tolerance { mean_steps: 0.01, p99_steps: 0, max_steps: 2, over_fraction: 2e-4, threshold: 2 };
+        common::assert_close(&format!("area_gpu_vs_cpu_{name}"), &gpu, cpu.frame(), None, cpu.tolerance(tol));
+    }
+}
+
+#[test]
+fn radius_zero_is_the_point_light_bit_for_bit() {
+    let text = std::fs::read_to_string(common::root().join("assets/scenes/area/sphere_light.toml")).expect("example");
+    let zero = text.replace("radius = 0.4 ", "radius = 0.0 ");
+    let none = text.replace("radius = 0.4 ", "");
+    let load = |t: &str| Scene::from_toml_str(t, "s.toml", "s").unwrap_or_else(|e| panic!("{e}"));
+    let (zero, none) = (load(&zero), load(&none));
+    assert!(matches!(zero.lights[1], shade::scene::Light::Point { .. }), "{:?}", zero.lights[1]);
+    let mut renderer = common::renderer();
+    let (a, b) = (common::gpu(&mut renderer, &zero), common::gpu(&mut renderer, &none));
+    assert!(a.pixels == b.pixels, "radius 0 changed the image");
+    let features = shade::plan::FeatureSet::of(&zero);
+    assert_eq!((features.point_lights, features.sphere_lights), (1, 0));
+}
+
+#[test]
+fn sphere_diffuse_matches_the_cap_by_hand_and_by_quadrature() {
+    let n = DVec3::Y;
+    // Unit light at distance d from the origin, its centre θ from the normal.
+    let light_at = |theta_deg: f64, d: f64, r: f64| SphereLight {
+        centre: DVec3::new(theta_deg.to_radians().sin(), theta_deg.to_radians().cos(), 0.0) * d,
+        radius: r,
+        radiance: DVec3::ONE,
+    };
+    for (theta, d, r) in [(0.0, 3.0, 1.0), (30.0, 2.0, 0.5), (60.0, 10.0, 0.1), (80.0, 2.0, 0.2)] {
+        // Wholly above the horizon: the cap's vector irradiance π sin²σ along its axis, so
+        // E = π (r/d)² cos θ (by hand: ∫_cap ω dω = π sin²σ · axis).
+        let expected = PI * (r / d) * (r / d) * f64::cos(f64::to_radians(theta));
+        let e = sphere_diffuse(&light_at(theta, d, r), DVec3::ZERO, n);
+        assert!((e - expected).abs() <= 1e-12 * expected, "θ {theta}: {e} vs {expected}");
+    }
+    // Cut by the horizon, against the cap integrated here (cells even in cos from its axis).
+    for (theta, d, r) in [(80.0, 2.0, 0.5), (90.0, 2.0, 0.5), (100.0, 3.0, 1.0), (95.0, 1.2, 1.0), (120.0, 2.0, 1.9)] {
+        let light = light_at(theta, d, r);
+        let e = sphere_diffuse(&light, DVec3::ZERO, n);
+        let axis = light.centre.normalize();
+        let cos_s = (1.0 - (r / d) * (r / d)).sqrt();
+        let (t, b) = axis.any_orthonormal_pair();
+        let k = 1500;
+        let mut q = 0.0;
+        for i in 0..k {
+            let c = 1.0 - (1.0 - cos_s) * (i as f64 + 0.5) / k as f64;
+            let s = (1.0 - c * c).sqrt();
+            for j in 0..k {
+                let phi = 2.0 * PI * (j as f64 + 0.5) / k as f64;
+                q += n.dot(axis * c + (t * phi.cos() + b * phi.sin()) * s).max(0.0);
+            }
+        }
+        q *= 2.0 * PI * (1.0 - cos_s) / (k * k) as f64;
+        // The polynomial arcs (5e-8 rad each) and the quadrature's own error.
+        assert!((e - q).abs() <= 1e-7 + 1e-6 * q, "θ {theta}, d {d}, r {r}: {e} vs quadrature {q}");
+    }
+    // Wholly below: 0; inside the sphere: the whole hemisphere, π.
+    assert_eq!(sphere_diffuse(&light_at(120.0, 3.0, 0.5), DVec3::ZERO, n), 0.0);
+    assert_eq!(sphere_diffuse(&light_at(0.0, 0.5, 1.0), DVec3::ZERO, n), PI);
+    assert!(sphere_specular(&light_at(0.0, 0.5, 1.0), ltc_table(false), DVec3::ZERO, n, n, 32.0) > 0.0);
+}
+
+#[test]
+fn sphere_specular_meets_the_lobe_integrated_over_the_cap() {
+    let mut rng = common::Rng::new(11);
+    let mut r = || rng.unit_f32() as f64;
+    for lobe in [Lobe::Phong, Lobe::Blinn] {
+        for alpha in [0.0f64, 1.0, 32.0, 1000.0] {
+            let table = ltc_table(lobe == Lobe::Blinn);
+            let (mut sum, mut worst) = (0.0, 0.0f64);
+            for _ in 0..24 {
+                let light = SphereLight {
+                    centre: DVec3::new(r() * 2.0 - 1.0, 1.0 + r() * 1.5, r() * 2.0 - 1.0),
+                    radius: 0.1 + r() * 0.6,
+                    radiance: DVec3::ONE,
+                };
+                let x = DVec3::new(r() * 4.0 - 2.0, 0.0, r() * 4.0 - 2.0);
+                let v = (DVec3::new(r() * 6.0 - 3.0, 0.3 + r() * 3.0, r() * 6.0 - 3.0) - x).normalize();
+                let (n, axis) = (DVec3::Y, (light.centre - x).normalize());
+                let d = (light.centre - x).length();
+                let cos_s = (1.0 - (light.radius / d).powi(2)).sqrt();
+                let (t, b) = axis.any_orthonormal_pair();
+                let k = ((8.0 * cos_s.acos() / (2.0 / (alpha + 1.0)).sqrt()) as usize).clamp(300, 3000);
+                let mut expected = 0.0;
+                for i in 0..k {
+                    let c = 1.0 - (1.0 - cos_s) * (i as f64 + 0.5) / k as f64;
+                    let s = (1.0 - c * c).sqrt();
+                    for j in 0..k {
+                        let phi = 2.0 * PI * (j as f64 + 0.5) / k as f64;
+                        let l = axis * c + (t * phi.cos() + b * phi.sin()) * s;
+                        let cos = n.dot(l);
+                        if cos > 0.0 {
+                            let base = match lobe {
+                                Lobe::Phong => v.dot(n * (2.0 * cos) - l),
+                                Lobe::Blinn => n.dot((l + v).normalize()),
+                            };
+                            expected += if alpha == 0.0 { 1.0 } else { base.max(0.0).powf(alpha) };
+                        }
+                    }
+                }
+                expected *= 2.0 * PI * (1.0 - cos_s) / (k * k) as f64;
+                let got = sphere_specular(&light, table, x, n, v, alpha);
+                let err = (got - expected).abs() / ltc_lookup(table, alpha, v.y).1;
+                sum += err;
+                worst = worst.max(err);
+            }
+            let mean = sum / 24.0;
+            println!("sphere, {lobe:?} α = {alpha}: |LTC − integral| / lobe integral mean {mean:.4}, worst {worst:.4}");
+            assert!(mean <= 0.015 && worst <= 0.08, "{lobe:?} α = {alpha}: mean {mean:.4}, worst {worst:.4}");
+        }
+    }
 }
 
 /// The example with both materials at shininess `alpha` (and specular `specular`), the
 /// Blinn-Phong lobe if `blinn`, the ball ray-cast (an exact sphere, as the truth's).
 fn variant(alpha: f64, blinn: bool, specular: f64) -> String {
-    let text = std::fs::read_to_string(common::root().join("assets/scenes/area/rect_light.toml")).expect("example");
+    variant_of("rect_light", alpha, blinn, specular)
+}
+
+/// [`variant`] of the example `name`.
+fn variant_of(name: &str, alpha: f64, blinn: bool, specular: f64) -> String {
+    let path = common::root().join(format!("assets/scenes/area/{name}.toml"));
+    let text = std::fs::read_to_string(path).expect("example");
     let text = text.replace("shininess = 32.0", &format!("shininess = {alpha:?}"));
     let text = text.replace("shininess = 200.0", &format!("shininess = {alpha:?}"));
     let text =
@@ -362,6 +481,27 @@ fn diffuse_and_specular_meet_the_independent_truth() {
     }
 }
 
+#[test]
+fn sphere_light_meets_the_independent_truth() {
+    let (mean, p99, own_p99, _) = against_truth(&variant_of("sphere_light", 32.0, false, 0.0), "sphere_diffuse");
+    println!("sphere, diffuse only: mean {mean:.3}, p99 {p99:.3} steps; truth's own error p99 {own_p99:.4}");
+    assert!(own_p99 < 0.1 && p99 <= 1.0 && mean <= 0.5, "sphere diffuse: mean {mean:.3}, p99 {p99:.3}, own {own_p99}");
+    let mut results = vec![];
+    for blinn in [false, true] {
+        for alpha in [1.0, 32.0, 1000.0] {
+            let name = format!("sphere_{}_{alpha}", if blinn { "blinn" } else { "phong" });
+            let (mean, p99, own_p99, _) = against_truth(&variant_of("sphere_light", alpha, blinn, 0.5), &name);
+            println!("{name}: mean {mean:.3}, p99 {p99:.3} steps; truth's own error p99 {own_p99:.4}");
+            assert!(own_p99 < 0.1, "{name}: the truth's quadrature error {own_p99} steps at p99");
+            results.push((name, mean, p99));
+        }
+    }
+    for (name, mean, p99) in &results {
+        let (max_mean, max_p99) = measured(name);
+        assert!(*mean <= max_mean && *p99 <= max_p99, "{name}: mean {mean:.3}, p99 {p99:.3} steps");
+    }
+}
+
 /// Mean and p99 (steps) each case is held to: #28's goal (mean 1, p99 3) where the tables meet
 /// it; at α = 1 the lobe, wide and cut by the horizon, is not the shape of a transformed
 /// cosine, and the measured figures (Phong 0.98 / 5.82, Blinn 1.51 / 3.38 on lavapipe) are
@@ -370,6 +510,10 @@ fn measured(name: &str) -> (f64, f64) {
     match name {
         "area_phong_1" => (1.1, 6.5),
         "area_blinn_1" => (1.7, 3.8),
+        // The sphere light: 0.89 / 5.42, 1.78 / 5.87 at α = 1; Blinn α = 32 0.44 / 3.17.
+        "sphere_phong_1" => (1.0, 6.0),
+        "sphere_blinn_1" => (2.0, 6.5),
+        "sphere_blinn_32" => (0.5, 3.5),
         _ => (1.0, 3.0),
     }
 }

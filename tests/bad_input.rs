@@ -314,7 +314,7 @@ direction = [0.0, 0.0, 0.0]"#,
                 r#"kind = "point"
 positon = [0.0, 1.0, 0.0]"#,
             ),
-            r#"s.toml:5:1: lights[0].positon: unknown field `positon`, expected one of `kind`, `position`, `direction`, `cutoff`, `inner_cutoff`, `exponent`, `color`, `intensity`, `range`, `shadows`, `shadow_resolution`, `shadow_softness`, `cascades`, `cascade_far`, `cascade_split_lambda`, `tangent`, `width`, `height` (did you mean `position`?)"#,
+            r#"s.toml:5:1: lights[0].positon: unknown field `positon`, expected one of `kind`, `position`, `direction`, `cutoff`, `inner_cutoff`, `exponent`, `color`, `intensity`, `range`, `shadows`, `shadow_resolution`, `shadow_softness`, `cascades`, `cascade_far`, `cascade_split_lambda`, `radius`, `tangent`, `width`, `height` (did you mean `position`?)"#,
         ),
         case(
             "shininess_negative",
@@ -462,6 +462,38 @@ height = 1.0
 shadows = true"#,
             ),
             r#"s.toml: lights[0].shadows: not used by a rect light (area lights cast no shadows yet)"#,
+        ),
+        case(
+            "sphere_light_with_a_range_and_shadows",
+            SceneText::new().light(
+                r#"kind = "point"
+position = [0.0, 2.0, 0.0]
+radius = 0.5
+range = 4.0
+shadows = true"#,
+            ),
+            r#"s.toml: lights[0].range: not used by a point light with a radius (sphere lights have no range and cast no shadows yet)
+s.toml: lights[0].shadows: not used by a point light with a radius (sphere lights have no range and cast no shadows yet)"#,
+        ),
+        case(
+            "sphere_light_negative_radius",
+            SceneText::new().light(
+                r#"kind = "point"
+position = [0.0, 2.0, 0.0]
+radius = -0.5"#,
+            ),
+            r#"s.toml: lights[0].radius: -0.5 is out of range (0, ∞)"#,
+        ),
+        case(
+            "radius_on_a_spot_light",
+            SceneText::new().light(
+                r#"kind = "spot"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+cutoff = 30.0
+radius = 0.5"#,
+            ),
+            r#"s.toml: lights[0].radius: not used by a spot light"#,
         ),
         case(
             "width_on_a_point_light",

@@ -29,6 +29,7 @@ fn rust_and_wgsl_layouts_agree() {
     check::<DirectionalLightRaw>(&module);
     check::<LightsRaw>(&module);
     check::<RectLightRaw>(&module);
+    check::<SphereLightRaw>(&module);
     check::<AreaLightsRaw>(&module);
     check::<MaterialRaw>(&module);
     check::<ObjectRaw>(&module);

@@ -80,6 +80,7 @@ fn every_specialisation_validates() {
                         directional_lights,
                         // Rect lights with and without specular, per pixel and per vertex.
                         rect_lights: if on(2) && on(4) != on(5) { 3 } else { 0 },
+                        sphere_lights: if on(3) && on(4) == on(5) { 2 } else { 0 },
                         ambient: on(0),
                         specular: on(1),
                         emission: on(2),

@@ -19,8 +19,17 @@ struct RectLight {
 
 // The rect lights and the LTC table of the scene's lobe (src/lighting/ltc.rs): per node
 // (shininess row, view column) [i00, i02, i20, i22] of M⁻¹, then [norm, 0, 0, 0].
+// A sphere light: radiance L over the sphere |p − centre| = radius.
+struct SphereLight {
+    centre: vec3<f32>,
+    radius: f32,
+    radiance: vec3<f32>,
+    _pad0: f32,
+}
+
 struct AreaLights {
     rects: array<RectLight, MAX_RECT_LIGHTS>,
+    spheres: array<SphereLight, MAX_SPHERE_LIGHTS>,
     ltc: array<vec4<f32>, LTC_VEC4S>,
 }
 
@@ -210,31 +219,92 @@ fn ltc_specular(light: RectLight, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>, shin
     if !rect_faces(light, x) {
         return 0.0;
     }
+    return ltc_quad(rect_corners(light, x), n, v, shininess);
+}
+
+// The frame (tangent towards v, bitangent, n) and the table's entry at the shaded point.
+struct LtcFrame {
+    t: vec3<f32>,
+    b: vec3<f32>,
+    entry: LtcEntry,
+}
+
+fn ltc_frame(n: vec3<f32>, v: vec3<f32>, shininess: f32) -> LtcFrame {
     let cos_view = dot(n, v);
     // Guards v ∥ n: the lobe is symmetric about n, any tangent will do.
     let t = normalize_or(v - n * cos_view, perpendicular(n));
-    let b = cross(n, t);
-    let e = ltc_lookup(shininess, cos_view);
-    let m = e.inverse;
-    let corners = rect_corners(light, x);
+    return LtcFrame(t, cross(n, t), ltc_lookup(shininess, cos_view));
+}
+
+// A corner c in the frame, moved by M⁻¹.
+fn ltc_vertex(f: LtcFrame, n: vec3<f32>, c: vec3<f32>) -> vec3<f32> {
+    let m = f.entry.inverse;
+    let lx = dot(c, f.t);
+    let lz = dot(c, n);
+    return vec3<f32>(m.x * lx + m.y * lz, dot(c, f.b), m.z * lx + m.w * lz);
+}
+
+// norm · E(M⁻¹ (P ∩ H)) / π for a quad (the Rust twin's ltc_polygon with 4 corners).
+fn ltc_quad(corners: array<vec3<f32>, 4>, n: vec3<f32>, v: vec3<f32>, shininess: f32) -> f32 {
+    let f = ltc_frame(n, v, shininess);
     var q: array<vec3<f32>, 4>;
     for (var k = 0u; k < 4u; k++) {
-        let c = corners[k];
-        let lx = dot(c, t);
-        let ly = dot(c, b);
-        let lz = dot(c, n);
-        q[k] = vec3<f32>(m.x * lx + m.y * lz, ly, m.z * lx + m.w * lz);
+        q[k] = ltc_vertex(f, n, corners[k]);
     }
     // Clipped to the surface's horizon (heights n·c), then to the clamped cosine's.
     let h = vec4<f32>(dot(corners[0], n), dot(corners[1], n), dot(corners[2], n), dot(corners[3], n));
     let z = vec3<f32>(0.0, 0.0, 1.0);
     // The common case, wholly above both horizons: no clipping.
     if all(h >= vec4<f32>(0.0)) && all(vec4<f32>(q[0].z, q[1].z, q[2].z, q[3].z) >= vec4<f32>(0.0)) {
-        return e.norm * quad_cosine(q, z) / PI;
+        return f.entry.norm * quad_cosine(q, z) / PI;
     }
     var acc = edge_sum(z);
     add_clipped_quad(&acc, q, h);
-    return e.norm * edge_sum_cosine(acc) / PI;
+    return f.entry.norm * edge_sum_cosine(acc) / PI;
+}
+
+// norm · E(M⁻¹ (P ∩ H)) / π for an octagon (ltc_polygon with 8 corners).
+fn ltc_octagon(corners: array<vec3<f32>, 8>, n: vec3<f32>, v: vec3<f32>, shininess: f32) -> f32 {
+    let f = ltc_frame(n, v, shininess);
+    var q: array<vec3<f32>, 8>;
+    var h: array<f32, 8>;
+    var above = true;
+    for (var k = 0u; k < 8u; k++) {
+        q[k] = ltc_vertex(f, n, corners[k]);
+        h[k] = dot(corners[k], n);
+        above = above && h[k] >= 0.0 && q[k].z >= 0.0;
+    }
+    let z = vec3<f32>(0.0, 0.0, 1.0);
+    // The common case, wholly above both horizons: no clipping.
+    if above {
+        return f.entry.norm * octagon_cosine(q, z) / PI;
+    }
+    var acc = edge_sum(z);
+    add_clipped_octagon(&acc, q, h);
+    return f.entry.norm * edge_sum_cosine(acc) / PI;
+}
+
+// ½ Σ θᵢ (n·Γᵢ) over the octagon p, wholly on or above n·ω = 0.
+fn octagon_cosine(p: array<vec3<f32>, 8>, n: vec3<f32>) -> f32 {
+    var sum = 0.0;
+    for (var i = 0u; i < 8u; i++) {
+        sum += edge_integral(p[i], p[(i + 1u) % 8u], n);
+    }
+    // Guards rounding turning a vanishing polygon slightly negative.
+    return max(0.5 * sum, 0.0);
+}
+
+// Feeds the octagon q to acc, clipped first to the heights h (add_clipped_quad's twin).
+fn add_clipped_octagon(acc: ptr<function, EdgeSum>, q: array<vec3<f32>, 8>, h: array<f32, 8>) {
+    var first = edge_sum(vec3<f32>(0.0));
+    for (var i = 0u; i < 8u; i++) {
+        let ha = h[i];
+        let hb = h[(i + 1u) % 8u];
+        let c = clip_edge(q[i], q[(i + 1u) % 8u], ha, hb);
+        add_edge(acc, c.start, c.end);
+        track_crossing(&first, c.p, ha >= 0.0, hb >= 0.0);
+    }
+    add_edge(acc, first.exit, first.entry);
 }
 
 // L ⊙ (R_d E + R_s S).
@@ -251,4 +321,71 @@ fn rect_contribution(material: Material, light: RectLight, x: vec3<f32>, n: vec3
 // L ⊙ R_d E.
 fn rect_contribution_diffuse(material: Material, light: RectLight, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     return scale_radiance(light.radiance, material.diffuse * rect_diffuse(light, x, n));
+}
+
+// E = ∫_cap max(n·ω, 0) dω of a sphere light, exactly: π sin²σ cos θ with the cap above the
+// horizon, Snyder's formula where it cuts it, π inside the sphere.
+fn sphere_diffuse(light: SphereLight, x: vec3<f32>, n: vec3<f32>) -> f32 {
+    let to = light.centre - x;
+    let d2 = dot(to, to);
+    let r2 = light.radius * light.radius;
+    // Guards a receiver inside (or on) the sphere: the light fills its hemisphere.
+    if !(d2 > r2) {
+        return PI;
+    }
+    let sin2 = r2 / d2;
+    let cos_t = clamp(dot(n, to) / sqrt(d2), -1.0, 1.0);
+    if cos_t * cos_t > sin2 {
+        return select(0.0, PI * sin2 * cos_t, cos_t > 0.0);
+    }
+    let sin_t = sqrt(max(1.0 - cos_t * cos_t, 0.0));
+    let cot_s = sqrt(1.0 / sin2 - 1.0);
+    // sin θ ≥ sin σ > 0 here: y is finite, within [−1, 1] but for rounding.
+    let y = clamp(-cot_s * cos_t / sin_t, -1.0, 1.0);
+    let root = sqrt(max(1.0 - y * y, 0.0));
+    let s = sin_t * root;
+    let e = sin2 * (cos_t * edge_angle(root, y) - cot_s * s) + edge_angle(s, cot_s);
+    return max(e, 0.0);
+}
+
+// The cap as an octagon of the same area in the plane through the centre, across the view of it.
+fn sphere_octagon(light: SphereLight, x: vec3<f32>) -> array<vec3<f32>, 8> {
+    let c = light.centre - x;
+    let d2 = dot(c, c);
+    let axis = c / sqrt(d2);
+    let u = perpendicular(axis);
+    let w = cross(u, axis);
+    let rho = OCTAGON_SCALE * light.radius * sqrt(d2 / (d2 - light.radius * light.radius));
+    let k = 0.70710678118654752;
+    let a = u * rho;
+    let b = w * rho;
+    let d = (u + w) * (k * rho);
+    let e = (w - u) * (k * rho);
+    return array<vec3<f32>, 8>(c + a, c - e, c - b, c - d, c - a, c + e, c + b, c + d);
+}
+
+// The sphere light's specular factor: the LTC over its octagon; inside, the lobe's whole integral.
+fn sphere_specular(light: SphereLight, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>, shininess: f32) -> f32 {
+    let to = light.centre - x;
+    // Guards a receiver inside (or on) the sphere.
+    if !(dot(to, to) > light.radius * light.radius) {
+        return ltc_lookup(shininess, dot(n, v)).norm;
+    }
+    return ltc_octagon(sphere_octagon(light, x), n, v, shininess);
+}
+
+// L ⊙ (R_d E + R_s S) of a sphere light.
+fn sphere_contribution(material: Material, light: SphereLight, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
+    // Guards the table lookup of materials without specular.
+    if all(material.specular == vec3<f32>(0.0)) {
+        return sphere_contribution_diffuse(material, light, x, n);
+    }
+    let reflected = material.diffuse * sphere_diffuse(light, x, n)
+        + material.specular * sphere_specular(light, x, n, v, material.shininess);
+    return scale_radiance(light.radiance, reflected);
+}
+
+// L ⊙ R_d E of a sphere light.
+fn sphere_contribution_diffuse(material: Material, light: SphereLight, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    return scale_radiance(light.radiance, material.diffuse * sphere_diffuse(light, x, n));
 }

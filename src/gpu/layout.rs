@@ -5,7 +5,8 @@
 //! fills them from the frame's values.
 
 use crate::lighting::constants::{
-    LTC_VEC4S, MAX_DIRECTIONAL_LIGHTS, MAX_RECT_LIGHTS, MAX_SHADOW_VIEWS, UNIFORM_POINT_LIGHTS, UNIFORM_SPOT_LIGHTS,
+    LTC_VEC4S, MAX_DIRECTIONAL_LIGHTS, MAX_RECT_LIGHTS, MAX_SHADOW_VIEWS, MAX_SPHERE_LIGHTS, UNIFORM_POINT_LIGHTS,
+    UNIFORM_SPOT_LIGHTS,
 };
 use bytemuck::{Pod, Zeroable};
 
@@ -128,10 +129,26 @@ gpu_struct! {
 }
 
 gpu_struct! {
+    /// One sphere light.
+    SphereLightRaw => "SphereLight" {
+        /// Centre.
+        centre: [f32; 3],
+        /// Radius.
+        radius: f32,
+        /// `L`.
+        radiance: [f32; 3],
+        /// Padding.
+        _pad0: f32,
+    }
+}
+
+gpu_struct! {
     /// The rect lights and the LTC table of the scene's lobe (a storage buffer, in frames with area lights).
     AreaLightsRaw => "AreaLights" {
         /// Rect lights.
         rects: [RectLightRaw; MAX_RECT_LIGHTS as usize],
+        /// Sphere lights.
+        spheres: [SphereLightRaw; MAX_SPHERE_LIGHTS as usize],
         /// The LTC table, two 4-vectors a node.
         ltc: [[f32; 4]; LTC_VEC4S as usize],
     }

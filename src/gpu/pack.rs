@@ -105,7 +105,7 @@ fn directional_lights<'a>(
 }
 
 impl AreaLightsRaw {
-    /// Packs a light set's rect lights and the LTC table of its lobe (`blinn`: Blinn-Phong).
+    /// Packs a light set's rect and sphere lights and the LTC table of its lobe (`blinn`: Blinn-Phong).
     pub fn new(set: &lit::LightSet, blinn: bool) -> Self {
         let mut raw = Self::zeroed();
         fill(
@@ -116,6 +116,15 @@ impl AreaLightsRaw {
                 half_height: r.half_height.into(),
                 radiance: r.radiance.into(),
                 ..RectLightRaw::zeroed()
+            }),
+        );
+        fill(
+            &mut raw.spheres,
+            set.spheres.iter().map(|s| SphereLightRaw {
+                centre: s.centre.into(),
+                radius: s.radius,
+                radiance: s.radiance.into(),
+                _pad0: 0.0,
             }),
         );
         fill(&mut raw.ltc, lit::ltc_table(blinn).iter().map(|&e| e.into()));

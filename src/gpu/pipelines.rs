@@ -52,7 +52,7 @@ impl FrameKind {
             shadowed: f.shadows(),
             storage_lights: f.storage_lights,
             clustered: f.clustered,
-            area_lights: f.rect_lights > 0,
+            area_lights: f.area_lights(),
         }
     }
 

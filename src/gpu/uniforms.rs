@@ -78,7 +78,7 @@ pub(super) fn frame_bind_group(
         upload(ctx, "lights", bytemuck::bytes_of(&raw), wgpu::BufferUsages::UNIFORM)
     };
     let mut buffers = vec![(0, camera), (1, lights)];
-    if plan.features.rect_lights > 0 {
+    if plan.features.area_lights() {
         let raw = AreaLightsRaw::new(&plan.lights.to_f32(), plan.features.blinn);
         buffers.push((7, upload(ctx, "area-lights", bytemuck::bytes_of(&raw), wgpu::BufferUsages::STORAGE)));
     }

@@ -133,13 +133,13 @@ pub fn edge_sum_cosine(acc: &EdgeSum) -> Real {
     (0.5 * (acc.sum + closing)).max(0.0)
 }
 
-/// Feeds the quad `q` to `acc`, clipped first to the heights `h` (`h[i]` the height of `q[i]`
-/// above a second plane, which maps linearly with `q`): the quad `q` cut by both planes.
-pub fn add_clipped_quad(acc: &mut EdgeSum, q: &[Vec3; 4], h: Vec4) {
-    let h = [h.x, h.y, h.z, h.w];
+/// Feeds the convex polygon `q` (a quad, or a sphere light's octagon) to `acc`, clipped first
+/// to the heights `h` (`h[i]` the height of `q[i]` above a second plane, which maps linearly with
+/// `q`): the polygon cut by both planes (`add_clipped_quad` and `add_clipped_octagon` in WGSL).
+pub fn add_clipped_polygon<const N: usize>(acc: &mut EdgeSum, q: &[Vec3; N], h: &[Real; N]) {
     let mut first = EdgeSum::new(Vec3::ZERO);
-    for i in 0..4 {
-        let (a, b, ha, hb) = (q[i], q[(i + 1) % 4], h[i], h[(i + 1) % 4]);
+    for i in 0..N {
+        let (a, b, ha, hb) = (q[i], q[(i + 1) % N], h[i], h[(i + 1) % N]);
         // An edge wholly below comes out as a point (start = end), which adds nothing.
         let (start, end, p, _) = clip_edge(a, b, ha, hb);
         add_edge(acc, start, end);
@@ -153,7 +153,7 @@ pub fn add_clipped_quad(acc: &mut EdgeSum, q: &[Vec3; 4], h: Vec4) {
 pub fn polygon_cosine(p: &[Vec3; 4], n: Vec3) -> Real {
     // The common case, wholly above: no clipping.
     if p.iter().all(|&c| n.dot(c) >= 0.0) {
-        return quad_cosine(p, n);
+        return unclipped_cosine(p, n);
     }
     let mut acc = EdgeSum::new(n);
     for i in 0..4 {
@@ -162,12 +162,13 @@ pub fn polygon_cosine(p: &[Vec3; 4], n: Vec3) -> Real {
     edge_sum_cosine(&acc)
 }
 
-/// Lambert's formula over the quad `p`, wholly on or above `n·ω = 0`: `½ Σ θᵢ (n·Γᵢ)`.
-pub fn quad_cosine(p: &[Vec3; 4], n: Vec3) -> Real {
-    let sum = edge_integral(p[0], p[1], n)
-        + edge_integral(p[1], p[2], n)
-        + edge_integral(p[2], p[3], n)
-        + edge_integral(p[3], p[0], n);
+/// Lambert's formula over the polygon `p`, wholly on or above `n·ω = 0`: `½ Σ θᵢ (n·Γᵢ)`
+/// (`quad_cosine` and `octagon_cosine` in WGSL).
+pub fn unclipped_cosine<const N: usize>(p: &[Vec3; N], n: Vec3) -> Real {
+    let mut sum: Real = 0.0;
+    for i in 0..N {
+        sum += edge_integral(p[i], p[(i + 1) % N], n);
+    }
     // Guards rounding turning a vanishing polygon slightly negative.
     (0.5 * sum).max(0.0)
 }
@@ -229,27 +230,34 @@ pub fn ltc_specular(light: &RectLight, table: &[Vec4], x: Vec3, n: Vec3, v: Vec3
     if !rect_faces(light, x) {
         return 0.0;
     }
+    ltc_polygon(table, &rect_corners(light, x), n, v, shininess)
+}
+
+/// `norm · E(M⁻¹ (P ∩ H)) / π` for the convex polygon `corners` (relative to the shaded point;
+/// `ltc_quad` and `ltc_octagon` in WGSL).
+pub fn ltc_polygon<const N: usize>(table: &[Vec4], corners: &[Vec3; N], n: Vec3, v: Vec3, shininess: Real) -> Real {
     let cos_view = n.dot(v);
     // Guards v ∥ n: the lobe is symmetric about n, any tangent will do.
     let t = super::maths::normalize_or(v - n * cos_view, perpendicular(n));
     let b = n.cross(t);
     let (m, norm) = ltc_lookup(table, shininess, cos_view);
-    let corners = rect_corners(light, x);
-    let mut q = [Vec3::ZERO; 4];
-    for (q, c) in q.iter_mut().zip(corners) {
+    let mut q = [Vec3::ZERO; N];
+    let mut h: [Real; N] = [0.0; N];
+    for i in 0..N {
+        let c = corners[i];
         let (lx, ly, lz) = (c.dot(t), c.dot(b), c.dot(n));
-        *q = Vec3::new(m.x * lx + m.y * lz, ly, m.z * lx + m.w * lz);
+        q[i] = Vec3::new(m.x * lx + m.y * lz, ly, m.z * lx + m.w * lz);
+        // Clipped to the surface's horizon (heights n·c, carried through the linear map), then
+        // to the clamped cosine's.
+        h[i] = lz;
     }
-    // Clipped to the surface's horizon (heights n·c, carried through the linear map), then to
-    // the clamped cosine's.
-    let h = Vec4::new(corners[0].dot(n), corners[1].dot(n), corners[2].dot(n), corners[3].dot(n));
     let pi = ::core::f64::consts::PI as Real;
     // The common case, wholly above both horizons: no clipping.
-    if h.min_element() >= 0.0 && q.iter().all(|c| c.z >= 0.0) {
-        return norm * quad_cosine(&q, Vec3::Z) / pi;
+    if h.iter().all(|&h| h >= 0.0) && q.iter().all(|c| c.z >= 0.0) {
+        return norm * unclipped_cosine(&q, Vec3::Z) / pi;
     }
     let mut acc = EdgeSum::new(Vec3::Z);
-    add_clipped_quad(&mut acc, &q, h);
+    add_clipped_polygon(&mut acc, &q, &h);
     norm * edge_sum_cosine(&acc) / pi
 }
 
@@ -288,4 +296,95 @@ pub fn ltc_table(blinn: bool) -> &'static [Vec4] {
         let f = |x: f32| x as Real;
         gpu_table(lobe).iter().map(|e| Vec4::new(f(e[0]), f(e[1]), f(e[2]), f(e[3]))).collect()
     })
+}
+
+/// A sphere light: radiance `L` over the sphere `|p − centre| = radius`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SphereLight {
+    /// Centre.
+    pub centre: Vec3,
+    /// Radius, > 0.
+    pub radius: Real,
+    /// `L`, the radiance of its surface.
+    pub radiance: Vec3,
+}
+
+/// The diffuse factor `E = ∫_cap max(n·ω, 0) dω` of a sphere light at `x`, exactly: with `σ` the
+/// cap's half-angle (`sin σ = r/d`) and `θ` its centre's angle from `n`, `π sin²σ cos θ` where the
+/// cap is wholly above the horizon (`cos²θ > sin²σ`, `θ < π/2`), else (cut by it, Snyder 1996)
+/// `sin²σ (cos θ acos y − x sin θ √(1 − y²)) + atan(sin θ √(1 − y²) / x)`, `x = cot σ`,
+/// `y = −x cot θ`; `π` with `x` inside the sphere.
+pub fn sphere_diffuse(light: &SphereLight, x: Vec3, n: Vec3) -> Real {
+    let to = light.centre - x;
+    let d2 = to.dot(to);
+    let r2 = light.radius * light.radius;
+    let pi = ::core::f64::consts::PI as Real;
+    // Guards a receiver inside (or on) the sphere: the light fills its hemisphere.
+    if !(d2 > r2) {
+        return pi;
+    }
+    let sin2 = r2 / d2;
+    let cos_t = (n.dot(to) / d2.sqrt()).clamp(-1.0, 1.0);
+    if cos_t * cos_t > sin2 {
+        return if cos_t > 0.0 { pi * sin2 * cos_t } else { 0.0 };
+    }
+    let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+    let cot_s = (1.0 / sin2 - 1.0).sqrt();
+    // sin θ ≥ sin σ > 0 here, so y is finite and within [−1, 1] but for rounding.
+    let y = (-cot_s * cos_t / sin_t).clamp(-1.0, 1.0);
+    let root = (1.0 - y * y).max(0.0).sqrt();
+    let s = sin_t * root;
+    let e = sin2 * (cos_t * edge_angle(root, y) - cot_s * s) + edge_angle(s, cot_s);
+    e.max(0.0)
+}
+
+/// The sphere light's cap as an octagon of the same area in the plane through its centre
+/// perpendicular to the view of it (circumradius `1.0539 · d tan σ`), relative to `x` and wound
+/// as [`rect_corners`], for the LTC specular.
+pub fn sphere_octagon(light: &SphereLight, x: Vec3) -> [Vec3; 8] {
+    let c = light.centre - x;
+    let d2 = c.dot(c);
+    let axis = c / d2.sqrt();
+    let u = perpendicular(axis);
+    let w = u.cross(axis);
+    let rho = crate::lighting::constants::OCTAGON_SCALE as Real
+        * light.radius
+        * (d2 / (d2 - light.radius * light.radius)).sqrt();
+    let k = ::core::f64::consts::FRAC_1_SQRT_2 as Real;
+    let ring = [(1.0, 0.0), (k, -k), (0.0, -1.0), (-k, -k), (-1.0, 0.0), (-k, k), (0.0, 1.0), (k, k)];
+    ring.map(|(a, b): (Real, Real)| c + (u * a + w * b) * rho)
+}
+
+/// The specular factor of a sphere light at `x`: the LTC over [`sphere_octagon`]; inside the
+/// sphere, the lobe's whole integral.
+pub fn sphere_specular(light: &SphereLight, table: &[Vec4], x: Vec3, n: Vec3, v: Vec3, shininess: Real) -> Real {
+    let to = light.centre - x;
+    // Guards a receiver inside (or on) the sphere: every direction sees the light.
+    if !(to.dot(to) > light.radius * light.radius) {
+        return ltc_lookup(table, shininess, n.dot(v)).1;
+    }
+    ltc_polygon(table, &sphere_octagon(light, x), n, v, shininess)
+}
+
+/// A sphere light's contribution at `x`: `L ⊙ (R_d E + R_s S)` (`S` only with a specular colour).
+pub fn sphere_contribution(
+    material: &super::maths::Material,
+    light: &SphereLight,
+    table: &[Vec4],
+    x: Vec3,
+    n: Vec3,
+    v: Vec3,
+) -> Vec3 {
+    // Guards the table lookup of materials without specular.
+    if material.specular == Vec3::ZERO {
+        return sphere_contribution_diffuse(material, light, x, n);
+    }
+    let reflected = material.diffuse * sphere_diffuse(light, x, n)
+        + material.specular * sphere_specular(light, table, x, n, v, material.shininess);
+    super::maths::scale_radiance(light.radiance, reflected)
+}
+
+/// A sphere light's diffuse contribution alone: `L ⊙ R_d E`.
+pub fn sphere_contribution_diffuse(material: &super::maths::Material, light: &SphereLight, x: Vec3, n: Vec3) -> Vec3 {
+    super::maths::scale_radiance(light.radiance, material.diffuse * sphere_diffuse(light, x, n))
 }

@@ -86,6 +86,8 @@ pub struct LightSet {
     pub directionals: Vec<DirectionalLight>,
     /// Rect lights (never culled, never shadowed).
     pub rects: Vec<super::RectLight>,
+    /// Sphere lights (never culled, never shadowed).
+    pub spheres: Vec<super::SphereLight>,
     /// How many of `points`, from the first, cast shadows.
     pub shadowed_points: usize,
     /// How many of `spots`, from the first, cast shadows.
@@ -264,7 +266,7 @@ pub fn shade(material: &Material, lights: &LightSet, x: Vec3, n: Vec3, v: Vec3, 
 /// [`shade`] with each light's incident radiance scaled by its visibility in `[0, 1]`
 /// (1: unshadowed): `I = E + R_a Σ L_a + Σ_lights V att L (…)`. `visibility` is asked
 /// for every light with the incident light it delivers; lights are summed points,
-/// spots, directionals, each in set order, as the GPU does; then the rect lights (unshadowed).
+/// spots, directionals, each in set order, as the GPU does; then the rect and sphere lights (unshadowed).
 pub fn shade_visible(
     material: &Material,
     lights: &LightSet,
@@ -290,10 +292,13 @@ pub fn shade_visible(
     for (i, light) in lights.directionals.iter().enumerate() {
         sum += add(LightRef::Directional(i), directional_incident(light));
     }
-    if !lights.rects.is_empty() {
+    if !lights.rects.is_empty() || !lights.spheres.is_empty() {
         let table = super::ltc_table(blinn);
         for light in &lights.rects {
             sum += super::rect_contribution(material, light, table, x, n, v);
+        }
+        for light in &lights.spheres {
+            sum += super::sphere_contribution(material, light, table, x, n, v);
         }
     }
     clamp_radiance(sum)

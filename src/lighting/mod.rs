@@ -69,6 +69,15 @@ impl f64::LightSet {
                     radiance: finite_f32(r.radiance),
                 })
                 .collect(),
+            spheres: self
+                .spheres
+                .iter()
+                .map(|s| f32::SphereLight {
+                    centre: s.centre.as_vec3(),
+                    radius: s.radius as f32,
+                    radiance: finite_f32(s.radiance),
+                })
+                .collect(),
             shadowed_points: self.shadowed_points,
             shadowed_spots: self.shadowed_spots,
             shadowed_directionals: self.shadowed_directionals,

@@ -24,6 +24,8 @@ pub struct FeatureSet {
     pub directional_lights: u32,
     /// Rect lights in the scene (each evaluated at every shaded point: `fragments/area.wgsl`).
     pub rect_lights: u32,
+    /// Sphere lights (point lights with a radius) in the scene, evaluated as rect lights are.
+    pub sphere_lights: u32,
     /// Any ambient light.
     pub ambient: bool,
     /// Any drawn material with a specular colour.
@@ -153,6 +155,7 @@ impl FeatureSet {
             spot_lights: set.spots.len() as u32,
             directional_lights: set.directionals.len() as u32,
             rect_lights: set.rects.len() as u32,
+            sphere_lights: set.spheres.len() as u32,
             ambient: set.ambient != DVec3::ZERO,
             specular: used().any(|m| m.specular != DVec3::ZERO),
             emission: used().any(|m| m.emissive != DVec3::ZERO),
@@ -186,6 +189,11 @@ impl FeatureSet {
         } else {
             (UNIFORM_POINT_LIGHTS, UNIFORM_SPOT_LIGHTS)
         }
+    }
+
+    /// Whether the scene has area lights (rect or sphere: the frame binds them and the LTC table).
+    pub fn area_lights(&self) -> bool {
+        self.rect_lights + self.sphere_lights > 0
     }
 
     /// Whether any light casts shadows (the frame then has shadow passes and maps).
@@ -233,13 +241,14 @@ impl fmt::Display for FeatureSet {
         let on = |b: bool| if b { "yes" } else { "no" };
         write!(
             f,
-            "point lights {}, spot lights {}, directional lights {}, rect lights {}, ambient {}, specular {} ({}), emission {}, \
+            "point lights {}, spot lights {}, directional lights {}, rect lights {}, sphere lights {}, ambient {}, specular {} ({}), emission {}, \
              shading {}{}per-pixel, textures {}, vertex colours {}, alpha {}, shadows {}, MSAA {}x, \
              {} light arrays, {} light lists",
             self.point_lights,
             self.spot_lights,
             self.directional_lights,
             self.rect_lights,
+            self.sphere_lights,
             on(self.ambient),
             on(self.specular),
             if self.blinn { "Blinn-Phong" } else { "Phong" },

@@ -73,6 +73,7 @@ impl LightList {
             spots: self.spots.iter().map(|&i| set.spots[i as usize]).collect(),
             directionals: set.directionals.clone(),
             rects: set.rects.clone(),
+            spheres: set.spheres.clone(),
             shadowed_points: self.shadowed_points as usize,
             shadowed_spots: self.shadowed_spots as usize,
             shadowed_directionals: set.shadowed_directionals,

@@ -162,7 +162,7 @@ impl ShadowViews {
                 self.points.push(first);
                 self.views.extend(cube_views(position, bounds, &shadow));
             }
-            Light::Ambient { .. } | Light::Rect { .. } => {}
+            Light::Ambient { .. } | Light::Rect { .. } | Light::Sphere { .. } => {}
         }
     }
 }

@@ -357,6 +357,9 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
     if raw.kind != "rect" {
         reject_unused(&path, &format!("a {} light", raw.kind), &rect_fields, errors);
     }
+    if raw.kind != "point" {
+        reject_unused(&path, &format!("a {} light", raw.kind), &[("radius", raw.radius.is_some())], errors);
+    }
     let defaults = Shadow::default();
     let shadow = Shadow {
         enabled: raw.shadows.unwrap_or(false),
@@ -383,7 +386,16 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
                 errors,
             );
             let position = required(raw.position, &path, "position", "a point light needs a position", errors)?;
-            Some(Light::Point { shadow, position: DVec3::from_array(position), color, intensity, range: raw.range })
+            let position = DVec3::from_array(position);
+            match raw.radius {
+                // Radius 0 (or none) is the point light itself.
+                Some(radius) if radius != 0.0 => {
+                    let what = "a point light with a radius (sphere lights have no range and cast no shadows yet)";
+                    reject_unused(&path, what, &[&range_field[..], &shadow_fields[..]].concat(), errors);
+                    Some(Light::Sphere { position, radius, color, intensity })
+                }
+                _ => Some(Light::Point { shadow, position, color, intensity, range: raw.range }),
+            }
         }
         "spot" => {
             let position = required(raw.position, &path, "position", "a spot light needs a position", errors);

@@ -128,6 +128,20 @@ pub enum Light {
         /// How the shadow map is split along the view (one map by default).
         cascades: Cascades,
     },
+    /// A sphere light: a point light with a `radius`, its surface of radiance `L` (in the file: a
+    /// `point` light with `radius > 0`; radius 0 is [`Light::Point`], bit for bit). A Lambertian
+    /// point receives `R_d L ∫_cap max(n·l, 0) dω` over the sphere's cap, so far away it acts as a
+    /// point light of intensity `L π r²`. Casts no shadows yet and has no range.
+    Sphere {
+        /// Centre.
+        position: DVec3,
+        /// Radius (world units), > 0.
+        radius: f64,
+        /// Linear RGB colour.
+        color: DVec3,
+        /// Scale on `color`: `L = color · intensity`, the radiance of its surface.
+        intensity: f64,
+    },
     /// A one-sided rectangular area light of radiance `L` (its surface's): a Lambertian point
     /// receives `R_d L ∫ cos θ cos θ′ / d² dA` from it, so far away it acts as a point light of
     /// intensity `L · A · cos θ′` (see `lighting::f64::rect_contribution`). Casts no shadows yet.
@@ -210,7 +224,7 @@ impl Light {
     /// The light's shadow settings (`None` for ambient light, which casts none).
     pub fn shadow(&self) -> Option<&Shadow> {
         match self {
-            Light::Ambient { .. } | Light::Rect { .. } => None,
+            Light::Ambient { .. } | Light::Rect { .. } | Light::Sphere { .. } => None,
             Light::Point { shadow, .. } | Light::Spot { shadow, .. } | Light::Directional { shadow, .. } => {
                 Some(shadow)
             }
@@ -220,7 +234,7 @@ impl Light {
     /// Mutable shadow settings (`None` for ambient light).
     pub fn shadow_mut(&mut self) -> Option<&mut Shadow> {
         match self {
-            Light::Ambient { .. } | Light::Rect { .. } => None,
+            Light::Ambient { .. } | Light::Rect { .. } | Light::Sphere { .. } => None,
             Light::Point { shadow, .. } | Light::Spot { shadow, .. } | Light::Directional { shadow, .. } => {
                 Some(shadow)
             }
@@ -498,6 +512,9 @@ impl Scene {
                     set.shadowed_directionals += shadowed;
                     set.directionals
                         .push(lit::DirectionalLight { to_light: -direction.normalize(), radiance: color * intensity })
+                }
+                Light::Sphere { position, radius, color, intensity } => {
+                    set.spheres.push(lit::SphereLight { centre: position, radius, radiance: color * intensity })
                 }
                 Light::Rect { position, direction, tangent, width, height, color, intensity } => {
                     set.rects.push(rect_light(position, direction, tangent, width, height, color * intensity))

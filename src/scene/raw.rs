@@ -129,6 +129,8 @@ pub(super) struct RawLight {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) cascade_split_lambda: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) radius: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) tangent: Option<V3>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) width: Option<f64>,

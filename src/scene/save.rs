@@ -109,6 +109,16 @@ pub(super) fn raw_light(light: &Light) -> RawLight {
                 ..raw
             };
         }
+        Light::Sphere { position, radius, color, intensity } => {
+            raw = RawLight {
+                kind: "point".into(),
+                position: v(position),
+                radius: Some(radius),
+                color: v(color),
+                intensity: Some(intensity),
+                ..raw
+            };
+        }
         Light::Rect { position, direction, tangent, width, height, color, intensity } => {
             raw = RawLight {
                 kind: "rect".into(),

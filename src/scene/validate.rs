@@ -4,7 +4,7 @@ use super::{Light, Scene, Shape};
 use crate::error::{Error, FieldError, Result};
 use crate::lighting::constants::{
     MAX_CASCADES, MAX_DIRECTIONAL_LIGHTS, MAX_LIGHTS_PER_KIND, MAX_RECT_LIGHTS, MAX_SHADOW_RESOLUTION,
-    MAX_SHADOW_SOFTNESS, MAX_SHADOW_VIEWS, MIN_SHADOW_RESOLUTION,
+    MAX_SHADOW_SOFTNESS, MAX_SHADOW_VIEWS, MAX_SPHERE_LIGHTS, MIN_SHADOW_RESOLUTION,
 };
 use glam::DVec3;
 
@@ -182,6 +182,7 @@ impl Scene {
             ("spot", count(|l| matches!(l, Light::Spot { .. })), MAX_LIGHTS_PER_KIND),
             ("directional", count(|l| matches!(l, Light::Directional { .. })), MAX_DIRECTIONAL_LIGHTS),
             ("rect", count(|l| matches!(l, Light::Rect { .. })), MAX_RECT_LIGHTS),
+            ("sphere (point with a radius)", count(|l| matches!(l, Light::Sphere { .. })), MAX_SPHERE_LIGHTS),
         ] {
             if n > max as usize {
                 c.fail("lights", format!("{n} {kind} lights exceed the capacity of {max}"));
@@ -262,6 +263,11 @@ fn check_light(c: &mut Checker, index: usize, light: &Light) {
                 c.number(p("cascade_far"), far, 0.0, false, f64::MAX);
             }
             c.number(p("cascade_split_lambda"), cascades.split_lambda, 0.0, true, 1.0);
+            (color, intensity)
+        }
+        Light::Sphere { position, radius, color, intensity } => {
+            c.finite_vec(p("position"), *position);
+            c.number(p("radius"), *radius, 0.0, false, f64::MAX);
             (color, intensity)
         }
         Light::Rect { position, direction, tangent, width, height, color, intensity } => {

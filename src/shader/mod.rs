@@ -81,6 +81,7 @@ pub fn forward_source_example() -> String {
         spot_lights: 2,
         directional_lights: 1,
         rect_lights: 1,
+        sphere_lights: 1,
         ambient: true,
         specular: true,
         emission: true,

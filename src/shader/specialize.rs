@@ -30,7 +30,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         s.push('\n');
         s.push_str(&file("fragments/cascades.wgsl", fragments::CASCADES));
     }
-    if f.rect_lights > 0 {
+    if f.area_lights() {
         s.push('\n');
         s.push_str(&file("fragments/area.wgsl", fragments::AREA));
         s.push_str("\n@group(0) @binding(7) var<storage, read> area_lights: AreaLights;\n");
@@ -150,17 +150,20 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
     for lights in kinds {
         lights.write(&mut s, &add);
     }
-    if f.rect_lights > 0 {
-        // Area lights: diffuse from Lambert's polygon formula, specular through the LTC table.
+    // Area lights: diffuse exactly (Lambert's polygon formula, the sphere's cap), specular
+    // through the LTC table.
+    for (count, kind, array) in [(f.rect_lights, "rect", "rects"), (f.sphere_lights, "sphere", "spheres")] {
+        if count == 0 {
+            continue;
+        }
         let term = if f.specular || f.runtime {
-            "rect_contribution(material, light, x, n, v)"
+            format!("{kind}_contribution(material, light, x, n, v)")
         } else {
-            "rect_contribution_diffuse(material, light, x, n)"
+            format!("{kind}_contribution_diffuse(material, light, x, n)")
         };
         let _ = writeln!(
             s,
-            "    for (var i = 0u; i < {}u; i++) {{\n        let light = area_lights.rects[i];\n        sum += {term};\n    }}",
-            f.rect_lights
+            "    for (var i = 0u; i < {count}u; i++) {{\n        let light = area_lights.{array}[i];\n        sum += {term};\n    }}"
         );
     }
     s.push_str("    return clamp_radiance(sum);\n}\n");

@@ -321,6 +321,7 @@ fn lights(ui: &mut egui::Ui, model: &mut Model) {
                 Light::Spot { .. } => "spot",
                 Light::Directional { .. } => "directional",
                 Light::Rect { .. } => "rect",
+                Light::Sphere { .. } => "point (sphere)",
             };
             egui::CollapsingHeader::new(format!("{i}: {kind}")).id_salt(("light", i)).default_open(true).show(
                 ui,
@@ -423,7 +424,8 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
         | Light::Point { color, intensity, .. }
         | Light::Spot { color, intensity, .. }
         | Light::Directional { color, intensity, .. }
-        | Light::Rect { color, intensity, .. } => (*color, *intensity),
+        | Light::Rect { color, intensity, .. }
+        | Light::Sphere { color, intensity, .. } => (*color, *intensity),
     };
     if let Some(v) = slider(ui, "intensity", intensity, 0.0..=1000.0, true) {
         model.apply(&path("intensity"), &format!("{v:?}"));
@@ -431,7 +433,10 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
     if let Some(c) = colour(ui, "colour", color) {
         model.apply(&path("color"), &vec3_text(c));
     }
-    if let Light::Point { position, .. } | Light::Spot { position, .. } | Light::Rect { position, .. } = light
+    if let Light::Point { position, .. }
+    | Light::Spot { position, .. }
+    | Light::Rect { position, .. }
+    | Light::Sphere { position, .. } = light
         && let Some(p) = xyz(ui, "position", *position, 0.05)
     {
         model.apply(&path("position"), &vec3_text(p));
@@ -455,6 +460,13 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
         let inner = inner_cutoff_deg.unwrap_or(*cutoff_deg);
         if let Some(v) = slider(ui, "soft edge from °", inner, 0.0..=*cutoff_deg, false) {
             model.apply(&path("inner_cutoff"), &format!("{v:?}"));
+        }
+    }
+    // A point light's size: 0 is the point itself; more makes it a sphere light.
+    if let Light::Point { .. } | Light::Sphere { .. } = light {
+        let radius = if let Light::Sphere { radius, .. } = light { *radius } else { 0.0 };
+        if let Some(v) = slider(ui, "radius", radius, 0.0..=10.0, true) {
+            model.apply(&path("radius"), &format!("{v:?}"));
         }
     }
     if let Light::Rect { width, height, .. } = light {

@@ -236,6 +236,12 @@ enum Lamp {
         radiance: DVec3,
         shadows: bool,
     },
+    /// A sphere of radiance `radiance`.
+    Sphere {
+        centre: DVec3,
+        radius: f64,
+        radiance: DVec3,
+    },
     /// A one-sided rectangle `centre + s t + u b`, |s| ≤ half_w, |u| ≤ half_h, emitting to `normal`.
     Rect {
         centre: DVec3,
@@ -389,6 +395,7 @@ impl Truth {
                 Light::Directional { direction, radiance, shadows } => {
                     Lamp::Directional { to_light: -direction.normalize(), radiance, shadows: shadows.is_some() }
                 }
+                Light::Sphere { position, radius, radiance } => Lamp::Sphere { centre: position, radius, radiance },
                 Light::Rect { position, direction, tangent, width, height, radiance } => {
                     let normal = direction.normalize();
                     let t = (tangent - normal * normal.dot(tangent)).normalize();
@@ -444,8 +451,8 @@ impl Truth {
         let mut shadowed = 0;
         let mut area_error = DVec3::ZERO;
         for (i, lamp) in self.lamps.iter().enumerate() {
-            if let Lamp::Rect { .. } = lamp {
-                let (fine, coarse) = (self.rect_term(lamp, m, point, n, v, 1), self.rect_term(lamp, m, point, n, v, 2));
+            if let Lamp::Rect { .. } | Lamp::Sphere { .. } = lamp {
+                let (fine, coarse) = (self.area_term(lamp, m, point, n, v, 1), self.area_term(lamp, m, point, n, v, 2));
                 rgb += fine;
                 area_error += (fine - coarse).abs() / 3.0;
                 continue;
@@ -480,41 +487,74 @@ impl Truth {
         })
     }
 
-    /// A rect light's `L (R_d ∫ cos θ dω + R_s ∫ [n·l > 0] lobe dω)` at `x`, integrated over its
-    /// area (`dω = cos θ′ dA / d²`) by the midpoint rule on a grid of `k / coarsen` cells a side,
-    /// `k` fine enough for the lobe: 8 cells across its width `√(2/(α + 1))` rad seen from the
-    /// light's plane's distance (64 to 512).
-    fn rect_term(&self, lamp: &Lamp, m: &scene::Material, x: DVec3, n: DVec3, v: DVec3, coarsen: usize) -> DVec3 {
-        let Lamp::Rect { centre, normal, t, b, half_w, half_h, radiance } = *lamp else { return DVec3::ZERO };
-        let height = (x - centre).dot(normal);
-        if height <= 0.0 {
-            return DVec3::ZERO;
-        }
+    /// An area light's `L (R_d ∫ max(cos θ, 0) dω + R_s ∫ [n·l > 0] lobe dω)` at `x` by the midpoint
+    /// rule on a grid of `k / coarsen` cells a side, `k` fine enough for the lobe (8 cells across its
+    /// width `√(2/(α + 1))` rad as seen from the light, 64 to 512): a rect over its area
+    /// (`dω = cos θ′ dA / d²`), a sphere over its cap's solid angle (cells even in `cos` from the
+    /// cap's axis and in the angle around it, each `dω = 2π(1 − cos σ) / k²`).
+    fn area_term(&self, lamp: &Lamp, m: &scene::Material, x: DVec3, n: DVec3, v: DVec3, coarsen: usize) -> DVec3 {
         let lobe_width = (2.0 / (m.shininess + 1.0)).sqrt();
-        let cells = 8.0 * 2.0 * half_w.max(half_h) / (height * lobe_width);
-        let k = (cells.ceil() as usize).clamp(64, 512).div_ceil(2) * 2 / coarsen;
-        let cell = 4.0 * half_w * half_h / (k * k) as f64;
+        let lobe = |l: DVec3, cos_surface: f64| {
+            let base = if self.blinn { n.dot((l + v).normalize()) } else { v.dot(n * (2.0 * cos_surface) - l) };
+            if m.shininess == 0.0 { 1.0 } else { base.max(0.0).powf(m.shininess) }
+        };
         let (mut diffuse, mut specular) = (0.0, 0.0);
-        for i in 0..k {
-            for j in 0..k {
-                let s = ((i as f64 + 0.5) / k as f64 * 2.0 - 1.0) * half_w;
-                let u = ((j as f64 + 0.5) / k as f64 * 2.0 - 1.0) * half_h;
-                let to = centre + t * s + b * u - x;
-                let d2 = to.length_squared();
-                let l = to / d2.sqrt();
-                let (cos_light, cos_surface) = (-l.dot(normal), n.dot(l));
-                if cos_light <= 0.0 || cos_surface <= 0.0 {
-                    continue;
-                }
-                let solid_angle = cos_light * cell / d2;
+        let mut add = |l: DVec3, solid_angle: f64| {
+            let cos_surface = n.dot(l);
+            if cos_surface > 0.0 {
                 diffuse += cos_surface * solid_angle;
                 if m.specular != DVec3::ZERO {
-                    let base = if self.blinn { n.dot((l + v).normalize()) } else { v.dot(n * (2.0 * cos_surface) - l) };
-                    let lobe = if m.shininess == 0.0 { 1.0 } else { base.max(0.0).powf(m.shininess) };
-                    specular += lobe * solid_angle;
+                    specular += lobe(l, cos_surface) * solid_angle;
                 }
             }
-        }
+        };
+        let radiance = match *lamp {
+            Lamp::Rect { centre, normal, t, b, half_w, half_h, radiance } => {
+                let height = (x - centre).dot(normal);
+                if height <= 0.0 {
+                    return DVec3::ZERO;
+                }
+                let cells = 8.0 * 2.0 * half_w.max(half_h) / (height * lobe_width);
+                let k = (cells.ceil() as usize).clamp(64, 512).div_ceil(2) * 2 / coarsen;
+                let cell = 4.0 * half_w * half_h / (k * k) as f64;
+                for i in 0..k {
+                    for j in 0..k {
+                        let s = ((i as f64 + 0.5) / k as f64 * 2.0 - 1.0) * half_w;
+                        let u = ((j as f64 + 0.5) / k as f64 * 2.0 - 1.0) * half_h;
+                        let to = centre + t * s + b * u - x;
+                        let d2 = to.length_squared();
+                        let l = to / d2.sqrt();
+                        let cos_light = -l.dot(normal);
+                        if cos_light > 0.0 {
+                            add(l, cos_light * cell / d2);
+                        }
+                    }
+                }
+                radiance
+            }
+            Lamp::Sphere { centre, radius, radiance } => {
+                let to = centre - x;
+                let d = to.length();
+                // Inside the sphere: every direction of the hemisphere sees it.
+                let (axis, cos_sigma) =
+                    if d > radius { (to / d, (1.0 - (radius / d).powi(2)).sqrt()) } else { (n, -1.0) };
+                let sigma = cos_sigma.acos();
+                let cells = 8.0 * sigma / lobe_width;
+                let k = (cells.ceil() as usize).clamp(64, 512).div_ceil(2) * 2 / coarsen;
+                let cell = 2.0 * std::f64::consts::PI * (1.0 - cos_sigma) / (k * k) as f64;
+                let (t, b) = axis.any_orthonormal_pair();
+                for i in 0..k {
+                    let c = 1.0 - (1.0 - cos_sigma) * (i as f64 + 0.5) / k as f64;
+                    let s = (1.0 - c * c).max(0.0).sqrt();
+                    for j in 0..k {
+                        let phi = 2.0 * std::f64::consts::PI * (j as f64 + 0.5) / k as f64;
+                        add(axis * c + (t * phi.cos() + b * phi.sin()) * s, cell);
+                    }
+                }
+                radiance
+            }
+            _ => return DVec3::ZERO,
+        };
         radiance * (m.diffuse * diffuse + m.specular * specular)
     }
 
@@ -539,7 +579,7 @@ impl Truth {
                 (l, radiance * (cone * window(d, range) / (d * d)), d, shadows)
             }
             Lamp::Directional { to_light, radiance, shadows } => (to_light, radiance, f64::INFINITY, shadows),
-            Lamp::Rect { .. } => (DVec3::ZERO, DVec3::ZERO, 0.0, false),
+            Lamp::Rect { .. } | Lamp::Sphere { .. } => (DVec3::ZERO, DVec3::ZERO, 0.0, false),
         }
     }
 

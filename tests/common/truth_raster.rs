@@ -740,7 +740,9 @@ impl Raster {
                 Light::Directional { direction, radiance, shadows } => {
                     Lamp::Directional { to_light: -direction.normalize(), radiance, shadows }
                 }
-                Light::Rect { .. } => return Err("rect lights (the analytic truth models them)".into()),
+                Light::Rect { .. } | Light::Sphere { .. } => {
+                    return Err("area lights (the analytic truth models them)".into());
+                }
             });
         }
         let shadows = lamps.iter().any(|l| l.incident(DVec3::ZERO).3);

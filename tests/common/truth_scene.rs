@@ -304,6 +304,12 @@ pub enum Light {
         radiance: DVec3,
         shadows: Option<ShadowMap>,
     },
+    /// README's point light with a radius: a sphere of radiance L.
+    Sphere {
+        position: DVec3,
+        radius: f64,
+        radiance: DVec3,
+    },
     /// README's rect light: centre, the side it emits to, the width's direction, its size.
     Rect {
         position: DVec3,
@@ -643,6 +649,9 @@ fn light(l: &Table) -> Light {
     });
     match get_s(l, "kind").expect("a light has a kind") {
         "ambient" => Light::Ambient { radiance },
+        "point" if get_f(l, "radius", 0.0) > 0.0 => {
+            Light::Sphere { position: get_v3(l, "position", DVec3::ZERO), radius: get_f(l, "radius", 0.0), radiance }
+        }
         "point" => Light::Point { position: get_v3(l, "position", DVec3::ZERO), radiance, range, shadows },
         "spot" => Light::Spot {
             position: get_v3(l, "position", DVec3::ZERO),
