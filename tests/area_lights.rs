@@ -201,6 +201,27 @@ fn delicate_cases_stay_exact_and_finite() {
 }
 
 #[test]
+fn shipped_norms_are_the_lobes_integrals_by_hand() {
+    let columns = shade::lighting::constants::LTC_VIEW_NODES as usize;
+    for lobe in [Lobe::Phong, Lobe::Blinn] {
+        let table = shipped(lobe);
+        // α = 0: the lobe is 1 over the whole upper hemisphere (0⁰ = 1), at every view: 2π.
+        for j in 0..columns {
+            let norm = table[j][4];
+            let tol = if lobe == Lobe::Phong { 1e-9 } else { 2e-3 };
+            assert!((norm - 2.0 * PI).abs() <= tol * 2.0 * PI, "{lobe:?} α = 0, column {j}: norm {norm}");
+        }
+    }
+    // Phong seen head-on: the lobe cos^α ψ about n, ∫ = 2π / (α + 1).
+    let rows = shade::lighting::constants::LTC_SHININESS_NODES as usize;
+    for i in 0..rows {
+        let (alpha, norm) = (node_shininess(i), shipped(Lobe::Phong)[i * columns][4]);
+        let expected = 2.0 * PI / (alpha + 1.0);
+        assert!((norm - expected).abs() <= 1e-6 * expected, "Phong α = {alpha}: norm {norm}, 2π/(α+1) = {expected}");
+    }
+}
+
+#[test]
 fn shipped_ltc_tables_are_what_the_fit_gives() {
     for lobe in [Lobe::Phong, Lobe::Blinn] {
         let table = shipped(lobe);
@@ -504,13 +525,13 @@ fn sphere_light_meets_the_independent_truth() {
 
 /// Mean and p99 (steps) each case is held to: #28's goal (mean 1, p99 3) where the tables meet
 /// it; at α = 1 the lobe, wide and cut by the horizon, is not the shape of a transformed
-/// cosine, and the measured figures (Phong 0.98 / 5.82, Blinn 1.51 / 3.38 on lavapipe) are
+/// cosine, and the measured figures (Phong 0.96 / 5.81, Blinn 1.51 / 3.36 on lavapipe) are
 /// held with a margin until the fit does better there (the note).
 fn measured(name: &str) -> (f64, f64) {
     match name {
         "area_phong_1" => (1.1, 6.5),
         "area_blinn_1" => (1.7, 3.8),
-        // The sphere light: 0.89 / 5.42, 1.78 / 5.87 at α = 1; Blinn α = 32 0.44 / 3.17.
+        // The sphere light: 0.88 / 5.38, 1.78 / 5.83 at α = 1; Blinn α = 32 0.44 / 3.15.
         "sphere_phong_1" => (1.0, 6.0),
         "sphere_blinn_1" => (2.0, 6.5),
         "sphere_blinn_32" => (0.5, 3.5),

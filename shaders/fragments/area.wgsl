@@ -339,8 +339,9 @@ fn sphere_diffuse(light: SphereLight, x: vec3<f32>, n: vec3<f32>) -> f32 {
         return select(0.0, PI * sin2 * cos_t, cos_t > 0.0);
     }
     let sin_t = sqrt(max(1.0 - cos_t * cos_t, 0.0));
-    let cot_s = sqrt(1.0 / sin2 - 1.0);
-    // sin θ ≥ sin σ > 0 here: y is finite, within [−1, 1] but for rounding.
+    // cot σ = √(d² − r²) / r (not √(1/sin²σ − 1), which overflows for tiny spheres).
+    let cot_s = sqrt(d2 - r2) / light.radius;
+    // sin θ ≥ cos σ > 0 here: y is finite, within [−1, 1] but for rounding.
     let y = clamp(-cot_s * cos_t / sin_t, -1.0, 1.0);
     let root = sqrt(max(1.0 - y * y, 0.0));
     let s = sin_t * root;

@@ -329,8 +329,9 @@ pub fn sphere_diffuse(light: &SphereLight, x: Vec3, n: Vec3) -> Real {
         return if cos_t > 0.0 { pi * sin2 * cos_t } else { 0.0 };
     }
     let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
-    let cot_s = (1.0 / sin2 - 1.0).sqrt();
-    // sin θ ≥ sin σ > 0 here, so y is finite and within [−1, 1] but for rounding.
+    // cot σ = √(d² − r²) / r (not √(1/sin²σ − 1), which overflows for tiny spheres).
+    let cot_s = (d2 - r2).sqrt() / light.radius;
+    // sin θ ≥ cos σ > 0 here, so y is finite and within [−1, 1] but for rounding.
     let y = (-cot_s * cos_t / sin_t).clamp(-1.0, 1.0);
     let root = (1.0 - y * y).max(0.0).sqrt();
     let s = sin_t * root;

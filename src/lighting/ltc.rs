@@ -91,11 +91,13 @@ fn about(axis: DVec3, cos_psi: f64, phi: f64) -> DVec3 {
 }
 
 /// A direction from the lobe's own sampler (`cos ψ = u^(1/(α+1))` about `r`, or about `n` for the
-/// half vector), for `u` in `[0, 1)²`.
+/// half vector), for `u` in `[0, 1)²`. At α = 0 the Phong lobe is 1 over the whole upper
+/// hemisphere (`0⁰ = 1`, as the renderer takes it), so it is sampled uniformly about `n`.
 fn lobe_sample(lobe: Lobe, alpha: f64, v: DVec3, u: (f64, f64)) -> DVec3 {
     let cos_psi = u.0.powf(1.0 / (alpha + 1.0));
     let phi = 2.0 * PI * u.1;
     match lobe {
+        Lobe::Phong if alpha == 0.0 => about(DVec3::Z, cos_psi, phi),
         Lobe::Phong => about(DVec3::new(-v.x, -v.y, v.z), cos_psi, phi),
         Lobe::Blinn => {
             let h = about(DVec3::Z, cos_psi, phi);
@@ -108,6 +110,13 @@ fn lobe_sample(lobe: Lobe, alpha: f64, v: DVec3, u: (f64, f64)) -> DVec3 {
 fn lobe_pdf(lobe: Lobe, alpha: f64, v: DVec3, w: DVec3) -> f64 {
     let k = (alpha + 1.0) / (2.0 * PI);
     match lobe {
+        Lobe::Phong if alpha == 0.0 => {
+            if w.z > 0.0 {
+                k
+            } else {
+                0.0
+            }
+        }
         Lobe::Phong => k * power(DVec3::new(-v.x, -v.y, v.z).dot(w), alpha),
         Lobe::Blinn => match (w + v).try_normalize() {
             Some(h) if h.z > 0.0 && v.dot(h) > 0.0 => k * power(h.z, alpha) / (4.0 * v.dot(h)),
@@ -130,6 +139,9 @@ fn grid(k: usize) -> Vec<(f64, f64)> {
 
 /// Samples per side of the fit's stratified grids.
 const FIT_GRID: usize = 40;
+/// Samples per side of the grid that integrates a node's `norm` (finer: the horizon is a jump in
+/// the lobe sampler's coordinates, which a coarse grid resolves to a side's fraction).
+const NORM_GRID: usize = 400;
 
 /// One table node's fit.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -161,7 +173,8 @@ impl Target {
         let points = grid(FIT_GRID);
         let samples: Vec<DVec3> = points.iter().map(|&u| lobe_sample(lobe, alpha, v, u)).collect();
         let (mut norm, mut mean) = (0.0, DVec3::ZERO);
-        for &w in &samples {
+        let fine = grid(NORM_GRID);
+        for w in fine.iter().map(|&u| lobe_sample(lobe, alpha, v, u)) {
             let pdf = lobe_pdf(lobe, alpha, v, w);
             if pdf > 0.0 {
                 let weight = lobe_value(lobe, alpha, v, w) / pdf;
@@ -169,7 +182,7 @@ impl Target {
                 mean += w * weight;
             }
         }
-        norm /= samples.len() as f64;
+        norm /= fine.len() as f64;
         // The mean direction, kept in the plane of n and v and above the horizon.
         let mean = DVec3::new(mean.x, 0.0, mean.z.max(1e-4)).normalize();
         let cosines = points
