@@ -160,6 +160,13 @@ fn the_viewer_shows_the_panel_and_follows_the_sliders() {
     let (a, b) = (count(&scene_part(&plain, v1), yellow), count(&scene_part(&with, v2), yellow));
     assert!(b > a + 200, "normals overlay: {a} → {b} yellow pixels");
 
+    // Area lights are outlined (normals off): a rect's edges, and wider as its width grows.
+    let area = scene_path("area/rect_light");
+    let (narrow, v3) = view("rect_narrow", Some(&area), &["lights[1].width=1.0"]);
+    let (wide, v4) = view("rect_wide", Some(&area), &["lights[1].width=3.0"]);
+    let (n, w) = (count(&scene_part(&narrow, v3), yellow), count(&scene_part(&wide, v4), yellow));
+    assert!(n > 50 && w > n + 20, "rect light outline: width 1 → {n}, width 3 → {w} yellow pixels");
+
     // Raising shininess shrinks the highlight.
     let highlight = |shininess: &str| {
         let (img, v) = view(&format!("shininess{shininess}"), None, &[&format!("materials.red.shininess={shininess}")]);

@@ -3,7 +3,7 @@
 
 use super::harness::{Harness, Next};
 use super::panel::{self, Model};
-use super::present::normal_segments;
+use super::present::{light_outlines, normal_segments};
 use super::window::{Composed, Gpu, Shown, Ui};
 use super::{ViewerOptions, orbit};
 use crate::error::{Error, Result};
@@ -94,9 +94,14 @@ impl App {
         let request = Request { cost: options.cost, ..Default::default() };
         let frame = prepare(current, model, gpu, viewport, &request, harness);
         let shown = render(gpu, model, frame, harness);
-        let overlay = frame.filter(|_| model.show_normals).map(|f| {
+        // The overlay: the normals where asked for, and the area lights' outlines always.
+        let overlay = frame.and_then(|f| {
             let scene = f.scene();
-            (scene.camera.view_projection(viewport.0, viewport.1).as_mat4(), normal_segments(f))
+            let mut segments = light_outlines(scene);
+            if model.show_normals {
+                segments.extend(normal_segments(f));
+            }
+            (!segments.is_empty()).then(|| (scene.camera.view_projection(viewport.0, viewport.1).as_mat4(), segments))
         });
         let composed = Composed { frame: shown.as_ref(), overlay: overlay.as_ref(), ui: &ui };
         if let Err(e) = screenshot(gpu, model, harness, &composed) {

@@ -187,6 +187,45 @@ pub fn normal_segments(frame: &crate::prepare::Prepared) -> Vec<[f32; 3]> {
     out
 }
 
+/// World-space segments outlining the scene's area lights, so their shape and size show as they
+/// are edited: each rect light's four edges, and each sphere light's silhouette as seen from the eye
+/// (the circle of radius `r √(d² − r²) / d` across the line of sight, 32 segments).
+pub fn light_outlines(scene: &crate::scene::Scene) -> Vec<[f32; 3]> {
+    let set = scene.light_set();
+    let mut out = Vec::new();
+    let mut segment = |a: glam::DVec3, b: glam::DVec3| {
+        out.push(a.as_vec3().to_array());
+        out.push(b.as_vec3().to_array());
+    };
+    for r in &set.rects {
+        let (c, w, h) = (r.centre, r.half_width, r.half_height);
+        let corners = [c - w - h, c + w - h, c + w + h, c - w + h];
+        for i in 0..4 {
+            segment(corners[i], corners[(i + 1) % 4]);
+        }
+    }
+    for s in &set.spheres {
+        let to_eye = scene.camera.eye - s.centre;
+        let d = to_eye.length();
+        if d <= s.radius {
+            continue;
+        }
+        let axis = to_eye / d;
+        let (u, w) = axis.any_orthonormal_pair();
+        // The silhouette: tangent points at r²/d towards the eye, radius r √(d² − r²) / d.
+        let (centre, radius) =
+            (s.centre + axis * (s.radius * s.radius / d), s.radius * (d * d - s.radius * s.radius).sqrt() / d);
+        let at = |k: u32| {
+            let phi = std::f64::consts::TAU * f64::from(k) / 32.0;
+            centre + (u * phi.cos() + w * phi.sin()) * radius
+        };
+        for k in 0..32 {
+            segment(at(k), at(k + 1));
+        }
+    }
+    out
+}
+
 impl NormalsOverlay {
     /// Builds the line pipeline for `format`.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Result<Self> {
