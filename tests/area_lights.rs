@@ -314,6 +314,25 @@ fn radius_zero_is_the_point_light_bit_for_bit() {
     assert_eq!((features.point_lights, features.sphere_lights), (1, 0));
 }
 
+/// `∫ f(ω) dω` over the sphere light's cap seen from `x` by the midpoint rule on `k × k` cells even
+/// in `cos` from the cap's axis and in the angle around it (each `2π (1 − cos σ) / k²` sr).
+fn cap_integral(light: &SphereLight, x: DVec3, k: usize, f: impl Fn(DVec3) -> f64) -> f64 {
+    let to = light.centre - x;
+    let axis = to.normalize();
+    let cos_s = (1.0 - (light.radius / to.length()).powi(2)).sqrt();
+    let (t, b) = axis.any_orthonormal_pair();
+    let mut sum = 0.0;
+    for i in 0..k {
+        let c = 1.0 - (1.0 - cos_s) * (i as f64 + 0.5) / k as f64;
+        let s = (1.0 - c * c).sqrt();
+        for j in 0..k {
+            let phi = 2.0 * PI * (j as f64 + 0.5) / k as f64;
+            sum += f(axis * c + (t * phi.cos() + b * phi.sin()) * s);
+        }
+    }
+    sum * 2.0 * PI * (1.0 - cos_s) / (k * k) as f64
+}
+
 #[test]
 fn sphere_diffuse_matches_the_cap_by_hand_and_by_quadrature() {
     let n = DVec3::Y;
@@ -334,20 +353,7 @@ fn sphere_diffuse_matches_the_cap_by_hand_and_by_quadrature() {
     for (theta, d, r) in [(80.0, 2.0, 0.5), (90.0, 2.0, 0.5), (100.0, 3.0, 1.0), (95.0, 1.2, 1.0), (120.0, 2.0, 1.9)] {
         let light = light_at(theta, d, r);
         let e = sphere_diffuse(&light, DVec3::ZERO, n);
-        let axis = light.centre.normalize();
-        let cos_s = (1.0 - (r / d) * (r / d)).sqrt();
-        let (t, b) = axis.any_orthonormal_pair();
-        let k = 1500;
-        let mut q = 0.0;
-        for i in 0..k {
-            let c = 1.0 - (1.0 - cos_s) * (i as f64 + 0.5) / k as f64;
-            let s = (1.0 - c * c).sqrt();
-            for j in 0..k {
-                let phi = 2.0 * PI * (j as f64 + 0.5) / k as f64;
-                q += n.dot(axis * c + (t * phi.cos() + b * phi.sin()) * s).max(0.0);
-            }
-        }
-        q *= 2.0 * PI * (1.0 - cos_s) / (k * k) as f64;
+        let q = cap_integral(&light, DVec3::ZERO, 1500, |l| n.dot(l).max(0.0));
         // The polynomial arcs (5e-8 rad each) and the quadrature's own error.
         assert!((e - q).abs() <= 1e-7 + 1e-6 * q, "θ {theta}, d {d}, r {r}: {e} vs quadrature {q}");
     }
@@ -373,29 +379,23 @@ fn sphere_specular_meets_the_lobe_integrated_over_the_cap() {
                 };
                 let x = DVec3::new(r() * 4.0 - 2.0, 0.0, r() * 4.0 - 2.0);
                 let v = (DVec3::new(r() * 6.0 - 3.0, 0.3 + r() * 3.0, r() * 6.0 - 3.0) - x).normalize();
-                let (n, axis) = (DVec3::Y, (light.centre - x).normalize());
-                let d = (light.centre - x).length();
-                let cos_s = (1.0 - (light.radius / d).powi(2)).sqrt();
-                let (t, b) = axis.any_orthonormal_pair();
-                let k = ((8.0 * cos_s.acos() / (2.0 / (alpha + 1.0)).sqrt()) as usize).clamp(300, 3000);
-                let mut expected = 0.0;
-                for i in 0..k {
-                    let c = 1.0 - (1.0 - cos_s) * (i as f64 + 0.5) / k as f64;
-                    let s = (1.0 - c * c).sqrt();
-                    for j in 0..k {
-                        let phi = 2.0 * PI * (j as f64 + 0.5) / k as f64;
-                        let l = axis * c + (t * phi.cos() + b * phi.sin()) * s;
-                        let cos = n.dot(l);
-                        if cos > 0.0 {
-                            let base = match lobe {
-                                Lobe::Phong => v.dot(n * (2.0 * cos) - l),
-                                Lobe::Blinn => n.dot((l + v).normalize()),
-                            };
-                            expected += if alpha == 0.0 { 1.0 } else { base.max(0.0).powf(alpha) };
-                        }
+                let n = DVec3::Y;
+                let sigma = (light.radius / (light.centre - x).length()).asin();
+                let k = ((8.0 * sigma / (2.0 / (alpha + 1.0)).sqrt()) as usize).clamp(300, 3000);
+                let expected = cap_integral(&light, x, k, |l| {
+                    let cos = n.dot(l);
+                    let base = match lobe {
+                        Lobe::Phong => v.dot(n * (2.0 * cos) - l),
+                        Lobe::Blinn => n.dot((l + v).normalize()),
+                    };
+                    if !(cos > 0.0) {
+                        0.0
+                    } else if alpha == 0.0 {
+                        1.0
+                    } else {
+                        base.max(0.0).powf(alpha)
                     }
-                }
-                expected *= 2.0 * PI * (1.0 - cos_s) / (k * k) as f64;
+                });
                 let got = sphere_specular(&light, table, x, n, v, alpha);
                 let err = (got - expected).abs() / ltc_lookup(table, alpha, v.y).1;
                 sum += err;

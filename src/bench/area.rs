@@ -18,8 +18,9 @@
 //! printed beside, the reference's own convergence).
 
 use crate::compare::compare;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::gpu::{Recording, Renderer};
+use crate::lighting::f64::RectLight;
 use crate::output::Frame;
 use crate::prepare::Prepared;
 use crate::scene::{Light, Scene};
@@ -78,19 +79,17 @@ fn with_lights(scene: &Scene, lights: Vec<Light>) -> Scene {
     s
 }
 
-/// The rect light of the example as `(centre, normal, half width, half height, L · colour, area)`.
-fn rect_of(scene: &Scene) -> (DVec3, DVec3, DVec3, DVec3, DVec3, f64) {
-    let set = scene.light_set();
-    let r = set.rects[0];
-    let area = 4.0 * r.half_width.length() * r.half_height.length();
-    (r.centre, r.half_width.cross(r.half_height).normalize(), r.half_width, r.half_height, r.radiance, area)
+/// A rect light's area `A` (world units²).
+fn area_of(r: &RectLight) -> f64 {
+    4.0 * r.half_width.length() * r.half_height.length()
 }
 
 /// The rect as `k × k` spot lights at its cells' centres, each `L · A / k²` with cutoff 90°
 /// and exponent 1 (`cos θ′`).
-pub fn spot_grid(scene: &Scene, k: u32) -> Vec<Light> {
-    let (c, n, w, h, radiance, area) = rect_of(scene);
-    let power = radiance * (area / f64::from(k * k));
+pub fn spot_grid(r: &RectLight, k: u32) -> Vec<Light> {
+    let (c, w, h) = (r.centre, r.half_width, r.half_height);
+    let n = w.cross(h).normalize();
+    let power = r.radiance * (area_of(r) / f64::from(k * k));
     let intensity = power.max_element();
     let color = if intensity > 0.0 { power / intensity } else { DVec3::ZERO };
     let at = |i: u32| (f64::from(i) + 0.5) / f64::from(k) * 2.0 - 1.0;
@@ -117,16 +116,17 @@ pub const COPIES: usize = 8;
 pub fn run(renderer: &mut Renderer, quick: bool, reps: usize) -> Result<Report> {
     let size = if quick { (320, 200) } else { (640, 400) };
     let scene = example(size)?;
-    let (c, _, _, _, radiance, area) = rect_of(&scene);
-    let power = radiance * area;
+    let no_rect = || Error::Conflict("the area example has no rect light");
+    let rect = scene.lights.iter().find(|l| matches!(l, Light::Rect { .. })).cloned().ok_or_else(no_rect)?;
+    let r = scene.light_set().rects.first().copied().ok_or_else(no_rect)?;
+    let power = r.radiance * area_of(&r);
     let point = Light::Point {
-        position: c,
+        position: r.centre,
         color: power / power.max_element(),
         intensity: power.max_element(),
         range: None,
         shadow: Default::default(),
     };
-    let rect = scene.lights.iter().find(|l| matches!(l, Light::Rect { .. })).cloned().expect("the example's rect");
     let mut matte = scene.clone();
     for m in &mut matte.materials {
         m.material.specular = DVec3::ZERO;
@@ -143,7 +143,7 @@ pub fn run(renderer: &mut Renderer, quick: bool, reps: usize) -> Result<Report> 
         ("rect light".into(), 1, scene.clone()),
     ];
     for &k in grids {
-        variants.push((format!("{k}x{k} spot lights"), (k * k) as usize, with_lights(&scene, spot_grid(&scene, k))));
+        variants.push((format!("{k}x{k} spot lights"), (k * k) as usize, with_lights(&scene, spot_grid(&r, k))));
     }
     let prepared: Vec<Prepared> =
         variants.iter().map(|(_, _, s)| super::prepare(renderer, s, Default::default())).collect::<Result<_>>()?;
@@ -152,9 +152,8 @@ pub fn run(renderer: &mut Renderer, quick: bool, reps: usize) -> Result<Report> 
     let ms = super::interleaved_medians(renderer, &jobs, reps)?;
     let frames: Vec<Frame> =
         prepared.iter().map(|p| renderer.draw(p, &recording).map(|r| r.frame)).collect::<Result<_>>()?;
-    let cpu = |k: u32| {
-        crate::reference::rasterize(&with_lights(&scene, spot_grid(&scene, k)), crate::reference::Precision::F64)
-    };
+    let cpu =
+        |k: u32| crate::reference::rasterize(&with_lights(&scene, spot_grid(&r, k)), crate::reference::Precision::F64);
     let reference = cpu(64)?;
     let reference_mean_steps = compare(&cpu(32)?, &reference, None, 1).mean_steps;
     let ambient_ms = ms[0];

@@ -66,6 +66,7 @@ pub(super) fn frame_bind_group(
 ) -> wgpu::BindGroup {
     let (width, height) = (scene.output.width, scene.output.height);
     let lights = plan.lights.to_f32();
+    let area = plan.features.area_lights().then(|| AreaLightsRaw::new(&lights, plan.features.blinn));
     let view_proj = scene.camera.view_projection(width, height).as_mat4();
     let directionals = lights.directionals.len() as u32;
     let camera = CameraRaw::new(view_proj, scene.camera.eye.as_vec3(), directionals, lights.ambient);
@@ -78,9 +79,8 @@ pub(super) fn frame_bind_group(
         upload(ctx, "lights", bytemuck::bytes_of(&raw), wgpu::BufferUsages::UNIFORM)
     };
     let mut buffers = vec![(0, camera), (1, lights)];
-    if plan.features.area_lights() {
-        let raw = AreaLightsRaw::new(&plan.lights.to_f32(), plan.features.blinn);
-        buffers.push((7, upload(ctx, "area-lights", bytemuck::bytes_of(&raw), wgpu::BufferUsages::STORAGE)));
+    if let Some(raw) = &area {
+        buffers.push((7, upload(ctx, "area-lights", bytemuck::bytes_of(raw), wgpu::BufferUsages::STORAGE)));
     }
     let maps = maps.filter(|_| plan.features.shadows());
     if maps.is_some() {

@@ -97,7 +97,7 @@ impl App {
         // The overlay: the normals where asked for, and the area lights' outlines always.
         let overlay = frame.and_then(|f| {
             let scene = f.scene();
-            let mut segments = light_outlines(scene);
+            let mut segments = light_outlines(f);
             if model.show_normals {
                 segments.extend(normal_segments(f));
             }

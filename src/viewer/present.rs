@@ -190,8 +190,8 @@ pub fn normal_segments(frame: &crate::prepare::Prepared) -> Vec<[f32; 3]> {
 /// World-space segments outlining the scene's area lights, so their shape and size show as they
 /// are edited: each rect light's four edges, and each sphere light's silhouette as seen from the eye
 /// (the circle of radius `r √(d² − r²) / d` across the line of sight, 32 segments).
-pub fn light_outlines(scene: &crate::scene::Scene) -> Vec<[f32; 3]> {
-    let set = scene.light_set();
+pub fn light_outlines(frame: &crate::prepare::Prepared) -> Vec<[f32; 3]> {
+    let (scene, set) = (frame.scene(), &frame.plan().lights);
     let mut out = Vec::new();
     let mut segment = |a: glam::DVec3, b: glam::DVec3| {
         out.push(a.as_vec3().to_array());
