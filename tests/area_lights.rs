@@ -611,7 +611,7 @@ fn wgsl_area_functions_match_their_rust_twins() {
     use shade::lighting::f32 as lit;
     let lights = parity_lights();
     let set = lit::LightSet { rects: lights.clone(), ..Default::default() };
-    let raw = AreaLightsRaw::new(&set, false);
+    let raw = AreaLightsRaw::new(&set, false, &Default::default());
     assert_eq!(raw.rects.len(), lights.len());
     let rows = 5 * 7776;
     let source =

@@ -464,16 +464,17 @@ shadows = true"#,
             r#"s.toml: lights[0].shadows: not used by a rect light (area lights cast no shadows yet)"#,
         ),
         case(
-            "sphere_light_with_a_range_and_shadows",
+            "sphere_light_with_a_range_and_a_softness",
             SceneText::new().light(
                 r#"kind = "point"
 position = [0.0, 2.0, 0.0]
 radius = 0.5
 range = 4.0
-shadows = true"#,
+shadows = true
+shadow_softness = 2"#,
             ),
-            r#"s.toml: lights[0].range: not used by a point light with a radius (sphere lights have no range and cast no shadows yet)
-s.toml: lights[0].shadows: not used by a point light with a radius (sphere lights have no range and cast no shadows yet)"#,
+            r#"s.toml: lights[0].range: not used by a point light with a radius (sphere lights have no range)
+s.toml: lights[0].shadow_softness: not used by a point light with a radius (its radius sizes the penumbra)"#,
         ),
         case(
             "sphere_light_negative_radius",

@@ -281,6 +281,25 @@ fn shade_is_emission_plus_ambient_plus_every_light() {
 }
 
 #[test]
+fn a_sphere_lights_visibility_scales_its_whole_contribution() {
+    // A sphere of radius ½ two units over a matte point: its cap's irradiance is
+    // π sin²σ cos θ = π (½ / 2)² = π/16, so the point reflects L R_d π/16, scaled by V = ¼.
+    let m = lit::Material { specular: DVec3::ZERO, emissive: DVec3::ZERO, ambient: DVec3::ZERO, ..material(0.0, 1.0) };
+    let above = lit::SphereLight { centre: DVec3::new(0.0, 2.0, 0.0), radius: 0.5, radiance: DVec3::splat(3.0) };
+    let below = lit::SphereLight { centre: DVec3::new(0.0, -2.0, 0.0), ..above };
+    let set = lit::LightSet { spheres: vec![above, below], shadowed_spheres: 2, ..Default::default() };
+    let asked = std::cell::RefCell::new(Vec::new());
+    let (x, n, v) = (DVec3::ZERO, DVec3::Y, DVec3::Y);
+    let c = lit::shade_visible(&m, &set, x, n, v, false, |light, incident| {
+        asked.borrow_mut().push((light, incident.l));
+        0.25
+    });
+    // The sphere below the horizon delivers nothing: it is not asked about.
+    assert_eq!(*asked.borrow(), vec![(LightRef::Sphere(0), DVec3::Y)]);
+    assert_vec("quarter", c, m.diffuse * 3.0 * (std::f64::consts::PI / 16.0) * 0.25, 1e-12);
+}
+
+#[test]
 fn visibility_scales_each_light_it_is_asked_about() {
     let m = material(0.0, 1.0);
     let (x, n, v) = (DVec3::ZERO, DVec3::Y, DVec3::Y);
@@ -291,6 +310,7 @@ fn visibility_scales_each_light_it_is_asked_about() {
             LightRef::Point(_) => 0.5,
             LightRef::Spot(_) => 0.0,
             LightRef::Directional(_) => 1.0,
+            LightRef::Sphere(_) => unreachable!("no sphere light in the set"),
         }
     });
     assert_eq!(*asked.borrow(), vec![LightRef::Point(0), LightRef::Spot(0), LightRef::Directional(0)]);

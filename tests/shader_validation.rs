@@ -73,6 +73,7 @@ fn every_specialisation_validates() {
             for directional_lights in [0, 1, shade::lighting::constants::MAX_DIRECTIONAL_LIGHTS] {
                 for bits in 0..64u32 {
                     let on = |k: u32| bits & (1 << k) != 0;
+                    let sphere_lights = if on(3) && on(4) == on(5) { 2 } else { 0 };
                     let f = FeatureSet {
                         point_lights,
                         point_ranges: on(5),
@@ -80,7 +81,7 @@ fn every_specialisation_validates() {
                         directional_lights,
                         // Rect lights with and without specular, per pixel and per vertex.
                         rect_lights: if on(2) && on(4) != on(5) { 3 } else { 0 },
-                        sphere_lights: if on(3) && on(4) == on(5) { 2 } else { 0 },
+                        sphere_lights,
                         ambient: on(0),
                         specular: on(1),
                         emission: on(2),
@@ -97,6 +98,7 @@ fn every_specialisation_validates() {
                         shadowed_points: if on(1) { point_lights.min(2) } else { 0 },
                         shadowed_spots: if on(2) { spot_lights.min(1) } else { 0 },
                         shadowed_directionals: if on(0) { directional_lights.min(1) } else { 0 },
+                        shadowed_spheres: if on(1) { sphere_lights.min(1) } else { 0 },
                         cascades: on(0) && on(4) && directional_lights > 0,
                         storage_lights: false,
                         clustered: false,
@@ -181,11 +183,19 @@ fn the_wgsl_and_rust_twins_have_the_same_names() {
         let wgsl_text: String = wgsl.split(' ').map(read).collect();
         let (r, w) = (names(&read(rust), "pub fn "), names(&wgsl_text, "fn "));
         // `shade` and `shade_visible` are generated per feature set on the GPU (src/shader/specialize.rs);
-        // the `*_shadowed` lookups read the frame's maps, which the CPU reads in src/reference/shadow.rs.
+        // the `*_shadowed` lookups and `stored_depth` read the frame's maps, which the CPU reads in
+        // src/reference/shadow.rs.
         // `wgsl_constants` writes the WGSL's constants. `cascade_blend`'s loop is written out in
         // `directional_cascaded`, the cascades' lookup.
         let rust_only = ["shade", "shade_visible", "wgsl_constants", "cascade_blend"];
-        let wgsl_only = ["point_shadowed", "spot_shadowed", "directional_shadowed", "directional_cascaded"];
+        let wgsl_only = [
+            "point_shadowed",
+            "spot_shadowed",
+            "directional_shadowed",
+            "directional_cascaded",
+            "sphere_shadowed",
+            "stored_depth",
+        ];
         let missing_wgsl: Vec<_> = r.iter().filter(|n| !w.contains(*n) && !rust_only.contains(&n.as_str())).collect();
         let missing_rust: Vec<_> = w.iter().filter(|n| !r.contains(*n) && !wgsl_only.contains(&n.as_str())).collect();
         assert!(missing_wgsl.is_empty(), "{rust} functions without a twin in {wgsl}: {missing_wgsl:?}");

@@ -24,7 +24,7 @@ struct SphereLight {
     centre: vec3<f32>,
     radius: f32,
     radiance: vec3<f32>,
-    _pad0: f32,
+    shadow: u32,  // the first of its cube's shadow views (shadowed spheres only)
 }
 
 struct AreaLights {

@@ -6,6 +6,8 @@
 //! - one point light at the rect's centre (intensity `L · A`, the far-field equivalent): the
 //!   light an area light replaces;
 //! - the rect light (Lambert's polygon formula and the LTC specular);
+//! - a sphere light of the same power (radius `√(A/π)`), and the shadow rows: the point light
+//!   with a 512² cube (PCF r = 1), the sphere light with soft shadows (a 512² cube);
 //! - the rect sampled by `n = k²` spot lights on a stratified grid (exponent 1, cutoff 90°:
 //!   each `L · A / n · cos θ′ / d²`) — what an engine without area lights draws, converging to
 //!   the exact integral as `n` grows (a Monte Carlo evaluation with the same `n` samples at
@@ -23,7 +25,7 @@ use crate::gpu::{Recording, Renderer};
 use crate::lighting::f64::RectLight;
 use crate::output::Frame;
 use crate::prepare::Prepared;
-use crate::scene::{Light, Scene};
+use crate::scene::{Light, Scene, Shadow};
 use glam::DVec3;
 use std::fmt::Write;
 
@@ -108,6 +110,29 @@ pub fn spot_grid(r: &RectLight, k: u32) -> Vec<Light> {
         .collect()
 }
 
+/// The radius of a sphere light of the rect's power (`L π r² = L A`).
+fn sphere_radius(r: &RectLight) -> f64 {
+    (area_of(r) / std::f64::consts::PI).sqrt()
+}
+
+/// The shadow rows' lights, from the point light at the rect's centre: it with a 512² cube
+/// (PCF r = 1), a sphere light of the rect's power and radius [`sphere_radius`] there, and the
+/// sphere with soft shadows (a 512² cube).
+fn shadow_lights(point: &Light, r: &RectLight) -> (Light, Light, Light) {
+    let cube = Shadow { enabled: true, resolution: 512, softness: 1 };
+    let shadowed = match point.clone() {
+        Light::Point { position, color, intensity, range, .. } => {
+            Light::Point { position, color, intensity, range, shadow: cube }
+        }
+        other => other,
+    };
+    let (position, radiance) = (r.centre, r.radiance.max_element());
+    let color = r.radiance / radiance;
+    let sphere = |shadow| Light::Sphere { position, radius: sphere_radius(r), color, intensity: radiance, shadow };
+    let soft = Shadow { softness: crate::lighting::constants::SOFT_SHADOW_REACH, ..cube };
+    (shadowed, sphere(Shadow { enabled: false, ..soft }), sphere(soft))
+}
+
 /// Copies of the light in the cost rows: the light's share of a frame then stands well above the
 /// machine's noise (on lavapipe one point light is a tenth of a millisecond of a 4 ms frame).
 pub const COPIES: usize = 8;
@@ -133,20 +158,27 @@ pub fn run(renderer: &mut Renderer, quick: bool, reps: usize) -> Result<Report> 
     }
     let copies = |l: &Light| vec![l.clone(); COPIES];
     let grids: &[u32] = if quick { &[1, 2, 4, 8] } else { &[1, 2, 4, 8, 16] };
-    let mut variants: Vec<(String, usize, Scene)> = vec![
-        ("ambient alone".into(), 0, with_lights(&scene, vec![])),
-        (format!("{COPIES} point lights"), COPIES, with_lights(&scene, copies(&point))),
-        (format!("{COPIES} rect lights (polygon formula + LTC)"), COPIES, with_lights(&scene, copies(&rect))),
-        (format!("{COPIES} point lights, diffuse only"), COPIES, with_lights(&matte, copies(&point))),
-        (format!("{COPIES} rect lights, diffuse only (polygon formula)"), COPIES, with_lights(&matte, copies(&rect))),
-        ("point light (L·A at the centre)".into(), 1, with_lights(&scene, vec![point])),
-        ("rect light".into(), 1, scene.clone()),
+    let (shadowed, sphere, soft) = shadow_lights(&point, &r);
+    // (what lights it, lights evaluated, scene, the row whose per-light cost it is a multiple of)
+    let cost =
+        |name: String, light: &Light, base: &Scene, of: usize| (name, COPIES, with_lights(base, copies(light)), of);
+    let mut variants: Vec<(String, usize, Scene, usize)> = vec![
+        ("ambient alone".into(), 0, with_lights(&scene, vec![]), 1),
+        cost(format!("{COPIES} point lights"), &point, &scene, 1),
+        cost(format!("{COPIES} rect lights (polygon formula + LTC)"), &rect, &scene, 1),
+        cost(format!("{COPIES} point lights, diffuse only"), &point, &matte, 3),
+        cost(format!("{COPIES} rect lights, diffuse only (polygon formula)"), &rect, &matte, 3),
+        cost(format!("{COPIES} point lights, shadowed (PCF r = 1, 512²)"), &shadowed, &scene, 1),
+        cost(format!("{COPIES} sphere lights (r = {:.2}, same power)", sphere_radius(&r)), &sphere, &scene, 1),
+        cost(format!("{COPIES} sphere lights, soft shadows (512²)"), &soft, &scene, 1),
+        ("point light (L·A at the centre)".into(), 1, with_lights(&scene, vec![point]), 1),
+        ("rect light".into(), 1, scene.clone(), 1),
     ];
     for &k in grids {
-        variants.push((format!("{k}x{k} spot lights"), (k * k) as usize, with_lights(&scene, spot_grid(&r, k))));
+        variants.push((format!("{k}x{k} spot lights"), (k * k) as usize, with_lights(&scene, spot_grid(&r, k)), 1));
     }
     let prepared: Vec<Prepared> =
-        variants.iter().map(|(_, _, s)| super::prepare(renderer, s, Default::default())).collect::<Result<_>>()?;
+        variants.iter().map(|(_, _, s, _)| super::prepare(renderer, s, Default::default())).collect::<Result<_>>()?;
     let recording = Recording::default();
     let jobs: Vec<(&Prepared, Recording)> = prepared.iter().map(|p| (p, recording)).collect();
     let ms = super::interleaved_medians(renderer, &jobs, reps)?;
@@ -159,24 +191,22 @@ pub fn run(renderer: &mut Renderer, quick: bool, reps: usize) -> Result<Report> 
     let ambient_ms = ms[0];
     // Each light's cost over one point light's (the 8 point lights' share, per light), with
     // the diffuse-only rows over the diffuse-only point lights.
-    let point_ms = |i: usize| (ms[if i == 3 || i == 4 { 3 } else { 1 }] - ambient_ms) / COPIES as f64;
+    let point_ms = |of: usize| (ms[of] - ambient_ms) / COPIES as f64;
     let rows = variants
         .iter()
         .zip(&ms)
         .zip(&frames)
-        .enumerate()
         .skip(1)
-        .map(|(i, (((method, lights, scene), &gpu_ms), frame))| {
+        .map(|(((method, lights, _, of), &gpu_ms), frame)| {
             // The cost rows' images hold 8 copies: no error against the one light's reference.
-            let single = scene.lights.iter().filter(|l| !matches!(l, Light::Ambient { .. })).count() != COPIES || i > 4;
-            let stats = single.then(|| compare(frame, &reference, None, 1));
+            let stats = (*lights != COPIES).then(|| compare(frame, &reference, None, 1));
             let light_ms = gpu_ms - ambient_ms;
             Row {
                 method: method.clone(),
                 lights: *lights,
                 gpu_ms,
                 light_ms,
-                x_point: light_ms / *lights.max(&1) as f64 / point_ms(i),
+                x_point: light_ms / *lights.max(&1) as f64 / point_ms(*of),
                 mean_steps: stats.as_ref().map_or(f64::NAN, |s| s.mean_steps),
                 p99_steps: stats.map_or(0, |s| s.p99_steps),
             }

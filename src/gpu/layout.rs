@@ -137,8 +137,8 @@ gpu_struct! {
         radius: f32,
         /// `L`.
         radiance: [f32; 3],
-        /// Padding.
-        _pad0: f32,
+        /// The first of its cube's shadow views (shadowed sphere lights: the first of the array).
+        shadow: u32,
     }
 }
 

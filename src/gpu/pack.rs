@@ -105,8 +105,9 @@ fn directional_lights<'a>(
 }
 
 impl AreaLightsRaw {
-    /// Packs a light set's rect and sphere lights and the LTC table of its lobe (`blinn`: Blinn-Phong).
-    pub fn new(set: &lit::LightSet, blinn: bool) -> Self {
+    /// Packs a light set's rect and sphere lights (a shadowed sphere with its first view in
+    /// `shadows`) and the LTC table of its lobe (`blinn`: Blinn-Phong).
+    pub fn new(set: &lit::LightSet, blinn: bool, shadows: &crate::plan::ShadowViews) -> Self {
         let mut raw = Self::zeroed();
         fill(
             &mut raw.rects,
@@ -120,11 +121,11 @@ impl AreaLightsRaw {
         );
         fill(
             &mut raw.spheres,
-            set.spheres.iter().map(|s| SphereLightRaw {
+            set.spheres.iter().enumerate().map(|(i, s)| SphereLightRaw {
                 centre: s.centre.into(),
                 radius: s.radius,
                 radiance: s.radiance.into(),
-                _pad0: 0.0,
+                shadow: shadows.spheres.get(i).copied().unwrap_or(0),
             }),
         );
         fill(&mut raw.ltc, lit::ltc_table(blinn).iter().map(|&e| e.into()));

@@ -66,7 +66,7 @@ pub(super) fn frame_bind_group(
 ) -> wgpu::BindGroup {
     let (width, height) = (scene.output.width, scene.output.height);
     let lights = plan.lights.to_f32();
-    let area = plan.features.area_lights().then(|| AreaLightsRaw::new(&lights, plan.features.blinn));
+    let area = plan.features.area_lights().then(|| AreaLightsRaw::new(&lights, plan.features.blinn, &plan.shadows));
     let view_proj = scene.camera.view_projection(width, height).as_mat4();
     let directionals = lights.directionals.len() as u32;
     let camera = CameraRaw::new(view_proj, scene.camera.eye.as_vec3(), directionals, lights.ambient);

@@ -29,6 +29,12 @@ pub const MAX_CASCADES: u32 = 4;
 pub const CASCADE_BLEND: f64 = 0.1;
 /// Largest PCF radius in texels (a `(2r+2)²` texel footprint).
 pub const MAX_SHADOW_SOFTNESS: u32 = 8;
+/// A sphere light's soft shadow (percentage-closer soft shadows, `lighting::soft_visibility`):
+/// the most texels of its map a penumbra's half-width and the blocker search reach, so a lookup
+/// reads at most `(2 · SOFT_SHADOW_REACH + 3)²` texels; the cube's faces keep that margin.
+pub const SOFT_SHADOW_REACH: u32 = 16;
+/// The blocker search reads every `SOFT_SHADOW_SEARCH_STEP`-th texel of its square (`17²` taps).
+pub const SOFT_SHADOW_SEARCH_STEP: u32 = 2;
 /// Smallest shadow-map side in texels.
 pub const MIN_SHADOW_RESOLUTION: u32 = 16;
 /// Largest shadow-map side in texels.
@@ -114,6 +120,8 @@ pub fn wgsl_constants() -> Vec<(&'static str, &'static str, String)> {
         ("SHADOW_SLOPE_BIAS", "f32", format!("{SHADOW_SLOPE_BIAS:?}")),
         ("SHADOW_DEPTH_BIAS", "f32", format!("{SHADOW_DEPTH_BIAS:e}")),
         ("SHADOW_MAX_SLOPE", "f32", format!("{SHADOW_MAX_SLOPE:?}")),
+        ("SOFT_SHADOW_REACH", "u32", format!("{SOFT_SHADOW_REACH}u")),
+        ("SOFT_SHADOW_SEARCH_STEP", "u32", format!("{SOFT_SHADOW_SEARCH_STEP}u")),
         ("MIN_DIST_SQ", "f32", format!("{MIN_DIST_SQ:e}")),
         ("MIN_VEC_LEN_SQ", "f32", format!("{MIN_VEC_LEN_SQ:e}")),
         ("MAX_RADIANCE", "f32", format!("{MAX_RADIANCE:?}")),

@@ -18,6 +18,8 @@ pub enum LightRef {
     Spot(usize),
     /// `directionals[i]`.
     Directional(usize),
+    /// `spheres[i]`.
+    Sphere(usize),
 }
 
 /// `v` rounded to `f32`, clamped to the finite range (huge radiance stays finite).
@@ -81,6 +83,7 @@ impl f64::LightSet {
             shadowed_points: self.shadowed_points,
             shadowed_spots: self.shadowed_spots,
             shadowed_directionals: self.shadowed_directionals,
+            shadowed_spheres: self.shadowed_spheres,
         }
     }
 }

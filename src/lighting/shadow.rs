@@ -28,6 +28,7 @@
 use super::{Mat4, Real, Vec2, Vec3, Vec4};
 use crate::lighting::constants::{
     CASCADE_BLEND, SHADOW_DEPTH_BIAS, SHADOW_MAX_SLOPE, SHADOW_NORMAL_OFFSET, SHADOW_SLOPE_BIAS,
+    SOFT_SHADOW_SEARCH_STEP,
 };
 
 /// One shadow view: a depth map rendered from a light.
@@ -84,22 +85,47 @@ pub fn pcf_weight(k: u32, last: u32, frac: Real) -> Real {
     1.0
 }
 
-/// Visibility of the light at `x` (geometric normal `g`, unit, facing the light) in
-/// `view`, reading stored depths with `fetch(column, row)` (clamped to the map):
-/// `1 −` the PCF mean of `[z_plane − bias > z_stored]` (occluded taps), in `[0, 1]`;
-/// exactly 1 where no tap is occluded and outside the view.
-pub fn view_visibility(view: &ShadowView, x: Vec3, g: Vec3, fetch: impl Fn(u32, u32) -> Real) -> Real {
+/// Where a lookup of `x` (geometric normal `g`, unit, facing the light) reads a view: the
+/// normal-offset point's continuous texel coordinates `(u, v)` (texel centres at integers),
+/// its device depth `z` and clip `w` (its distance along the view's axis; 1 orthographic),
+/// the receiver plane's depth slope per texel and the depth bias.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lookup {
+    /// Column, continuous.
+    pub u: Real,
+    /// Row, continuous.
+    pub v: Real,
+    /// Device depth in `[0, 1]`.
+    pub z: Real,
+    /// Clip `w`.
+    pub w: Real,
+    /// `(∂z/∂u, ∂z/∂v)` of the receiver plane.
+    pub slope: Vec2,
+    /// `SHADOW_DEPTH_BIAS + SHADOW_SLOPE_BIAS · (|∂z/∂u| + |∂z/∂v|)`.
+    pub bias: Real,
+}
+
+/// Whether `stored`, the depth at texel `(tx, ty)`, occludes the receiver plane of lookup `at`
+/// there: `z_plane − bias > z_stored`.
+pub fn occludes(at: &Lookup, tx: Real, ty: Real, stored: Real) -> bool {
+    let z = at.z + at.slope.x * (tx - at.u) + at.slope.y * (ty - at.v);
+    !(z - at.bias <= stored)
+}
+
+/// The lookup of `x` (geometric normal `g` facing the light) in `view`; `None` behind a
+/// perspective view or outside its frustum (nothing is known to occlude it there).
+pub fn shadow_lookup(view: &ShadowView, x: Vec3, g: Vec3) -> Option<Lookup> {
     let w = (view.view_proj * x.extend(1.0)).w;
     // Guards points behind a perspective view or at its eye: no map covers them.
     if !(w > 0.0) {
-        return 1.0;
+        return None;
     }
     let p = x + g * (SHADOW_NORMAL_OFFSET as Real * view.texel * w);
     let clip = view.view_proj * p.extend(1.0);
     let ndc = clip.truncate() / clip.w;
     // Outside the view's frustum: nothing is known to occlude it.
     if !(clip.w > 0.0 && ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0 && ndc.z >= 0.0 && ndc.z <= 1.0) {
-        return 1.0;
+        return None;
     }
     let res = view.resolution;
     let slope = receiver_slope(view.inverse.transpose() * g.extend(-g.dot(p)), res);
@@ -107,19 +133,28 @@ pub fn view_visibility(view: &ShadowView, x: Vec3, g: Vec3, fetch: impl Fn(u32, 
     // Continuous texel coordinates with texel centres at integers.
     let u = (ndc.x * 0.5 + 0.5) * res - 0.5;
     let v = (0.5 - ndc.y * 0.5) * res - 0.5;
+    Some(Lookup { u, v, z: ndc.z, w: clip.w, slope, bias })
+}
+
+/// Visibility of the light at `x` (geometric normal `g`, unit, facing the light) in
+/// `view`, reading stored depths with `fetch(column, row)` (clamped to the map):
+/// `1 −` the PCF mean of `[z_plane − bias > z_stored]` (occluded taps), in `[0, 1]`;
+/// exactly 1 where no tap is occluded and outside the view.
+pub fn view_visibility(view: &ShadowView, x: Vec3, g: Vec3, fetch: impl Fn(u32, u32) -> Real) -> Real {
+    let Some(at) = shadow_lookup(view, x, g) else { return 1.0 };
+    let (u, v) = (at.u, at.v);
     let (u0, v0) = (u.floor(), v.floor());
     let r = view.softness;
     let last = 2 * r + 1;
-    let max = res - 1.0;
+    let max = view.resolution - 1.0;
     let mut occluded: Real = 0.0;
     for j in 0..=last {
         let ty = v0 - r as Real + j as Real;
         let wy = pcf_weight(j, last, v - v0);
         for i in 0..=last {
             let tx = u0 - r as Real + i as Real;
-            let z = ndc.z + slope.x * (tx - u) + slope.y * (ty - v);
             let stored = fetch(tx.clamp(0.0, max) as u32, ty.clamp(0.0, max) as u32);
-            if !(z - bias <= stored) {
+            if occludes(&at, tx, ty, stored) {
                 occluded += pcf_weight(i, last, u - u0) * wy;
             }
         }
@@ -127,6 +162,84 @@ pub fn view_visibility(view: &ShadowView, x: Vec3, g: Vec3, fetch: impl Fn(u32, 
     // Summing the occluded weight keeps a fully lit point at exactly 1.
     let taps = (2 * r + 1) as Real;
     (1.0 - occluded / (taps * taps)).max(0.0)
+}
+
+/// The clip `w` (distance along the view's axis) of the point stored at texel `(tx, ty)`
+/// with device depth `z`: `1 / (P⁻¹ (x_ndc, y_ndc, z, 1)).w`.
+pub fn stored_distance(view: &ShadowView, tx: Real, ty: Real, z: Real) -> Real {
+    let res = view.resolution;
+    let ndc = Vec4::new(((tx + 0.5) / res - 0.5) * 2.0, (0.5 - (ty + 0.5) / res) * 2.0, z, 1.0);
+    1.0 / (view.inverse * ndc).w
+}
+
+/// A sphere light's visibility at `x` (geometric normal `g` facing it) in `view`, a face of
+/// its cube (the light's centre the eye), by percentage-closer soft shadows with the
+/// sphere's `radius` (world units), reading depths with `fetch` as [`view_visibility`] does.
+///
+/// Seen from `x` at distance `w` (along the view's axis), the light spans a cone of radius
+/// `R (w − w_b) / w` at the distance `w_b` of a blocker; in texels of that depth
+/// (`texel · w_b` world units each) a stored point `δ` texels from `x`'s lookup blocks part of
+/// the light only if `δ · w_b ≤ (R / texel)(w − w_b) / w`. The **blocker search** reads every
+/// `s`-th texel ([`SOFT_SHADOW_SEARCH_STEP`]) within `softness` (the plan's
+/// [`SOFT_SHADOW_REACH`](crate::lighting::constants::SOFT_SHADOW_REACH)) and averages `w_b` over
+/// the occluding taps inside that cone, or where none is, over those within `s` of it (so a
+/// blocker's sliver inside the cone, thinner than the taps' spacing, is not missed: the filter
+/// then finds how much it hides); none: 1, exactly. By similar triangles the penumbra's
+/// half-width at `x` is `R (w − w̄_b) / w̄_b` world units, `h = (R / texel)(w − w̄_b) / (w̄_b w)`
+/// texels, clamped to `[½, softness]`. The **filter** is a disc of radius `h` (the light's
+/// silhouette from `x`, so a straight edge gets the disc-segment profile a sphere's penumbra
+/// has): texel weights `clamp(h + ½ − δ, 0, 1)`, visibility `1 − Σ occluded / Σ weights`.
+pub fn soft_visibility(view: &ShadowView, x: Vec3, g: Vec3, radius: Real, fetch: impl Fn(u32, u32) -> Real) -> Real {
+    let Some(at) = shadow_lookup(view, x, g) else { return 1.0 };
+    let (u0, v0) = (at.u.round(), at.v.round());
+    let reach = (view.softness as Real).max(0.5);
+    let cone = radius / view.texel;
+    let max = view.resolution - 1.0;
+    let read = |tx: Real, ty: Real| fetch(tx.clamp(0.0, max) as u32, ty.clamp(0.0, max) as u32);
+    let offset = |tx: Real, ty: Real| Vec2::new(tx - at.u, ty - at.v).length();
+    let step = SOFT_SHADOW_SEARCH_STEP as Real;
+    let taps = (view.softness / SOFT_SHADOW_SEARCH_STEP) as i32;
+    // Blockers inside the cone, and within a tap's spacing of it.
+    let (mut inside, mut near) = (Vec2::ZERO, Vec2::ZERO);
+    for j in -taps..=taps {
+        let ty = v0 + j as Real * step;
+        for i in -taps..=taps {
+            let tx = u0 + i as Real * step;
+            let stored = read(tx, ty);
+            if occludes(&at, tx, ty, stored) {
+                let wb = stored_distance(view, tx, ty, stored);
+                let (delta, reach_b) = (offset(tx, ty), cone * (at.w - wb) / at.w);
+                if delta * wb <= reach_b {
+                    inside += Vec2::new(1.0, wb);
+                } else if (delta - step) * wb <= reach_b {
+                    near += Vec2::new(1.0, wb);
+                }
+            }
+        }
+    }
+    let found = if inside.x > 0.0 { inside } else { near };
+    // Guards receivers no blocker can shade: fully lit, exactly.
+    if !(found.x > 0.0) {
+        return 1.0;
+    }
+    let wb = found.y / found.x;
+    let h = (cone * (at.w - wb) / (wb * at.w)).clamp(0.5, reach);
+    let m = (h + 1.0).ceil() as i32;
+    let (mut total, mut occluded): (Real, Real) = (0.0, 0.0);
+    for j in -m..=m {
+        let ty = v0 + j as Real;
+        for i in -m..=m {
+            let tx = u0 + i as Real;
+            let weight = (h + 0.5 - offset(tx, ty)).clamp(0.0, 1.0);
+            if weight > 0.0 {
+                total += weight;
+                if occludes(&at, tx, ty, read(tx, ty)) {
+                    occluded += weight;
+                }
+            }
+        }
+    }
+    (1.0 - occluded / total).max(0.0)
 }
 
 /// Weight in `[0, 1]` of the cascade `view` (orthographic) at `x`: with `e` the larger of

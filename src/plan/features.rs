@@ -56,6 +56,8 @@ pub struct FeatureSet {
     pub shadowed_spots: u32,
     /// Directional lights that cast shadows (the first of the directional array).
     pub shadowed_directionals: u32,
+    /// Sphere lights that cast (soft) shadows (the first of the sphere-light array).
+    pub shadowed_spheres: u32,
     /// Any shadowed directional light with more than one cascade (the lookup then blends
     /// cascades, `shaders/fragments/cascades.wgsl`).
     pub cascades: bool,
@@ -171,6 +173,7 @@ impl FeatureSet {
             shadowed_points: set.shadowed_points as u32,
             shadowed_spots: set.shadowed_spots as u32,
             shadowed_directionals: set.shadowed_directionals as u32,
+            shadowed_spheres: set.shadowed_spheres as u32,
             cascades: scene.lights.iter().any(|l| l.shadow_views() > 1 && matches!(l, Light::Directional { .. })),
             storage_lights: set.needs_storage(),
             clustered: false,
@@ -198,7 +201,7 @@ impl FeatureSet {
 
     /// Whether any light casts shadows (the frame then has shadow passes and maps).
     pub fn shadows(&self) -> bool {
-        self.shadowed_points + self.shadowed_spots + self.shadowed_directionals > 0
+        self.shadowed_points + self.shadowed_spots + self.shadowed_directionals + self.shadowed_spheres > 0
     }
 
     /// The unspecialised renderer's shader: every light kind and term present, each loop
@@ -264,8 +267,12 @@ impl fmt::Display for FeatureSet {
                 (true, true) => "mask and blend",
             },
             if self.shadows() {
+                let spheres = match self.shadowed_spheres {
+                    0 => String::new(),
+                    n => format!(", {n} sphere"),
+                };
                 format!(
-                    "{} point, {} spot, {} directional",
+                    "{} point, {} spot, {} directional{spheres}",
                     self.shadowed_points, self.shadowed_spots, self.shadowed_directionals
                 )
             } else {

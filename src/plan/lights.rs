@@ -77,6 +77,7 @@ impl LightList {
             shadowed_points: self.shadowed_points as usize,
             shadowed_spots: self.shadowed_spots as usize,
             shadowed_directionals: set.shadowed_directionals,
+            shadowed_spheres: set.shadowed_spheres,
         }
     }
 }

@@ -15,7 +15,7 @@
 //!   any caster between the light and a receiver is in the map.
 //! - **Spot** lights with a cutoff up to [`SPOT_CUBE_CUTOFF_DEG`](crate::lighting::constants::SPOT_CUBE_CUTOFF_DEG): one perspective view
 //!   down the axis, its field of view the cone's.
-//! - **Point** lights (and wider spots): a cube of six 90° perspective views (+X, −X, +Y,
+//! - **Point** lights (and wider spots, and sphere lights from their centre): a cube of six 90° perspective views (+X, −X, +Y,
 //!   −Y, +Z, −Z), chosen over dual-paraboloid maps because each face is an ordinary
 //!   perspective rasterisation (straight edges stay straight, so the CPU rasteriser mirrors
 //!   it exactly), texel density is even to within 3√3 instead of 4×, and filtering needs no
@@ -70,6 +70,8 @@ pub struct ShadowViews {
     pub spots: Vec<(u32, bool)>,
     /// Per shadowed directional light: its first view and how many cascades follow from it.
     pub directionals: Vec<(u32, u32)>,
+    /// Per shadowed sphere light, the first of its cube's six views.
+    pub spheres: Vec<u32>,
 }
 
 impl ShadowViews {
@@ -162,7 +164,12 @@ impl ShadowViews {
                 self.points.push(first);
                 self.views.extend(cube_views(position, bounds, &shadow));
             }
-            Light::Ambient { .. } | Light::Rect { .. } | Light::Sphere { .. } => {}
+            // The cube looks from the sphere's centre; its faces keep the soft filter's margin.
+            Light::Sphere { position, .. } => {
+                self.spheres.push(first);
+                self.views.extend(cube_views(position, bounds, &shadow));
+            }
+            Light::Ambient { .. } | Light::Rect { .. } => {}
         }
     }
 }
@@ -249,7 +256,7 @@ pub fn coverage_side(scene: &Scene, light: &Light, (c, r): (DVec3, f64)) -> u32 
         Light::Point { position, range: Some(range), .. } | Light::Spot { position, range: Some(range), .. } => {
             Some((position, range))
         }
-        Light::Point { .. } | Light::Spot { .. } => Some((c, r)),
+        Light::Point { .. } | Light::Spot { .. } | Light::Sphere { .. } => Some((c, r)),
         _ => None,
     };
     let pixels = match reach {

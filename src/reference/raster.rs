@@ -249,7 +249,7 @@ impl Lights {
         match light {
             LightRef::Point(k) => LightRef::Point(self.list.points[k] as usize),
             LightRef::Spot(k) => LightRef::Spot(self.list.spots[k] as usize),
-            directional => directional,
+            unlisted => unlisted,
         }
     }
 }

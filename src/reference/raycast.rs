@@ -214,9 +214,13 @@ struct World<'a> {
 
 /// Exact visibility of `light` from `x` (outward normal `normal`, incident `incident`):
 /// 0 where a shadow ray towards the light hits a casting object first, else 1; 1 for
-/// lights without shadows and where the light's contribution is 0 anyway.
+/// lights without shadows and where the light's contribution is 0 anyway. A shadowed
+/// sphere light's is the unblocked fraction of [`CAP_RAYS`]² rays over its cap.
 fn shadow_ray(world: &World, light: LightRef, x: DVec3, (n, normal): (DVec3, DVec3), incident: &lit::Incident) -> f64 {
     let set = &world.lights;
+    if let LightRef::Sphere(i) = light {
+        return if i < set.shadowed_spheres { cap_visibility(world, &set.spheres[i], x, normal) } else { 1.0 };
+    }
     let reach = match light {
         LightRef::Point(i) if i < set.shadowed_points => set.points[i].position.distance(x),
         LightRef::Spot(i) if i < set.shadowed_spots => set.spots[i].position.distance(x),
@@ -231,6 +235,40 @@ fn shadow_ray(world: &World, light: LightRef, x: DVec3, (n, normal): (DVec3, DVe
     let origin = x + lit::facing_light(normal, incident.l) * eps;
     let blocked = nearest(&world.casters, origin, incident.l, eps, reach - 2.0 * eps).is_some();
     if blocked { 0.0 } else { 1.0 }
+}
+
+/// Rings and sectors of the rays [`cap_visibility`] casts.
+pub const CAP_RAYS: u32 = 8;
+
+/// The fraction of the cap a sphere light subtends from `x` (surface normal `normal`)
+/// that no caster hides: rays through the centres of `CAP_RAYS` rings of equal solid angle
+/// by `CAP_RAYS` sectors, each up to the sphere; 1 inside it.
+fn cap_visibility(world: &World, light: &lit::SphereLight, x: DVec3, normal: DVec3) -> f64 {
+    let to = light.centre - x;
+    let d = to.length();
+    // Guards a point inside (or on) the sphere: nothing lies between it and the light.
+    if !(d > light.radius) {
+        return 1.0;
+    }
+    let axis = to / d;
+    let cos_sigma = (1.0 - (light.radius / d).powi(2)).sqrt();
+    let (t, b) = axis.any_orthonormal_pair();
+    let eps = 1e-9 * (1.0 + x.abs().max_element());
+    let origin = x + lit::facing_light(normal, axis) * eps;
+    let k = f64::from(CAP_RAYS);
+    let mut open = 0u32;
+    for ring in 0..CAP_RAYS {
+        let c = 1.0 - (1.0 - cos_sigma) * (f64::from(ring) + 0.5) / k;
+        let s = (1.0 - c * c).max(0.0).sqrt();
+        for sector in 0..CAP_RAYS {
+            let phi = std::f64::consts::TAU * (f64::from(sector) + 0.5) / k;
+            let dir = axis * c + (t * phi.cos() + b * phi.sin()) * s;
+            // Up to where the ray meets the sphere: d c − √(r² − d² s²).
+            let reach = d * c - (light.radius * light.radius - d * d * s * s).max(0.0).sqrt();
+            open += u32::from(nearest(&world.casters, origin, dir, eps, reach - 2.0 * eps).is_none());
+        }
+    }
+    f64::from(open) / (k * k)
 }
 
 /// Radiance along one camera ray, or `None` where it misses everything.

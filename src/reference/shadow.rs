@@ -61,6 +61,17 @@ impl ShadowMaps {
         (n, g): (DVec3, DVec3),
         incident: &Incident,
     ) -> f64 {
+        // A sphere light's contribution is not 0 where it is asked (its centre may lie below
+        // the horizon while part of it does not).
+        if let LightRef::Sphere(i) = light {
+            if i >= set.shadowed_spheres {
+                return 1.0;
+            }
+            let sphere = &set.spheres[i];
+            let view = self.views.spheres[i] + lit::cube_face(x - sphere.centre);
+            let g = lit::facing_light(g, incident.l);
+            return lit::soft_visibility(&self.views.views[view as usize], x, g, sphere.radius, self.depths(view));
+        }
         if !lit::needs_visibility(incident, n) {
             return 1.0;
         }
@@ -89,8 +100,12 @@ impl ShadowMaps {
 
     /// Visibility at `x` (geometric normal `g` facing the light) in view `view`.
     fn view_visibility(&self, view: u32, x: DVec3, g: DVec3) -> f64 {
-        let (v, map) = (&self.views.views[view as usize], &self.maps[view as usize]);
-        let side = v.resolution as usize;
-        lit::view_visibility(v, x, g, |col, row| map[row as usize * side + col as usize] as f64)
+        lit::view_visibility(&self.views.views[view as usize], x, g, self.depths(view))
+    }
+
+    /// The stored depth at `(column, row)` of view `view`'s map.
+    fn depths(&self, view: u32) -> impl Fn(u32, u32) -> f64 + '_ {
+        let (map, side) = (&self.maps[view as usize], self.views.views[view as usize].resolution as usize);
+        move |col, row| map[row as usize * side + col as usize] as f64
     }
 }

@@ -177,6 +177,12 @@ fn set_light(light: &mut Light, index: usize, field: &str, text: &str) -> Result
     let value = toml_value(&path, text)?;
     let mut table = toml::Table::try_from(super::save::raw_light(light)).map_err(|e| invalid(&path, e.to_string()))?;
     table.insert(field.to_owned(), value);
+    // A light turning from point to sphere or back keeps its shadows on, with the map and
+    // filter defaults of what it becomes (a sphere's penumbra is its radius's).
+    if field == "radius" {
+        table.remove("shadow_softness");
+        table.remove("shadow_resolution");
+    }
     let raw: super::raw::RawLight = serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
         let message = e.inner().to_string();
         // One line: toml adds where ("in `field`"), which the path already says.

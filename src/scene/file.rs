@@ -4,12 +4,14 @@
 //! path); conversion catches kinds, references and per-kind fields; then
 //! [`Scene::validate`] checks values. Every error names the field.
 
+use super::DEFAULT_SOFT_SHADOW_RESOLUTION;
 use super::raw::{RawCamera, RawLight, RawMaterial, RawObject, RawOutput, RawScale, RawScene, V3};
 use super::{
     AlphaMode, Camera, Cascades, Light, MaterialMaps, NamedMaterial, Object, Output, Scene, Shading, Shadow, Shape,
     SpecularModel, Transform, default_material,
 };
 use crate::error::{Error, FieldError, Result};
+use crate::lighting::constants::SOFT_SHADOW_REACH;
 use crate::lighting::f64 as lit;
 use crate::output::ToneMap;
 use crate::texture::{Filter, Sampler, Texture, TextureMap, Wrap};
@@ -390,9 +392,13 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
             match raw.radius {
                 // Radius 0 (or none) is the point light itself.
                 Some(radius) if radius != 0.0 => {
-                    let what = "a point light with a radius (sphere lights have no range and cast no shadows yet)";
-                    reject_unused(&path, what, &[&range_field[..], &shadow_fields[..]].concat(), errors);
-                    Some(Light::Sphere { position, radius, color, intensity })
+                    let what = "a point light with a radius (sphere lights have no range)";
+                    reject_unused(&path, what, &range_field, errors);
+                    let what = "a point light with a radius (its radius sizes the penumbra)";
+                    reject_unused(&path, what, &[("shadow_softness", raw.shadow_softness.is_some())], errors);
+                    let resolution = raw.shadow_resolution.unwrap_or(DEFAULT_SOFT_SHADOW_RESOLUTION);
+                    let shadow = Shadow { resolution, softness: SOFT_SHADOW_REACH, ..shadow };
+                    Some(Light::Sphere { position, radius, color, intensity, shadow })
                 }
                 _ => Some(Light::Point { shadow, position, color, intensity, range: raw.range }),
             }

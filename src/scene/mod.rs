@@ -131,7 +131,8 @@ pub enum Light {
     /// A sphere light: a point light with a `radius`, its surface of radiance `L` (in the file: a
     /// `point` light with `radius > 0`; radius 0 is [`Light::Point`], bit for bit). A Lambertian
     /// point receives `R_d L ∫_cap max(n·l, 0) dω` over the sphere's cap, so far away it acts as a
-    /// point light of intensity `L π r²`. Casts no shadows yet and has no range.
+    /// point light of intensity `L π r²`. Its shadows are soft: penumbrae sized by the radius
+    /// and the distance from the caster (`lighting::soft_visibility`). No range.
     Sphere {
         /// Centre.
         position: DVec3,
@@ -141,6 +142,10 @@ pub enum Light {
         color: DVec3,
         /// Scale on `color`: `L = color · intensity`, the radiance of its surface.
         intensity: f64,
+        /// Shadow-map settings: a cube of six views as for a point light; `softness` is
+        /// [`SOFT_SHADOW_REACH`](crate::lighting::constants::SOFT_SHADOW_REACH) (the penumbra is
+        /// the radius's, not a setting).
+        shadow: Shadow,
     },
     /// A one-sided rectangular area light of radiance `L` (its surface's): a Lambertian point
     /// receives `R_d L ∫ cos θ cos θ′ / d² dA` from it, so far away it acts as a point light of
@@ -167,6 +172,9 @@ pub enum Light {
 pub const DEFAULT_SHADOW_RESOLUTION: u32 = 2048;
 /// Default PCF radius in texels.
 pub const DEFAULT_SHADOW_SOFTNESS: u32 = 1;
+/// Default side of a sphere light's shadow map (each face of its cube): soft shadows are
+/// filtered over up to `SOFT_SHADOW_REACH` texels, so coarser texels reach wider penumbrae.
+pub const DEFAULT_SOFT_SHADOW_RESOLUTION: u32 = 512;
 
 /// Whether and how a light casts shadows (through a shadow map rendered from it).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -224,20 +232,22 @@ impl Light {
     /// The light's shadow settings (`None` for ambient light, which casts none).
     pub fn shadow(&self) -> Option<&Shadow> {
         match self {
-            Light::Ambient { .. } | Light::Rect { .. } | Light::Sphere { .. } => None,
-            Light::Point { shadow, .. } | Light::Spot { shadow, .. } | Light::Directional { shadow, .. } => {
-                Some(shadow)
-            }
+            Light::Ambient { .. } | Light::Rect { .. } => None,
+            Light::Point { shadow, .. }
+            | Light::Spot { shadow, .. }
+            | Light::Directional { shadow, .. }
+            | Light::Sphere { shadow, .. } => Some(shadow),
         }
     }
 
     /// Mutable shadow settings (`None` for ambient light).
     pub fn shadow_mut(&mut self) -> Option<&mut Shadow> {
         match self {
-            Light::Ambient { .. } | Light::Rect { .. } | Light::Sphere { .. } => None,
-            Light::Point { shadow, .. } | Light::Spot { shadow, .. } | Light::Directional { shadow, .. } => {
-                Some(shadow)
-            }
+            Light::Ambient { .. } | Light::Rect { .. } => None,
+            Light::Point { shadow, .. }
+            | Light::Spot { shadow, .. }
+            | Light::Directional { shadow, .. }
+            | Light::Sphere { shadow, .. } => Some(shadow),
         }
     }
 
@@ -253,7 +263,7 @@ impl Light {
         use crate::lighting::constants::SPOT_CUBE_CUTOFF_DEG;
         match self {
             _ if !self.casts_shadows() => 0,
-            Light::Point { .. } => 6,
+            Light::Point { .. } | Light::Sphere { .. } => 6,
             Light::Spot { cutoff_deg, .. } if *cutoff_deg > SPOT_CUBE_CUTOFF_DEG => 6,
             Light::Directional { cascades, .. } => cascades.count,
             _ => 1,
@@ -513,7 +523,8 @@ impl Scene {
                     set.directionals
                         .push(lit::DirectionalLight { to_light: -direction.normalize(), radiance: color * intensity })
                 }
-                Light::Sphere { position, radius, color, intensity } => {
+                Light::Sphere { position, radius, color, intensity, .. } => {
+                    set.shadowed_spheres += shadowed;
                     set.spheres.push(lit::SphereLight { centre: position, radius, radiance: color * intensity })
                 }
                 Light::Rect { position, direction, tangent, width, height, color, intensity } => {

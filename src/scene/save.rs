@@ -4,7 +4,10 @@
 //! otherwise read another default (a material's ambient colour, say).
 
 use super::raw::{RawCamera, RawLight, RawMaterial, RawObject, RawOutput, RawScale, RawScene, V3};
-use super::{AlphaMode, Cascades, Light, NamedMaterial, Scene, Shading, Shadow, Shape, SpecularModel};
+use super::{
+    AlphaMode, Cascades, DEFAULT_SOFT_SHADOW_RESOLUTION, Light, NamedMaterial, Scene, Shading, Shadow, Shape,
+    SpecularModel,
+};
 use crate::error::{Error, Result};
 use crate::texture::{Filter, TextureMap, Wrap};
 use glam::DVec3;
@@ -109,9 +112,14 @@ pub(super) fn raw_light(light: &Light) -> RawLight {
                 ..raw
             };
         }
-        Light::Sphere { position, radius, color, intensity } => {
+        Light::Sphere { position, radius, color, intensity, shadow } => {
+            // Its softness is not a setting, its map's default side its own.
+            let resolution = (shadow.resolution != DEFAULT_SOFT_SHADOW_RESOLUTION).then_some(shadow.resolution);
             raw = RawLight {
                 kind: "point".into(),
+                shadows: shadow.enabled.then_some(true),
+                shadow_resolution: resolution,
+                shadow_softness: None,
                 position: v(position),
                 radius: Some(radius),
                 color: v(color),

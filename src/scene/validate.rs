@@ -265,7 +265,7 @@ fn check_light(c: &mut Checker, index: usize, light: &Light) {
             c.number(p("cascade_split_lambda"), cascades.split_lambda, 0.0, true, 1.0);
             (color, intensity)
         }
-        Light::Sphere { position, radius, color, intensity } => {
+        Light::Sphere { position, radius, color, intensity, .. } => {
             c.finite_vec(p("position"), *position);
             c.number(p("radius"), *radius, 0.0, false, f64::MAX);
             (color, intensity)
@@ -294,7 +294,8 @@ fn check_light(c: &mut Checker, index: usize, light: &Light) {
         if !(lo..=hi).contains(&shadow.resolution) {
             c.fail(p("shadow_resolution"), format!("{} is out of range [{lo}, {hi}]", shadow.resolution));
         }
-        if shadow.softness > MAX_SHADOW_SOFTNESS {
+        // A sphere light's softness is the soft filter's reach, set by the reader.
+        if shadow.softness > MAX_SHADOW_SOFTNESS && !matches!(light, Light::Sphere { .. }) {
             c.fail(p("shadow_softness"), format!("{} is out of range [0, {MAX_SHADOW_SOFTNESS}]", shadow.softness));
         }
     }

@@ -161,10 +161,23 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         } else {
             format!("{kind}_contribution_diffuse(material, light, x, n)")
         };
-        let _ = writeln!(
-            s,
-            "    for (var i = 0u; i < {count}u; i++) {{\n        let light = area_lights.{array}[i];\n        sum += {term};\n    }}"
-        );
+        // The first `shadowed` sphere lights scale a contribution that is not 0 by their
+        // soft visibility (`sphere_shadowed`, shadow.wgsl).
+        let shadowed = if kind == "sphere" { f.shadowed_spheres.min(count) } else { 0 };
+        if shadowed > 0 {
+            let _ = writeln!(
+                s,
+                "    for (var i = 0u; i < {shadowed}u; i++) {{\n        let light = area_lights.{array}[i];\n        \
+                 let c = {term};\n        if any(c != vec3<f32>(0.0)) {{\n            \
+                 sum += sphere_shadowed(light.centre, light.radius, light.shadow, c, x, g);\n        }}\n    }}"
+            );
+        }
+        if shadowed < count {
+            let _ = writeln!(
+                s,
+                "    for (var i = {shadowed}u; i < {count}u; i++) {{\n        let light = area_lights.{array}[i];\n        sum += {term};\n    }}"
+            );
+        }
     }
     s.push_str("    return clamp_radiance(sum);\n}\n");
     s

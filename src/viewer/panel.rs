@@ -478,7 +478,8 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
         }
     }
     if let Some(shadow) = light.shadow() {
-        shadow_controls(ui, model, &path, shadow);
+        // A sphere light's penumbra is its radius's: no PCF softness.
+        shadow_controls(ui, model, &path, shadow, !matches!(light, Light::Sphere { .. }));
     }
     if let Light::Directional { shadow, cascades, .. } = light {
         let mut count = cascades.count;
@@ -489,8 +490,8 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
     }
 }
 
-/// The shadow toggle, the PCF softness slider and the map resolution of one light.
-fn shadow_controls(ui: &mut egui::Ui, model: &mut Model, path: &dyn Fn(&str) -> String, shadow: &Shadow) {
+/// The shadow toggle, the PCF softness slider (where `pcf`) and the map resolution of one light.
+fn shadow_controls(ui: &mut egui::Ui, model: &mut Model, path: &dyn Fn(&str) -> String, shadow: &Shadow, pcf: bool) {
     let mut on = shadow.enabled;
     if ui.checkbox(&mut on, "shadows").changed() {
         model.apply(&path("shadows"), &on.to_string());
@@ -499,8 +500,11 @@ fn shadow_controls(ui: &mut egui::Ui, model: &mut Model, path: &dyn Fn(&str) -> 
         return;
     }
     let mut softness = shadow.softness;
-    let r = ui.add(egui::Slider::new(&mut softness, 0..=MAX_SHADOW_SOFTNESS).text("shadow softness (PCF texels)"));
-    if r.changed() {
+    if pcf
+        && ui
+            .add(egui::Slider::new(&mut softness, 0..=MAX_SHADOW_SOFTNESS).text("shadow softness (PCF texels)"))
+            .changed()
+    {
         model.apply(&path("shadow_softness"), &softness.to_string());
     }
     let mut resolution = shadow.resolution;

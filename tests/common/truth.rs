@@ -241,6 +241,8 @@ enum Lamp {
         centre: DVec3,
         radius: f64,
         radiance: DVec3,
+        /// Soft shadows: each direction of the cap is traced to the sphere.
+        shadows: bool,
     },
     /// A one-sided rectangle `centre + s t + u b`, |s| ≤ half_w, |u| ≤ half_h, emitting to `normal`.
     Rect {
@@ -395,7 +397,9 @@ impl Truth {
                 Light::Directional { direction, radiance, shadows } => {
                     Lamp::Directional { to_light: -direction.normalize(), radiance, shadows: shadows.is_some() }
                 }
-                Light::Sphere { position, radius, radiance } => Lamp::Sphere { centre: position, radius, radiance },
+                Light::Sphere { position, radius, radiance, shadows } => {
+                    Lamp::Sphere { centre: position, radius, radiance, shadows }
+                }
                 Light::Rect { position, direction, tangent, width, height, radiance } => {
                     let normal = direction.normalize();
                     let t = (tangent - normal * normal.dot(tangent)).normalize();
@@ -491,7 +495,8 @@ impl Truth {
     /// rule on a grid of `k / coarsen` cells a side, `k` fine enough for the lobe (8 cells across its
     /// width `√(2/(α + 1))` rad as seen from the light, 64 to 512): a rect over its area
     /// (`dω = cos θ′ dA / d²`), a sphere over its cap's solid angle (cells even in `cos` from the
-    /// cap's axis and in the angle around it, each `dω = 2π(1 − cos σ) / k²`).
+    /// cap's axis and in the angle around it, each `dω = 2π(1 − cos σ) / k²`; a shadowed sphere
+    /// traces each cell's direction to the sphere and drops the blocked ones, with `k` = 512).
     fn area_term(&self, lamp: &Lamp, m: &scene::Material, x: DVec3, n: DVec3, v: DVec3, coarsen: usize) -> DVec3 {
         let lobe_width = (2.0 / (m.shininess + 1.0)).sqrt();
         let lobe = |l: DVec3, cos_surface: f64| {
@@ -532,7 +537,7 @@ impl Truth {
                 }
                 radiance
             }
-            Lamp::Sphere { centre, radius, radiance } => {
+            Lamp::Sphere { centre, radius, radiance, shadows } => {
                 let to = centre - x;
                 let d = to.length();
                 // Inside the sphere: every direction of the hemisphere sees it.
@@ -540,15 +545,23 @@ impl Truth {
                     if d > radius { (to / d, (1.0 - (radius / d).powi(2)).sqrt()) } else { (n, -1.0) };
                 let sigma = cos_sigma.acos();
                 let cells = 8.0 * sigma / lobe_width;
-                let k = (cells.ceil() as usize).clamp(64, 512).div_ceil(2) * 2 / coarsen;
+                // A shadow's edge across the cap is a step: finer cells (the midpoint rule's error
+                // there falls as 1/k, not 1/k²).
+                let fewest = if shadows { 512 } else { 64 };
+                let k = (cells.ceil() as usize).clamp(fewest, 512).div_ceil(2) * 2 / coarsen;
                 let cell = 2.0 * std::f64::consts::PI * (1.0 - cos_sigma) / (k * k) as f64;
                 let (t, b) = axis.any_orthonormal_pair();
                 for i in 0..k {
                     let c = 1.0 - (1.0 - cos_sigma) * (i as f64 + 0.5) / k as f64;
                     let s = (1.0 - c * c).max(0.0).sqrt();
+                    // Where a direction of this ring meets the sphere: d c − √(r² − d² s²).
+                    let reach = d * c - (radius * radius - d * d * s * s).max(0.0).sqrt();
                     for j in 0..k {
                         let phi = 2.0 * std::f64::consts::PI * (j as f64 + 0.5) / k as f64;
-                        add(axis * c + (t * phi.cos() + b * phi.sin()) * s, cell);
+                        let l = axis * c + (t * phi.cos() + b * phi.sin()) * s;
+                        if !(shadows && n.dot(l) > 0.0 && self.blocked(x, n, l, reach)) {
+                            add(l, cell);
+                        }
                     }
                 }
                 radiance

@@ -309,6 +309,7 @@ pub enum Light {
         position: DVec3,
         radius: f64,
         radiance: DVec3,
+        shadows: bool,
     },
     /// README's rect light: centre, the side it emits to, the width's direction, its size.
     Rect {
@@ -649,9 +650,12 @@ fn light(l: &Table) -> Light {
     });
     match get_s(l, "kind").expect("a light has a kind") {
         "ambient" => Light::Ambient { radiance },
-        "point" if get_f(l, "radius", 0.0) > 0.0 => {
-            Light::Sphere { position: get_v3(l, "position", DVec3::ZERO), radius: get_f(l, "radius", 0.0), radiance }
-        }
+        "point" if get_f(l, "radius", 0.0) > 0.0 => Light::Sphere {
+            position: get_v3(l, "position", DVec3::ZERO),
+            radius: get_f(l, "radius", 0.0),
+            radiance,
+            shadows: shadows.is_some(),
+        },
         "point" => Light::Point { position: get_v3(l, "position", DVec3::ZERO), radiance, range, shadows },
         "spot" => Light::Spot {
             position: get_v3(l, "position", DVec3::ZERO),

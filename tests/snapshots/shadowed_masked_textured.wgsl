@@ -18,6 +18,8 @@ const SHADOW_NORMAL_OFFSET: f32 = 1.0;
 const SHADOW_SLOPE_BIAS: f32 = 0.5;
 const SHADOW_DEPTH_BIAS: f32 = 9.5367431640625e-7;
 const SHADOW_MAX_SLOPE: f32 = 0.25;
+const SOFT_SHADOW_REACH: u32 = 16u;
+const SOFT_SHADOW_SEARCH_STEP: u32 = 2u;
 const MIN_DIST_SQ: f32 = 1e-12;
 const MIN_VEC_LEN_SQ: f32 = 1e-30;
 const MAX_RADIANCE: f32 = 65504.0;
@@ -279,8 +281,8 @@ fn clamp_radiance(c: vec3<f32>) -> vec3<f32> {
     return min(max(c, vec3<f32>(0.0)), vec3<f32>(MAX_RADIANCE));
 }
 
-// Shadow-map lookups: the first five functions (cube_face, receiver_slope, pcf_weight,
-// facing_light, view_visibility) are twins of those of the same name in
+// Shadow-map lookups: cube_face, receiver_slope, pcf_weight, facing_light, shadow_lookup,
+// occludes, view_visibility, stored_distance and soft_visibility are twins of those of the same name in
 // src/lighting/shadow.rs (which documents the method); the rest read this frame's maps.
 // Included only in shaders whose feature set has shadowed lights. The views are read from a
 // read-only storage buffer, not a uniform: lavapipe (Mesa 22.3.6) crashes in its draw path
@@ -329,50 +331,159 @@ fn facing_light(g: vec3<f32>, l: vec3<f32>) -> vec3<f32> {
     return select(g, -g, dot(g, l) < 0.0);
 }
 
-// Visibility at x (geometric normal g facing the light) in shadow view `index`: 1 − the
-// PCF mean of [z_plane − bias > z_stored] (occluded taps); exactly 1 unoccluded or outside.
-// Texels are clamped to the view's map, then read at its tile of the atlas.
-fn view_visibility(index: u32, x: vec3<f32>, g: vec3<f32>) -> f32 {
-    let view = shadow_views.views[index];
+// Where a lookup of x (geometric normal g facing the light) reads a view (`valid` false
+// behind a perspective view or outside its frustum): texel coordinates, device depth, clip w,
+// receiver-plane slope and bias.
+struct Lookup {
+    valid: bool,
+    u: f32,
+    v: f32,
+    z: f32,
+    w: f32,
+    slope: vec2<f32>,
+    bias: f32,
+}
+
+// Whether `stored`, the depth at texel (tx, ty), occludes the receiver plane there.
+fn occludes(at: Lookup, tx: f32, ty: f32, stored: f32) -> bool {
+    let z = at.z + at.slope.x * (tx - at.u) + at.slope.y * (ty - at.v);
+    return !(z - at.bias <= stored);
+}
+
+fn shadow_lookup(view: ShadowView, x: vec3<f32>, g: vec3<f32>) -> Lookup {
+    var out = Lookup(false, 0.0, 0.0, 0.0, 0.0, vec2<f32>(0.0), 0.0);
     let w = (view.view_proj * vec4<f32>(x, 1.0)).w;
     // Guards points behind a perspective view or at its eye: no map covers them.
     if !(w > 0.0) {
-        return 1.0;
+        return out;
     }
     let p = x + g * (SHADOW_NORMAL_OFFSET * view.texel * w);
     let clip = view.view_proj * vec4<f32>(p, 1.0);
     let ndc = clip.xyz / clip.w;
     // Outside the view's frustum: nothing is known to occlude it.
     if !(clip.w > 0.0 && abs(ndc.x) <= 1.0 && abs(ndc.y) <= 1.0 && ndc.z >= 0.0 && ndc.z <= 1.0) {
-        return 1.0;
+        return out;
     }
     let res = view.resolution;
-    let slope = receiver_slope(vec4<f32>(g, -dot(g, p)) * view.inverse, res);
-    let bias = SHADOW_DEPTH_BIAS + SHADOW_SLOPE_BIAS * (abs(slope.x) + abs(slope.y));
-    let u = (ndc.x * 0.5 + 0.5) * res - 0.5;
-    let v = (0.5 - ndc.y * 0.5) * res - 0.5;
-    let u0 = floor(u);
-    let v0 = floor(v);
+    out.slope = receiver_slope(vec4<f32>(g, -dot(g, p)) * view.inverse, res);
+    out.bias = SHADOW_DEPTH_BIAS + SHADOW_SLOPE_BIAS * (abs(out.slope.x) + abs(out.slope.y));
+    out.u = (ndc.x * 0.5 + 0.5) * res - 0.5;
+    out.v = (0.5 - ndc.y * 0.5) * res - 0.5;
+    out.z = ndc.z;
+    out.w = clip.w;
+    out.valid = true;
+    return out;
+}
+
+// The stored depth at texel (tx, ty) of a view, clamped to its map, read at its atlas tile.
+fn stored_depth(view: ShadowView, tx: f32, ty: f32) -> f32 {
+    let texel = vec2<i32>(clamp(vec2<f32>(tx, ty), vec2<f32>(0.0), vec2<f32>(view.resolution - 1.0)));
+    return textureLoad(shadow_maps, texel + vec2<i32>(view.origin), i32(view.layer), 0);
+}
+
+// Visibility at x (geometric normal g facing the light) in shadow view `index`: 1 − the
+// PCF mean of [z_plane − bias > z_stored] (occluded taps); exactly 1 unoccluded or outside.
+// Texels are clamped to the view's map, then read at its tile of the atlas.
+fn view_visibility(index: u32, x: vec3<f32>, g: vec3<f32>) -> f32 {
+    let view = shadow_views.views[index];
+    let at = shadow_lookup(view, x, g);
+    if !at.valid {
+        return 1.0;
+    }
+    let u0 = floor(at.u);
+    let v0 = floor(at.v);
     let r = view.softness;
     let last = 2u * r + 1u;
-    let max_texel = res - 1.0;
     var occluded = 0.0;
     for (var j = 0u; j <= last; j++) {
         let ty = v0 - f32(r) + f32(j);
-        let wy = pcf_weight(j, last, v - v0);
+        let wy = pcf_weight(j, last, at.v - v0);
         for (var i = 0u; i <= last; i++) {
             let tx = u0 - f32(r) + f32(i);
-            let z = ndc.z + slope.x * (tx - u) + slope.y * (ty - v);
-            let texel = vec2<i32>(clamp(vec2<f32>(tx, ty), vec2<f32>(0.0), vec2<f32>(max_texel)));
-            let stored = textureLoad(shadow_maps, texel + vec2<i32>(view.origin), i32(view.layer), 0);
-            if !(z - bias <= stored) {
-                occluded += pcf_weight(i, last, u - u0) * wy;
+            if occludes(at, tx, ty, stored_depth(view, tx, ty)) {
+                occluded += pcf_weight(i, last, at.u - u0) * wy;
             }
         }
     }
     // Summing the occluded weight keeps a fully lit point at exactly 1.
     let taps = f32(2u * r + 1u);
     return max(1.0 - occluded / (taps * taps), 0.0);
+}
+
+// The clip w of the point stored at texel (tx, ty) with device depth z: 1 / (P⁻¹ ndc).w.
+fn stored_distance(view: ShadowView, tx: f32, ty: f32, z: f32) -> f32 {
+    let res = view.resolution;
+    let ndc = vec4<f32>(((tx + 0.5) / res - 0.5) * 2.0, (0.5 - (ty + 0.5) / res) * 2.0, z, 1.0);
+    return 1.0 / (view.inverse * ndc).w;
+}
+
+// A sphere light's visibility at x in shadow view `index` (a face of its cube): percentage-
+// closer soft shadows for a light of `radius` (blocker search in the cone, disc filter).
+fn soft_visibility(index: u32, x: vec3<f32>, g: vec3<f32>, radius: f32) -> f32 {
+    let view = shadow_views.views[index];
+    let at = shadow_lookup(view, x, g);
+    if !at.valid {
+        return 1.0;
+    }
+    let u0 = round(at.u);
+    let v0 = round(at.v);
+    let reach = max(f32(view.softness), 0.5);
+    let cone = radius / view.texel;
+    let step = f32(SOFT_SHADOW_SEARCH_STEP);
+    let taps = i32(view.softness / SOFT_SHADOW_SEARCH_STEP);
+    // Blockers inside the cone (count, Σ w_b), and within a tap's spacing of it.
+    var inside = vec2<f32>(0.0);
+    var near = vec2<f32>(0.0);
+    for (var j = -taps; j <= taps; j++) {
+        let ty = v0 + f32(j) * step;
+        for (var i = -taps; i <= taps; i++) {
+            let tx = u0 + f32(i) * step;
+            let stored = stored_depth(view, tx, ty);
+            if occludes(at, tx, ty, stored) {
+                let wb = stored_distance(view, tx, ty, stored);
+                let delta = length(vec2<f32>(tx - at.u, ty - at.v));
+                let reach_b = cone * (at.w - wb) / at.w;
+                if delta * wb <= reach_b {
+                    inside += vec2<f32>(1.0, wb);
+                } else if (delta - step) * wb <= reach_b {
+                    near += vec2<f32>(1.0, wb);
+                }
+            }
+        }
+    }
+    let found = select(near, inside, inside.x > 0.0);
+    // Guards receivers no blocker can shade: fully lit, exactly.
+    if !(found.x > 0.0) {
+        return 1.0;
+    }
+    let wb = found.y / found.x;
+    let h = clamp(cone * (at.w - wb) / (wb * at.w), 0.5, reach);
+    let m = i32(ceil(h + 1.0));
+    var total = 0.0;
+    var occluded = 0.0;
+    for (var j = -m; j <= m; j++) {
+        let ty = v0 + f32(j);
+        for (var i = -m; i <= m; i++) {
+            let tx = u0 + f32(i);
+            let weight = clamp(h + 0.5 - length(vec2<f32>(tx - at.u, ty - at.v)), 0.0, 1.0);
+            if weight > 0.0 {
+                total += weight;
+                if occludes(at, tx, ty, stored_depth(view, tx, ty)) {
+                    occluded += weight;
+                }
+            }
+        }
+    }
+    return max(1.0 - occluded / total, 0.0);
+}
+
+// A shadowed sphere light's contribution `c` (not 0) scaled by its soft visibility from the
+// cube face x falls in (the light's centre, radius and first view: no area-light type here,
+// which shaders without area lights do not declare).
+fn sphere_shadowed(centre: vec3<f32>, radius: f32, first: u32, c: vec3<f32>, x: vec3<f32>, g: vec3<f32>) -> vec3<f32> {
+    let view = first + cube_face(x - centre);
+    let l = normalize_or(centre - x, g);
+    return c * soft_visibility(view, x, facing_light(g, l), radius);
 }
 
 // A shadowed point light's incident light: its visibility from the cube face x falls in.
