@@ -237,7 +237,7 @@ fn shadow_ray(world: &World, light: LightRef, x: DVec3, (n, normal): (DVec3, DVe
     if blocked { 0.0 } else { 1.0 }
 }
 
-/// Rings and sectors of the rays [`cap_visibility`] casts.
+/// Rings and sectors of the rays a shadowed sphere light's visibility casts over its cap.
 pub const CAP_RAYS: u32 = 8;
 
 /// The fraction of the cap a sphere light subtends from `x` (surface normal `normal`)
