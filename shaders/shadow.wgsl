@@ -1,5 +1,6 @@
 // Shadow-map lookups: cube_face, receiver_slope, pcf_weight, facing_light, shadow_lookup,
-// occludes, view_visibility, stored_distance and soft_visibility are twins of those of the same name in
+// occludes, view_visibility, stored_distance, soft_visibility, soft_distance, soft_radius, soft_quad, filter_quad,
+// quad_extent and quad_distance are twins of those of the same name in
 // src/lighting/shadow.rs (which documents the method); the rest read this frame's maps.
 // Included only in shaders whose feature set has shadowed lights. The views are read from a
 // read-only storage buffer, not a uniform: lavapipe (Mesa 22.3.6) crashes in its draw path
@@ -134,9 +135,19 @@ fn stored_distance(view: ShadowView, tx: f32, ty: f32, z: f32) -> f32 {
     return 1.0 / (view.inverse * ndc).w;
 }
 
-// A sphere light's visibility at x in shadow view `index` (a face of its cube): percentage-
-// closer soft shadows for a light of `radius` (blocker search in the cone, disc filter).
-fn soft_visibility(index: u32, x: vec3<f32>, g: vec3<f32>, radius: f32) -> f32 {
+// An area light as its soft shadow sees it: a sphere (radius > 0) or a rect (radius 0,
+// corners centre ± half_width ± half_height). A value, never in a buffer.
+struct SoftLight {
+    centre: vec3<f32>,
+    radius: f32,
+    half_width: vec3<f32>,
+    half_height: vec3<f32>,
+}
+
+// An area light's visibility at x in shadow view `index` (a face of its cube): percentage-
+// closer soft shadows (blocker search inside the light's shape at each blocker's depth, then a
+// filter that shape at the mean blocker depth: a sphere's disc, a rect's quad).
+fn soft_visibility(index: u32, x: vec3<f32>, g: vec3<f32>, light: SoftLight) -> f32 {
     let view = shadow_views.views[index];
     let at = shadow_lookup(view, x, g);
     if !at.valid {
@@ -145,10 +156,11 @@ fn soft_visibility(index: u32, x: vec3<f32>, g: vec3<f32>, radius: f32) -> f32 {
     let u0 = round(at.u);
     let v0 = round(at.v);
     let reach = max(f32(view.softness), 0.5);
-    let cone = radius / view.texel;
+    let cone = light.radius / view.texel;
+    let quad = soft_quad(view, at, x, g, light);
     let step = f32(SOFT_SHADOW_SEARCH_STEP);
     let taps = i32(view.softness / SOFT_SHADOW_SEARCH_STEP);
-    // Blockers inside the cone (count, Σ w_b), and within a tap's spacing of it.
+    // Blockers inside their depth's shape (count, Σ w_b), and within a tap's spacing of it.
     var inside = vec2<f32>(0.0);
     var near = vec2<f32>(0.0);
     for (var j = -taps; j <= taps; j++) {
@@ -158,11 +170,14 @@ fn soft_visibility(index: u32, x: vec3<f32>, g: vec3<f32>, radius: f32) -> f32 {
             let stored = stored_depth(view, tx, ty);
             if occludes(at, tx, ty, stored) {
                 let wb = stored_distance(view, tx, ty, stored);
-                let delta = length(vec2<f32>(tx - at.u, ty - at.v));
-                let reach_b = cone * (at.w - wb) / at.w;
-                if delta * wb <= reach_b {
-                    inside += vec2<f32>(1.0, wb);
-                } else if (delta - step) * wb <= reach_b {
+                let d = vec2<f32>(tx - at.u, ty - at.v);
+                let kb = (at.w - wb) / (at.w * wb);
+                let e = soft_distance(light, quad, cone * kb, kb, d);
+                if e >= 0.0 {
+                    // Weighted towards the line of sight to the light's centre.
+                    let central = 1.0 - min(soft_radius(light, quad, cone * kb, kb, d), 1.0);
+                    inside += vec2<f32>(1.0, wb) * (central * central + 1e-3);
+                } else if e >= -step {
                     near += vec2<f32>(1.0, wb);
                 }
             }
@@ -174,15 +189,24 @@ fn soft_visibility(index: u32, x: vec3<f32>, g: vec3<f32>, radius: f32) -> f32 {
         return 1.0;
     }
     let wb = found.y / found.x;
-    let h = clamp(cone * (at.w - wb) / (wb * at.w), 0.5, reach);
-    let m = i32(ceil(h + 1.0));
+    let k = (at.w - wb) / (at.w * wb);
+    let h = clamp(cone * k, 0.5, reach);
+    let kernel = filter_quad(quad, k, reach);
+    let m = i32(ceil(select(quad_extent(kernel), h, light.radius > 0.0) + 1.0));
     var total = 0.0;
     var occluded = 0.0;
     for (var j = -m; j <= m; j++) {
         let ty = v0 + f32(j);
         for (var i = -m; i <= m; i++) {
             let tx = u0 + f32(i);
-            let weight = clamp(h + 0.5 - length(vec2<f32>(tx - at.u, ty - at.v)), 0.0, 1.0);
+            let d = vec2<f32>(tx - at.u, ty - at.v);
+            var e = 0.0;
+            if light.radius > 0.0 {
+                e = h - length(d);
+            } else {
+                e = quad_distance(kernel, d);
+            }
+            let weight = clamp(e + 0.5, 0.0, 1.0);
             if weight > 0.0 {
                 total += weight;
                 if occludes(at, tx, ty, stored_depth(view, tx, ty)) {
@@ -191,16 +215,119 @@ fn soft_visibility(index: u32, x: vec3<f32>, g: vec3<f32>, radius: f32) -> f32 {
             }
         }
     }
+    // Guards a filter that covers no texel centre: the nearest texel's own comparison.
+    if !(total > 0.0) {
+        return select(1.0, 0.0, occludes(at, u0, v0, stored_depth(view, u0, v0)));
+    }
     return max(1.0 - occluded / total, 0.0);
 }
 
-// A shadowed sphere light's contribution `c` (not 0) scaled by its soft visibility from the
-// cube face x falls in (the light's centre, radius and first view: no area-light type here,
-// which shaders without area lights do not declare).
-fn sphere_shadowed(centre: vec3<f32>, radius: f32, first: u32, c: vec3<f32>, x: vec3<f32>, g: vec3<f32>) -> vec3<f32> {
-    let view = first + cube_face(x - centre);
-    let l = normalize_or(centre - x, g);
-    return c * soft_visibility(view, x, facing_light(g, l), radius);
+// How far (texels) offset d lies inside the light's shape scaled to a depth: a sphere's disc of
+// radius radius_k, a rect's quad scaled by k.
+fn soft_distance(light: SoftLight, quad: array<vec2<f32>, 4>, radius_k: f32, k: f32, d: vec2<f32>) -> f32 {
+    if light.radius > 0.0 {
+        return radius_k - length(d);
+    }
+    return quad_distance(array<vec2<f32>, 4>(quad[0] * k, quad[1] * k, quad[2] * k, quad[3] * k), d);
+}
+
+// Where offset d lies in the light's shape scaled to a depth, as a fraction of its size (1 on
+// its edge): a sphere's |d| / radius_k; a rect's max(|s|, |t|) with d = k (c + s W + t H).
+fn soft_radius(light: SoftLight, quad: array<vec2<f32>, 4>, radius_k: f32, k: f32, d: vec2<f32>) -> f32 {
+    if light.radius > 0.0 {
+        return length(d) / radius_k;
+    }
+    let c = (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25;
+    let w = (quad[2] + quad[3] - quad[0] - quad[1]) * 0.25;
+    let h = (quad[1] + quad[2] - quad[0] - quad[3]) * 0.25;
+    let det = w.x * h.y - w.y * h.x;
+    // Guards a shape seen edge-on (no area): every offset is at its edge.
+    if !(abs(det) > 0.0) {
+        return 1.0;
+    }
+    let r = d / k - c;
+    let s = (r.x * h.y - r.y * h.x) / det;
+    let t = (w.x * r.y - w.y * r.x) / det;
+    return max(abs(s), abs(t));
+}
+
+// A rect light's shape in texels per unit of k_b (zeros for a sphere): its corners moved along the
+// lines from the lookup point to them to half the receiver's clip w, projected, over that k = 1/w.
+fn soft_quad(view: ShadowView, at: Lookup, x: vec3<f32>, g: vec3<f32>, light: SoftLight) -> array<vec2<f32>, 4> {
+    var quad = array<vec2<f32>, 4>(vec2<f32>(0.0), vec2<f32>(0.0), vec2<f32>(0.0), vec2<f32>(0.0));
+    if light.radius > 0.0 {
+        return quad;
+    }
+    let p = x + g * (SHADOW_NORMAL_OFFSET * view.texel * (view.view_proj * vec4<f32>(x, 1.0)).w);
+    let w = light.half_width;
+    let h = light.half_height;
+    let corners = array<vec3<f32>, 4>(light.centre - w - h, light.centre - w + h, light.centre + w + h, light.centre + w - h);
+    let res = view.resolution;
+    for (var k = 0u; k < 4u; k++) {
+        let c = corners[k];
+        let wc = (view.view_proj * vec4<f32>(c, 1.0)).w;
+        // Guards a corner at or past the receiver's depth: the line meets that depth at p itself.
+        let s = select(0.0, min(0.5 * at.w / (at.w - wc), 1.0), at.w - wc > 0.0);
+        let clip = view.view_proj * vec4<f32>(p + (c - p) * s, 1.0);
+        let ndc = clip.xyz / clip.w;
+        let offset = vec2<f32>((ndc.x * 0.5 + 0.5) * res - 0.5 - at.u, (0.5 - ndc.y * 0.5) * res - 0.5 - at.v);
+        quad[k] = offset * at.w;
+    }
+    return quad;
+}
+
+// The rect's filter: quad scaled by k, corners clamped to reach texels along each axis of the
+// map, grown about the lookup to ½ texel where smaller.
+fn filter_quad(quad: array<vec2<f32>, 4>, k: f32, reach: f32) -> array<vec2<f32>, 4> {
+    var kernel: array<vec2<f32>, 4>;
+    for (var i = 0u; i < 4u; i++) {
+        kernel[i] = clamp(quad[i] * k, vec2<f32>(-reach), vec2<f32>(reach));
+    }
+    let extent = quad_extent(kernel);
+    // Guards a quad collapsed onto the lookup (and NaN): left as it is.
+    if !(extent > 0.0 && extent < 0.5) {
+        return kernel;
+    }
+    for (var i = 0u; i < 4u; i++) {
+        kernel[i] = kernel[i] * (0.5 / extent);
+    }
+    return kernel;
+}
+
+// The largest distance of a quad's corners from the lookup (texels).
+fn quad_extent(quad: array<vec2<f32>, 4>) -> f32 {
+    return max(max(length(quad[0]), length(quad[1])), max(length(quad[2]), length(quad[3])));
+}
+
+// The least signed distance of d inside a quad's edges (either winding; an edge of length 0
+// bounds nothing): positive inside.
+fn quad_distance(quad: array<vec2<f32>, 4>, d: vec2<f32>) -> f32 {
+    var area = 0.0;
+    for (var i = 0u; i < 4u; i++) {
+        let a = quad[i];
+        let b = quad[(i + 1u) % 4u];
+        area += a.x * b.y - a.y * b.x;
+    }
+    let winding = select(1.0, -1.0, area < 0.0);
+    var inside = 3.4028234e38;
+    for (var i = 0u; i < 4u; i++) {
+        let a = quad[i];
+        let e = quad[(i + 1u) % 4u] - a;
+        let length_e = length(e);
+        if length_e > 0.0 {
+            let r = d - a;
+            inside = min(inside, winding * (e.x * r.y - e.y * r.x) / length_e);
+        }
+    }
+    return inside;
+}
+
+// A shadowed area light's contribution `c` (not 0) scaled by its soft visibility from the cube
+// face x falls in (its first view `first`).
+fn soft_shadowed(light: SoftLight, first: u32, c: vec3<f32>, x: vec3<f32>, g: vec3<f32>) -> vec3<f32> {
+    let view = first + cube_face(x - light.centre);
+    let l = normalize_or(light.centre - x, g);
+    return c * soft_visibility(view, x, facing_light(g, l), light);
 }
 
 // A shadowed point light's incident light: its visibility from the cube face x falls in.

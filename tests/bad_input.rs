@@ -451,7 +451,7 @@ height = 1.0"#,
             r#"s.toml: lights[0].width: 0 is out of range (0, ∞)"#,
         ),
         case(
-            "rect_light_with_shadows",
+            "rect_light_with_a_softness",
             SceneText::new().light(
                 r#"kind = "rect"
 position = [0.0, 2.0, 0.0]
@@ -459,9 +459,10 @@ direction = [0.0, -1.0, 0.0]
 tangent = [1.0, 0.0, 0.0]
 width = 2.0
 height = 1.0
-shadows = true"#,
+shadows = true
+shadow_softness = 3"#,
             ),
-            r#"s.toml: lights[0].shadows: not used by a rect light (area lights cast no shadows yet)"#,
+            r#"s.toml: lights[0].shadow_softness: not used by a rect light (its size sizes the penumbra)"#,
         ),
         case(
             "sphere_light_with_a_range_and_a_softness",

@@ -74,13 +74,14 @@ fn every_specialisation_validates() {
                 for bits in 0..64u32 {
                     let on = |k: u32| bits & (1 << k) != 0;
                     let sphere_lights = if on(3) && on(4) == on(5) { 2 } else { 0 };
+                    let rect_lights = if on(2) && on(4) != on(5) { 3 } else { 0 };
                     let f = FeatureSet {
                         point_lights,
                         point_ranges: on(5),
                         spot_lights,
                         directional_lights,
                         // Rect lights with and without specular, per pixel and per vertex.
-                        rect_lights: if on(2) && on(4) != on(5) { 3 } else { 0 },
+                        rect_lights,
                         sphere_lights,
                         ambient: on(0),
                         specular: on(1),
@@ -99,6 +100,7 @@ fn every_specialisation_validates() {
                         shadowed_spots: if on(2) { spot_lights.min(1) } else { 0 },
                         shadowed_directionals: if on(0) { directional_lights.min(1) } else { 0 },
                         shadowed_spheres: if on(1) { sphere_lights.min(1) } else { 0 },
+                        shadowed_rects: if on(0) { rect_lights.min(2) } else { 0 },
                         cascades: on(0) && on(4) && directional_lights > 0,
                         storage_lights: false,
                         clustered: false,
@@ -193,7 +195,7 @@ fn the_wgsl_and_rust_twins_have_the_same_names() {
             "spot_shadowed",
             "directional_shadowed",
             "directional_cascaded",
-            "sphere_shadowed",
+            "soft_shadowed",
             "stored_depth",
         ];
         let missing_wgsl: Vec<_> = r.iter().filter(|n| !w.contains(*n) && !rust_only.contains(&n.as_str())).collect();

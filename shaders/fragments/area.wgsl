@@ -8,7 +8,7 @@
 // A one-sided rect light: centre ± half_width ± half_height, emitting to half_width × half_height.
 struct RectLight {
     centre: vec3<f32>,
-    _pad0: f32,
+    shadow: u32,  // the first of its cube's shadow views (shadowed rects only)
     half_width: vec3<f32>,
     _pad1: f32,
     half_height: vec3<f32>,

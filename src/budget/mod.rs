@@ -485,8 +485,8 @@ pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
         .lights
         .iter()
         .enumerate()
-        // A sphere light's soft shadow is not planned: its map and reach stay as written.
-        .filter(|(_, l)| l.casts_shadows() && !matches!(l, Light::Sphere { .. }))
+        // An area light's soft shadow is not planned: its map and reach stay as written.
+        .filter(|(_, l)| l.casts_shadows() && !matches!(l, Light::Sphere { .. } | Light::Rect { .. }))
         .map(|(i, light)| {
             let slices = match light {
                 Light::Directional { cascades, .. } if cascades.count > 1 => {

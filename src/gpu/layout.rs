@@ -111,8 +111,8 @@ gpu_struct! {
     RectLightRaw => "RectLight" {
         /// Centre.
         centre: [f32; 3],
-        /// Padding.
-        _pad0: f32,
+        /// The first of its cube's shadow views (shadowed rect lights: the first of the array).
+        shadow: u32,
         /// Half the width, along the tangent.
         half_width: [f32; 3],
         /// Padding.

@@ -111,8 +111,9 @@ impl AreaLightsRaw {
         let mut raw = Self::zeroed();
         fill(
             &mut raw.rects,
-            set.rects.iter().map(|r| RectLightRaw {
+            set.rects.iter().enumerate().map(|(i, r)| RectLightRaw {
                 centre: r.centre.into(),
+                shadow: shadows.rects.get(i).copied().unwrap_or(0),
                 half_width: r.half_width.into(),
                 half_height: r.half_height.into(),
                 radiance: r.radiance.into(),

@@ -84,8 +84,10 @@ pub struct LightSet {
     pub spots: Vec<SpotLight>,
     /// Directional lights.
     pub directionals: Vec<DirectionalLight>,
-    /// Rect lights (never culled, never shadowed).
+    /// Rect lights (never culled).
     pub rects: Vec<super::RectLight>,
+    /// How many of `rects`, from the first, cast (soft) shadows.
+    pub shadowed_rects: usize,
     /// Sphere lights (never culled).
     pub spheres: Vec<super::SphereLight>,
     /// How many of `spheres`, from the first, cast (soft) shadows.
@@ -268,9 +270,9 @@ pub fn shade(material: &Material, lights: &LightSet, x: Vec3, n: Vec3, v: Vec3, 
 /// [`shade`] with each light's incident radiance scaled by its visibility in `[0, 1]`
 /// (1: unshadowed): `I = E + R_a Σ L_a + Σ_lights V att L (…)`. `visibility` is asked
 /// for every light with the incident light it delivers; lights are summed points,
-/// spots, directionals, each in set order, as the GPU does; then the rect lights (unshadowed) and
-/// the sphere lights, each contribution `c ≠ 0` scaled by its visibility (asked with `l` towards
-/// the sphere's centre and its radiance).
+/// spots, directionals, each in set order, as the GPU does; then the rect and the sphere lights,
+/// each contribution `c ≠ 0` scaled by its visibility (asked with `l` towards the light's centre
+/// and its radiance).
 pub fn shade_visible(
     material: &Material,
     lights: &LightSet,
@@ -298,8 +300,12 @@ pub fn shade_visible(
     }
     if !lights.rects.is_empty() || !lights.spheres.is_empty() {
         let table = super::ltc_table(blinn);
-        for light in &lights.rects {
-            sum += super::rect_contribution(material, light, table, x, n, v);
+        for (i, light) in lights.rects.iter().enumerate() {
+            let c = super::rect_contribution(material, light, table, x, n, v);
+            if c != Vec3::ZERO {
+                let l = normalize_or(light.centre - x, n);
+                sum += c * visibility(LightRef::Rect(i), &Incident { l, radiance: light.radiance });
+            }
         }
         for (i, light) in lights.spheres.iter().enumerate() {
             let c = super::sphere_contribution(material, light, table, x, n, v);

@@ -20,6 +20,8 @@ pub enum LightRef {
     Directional(usize),
     /// `spheres[i]`.
     Sphere(usize),
+    /// `rects[i]`.
+    Rect(usize),
 }
 
 /// `v` rounded to `f32`, clamped to the finite range (huge radiance stays finite).
@@ -84,6 +86,7 @@ impl f64::LightSet {
             shadowed_spots: self.shadowed_spots,
             shadowed_directionals: self.shadowed_directionals,
             shadowed_spheres: self.shadowed_spheres,
+            shadowed_rects: self.shadowed_rects,
         }
     }
 }

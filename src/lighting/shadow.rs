@@ -172,34 +172,59 @@ pub fn stored_distance(view: &ShadowView, tx: Real, ty: Real, z: Real) -> Real {
     1.0 / (view.inverse * ndc).w
 }
 
-/// A sphere light's visibility at `x` (geometric normal `g` facing it) in `view`, a face of
-/// its cube (the light's centre the eye), by percentage-closer soft shadows with the
-/// sphere's `radius` (world units), reading depths with `fetch` as [`view_visibility`] does.
+/// An area light as its soft shadow sees it: a sphere of `radius > 0` about `centre`, or (radius
+/// 0) the rect with corners `centre ± half_width ± half_height`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SoftLight {
+    /// Centre (the eye of its shadow views).
+    pub centre: Vec3,
+    /// A sphere's radius; 0 for a rect.
+    pub radius: Real,
+    /// A rect's half-width vector.
+    pub half_width: Vec3,
+    /// A rect's half-height vector.
+    pub half_height: Vec3,
+}
+
+/// An area light's visibility at `x` (geometric normal `g` facing it) in `view`, a face of its
+/// cube (the light's centre the eye), by percentage-closer soft shadows, reading depths with
+/// `fetch` as [`view_visibility`] does.
 ///
-/// Seen from `x` at distance `w` (along the view's axis), the light spans a cone of radius
-/// `R (w − w_b) / w` at the distance `w_b` of a blocker; in texels of that depth
-/// (`texel · w_b` world units each) a stored point `δ` texels from `x`'s lookup blocks part of
-/// the light only if `δ · w_b ≤ (R / texel)(w − w_b) / w`. The **blocker search** reads every
-/// `s`-th texel ([`SOFT_SHADOW_SEARCH_STEP`]) within `softness` (the plan's
+/// Seen from `x` at distance `w` (along the view's axis), the light spans at a blocker's distance
+/// `w_b` its own shape scaled by `(w − w_b)/w` (a sphere of radius `R`: a disc of radius
+/// `R (w − w_b)/w`); in texels of that depth (`texel · w_b` world units each) that is the shape
+/// of [`soft_quad`] (a sphere: a disc of radius `R / texel`) scaled by `k_b = (w − w_b)/(w w_b)`,
+/// about `x`'s lookup, and a stored point there can hide part of the light only if it lies in
+/// it ([`soft_distance`] ≥ 0). The **blocker search** reads every `s`-th texel
+/// ([`SOFT_SHADOW_SEARCH_STEP`]) within `softness` (the plan's
 /// [`SOFT_SHADOW_REACH`](crate::lighting::constants::SOFT_SHADOW_REACH)) and averages `w_b` over
-/// the occluding taps inside that cone, or where none is, over those within `s` of it (so a
-/// blocker's sliver inside the cone, thinner than the taps' spacing, is not missed: the filter
-/// then finds how much it hides); none: 1, exactly. By similar triangles the penumbra's
-/// half-width at `x` is `R (w − w̄_b) / w̄_b` world units, `h = (R / texel)(w − w̄_b) / (w̄_b w)`
-/// texels, clamped to `[½, softness]`. The **filter** is a disc of radius `h` (the light's
-/// silhouette from `x`, so a straight edge gets the disc-segment profile a sphere's penumbra
-/// has): texel weights `clamp(h + ½ − δ, 0, 1)`, visibility `1 − Σ occluded / Σ weights`.
-pub fn soft_visibility(view: &ShadowView, x: Vec3, g: Vec3, radius: Real, fetch: impl Fn(u32, u32) -> Real) -> Real {
+/// the occluding taps inside their depth's shape, or where none is, over those within `s` of it
+/// (so a blocker's sliver inside, thinner than the taps' spacing, is not missed: the filter then
+/// finds how much it hides); none: 1, exactly. The **filter** is the shape at the mean blocker
+/// depth `w̄_b` — by similar triangles the light's silhouette as those blockers cast it: a
+/// sphere's disc of radius `h = (R / texel) k̄_b` (so a straight edge gets the disc-segment
+/// profile a sphere's penumbra has), `h` clamped to `[½, softness]`, texel weights
+/// `clamp(h + ½ − δ, 0, 1)`; a rect's quad, its corners clamped to `softness` texels along each
+/// axis of the map (and grown to ½ texel), weights `clamp(d + ½, 0, 1)` by the distance `d`
+/// inside its nearest edge. Visibility is `1 − Σ occluded / Σ weights`.
+pub fn soft_visibility(
+    view: &ShadowView,
+    x: Vec3,
+    g: Vec3,
+    light: &SoftLight,
+    fetch: impl Fn(u32, u32) -> Real,
+) -> Real {
     let Some(at) = shadow_lookup(view, x, g) else { return 1.0 };
     let (u0, v0) = (at.u.round(), at.v.round());
     let reach = (view.softness as Real).max(0.5);
-    let cone = radius / view.texel;
+    let cone = light.radius / view.texel;
+    let quad = soft_quad(view, &at, x, g, light);
     let max = view.resolution - 1.0;
     let read = |tx: Real, ty: Real| fetch(tx.clamp(0.0, max) as u32, ty.clamp(0.0, max) as u32);
-    let offset = |tx: Real, ty: Real| Vec2::new(tx - at.u, ty - at.v).length();
+    let offset = |tx: Real, ty: Real| Vec2::new(tx - at.u, ty - at.v);
     let step = SOFT_SHADOW_SEARCH_STEP as Real;
     let taps = (view.softness / SOFT_SHADOW_SEARCH_STEP) as i32;
-    // Blockers inside the cone, and within a tap's spacing of it.
+    // Blockers inside their depth's shape (count, Σ w_b), and within a tap's spacing of it.
     let (mut inside, mut near) = (Vec2::ZERO, Vec2::ZERO);
     for j in -taps..=taps {
         let ty = v0 + j as Real * step;
@@ -208,10 +233,14 @@ pub fn soft_visibility(view: &ShadowView, x: Vec3, g: Vec3, radius: Real, fetch:
             let stored = read(tx, ty);
             if occludes(&at, tx, ty, stored) {
                 let wb = stored_distance(view, tx, ty, stored);
-                let (delta, reach_b) = (offset(tx, ty), cone * (at.w - wb) / at.w);
-                if delta * wb <= reach_b {
-                    inside += Vec2::new(1.0, wb);
-                } else if (delta - step) * wb <= reach_b {
+                let kb = (at.w - wb) / (at.w * wb);
+                let e = soft_distance(light, &quad, cone * kb, kb, offset(tx, ty));
+                if e >= 0.0 {
+                    // Weighted towards the line of sight to the light's centre, where the
+                    // blocker that shades x is: an edge's depth changes along the light's shape.
+                    let central = 1.0 - soft_radius(light, &quad, cone * kb, kb, offset(tx, ty)).min(1.0);
+                    inside += Vec2::new(1.0, wb) * (central * central + 1e-3);
+                } else if e >= -step {
                     near += Vec2::new(1.0, wb);
                 }
             }
@@ -223,14 +252,18 @@ pub fn soft_visibility(view: &ShadowView, x: Vec3, g: Vec3, radius: Real, fetch:
         return 1.0;
     }
     let wb = found.y / found.x;
-    let h = (cone * (at.w - wb) / (wb * at.w)).clamp(0.5, reach);
-    let m = (h + 1.0).ceil() as i32;
+    let k = (at.w - wb) / (at.w * wb);
+    let h = (cone * k).clamp(0.5, reach);
+    let filter = filter_quad(&quad, k, reach);
+    let m = (if light.radius > 0.0 { h } else { quad_extent(&filter) } + 1.0).ceil() as i32;
     let (mut total, mut occluded): (Real, Real) = (0.0, 0.0);
     for j in -m..=m {
         let ty = v0 + j as Real;
         for i in -m..=m {
             let tx = u0 + i as Real;
-            let weight = (h + 0.5 - offset(tx, ty)).clamp(0.0, 1.0);
+            let d = offset(tx, ty);
+            let e = if light.radius > 0.0 { h - d.length() } else { quad_distance(&filter, d) };
+            let weight = (e + 0.5).clamp(0.0, 1.0);
             if weight > 0.0 {
                 total += weight;
                 if occludes(&at, tx, ty, read(tx, ty)) {
@@ -239,7 +272,96 @@ pub fn soft_visibility(view: &ShadowView, x: Vec3, g: Vec3, radius: Real, fetch:
             }
         }
     }
+    // Guards a filter that covers no texel centre: the nearest texel's own comparison.
+    if !(total > 0.0) {
+        return if occludes(&at, u0, v0, read(u0, v0)) { 0.0 } else { 1.0 };
+    }
     (1.0 - occluded / total).max(0.0)
+}
+
+/// How far (texels) offset `d` lies inside the light's shape scaled to a depth: a sphere's disc of
+/// radius `radius_k` (`(R / texel) k_b`), a rect's `quad` scaled by `k`.
+pub fn soft_distance(light: &SoftLight, quad: &[Vec2; 4], radius_k: Real, k: Real, d: Vec2) -> Real {
+    if light.radius > 0.0 { radius_k - d.length() } else { quad_distance(&quad.map(|c| c * k), d) }
+}
+
+/// Where offset `d` lies in the light's shape scaled to a depth, as a fraction of its size: a
+/// sphere's `|d| / radius_k`; a rect's `max(|s|, |t|)` with `d = k (c + s W + t H)`, `c`, `W`, `H`
+/// the `quad`'s centre and half-axes (`W` from its first two corners to its last two, `H` from
+/// its first and last to its middle two). 1 on the shape's edge.
+pub fn soft_radius(light: &SoftLight, quad: &[Vec2; 4], radius_k: Real, k: Real, d: Vec2) -> Real {
+    if light.radius > 0.0 {
+        return d.length() / radius_k;
+    }
+    let c = (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25;
+    let w = (quad[2] + quad[3] - quad[0] - quad[1]) * 0.25;
+    let h = (quad[1] + quad[2] - quad[0] - quad[3]) * 0.25;
+    let det = w.perp_dot(h);
+    // Guards a shape seen edge-on (no area): every offset is at its edge.
+    if !(det.abs() > 0.0) {
+        return 1.0;
+    }
+    let r = d / k - c;
+    let (s, t) = (r.perp_dot(h) / det, w.perp_dot(r) / det);
+    s.abs().max(t.abs())
+}
+
+/// A rect light's shape in texels per unit of `k_b` (zeros for a sphere): its corners, each moved
+/// along the line from the lookup point `p` to it to where its clip `w` is half the receiver's
+/// (`p + (c − p)(w − w/2)/(w − w_c)`), projected into the map, as offsets from the lookup `at`,
+/// over that depth's `k = 1/w`.
+pub fn soft_quad(view: &ShadowView, at: &Lookup, x: Vec3, g: Vec3, light: &SoftLight) -> [Vec2; 4] {
+    let mut quad = [Vec2::ZERO; 4];
+    if light.radius > 0.0 {
+        return quad;
+    }
+    let p = x + g * (SHADOW_NORMAL_OFFSET as Real * view.texel * (view.view_proj * x.extend(1.0)).w);
+    let (w, h) = (light.half_width, light.half_height);
+    let corners = [light.centre - w - h, light.centre - w + h, light.centre + w + h, light.centre + w - h];
+    let res = view.resolution;
+    for (k, c) in corners.iter().enumerate() {
+        let wc = (view.view_proj * c.extend(1.0)).w;
+        // Guards a corner at or past the receiver's depth: the line meets that depth at p itself.
+        let s = if at.w - wc > 0.0 { (0.5 * at.w / (at.w - wc)).min(1.0) } else { 0.0 };
+        let clip = view.view_proj * (p + (*c - p) * s).extend(1.0);
+        let ndc = clip.truncate() / clip.w;
+        let offset = Vec2::new((ndc.x * 0.5 + 0.5) * res - 0.5 - at.u, (0.5 - ndc.y * 0.5) * res - 0.5 - at.v);
+        quad[k] = offset * at.w;
+    }
+    quad
+}
+
+/// The rect's filter: `quad` scaled by `k`, each corner clamped to `reach` texels along each axis
+/// of the map, and grown about the lookup to reach ½ texel where it is smaller.
+pub fn filter_quad(quad: &[Vec2; 4], k: Real, reach: Real) -> [Vec2; 4] {
+    let filter = quad.map(|c| (c * k).clamp(Vec2::splat(-reach), Vec2::splat(reach)));
+    let extent = quad_extent(&filter);
+    // Guards a quad collapsed onto the lookup (and NaN): left as it is.
+    if !(extent > 0.0 && extent < 0.5) {
+        return filter;
+    }
+    filter.map(|c| c * (0.5 / extent))
+}
+
+/// The largest distance of a quad's corners from the lookup (texels).
+pub fn quad_extent(quad: &[Vec2; 4]) -> Real {
+    quad.iter().map(|k| k.length()).fold(0.0, Real::max)
+}
+
+/// The least signed distance of `d` inside a quad's edges (either winding; an edge of length 0
+/// bounds nothing): positive inside.
+pub fn quad_distance(quad: &[Vec2; 4], d: Vec2) -> Real {
+    let area = (0..4).map(|i| quad[i].perp_dot(quad[(i + 1) % 4])).sum::<Real>();
+    let winding = if area < 0.0 { -1.0 } else { 1.0 };
+    let mut inside = Real::MAX;
+    for i in 0..4 {
+        let (a, b) = (quad[i], quad[(i + 1) % 4]);
+        let length = (b - a).length();
+        if length > 0.0 {
+            inside = inside.min(winding * (b - a).perp_dot(d - a) / length);
+        }
+    }
+    inside
 }
 
 /// Weight in `[0, 1]` of the cascade `view` (orthographic) at `x`: with `e` the larger of

@@ -58,6 +58,8 @@ pub struct FeatureSet {
     pub shadowed_directionals: u32,
     /// Sphere lights that cast (soft) shadows (the first of the sphere-light array).
     pub shadowed_spheres: u32,
+    /// Rect lights that cast (soft) shadows (the first of the rect-light array).
+    pub shadowed_rects: u32,
     /// Any shadowed directional light with more than one cascade (the lookup then blends
     /// cascades, `shaders/fragments/cascades.wgsl`).
     pub cascades: bool,
@@ -174,6 +176,7 @@ impl FeatureSet {
             shadowed_spots: set.shadowed_spots as u32,
             shadowed_directionals: set.shadowed_directionals as u32,
             shadowed_spheres: set.shadowed_spheres as u32,
+            shadowed_rects: set.shadowed_rects as u32,
             cascades: scene.lights.iter().any(|l| l.shadow_views() > 1 && matches!(l, Light::Directional { .. })),
             storage_lights: set.needs_storage(),
             clustered: false,
@@ -201,7 +204,12 @@ impl FeatureSet {
 
     /// Whether any light casts shadows (the frame then has shadow passes and maps).
     pub fn shadows(&self) -> bool {
-        self.shadowed_points + self.shadowed_spots + self.shadowed_directionals + self.shadowed_spheres > 0
+        self.shadowed_points
+            + self.shadowed_spots
+            + self.shadowed_directionals
+            + self.shadowed_spheres
+            + self.shadowed_rects
+            > 0
     }
 
     /// The unspecialised renderer's shader: every light kind and term present, each loop
@@ -267,10 +275,8 @@ impl fmt::Display for FeatureSet {
                 (true, true) => "mask and blend",
             },
             if self.shadows() {
-                let spheres = match self.shadowed_spheres {
-                    0 => String::new(),
-                    n => format!(", {n} sphere"),
-                };
+                let area = |n: u32, kind: &str| if n == 0 { String::new() } else { format!(", {n} {kind}") };
+                let spheres = area(self.shadowed_spheres, "sphere") + &area(self.shadowed_rects, "rect");
                 format!(
                     "{} point, {} spot, {} directional{spheres}",
                     self.shadowed_points, self.shadowed_spots, self.shadowed_directionals

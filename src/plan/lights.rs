@@ -78,6 +78,7 @@ impl LightList {
             shadowed_spots: self.shadowed_spots as usize,
             shadowed_directionals: set.shadowed_directionals,
             shadowed_spheres: set.shadowed_spheres,
+            shadowed_rects: set.shadowed_rects,
         }
     }
 }

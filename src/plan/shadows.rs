@@ -72,6 +72,8 @@ pub struct ShadowViews {
     pub directionals: Vec<(u32, u32)>,
     /// Per shadowed sphere light, the first of its cube's six views.
     pub spheres: Vec<u32>,
+    /// Per shadowed rect light, the first of its cube's six views.
+    pub rects: Vec<u32>,
 }
 
 impl ShadowViews {
@@ -169,7 +171,12 @@ impl ShadowViews {
                 self.spheres.push(first);
                 self.views.extend(cube_views(position, bounds, &shadow));
             }
-            Light::Ambient { .. } | Light::Rect { .. } => {}
+            // A rect's cube looks from its centre (the faces behind it are looked up by no receiver).
+            Light::Rect { position, .. } => {
+                self.rects.push(first);
+                self.views.extend(cube_views(position, bounds, &shadow));
+            }
+            Light::Ambient { .. } => {}
         }
     }
 }
@@ -256,7 +263,7 @@ pub fn coverage_side(scene: &Scene, light: &Light, (c, r): (DVec3, f64)) -> u32 
         Light::Point { position, range: Some(range), .. } | Light::Spot { position, range: Some(range), .. } => {
             Some((position, range))
         }
-        Light::Point { .. } | Light::Spot { .. } | Light::Sphere { .. } => Some((c, r)),
+        Light::Point { .. } | Light::Spot { .. } | Light::Sphere { .. } | Light::Rect { .. } => Some((c, r)),
         _ => None,
     };
     let pixels = match reach {

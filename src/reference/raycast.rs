@@ -215,11 +215,15 @@ struct World<'a> {
 /// Exact visibility of `light` from `x` (outward normal `normal`, incident `incident`):
 /// 0 where a shadow ray towards the light hits a casting object first, else 1; 1 for
 /// lights without shadows and where the light's contribution is 0 anyway. A shadowed
-/// sphere light's is the unblocked fraction of [`CAP_RAYS`]² rays over its cap.
+/// sphere light's is the unblocked fraction of [`CAP_RAYS`]² rays over its cap, a rect's of
+/// as many to the centres of its cells.
 fn shadow_ray(world: &World, light: LightRef, x: DVec3, (n, normal): (DVec3, DVec3), incident: &lit::Incident) -> f64 {
     let set = &world.lights;
-    if let LightRef::Sphere(i) = light {
-        return if i < set.shadowed_spheres { cap_visibility(world, &set.spheres[i], x, normal) } else { 1.0 };
+    match light {
+        LightRef::Sphere(i) if i < set.shadowed_spheres => return cap_visibility(world, &set.spheres[i], x, normal),
+        LightRef::Rect(i) if i < set.shadowed_rects => return rect_visibility(world, &set.rects[i], x, normal),
+        LightRef::Sphere(_) | LightRef::Rect(_) => return 1.0,
+        _ => {}
     }
     let reach = match light {
         LightRef::Point(i) if i < set.shadowed_points => set.points[i].position.distance(x),
@@ -266,6 +270,24 @@ fn cap_visibility(world: &World, light: &lit::SphereLight, x: DVec3, normal: DVe
             // Up to where the ray meets the sphere: d c − √(r² − d² s²).
             let reach = d * c - (light.radius * light.radius - d * d * s * s).max(0.0).sqrt();
             open += u32::from(nearest(&world.casters, origin, dir, eps, reach - 2.0 * eps).is_none());
+        }
+    }
+    f64::from(open) / (k * k)
+}
+
+/// The fraction of `CAP_RAYS`² rays from `x` (normal `normal`) to the centres of a rect light's
+/// cells that no caster stops.
+fn rect_visibility(world: &World, light: &lit::RectLight, x: DVec3, normal: DVec3) -> f64 {
+    let k = f64::from(CAP_RAYS);
+    let eps = 1e-9 * (1.0 + x.abs().max_element());
+    let origin = x + lit::facing_light(normal, light.centre - x) * eps;
+    let mut open = 0u32;
+    for i in 0..CAP_RAYS {
+        for j in 0..CAP_RAYS {
+            let (s, t) = ((f64::from(i) + 0.5) / k * 2.0 - 1.0, (f64::from(j) + 0.5) / k * 2.0 - 1.0);
+            let to = light.centre + light.half_width * s + light.half_height * t - x;
+            let d = to.length();
+            open += u32::from(nearest(&world.casters, origin, to / d, eps, d - 2.0 * eps).is_none());
         }
     }
     f64::from(open) / (k * k)

@@ -61,16 +61,36 @@ impl ShadowMaps {
         (n, g): (DVec3, DVec3),
         incident: &Incident,
     ) -> f64 {
-        // A sphere light's contribution is not 0 where it is asked (its centre may lie below
+        // An area light's contribution is not 0 where it is asked (its centre may lie below
         // the horizon while part of it does not).
-        if let LightRef::Sphere(i) = light {
-            if i >= set.shadowed_spheres {
-                return 1.0;
+        let area = match light {
+            LightRef::Sphere(i) if i < set.shadowed_spheres => {
+                let s = &set.spheres[i];
+                let soft = lit::SoftLight {
+                    centre: s.centre,
+                    radius: s.radius,
+                    half_width: DVec3::ZERO,
+                    half_height: DVec3::ZERO,
+                };
+                Some((self.views.spheres[i], soft))
             }
-            let sphere = &set.spheres[i];
-            let view = self.views.spheres[i] + lit::cube_face(x - sphere.centre);
+            LightRef::Rect(i) if i < set.shadowed_rects => {
+                let r = &set.rects[i];
+                let soft = lit::SoftLight {
+                    centre: r.centre,
+                    radius: 0.0,
+                    half_width: r.half_width,
+                    half_height: r.half_height,
+                };
+                Some((self.views.rects[i], soft))
+            }
+            LightRef::Sphere(_) | LightRef::Rect(_) => return 1.0,
+            _ => None,
+        };
+        if let Some((first, soft)) = area {
+            let view = first + lit::cube_face(x - soft.centre);
             let g = lit::facing_light(g, incident.l);
-            return lit::soft_visibility(&self.views.views[view as usize], x, g, sphere.radius, self.depths(view));
+            return lit::soft_visibility(&self.views.views[view as usize], x, g, &soft, self.depths(view));
         }
         if !lit::needs_visibility(incident, n) {
             return 1.0;

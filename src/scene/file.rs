@@ -334,6 +334,13 @@ pub(super) fn light_from_raw(index: usize, raw: RawLight) -> std::result::Result
     }
 }
 
+/// An area light's shadow settings: its map's side as written or [`DEFAULT_SOFT_SHADOW_RESOLUTION`],
+/// its softness the soft filter's reach.
+fn soft_shadow(shadow: Shadow, resolution: Option<u32>) -> Shadow {
+    let resolution = resolution.unwrap_or(DEFAULT_SOFT_SHADOW_RESOLUTION);
+    Shadow { resolution, softness: SOFT_SHADOW_REACH, ..shadow }
+}
+
 fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> Option<Light> {
     let path = format!("lights[{index}]");
     let color = v3(raw.color, DVec3::ONE);
@@ -396,8 +403,7 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
                     reject_unused(&path, what, &range_field, errors);
                     let what = "a point light with a radius (its radius sizes the penumbra)";
                     reject_unused(&path, what, &[("shadow_softness", raw.shadow_softness.is_some())], errors);
-                    let resolution = raw.shadow_resolution.unwrap_or(DEFAULT_SOFT_SHADOW_RESOLUTION);
-                    let shadow = Shadow { resolution, softness: SOFT_SHADOW_REACH, ..shadow };
+                    let shadow = soft_shadow(shadow, raw.shadow_resolution);
                     Some(Light::Sphere { position, radius, color, intensity, shadow })
                 }
                 _ => Some(Light::Point { shadow, position, color, intensity, range: raw.range }),
@@ -441,7 +447,8 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
         "rect" => {
             let unused = [&spot_fields[..], &range_field[..], &cascade_fields[..]].concat();
             reject_unused(&path, "a rect light", &unused, errors);
-            reject_unused(&path, "a rect light (area lights cast no shadows yet)", &shadow_fields, errors);
+            let what = "a rect light (its size sizes the penumbra)";
+            reject_unused(&path, what, &[("shadow_softness", raw.shadow_softness.is_some())], errors);
             let position = required(raw.position, &path, "position", "a rect light needs its centre", errors);
             let why = "a rect light needs the direction it emits to";
             let direction = required(raw.direction, &path, "direction", why, errors);
@@ -457,6 +464,7 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
                 height: height?,
                 color,
                 intensity,
+                shadow: soft_shadow(shadow, raw.shadow_resolution),
             })
         }
         other => {

@@ -149,7 +149,7 @@ pub enum Light {
     },
     /// A one-sided rectangular area light of radiance `L` (its surface's): a Lambertian point
     /// receives `R_d L ∫ cos θ cos θ′ / d² dA` from it, so far away it acts as a point light of
-    /// intensity `L · A · cos θ′` (see `lighting::f64::rect_contribution`). Casts no shadows yet.
+    /// intensity `L · A · cos θ′` (see `lighting::f64::rect_contribution`). Its shadows are soft.
     Rect {
         /// The rectangle's centre.
         position: DVec3,
@@ -165,6 +165,9 @@ pub enum Light {
         color: DVec3,
         /// Scale on `color`: `L = color · intensity`, the radiance of its surface.
         intensity: f64,
+        /// Shadow-map settings: a cube of six views around its centre, read as a sphere
+        /// light's are, the filter the rect's own shape (`lighting::soft_visibility`).
+        shadow: Shadow,
     },
 }
 
@@ -232,22 +235,24 @@ impl Light {
     /// The light's shadow settings (`None` for ambient light, which casts none).
     pub fn shadow(&self) -> Option<&Shadow> {
         match self {
-            Light::Ambient { .. } | Light::Rect { .. } => None,
+            Light::Ambient { .. } => None,
             Light::Point { shadow, .. }
             | Light::Spot { shadow, .. }
             | Light::Directional { shadow, .. }
-            | Light::Sphere { shadow, .. } => Some(shadow),
+            | Light::Sphere { shadow, .. }
+            | Light::Rect { shadow, .. } => Some(shadow),
         }
     }
 
     /// Mutable shadow settings (`None` for ambient light).
     pub fn shadow_mut(&mut self) -> Option<&mut Shadow> {
         match self {
-            Light::Ambient { .. } | Light::Rect { .. } => None,
+            Light::Ambient { .. } => None,
             Light::Point { shadow, .. }
             | Light::Spot { shadow, .. }
             | Light::Directional { shadow, .. }
-            | Light::Sphere { shadow, .. } => Some(shadow),
+            | Light::Sphere { shadow, .. }
+            | Light::Rect { shadow, .. } => Some(shadow),
         }
     }
 
@@ -263,7 +268,7 @@ impl Light {
         use crate::lighting::constants::SPOT_CUBE_CUTOFF_DEG;
         match self {
             _ if !self.casts_shadows() => 0,
-            Light::Point { .. } | Light::Sphere { .. } => 6,
+            Light::Point { .. } | Light::Sphere { .. } | Light::Rect { .. } => 6,
             Light::Spot { cutoff_deg, .. } if *cutoff_deg > SPOT_CUBE_CUTOFF_DEG => 6,
             Light::Directional { cascades, .. } => cascades.count,
             _ => 1,
@@ -527,7 +532,8 @@ impl Scene {
                     set.shadowed_spheres += shadowed;
                     set.spheres.push(lit::SphereLight { centre: position, radius, radiance: color * intensity })
                 }
-                Light::Rect { position, direction, tangent, width, height, color, intensity } => {
+                Light::Rect { position, direction, tangent, width, height, color, intensity, .. } => {
+                    set.shadowed_rects += shadowed;
                     set.rects.push(rect_light(position, direction, tangent, width, height, color * intensity))
                 }
             }

@@ -113,21 +113,16 @@ pub(super) fn raw_light(light: &Light) -> RawLight {
             };
         }
         Light::Sphere { position, radius, color, intensity, shadow } => {
-            // Its softness is not a setting, its map's default side its own.
-            let resolution = (shadow.resolution != DEFAULT_SOFT_SHADOW_RESOLUTION).then_some(shadow.resolution);
             raw = RawLight {
                 kind: "point".into(),
-                shadows: shadow.enabled.then_some(true),
-                shadow_resolution: resolution,
-                shadow_softness: None,
                 position: v(position),
                 radius: Some(radius),
                 color: v(color),
                 intensity: Some(intensity),
-                ..raw
+                ..soft_shadow(shadow, raw)
             };
         }
-        Light::Rect { position, direction, tangent, width, height, color, intensity } => {
+        Light::Rect { position, direction, tangent, width, height, color, intensity, shadow } => {
             raw = RawLight {
                 kind: "rect".into(),
                 position: v(position),
@@ -137,11 +132,17 @@ pub(super) fn raw_light(light: &Light) -> RawLight {
                 height: Some(height),
                 color: v(color),
                 intensity: Some(intensity),
-                ..raw
+                ..soft_shadow(shadow, raw)
             };
         }
     }
     raw
+}
+
+/// An area light's shadow fields: its softness is not a setting, its map's default side its own.
+fn soft_shadow(shadow: Shadow, raw: RawLight) -> RawLight {
+    let resolution = (shadow.resolution != DEFAULT_SOFT_SHADOW_RESOLUTION).then_some(shadow.resolution);
+    RawLight { shadows: shadow.enabled.then_some(true), shadow_resolution: resolution, shadow_softness: None, ..raw }
 }
 
 fn raw_material(named: &NamedMaterial) -> Result<RawMaterial> {

@@ -270,7 +270,7 @@ fn check_light(c: &mut Checker, index: usize, light: &Light) {
             c.number(p("radius"), *radius, 0.0, false, f64::MAX);
             (color, intensity)
         }
-        Light::Rect { position, direction, tangent, width, height, color, intensity } => {
+        Light::Rect { position, direction, tangent, width, height, color, intensity, .. } => {
             c.finite_vec(p("position"), *position);
             c.direction(p("direction"), *direction);
             c.direction(p("tangent"), *tangent);
@@ -294,8 +294,8 @@ fn check_light(c: &mut Checker, index: usize, light: &Light) {
         if !(lo..=hi).contains(&shadow.resolution) {
             c.fail(p("shadow_resolution"), format!("{} is out of range [{lo}, {hi}]", shadow.resolution));
         }
-        // A sphere light's softness is the soft filter's reach, set by the reader.
-        if shadow.softness > MAX_SHADOW_SOFTNESS && !matches!(light, Light::Sphere { .. }) {
+        // An area light's softness is the soft filter's reach, set by the reader.
+        if shadow.softness > MAX_SHADOW_SOFTNESS && !matches!(light, Light::Sphere { .. } | Light::Rect { .. }) {
             c.fail(p("shadow_softness"), format!("{} is out of range [0, {MAX_SHADOW_SOFTNESS}]", shadow.softness));
         }
     }

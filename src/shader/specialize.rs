@@ -161,15 +161,20 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         } else {
             format!("{kind}_contribution_diffuse(material, light, x, n)")
         };
-        // The first `shadowed` sphere lights scale a contribution that is not 0 by their
-        // soft visibility (`sphere_shadowed`, shadow.wgsl).
-        let shadowed = if kind == "sphere" { f.shadowed_spheres.min(count) } else { 0 };
+        // The first `shadowed` lights scale a contribution that is not 0 by their soft
+        // visibility (`soft_shadowed`, shadow.wgsl).
+        let (shadowed, soft) = if kind == "sphere" {
+            (f.shadowed_spheres, "SoftLight(light.centre, light.radius, vec3<f32>(0.0), vec3<f32>(0.0))")
+        } else {
+            (f.shadowed_rects, "SoftLight(light.centre, 0.0, light.half_width, light.half_height)")
+        };
+        let shadowed = shadowed.min(count);
         if shadowed > 0 {
             let _ = writeln!(
                 s,
                 "    for (var i = 0u; i < {shadowed}u; i++) {{\n        let light = area_lights.{array}[i];\n        \
                  let c = {term};\n        if any(c != vec3<f32>(0.0)) {{\n            \
-                 sum += sphere_shadowed(light.centre, light.radius, light.shadow, c, x, g);\n        }}\n    }}"
+                 sum += soft_shadowed({soft}, light.shadow, c, x, g);\n        }}\n    }}"
             );
         }
         if shadowed < count {

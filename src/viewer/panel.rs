@@ -478,8 +478,8 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
         }
     }
     if let Some(shadow) = light.shadow() {
-        // A sphere light's penumbra is its radius's: no PCF softness.
-        shadow_controls(ui, model, &path, shadow, !matches!(light, Light::Sphere { .. }));
+        // An area light's penumbra is its size's: no PCF softness.
+        shadow_controls(ui, model, &path, shadow, !matches!(light, Light::Sphere { .. } | Light::Rect { .. }));
     }
     if let Light::Directional { shadow, cascades, .. } = light {
         let mut count = cascades.count;

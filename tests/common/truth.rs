@@ -253,6 +253,8 @@ enum Lamp {
         half_w: f64,
         half_h: f64,
         radiance: DVec3,
+        /// Soft shadows: each cell is traced to.
+        shadows: bool,
     },
 }
 
@@ -400,11 +402,12 @@ impl Truth {
                 Light::Sphere { position, radius, radiance, shadows } => {
                     Lamp::Sphere { centre: position, radius, radiance, shadows }
                 }
-                Light::Rect { position, direction, tangent, width, height, radiance } => {
+                Light::Rect { position, direction, tangent, width, height, radiance, shadows } => {
                     let normal = direction.normalize();
                     let t = (tangent - normal * normal.dot(tangent)).normalize();
                     let b = normal.cross(t);
-                    Lamp::Rect { centre: position, normal, t, b, half_w: width / 2.0, half_h: height / 2.0, radiance }
+                    let (half_w, half_h) = (width / 2.0, height / 2.0);
+                    Lamp::Rect { centre: position, normal, t, b, half_w, half_h, radiance, shadows }
                 }
             });
         }
@@ -494,7 +497,7 @@ impl Truth {
     /// An area light's `L (R_d ∫ max(cos θ, 0) dω + R_s ∫ [n·l > 0] lobe dω)` at `x` by the midpoint
     /// rule on a grid of `k / coarsen` cells a side, `k` fine enough for the lobe (8 cells across its
     /// width `√(2/(α + 1))` rad as seen from the light, 64 to 512): a rect over its area
-    /// (`dω = cos θ′ dA / d²`), a sphere over its cap's solid angle (cells even in `cos` from the
+    /// (`dω = cos θ′ dA / d²`; shadowed, each cell's centre traced to, `k` = 512), a sphere over its cap's solid angle (cells even in `cos` from the
     /// cap's axis and in the angle around it, each `dω = 2π(1 − cos σ) / k²`; a shadowed sphere
     /// traces each cell's direction to the sphere and drops the blocked ones, with `k` = 512).
     fn area_term(&self, lamp: &Lamp, m: &scene::Material, x: DVec3, n: DVec3, v: DVec3, coarsen: usize) -> DVec3 {
@@ -514,13 +517,15 @@ impl Truth {
             }
         };
         let radiance = match *lamp {
-            Lamp::Rect { centre, normal, t, b, half_w, half_h, radiance } => {
+            Lamp::Rect { centre, normal, t, b, half_w, half_h, radiance, shadows } => {
                 let height = (x - centre).dot(normal);
                 if height <= 0.0 {
                     return DVec3::ZERO;
                 }
                 let cells = 8.0 * 2.0 * half_w.max(half_h) / (height * lobe_width);
-                let k = (cells.ceil() as usize).clamp(64, 512).div_ceil(2) * 2 / coarsen;
+                // A shadow's edge across the light is a step: the finest cells (see the sphere's).
+                let fewest = if shadows { 512 } else { 64 };
+                let k = (cells.ceil() as usize).clamp(fewest, 512).div_ceil(2) * 2 / coarsen;
                 let cell = 4.0 * half_w * half_h / (k * k) as f64;
                 for i in 0..k {
                     for j in 0..k {
@@ -530,7 +535,8 @@ impl Truth {
                         let d2 = to.length_squared();
                         let l = to / d2.sqrt();
                         let cos_light = -l.dot(normal);
-                        if cos_light > 0.0 {
+                        let hidden = || shadows && n.dot(l) > 0.0 && self.blocked(x, n, l, d2.sqrt());
+                        if cos_light > 0.0 && !hidden() {
                             add(l, cos_light * cell / d2);
                         }
                     }

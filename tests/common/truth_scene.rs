@@ -319,6 +319,7 @@ pub enum Light {
         width: f64,
         height: f64,
         radiance: DVec3,
+        shadows: bool,
     },
 }
 
@@ -675,6 +676,7 @@ fn light(l: &Table) -> Light {
             width: get_f(l, "width", f64::NAN),
             height: get_f(l, "height", f64::NAN),
             radiance,
+            shadows: shadows.is_some(),
         },
         other => panic!("unknown light kind {other}"),
     }
