@@ -39,6 +39,7 @@ fn main() -> Result<(), shade::Error> {
         intensity: 15.0,
         range: None,
         inner_cutoff_deg: None,
+        radius: 0.0,
     });
     let rotate = Transform { rotate_deg: DVec3::new(30.0, 0.0, 0.0), ..Transform::default() };
     scene.objects.push(Object::new(Shape::Torus { major: 1.2, minor: 0.35, segments: 96, rings: 48 }, copper, rotate));

@@ -74,6 +74,7 @@ fn spot_light_matches_analytic() {
         intensity: 20.0,
         range: None,
         inner_cutoff_deg: None,
+        radius: 0.0,
     };
     check("analytic_spot", light);
 }

@@ -314,6 +314,49 @@ fn radius_zero_is_the_point_light_bit_for_bit() {
     assert_eq!((features.point_lights, features.sphere_lights), (1, 0));
 }
 
+/// The sphere light's example with the light as a spot of the same radius: its cone (cutoff 35°,
+/// soft from 20°, exponent 4) lights part of the floor and of the ball.
+fn spot_sphere_example(alpha: f64, specular: f64) -> String {
+    let text = variant_of("sphere_light", alpha, false, specular);
+    let point = "kind = \"point\"\nposition = [0.8, 1.6, 0.0]";
+    assert!(text.contains(point), "the example's light");
+    text.replace(
+        point,
+        "kind = \"spot\"\nposition = [0.8, 1.6, 0.0]\ndirection = [-0.4, -1.0, 0.2]\ncutoff = 35.0\n\
+         inner_cutoff = 20.0\nexponent = 4.0",
+    )
+}
+
+#[test]
+fn a_spot_with_a_radius_is_a_sphere_light_within_its_cone() {
+    // Radius 0 is the spot light itself, bit for bit.
+    let spot = spot_sphere_example(32.0, 0.5);
+    let load = |t: &str| Scene::from_toml_str(t, "s.toml", "s").unwrap_or_else(|e| panic!("{e}"));
+    let (zero, none) =
+        (load(&spot.replace("radius = 0.4 ", "radius = 0.0 ")), load(&spot.replace("radius = 0.4 ", "")));
+    let mut renderer = common::renderer();
+    let (a, b) = (common::gpu(&mut renderer, &zero), common::gpu(&mut renderer, &none));
+    assert!(a.pixels == b.pixels, "radius 0 changed the spot's image");
+    let features = shade::plan::FeatureSet::of(&zero);
+    assert_eq!((features.spot_lights, features.sphere_lights), (1, 0));
+    let features = shade::plan::FeatureSet::of(&load(&spot));
+    assert_eq!((features.spot_lights, features.sphere_lights), (0, 1));
+    // Against the truth (its own cone factor at x seen from the centre): diffuse and Phong α = 32.
+    for (name, specular) in [("spot_sphere_diffuse", 0.0), ("spot_sphere_phong_32", 0.5)] {
+        let (mean, p99, own_p99, _) = against_truth(&spot_sphere_example(32.0, specular), name);
+        println!("{name}: mean {mean:.3}, p99 {p99:.3} steps; truth's own error p99 {own_p99:.4}");
+        assert!(own_p99 < 0.1, "{name}: the truth's quadrature error {own_p99} steps at p99");
+        let (max_mean, max_p99) = if specular == 0.0 { (0.5, 1.0) } else { (1.0, 3.0) };
+        assert!(mean <= max_mean && p99 <= max_p99, "{name}: mean {mean:.3}, p99 {p99:.3} steps");
+    }
+    // And against the CPU rasteriser.
+    let scene = load(&spot);
+    let gpu = common::gpu(&mut renderer, &scene);
+    let cpu = common::Reference::new(&renderer, &scene, shade::reference::Precision::F32);
+    let tol = common::Tolerance { mean_steps: 0.01, p99_steps: 0, max_steps: 2, over_fraction: 2e-4, threshold: 2 };
+    common::assert_close("spot_sphere_gpu_vs_cpu", &gpu, cpu.frame(), None, cpu.tolerance(tol));
+}
+
 /// `∫ f(ω) dω` over the sphere light's cap seen from `x` by the midpoint rule on `k × k` cells even
 /// in `cos` from the cap's axis and in the angle around it (each `2π (1 − cos σ) / k²` sr).
 fn cap_integral(light: &SphereLight, x: DVec3, k: usize, f: impl Fn(DVec3) -> f64) -> f64 {
@@ -341,6 +384,7 @@ fn sphere_diffuse_matches_the_cap_by_hand_and_by_quadrature() {
         centre: DVec3::new(theta_deg.to_radians().sin(), theta_deg.to_radians().cos(), 0.0) * d,
         radius: r,
         radiance: DVec3::ONE,
+        cone: shade::lighting::f64::SphereCone::ALL,
     };
     for (theta, d, r) in [(0.0, 3.0, 1.0), (30.0, 2.0, 0.5), (60.0, 10.0, 0.1), (80.0, 2.0, 0.2)] {
         // Wholly above the horizon: the cap's vector irradiance π sin²σ along its axis, so
@@ -376,6 +420,7 @@ fn sphere_specular_meets_the_lobe_integrated_over_the_cap() {
                     centre: DVec3::new(r() * 2.0 - 1.0, 1.0 + r() * 1.5, r() * 2.0 - 1.0),
                     radius: 0.1 + r() * 0.6,
                     radiance: DVec3::ONE,
+                    cone: shade::lighting::f64::SphereCone::ALL,
                 };
                 let x = DVec3::new(r() * 4.0 - 2.0, 0.0, r() * 4.0 - 2.0);
                 let v = (DVec3::new(r() * 6.0 - 3.0, 0.3 + r() * 3.0, r() * 6.0 - 3.0) - x).normalize();

@@ -487,15 +487,25 @@ radius = -0.5"#,
             r#"s.toml: lights[0].radius: -0.5 is out of range (0, ∞)"#,
         ),
         case(
-            "radius_on_a_spot_light",
-            SceneText::new().light(
-                r#"kind = "spot"
+            "radius_on_a_directional_light_and_a_spot_with_a_range",
+            SceneText::new()
+                .light(
+                    r#"kind = "directional"
+direction = [0.0, -1.0, 0.0]
+radius = 0.5"#,
+                )
+                .light(
+                    r#"kind = "spot"
 position = [0.0, 2.0, 0.0]
 direction = [0.0, -1.0, 0.0]
 cutoff = 30.0
-radius = 0.5"#,
-            ),
-            r#"s.toml: lights[0].radius: not used by a spot light"#,
+radius = 0.5
+range = 3.0
+shadow_softness = 2"#,
+                ),
+            r#"s.toml: lights[0].radius: not used by a directional light
+s.toml: lights[1].range: not used by a spot light with a radius (sphere lights have no range)
+s.toml: lights[1].shadow_softness: not used by a spot light with a radius (its radius sizes the penumbra)"#,
         ),
         case(
             "width_on_a_point_light",
@@ -549,7 +559,7 @@ shadow_softness = -1"#,
             (0..43).fold(SceneText::new(), |text, x| {
                 text.light(format!("kind = \"point\"\nposition = [{x}.0, 2.0, 0.0]\nshadows = true"))
             }),
-            r#"s.toml: lights: the shadowed lights need 258 shadow views, more than the capacity of 256 (a spot light takes 1, a directional light 1 per cascade, a point light or a spot light wider than 60° takes 6)"#,
+            r#"s.toml: lights: the shadowed lights need 258 shadow views, more than the capacity of 256 (a spot light takes 1, a directional light 1 per cascade, a point, sphere or rect light or a spot light wider than 60° takes 6)"#,
         ),
         case(
             "raycast_not_a_sphere",
@@ -841,6 +851,7 @@ fn lights_past_the_capacity_are_one_clear_error() {
         exponent: 1.0,
         range: None,
         inner_cutoff_deg: None,
+        radius: 0.0,
         shadow: Default::default(),
     };
     for (kind, light) in [("point", point), ("spot", spot)] {

@@ -113,6 +113,7 @@ fn lights() -> Vec<(&'static str, Light)> {
                 intensity: 14.0,
                 range: None,
                 inner_cutoff_deg: None,
+                radius: 0.0,
             },
         ),
         (

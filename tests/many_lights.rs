@@ -86,6 +86,7 @@ fn four_thousand_ranged_lights_render_on_both_backends_and_agree() {
             range: Some(1.5),
             // A soft edge: a hard one is a discontinuity, where f32 and f64 pick sides.
             inner_cutoff_deg: Some(14.0),
+            radius: 0.0,
             shadow: Default::default(),
         });
     }
@@ -171,6 +172,7 @@ fn no_light_is_missing_where_it_reaches_in_the_hard_cases() {
         intensity: 8.0,
         range,
         inner_cutoff_deg: None,
+        radius: 0.0,
         shadow: Default::default(),
     };
     let cases: Vec<(&str, Camera, Vec<Light>, f64)> = vec![
@@ -514,6 +516,7 @@ proptest::proptest! {
                 intensity: 1.0,
                 range: Some(1.0 + (k % 7) as f64),
                 inner_cutoff_deg: None,
+                radius: 0.0,
                 shadow: Default::default(),
             });
         }
@@ -802,6 +805,7 @@ fn the_gpu_cluster_lookup_finds_every_light_that_reaches_a_shaded_point() {
                 intensity: 1.0,
                 range,
                 inner_cutoff_deg,
+                radius: 0.0,
                 shadow,
             }
         } else {

@@ -285,7 +285,12 @@ fn a_sphere_lights_visibility_scales_its_whole_contribution() {
     // A sphere of radius ½ two units over a matte point: its cap's irradiance is
     // π sin²σ cos θ = π (½ / 2)² = π/16, so the point reflects L R_d π/16, scaled by V = ¼.
     let m = lit::Material { specular: DVec3::ZERO, emissive: DVec3::ZERO, ambient: DVec3::ZERO, ..material(0.0, 1.0) };
-    let above = lit::SphereLight { centre: DVec3::new(0.0, 2.0, 0.0), radius: 0.5, radiance: DVec3::splat(3.0) };
+    let above = lit::SphereLight {
+        centre: DVec3::new(0.0, 2.0, 0.0),
+        radius: 0.5,
+        radiance: DVec3::splat(3.0),
+        cone: lit::SphereCone::ALL,
+    };
     let below = lit::SphereLight { centre: DVec3::new(0.0, -2.0, 0.0), ..above };
     let set = lit::LightSet { spheres: vec![above, below], shadowed_spheres: 2, ..Default::default() };
     let asked = std::cell::RefCell::new(Vec::new());

@@ -265,6 +265,7 @@ fn ranged_gouraud_and_raycast() -> Scene {
         intensity: 25.0,
         range: None,
         inner_cutoff_deg: None,
+        radius: 0.0,
     });
     scene.lights.push(Light::Directional {
         cascades: Default::default(),

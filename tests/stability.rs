@@ -286,6 +286,7 @@ fn hard_scenes_render_without_nan_or_inf_on_every_path() {
         intensity: 10.0,
         range: None,
         inner_cutoff_deg: None,
+        radius: 0.0,
     };
     let plane = Shape::Plane { size: 4.0 };
     let cases: Vec<(&str, Vec<Light>, f64, Shape)> = vec![
@@ -408,6 +409,7 @@ fn scaled(s: f64) -> Scene {
         intensity: 10.0 * s * s,
         range: None,
         inner_cutoff_deg: None,
+        radius: 0.0,
     });
     scene.objects.push(Object::new(sphere(64), m, Transform { scale: DVec3::splat(s), ..Default::default() }));
     scene

@@ -24,7 +24,20 @@ struct SphereLight {
     centre: vec3<f32>,
     radius: f32,
     radiance: vec3<f32>,
-    shadow: u32,  // the first of its cube's shadow views (shadowed spheres only)
+    shadow: u32,  // its first shadow view (shadowed spheres only)
+    axis: vec3<f32>,  // its cone (a spot light with a radius; cos_cutoff −2: none)
+    cos_cutoff: f32,
+    cos_inner: f32,
+    exponent: f32,
+    cube: u32,  // its views are a cube of six (else one down its axis)
+    _pad0: f32,
+}
+
+// The factor on a sphere light's radiance towards x: its cone's spot_cone at the direction from
+// its centre to x; exactly 1 without a cone.
+fn sphere_cone(light: SphereLight, x: vec3<f32>) -> f32 {
+    let l = normalize_or(light.centre - x, -light.axis);
+    return spot_cone(-dot(l, light.axis), light.cos_cutoff, light.cos_inner, light.exponent);
 }
 
 struct AreaLights {
@@ -381,12 +394,18 @@ fn sphere_contribution(material: Material, light: SphereLight, x: vec3<f32>, n: 
     if all(material.specular == vec3<f32>(0.0)) {
         return sphere_contribution_diffuse(material, light, x, n);
     }
+    let cone = sphere_cone(light, x);
+    // Guards the work outside a cone: nothing arrives.
+    if cone == 0.0 {
+        return vec3<f32>(0.0);
+    }
     let reflected = material.diffuse * sphere_diffuse(light, x, n)
         + material.specular * sphere_specular(light, x, n, v, material.shininess);
-    return scale_radiance(light.radiance, reflected);
+    return scale_radiance(light.radiance * cone, reflected);
 }
 
-// L ⊙ R_d E of a sphere light.
+// L c ⊙ R_d E of a sphere light (c its cone's factor).
 fn sphere_contribution_diffuse(material: Material, light: SphereLight, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
-    return scale_radiance(light.radiance, material.diffuse * sphere_diffuse(light, x, n));
+    let cone = sphere_cone(light, x);
+    return scale_radiance(light.radiance * cone, material.diffuse * sphere_diffuse(light, x, n));
 }

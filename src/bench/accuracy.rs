@@ -82,6 +82,7 @@ pub fn scenes(segments: u32, width: u32, height: u32) -> Vec<Scene> {
         intensity: 25.0,
         range: None,
         inner_cutoff_deg: None,
+        radius: 0.0,
     }];
     b.objects.push(Object::new(Shape::Plane { size: 6.0 }, m, Transform::default()));
     b.objects.push(Object::new(
@@ -105,6 +106,7 @@ pub fn scenes(segments: u32, width: u32, height: u32) -> Vec<Scene> {
             intensity: 20.0,
             range: None,
             inner_cutoff_deg: None,
+            radius: 0.0,
         },
         Light::Directional {
             cascades: Default::default(),

@@ -7,7 +7,7 @@
 //!   light an area light replaces;
 //! - the rect light (Lambert's polygon formula and the LTC specular);
 //! - a sphere light of the same power (radius `√(A/π)`), and the shadow rows: the point light
-//!   with a 512² cube (PCF r = 1), the sphere light with soft shadows (a 512² cube);
+//!   with a 512² cube (PCF r = 1), the sphere and the rect light with soft shadows (a 512² cube);
 //! - the rect sampled by `n = k²` spot lights on a stratified grid (exponent 1, cutoff 90°:
 //!   each `L · A / n · cos θ′ / d²`) — what an engine without area lights draws, converging to
 //!   the exact integral as `n` grows (a Monte Carlo evaluation with the same `n` samples at
@@ -105,6 +105,7 @@ pub fn spot_grid(r: &RectLight, k: u32) -> Vec<Light> {
             intensity,
             range: None,
             inner_cutoff_deg: None,
+            radius: 0.0,
             shadow: Default::default(),
         })
         .collect()
@@ -159,6 +160,13 @@ pub fn run(renderer: &mut Renderer, quick: bool, reps: usize) -> Result<Report> 
     let copies = |l: &Light| vec![l.clone(); COPIES];
     let grids: &[u32] = if quick { &[1, 2, 4, 8] } else { &[1, 2, 4, 8, 16] };
     let (shadowed, sphere, soft) = shadow_lights(&point, &r);
+    let soft_rect = match rect.clone() {
+        Light::Rect { position, direction, tangent, width, height, color, intensity, shadow } => {
+            let shadow = Shadow { enabled: true, resolution: 512, ..shadow };
+            Light::Rect { position, direction, tangent, width, height, color, intensity, shadow }
+        }
+        other => other,
+    };
     // (what lights it, lights evaluated, scene, the row whose per-light cost it is a multiple of)
     let cost =
         |name: String, light: &Light, base: &Scene, of: usize| (name, COPIES, with_lights(base, copies(light)), of);
@@ -171,6 +179,7 @@ pub fn run(renderer: &mut Renderer, quick: bool, reps: usize) -> Result<Report> 
         cost(format!("{COPIES} point lights, shadowed (PCF r = 1, 512²)"), &shadowed, &scene, 1),
         cost(format!("{COPIES} sphere lights (r = {:.2}, same power)", sphere_radius(&r)), &sphere, &scene, 1),
         cost(format!("{COPIES} sphere lights, soft shadows (512²)"), &soft, &scene, 1),
+        cost(format!("{COPIES} rect lights, soft shadows (512²)"), &soft_rect, &scene, 1),
         ("point light (L·A at the centre)".into(), 1, with_lights(&scene, vec![point]), 1),
         ("rect light".into(), 1, scene.clone(), 1),
     ];

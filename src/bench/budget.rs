@@ -85,6 +85,7 @@ pub fn random_scene(seed: u64, width: u32, height: u32) -> Scene {
                 intensity: rng.range(10.0, 40.0),
                 range: None,
                 inner_cutoff_deg: None,
+                radius: 0.0,
             },
             _ => Light::Directional {
                 cascades: Default::default(),
@@ -671,6 +672,7 @@ fn listed_scene((w, h): (u32, u32), shading: Shading, spot: bool) -> Scene {
             intensity: 10.0,
             range: None,
             inner_cutoff_deg: None,
+            radius: 0.0,
         });
     }
     scene

@@ -93,6 +93,7 @@ pub fn all_kinds() -> Scene {
         intensity: 20.0,
         range: None,
         inner_cutoff_deg: None,
+        radius: 0.0,
     });
     scene.lights.push(Light::Directional {
         cascades: Default::default(),

@@ -78,6 +78,7 @@ fn spot(position: DVec3, target: DVec3, cutoff_deg: f64, shadow: Shadow) -> Ligh
         intensity: 30.0,
         range: None,
         inner_cutoff_deg: None,
+        radius: 0.0,
     }
 }
 

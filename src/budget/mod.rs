@@ -486,7 +486,7 @@ pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
         .iter()
         .enumerate()
         // An area light's soft shadow is not planned: its map and reach stay as written.
-        .filter(|(_, l)| l.casts_shadows() && !matches!(l, Light::Sphere { .. } | Light::Rect { .. }))
+        .filter(|(_, l)| l.casts_shadows() && !l.is_area())
         .map(|(i, light)| {
             let slices = match light {
                 Light::Directional { cascades, .. } if cascades.count > 1 => {

@@ -137,8 +137,20 @@ gpu_struct! {
         radius: f32,
         /// `L`.
         radiance: [f32; 3],
-        /// The first of its cube's shadow views (shadowed sphere lights: the first of the array).
+        /// Its first shadow view (shadowed sphere lights: the first of the array).
         shadow: u32,
+        /// Its cone's unit axis.
+        axis: [f32; 3],
+        /// `cos` of the cone's cutoff (−2: no cone).
+        cos_cutoff: f32,
+        /// `cos` of the cone's inner angle.
+        cos_inner: f32,
+        /// The cone's spot exponent.
+        exponent: f32,
+        /// Whether its views are a cube of six (else one, down its axis).
+        cube: u32,
+        /// Padding.
+        _pad0: f32,
     }
 }
 

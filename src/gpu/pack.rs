@@ -122,11 +122,20 @@ impl AreaLightsRaw {
         );
         fill(
             &mut raw.spheres,
-            set.spheres.iter().enumerate().map(|(i, s)| SphereLightRaw {
-                centre: s.centre.into(),
-                radius: s.radius,
-                radiance: s.radiance.into(),
-                shadow: shadows.spheres.get(i).copied().unwrap_or(0),
+            set.spheres.iter().enumerate().map(|(i, s)| {
+                let (shadow, cube) = shadows.spheres.get(i).copied().unwrap_or((0, true));
+                SphereLightRaw {
+                    centre: s.centre.into(),
+                    radius: s.radius,
+                    radiance: s.radiance.into(),
+                    shadow,
+                    axis: s.cone.axis.into(),
+                    cos_cutoff: s.cone.cos_cutoff,
+                    cos_inner: s.cone.cos_inner,
+                    exponent: s.cone.exponent,
+                    cube: cube.into(),
+                    _pad0: 0.0,
+                }
             }),
         );
         fill(&mut raw.ltc, lit::ltc_table(blinn).iter().map(|&e| e.into()));

@@ -298,7 +298,8 @@ pub fn ltc_table(blinn: bool) -> &'static [Vec4] {
     })
 }
 
-/// A sphere light: radiance `L` over the sphere `|p − centre| = radius`.
+/// A sphere light: radiance `L` over the sphere `|p − centre| = radius`, towards `x` scaled by its
+/// cone's factor at `x` ([`sphere_cone`]; a spot light with a radius).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SphereLight {
     /// Centre.
@@ -307,6 +308,35 @@ pub struct SphereLight {
     pub radius: Real,
     /// `L`, the radiance of its surface.
     pub radiance: Vec3,
+    /// The cone it shines into ([`SphereCone::ALL`]: everywhere).
+    pub cone: SphereCone,
+}
+
+/// A sphere light's cone, as a spot light's: axis (unit, away from the light), cosines of the
+/// cutoff and the inner angle, spot exponent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SphereCone {
+    /// Unit axis.
+    pub axis: Vec3,
+    /// `cos` of the cutoff.
+    pub cos_cutoff: Real,
+    /// `cos` of the inner angle (the cutoff's: a hard edge).
+    pub cos_inner: Real,
+    /// Spot exponent.
+    pub exponent: Real,
+}
+
+impl SphereCone {
+    /// No cone: the factor is exactly 1 in every direction (`cos φ ≥ −2`, `cos⁰ φ = 1`, no edge).
+    pub const ALL: Self = Self { axis: Vec3::NEG_Y, cos_cutoff: -2.0, cos_inner: -2.0, exponent: 0.0 };
+}
+
+/// The factor on a sphere light's radiance towards `x`: its cone's `spot_cone` at the direction
+/// from its centre to `x` (`x` at the centre: on the axis); exactly 1 for [`SphereCone::ALL`].
+pub fn sphere_cone(light: &SphereLight, x: Vec3) -> Real {
+    let c = &light.cone;
+    let l = super::maths::normalize_or(light.centre - x, -c.axis);
+    super::maths::spot_cone(-l.dot(c.axis), c.cos_cutoff, c.cos_inner, c.exponent)
 }
 
 /// The diffuse factor `E = ∫_cap max(n·ω, 0) dω` of a sphere light at `x`, exactly: with `σ` the
@@ -367,7 +397,8 @@ pub fn sphere_specular(light: &SphereLight, table: &[Vec4], x: Vec3, n: Vec3, v:
     ltc_polygon(table, &sphere_octagon(light, x), n, v, shininess)
 }
 
-/// A sphere light's contribution at `x`: `L ⊙ (R_d E + R_s S)` (`S` only with a specular colour).
+/// A sphere light's contribution at `x`: `L c ⊙ (R_d E + R_s S)` (`S` only with a specular colour,
+/// `c` its cone's factor).
 pub fn sphere_contribution(
     material: &super::maths::Material,
     light: &SphereLight,
@@ -380,12 +411,18 @@ pub fn sphere_contribution(
     if material.specular == Vec3::ZERO {
         return sphere_contribution_diffuse(material, light, x, n);
     }
+    let cone = sphere_cone(light, x);
+    // Guards the work outside a cone: nothing arrives.
+    if cone == 0.0 {
+        return Vec3::ZERO;
+    }
     let reflected = material.diffuse * sphere_diffuse(light, x, n)
         + material.specular * sphere_specular(light, table, x, n, v, material.shininess);
-    super::maths::scale_radiance(light.radiance, reflected)
+    super::maths::scale_radiance(light.radiance * cone, reflected)
 }
 
-/// A sphere light's diffuse contribution alone: `L ⊙ R_d E`.
+/// A sphere light's diffuse contribution alone: `L c ⊙ R_d E`, `c` its cone's factor.
 pub fn sphere_contribution_diffuse(material: &super::maths::Material, light: &SphereLight, x: Vec3, n: Vec3) -> Vec3 {
-    super::maths::scale_radiance(light.radiance, material.diffuse * sphere_diffuse(light, x, n))
+    let cone = sphere_cone(light, x);
+    super::maths::scale_radiance(light.radiance * cone, material.diffuse * sphere_diffuse(light, x, n))
 }

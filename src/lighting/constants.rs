@@ -29,9 +29,9 @@ pub const MAX_CASCADES: u32 = 4;
 pub const CASCADE_BLEND: f64 = 0.1;
 /// Largest PCF radius in texels (a `(2r+2)²` texel footprint).
 pub const MAX_SHADOW_SOFTNESS: u32 = 8;
-/// A sphere light's soft shadow (percentage-closer soft shadows, `lighting::soft_visibility`):
-/// the most texels of its map a penumbra's half-width and the blocker search reach, so a lookup
-/// reads at most `(2 · SOFT_SHADOW_REACH + 3)²` texels; the cube's faces keep that margin.
+/// An area light's soft shadow (percentage-closer soft shadows, `lighting::soft_visibility`):
+/// the most texels of its map a penumbra's half-width (a rect's along each axis of the map) and
+/// the blocker search reach; the views keep that margin.
 pub const SOFT_SHADOW_REACH: u32 = 16;
 /// The blocker search reads every `SOFT_SHADOW_SEARCH_STEP`-th texel of its square (`17²` taps).
 pub const SOFT_SHADOW_SEARCH_STEP: u32 = 2;

@@ -80,6 +80,12 @@ impl f64::LightSet {
                     centre: s.centre.as_vec3(),
                     radius: s.radius as f32,
                     radiance: finite_f32(s.radiance),
+                    cone: f32::SphereCone {
+                        axis: s.cone.axis.as_vec3(),
+                        cos_cutoff: s.cone.cos_cutoff as f32,
+                        cos_inner: s.cone.cos_inner as f32,
+                        exponent: s.cone.exponent as f32,
+                    },
                 })
                 .collect(),
             shadowed_points: self.shadowed_points,

@@ -231,18 +231,23 @@ pub fn soft_visibility(
         for i in -taps..=taps {
             let tx = u0 + i as Real * step;
             let stored = read(tx, ty);
-            if occludes(&at, tx, ty, stored) {
-                let wb = stored_distance(view, tx, ty, stored);
-                let kb = (at.w - wb) / (at.w * wb);
-                let e = soft_distance(light, &quad, cone * kb, kb, offset(tx, ty));
-                if e >= 0.0 {
-                    // Weighted towards the line of sight to the light's centre, where the
-                    // blocker that shades x is: an edge's depth changes along the light's shape.
-                    let central = 1.0 - soft_radius(light, &quad, cone * kb, kb, offset(tx, ty)).min(1.0);
-                    inside += Vec2::new(1.0, wb) * (central * central + 1e-3);
-                } else if e >= -step {
-                    near += Vec2::new(1.0, wb);
-                }
+            if !occludes(&at, tx, ty, stored) {
+                continue;
+            }
+            let wb = stored_distance(view, tx, ty, stored);
+            // Only a blocker between the light and x counts (the receiver plane may pass behind x).
+            if !(wb < at.w) {
+                continue;
+            }
+            let kb = (at.w - wb) / (at.w * wb);
+            let e = soft_distance(light, &quad, cone * kb, kb, offset(tx, ty));
+            if e >= 0.0 {
+                // Weighted towards the line of sight to the light's centre, where the blocker
+                // that shades x is: an edge's depth changes along the light's shape.
+                let central = 1.0 - soft_radius(light, &quad, cone * kb, kb, offset(tx, ty)).min(1.0);
+                inside += Vec2::new(1.0, wb) * (central * central + 1e-3);
+            } else if e >= -step {
+                near += Vec2::new(1.0, wb);
             }
         }
     }
@@ -308,8 +313,8 @@ pub fn soft_radius(light: &SoftLight, quad: &[Vec2; 4], radius_k: Real, k: Real,
 
 /// A rect light's shape in texels per unit of `k_b` (zeros for a sphere): its corners, each moved
 /// along the line from the lookup point `p` to it to where its clip `w` is half the receiver's
-/// (`p + (c − p)(w − w/2)/(w − w_c)`), projected into the map, as offsets from the lookup `at`,
-/// over that depth's `k = 1/w`.
+/// (`p + (c − p)(w − w/2)/(w − w_c)`; a corner nearer the light than that: the corner itself),
+/// projected into the map, as offsets from the lookup `at`, over that depth's `k = (w − w_q)/(w w_q)`.
 pub fn soft_quad(view: &ShadowView, at: &Lookup, x: Vec3, g: Vec3, light: &SoftLight) -> [Vec2; 4] {
     let mut quad = [Vec2::ZERO; 4];
     if light.radius > 0.0 {
@@ -326,13 +331,15 @@ pub fn soft_quad(view: &ShadowView, at: &Lookup, x: Vec3, g: Vec3, light: &SoftL
         let clip = view.view_proj * (p + (*c - p) * s).extend(1.0);
         let ndc = clip.truncate() / clip.w;
         let offset = Vec2::new((ndc.x * 0.5 + 0.5) * res - 0.5 - at.u, (0.5 - ndc.y * 0.5) * res - 0.5 - at.v);
-        quad[k] = offset * at.w;
+        // Over the k of the depth it reached: w/2, or the corner's own where it is nearer.
+        let wq = at.w + (wc - at.w) * s;
+        quad[k] = if at.w - wq > 0.0 { offset * (at.w * wq / (at.w - wq)) } else { Vec2::ZERO };
     }
     quad
 }
 
 /// The rect's filter: `quad` scaled by `k`, each corner clamped to `reach` texels along each axis
-/// of the map, and grown about the lookup to reach ½ texel where it is smaller.
+/// of the map, and grown about the lookup to reach ½ texel ([`quad_extent`]) where it is smaller.
 pub fn filter_quad(quad: &[Vec2; 4], k: Real, reach: Real) -> [Vec2; 4] {
     let filter = quad.map(|c| (c * k).clamp(Vec2::splat(-reach), Vec2::splat(reach)));
     let extent = quad_extent(&filter);
@@ -343,9 +350,9 @@ pub fn filter_quad(quad: &[Vec2; 4], k: Real, reach: Real) -> [Vec2; 4] {
     filter.map(|c| c * (0.5 / extent))
 }
 
-/// The largest distance of a quad's corners from the lookup (texels).
+/// How far a quad's corners reach from the lookup along either axis of the map (texels).
 pub fn quad_extent(quad: &[Vec2; 4]) -> Real {
-    quad.iter().map(|k| k.length()).fold(0.0, Real::max)
+    quad.iter().map(|k| k.abs().max_element()).fold(0.0, Real::max)
 }
 
 /// The least signed distance of `d` inside a quad's edges (either winding; an edge of length 0

@@ -36,7 +36,7 @@
 //! [`MIN_COVERAGE_SIDE`]), and halved, largest first, until the atlas fits.
 
 use super::objects::Coverage;
-use crate::lighting::constants::{CASCADE_BLEND, MIN_SHADOW_RESOLUTION};
+use crate::lighting::constants::{CASCADE_BLEND, MIN_SHADOW_RESOLUTION, SOFT_SHADOW_REACH};
 use crate::lighting::f64::ShadowView;
 use crate::scene::{Camera, Cascades, Light, Scene, Shadow};
 use glam::dcamera::rh::proj::directx as proj;
@@ -70,8 +70,9 @@ pub struct ShadowViews {
     pub spots: Vec<(u32, bool)>,
     /// Per shadowed directional light: its first view and how many cascades follow from it.
     pub directionals: Vec<(u32, u32)>,
-    /// Per shadowed sphere light, the first of its cube's six views.
-    pub spheres: Vec<u32>,
+    /// Per shadowed sphere light (spot lights with a radius among them), its first view and
+    /// whether it is a cube of six (a spot's narrow cone: one view down its axis).
+    pub spheres: Vec<(u32, bool)>,
     /// Per shadowed rect light, the first of its cube's six views.
     pub rects: Vec<u32>,
 }
@@ -143,7 +144,9 @@ impl ShadowViews {
     fn push_views(&mut self, scene: &Scene, light: &Light, side: u32, bounds: (DVec3, f64)) {
         let first = self.views.len() as u32;
         let Some(&shadow) = light.shadow() else { return };
-        let shadow = Shadow { resolution: side, ..shadow };
+        // An area light's filter reaches SOFT_SHADOW_REACH texels, whatever its settings say.
+        let softness = if light.is_area() { SOFT_SHADOW_REACH } else { shadow.softness };
+        let shadow = Shadow { resolution: side, softness, ..shadow };
         match *light {
             Light::Directional { direction, cascades, .. } if cascades.count > 1 => {
                 let aspect = f64::from(scene.output.width) / f64::from(scene.output.height);
@@ -153,6 +156,16 @@ impl ShadowViews {
             Light::Directional { direction, .. } => {
                 self.directionals.push((first, 1));
                 self.views.push(directional_view(direction, bounds, &shadow));
+            }
+            // A spot light with a size is a sphere light within its cone: its views are a spot's.
+            Light::Spot { position, direction, cutoff_deg, radius, .. } if radius > 0.0 => {
+                let cube = light.shadow_views() == 6;
+                self.spheres.push((first, cube));
+                if cube {
+                    self.views.extend(cube_views(position, bounds, &shadow));
+                } else {
+                    self.views.push(spot_view(position, direction, cutoff_deg, bounds, &shadow));
+                }
             }
             Light::Spot { position, direction, cutoff_deg, .. } if light.shadow_views() == 1 => {
                 self.spots.push((first, false));
@@ -168,7 +181,7 @@ impl ShadowViews {
             }
             // The cube looks from the sphere's centre; its faces keep the soft filter's margin.
             Light::Sphere { position, .. } => {
-                self.spheres.push(first);
+                self.spheres.push((first, true));
                 self.views.extend(cube_views(position, bounds, &shadow));
             }
             // A rect's cube looks from its centre (the faces behind it are looked up by no receiver).

@@ -82,13 +82,13 @@ impl ShadowMaps {
                     half_width: r.half_width,
                     half_height: r.half_height,
                 };
-                Some((self.views.rects[i], soft))
+                Some(((self.views.rects[i], true), soft))
             }
             LightRef::Sphere(_) | LightRef::Rect(_) => return 1.0,
             _ => None,
         };
-        if let Some((first, soft)) = area {
-            let view = first + lit::cube_face(x - soft.centre);
+        if let Some(((first, cube), soft)) = area {
+            let view = first + if cube { lit::cube_face(x - soft.centre) } else { 0 };
             let g = lit::facing_light(g, incident.l);
             return lit::soft_visibility(&self.views.views[view as usize], x, g, &soft, self.depths(view));
         }

@@ -176,13 +176,14 @@ fn set_light(light: &mut Light, index: usize, field: &str, text: &str) -> Result
     let path = format!("lights[{index}].{field}");
     let value = toml_value(&path, text)?;
     let mut table = toml::Table::try_from(super::save::raw_light(light)).map_err(|e| invalid(&path, e.to_string()))?;
-    table.insert(field.to_owned(), value);
-    // A light turning from point to sphere or back keeps its shadows on, with the map and
-    // filter defaults of what it becomes (a sphere's penumbra is its radius's).
-    if field == "radius" {
+    // A light turning from a point to a sphere or back (its radius crossing 0) keeps its shadows
+    // on, with the map and filter defaults of what it becomes (a sphere's penumbra is its radius's).
+    let sized = |v: Option<&toml::Value>| v.and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64))) > Some(0.0);
+    if field == "radius" && sized(Some(&value)) != sized(table.get("radius")) {
         table.remove("shadow_softness");
         table.remove("shadow_resolution");
     }
+    table.insert(field.to_owned(), value);
     let raw: super::raw::RawLight = serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
         let message = e.inner().to_string();
         // One line: toml adds where ("in `field`"), which the path already says.

@@ -366,7 +366,7 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
     if raw.kind != "rect" {
         reject_unused(&path, &format!("a {} light", raw.kind), &rect_fields, errors);
     }
-    if raw.kind != "point" {
+    if raw.kind != "point" && raw.kind != "spot" {
         reject_unused(&path, &format!("a {} light", raw.kind), &[("radius", raw.radius.is_some())], errors);
     }
     let defaults = Shadow::default();
@@ -414,15 +414,28 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
             let direction = required(raw.direction, &path, "direction", "a spot light needs a direction", errors);
             let cutoff = required(raw.cutoff, &path, "cutoff", "a spot light needs a cutoff angle", errors);
             reject_unused(&path, "a spot light", &cascade_fields, errors);
+            let radius = raw.radius.unwrap_or(0.0);
+            // A spot light with a size is a sphere light within its cone.
+            let shadow = if radius != 0.0 {
+                let what = "a spot light with a radius (sphere lights have no range)";
+                reject_unused(&path, what, &range_field, errors);
+                let what = "a spot light with a radius (its radius sizes the penumbra)";
+                reject_unused(&path, what, &[("shadow_softness", raw.shadow_softness.is_some())], errors);
+                soft_shadow(shadow, raw.shadow_resolution)
+            } else {
+                shadow
+            };
             Some(Light::Spot {
                 shadow,
+                radius,
+                // Refused above with a radius: not said twice.
+                range: if radius != 0.0 { None } else { raw.range },
                 position: DVec3::from_array(position?),
                 direction: DVec3::from_array(direction?),
                 cutoff_deg: cutoff?,
                 exponent: raw.exponent.unwrap_or(0.0),
                 color,
                 intensity,
-                range: raw.range,
                 inner_cutoff_deg: raw.inner_cutoff,
             })
         }

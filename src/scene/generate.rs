@@ -171,6 +171,7 @@ pub fn shadow_yard(points: u32, spots: u32, resolution: u32) -> Scene {
             intensity: 10.0,
             range: Some(9.0),
             inner_cutoff_deg: None,
+            radius: 0.0,
         });
     }
     scene

@@ -710,6 +710,7 @@ impl Walk<'_> {
                     intensity,
                     range,
                     inner_cutoff_deg: Some(inner.to_degrees()),
+                    radius: 0.0,
                 }
             }
         });

@@ -114,6 +114,10 @@ pub enum Light {
         inner_cutoff_deg: Option<f64>,
         /// Shadow-map settings.
         shadow: Shadow,
+        /// A size: 0 is the point itself; more, a sphere light of this radius whose radiance
+        /// towards `x` is `L` times the cone's factor at `x` seen from its centre (the lighting
+        /// maths' sphere lights with a cone, soft shadows as theirs; no range).
+        radius: f64,
     },
     /// Directional light: no falloff.
     Directional {
@@ -259,6 +263,16 @@ impl Light {
     /// Whether the light casts shadows.
     pub fn casts_shadows(&self) -> bool {
         self.shadow().is_some_and(|s| s.enabled)
+    }
+
+    /// Whether it has a size (a sphere, a rect, a spot with a radius): evaluated as an area
+    /// light, its shadows soft.
+    pub fn is_area(&self) -> bool {
+        match self {
+            Light::Sphere { .. } | Light::Rect { .. } => true,
+            Light::Spot { radius, .. } => *radius > 0.0,
+            _ => false,
+        }
     }
 
     /// How many shadow-map views the light takes: 0 without shadows, 1 for a narrow spot
@@ -507,6 +521,31 @@ impl Scene {
                     exponent,
                     color,
                     intensity,
+                    radius,
+                    inner_cutoff_deg,
+                    ..
+                } if radius > 0.0 => {
+                    set.shadowed_spheres += shadowed;
+                    let cos_cutoff = cutoff_deg.to_radians().cos();
+                    set.spheres.push(lit::SphereLight {
+                        centre: position,
+                        radius,
+                        radiance: color * intensity,
+                        cone: lit::SphereCone {
+                            axis: direction.normalize(),
+                            cos_cutoff,
+                            cos_inner: inner_cutoff_deg.map_or(cos_cutoff, |d| d.to_radians().cos()),
+                            exponent,
+                        },
+                    })
+                }
+                Light::Spot {
+                    position,
+                    direction,
+                    cutoff_deg,
+                    exponent,
+                    color,
+                    intensity,
                     range,
                     inner_cutoff_deg,
                     ..
@@ -530,7 +569,12 @@ impl Scene {
                 }
                 Light::Sphere { position, radius, color, intensity, .. } => {
                     set.shadowed_spheres += shadowed;
-                    set.spheres.push(lit::SphereLight { centre: position, radius, radiance: color * intensity })
+                    set.spheres.push(lit::SphereLight {
+                        centre: position,
+                        radius,
+                        radiance: color * intensity,
+                        cone: lit::SphereCone::ALL,
+                    })
                 }
                 Light::Rect { position, direction, tangent, width, height, color, intensity, .. } => {
                     set.shadowed_rects += shadowed;

@@ -84,8 +84,20 @@ pub(super) fn raw_light(light: &Light) -> RawLight {
             };
         }
         Light::Spot {
-            position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg, ..
+            position,
+            direction,
+            cutoff_deg,
+            exponent,
+            color,
+            intensity,
+            range,
+            inner_cutoff_deg,
+            radius,
+            shadow,
         } => {
+            if radius > 0.0 {
+                raw = RawLight { radius: Some(radius), ..soft_shadow(shadow, raw) };
+            }
             raw = RawLight {
                 kind: "spot".into(),
                 position: v(position),

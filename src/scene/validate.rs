@@ -172,17 +172,21 @@ impl Scene {
                 "lights",
                 format!(
                     "the shadowed lights need {views} shadow views, more than the capacity of {MAX_SHADOW_VIEWS} \
-                     (a spot light takes 1, a directional light 1 per cascade, a point light or a spot light wider than 60° takes 6)"
+                     (a spot light takes 1, a directional light 1 per cascade, a point, sphere or rect light or a spot light wider than 60° takes 6)"
                 ),
             );
         }
         let count = |kind: fn(&Light) -> bool| self.lights.iter().filter(|l| kind(l)).count();
         for (kind, n, max) in [
             ("point", count(|l| matches!(l, Light::Point { .. })), MAX_LIGHTS_PER_KIND),
-            ("spot", count(|l| matches!(l, Light::Spot { .. })), MAX_LIGHTS_PER_KIND),
+            ("spot", count(|l| matches!(l, Light::Spot { .. }) && !l.is_area()), MAX_LIGHTS_PER_KIND),
             ("directional", count(|l| matches!(l, Light::Directional { .. })), MAX_DIRECTIONAL_LIGHTS),
             ("rect", count(|l| matches!(l, Light::Rect { .. })), MAX_RECT_LIGHTS),
-            ("sphere (point with a radius)", count(|l| matches!(l, Light::Sphere { .. })), MAX_SPHERE_LIGHTS),
+            (
+                "sphere (point or spot with a radius)",
+                count(|l| l.is_area() && !matches!(l, Light::Rect { .. })),
+                MAX_SPHERE_LIGHTS,
+            ),
         ] {
             if n > max as usize {
                 c.fail("lights", format!("{n} {kind} lights exceed the capacity of {max}"));
@@ -239,9 +243,22 @@ fn check_light(c: &mut Checker, index: usize, light: &Light) {
             (color, intensity)
         }
         Light::Spot {
-            position, direction, cutoff_deg, exponent, color, intensity, range, inner_cutoff_deg, ..
+            position,
+            direction,
+            cutoff_deg,
+            exponent,
+            color,
+            intensity,
+            range,
+            inner_cutoff_deg,
+            radius,
+            ..
         } => {
             c.finite_vec(p("position"), *position);
+            c.number(p("radius"), *radius, 0.0, true, f64::MAX);
+            if *radius > 0.0 && range.is_some() {
+                c.fail(p("range"), "not used by a spot light with a radius (sphere lights have no range)");
+            }
             if let Some(r) = range {
                 c.number(p("range"), *r, 0.0, false, f64::MAX);
             }
@@ -295,7 +312,7 @@ fn check_light(c: &mut Checker, index: usize, light: &Light) {
             c.fail(p("shadow_resolution"), format!("{} is out of range [{lo}, {hi}]", shadow.resolution));
         }
         // An area light's softness is the soft filter's reach, set by the reader.
-        if shadow.softness > MAX_SHADOW_SOFTNESS && !matches!(light, Light::Sphere { .. } | Light::Rect { .. }) {
+        if shadow.softness > MAX_SHADOW_SOFTNESS && !light.is_area() {
             c.fail(p("shadow_softness"), format!("{} is out of range [0, {MAX_SHADOW_SOFTNESS}]", shadow.softness));
         }
     }

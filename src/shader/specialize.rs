@@ -164,9 +164,12 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         // The first `shadowed` lights scale a contribution that is not 0 by their soft
         // visibility (`soft_shadowed`, shadow.wgsl).
         let (shadowed, soft) = if kind == "sphere" {
-            (f.shadowed_spheres, "SoftLight(light.centre, light.radius, vec3<f32>(0.0), vec3<f32>(0.0))")
+            (
+                f.shadowed_spheres,
+                "SoftLight(light.centre, light.radius, vec3<f32>(0.0), vec3<f32>(0.0)), light.cube != 0u",
+            )
         } else {
-            (f.shadowed_rects, "SoftLight(light.centre, 0.0, light.half_width, light.half_height)")
+            (f.shadowed_rects, "SoftLight(light.centre, 0.0, light.half_width, light.half_height), true")
         };
         let shadowed = shadowed.min(count);
         if shadowed > 0 {

@@ -375,6 +375,7 @@ fn add_light_buttons(ui: &mut egui::Ui, model: &mut Model) {
                     intensity: 10.0,
                     range: None,
                     inner_cutoff_deg: None,
+                    radius: 0.0,
                 },
             ),
             (
@@ -462,9 +463,12 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
             model.apply(&path("inner_cutoff"), &format!("{v:?}"));
         }
     }
-    // A point light's size: 0 is the point itself; more makes it a sphere light.
-    if let Light::Point { .. } | Light::Sphere { .. } = light {
-        let radius = if let Light::Sphere { radius, .. } = light { *radius } else { 0.0 };
+    // A point or spot light's size: 0 is the point itself; more makes it a sphere light.
+    if let Light::Point { .. } | Light::Sphere { .. } | Light::Spot { .. } = light {
+        let radius = match light {
+            Light::Sphere { radius, .. } | Light::Spot { radius, .. } => *radius,
+            _ => 0.0,
+        };
         if let Some(v) = slider(ui, "radius", radius, 0.0..=10.0, true) {
             model.apply(&path("radius"), &format!("{v:?}"));
         }
@@ -479,7 +483,7 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
     }
     if let Some(shadow) = light.shadow() {
         // An area light's penumbra is its size's: no PCF softness.
-        shadow_controls(ui, model, &path, shadow, !matches!(light, Light::Sphere { .. } | Light::Rect { .. }));
+        shadow_controls(ui, model, &path, shadow, !light.is_area());
     }
     if let Light::Directional { shadow, cascades, .. } = light {
         let mut count = cascades.count;

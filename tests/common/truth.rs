@@ -243,6 +243,9 @@ enum Lamp {
         radiance: DVec3,
         /// Soft shadows: each direction of the cap is traced to the sphere.
         shadows: bool,
+        /// A spot light's cone (axis, cos of the cutoff, cos of the inner angle, exponent): the
+        /// radiance towards x times the cone's factor at x seen from the centre (README).
+        cone: Option<(DVec3, f64, Option<f64>, f64)>,
     },
     /// A one-sided rectangle `centre + s t + u b`, |s| ≤ half_w, |u| ≤ half_h, emitting to `normal`.
     Rect {
@@ -400,7 +403,25 @@ impl Truth {
                     Lamp::Directional { to_light: -direction.normalize(), radiance, shadows: shadows.is_some() }
                 }
                 Light::Sphere { position, radius, radiance, shadows } => {
-                    Lamp::Sphere { centre: position, radius, radiance, shadows }
+                    Lamp::Sphere { centre: position, radius, radiance, shadows, cone: None }
+                }
+                Light::SpotSphere {
+                    position,
+                    direction,
+                    cutoff_deg,
+                    inner_deg,
+                    exponent,
+                    radius,
+                    radiance,
+                    shadows,
+                } => {
+                    let cone = Some((
+                        direction.normalize(),
+                        cutoff_deg.to_radians().cos(),
+                        inner_deg.map(|d| d.to_radians().cos()),
+                        exponent,
+                    ));
+                    Lamp::Sphere { centre: position, radius, radiance, shadows, cone }
                 }
                 Light::Rect { position, direction, tangent, width, height, radiance, shadows } => {
                     let normal = direction.normalize();
@@ -543,7 +564,9 @@ impl Truth {
                 }
                 radiance
             }
-            Lamp::Sphere { centre, radius, radiance, shadows } => {
+            Lamp::Sphere { centre, radius, radiance, shadows, cone } => {
+                // Outside its cone, nothing arrives.
+                let radiance = radiance * cone.map_or(1.0, |c| cone_factor(c, (x - centre).normalize()));
                 let to = centre - x;
                 let d = to.length();
                 // Inside the sphere: every direction of the hemisphere sees it.
@@ -587,14 +610,7 @@ impl Truth {
             Lamp::Spot { position, axis, cos_out, cos_in, e, radiance, range, shadows } => {
                 let d = position.distance(x);
                 let l = (position - x) / d;
-                let cos_phi = -l.dot(axis);
-                let edge = match cos_in {
-                    Some(cos_in) if cos_in > cos_out => {
-                        ((cos_phi - cos_out) / (cos_in - cos_out)).clamp(0.0, 1.0).powi(2)
-                    }
-                    _ => 1.0,
-                };
-                let cone = if cos_phi >= cos_out { cos_phi.max(0.0).powf(e) * edge } else { 0.0 };
+                let cone = cone_factor((axis, cos_out, cos_in, e), -l);
                 (l, radiance * (cone * window(d, range) / (d * d)), d, shadows)
             }
             Lamp::Directional { to_light, radiance, shadows } => (to_light, radiance, f64::INFINITY, shadows),
@@ -614,6 +630,17 @@ impl Truth {
     pub fn size(&self) -> (u32, u32) {
         (self.width, self.height)
     }
+}
+
+/// README's spot cone at direction `dir` (unit, away from the light): `cos^e φ` inside the
+/// cutoff, times the soft edge `t²` (t linear in cos φ from the cutoff to the inner angle).
+fn cone_factor((axis, cos_out, cos_in, e): (DVec3, f64, Option<f64>, f64), dir: DVec3) -> f64 {
+    let cos_phi = dir.dot(axis);
+    let edge = match cos_in {
+        Some(cos_in) if cos_in > cos_out => ((cos_phi - cos_out) / (cos_in - cos_out)).clamp(0.0, 1.0).powi(2),
+        _ => 1.0,
+    };
+    if cos_phi >= cos_out { cos_phi.max(0.0).powf(e) * edge } else { 0.0 }
 }
 
 /// The truth at every pixel of the scene's image, row-major from the top: what the pixel

@@ -311,6 +311,17 @@ pub enum Light {
         radiance: DVec3,
         shadows: bool,
     },
+    /// README's spot light with a radius: a sphere of radiance L within the cone.
+    SpotSphere {
+        position: DVec3,
+        direction: DVec3,
+        cutoff_deg: f64,
+        inner_deg: Option<f64>,
+        exponent: f64,
+        radius: f64,
+        radiance: DVec3,
+        shadows: bool,
+    },
     /// README's rect light: centre, the side it emits to, the width's direction, its size.
     Rect {
         position: DVec3,
@@ -658,6 +669,16 @@ fn light(l: &Table) -> Light {
             shadows: shadows.is_some(),
         },
         "point" => Light::Point { position: get_v3(l, "position", DVec3::ZERO), radiance, range, shadows },
+        "spot" if get_f(l, "radius", 0.0) > 0.0 => Light::SpotSphere {
+            position: get_v3(l, "position", DVec3::ZERO),
+            direction: get_v3(l, "direction", DVec3::NEG_Y),
+            cutoff_deg: get_f(l, "cutoff", f64::NAN),
+            inner_deg: l.get("inner_cutoff").map(num),
+            exponent: get_f(l, "exponent", 0.0),
+            radius: get_f(l, "radius", 0.0),
+            radiance,
+            shadows: shadows.is_some(),
+        },
         "spot" => Light::Spot {
             position: get_v3(l, "position", DVec3::ZERO),
             direction: get_v3(l, "direction", DVec3::NEG_Y),

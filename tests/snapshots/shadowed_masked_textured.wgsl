@@ -451,18 +451,23 @@ fn soft_visibility(index: u32, x: vec3<f32>, g: vec3<f32>, light: SoftLight) -> 
         for (var i = -taps; i <= taps; i++) {
             let tx = u0 + f32(i) * step;
             let stored = stored_depth(view, tx, ty);
-            if occludes(at, tx, ty, stored) {
-                let wb = stored_distance(view, tx, ty, stored);
-                let d = vec2<f32>(tx - at.u, ty - at.v);
-                let kb = (at.w - wb) / (at.w * wb);
-                let e = soft_distance(light, quad, cone * kb, kb, d);
-                if e >= 0.0 {
-                    // Weighted towards the line of sight to the light's centre.
-                    let central = 1.0 - min(soft_radius(light, quad, cone * kb, kb, d), 1.0);
-                    inside += vec2<f32>(1.0, wb) * (central * central + 1e-3);
-                } else if e >= -step {
-                    near += vec2<f32>(1.0, wb);
-                }
+            if !occludes(at, tx, ty, stored) {
+                continue;
+            }
+            let wb = stored_distance(view, tx, ty, stored);
+            // Only a blocker between the light and x counts (the receiver plane may pass behind x).
+            if !(wb < at.w) {
+                continue;
+            }
+            let d = vec2<f32>(tx - at.u, ty - at.v);
+            let kb = (at.w - wb) / (at.w * wb);
+            let e = soft_distance(light, quad, cone * kb, kb, d);
+            if e >= 0.0 {
+                // Weighted towards the line of sight to the light's centre.
+                let central = 1.0 - min(soft_radius(light, quad, cone * kb, kb, d), 1.0);
+                inside += vec2<f32>(1.0, wb) * (central * central + 1e-3);
+            } else if e >= -step {
+                near += vec2<f32>(1.0, wb);
             }
         }
     }
@@ -554,7 +559,9 @@ fn soft_quad(view: ShadowView, at: Lookup, x: vec3<f32>, g: vec3<f32>, light: So
         let clip = view.view_proj * vec4<f32>(p + (c - p) * s, 1.0);
         let ndc = clip.xyz / clip.w;
         let offset = vec2<f32>((ndc.x * 0.5 + 0.5) * res - 0.5 - at.u, (0.5 - ndc.y * 0.5) * res - 0.5 - at.v);
-        quad[k] = offset * at.w;
+        // Over the k of the depth it reached: w/2, or the corner's own where it is nearer.
+        let wq = at.w + (wc - at.w) * s;
+        quad[k] = select(vec2<f32>(0.0), offset * (at.w * wq / (at.w - wq)), at.w - wq > 0.0);
     }
     return quad;
 }
@@ -577,9 +584,12 @@ fn filter_quad(quad: array<vec2<f32>, 4>, k: f32, reach: f32) -> array<vec2<f32>
     return kernel;
 }
 
-// The largest distance of a quad's corners from the lookup (texels).
+// How far a quad's corners reach from the lookup along either axis of the map (texels).
 fn quad_extent(quad: array<vec2<f32>, 4>) -> f32 {
-    return max(max(length(quad[0]), length(quad[1])), max(length(quad[2]), length(quad[3])));
+    let a = max(abs(quad[0]), abs(quad[1]));
+    let b = max(abs(quad[2]), abs(quad[3]));
+    let c = max(a, b);
+    return max(c.x, c.y);
 }
 
 // The least signed distance of d inside a quad's edges (either winding; an edge of length 0
@@ -605,10 +615,10 @@ fn quad_distance(quad: array<vec2<f32>, 4>, d: vec2<f32>) -> f32 {
     return inside;
 }
 
-// A shadowed area light's contribution `c` (not 0) scaled by its soft visibility from the cube
-// face x falls in (its first view `first`).
-fn soft_shadowed(light: SoftLight, first: u32, c: vec3<f32>, x: vec3<f32>, g: vec3<f32>) -> vec3<f32> {
-    let view = first + cube_face(x - light.centre);
+// A shadowed area light's contribution `c` (not 0) scaled by its soft visibility from its view
+// (`first`), or its cube's face x falls in.
+fn soft_shadowed(light: SoftLight, cube: bool, first: u32, c: vec3<f32>, x: vec3<f32>, g: vec3<f32>) -> vec3<f32> {
+    let view = first + select(0u, cube_face(x - light.centre), cube);
     let l = normalize_or(light.centre - x, g);
     return c * soft_visibility(view, x, facing_light(g, l), light);
 }
