@@ -290,6 +290,18 @@ impl Light {
     }
 }
 
+/// A spot light's cone in the lighting maths' form: the unit axis, the cutoff's cosine, the inner
+/// angle's (the cutoff's without one: a hard edge), the exponent.
+fn spot_cone(direction: DVec3, cutoff_deg: f64, inner_cutoff_deg: Option<f64>, exponent: f64) -> lit::SphereCone {
+    let cos_cutoff = cutoff_deg.to_radians().cos();
+    lit::SphereCone {
+        axis: direction.normalize(),
+        cos_cutoff,
+        cos_inner: inner_cutoff_deg.map_or(cos_cutoff, |d| d.to_radians().cos()),
+        exponent,
+    }
+}
+
 /// A rect light's maths form: the tangent made perpendicular to the unit normal `N`, half the width
 /// along it, half the height along `N × T` (so that `half_width × half_height` points along `N`).
 pub fn rect_light(
@@ -526,18 +538,8 @@ impl Scene {
                     ..
                 } if radius > 0.0 => {
                     set.shadowed_spheres += shadowed;
-                    let cos_cutoff = cutoff_deg.to_radians().cos();
-                    set.spheres.push(lit::SphereLight {
-                        centre: position,
-                        radius,
-                        radiance: color * intensity,
-                        cone: lit::SphereCone {
-                            axis: direction.normalize(),
-                            cos_cutoff,
-                            cos_inner: inner_cutoff_deg.map_or(cos_cutoff, |d| d.to_radians().cos()),
-                            exponent,
-                        },
-                    })
+                    let cone = spot_cone(direction, cutoff_deg, inner_cutoff_deg, exponent);
+                    set.spheres.push(lit::SphereLight { centre: position, radius, radiance: color * intensity, cone })
                 }
                 Light::Spot {
                     position,
@@ -551,12 +553,12 @@ impl Scene {
                     ..
                 } => {
                     set.shadowed_spots += shadowed;
-                    let cos_cutoff = cutoff_deg.to_radians().cos();
+                    let cone = spot_cone(direction, cutoff_deg, inner_cutoff_deg, exponent);
                     set.spots.push(lit::SpotLight {
                         position,
-                        axis: direction.normalize(),
-                        cos_cutoff,
-                        cos_inner: inner_cutoff_deg.map_or(cos_cutoff, |d| d.to_radians().cos()),
+                        axis: cone.axis,
+                        cos_cutoff: cone.cos_cutoff,
+                        cos_inner: cone.cos_inner,
                         exponent,
                         radiance: color * intensity,
                         range: range.unwrap_or(0.0),
