@@ -288,7 +288,7 @@ fn example_named(name: &str, width: u32, height: u32) -> Scene {
 #[test]
 fn gpu_matches_the_cpu_rasteriser() {
     let mut renderer = common::renderer();
-    for name in ["rect_light", "sphere_light"] {
+    for name in ["rect_light", "sphere_light", "disc_light"] {
         let scene = example_named(name, 240, 160);
         let gpu = common::gpu(&mut renderer, &scene);
         let cpu = common::Reference::new(&renderer, &scene, shade::reference::Precision::F32);
@@ -469,6 +469,8 @@ fn variant_of(name: &str, alpha: f64, blinn: bool, specular: f64) -> String {
         text.replace("specular = [0.5, 0.5, 0.5]", &format!("specular = [{specular:?}, {specular:?}, {specular:?}]"));
     let text = text.replace("segments = 96\nrings = 48\n", "shading = \"raycast\"\n");
     let text = text.replace("width = 480\nheight = 320", "width = 240\nheight = 160");
+    // Shading alone: the soft shadows' own comparison is tests/soft_shadows.rs.
+    let text = text.replace("shadows = true ", "shadows = false ");
     let top = if blinn { "specular_model = \"blinn-phong\"\n" } else { "" };
     format!("{top}{text}")
 }
@@ -568,6 +570,27 @@ fn sphere_light_meets_the_independent_truth() {
     }
 }
 
+#[test]
+fn disc_light_meets_the_independent_truth() {
+    let (mean, p99, own_p99, _) = against_truth(&variant_of("disc_light", 32.0, false, 0.0), "disc_diffuse");
+    println!("disc, diffuse only: mean {mean:.3}, p99 {p99:.3} steps; truth's own error p99 {own_p99:.4}");
+    assert!(own_p99 < 0.1 && p99 <= 1.0 && mean <= 0.5, "disc diffuse: mean {mean:.3}, p99 {p99:.3}, own {own_p99}");
+    let mut results = vec![];
+    for blinn in [false, true] {
+        for alpha in [1.0, 32.0, 1000.0] {
+            let name = format!("disc_{}_{alpha}", if blinn { "blinn" } else { "phong" });
+            let (mean, p99, own_p99, _) = against_truth(&variant_of("disc_light", alpha, blinn, 0.5), &name);
+            println!("{name}: mean {mean:.3}, p99 {p99:.3} steps; truth's own error p99 {own_p99:.4}");
+            assert!(own_p99 < 0.1, "{name}: the truth's quadrature error {own_p99} steps at p99");
+            results.push((name, mean, p99));
+        }
+    }
+    for (name, mean, p99) in &results {
+        let (max_mean, max_p99) = measured(name);
+        assert!(*mean <= max_mean && *p99 <= max_p99, "{name}: mean {mean:.3}, p99 {p99:.3} steps");
+    }
+}
+
 /// Mean and p99 (steps) each case is held to: #28's goal (mean 1, p99 3) where the tables meet
 /// it; at α = 1 the lobe, wide and cut by the horizon, is not the shape of a transformed
 /// cosine, and the measured figures (Phong 0.96 / 5.81, Blinn 1.51 / 3.36 on lavapipe) are
@@ -580,6 +603,11 @@ fn measured(name: &str) -> (f64, f64) {
         "sphere_phong_1" => (1.0, 6.0),
         "sphere_blinn_1" => (2.0, 6.5),
         "sphere_blinn_32" => (0.5, 3.5),
+        // The disc light (lavapipe): Phong α = 1 1.11 / 7.45, Blinn α = 1 2.00 / 4.14, Blinn α = 32
+        // 0.60 / 3.64 (the fit's shape at low α, as for the rect; α = 1000 0.01 / 0.16).
+        "disc_phong_1" => (1.25, 8.2),
+        "disc_blinn_1" => (2.2, 4.6),
+        "disc_blinn_32" => (0.7, 4.0),
         _ => (1.0, 3.0),
     }
 }

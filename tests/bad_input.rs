@@ -206,7 +206,7 @@ fov_y = 180.0"#,
         case(
             "light_kind_typo",
             SceneText::new().light(r#"kind = "spto""#),
-            r#"s.toml: lights[0].kind: unknown light kind "spto" (did you mean "spot"?); expected one of ambient, point, spot, directional, rect"#,
+            r#"s.toml: lights[0].kind: unknown light kind "spto" (did you mean "spot"?); expected one of ambient, point, spot, directional, rect, disc"#,
         ),
         case(
             "light_kind_missing",
@@ -465,6 +465,58 @@ shadow_softness = 3"#,
             r#"s.toml: lights[0].shadow_softness: not used by a rect light (its size sizes the penumbra)"#,
         ),
         case(
+            "disc_light_without_a_radius",
+            SceneText::new().light(
+                r#"kind = "disc"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, -1.0, 0.0]"#,
+            ),
+            r#"s.toml: lights[0].radius: missing: a disc light needs a radius"#,
+        ),
+        case(
+            "disc_light_zero_radius",
+            SceneText::new().light(
+                r#"kind = "disc"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+radius = 0.0"#,
+            ),
+            r#"s.toml: lights[0].radius: 0 is out of range (0, ∞)"#,
+        ),
+        case(
+            "disc_light_with_a_tangent",
+            SceneText::new().light(
+                r#"kind = "disc"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+tangent = [1.0, 0.0, 0.0]
+radius = 0.5"#,
+            ),
+            r#"s.toml: lights[0].tangent: not used by a disc light"#,
+        ),
+        case(
+            "disc_light_zero_direction",
+            SceneText::new().light(
+                r#"kind = "disc"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, 0.0, 0.0]
+radius = 0.5"#,
+            ),
+            r#"s.toml: lights[0].direction: must not be the zero vector"#,
+        ),
+        case(
+            "disc_light_with_a_softness",
+            SceneText::new().light(
+                r#"kind = "disc"
+position = [0.0, 2.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+radius = 0.5
+shadows = true
+shadow_softness = 3"#,
+            ),
+            r#"s.toml: lights[0].shadow_softness: not used by a disc light (its size sizes the penumbra)"#,
+        ),
+        case(
             "sphere_light_with_a_range_and_a_softness",
             SceneText::new().light(
                 r#"kind = "point"
@@ -559,7 +611,7 @@ shadow_softness = -1"#,
             (0..43).fold(SceneText::new(), |text, x| {
                 text.light(format!("kind = \"point\"\nposition = [{x}.0, 2.0, 0.0]\nshadows = true"))
             }),
-            r#"s.toml: lights: the shadowed lights need 258 shadow views, more than the capacity of 256 (a spot light takes 1, a directional light 1 per cascade, a point, sphere or rect light or a spot light wider than 60° takes 6)"#,
+            r#"s.toml: lights: the shadowed lights need 258 shadow views, more than the capacity of 256 (a spot light takes 1, a directional light 1 per cascade, a point, sphere, rect or disc light or a spot light wider than 60° takes 6)"#,
         ),
         case(
             "raycast_not_a_sphere",

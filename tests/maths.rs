@@ -315,7 +315,7 @@ fn visibility_scales_each_light_it_is_asked_about() {
             LightRef::Point(_) => 0.5,
             LightRef::Spot(_) => 0.0,
             LightRef::Directional(_) => 1.0,
-            LightRef::Sphere(_) | LightRef::Rect(_) => unreachable!("no area light in the set"),
+            LightRef::Sphere(_) | LightRef::Rect(_) | LightRef::Disc(_) => unreachable!("no area light in the set"),
         }
     });
     assert_eq!(*asked.borrow(), vec![LightRef::Point(0), LightRef::Spot(0), LightRef::Directional(0)]);

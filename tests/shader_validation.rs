@@ -75,6 +75,7 @@ fn every_specialisation_validates() {
                     let on = |k: u32| bits & (1 << k) != 0;
                     let sphere_lights = if on(3) && on(4) == on(5) { 2 } else { 0 };
                     let rect_lights = if on(2) && on(4) != on(5) { 3 } else { 0 };
+                    let disc_lights = if on(1) && on(3) != on(5) { 2 } else { 0 };
                     let f = FeatureSet {
                         point_lights,
                         point_ranges: on(5),
@@ -83,6 +84,7 @@ fn every_specialisation_validates() {
                         // Rect lights with and without specular, per pixel and per vertex.
                         rect_lights,
                         sphere_lights,
+                        disc_lights,
                         ambient: on(0),
                         specular: on(1),
                         emission: on(2),
@@ -101,6 +103,7 @@ fn every_specialisation_validates() {
                         shadowed_directionals: if on(0) { directional_lights.min(1) } else { 0 },
                         shadowed_spheres: if on(1) { sphere_lights.min(1) } else { 0 },
                         shadowed_rects: if on(0) { rect_lights.min(2) } else { 0 },
+                        shadowed_discs: if on(2) { disc_lights.min(1) } else { 0 },
                         cascades: on(0) && on(4) && directional_lights > 0,
                         storage_lights: false,
                         clustered: false,

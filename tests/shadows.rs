@@ -68,7 +68,7 @@ fn unoccluded_surfaces_are_exactly_unshadowed_no_acne() {
                     Light::Directional { direction, .. } => *direction = glam::DVec3::new(-1.0, -0.3, -0.4),
                     Light::Spot { position, .. } => position.y = 1.2,
                     Light::Point { position, .. } => *position = glam::DVec3::new(3.0, 0.6, 1.0),
-                    Light::Ambient { .. } | Light::Rect { .. } | Light::Sphere { .. } => {}
+                    Light::Ambient { .. } | Light::Rect { .. } | Light::Disc { .. } | Light::Sphere { .. } => {}
                 }
                 if let Some(s) = light.shadow_mut() {
                     s.softness = softness;

@@ -5,7 +5,8 @@
 //!   the sphere), and the image within a step on average over the penumbra;
 //! - both widths against similar triangles by hand, so the truth itself is held to geometry;
 //! - the GPU against the CPU rasteriser that mirrors it, on the example scene;
-//! - a sphere light without shadows is the same image as before shadows existed (no lookup).
+//! - a sphere light without shadows is the same image as before shadows existed (no lookup);
+//! - rect and disc lights' penumbrae against the truth's, the truth against geometry by hand.
 
 use shade_test_common as common;
 #[path = "common/truth.rs"]
@@ -253,8 +254,13 @@ fn gpu_matches_the_cpu_rasteriser() {
     assert!(text.contains(sphere), "the example's light");
     let rect = "kind = \"rect\"\nposition = [0.0, 3.0, 0.0]\ndirection = [0.0, -1.0, 0.0]\ntangent = [1.0, 0.0, 0.0]\n\
                 width = 0.8\nheight = 0.2";
+    let disc = "kind = \"disc\"\nposition = [0.0, 3.0, 0.0]\ndirection = [0.2, -1.0, 0.0]\nradius = 0.3";
     let mut renderer = common::renderer();
-    for (name, text) in [("soft_shadows", text.clone()), ("soft_shadows_rect", text.replace(sphere, rect))] {
+    for (name, text) in [
+        ("soft_shadows", text.clone()),
+        ("soft_shadows_rect", text.replace(sphere, rect)),
+        ("soft_shadows_disc", text.replace(sphere, disc)),
+    ] {
         let scene = Scene::from_toml_str_in(&text, name, name, Path::new(".")).expect("parses");
         let gpu = common::gpu(&mut renderer, &scene);
         let cpu = common::Reference::new(&renderer, &scene, shade::reference::Precision::F32);
@@ -369,6 +375,44 @@ fn a_rect_lights_penumbrae_follow_its_extent_across_the_edge() {
         println!("thin wall, rect {hx} × {hz} at x = {x}: truth {:.4}, by hand {by_hand:.4}", widths[i]);
         if (widths[i] / by_hand - 1.0).abs() > 0.1 {
             failures.push(format!("the truth's width {:.4} is not the geometry's {by_hand:.4}", widths[i]));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// A disc light of the sphere's radius facing down where the sphere is.
+fn disc_light(shadows: bool) -> String {
+    format!(
+        r#"kind = "disc"
+position = [0.0, {LIGHT_HEIGHT:?}, 0.0]
+direction = [0.0, -1.0, 0.0]
+radius = {RADIUS:?}
+intensity = 100.0
+shadows = {shadows}
+shadow_resolution = 256"#
+    )
+}
+
+#[test]
+fn a_disc_lights_penumbrae_grow_as_the_truth_says() {
+    // The post under a disc of radius 0.15 facing down: seen from the floor at x the disc is an
+    // ellipse (R along z, R cos θ′ along x: 0.74 R at the end), which the filter draws as the
+    // ellipse inscribed in the disc's square carried into the map (lavapipe: widths 1.053 / 1.017
+    // of the truth's, mean 1.02 / 0.60 steps; the circle of the ellipse's area, tried first, was
+    // 0.871 wide at the end, 3.6 steps).
+    let mut failures = vec![];
+    for (name, x, height) in [("disc_shadow_foot", 1.6, 0.22), ("disc_shadow_end", 3.6, 0.5)] {
+        let edge = HALF_WIDTH * x / NEAR_EDGE;
+        let (on, off) = (strip(x, edge, height, &disc_light(true)), strip(x, edge, height, &disc_light(false)));
+        let s = section_of(name, &on, &off, height);
+        let (w_gpu, w_truth, mean) = measure(name, &s);
+        if (w_gpu / w_truth - 1.0).abs() > 0.2 {
+            failures.push(s.failure(name, format!("{name}: GPU width {w_gpu:.4} against the truth's {w_truth:.4}")));
+        }
+        // As the sphere's: the foot's few texels shift the edge (a tripwire there), 1 step at the end.
+        let most = if name.ends_with("foot") { 3.5 } else { 1.0 };
+        if mean > most {
+            failures.push(s.failure(name, format!("{name}: mean {mean:.3} steps over the penumbra (at most {most})")));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

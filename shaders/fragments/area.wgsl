@@ -40,9 +40,20 @@ fn sphere_cone(light: SphereLight, x: vec3<f32>) -> f32 {
     return spot_cone(-dot(l, light.axis), light.cos_cutoff, light.cos_inner, light.exponent);
 }
 
+// A one-sided disc light of radius about centre, perpendicular to normal, emitting to its side.
+struct DiscLight {
+    centre: vec3<f32>,
+    shadow: u32,  // the first of its cube's shadow views (shadowed discs only)
+    normal: vec3<f32>,  // unit, towards the side it emits to
+    radius: f32,
+    radiance: vec3<f32>,  // L, the radiance of its surface
+    _pad0: f32,
+}
+
 struct AreaLights {
     rects: array<RectLight, MAX_RECT_LIGHTS>,
     spheres: array<SphereLight, MAX_SPHERE_LIGHTS>,
+    discs: array<DiscLight, MAX_DISC_LIGHTS>,
     ltc: array<vec4<f32>, LTC_VEC4S>,
 }
 
@@ -409,3 +420,132 @@ fn sphere_contribution_diffuse(material: Material, light: SphereLight, x: vec3<f
     let cone = sphere_cone(light, x);
     return scale_radiance(light.radiance * cone, material.diffuse * sphere_diffuse(light, x, n));
 }
+
+// Whether x lies strictly on the side the disc emits to.
+fn disc_faces(light: DiscLight, x: vec3<f32>) -> bool {
+    return dot(x - light.centre, light.normal) > 0.0;
+}
+
+// atan(z) / z, 1 at z = 0.
+fn atan_ratio(z: f32) -> f32 {
+    return select(atan(z) / z, 1.0, z == 0.0);
+}
+
+// ln(1 + z) / z, 1 at z = 0, accurate for small z (the rounding of 1 + z cancels).
+fn log_ratio(z: f32) -> f32 {
+    let u = 1.0 + z;
+    return select(log(u) / (u - 1.0), 1.0, u == 1.0);
+}
+
+// G(t) = atan(β sin t / (1 − β cos t)) / B (β = −κB), finite as B → 0.
+fn disc_rim_term(t: f32, kappa: f32, b: f32) -> f32 {
+    let s = sin(t);
+    let q = 1.0 + kappa * b * cos(t);
+    return atan_ratio(-kappa * b * s / q) * (-kappa * s / q);
+}
+
+// The rim's part above the horizon: (t1, t2, the horizon chord's term of Lambert's sum).
+fn disc_arc(d: vec3<f32>, u: vec3<f32>, v: vec3<f32>, r: f32, n: vec3<f32>, nd: f32, m: f32) -> vec3<f32> {
+    if nd >= r * m {
+        return vec3<f32>(-PI, PI, 0.0);
+    }
+    let gamma = atan2(dot(n, v), dot(n, u));
+    let half = acos(clamp(-nd / (r * m), -1.0, 1.0));
+    let t1 = gamma - half;
+    let t2 = gamma + half;
+    let a = d + (u * cos(t2) + v * sin(t2)) * r;
+    let b = d + (u * cos(t1) + v * sin(t1)) * r;
+    return vec3<f32>(t1, t2, edge_integral(a, b, n));
+}
+
+// E = ∫_disc max(n·ω, 0) dω of a disc light at x in closed form (0 behind it): Lambert's
+// formula along the rim r(t) = d + R (cos t u + sin t v), |r|² = A + B cos t, its three
+// elementary integrals (the Rust twin's doc states them), plus the horizon's chord.
+fn disc_diffuse(light: DiscLight, x: vec3<f32>, n: vec3<f32>) -> f32 {
+    if !disc_faces(light, x) {
+        return 0.0;
+    }
+    let r = light.radius;
+    let normal = light.normal;
+    let d = light.centre - x;
+    let height = dot(normal, d);
+    // Projected twice: near the axis the first projection's rounding is as large as what is left.
+    let along1 = d - normal * height;
+    let along = along1 - normal * dot(normal, along1);
+    let rho = length(along);
+    // Guards the disc's axis (no in-plane part): any u in the plane will do.
+    let u = select(perpendicular(normal), along / rho, rho > 0.0);
+    let v = cross(u, normal);
+    let nu = dot(n, u);
+    let nv = dot(n, v);
+    let nd = dot(n, d);
+    let m = sqrt(nu * nu + nv * nv);
+    // Wholly below the horizon.
+    if nd <= -r * m {
+        return 0.0;
+    }
+    let arc = disc_arc(d, u, v, r, n, nd, m);
+    let minus = (rho - r) * (rho - r) + height * height;
+    let plus = (rho + r) * (rho + r) + height * height;
+    let a = dot(d, d) + r * r;
+    let b = 2.0 * r * rho;
+    let root = sqrt(minus * plus);
+    let ss = sqrt(minus) + sqrt(plus);
+    let kappa = 2.0 / (ss * ss);
+    let dg = disc_rim_term(arc.y, kappa, b) - disc_rim_term(arc.x, kappa, b);
+    let span = arc.y - arc.x;
+    let j0 = (span + 2.0 * b * dg) / root;
+    let j1 = -span * b / (root * (a + root)) - 2.0 * a * dg / root;
+    let c1 = cos(arc.x);
+    let c2 = cos(arc.y);
+    let q1 = a + b * c1;
+    let j2 = -(c2 - c1) / q1 * log_ratio(b * (c2 - c1) / q1);
+    let p = -r * r * dot(n, normal);
+    let qc = r * dot(n, cross(d, v));
+    let qs = -r * dot(n, cross(d, u));
+    return max(0.5 * (p * j0 + qc * j1 + qs * j2 + arc.z), 0.0);
+}
+
+// The disc as a regular octagon of its area in its own plane, relative to x.
+fn disc_octagon(light: DiscLight, x: vec3<f32>) -> array<vec3<f32>, 8> {
+    let c = light.centre - x;
+    let u = perpendicular(light.normal);
+    let w = cross(light.normal, u);
+    let rho = OCTAGON_SCALE * light.radius;
+    let k = 0.70710678;
+    return array<vec3<f32>, 8>(
+        c + u * rho,
+        c + (u * k - w * k) * rho,
+        c - w * rho,
+        c + (-u * k - w * k) * rho,
+        c - u * rho,
+        c + (-u * k + w * k) * rho,
+        c + w * rho,
+        c + (u * k + w * k) * rho,
+    );
+}
+
+// S of a disc light: the LTC over its octagon (0 behind it).
+fn disc_specular(light: DiscLight, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>, shininess: f32) -> f32 {
+    if !disc_faces(light, x) {
+        return 0.0;
+    }
+    return ltc_octagon(disc_octagon(light, x), n, v, shininess);
+}
+
+// L ⊙ (R_d E + R_s S).
+fn disc_contribution(material: Material, light: DiscLight, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
+    // Guards the table lookup of materials without specular.
+    if all(material.specular == vec3<f32>(0.0)) {
+        return disc_contribution_diffuse(material, light, x, n);
+    }
+    let reflected = material.diffuse * disc_diffuse(light, x, n)
+        + material.specular * disc_specular(light, x, n, v, material.shininess);
+    return scale_radiance(light.radiance, reflected);
+}
+
+// L ⊙ R_d E.
+fn disc_contribution_diffuse(material: Material, light: DiscLight, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    return scale_radiance(light.radiance, material.diffuse * disc_diffuse(light, x, n));
+}
+

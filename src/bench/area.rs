@@ -8,6 +8,7 @@
 //! - the rect light (Lambert's polygon formula and the LTC specular);
 //! - a sphere light of the same power (radius `√(A/π)`), and the shadow rows: the point light
 //!   with a 512² cube (PCF r = 1), the sphere and the rect light with soft shadows (a 512² cube);
+//!   a disc light of the rect's power in its place, without and with soft shadows;
 //! - the rect sampled by `n = k²` spot lights on a stratified grid (exponent 1, cutoff 90°:
 //!   each `L · A / n · cos θ′ / d²`) — what an engine without area lights draws, converging to
 //!   the exact integral as `n` grows (a Monte Carlo evaluation with the same `n` samples at
@@ -111,7 +112,7 @@ pub fn spot_grid(r: &RectLight, k: u32) -> Vec<Light> {
         .collect()
 }
 
-/// The radius of a sphere light of the rect's power (`L π r² = L A`).
+/// The radius of a sphere or a disc light of the rect's power (`L π r² = L A`).
 fn sphere_radius(r: &RectLight) -> f64 {
     (area_of(r) / std::f64::consts::PI).sqrt()
 }
@@ -167,6 +168,15 @@ pub fn run(renderer: &mut Renderer, quick: bool, reps: usize) -> Result<Report> 
         }
         other => other,
     };
+    // A disc of the rect's power and its place: the same radiance over the same area.
+    let disc = |shadow: Shadow| match rect.clone() {
+        Light::Rect { position, direction, color, intensity, .. } => {
+            Light::Disc { position, direction, radius: sphere_radius(&r), color, intensity, shadow }
+        }
+        other => other,
+    };
+    let (soft_disc, disc) =
+        (disc(Shadow { enabled: true, resolution: 512, ..Shadow::default() }), disc(Shadow::default()));
     // (what lights it, lights evaluated, scene, the row whose per-light cost it is a multiple of)
     let cost =
         |name: String, light: &Light, base: &Scene, of: usize| (name, COPIES, with_lights(base, copies(light)), of);
@@ -180,6 +190,8 @@ pub fn run(renderer: &mut Renderer, quick: bool, reps: usize) -> Result<Report> 
         cost(format!("{COPIES} sphere lights (r = {:.2}, same power)", sphere_radius(&r)), &sphere, &scene, 1),
         cost(format!("{COPIES} sphere lights, soft shadows (512²)"), &soft, &scene, 1),
         cost(format!("{COPIES} rect lights, soft shadows (512²)"), &soft_rect, &scene, 1),
+        cost(format!("{COPIES} disc lights (r = {:.2}, same power)", sphere_radius(&r)), &disc, &scene, 1),
+        cost(format!("{COPIES} disc lights, soft shadows (512²)"), &soft_disc, &scene, 1),
         ("point light (L·A at the centre)".into(), 1, with_lights(&scene, vec![point]), 1),
         ("rect light".into(), 1, scene.clone(), 1),
     ];

@@ -513,7 +513,7 @@ pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
                 Light::Point { position, .. } | Light::Spot { position, .. } => {
                     2.0 * (position.distance(rc.0) + rc.1) / pixel_at(rc)
                 }
-                Light::Ambient { .. } | Light::Rect { .. } | Light::Sphere { .. } => 0.0,
+                Light::Ambient { .. } | Light::Rect { .. } | Light::Sphere { .. } | Light::Disc { .. } => 0.0,
             };
             let needed = receivers.iter().map(|&rc| ratio(rc) / k).fold(1.0, f64::max);
             let resolution = (needed.ceil() as u32).next_power_of_two().clamp(256, MAX_BUDGET_SHADOW);

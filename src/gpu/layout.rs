@@ -5,8 +5,8 @@
 //! fills them from the frame's values.
 
 use crate::lighting::constants::{
-    LTC_VEC4S, MAX_DIRECTIONAL_LIGHTS, MAX_RECT_LIGHTS, MAX_SHADOW_VIEWS, MAX_SPHERE_LIGHTS, UNIFORM_POINT_LIGHTS,
-    UNIFORM_SPOT_LIGHTS,
+    LTC_VEC4S, MAX_DIRECTIONAL_LIGHTS, MAX_DISC_LIGHTS, MAX_RECT_LIGHTS, MAX_SHADOW_VIEWS, MAX_SPHERE_LIGHTS,
+    UNIFORM_POINT_LIGHTS, UNIFORM_SPOT_LIGHTS,
 };
 use bytemuck::{Pod, Zeroable};
 
@@ -155,12 +155,32 @@ gpu_struct! {
 }
 
 gpu_struct! {
+    /// One disc light.
+    DiscLightRaw => "DiscLight" {
+        /// Centre.
+        centre: [f32; 3],
+        /// The first of its cube's shadow views (shadowed disc lights: the first of the array).
+        shadow: u32,
+        /// Unit normal, towards the side it emits to.
+        normal: [f32; 3],
+        /// Radius.
+        radius: f32,
+        /// `L`.
+        radiance: [f32; 3],
+        /// Padding.
+        _pad0: f32,
+    }
+}
+
+gpu_struct! {
     /// The rect lights and the LTC table of the scene's lobe (a storage buffer, in frames with area lights).
     AreaLightsRaw => "AreaLights" {
         /// Rect lights.
         rects: [RectLightRaw; MAX_RECT_LIGHTS as usize],
         /// Sphere lights.
         spheres: [SphereLightRaw; MAX_SPHERE_LIGHTS as usize],
+        /// Disc lights.
+        discs: [DiscLightRaw; MAX_DISC_LIGHTS as usize],
         /// The LTC table, two 4-vectors a node.
         ltc: [[f32; 4]; LTC_VEC4S as usize],
     }

@@ -121,6 +121,17 @@ impl AreaLightsRaw {
             }),
         );
         fill(
+            &mut raw.discs,
+            set.discs.iter().enumerate().map(|(i, d)| DiscLightRaw {
+                centre: d.centre.into(),
+                shadow: shadows.discs.get(i).copied().unwrap_or(0),
+                normal: d.normal.into(),
+                radius: d.radius,
+                radiance: d.radiance.into(),
+                _pad0: 0.0,
+            }),
+        );
+        fill(
             &mut raw.spheres,
             set.spheres.iter().enumerate().map(|(i, s)| {
                 let (shadow, cube) = shadows.spheres.get(i).copied().unwrap_or((0, true));

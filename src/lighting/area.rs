@@ -426,3 +426,154 @@ pub fn sphere_contribution_diffuse(material: &super::maths::Material, light: &Sp
     let cone = sphere_cone(light, x);
     super::maths::scale_radiance(light.radiance * cone, material.diffuse * sphere_diffuse(light, x, n))
 }
+
+/// A one-sided disc light: the disc of `radius` about `centre` perpendicular to its unit
+/// `normal`, emitting radiance `L` to the side `normal` points to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DiscLight {
+    /// Centre.
+    pub centre: Vec3,
+    /// Unit normal, towards the side it emits to.
+    pub normal: Vec3,
+    /// Radius, > 0.
+    pub radius: Real,
+    /// `L`, the radiance of its surface.
+    pub radiance: Vec3,
+}
+
+/// Whether `x` lies strictly on the side the disc emits to.
+pub fn disc_faces(light: &DiscLight, x: Vec3) -> bool {
+    (x - light.centre).dot(light.normal) > 0.0
+}
+
+/// `atan(z) / z`, 1 at `z = 0` (its limit).
+pub fn atan_ratio(z: Real) -> Real {
+    if z == 0.0 { 1.0 } else { z.atan() / z }
+}
+
+/// `ln(1 + z) / z`, 1 at `z = 0`, accurate for small `z` (Goldberg's trick: the rounding of
+/// `1 + z` cancels between `ln(u)` and `u − 1`); `z > −1`.
+pub fn log_ratio(z: Real) -> Real {
+    let u = 1.0 + z;
+    if u == 1.0 { 1.0 } else { u.ln() / (u - 1.0) }
+}
+
+/// The diffuse factor `E = ∫_disc max(n·ω, 0) dω` of a disc light at `x`, in closed form
+/// (0 behind it). Lambert's formula along the disc's rim `r(t) = d + R (cos t u + sin t v)`
+/// (`d = centre − x`, `u` along `d`'s part in the disc's plane, `v = u × N`):
+/// `E = ½ ∫ n·(r × r′) / |r|² dt` over the rim's part above the horizon, plus the horizon's
+/// chord `θ (n·Γ)` where the horizon cuts the disc. With `|r|² = A + B cos t`
+/// (`A = |d|² + R²`, `B = 2R|d_∥|`) and `n·(r × r′) = P + Q_c cos t + Q_s sin t`
+/// (`P = −R² n·N`, `Q_c = R n·(d × v)`, `Q_s = −R n·(d × u)`) the three integrals are
+/// elementary: `∫ 1/(A + B cos t) = h(t)/D`, `h(t) = t + 2 atan(β sin t / (1 − β cos t))`
+/// (continuous; `D = √(A² − B²)`, `β = −2B / (√(A − B) + √(A + B))²`), `∫ cos t/(A + B cos t)`
+/// `= (t − A h(t)/D) / B` and `∫ sin t/(A + B cos t) = −ln(A + B cos t) / B`, each written
+/// without the `1/B` that fails on the disc's axis. Unclipped, `E = (π/D)(P − Q_c B/(A + D))`:
+/// `π R²/(h² + R²)` on the axis facing it.
+pub fn disc_diffuse(light: &DiscLight, x: Vec3, n: Vec3) -> Real {
+    if !disc_faces(light, x) {
+        return 0.0;
+    }
+    let (r, normal) = (light.radius, light.normal);
+    let d = light.centre - x;
+    let height = normal.dot(d);
+    // Projected twice: near the axis the first projection's rounding is as large as what is
+    // left, and u must lie in the disc's plane.
+    let along = d - normal * height;
+    let along = along - normal * normal.dot(along);
+    let rho = along.length();
+    // Guards the disc's axis (no in-plane part): any u in the plane will do.
+    let u = if rho > 0.0 { along / rho } else { perpendicular(normal) };
+    let v = u.cross(normal);
+    let (nu, nv, nd) = (n.dot(u), n.dot(v), n.dot(d));
+    let m = (nu * nu + nv * nv).sqrt();
+    // Wholly below the horizon (a receiver facing away, or edge-on to a disc in its plane).
+    if nd <= -r * m {
+        return 0.0;
+    }
+    let (t1, t2, chord) = disc_arc(d, (u, v), r, n, (nd, m));
+    let minus = (rho - r) * (rho - r) + height * height;
+    let plus = (rho + r) * (rho + r) + height * height;
+    let (a, b) = (d.dot(d) + r * r, 2.0 * r * rho);
+    let root = (minus * plus).sqrt();
+    let (sm, sp) = (minus.sqrt(), plus.sqrt());
+    let kappa = 2.0 / ((sm + sp) * (sm + sp));
+    let dg = disc_rim_term(t2, kappa, b) - disc_rim_term(t1, kappa, b);
+    let span = t2 - t1;
+    let j0 = (span + 2.0 * b * dg) / root;
+    let j1 = -span * b / (root * (a + root)) - 2.0 * a * dg / root;
+    let (c1, c2) = (t1.cos(), t2.cos());
+    let q1 = a + b * c1;
+    let j2 = -(c2 - c1) / q1 * log_ratio(b * (c2 - c1) / q1);
+    let p = -r * r * n.dot(normal);
+    let (qc, qs) = (r * n.dot(d.cross(v)), -r * n.dot(d.cross(u)));
+    (0.5 * (p * j0 + qc * j1 + qs * j2 + chord)).max(0.0)
+}
+
+/// `G(t) = atan(β sin t / (1 − β cos t)) / B` of [`disc_diffuse`] (`β = −κB`), finite as `B → 0`:
+/// `atan(z)/z · (−κ sin t / q)`, `q = 1 + κ B cos t`, `z = −κ B sin t / q`.
+pub fn disc_rim_term(t: Real, kappa: Real, b: Real) -> Real {
+    let (s, c) = (t.sin(), t.cos());
+    let q = 1.0 + kappa * b * c;
+    atan_ratio(-kappa * b * s / q) * (-kappa * s / q)
+}
+
+/// The rim's part above the horizon `n·ω ≥ 0` as `(t₁, t₂, chord)`: `n·r(t) = n·d + R m cos(t − γ)`
+/// (`m = |(n·u, n·v)|`, `γ` its angle) is ≥ 0 on `[γ − b, γ + b]`, `cos b = −n·d / (R m)`; the
+/// whole rim `[−π, π]` without a chord where `n·d ≥ R m`; else the chord's term of Lambert's
+/// sum, from `r(t₂)` back to `r(t₁)` along the horizon.
+pub fn disc_arc(d: Vec3, (u, v): (Vec3, Vec3), r: Real, n: Vec3, (nd, m): (Real, Real)) -> (Real, Real, Real) {
+    let pi = ::core::f64::consts::PI as Real;
+    if nd >= r * m {
+        return (-pi, pi, 0.0);
+    }
+    let gamma = n.dot(v).atan2(n.dot(u));
+    let half = (-nd / (r * m)).clamp(-1.0, 1.0).acos();
+    let (t1, t2) = (gamma - half, gamma + half);
+    let at = |t: Real| d + (u * t.cos() + v * t.sin()) * r;
+    (t1, t2, edge_integral(at(t2), at(t1), n))
+}
+
+/// The disc as a regular octagon of its area in its own plane (circumradius `OCTAGON_SCALE · R`,
+/// its axes `u = perpendicular(N)`, `N × u`), relative to `x` and wound as [`rect_corners`], for
+/// the LTC specular.
+pub fn disc_octagon(light: &DiscLight, x: Vec3) -> [Vec3; 8] {
+    let c = light.centre - x;
+    let u = perpendicular(light.normal);
+    let w = light.normal.cross(u);
+    let rho = crate::lighting::constants::OCTAGON_SCALE as Real * light.radius;
+    let k = ::core::f64::consts::FRAC_1_SQRT_2 as Real;
+    let ring = [(1.0, 0.0), (k, -k), (0.0, -1.0), (-k, -k), (-1.0, 0.0), (-k, k), (0.0, 1.0), (k, k)];
+    ring.map(|(a, b): (Real, Real)| c + (u * a + w * b) * rho)
+}
+
+/// The specular factor of a disc light at `x` (0 behind it): the LTC over [`disc_octagon`].
+pub fn disc_specular(light: &DiscLight, table: &[Vec4], x: Vec3, n: Vec3, v: Vec3, shininess: Real) -> Real {
+    if !disc_faces(light, x) {
+        return 0.0;
+    }
+    ltc_polygon(table, &disc_octagon(light, x), n, v, shininess)
+}
+
+/// A disc light's contribution at `x`: `L ⊙ (R_d E + R_s S)` (`S` only with a specular colour).
+pub fn disc_contribution(
+    material: &super::maths::Material,
+    light: &DiscLight,
+    table: &[Vec4],
+    x: Vec3,
+    n: Vec3,
+    v: Vec3,
+) -> Vec3 {
+    // Guards the table lookup of materials without specular.
+    if material.specular == Vec3::ZERO {
+        return disc_contribution_diffuse(material, light, x, n);
+    }
+    let reflected = material.diffuse * disc_diffuse(light, x, n)
+        + material.specular * disc_specular(light, table, x, n, v, material.shininess);
+    super::maths::scale_radiance(light.radiance, reflected)
+}
+
+/// A disc light's diffuse contribution alone: `L ⊙ R_d E`.
+pub fn disc_contribution_diffuse(material: &super::maths::Material, light: &DiscLight, x: Vec3, n: Vec3) -> Vec3 {
+    super::maths::scale_radiance(light.radiance, material.diffuse * disc_diffuse(light, x, n))
+}

@@ -56,6 +56,8 @@ pub const SHADOW_MAX_SLOPE: f64 = 0.25;
 pub const MAX_RECT_LIGHTS: u32 = 16;
 /// Sphere lights (point lights with a radius) a scene may have, evaluated as rect lights are.
 pub const MAX_SPHERE_LIGHTS: u32 = 16;
+/// Disc lights a scene may have, evaluated as rect lights are.
+pub const MAX_DISC_LIGHTS: u32 = 16;
 /// `√(π / (2√2))`: a regular octagon of this circumradius has the area of the unit circle (a
 /// sphere light's cap is an octagon for the LTC specular).
 pub const OCTAGON_SCALE: f64 = 1.053_907_365_255_405_8;
@@ -109,6 +111,7 @@ pub fn wgsl_constants() -> Vec<(&'static str, &'static str, String)> {
         ("SPOT_LIST_VEC4S", "u32", format!("{}u", UNIFORM_SPOT_LIGHTS / 4)),
         ("MAX_RECT_LIGHTS", "u32", format!("{MAX_RECT_LIGHTS}u")),
         ("MAX_SPHERE_LIGHTS", "u32", format!("{MAX_SPHERE_LIGHTS}u")),
+        ("MAX_DISC_LIGHTS", "u32", format!("{MAX_DISC_LIGHTS}u")),
         ("OCTAGON_SCALE", "f32", format!("{OCTAGON_SCALE:?}")),
         ("LTC_MAX_SHININESS", "f32", format!("{LTC_MAX_SHININESS:?}")),
         ("LTC_SHININESS_NODES", "u32", format!("{LTC_SHININESS_NODES}u")),

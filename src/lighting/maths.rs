@@ -88,6 +88,10 @@ pub struct LightSet {
     pub rects: Vec<super::RectLight>,
     /// How many of `rects`, from the first, cast (soft) shadows.
     pub shadowed_rects: usize,
+    /// Disc lights (never culled).
+    pub discs: Vec<super::DiscLight>,
+    /// How many of `discs`, from the first, cast (soft) shadows.
+    pub shadowed_discs: usize,
     /// Sphere lights (never culled).
     pub spheres: Vec<super::SphereLight>,
     /// How many of `spheres`, from the first, cast (soft) shadows.
@@ -270,7 +274,7 @@ pub fn shade(material: &Material, lights: &LightSet, x: Vec3, n: Vec3, v: Vec3, 
 /// [`shade`] with each light's incident radiance scaled by its visibility in `[0, 1]`
 /// (1: unshadowed): `I = E + R_a Σ L_a + Σ_lights V att L (…)`. `visibility` is asked
 /// for every light with the incident light it delivers; lights are summed points,
-/// spots, directionals, each in set order, as the GPU does; then the rect and the sphere lights,
+/// spots, directionals, each in set order, as the GPU does; then the rect, the sphere and the disc lights,
 /// each contribution `c ≠ 0` scaled by its visibility (asked with `l` towards the light's centre
 /// and its radiance).
 pub fn shade_visible(
@@ -298,7 +302,7 @@ pub fn shade_visible(
     for (i, light) in lights.directionals.iter().enumerate() {
         sum += add(LightRef::Directional(i), directional_incident(light));
     }
-    if !lights.rects.is_empty() || !lights.spheres.is_empty() {
+    if !lights.rects.is_empty() || !lights.spheres.is_empty() || !lights.discs.is_empty() {
         let table = super::ltc_table(blinn);
         for (i, light) in lights.rects.iter().enumerate() {
             let c = super::rect_contribution(material, light, table, x, n, v);
@@ -312,6 +316,13 @@ pub fn shade_visible(
             if c != Vec3::ZERO {
                 let l = normalize_or(light.centre - x, n);
                 sum += c * visibility(LightRef::Sphere(i), &Incident { l, radiance: light.radiance });
+            }
+        }
+        for (i, light) in lights.discs.iter().enumerate() {
+            let c = super::disc_contribution(material, light, table, x, n, v);
+            if c != Vec3::ZERO {
+                let l = normalize_or(light.centre - x, n);
+                sum += c * visibility(LightRef::Disc(i), &Incident { l, radiance: light.radiance });
             }
         }
     }

@@ -22,6 +22,8 @@ pub enum LightRef {
     Sphere(usize),
     /// `rects[i]`.
     Rect(usize),
+    /// `discs[i]`.
+    Disc(usize),
 }
 
 /// `v` rounded to `f32`, clamped to the finite range (huge radiance stays finite).
@@ -88,6 +90,17 @@ impl f64::LightSet {
                     },
                 })
                 .collect(),
+            discs: self
+                .discs
+                .iter()
+                .map(|d| f32::DiscLight {
+                    centre: d.centre.as_vec3(),
+                    normal: d.normal.as_vec3(),
+                    radius: d.radius as f32,
+                    radiance: finite_f32(d.radiance),
+                })
+                .collect(),
+            shadowed_discs: self.shadowed_discs,
             shadowed_points: self.shadowed_points,
             shadowed_spots: self.shadowed_spots,
             shadowed_directionals: self.shadowed_directionals,

@@ -173,17 +173,21 @@ pub fn stored_distance(view: &ShadowView, tx: Real, ty: Real, z: Real) -> Real {
 }
 
 /// An area light as its soft shadow sees it: a sphere of `radius > 0` about `centre`, or (radius
-/// 0) the rect with corners `centre ± half_width ± half_height`.
+/// 0) the rect with corners `centre ± half_width ± half_height`, or (`round`) the disc inscribed
+/// in it (`half_width`, `half_height` perpendicular radii).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SoftLight {
     /// Centre (the eye of its shadow views).
     pub centre: Vec3,
-    /// A sphere's radius; 0 for a rect.
+    /// A sphere's radius; 0 for a rect or a disc.
     pub radius: Real,
-    /// A rect's half-width vector.
+    /// A rect's half-width vector (a disc's first radius).
     pub half_width: Vec3,
-    /// A rect's half-height vector.
+    /// A rect's half-height vector (a disc's second radius).
     pub half_height: Vec3,
+    /// The disc inscribed in the rect: seen from a receiver an ellipse, the ellipse inscribed in
+    /// the rect's quad (an affine image of the square and its circle, to first order).
+    pub round: bool,
 }
 
 /// An area light's visibility at `x` (geometric normal `g` facing it) in `view`, a face of its
@@ -206,7 +210,8 @@ pub struct SoftLight {
 /// profile a sphere's penumbra has), `h` clamped to `[½, softness]`, texel weights
 /// `clamp(h + ½ − δ, 0, 1)`; a rect's quad, its corners clamped to `softness` texels along each
 /// axis of the map (and grown to ½ texel), weights `clamp(d + ½, 0, 1)` by the distance `d`
-/// inside its nearest edge. Visibility is `1 − Σ occluded / Σ weights`.
+/// inside its nearest edge (a disc: inside the ellipse inscribed in that quad,
+/// [`ellipse_distance`]). Visibility is `1 − Σ occluded / Σ weights`.
 pub fn soft_visibility(
     view: &ShadowView,
     x: Vec3,
@@ -266,8 +271,7 @@ pub fn soft_visibility(
         let ty = v0 + j as Real;
         for i in -m..=m {
             let tx = u0 + i as Real;
-            let d = offset(tx, ty);
-            let e = if light.radius > 0.0 { h - d.length() } else { quad_distance(&filter, d) };
+            let e = soft_distance(light, &filter, h, 1.0, offset(tx, ty));
             let weight = (e + 0.5).clamp(0.0, 1.0);
             if weight > 0.0 {
                 total += weight;
@@ -285,30 +289,64 @@ pub fn soft_visibility(
 }
 
 /// How far (texels) offset `d` lies inside the light's shape scaled to a depth: a sphere's disc of
-/// radius `radius_k` (`(R / texel) k_b`), a rect's `quad` scaled by `k`.
+/// radius `radius_k` (`(R / texel) k_b`), a rect's `quad` scaled by `k`, a disc's ellipse inscribed
+/// in it.
 pub fn soft_distance(light: &SoftLight, quad: &[Vec2; 4], radius_k: Real, k: Real, d: Vec2) -> Real {
-    if light.radius > 0.0 { radius_k - d.length() } else { quad_distance(&quad.map(|c| c * k), d) }
+    if light.radius > 0.0 {
+        return radius_k - d.length();
+    }
+    let scaled = quad.map(|c| c * k);
+    if light.round { ellipse_distance(&scaled, d) } else { quad_distance(&scaled, d) }
 }
 
-/// Where offset `d` lies in the light's shape scaled to a depth, as a fraction of its size: a
-/// sphere's `|d| / radius_k`; a rect's `max(|s|, |t|)` with `d = k (c + s W + t H)`, `c`, `W`, `H`
-/// the `quad`'s centre and half-axes (`W` from its first two corners to its last two, `H` from
-/// its first and last to its middle two). 1 on the shape's edge.
-pub fn soft_radius(light: &SoftLight, quad: &[Vec2; 4], radius_k: Real, k: Real, d: Vec2) -> Real {
-    if light.radius > 0.0 {
-        return d.length() / radius_k;
-    }
+/// `(s, t, det)`: offset `d` as `c + s W + t H` of the quad's centre `c` and half-axes `W` (from its
+/// first two corners to its last two), `H` (from its first and last to its middle two),
+/// `det = W × H`; `s = t = 0` where `det = 0` (a quad seen edge-on).
+pub fn quad_coordinates(quad: &[Vec2; 4], d: Vec2) -> Vec3 {
     let c = (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25;
     let w = (quad[2] + quad[3] - quad[0] - quad[1]) * 0.25;
     let h = (quad[1] + quad[2] - quad[0] - quad[3]) * 0.25;
     let det = w.perp_dot(h);
-    // Guards a shape seen edge-on (no area): every offset is at its edge.
+    // Guards a shape seen edge-on (no area).
     if !(det.abs() > 0.0) {
+        return Vec3::ZERO;
+    }
+    let r = d - c;
+    Vec3::new(r.perp_dot(h) / det, w.perp_dot(r) / det, det)
+}
+
+/// How far (texels) `d` lies inside the ellipse inscribed in `quad` (`s² + t² = 1` in
+/// [`quad_coordinates`]), along the line from its centre: `(1 − ρ) |d − c| / ρ`, `ρ = √(s² + t²)`
+/// (exact for a circle; the smaller half-axis at the centre). Seen edge-on: minus the distance
+/// from the centre.
+pub fn ellipse_distance(quad: &[Vec2; 4], d: Vec2) -> Real {
+    let q = quad_coordinates(quad, d);
+    let r = (d - (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25).length();
+    if q.z == 0.0 {
+        return -r;
+    }
+    let rho = q.truncate().length();
+    if rho > 0.0 {
+        return (1.0 - rho) * r / rho;
+    }
+    let w = (quad[2] + quad[3] - quad[0] - quad[1]) * 0.25;
+    let h = (quad[1] + quad[2] - quad[0] - quad[3]) * 0.25;
+    w.length().min(h.length())
+}
+
+/// Where offset `d` lies in the light's shape scaled to a depth, as a fraction of its size: a
+/// sphere's `|d| / radius_k`; a rect's `max(|s|, |t|)` with `d / k` at `(s, t)` in the `quad`'s
+/// [`quad_coordinates`], a disc's `√(s² + t²)`. 1 on the shape's edge (and for a shape seen edge-on).
+pub fn soft_radius(light: &SoftLight, quad: &[Vec2; 4], radius_k: Real, k: Real, d: Vec2) -> Real {
+    if light.radius > 0.0 {
+        return d.length() / radius_k;
+    }
+    let q = quad_coordinates(quad, d / k);
+    // Guards a shape seen edge-on (no area): every offset is at its edge.
+    if q.z == 0.0 {
         return 1.0;
     }
-    let r = d / k - c;
-    let (s, t) = (r.perp_dot(h) / det, w.perp_dot(r) / det);
-    s.abs().max(t.abs())
+    if light.round { q.truncate().length() } else { q.x.abs().max(q.y.abs()) }
 }
 
 /// A rect light's shape in texels per unit of `k_b` (zeros for a sphere): its corners, each moved

@@ -26,6 +26,8 @@ pub struct FeatureSet {
     pub rect_lights: u32,
     /// Sphere lights (point lights with a radius) in the scene, evaluated as rect lights are.
     pub sphere_lights: u32,
+    /// Disc lights in the scene, evaluated as rect lights are.
+    pub disc_lights: u32,
     /// Any ambient light.
     pub ambient: bool,
     /// Any drawn material with a specular colour.
@@ -60,6 +62,8 @@ pub struct FeatureSet {
     pub shadowed_spheres: u32,
     /// Rect lights that cast (soft) shadows (the first of the rect-light array).
     pub shadowed_rects: u32,
+    /// Disc lights that cast (soft) shadows (the first of the disc-light array).
+    pub shadowed_discs: u32,
     /// Any shadowed directional light with more than one cascade (the lookup then blends
     /// cascades, `shaders/fragments/cascades.wgsl`).
     pub cascades: bool,
@@ -160,6 +164,7 @@ impl FeatureSet {
             directional_lights: set.directionals.len() as u32,
             rect_lights: set.rects.len() as u32,
             sphere_lights: set.spheres.len() as u32,
+            disc_lights: set.discs.len() as u32,
             ambient: set.ambient != DVec3::ZERO,
             specular: used().any(|m| m.specular != DVec3::ZERO),
             emission: used().any(|m| m.emissive != DVec3::ZERO),
@@ -177,6 +182,7 @@ impl FeatureSet {
             shadowed_directionals: set.shadowed_directionals as u32,
             shadowed_spheres: set.shadowed_spheres as u32,
             shadowed_rects: set.shadowed_rects as u32,
+            shadowed_discs: set.shadowed_discs as u32,
             cascades: scene.lights.iter().any(|l| l.shadow_views() > 1 && matches!(l, Light::Directional { .. })),
             storage_lights: set.needs_storage(),
             clustered: false,
@@ -197,9 +203,9 @@ impl FeatureSet {
         }
     }
 
-    /// Whether the scene has area lights (rect or sphere: the frame binds them and the LTC table).
+    /// Whether the scene has area lights (rect, sphere or disc: the frame binds them and the LTC table).
     pub fn area_lights(&self) -> bool {
-        self.rect_lights + self.sphere_lights > 0
+        self.rect_lights + self.sphere_lights + self.disc_lights > 0
     }
 
     /// Whether any light casts shadows (the frame then has shadow passes and maps).
@@ -209,6 +215,7 @@ impl FeatureSet {
             + self.shadowed_directionals
             + self.shadowed_spheres
             + self.shadowed_rects
+            + self.shadowed_discs
             > 0
     }
 
@@ -252,7 +259,7 @@ impl fmt::Display for FeatureSet {
         let on = |b: bool| if b { "yes" } else { "no" };
         write!(
             f,
-            "point lights {}, spot lights {}, directional lights {}, rect lights {}, sphere lights {}, ambient {}, specular {} ({}), emission {}, \
+            "point lights {}, spot lights {}, directional lights {}, rect lights {}, sphere lights {}, disc lights {}, ambient {}, specular {} ({}), emission {}, \
              shading {}{}per-pixel, textures {}, vertex colours {}, alpha {}, shadows {}, MSAA {}x, \
              {} light arrays, {} light lists",
             self.point_lights,
@@ -260,6 +267,7 @@ impl fmt::Display for FeatureSet {
             self.directional_lights,
             self.rect_lights,
             self.sphere_lights,
+            self.disc_lights,
             on(self.ambient),
             on(self.specular),
             if self.blinn { "Blinn-Phong" } else { "Phong" },
@@ -276,7 +284,9 @@ impl fmt::Display for FeatureSet {
             },
             if self.shadows() {
                 let area = |n: u32, kind: &str| if n == 0 { String::new() } else { format!(", {n} {kind}") };
-                let spheres = area(self.shadowed_spheres, "sphere") + &area(self.shadowed_rects, "rect");
+                let spheres = area(self.shadowed_spheres, "sphere")
+                    + &area(self.shadowed_rects, "rect")
+                    + &area(self.shadowed_discs, "disc");
                 format!(
                     "{} point, {} spot, {} directional{spheres}",
                     self.shadowed_points, self.shadowed_spots, self.shadowed_directionals

@@ -74,6 +74,8 @@ impl LightList {
             directionals: set.directionals.clone(),
             rects: set.rects.clone(),
             spheres: set.spheres.clone(),
+            discs: set.discs.clone(),
+            shadowed_discs: set.shadowed_discs,
             shadowed_points: self.shadowed_points as usize,
             shadowed_spots: self.shadowed_spots as usize,
             shadowed_directionals: set.shadowed_directionals,

@@ -75,6 +75,8 @@ pub struct ShadowViews {
     pub spheres: Vec<(u32, bool)>,
     /// Per shadowed rect light, the first of its cube's six views.
     pub rects: Vec<u32>,
+    /// Per shadowed disc light, the first of its cube's six views.
+    pub discs: Vec<u32>,
 }
 
 impl ShadowViews {
@@ -189,6 +191,10 @@ impl ShadowViews {
                 self.rects.push(first);
                 self.views.extend(cube_views(position, bounds, &shadow));
             }
+            Light::Disc { position, .. } => {
+                self.discs.push(first);
+                self.views.extend(cube_views(position, bounds, &shadow));
+            }
             Light::Ambient { .. } => {}
         }
     }
@@ -276,7 +282,9 @@ pub fn coverage_side(scene: &Scene, light: &Light, (c, r): (DVec3, f64)) -> u32 
         Light::Point { position, range: Some(range), .. } | Light::Spot { position, range: Some(range), .. } => {
             Some((position, range))
         }
-        Light::Point { .. } | Light::Spot { .. } | Light::Sphere { .. } | Light::Rect { .. } => Some((c, r)),
+        Light::Point { .. } | Light::Spot { .. } | Light::Sphere { .. } | Light::Rect { .. } | Light::Disc { .. } => {
+            Some((c, r))
+        }
         _ => None,
     };
     let pixels = match reach {

@@ -215,14 +215,15 @@ struct World<'a> {
 /// Exact visibility of `light` from `x` (outward normal `normal`, incident `incident`):
 /// 0 where a shadow ray towards the light hits a casting object first, else 1; 1 for
 /// lights without shadows and where the light's contribution is 0 anyway. A shadowed
-/// sphere light's is the unblocked fraction of [`CAP_RAYS`]² rays over its cap, a rect's of
-/// as many to the centres of its cells.
+/// sphere light's is the unblocked fraction of [`CAP_RAYS`]² rays over its cap, a rect's and a
+/// disc's of as many to the centres of its cells.
 fn shadow_ray(world: &World, light: LightRef, x: DVec3, (n, normal): (DVec3, DVec3), incident: &lit::Incident) -> f64 {
     let set = &world.lights;
     match light {
         LightRef::Sphere(i) if i < set.shadowed_spheres => return cap_visibility(world, &set.spheres[i], x, normal),
         LightRef::Rect(i) if i < set.shadowed_rects => return rect_visibility(world, &set.rects[i], x, normal),
-        LightRef::Sphere(_) | LightRef::Rect(_) => return 1.0,
+        LightRef::Disc(i) if i < set.shadowed_discs => return disc_visibility(world, &set.discs[i], x, normal),
+        LightRef::Sphere(_) | LightRef::Rect(_) | LightRef::Disc(_) => return 1.0,
         _ => {}
     }
     let reach = match light {
@@ -286,6 +287,26 @@ fn rect_visibility(world: &World, light: &lit::RectLight, x: DVec3, normal: DVec
         for j in 0..CAP_RAYS {
             let (s, t) = ((f64::from(i) + 0.5) / k * 2.0 - 1.0, (f64::from(j) + 0.5) / k * 2.0 - 1.0);
             let to = light.centre + light.half_width * s + light.half_height * t - x;
+            let d = to.length();
+            open += u32::from(nearest(&world.casters, origin, to / d, eps, d - 2.0 * eps).is_none());
+        }
+    }
+    f64::from(open) / (k * k)
+}
+
+/// The fraction of `CAP_RAYS`² rays from `x` (normal `normal`) to the centres of a disc light's
+/// cells (`CAP_RAYS` rings of equal area by as many sectors) that no caster stops.
+fn disc_visibility(world: &World, light: &lit::DiscLight, x: DVec3, normal: DVec3) -> f64 {
+    let k = f64::from(CAP_RAYS);
+    let eps = 1e-9 * (1.0 + x.abs().max_element());
+    let origin = x + lit::facing_light(normal, light.centre - x) * eps;
+    let (u, v) = light.normal.any_orthonormal_pair();
+    let mut open = 0u32;
+    for ring in 0..CAP_RAYS {
+        let s = light.radius * ((f64::from(ring) + 0.5) / k).sqrt();
+        for sector in 0..CAP_RAYS {
+            let phi = std::f64::consts::TAU * (f64::from(sector) + 0.5) / k;
+            let to = light.centre + (u * phi.cos() + v * phi.sin()) * s - x;
             let d = to.length();
             open += u32::from(nearest(&world.casters, origin, to / d, eps, d - 2.0 * eps).is_none());
         }

@@ -71,6 +71,7 @@ impl ShadowMaps {
                     radius: s.radius,
                     half_width: DVec3::ZERO,
                     half_height: DVec3::ZERO,
+                    round: false,
                 };
                 Some((self.views.spheres[i], soft))
             }
@@ -81,10 +82,24 @@ impl ShadowMaps {
                     radius: 0.0,
                     half_width: r.half_width,
                     half_height: r.half_height,
+                    round: false,
                 };
                 Some(((self.views.rects[i], true), soft))
             }
-            LightRef::Sphere(_) | LightRef::Rect(_) => return 1.0,
+            LightRef::Disc(i) if i < set.shadowed_discs => {
+                let d = &set.discs[i];
+                // Its perpendicular radii, as the disc's octagon takes them (`disc_octagon`).
+                let u = lit::perpendicular(d.normal);
+                let soft = lit::SoftLight {
+                    centre: d.centre,
+                    radius: 0.0,
+                    half_width: u * d.radius,
+                    half_height: d.normal.cross(u) * d.radius,
+                    round: true,
+                };
+                Some(((self.views.discs[i], true), soft))
+            }
+            LightRef::Sphere(_) | LightRef::Rect(_) | LightRef::Disc(_) => return 1.0,
             _ => None,
         };
         if let Some(((first, cube), soft)) = area {

@@ -20,7 +20,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
 
-const LIGHT_KINDS: &[&str] = &["ambient", "point", "spot", "directional", "rect"];
+const LIGHT_KINDS: &[&str] = &["ambient", "point", "spot", "directional", "rect", "disc"];
 const ALPHA_MODES: &[&str] = &["opaque", "mask", "blend"];
 const TEXTURE_WRAPS: &[&str] = &["repeat", "mirror", "clamp"];
 const TEXTURE_FILTERS: &[&str] = &["trilinear", "bilinear", "nearest"];
@@ -366,7 +366,7 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
     if raw.kind != "rect" {
         reject_unused(&path, &format!("a {} light", raw.kind), &rect_fields, errors);
     }
-    if raw.kind != "point" && raw.kind != "spot" {
+    if !["point", "spot", "disc"].contains(&raw.kind.as_str()) {
         reject_unused(&path, &format!("a {} light", raw.kind), &[("radius", raw.radius.is_some())], errors);
     }
     let defaults = Shadow::default();
@@ -475,6 +475,24 @@ fn convert_light(index: usize, raw: RawLight, errors: &mut Vec<FieldError>) -> O
                 tangent: DVec3::from_array(tangent?),
                 width: width?,
                 height: height?,
+                color,
+                intensity,
+                shadow: soft_shadow(shadow, raw.shadow_resolution),
+            })
+        }
+        "disc" => {
+            let unused = [&spot_fields[..], &range_field[..], &cascade_fields[..]].concat();
+            reject_unused(&path, "a disc light", &unused, errors);
+            let what = "a disc light (its size sizes the penumbra)";
+            reject_unused(&path, what, &[("shadow_softness", raw.shadow_softness.is_some())], errors);
+            let position = required(raw.position, &path, "position", "a disc light needs its centre", errors);
+            let why = "a disc light needs the direction it emits to";
+            let direction = required(raw.direction, &path, "direction", why, errors);
+            let radius = required(raw.radius, &path, "radius", "a disc light needs a radius", errors);
+            Some(Light::Disc {
+                position: DVec3::from_array(position?),
+                direction: DVec3::from_array(direction?),
+                radius: radius?,
                 color,
                 intensity,
                 shadow: soft_shadow(shadow, raw.shadow_resolution),

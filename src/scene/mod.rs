@@ -173,6 +173,23 @@ pub enum Light {
         /// light's are, the filter the rect's own shape (`lighting::soft_visibility`).
         shadow: Shadow,
     },
+    /// A one-sided disc light of radiance `L` (its surface's): far away a point light of intensity
+    /// `L π r² cos θ′` (see `lighting::f64::disc_contribution`). Its shadows are soft.
+    Disc {
+        /// The disc's centre.
+        position: DVec3,
+        /// The side it emits to: its normal (need not be unit).
+        direction: DVec3,
+        /// Radius (world units), > 0.
+        radius: f64,
+        /// Linear RGB colour.
+        color: DVec3,
+        /// Scale on `color`: `L = color · intensity`, the radiance of its surface.
+        intensity: f64,
+        /// Shadow-map settings: a cube of six views around its centre, the filter a disc of the
+        /// area of the ellipse it appears as (`lighting::disc_soft_radius`).
+        shadow: Shadow,
+    },
 }
 
 /// Default side of a shadow map in texels.
@@ -244,7 +261,8 @@ impl Light {
             | Light::Spot { shadow, .. }
             | Light::Directional { shadow, .. }
             | Light::Sphere { shadow, .. }
-            | Light::Rect { shadow, .. } => Some(shadow),
+            | Light::Rect { shadow, .. }
+            | Light::Disc { shadow, .. } => Some(shadow),
         }
     }
 
@@ -256,7 +274,8 @@ impl Light {
             | Light::Spot { shadow, .. }
             | Light::Directional { shadow, .. }
             | Light::Sphere { shadow, .. }
-            | Light::Rect { shadow, .. } => Some(shadow),
+            | Light::Rect { shadow, .. }
+            | Light::Disc { shadow, .. } => Some(shadow),
         }
     }
 
@@ -265,11 +284,11 @@ impl Light {
         self.shadow().is_some_and(|s| s.enabled)
     }
 
-    /// Whether it has a size (a sphere, a rect, a spot with a radius): evaluated as an area
+    /// Whether it has a size (a sphere, a rect, a disc, a spot with a radius): evaluated as an area
     /// light, its shadows soft.
     pub fn is_area(&self) -> bool {
         match self {
-            Light::Sphere { .. } | Light::Rect { .. } => true,
+            Light::Sphere { .. } | Light::Rect { .. } | Light::Disc { .. } => true,
             Light::Spot { radius, .. } => *radius > 0.0,
             _ => false,
         }
@@ -282,7 +301,7 @@ impl Light {
         use crate::lighting::constants::SPOT_CUBE_CUTOFF_DEG;
         match self {
             _ if !self.casts_shadows() => 0,
-            Light::Point { .. } | Light::Sphere { .. } | Light::Rect { .. } => 6,
+            Light::Point { .. } | Light::Sphere { .. } | Light::Rect { .. } | Light::Disc { .. } => 6,
             Light::Spot { cutoff_deg, .. } if *cutoff_deg > SPOT_CUBE_CUTOFF_DEG => 6,
             Light::Directional { cascades, .. } => cascades.count,
             _ => 1,
@@ -581,6 +600,15 @@ impl Scene {
                 Light::Rect { position, direction, tangent, width, height, color, intensity, .. } => {
                     set.shadowed_rects += shadowed;
                     set.rects.push(rect_light(position, direction, tangent, width, height, color * intensity))
+                }
+                Light::Disc { position, direction, radius, color, intensity, .. } => {
+                    set.shadowed_discs += shadowed;
+                    set.discs.push(lit::DiscLight {
+                        centre: position,
+                        normal: direction.normalize(),
+                        radius,
+                        radiance: color * intensity,
+                    })
                 }
             }
         }

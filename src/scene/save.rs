@@ -147,6 +147,17 @@ pub(super) fn raw_light(light: &Light) -> RawLight {
                 ..soft_shadow(shadow, raw)
             };
         }
+        Light::Disc { position, direction, radius, color, intensity, shadow } => {
+            raw = RawLight {
+                kind: "disc".into(),
+                position: v(position),
+                direction: v(direction),
+                radius: Some(radius),
+                color: v(color),
+                intensity: Some(intensity),
+                ..soft_shadow(shadow, raw)
+            };
+        }
     }
     raw
 }

@@ -3,7 +3,7 @@
 use super::{Light, Scene, Shape};
 use crate::error::{Error, FieldError, Result};
 use crate::lighting::constants::{
-    MAX_CASCADES, MAX_DIRECTIONAL_LIGHTS, MAX_LIGHTS_PER_KIND, MAX_RECT_LIGHTS, MAX_SHADOW_RESOLUTION,
+    MAX_CASCADES, MAX_DIRECTIONAL_LIGHTS, MAX_DISC_LIGHTS, MAX_LIGHTS_PER_KIND, MAX_RECT_LIGHTS, MAX_SHADOW_RESOLUTION,
     MAX_SHADOW_SOFTNESS, MAX_SHADOW_VIEWS, MAX_SPHERE_LIGHTS, MIN_SHADOW_RESOLUTION,
 };
 use glam::DVec3;
@@ -172,7 +172,7 @@ impl Scene {
                 "lights",
                 format!(
                     "the shadowed lights need {views} shadow views, more than the capacity of {MAX_SHADOW_VIEWS} \
-                     (a spot light takes 1, a directional light 1 per cascade, a point, sphere or rect light or a spot light wider than 60° takes 6)"
+                     (a spot light takes 1, a directional light 1 per cascade, a point, sphere, rect or disc light or a spot light wider than 60° takes 6)"
                 ),
             );
         }
@@ -182,9 +182,10 @@ impl Scene {
             ("spot", count(|l| matches!(l, Light::Spot { .. }) && !l.is_area()), MAX_LIGHTS_PER_KIND),
             ("directional", count(|l| matches!(l, Light::Directional { .. })), MAX_DIRECTIONAL_LIGHTS),
             ("rect", count(|l| matches!(l, Light::Rect { .. })), MAX_RECT_LIGHTS),
+            ("disc", count(|l| matches!(l, Light::Disc { .. })), MAX_DISC_LIGHTS),
             (
                 "sphere (point or spot with a radius)",
-                count(|l| l.is_area() && !matches!(l, Light::Rect { .. })),
+                count(|l| l.is_area() && !matches!(l, Light::Rect { .. } | Light::Disc { .. })),
                 MAX_SPHERE_LIGHTS,
             ),
         ] {
@@ -303,6 +304,12 @@ fn check_light(c: &mut Checker, index: usize, light: &Light) {
             }
             c.number(p("width"), *width, 0.0, false, f64::MAX);
             c.number(p("height"), *height, 0.0, false, f64::MAX);
+            (color, intensity)
+        }
+        Light::Disc { position, direction, radius, color, intensity, .. } => {
+            c.finite_vec(p("position"), *position);
+            c.direction(p("direction"), *direction);
+            c.number(p("radius"), *radius, 0.0, false, f64::MAX);
             (color, intensity)
         }
     };

@@ -152,7 +152,9 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
     }
     // Area lights: diffuse exactly (Lambert's polygon formula, the sphere's cap), specular
     // through the LTC table.
-    for (count, kind, array) in [(f.rect_lights, "rect", "rects"), (f.sphere_lights, "sphere", "spheres")] {
+    let kinds =
+        [(f.rect_lights, "rect", "rects"), (f.sphere_lights, "sphere", "spheres"), (f.disc_lights, "disc", "discs")];
+    for (count, kind, array) in kinds {
         if count == 0 {
             continue;
         }
@@ -163,13 +165,18 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         };
         // The first `shadowed` lights scale a contribution that is not 0 by their soft
         // visibility (`soft_shadowed`, shadow.wgsl).
-        let (shadowed, soft) = if kind == "sphere" {
-            (
+        let (shadowed, soft) = match kind {
+            "sphere" => (
                 f.shadowed_spheres,
-                "SoftLight(light.centre, light.radius, vec3<f32>(0.0), vec3<f32>(0.0)), light.cube != 0u",
-            )
-        } else {
-            (f.shadowed_rects, "SoftLight(light.centre, 0.0, light.half_width, light.half_height), true")
+                "SoftLight(light.centre, light.radius, vec3<f32>(0.0), vec3<f32>(0.0), false), light.cube != 0u",
+            ),
+            // A disc: the ellipse inscribed in its square's quad, its radii as its octagon's.
+            "disc" => (
+                f.shadowed_discs,
+                "SoftLight(light.centre, 0.0, perpendicular(light.normal) * light.radius, \
+                 cross(light.normal, perpendicular(light.normal)) * light.radius, true), true",
+            ),
+            _ => (f.shadowed_rects, "SoftLight(light.centre, 0.0, light.half_width, light.half_height, false), true"),
         };
         let shadowed = shadowed.min(count);
         if shadowed > 0 {

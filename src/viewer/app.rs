@@ -183,7 +183,8 @@ fn lights_line(frame: &Prepared) -> String {
     let (lights, plan) = (&frame.plan().lights, frame.plan());
     let (p, s, d) = (lights.points.len(), lights.spots.len(), lights.directionals.len());
     let arrays = if plan.features.storage_lights { "storage arrays" } else { "uniform arrays" };
-    let rects = if lights.rects.is_empty() { String::new() } else { format!(", {} rect", lights.rects.len()) };
+    let area = |n: usize, kind: &str| if n == 0 { String::new() } else { format!(", {n} {kind}") };
+    let rects = area(lights.rects.len(), "rect") + &area(lights.discs.len(), "disc");
     format!("{} lights: {p} point, {s} spot, {d} directional{rects} ({arrays})", frame.scene().lights.len())
 }
 

@@ -321,6 +321,7 @@ fn lights(ui: &mut egui::Ui, model: &mut Model) {
                 Light::Spot { .. } => "spot",
                 Light::Directional { .. } => "directional",
                 Light::Rect { .. } => "rect",
+                Light::Disc { .. } => "disc",
                 Light::Sphere { .. } => "point (sphere)",
             };
             egui::CollapsingHeader::new(format!("{i}: {kind}")).id_salt(("light", i)).default_open(true).show(
@@ -426,6 +427,7 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
         | Light::Spot { color, intensity, .. }
         | Light::Directional { color, intensity, .. }
         | Light::Rect { color, intensity, .. }
+        | Light::Disc { color, intensity, .. }
         | Light::Sphere { color, intensity, .. } => (*color, *intensity),
     };
     if let Some(v) = slider(ui, "intensity", intensity, 0.0..=1000.0, true) {
@@ -437,12 +439,16 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
     if let Light::Point { position, .. }
     | Light::Spot { position, .. }
     | Light::Rect { position, .. }
+    | Light::Disc { position, .. }
     | Light::Sphere { position, .. } = light
         && let Some(p) = xyz(ui, "position", *position, 0.05)
     {
         model.apply(&path("position"), &vec3_text(p));
     }
-    if let Light::Spot { direction, .. } | Light::Directional { direction, .. } | Light::Rect { direction, .. } = light
+    if let Light::Spot { direction, .. }
+    | Light::Directional { direction, .. }
+    | Light::Rect { direction, .. }
+    | Light::Disc { direction, .. } = light
         && let Some(d) = xyz(ui, "direction", *direction, 0.02)
     {
         model.apply(&path("direction"), &vec3_text(d));
@@ -463,6 +469,23 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
             model.apply(&path("inner_cutoff"), &format!("{v:?}"));
         }
     }
+    size_controls(ui, model, &path, light);
+    if let Some(shadow) = light.shadow() {
+        // An area light's penumbra is its size's: no PCF softness.
+        shadow_controls(ui, model, &path, shadow, !light.is_area());
+    }
+    if let Light::Directional { shadow, cascades, .. } = light {
+        let mut count = cascades.count;
+        let r = ui.add_enabled(shadow.enabled, egui::Slider::new(&mut count, 1..=MAX_CASCADES).text("shadow cascades"));
+        if r.changed() {
+            model.apply(&path("cascades"), &count.to_string());
+        }
+    }
+}
+
+/// A light's size: a point or spot light's radius (0 the point itself; more a sphere light), a
+/// disc's radius, a rect's width and height (its radiance stays, so a larger light delivers more).
+fn size_controls(ui: &mut egui::Ui, model: &mut Model, path: &dyn Fn(&str) -> String, light: &Light) {
     // A point or spot light's size: 0 is the point itself; more makes it a sphere light.
     if let Light::Point { .. } | Light::Sphere { .. } | Light::Spot { .. } = light {
         let radius = match light {
@@ -473,23 +496,17 @@ fn light_controls(ui: &mut egui::Ui, model: &mut Model, i: usize, light: &Light)
             model.apply(&path("radius"), &format!("{v:?}"));
         }
     }
+    if let Light::Disc { radius, .. } = light
+        && let Some(v) = slider(ui, "radius", *radius, 0.01..=10.0, true)
+    {
+        model.apply(&path("radius"), &format!("{v:?}"));
+    }
     if let Light::Rect { width, height, .. } = light {
         // The light's size: its radiance stays, so a larger light delivers more.
         for (field, value) in [("width", *width), ("height", *height)] {
             if let Some(v) = slider(ui, field, value, 0.01..=20.0, true) {
                 model.apply(&path(field), &format!("{v:?}"));
             }
-        }
-    }
-    if let Some(shadow) = light.shadow() {
-        // An area light's penumbra is its size's: no PCF softness.
-        shadow_controls(ui, model, &path, shadow, !light.is_area());
-    }
-    if let Light::Directional { shadow, cascades, .. } = light {
-        let mut count = cascades.count;
-        let r = ui.add_enabled(shadow.enabled, egui::Slider::new(&mut count, 1..=MAX_CASCADES).text("shadow cascades"));
-        if r.changed() {
-            model.apply(&path("cascades"), &count.to_string());
         }
     }
 }

@@ -188,8 +188,9 @@ pub fn normal_segments(frame: &crate::prepare::Prepared) -> Vec<[f32; 3]> {
 }
 
 /// World-space segments outlining the scene's area lights, so their shape and size show as they
-/// are edited: each rect light's four edges, and each sphere light's silhouette as seen from the eye
-/// (the circle of radius `r √(d² − r²) / d` across the line of sight, 32 segments).
+/// are edited: each rect light's four edges, each disc light's rim and each sphere light's silhouette
+/// as seen from the eye (the circle of radius `r √(d² − r²) / d` across the line of sight), circles
+/// in 32 segments.
 pub fn light_outlines(frame: &crate::prepare::Prepared) -> Vec<[f32; 3]> {
     let (scene, set) = (frame.scene(), &frame.plan().lights);
     let mut out = Vec::new();
@@ -204,6 +205,18 @@ pub fn light_outlines(frame: &crate::prepare::Prepared) -> Vec<[f32; 3]> {
             segment(corners[i], corners[(i + 1) % 4]);
         }
     }
+    let circle = |centre: glam::DVec3, (u, w): (glam::DVec3, glam::DVec3), radius: f64| {
+        (0..=32).map(move |k| {
+            let phi = std::f64::consts::TAU * f64::from(k) / 32.0;
+            centre + (u * phi.cos() + w * phi.sin()) * radius
+        })
+    };
+    for d in &set.discs {
+        let rim: Vec<_> = circle(d.centre, d.normal.any_orthonormal_pair(), d.radius).collect();
+        for k in 0..32 {
+            segment(rim[k], rim[k + 1]);
+        }
+    }
     for s in &set.spheres {
         let to_eye = scene.camera.eye - s.centre;
         let d = to_eye.length();
@@ -215,12 +228,9 @@ pub fn light_outlines(frame: &crate::prepare::Prepared) -> Vec<[f32; 3]> {
         // The silhouette: tangent points at r²/d towards the eye, radius r √(d² − r²) / d.
         let (centre, radius) =
             (s.centre + axis * (s.radius * s.radius / d), s.radius * (d * d - s.radius * s.radius).sqrt() / d);
-        let at = |k: u32| {
-            let phi = std::f64::consts::TAU * f64::from(k) / 32.0;
-            centre + (u * phi.cos() + w * phi.sin()) * radius
-        };
+        let rim: Vec<_> = circle(centre, (u, w), radius).collect();
         for k in 0..32 {
-            segment(at(k), at(k + 1));
+            segment(rim[k], rim[k + 1]);
         }
     }
     out

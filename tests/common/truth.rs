@@ -247,6 +247,15 @@ enum Lamp {
         /// radiance towards x times the cone's factor at x seen from the centre (README).
         cone: Option<(DVec3, f64, Option<f64>, f64)>,
     },
+    /// A one-sided disc about `centre` perpendicular to `normal`, emitting to `normal`'s side.
+    Disc {
+        centre: DVec3,
+        normal: DVec3,
+        radius: f64,
+        radiance: DVec3,
+        /// Soft shadows: each cell is traced to.
+        shadows: bool,
+    },
     /// A one-sided rectangle `centre + s t + u b`, |s| ≤ half_w, |u| ≤ half_h, emitting to `normal`.
     Rect {
         centre: DVec3,
@@ -430,6 +439,9 @@ impl Truth {
                     let (half_w, half_h) = (width / 2.0, height / 2.0);
                     Lamp::Rect { centre: position, normal, t, b, half_w, half_h, radiance, shadows }
                 }
+                Light::Disc { position, direction, radius, radiance, shadows } => {
+                    Lamp::Disc { centre: position, normal: direction.normalize(), radius, radiance, shadows }
+                }
             });
         }
         let mut t = Truth::with_camera(scene.camera, scene.width, scene.height);
@@ -479,7 +491,7 @@ impl Truth {
         let mut shadowed = 0;
         let mut area_error = DVec3::ZERO;
         for (i, lamp) in self.lamps.iter().enumerate() {
-            if let Lamp::Rect { .. } | Lamp::Sphere { .. } = lamp {
+            if let Lamp::Rect { .. } | Lamp::Sphere { .. } | Lamp::Disc { .. } = lamp {
                 let (fine, coarse) = (self.area_term(lamp, m, point, n, v, 1), self.area_term(lamp, m, point, n, v, 2));
                 rgb += fine;
                 area_error += (fine - coarse).abs() / 3.0;
@@ -564,6 +576,33 @@ impl Truth {
                 }
                 radiance
             }
+            Lamp::Disc { centre, normal, radius, radiance, shadows } => {
+                let height = (x - centre).dot(normal);
+                if height <= 0.0 {
+                    return DVec3::ZERO;
+                }
+                let cells = 8.0 * 2.0 * radius / (height * lobe_width);
+                let fewest = if shadows { 512 } else { 64 };
+                let k = (cells.ceil() as usize).clamp(fewest, 512).div_ceil(2) * 2 / coarsen;
+                // k rings of equal area by k sectors: every cell's area π R² / k².
+                let cell = std::f64::consts::PI * radius * radius / (k * k) as f64;
+                let (t, b) = normal.any_orthonormal_pair();
+                for i in 0..k {
+                    let s = radius * ((i as f64 + 0.5) / k as f64).sqrt();
+                    for j in 0..k {
+                        let phi = 2.0 * std::f64::consts::PI * (j as f64 + 0.5) / k as f64;
+                        let to = centre + (t * phi.cos() + b * phi.sin()) * s - x;
+                        let d2 = to.length_squared();
+                        let l = to / d2.sqrt();
+                        let cos_light = -l.dot(normal);
+                        let hidden = || shadows && n.dot(l) > 0.0 && self.blocked(x, n, l, d2.sqrt());
+                        if cos_light > 0.0 && !hidden() {
+                            add(l, cos_light * cell / d2);
+                        }
+                    }
+                }
+                radiance
+            }
             Lamp::Sphere { centre, radius, radiance, shadows, cone } => {
                 // Outside its cone, nothing arrives.
                 let radiance = radiance * cone.map_or(1.0, |c| cone_factor(c, (x - centre).normalize()));
@@ -614,7 +653,7 @@ impl Truth {
                 (l, radiance * (cone * window(d, range) / (d * d)), d, shadows)
             }
             Lamp::Directional { to_light, radiance, shadows } => (to_light, radiance, f64::INFINITY, shadows),
-            Lamp::Rect { .. } | Lamp::Sphere { .. } => (DVec3::ZERO, DVec3::ZERO, 0.0, false),
+            Lamp::Rect { .. } | Lamp::Sphere { .. } | Lamp::Disc { .. } => (DVec3::ZERO, DVec3::ZERO, 0.0, false),
         }
     }
 

@@ -740,7 +740,7 @@ impl Raster {
                 Light::Directional { direction, radiance, shadows } => {
                     Lamp::Directional { to_light: -direction.normalize(), radiance, shadows }
                 }
-                Light::Rect { .. } | Light::Sphere { .. } | Light::SpotSphere { .. } => {
+                Light::Rect { .. } | Light::Disc { .. } | Light::Sphere { .. } | Light::SpotSphere { .. } => {
                     return Err("area lights (the analytic truth models them)".into());
                 }
             });

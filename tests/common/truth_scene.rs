@@ -322,6 +322,14 @@ pub enum Light {
         radiance: DVec3,
         shadows: bool,
     },
+    /// README's disc light: centre, the side it emits to, its radius.
+    Disc {
+        position: DVec3,
+        direction: DVec3,
+        radius: f64,
+        radiance: DVec3,
+        shadows: bool,
+    },
     /// README's rect light: centre, the side it emits to, the width's direction, its size.
     Rect {
         position: DVec3,
@@ -696,6 +704,13 @@ fn light(l: &Table) -> Light {
             tangent: get_v3(l, "tangent", DVec3::X),
             width: get_f(l, "width", f64::NAN),
             height: get_f(l, "height", f64::NAN),
+            radiance,
+            shadows: shadows.is_some(),
+        },
+        "disc" => Light::Disc {
+            position: get_v3(l, "position", DVec3::ZERO),
+            direction: get_v3(l, "direction", DVec3::NEG_Y),
+            radius: get_f(l, "radius", f64::NAN),
             radiance,
             shadows: shadows.is_some(),
         },

@@ -7,6 +7,7 @@ const POINT_LIST_VEC4S: u32 = 32u;
 const SPOT_LIST_VEC4S: u32 = 16u;
 const MAX_RECT_LIGHTS: u32 = 16u;
 const MAX_SPHERE_LIGHTS: u32 = 16u;
+const MAX_DISC_LIGHTS: u32 = 16u;
 const OCTAGON_SCALE: f32 = 1.0539073652554058;
 const LTC_MAX_SHININESS: f32 = 10000.0;
 const LTC_SHININESS_NODES: u32 = 32u;
@@ -419,12 +420,14 @@ fn stored_distance(view: ShadowView, tx: f32, ty: f32, z: f32) -> f32 {
 }
 
 // An area light as its soft shadow sees it: a sphere (radius > 0) or a rect (radius 0,
-// corners centre ± half_width ± half_height). A value, never in a buffer.
+// corners centre ± half_width ± half_height), or (round) the disc inscribed in that rect.
+// A value, never in a buffer.
 struct SoftLight {
     centre: vec3<f32>,
     radius: f32,
     half_width: vec3<f32>,
     half_height: vec3<f32>,
+    round: bool,
 }
 
 // An area light's visibility at x in shadow view `index` (a face of its cube): percentage-
@@ -487,13 +490,7 @@ fn soft_visibility(index: u32, x: vec3<f32>, g: vec3<f32>, light: SoftLight) -> 
         let ty = v0 + f32(j);
         for (var i = -m; i <= m; i++) {
             let tx = u0 + f32(i);
-            let d = vec2<f32>(tx - at.u, ty - at.v);
-            var e = 0.0;
-            if light.radius > 0.0 {
-                e = h - length(d);
-            } else {
-                e = quad_distance(kernel, d);
-            }
+            let e = soft_distance(light, kernel, h, 1.0, vec2<f32>(tx - at.u, ty - at.v));
             let weight = clamp(e + 0.5, 0.0, 1.0);
             if weight > 0.0 {
                 total += weight;
@@ -511,32 +508,67 @@ fn soft_visibility(index: u32, x: vec3<f32>, g: vec3<f32>, light: SoftLight) -> 
 }
 
 // How far (texels) offset d lies inside the light's shape scaled to a depth: a sphere's disc of
-// radius radius_k, a rect's quad scaled by k.
+// radius radius_k, a rect's quad scaled by k, a disc's ellipse inscribed in it.
 fn soft_distance(light: SoftLight, quad: array<vec2<f32>, 4>, radius_k: f32, k: f32, d: vec2<f32>) -> f32 {
     if light.radius > 0.0 {
         return radius_k - length(d);
     }
-    return quad_distance(array<vec2<f32>, 4>(quad[0] * k, quad[1] * k, quad[2] * k, quad[3] * k), d);
+    let scaled = array<vec2<f32>, 4>(quad[0] * k, quad[1] * k, quad[2] * k, quad[3] * k);
+    if light.round {
+        return ellipse_distance(scaled, d);
+    }
+    return quad_distance(scaled, d);
 }
 
-// Where offset d lies in the light's shape scaled to a depth, as a fraction of its size (1 on
-// its edge): a sphere's |d| / radius_k; a rect's max(|s|, |t|) with d = k (c + s W + t H).
-fn soft_radius(light: SoftLight, quad: array<vec2<f32>, 4>, radius_k: f32, k: f32, d: vec2<f32>) -> f32 {
-    if light.radius > 0.0 {
-        return length(d) / radius_k;
-    }
+// (s, t, det): d as c + s W + t H of the quad's centre and half-axes, det = W × H; s = t = 0
+// where det = 0 (seen edge-on).
+fn quad_coordinates(quad: array<vec2<f32>, 4>, d: vec2<f32>) -> vec3<f32> {
     let c = (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25;
     let w = (quad[2] + quad[3] - quad[0] - quad[1]) * 0.25;
     let h = (quad[1] + quad[2] - quad[0] - quad[3]) * 0.25;
     let det = w.x * h.y - w.y * h.x;
-    // Guards a shape seen edge-on (no area): every offset is at its edge.
+    // Guards a shape seen edge-on (no area).
     if !(abs(det) > 0.0) {
+        return vec3<f32>(0.0);
+    }
+    let r = d - c;
+    return vec3<f32>((r.x * h.y - r.y * h.x) / det, (w.x * r.y - w.y * r.x) / det, det);
+}
+
+// How far (texels) d lies inside the ellipse inscribed in quad, along the line from its centre:
+// (1 − ρ) |d − c| / ρ, ρ = √(s² + t²); the smaller half-axis at the centre; seen edge-on, minus
+// the distance from the centre.
+fn ellipse_distance(quad: array<vec2<f32>, 4>, d: vec2<f32>) -> f32 {
+    let q = quad_coordinates(quad, d);
+    let r = length(d - (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25);
+    if q.z == 0.0 {
+        return -r;
+    }
+    let rho = length(q.xy);
+    if rho > 0.0 {
+        return (1.0 - rho) * r / rho;
+    }
+    let w = (quad[2] + quad[3] - quad[0] - quad[1]) * 0.25;
+    let h = (quad[1] + quad[2] - quad[0] - quad[3]) * 0.25;
+    return min(length(w), length(h));
+}
+
+// Where offset d lies in the light's shape scaled to a depth, as a fraction of its size (1 on
+// its edge): a sphere's |d| / radius_k; a rect's max(|s|, |t|) of d / k's quad_coordinates, a
+// disc's √(s² + t²).
+fn soft_radius(light: SoftLight, quad: array<vec2<f32>, 4>, radius_k: f32, k: f32, d: vec2<f32>) -> f32 {
+    if light.radius > 0.0 {
+        return length(d) / radius_k;
+    }
+    let q = quad_coordinates(quad, d / k);
+    // Guards a shape seen edge-on (no area): every offset is at its edge.
+    if q.z == 0.0 {
         return 1.0;
     }
-    let r = d / k - c;
-    let s = (r.x * h.y - r.y * h.x) / det;
-    let t = (w.x * r.y - w.y * r.x) / det;
-    return max(abs(s), abs(t));
+    if light.round {
+        return length(q.xy);
+    }
+    return max(abs(q.x), abs(q.y));
 }
 
 // A rect light's shape in texels per unit of k_b (zeros for a sphere): its corners moved along the
@@ -657,7 +689,7 @@ fn directional_shadowed(
 }
 
 // Generated by src/shader/specialize.rs for one feature set.
-// point lights 2, spot lights 2, directional lights 1, rect lights 0, sphere lights 0, ambient yes, specular yes (Phong), emission no, shading per-pixel, textures no, vertex colours no, alpha opaque, shadows 1 point, 1 spot, 1 directional, MSAA 4x, uniform light arrays, per-object light lists
+// point lights 2, spot lights 2, directional lights 1, rect lights 0, sphere lights 0, disc lights 0, ambient yes, specular yes (Phong), emission no, shading per-pixel, textures no, vertex colours no, alpha opaque, shadows 1 point, 1 spot, 1 directional, MSAA 4x, uniform light arrays, per-object light lists
 // Variant { gouraud: false, base_texture: true, emissive_texture: false, vertex_colors: false, alpha: Mask, cull_back: false, raycast: false, light_arrays: false }
 const GOURAUD: bool = false;
 const ALPHA_BLEND: bool = false;
