@@ -135,14 +135,22 @@ fn delicate_cases_stay_exact_and_finite() {
     // In the light's plane and behind it: nothing.
     assert_eq!(disc_diffuse(&light, DVec3::new(3.0, 1.0, 0.0), DVec3::Y), 0.0);
     assert_eq!(disc_diffuse(&light, DVec3::new(0.0, 2.0, 0.0), DVec3::NEG_Y), 0.0);
-    // Facing away: nothing; seen exactly edge-on by the receiver's horizon: nothing.
+    // Facing away: nothing. The horizon just touching the rim from below (n·d = −R m): nothing,
+    // and continuous on the way there.
     assert_eq!(disc_diffuse(&light, DVec3::ZERO, DVec3::NEG_Y), 0.0);
-    assert_eq!(disc_diffuse(&light, DVec3::new(0.0, 0.5, 0.0), DVec3::NEG_Y), 0.0);
-    // A hair off the axis (B → 0, where the textbook antiderivatives divide by B): continuous.
-    let axis = disc_diffuse(&light, DVec3::ZERO, DVec3::new(0.6, 0.8, 0.0));
-    for eps in [1e-3, 1e-6, 1e-9, 1e-12] {
-        let e = disc_diffuse(&light, DVec3::new(eps, 0.0, 0.0), DVec3::new(0.6, 0.8, 0.0));
-        assert!((e - axis).abs() < 10.0 * eps + 1e-14, "{eps}: {e} against {axis}");
+    let touching = DVec3::new(1.0, -1.0, 0.0).normalize();
+    assert_eq!(disc_diffuse(&light, DVec3::ZERO, touching), 0.0);
+    let nearly = disc_diffuse(&light, DVec3::ZERO, DVec3::new(1.0, -0.999, 0.0).normalize());
+    assert!((0.0..1e-5).contains(&nearly), "{nearly}");
+    // A hair off the axis (B → 0, where the textbook antiderivatives divide by B): continuous,
+    // wholly above the horizon and cut by it.
+    for n in [DVec3::new(0.6, 0.8, 0.0), DVec3::new(0.8, 0.6, 0.0)] {
+        assert_eq!(cut_by_horizon(&light, DVec3::ZERO, n), n.x > 0.7);
+        let axis = disc_diffuse(&light, DVec3::ZERO, n);
+        for eps in [1e-3, 1e-6, 1e-9, 1e-12] {
+            let e = disc_diffuse(&light, DVec3::new(eps, 0.0, eps), n);
+            assert!((e - axis).abs() < 10.0 * eps + 1e-14, "{eps}: {e} against {axis}");
+        }
     }
     // Exactly on a tilted disc's axis (where rounding leaves the in-plane part pointing anywhere,
     // even out of the plane) as a hair off it.
@@ -356,4 +364,55 @@ fn wgsl_disc_functions_match_their_rust_twins() {
     }
     println!("worst relative differences: diffuse {:.2e}, specular {:.2e}; {clipped} rows clipped", worst[0], worst[1]);
     assert!(clipped > rows / 10, "{clipped} of {rows} rows cross the horizon");
+}
+
+#[test]
+fn the_soft_filter_of_a_disc_is_the_ellipse_in_its_quad() {
+    use glam::DVec2;
+    use shade::lighting::f64::{SoftLight, ellipse_distance, quad_coordinates, soft_radius};
+    // A square of half-side 3 about (1, 2): its inscribed circle has radius 3, so the distance
+    // inside is 3 − |d − c| exactly, and the coordinates are (d − c)/3.
+    let square = [DVec2::new(-2.0, -1.0), DVec2::new(-2.0, 5.0), DVec2::new(4.0, 5.0), DVec2::new(4.0, -1.0)];
+    for d in [DVec2::new(1.5, 2.5), DVec2::new(-1.0, 2.0), DVec2::new(5.0, 6.0), DVec2::new(1.0, 2.0 + 1e-9)] {
+        let r = (d - DVec2::new(1.0, 2.0)).length();
+        assert!((ellipse_distance(&square, d) - (3.0 - r)).abs() < 1e-12, "{d}");
+        let q = quad_coordinates(&square, d);
+        assert!((q.truncate().length() - r / 3.0).abs() < 1e-12 && q.z != 0.0, "{d}");
+    }
+    assert_eq!(ellipse_distance(&square, DVec2::new(1.0, 2.0)), 3.0);
+    // Squashed to half-axes 3 along x and 1 along y (an ellipse x²/9 + y² = 1 about the origin):
+    // on the axes the distance to the rim is exact, and a point on the rim is at ρ = 1.
+    let flat = [DVec2::new(-3.0, -1.0), DVec2::new(-3.0, 1.0), DVec2::new(3.0, 1.0), DVec2::new(3.0, -1.0)];
+    assert!((ellipse_distance(&flat, DVec2::new(1.0, 0.0)) - 2.0).abs() < 1e-12);
+    assert!((ellipse_distance(&flat, DVec2::new(0.0, 0.5)) - 0.5).abs() < 1e-12);
+    assert!(ellipse_distance(&flat, DVec2::new(0.0, 1.5)) < 0.0);
+    let disc = SoftLight { centre: DVec3::ZERO, radius: 0.0, half_width: DVec3::X, half_height: DVec3::Z, round: true };
+    let rect = SoftLight { round: false, ..disc };
+    let rim = DVec2::new(3.0 * 0.6, 0.8);
+    assert!((soft_radius(&disc, &flat, 0.0, 1.0, rim) - 1.0).abs() < 1e-12);
+    // The rect's Chebyshev radius puts the same point inside its quad.
+    assert!((soft_radius(&rect, &flat, 0.0, 1.0, rim) - 0.8).abs() < 1e-12);
+    // Scaled to a depth by k: d / k is what lies in the shape.
+    assert!((soft_radius(&disc, &flat, 0.0, 2.0, rim * 2.0) - 1.0).abs() < 1e-12);
+    // Seen edge-on (no area): minus the distance from the centre, and at its edge.
+    let line = [DVec2::new(-1.0, 0.0), DVec2::new(-1.0, 0.0), DVec2::new(1.0, 0.0), DVec2::new(1.0, 0.0)];
+    assert_eq!(ellipse_distance(&line, DVec2::new(0.0, 2.0)), -2.0);
+    assert_eq!(soft_radius(&disc, &line, 0.0, 1.0, DVec2::new(0.0, 2.0)), 1.0);
+}
+
+#[test]
+fn a_disc_light_survives_saving_and_loading() {
+    let path = common::root().join("assets/scenes/area/disc_light.toml");
+    let scene = shade::Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let text = shade::scene::edit::to_toml(&scene).expect("saves");
+    let again = shade::Scene::from_toml_str_in(&text, "saved", "saved", std::path::Path::new(".")).expect("loads");
+    assert_eq!(again.lights, scene.lights);
+    assert!(matches!(
+        again.lights[1],
+        shade::scene::Light::Disc {
+            radius: 0.6,
+            shadow: shade::scene::Shadow { enabled: true, resolution: 512, .. },
+            ..
+        }
+    ));
 }

@@ -30,6 +30,7 @@ fn rust_and_wgsl_layouts_agree() {
     check::<LightsRaw>(&module);
     check::<RectLightRaw>(&module);
     check::<SphereLightRaw>(&module);
+    check::<DiscLightRaw>(&module);
     check::<AreaLightsRaw>(&module);
     check::<MaterialRaw>(&module);
     check::<ObjectRaw>(&module);

@@ -426,36 +426,53 @@ fn disc_faces(light: DiscLight, x: vec3<f32>) -> bool {
     return dot(x - light.centre, light.normal) > 0.0;
 }
 
-// atan(z) / z, 1 at z = 0.
+// atan(z) / z, 1 at z = 0, through edge_angle's polynomial.
 fn atan_ratio(z: f32) -> f32 {
-    return select(atan(z) / z, 1.0, z == 0.0);
-}
-
-// ln(1 + z) / z, 1 at z = 0, accurate for small z (the rounding of 1 + z cancels).
-fn log_ratio(z: f32) -> f32 {
-    let u = 1.0 + z;
-    return select(log(u) / (u - 1.0), 1.0, u == 1.0);
-}
-
-// G(t) = atan(β sin t / (1 − β cos t)) / B (β = −κB), finite as B → 0.
-fn disc_rim_term(t: f32, kappa: f32, b: f32) -> f32 {
-    let s = sin(t);
-    let q = 1.0 + kappa * b * cos(t);
-    return atan_ratio(-kappa * b * s / q) * (-kappa * s / q);
-}
-
-// The rim's part above the horizon: (t1, t2, the horizon chord's term of Lambert's sum).
-fn disc_arc(d: vec3<f32>, u: vec3<f32>, v: vec3<f32>, r: f32, n: vec3<f32>, nd: f32, m: f32) -> vec3<f32> {
-    if nd >= r * m {
-        return vec3<f32>(-PI, PI, 0.0);
+    let a = abs(z);
+    if a == 0.0 {
+        return 1.0;
     }
-    let gamma = atan2(dot(n, v), dot(n, u));
-    let half = acos(clamp(-nd / (r * m), -1.0, 1.0));
-    let t1 = gamma - half;
-    let t2 = gamma + half;
-    let a = d + (u * cos(t2) + v * sin(t2)) * r;
-    let b = d + (u * cos(t1) + v * sin(t1)) * r;
-    return vec3<f32>(t1, t2, edge_integral(a, b, n));
+    return edge_angle(a, 1.0) / a;
+}
+
+// ln(1 + z) / z, 1 at z = 0: the series 1 − z/2 + z²/3 − z³/4 for |z| < 1/64 (WGSL bounds log
+// only absolutely), else ln(u)/(u − 1).
+fn log_ratio(z: f32) -> f32 {
+    if abs(z) < 1.0 / 64.0 {
+        return 1.0 - z * (0.5 - z * (1.0 / 3.0 - z * 0.25));
+    }
+    let u = 1.0 + z;
+    return log(u) / (u - 1.0);
+}
+
+// G(t) = atan(β sin t / (1 − β cos t)) / B (β = −κB) at the rim's point (cos t, sin t),
+// finite as B → 0.
+fn disc_rim_term(at: vec2<f32>, kappa: f32, b: f32) -> f32 {
+    let q = 1.0 + kappa * b * at.x;
+    return atan_ratio(-kappa * b * at.y / q) * (-kappa * at.y / q);
+}
+
+// The rim's part above the horizon: its ends (cos t, sin t), the angle it spans, the horizon
+// chord's term of Lambert's sum.
+struct DiscArc {
+    start: vec2<f32>,
+    end: vec2<f32>,
+    span: f32,
+    chord: f32,
+}
+
+// The arc where the horizon cuts the disc: its ends by angle addition (no trigonometric call),
+// the span through edge_angle.
+fn disc_arc(d: vec3<f32>, u: vec3<f32>, v: vec3<f32>, r: f32, n: vec3<f32>, nd: f32, m: f32) -> DiscArc {
+    let cg = dot(n, u) / m;
+    let sg = dot(n, v) / m;
+    let ch = clamp(-nd / (r * m), -1.0, 1.0);
+    let sh = sqrt(max(1.0 - ch * ch, 0.0));
+    let start = vec2<f32>(cg * ch + sg * sh, sg * ch - cg * sh);
+    let end = vec2<f32>(cg * ch - sg * sh, sg * ch + cg * sh);
+    let a = d + (u * end.x + v * end.y) * r;
+    let b = d + (u * start.x + v * start.y) * r;
+    return DiscArc(start, end, 2.0 * edge_angle(sh, ch), edge_integral(a, b, n));
 }
 
 // E = ∫_disc max(n·ω, 0) dω of a disc light at x in closed form (0 behind it): Lambert's
@@ -484,26 +501,29 @@ fn disc_diffuse(light: DiscLight, x: vec3<f32>, n: vec3<f32>) -> f32 {
     if nd <= -r * m {
         return 0.0;
     }
-    let arc = disc_arc(d, u, v, r, n, nd, m);
     let minus = (rho - r) * (rho - r) + height * height;
     let plus = (rho + r) * (rho + r) + height * height;
     let a = dot(d, d) + r * r;
     let b = 2.0 * r * rho;
     let root = sqrt(minus * plus);
-    let ss = sqrt(minus) + sqrt(plus);
-    let kappa = 2.0 / (ss * ss);
-    let dg = disc_rim_term(arc.y, kappa, b) - disc_rim_term(arc.x, kappa, b);
-    let span = arc.y - arc.x;
-    let j0 = (span + 2.0 * b * dg) / root;
-    let j1 = -span * b / (root * (a + root)) - 2.0 * a * dg / root;
-    let c1 = cos(arc.x);
-    let c2 = cos(arc.y);
-    let q1 = a + b * c1;
-    let j2 = -(c2 - c1) / q1 * log_ratio(b * (c2 - c1) / q1);
     let p = -r * r * dot(n, normal);
     let qc = r * dot(n, cross(d, v));
     let qs = -r * dot(n, cross(d, u));
-    return max(0.5 * (p * j0 + qc * j1 + qs * j2 + arc.z), 0.0);
+    // The common case, wholly above the horizon: the whole rim, no trigonometry.
+    if nd >= r * m {
+        return max(PI / root * (p - qc * b / (a + root)), 0.0);
+    }
+    let arc = disc_arc(d, u, v, r, n, nd, m);
+    let ss = sqrt(minus) + sqrt(plus);
+    let kappa = 2.0 / (ss * ss);
+    let dg = disc_rim_term(arc.end, kappa, b) - disc_rim_term(arc.start, kappa, b);
+    let j0 = (arc.span + 2.0 * b * dg) / root;
+    let j1 = -arc.span * b / (root * (a + root)) - 2.0 * a * dg / root;
+    let c1 = arc.start.x;
+    let c2 = arc.end.x;
+    let q1 = a + b * c1;
+    let j2 = -(c2 - c1) / q1 * log_ratio(b * (c2 - c1) / q1);
+    return max(0.5 * (p * j0 + qc * j1 + qs * j2 + arc.chord), 0.0);
 }
 
 // The disc as a regular octagon of its area in its own plane, relative to x.

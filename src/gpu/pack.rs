@@ -105,7 +105,7 @@ fn directional_lights<'a>(
 }
 
 impl AreaLightsRaw {
-    /// Packs a light set's rect and sphere lights (a shadowed sphere with its first view in
+    /// Packs a light set's rect, sphere and disc lights (a shadowed sphere with its first view in
     /// `shadows`) and the LTC table of its lobe (`blinn`: Blinn-Phong).
     pub fn new(set: &lit::LightSet, blinn: bool, shadows: &crate::plan::ShadowViews) -> Self {
         let mut raw = Self::zeroed();

@@ -10,7 +10,7 @@
 //! cosines fitted to it: [`ltc_specular`]). Far away, `E → A cos θ cos θ′ / d²`: the point
 //! light of intensity `L · A · cos θ′`.
 
-use super::{Real, Vec3, Vec4};
+use super::{Real, Vec2, Vec3, Vec4};
 
 /// A one-sided rectangular light: the rectangle `centre ± half_width ± half_height`, emitting
 /// radiance `L` to the side `half_width × half_height` points to.
@@ -446,16 +446,22 @@ pub fn disc_faces(light: &DiscLight, x: Vec3) -> bool {
     (x - light.centre).dot(light.normal) > 0.0
 }
 
-/// `atan(z) / z`, 1 at `z = 0` (its limit).
+/// `atan(z) / z`, 1 at `z = 0` (its limit): through [`edge_angle`]'s polynomial (relative
+/// precision kept for small `z`; no reliance on a GPU's own `atan`).
 pub fn atan_ratio(z: Real) -> Real {
-    if z == 0.0 { 1.0 } else { z.atan() / z }
+    let a = z.abs();
+    if a == 0.0 { 1.0 } else { edge_angle(a, 1.0) / a }
 }
 
-/// `ln(1 + z) / z`, 1 at `z = 0`, accurate for small `z` (Goldberg's trick: the rounding of
-/// `1 + z` cancels between `ln(u)` and `u − 1`); `z > −1`.
+/// `ln(1 + z) / z`, 1 at `z = 0`, `z > −1`: the series `1 − z/2 + z²/3 − z³/4` for `|z| < 1/64`
+/// (within 1.2·10⁻⁸ relative; WGSL bounds `log` only absolutely, so `ln(u)/(u − 1)` would lose small `z`'s
+/// digits on some GPUs), else `ln(u)/(u − 1)` with `u = 1 + z`.
 pub fn log_ratio(z: Real) -> Real {
+    if z.abs() < 1.0 / 64.0 {
+        return 1.0 - z * (0.5 - z * (1.0 / 3.0 - z * 0.25));
+    }
     let u = 1.0 + z;
-    if u == 1.0 { 1.0 } else { u.ln() / (u - 1.0) }
+    u.ln() / (u - 1.0)
 }
 
 /// The diffuse factor `E = ∫_disc max(n·ω, 0) dω` of a disc light at `x`, in closed form
@@ -491,47 +497,64 @@ pub fn disc_diffuse(light: &DiscLight, x: Vec3, n: Vec3) -> Real {
     if nd <= -r * m {
         return 0.0;
     }
-    let (t1, t2, chord) = disc_arc(d, (u, v), r, n, (nd, m));
     let minus = (rho - r) * (rho - r) + height * height;
     let plus = (rho + r) * (rho + r) + height * height;
     let (a, b) = (d.dot(d) + r * r, 2.0 * r * rho);
     let root = (minus * plus).sqrt();
-    let (sm, sp) = (minus.sqrt(), plus.sqrt());
-    let kappa = 2.0 / ((sm + sp) * (sm + sp));
-    let dg = disc_rim_term(t2, kappa, b) - disc_rim_term(t1, kappa, b);
-    let span = t2 - t1;
-    let j0 = (span + 2.0 * b * dg) / root;
-    let j1 = -span * b / (root * (a + root)) - 2.0 * a * dg / root;
-    let (c1, c2) = (t1.cos(), t2.cos());
-    let q1 = a + b * c1;
-    let j2 = -(c2 - c1) / q1 * log_ratio(b * (c2 - c1) / q1);
     let p = -r * r * n.dot(normal);
     let (qc, qs) = (r * n.dot(d.cross(v)), -r * n.dot(d.cross(u)));
-    (0.5 * (p * j0 + qc * j1 + qs * j2 + chord)).max(0.0)
-}
-
-/// `G(t) = atan(β sin t / (1 − β cos t)) / B` of [`disc_diffuse`] (`β = −κB`), finite as `B → 0`:
-/// `atan(z)/z · (−κ sin t / q)`, `q = 1 + κ B cos t`, `z = −κ B sin t / q`.
-pub fn disc_rim_term(t: Real, kappa: Real, b: Real) -> Real {
-    let (s, c) = (t.sin(), t.cos());
-    let q = 1.0 + kappa * b * c;
-    atan_ratio(-kappa * b * s / q) * (-kappa * s / q)
-}
-
-/// The rim's part above the horizon `n·ω ≥ 0` as `(t₁, t₂, chord)`: `n·r(t) = n·d + R m cos(t − γ)`
-/// (`m = |(n·u, n·v)|`, `γ` its angle) is ≥ 0 on `[γ − b, γ + b]`, `cos b = −n·d / (R m)`; the
-/// whole rim `[−π, π]` without a chord where `n·d ≥ R m`; else the chord's term of Lambert's
-/// sum, from `r(t₂)` back to `r(t₁)` along the horizon.
-pub fn disc_arc(d: Vec3, (u, v): (Vec3, Vec3), r: Real, n: Vec3, (nd, m): (Real, Real)) -> (Real, Real, Real) {
-    let pi = ::core::f64::consts::PI as Real;
+    // The common case, wholly above the horizon: the whole rim, no trigonometry.
     if nd >= r * m {
-        return (-pi, pi, 0.0);
+        let pi = ::core::f64::consts::PI as Real;
+        return (pi / root * (p - qc * b / (a + root))).max(0.0);
     }
-    let gamma = n.dot(v).atan2(n.dot(u));
-    let half = (-nd / (r * m)).clamp(-1.0, 1.0).acos();
-    let (t1, t2) = (gamma - half, gamma + half);
-    let at = |t: Real| d + (u * t.cos() + v * t.sin()) * r;
-    (t1, t2, edge_integral(at(t2), at(t1), n))
+    let arc = disc_arc(d, (u, v), r, n, (nd, m));
+    let (sm, sp) = (minus.sqrt(), plus.sqrt());
+    let kappa = 2.0 / ((sm + sp) * (sm + sp));
+    let dg = disc_rim_term(arc.end, kappa, b) - disc_rim_term(arc.start, kappa, b);
+    let j0 = (arc.span + 2.0 * b * dg) / root;
+    let j1 = -arc.span * b / (root * (a + root)) - 2.0 * a * dg / root;
+    let (c1, c2) = (arc.start.x, arc.end.x);
+    let q1 = a + b * c1;
+    let j2 = -(c2 - c1) / q1 * log_ratio(b * (c2 - c1) / q1);
+    (0.5 * (p * j0 + qc * j1 + qs * j2 + arc.chord)).max(0.0)
+}
+
+/// `G(t) = atan(β sin t / (1 − β cos t)) / B` of [`disc_diffuse`] (`β = −κB`) at the rim's point
+/// `(cos t, sin t)`, finite as `B → 0`: `atan(z)/z · (−κ sin t / q)`, `q = 1 + κ B cos t`,
+/// `z = −κ B sin t / q`.
+pub fn disc_rim_term(at: Vec2, kappa: Real, b: Real) -> Real {
+    let q = 1.0 + kappa * b * at.x;
+    atan_ratio(-kappa * b * at.y / q) * (-kappa * at.y / q)
+}
+
+/// The rim's part above the horizon ([`disc_arc`]): its ends `(cos t, sin t)` at `t₁` and `t₂`,
+/// the angle `t₂ − t₁` it spans, and the horizon chord's term of Lambert's sum.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DiscArc {
+    /// `(cos t₁, sin t₁)`.
+    pub start: Vec2,
+    /// `(cos t₂, sin t₂)`.
+    pub end: Vec2,
+    /// `t₂ − t₁`, in `[0, 2π]`.
+    pub span: Real,
+    /// The chord's term, from `r(t₂)` back to `r(t₁)`.
+    pub chord: Real,
+}
+
+/// The rim's part above the horizon `n·ω ≥ 0` where the horizon cuts it (`|n·d| < R m`, `m > 0`):
+/// `n·r(t) = n·d + R m cos(t − γ)` (`m = |(n·u, n·v)|`, `γ` its angle) is ≥ 0 on `[γ − b, γ + b]`,
+/// `cos b = −n·d / (R m)`. The ends by angle addition from `cos γ = n·u / m`, `sin γ = n·v / m`
+/// (no trigonometric call), the span `2b` through [`edge_angle`]; the chord's term of Lambert's
+/// sum runs from `r(t₂)` back to `r(t₁)` along the horizon.
+pub fn disc_arc(d: Vec3, (u, v): (Vec3, Vec3), r: Real, n: Vec3, (nd, m): (Real, Real)) -> DiscArc {
+    let (cg, sg) = (n.dot(u) / m, n.dot(v) / m);
+    let ch = (-nd / (r * m)).clamp(-1.0, 1.0);
+    let sh = (1.0 - ch * ch).max(0.0).sqrt();
+    let start = Vec2::new(cg * ch + sg * sh, sg * ch - cg * sh);
+    let end = Vec2::new(cg * ch - sg * sh, sg * ch + cg * sh);
+    let at = |e: Vec2| d + (u * e.x + v * e.y) * r;
+    DiscArc { start, end, span: 2.0 * edge_angle(sh, ch), chord: edge_integral(at(end), at(start), n) }
 }
 
 /// The disc as a regular octagon of its area in its own plane (circumradius `OCTAGON_SCALE · R`,

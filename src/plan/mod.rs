@@ -325,9 +325,16 @@ impl FramePlan {
     pub fn light_report(&self) -> Vec<String> {
         let (points, spots) = (self.lights.points.len(), self.lights.spots.len());
         let arrays = if self.features.storage_lights { "storage arrays" } else { "uniform arrays" };
-        let rects = match self.lights.rects.len() {
-            0 => String::new(),
-            n => format!(", {n} rect (every one at every shaded point)"),
+        let l = &self.lights;
+        let area: Vec<String> = [(l.rects.len(), "rect"), (l.spheres.len(), "sphere"), (l.discs.len(), "disc")]
+            .into_iter()
+            .filter(|&(n, _)| n > 0)
+            .map(|(n, kind)| format!("{n} {kind}"))
+            .collect();
+        let rects = if area.is_empty() {
+            String::new()
+        } else {
+            format!(", {} (every one at every shaded point)", area.join(", "))
         };
         let mut out = vec![format!(
             "lights: {points} point, {spots} spot, {} directional{rects} ({arrays})",

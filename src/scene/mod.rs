@@ -186,8 +186,8 @@ pub enum Light {
         color: DVec3,
         /// Scale on `color`: `L = color · intensity`, the radiance of its surface.
         intensity: f64,
-        /// Shadow-map settings: a cube of six views around its centre, the filter a disc of the
-        /// area of the ellipse it appears as (`lighting::disc_soft_radius`).
+        /// Shadow-map settings: a cube of six views around its centre, the filter the ellipse it
+        /// appears as (`lighting::soft_visibility` with `SoftLight::round`).
         shadow: Shadow,
     },
 }
