@@ -714,3 +714,45 @@ fn wgsl_area_functions_match_their_rust_twins() {
     println!("worst relative differences: diffuse {:.2e}, specular {:.2e}; {clipped} rows clipped", worst[0], worst[1]);
     assert!(clipped > rows / 10, "{clipped} of {rows} rows cross the horizon");
 }
+
+/// The example drawn with rect lights by Monte Carlo (`samples` a point; 0: the closed forms).
+fn sampled(renderer: &mut shade::gpu::Renderer, scene: &Scene, samples: u32) -> shade::Frame {
+    let plan = shade::plan::PlanOptions { area_samples: samples, ..Default::default() };
+    let prepared = renderer.prepare(scene, &plan.into()).expect("prepares");
+    assert_eq!(prepared.plan().features.area_samples, samples);
+    renderer.draw(&prepared, &Default::default()).expect("draws").frame
+}
+
+#[test]
+fn monte_carlo_on_the_gpu_converges_to_the_closed_forms() {
+    // Diffuse only, where the polygon formula is exact: the jittered estimate is unbiased (its
+    // mean signed difference ~0 in linear light) and its error falls with the samples.
+    let mut renderer = common::renderer();
+    let mut matte = example_named("rect_light", 160, 108);
+    for m in &mut matte.materials {
+        m.material.specular = DVec3::ZERO;
+    }
+    let exact = sampled(&mut renderer, &matte, 0);
+    let mut errors = vec![];
+    for samples in [4, 64, 256] {
+        let frame = sampled(&mut renderer, &matte, samples);
+        let stats = shade::compare::compare(&frame, &exact, None, 1);
+        let bias = frame.pixels.iter().zip(&exact.pixels).map(|(a, b)| f64::from(a[1] - b[1])).sum::<f64>()
+            / exact.pixels.len() as f64;
+        let mean_light = exact.pixels.iter().map(|p| f64::from(p[1])).sum::<f64>() / exact.pixels.len() as f64;
+        println!(
+            "{samples} samples: mean {:.3} steps, p99 {}; bias {:+.2e} of mean {mean_light:.3}",
+            stats.mean_steps, stats.p99_steps, bias
+        );
+        assert!(bias.abs() < 0.01 * mean_light, "{samples} samples: bias {bias:e}");
+        errors.push(stats.mean_steps);
+    }
+    assert!(errors[0] > 2.0 * errors[1] && errors[1] > 1.5 * errors[2] && errors[2] < 0.1, "{errors:?}");
+    // With the Phong lobe (α = 200 on the ball, 32 on the floor): 256 samples meet the LTC frame
+    // within its own error against the converged image (README: 0.12 steps).
+    let scene = example_named("rect_light", 160, 108);
+    let (mc, ltc) = (sampled(&mut renderer, &scene, 256), sampled(&mut renderer, &scene, 0));
+    let stats = shade::compare::compare(&mc, &ltc, None, 1);
+    println!("Phong: 256 samples against the LTC: mean {:.3} steps, p99 {}", stats.mean_steps, stats.p99_steps);
+    assert!(stats.mean_steps < 0.3 && stats.p99_steps <= 3, "mean {:.3}, p99 {}", stats.mean_steps, stats.p99_steps);
+}

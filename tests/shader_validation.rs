@@ -97,6 +97,7 @@ fn every_specialisation_validates() {
                         alpha_blend: false,
                         msaa: 4,
                         half: on(3) && on(5),
+                        area_samples: if on(2) && on(3) { 4 } else { 0 },
                         // Shadowed lights in a spread of combinations with the rest.
                         shadowed_points: if on(1) { point_lights.min(2) } else { 0 },
                         shadowed_spots: if on(2) { spot_lights.min(1) } else { 0 },

@@ -166,6 +166,12 @@ fn the_viewer_shows_the_panel_and_follows_the_sliders() {
     let (wide, v4) = view("rect_wide", Some(&area), &["lights[1].width=3.0"]);
     let (n, w) = (count(&scene_part(&narrow, v3), yellow), count(&scene_part(&wide, v4), yellow));
     assert!(n > 50 && w > n + 20, "rect light outline: width 1 → {n}, width 3 → {w} yellow pixels");
+    // A disc's rim, larger as its radius grows.
+    let disc = scene_path("area/disc_light");
+    let (small, v5) = view("disc_small", Some(&disc), &["lights[1].radius=0.3"]);
+    let (large, v6) = view("disc_large", Some(&disc), &["lights[1].radius=0.9"]);
+    let (s, l) = (count(&scene_part(&small, v5), yellow), count(&scene_part(&large, v6), yellow));
+    assert!(s > 30 && l > s + 20, "disc light outline: radius 0.3 → {s}, radius 0.9 → {l} yellow pixels");
 
     // Raising shininess shrinks the highlight.
     let highlight = |shininess: &str| {

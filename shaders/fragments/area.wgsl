@@ -569,3 +569,43 @@ fn disc_contribution_diffuse(material: Material, light: DiscLight, x: vec3<f32>,
     return scale_radiance(light.radiance, material.diffuse * disc_diffuse(light, x, n));
 }
 
+
+// PCG's output hash of one u32 (Jarzynski & Olano 2020): the Monte Carlo's random numbers.
+fn pcg_hash(v: u32) -> u32 {
+    let state = v * 747796405u + 2891336453u;
+    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+// A rect light's contribution by Monte Carlo, for shade bench area (a render option, no Rust
+// twin: the CPU references evaluate the closed forms): k × k cells of the rect, one point each
+// jittered by random numbers seeded from x's bits (the same pattern wherever the camera is),
+// L A/k² Σ reflectance(l) cos θ′ / d² over the points on the lit side.
+fn rect_sampled(material: Material, light: RectLight, x: vec3<f32>, n: vec3<f32>, v: vec3<f32>, k: u32, blinn: bool) -> vec3<f32> {
+    if !rect_faces(light, x) {
+        return vec3<f32>(0.0);
+    }
+    let axis = cross(light.half_width, light.half_height);
+    let normal = normalize(axis);
+    var seed = pcg_hash(bitcast<u32>(x.x) ^ pcg_hash(bitcast<u32>(x.y) ^ pcg_hash(bitcast<u32>(x.z))));
+    let cell = 2.0 / f32(k);
+    var sum = vec3<f32>(0.0);
+    for (var j = 0u; j < k; j++) {
+        for (var i = 0u; i < k; i++) {
+            seed = pcg_hash(seed);
+            let ju = f32(seed >> 8u) / 16777216.0;
+            seed = pcg_hash(seed);
+            let jv = f32(seed >> 8u) / 16777216.0;
+            let s = (f32(i) + ju) * cell - 1.0;
+            let t = (f32(j) + jv) * cell - 1.0;
+            let to = light.centre + light.half_width * s + light.half_height * t - x;
+            let d2 = dot(to, to);
+            let l = to * inverseSqrt(d2);
+            let cos_light = -dot(l, normal);
+            if cos_light > 0.0 {
+                sum += reflectance(material, n, l, v, blinn) * (cos_light / d2);
+            }
+        }
+    }
+    return scale_radiance(light.radiance, sum * (4.0 * length(axis) / f32(k * k)));
+}

@@ -12,7 +12,10 @@
 //! - the rect sampled by `n = k²` spot lights on a stratified grid (exponent 1, cutoff 90°:
 //!   each `L · A / n · cos θ′ / d²`) — what an engine without area lights draws, converging to
 //!   the exact integral as `n` grows (a Monte Carlo evaluation with the same `n` samples at
-//!   every pixel).
+//!   every pixel);
+//! - the rect by Monte Carlo on the GPU, `n = k²` samples at every shaded point (a `k × k` grid
+//!   over the rect jittered per point, `PlanOptions::area_samples`): what the LTC tables buy,
+//!   error and time side by side.
 //!
 //! A light's cost per shaded pixel is its frame's time less the ambient frame's, measured with
 //! [`COPIES`] copies of it (and per light); the rect's is given as a multiple of the point
@@ -25,6 +28,7 @@ use crate::error::{Error, Result};
 use crate::gpu::{Recording, Renderer};
 use crate::lighting::f64::RectLight;
 use crate::output::Frame;
+use crate::plan::PlanOptions;
 use crate::prepare::Prepared;
 use crate::scene::{Light, Scene, Shadow};
 use glam::DVec3;
@@ -198,8 +202,17 @@ pub fn run(renderer: &mut Renderer, quick: bool, reps: usize) -> Result<Report> 
     for &k in grids {
         variants.push((format!("{k}x{k} spot lights"), (k * k) as usize, with_lights(&scene, spot_grid(&r, k)), 1));
     }
-    let prepared: Vec<Prepared> =
-        variants.iter().map(|(_, _, s, _)| super::prepare(renderer, s, Default::default())).collect::<Result<_>>()?;
+    // The rect by Monte Carlo on the GPU, k × k jittered samples a shaded point.
+    let mut options = vec![PlanOptions::default(); variants.len()];
+    for k in [1u32, 2, 4, 8, 16] {
+        variants.push((format!("rect, Monte Carlo, {} samples a pixel", k * k), 1, scene.clone(), 1));
+        options.push(PlanOptions { area_samples: k * k, ..PlanOptions::default() });
+    }
+    let prepared: Vec<Prepared> = variants
+        .iter()
+        .zip(&options)
+        .map(|((_, _, s, _), o)| super::prepare(renderer, s, *o))
+        .collect::<Result<_>>()?;
     let recording = Recording::default();
     let jobs: Vec<(&Prepared, Recording)> = prepared.iter().map(|p| (p, recording)).collect();
     let ms = super::interleaved_medians(renderer, &jobs, reps)?;

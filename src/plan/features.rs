@@ -52,6 +52,9 @@ pub struct FeatureSet {
     pub msaa: u32,
     /// Reflectance evaluated in f16 (a render option, where the adapter has shader-f16).
     pub half: bool,
+    /// Rect lights by Monte Carlo, this many samples a point (a render option for `shade bench
+    /// area`, a square; 0: the polygon formula and the LTC).
+    pub area_samples: u32,
     /// Point lights that cast shadows (the first of the point-light array).
     pub shadowed_points: u32,
     /// Spot lights that cast shadows (the first of the spot-light array).
@@ -177,6 +180,7 @@ impl FeatureSet {
             alpha_blend: variants().any(|v| v.alpha == Alpha::Blend),
             msaa: scene.output.msaa,
             half: false,
+            area_samples: 0,
             shadowed_points: set.shadowed_points as u32,
             shadowed_spots: set.shadowed_spots as u32,
             shadowed_directionals: set.shadowed_directionals as u32,
@@ -297,6 +301,10 @@ impl fmt::Display for FeatureSet {
             self.msaa,
             if self.storage_lights { "storage" } else { "uniform" },
             if self.clustered { "clustered" } else { "per-object" }
-        )
+        )?;
+        if self.area_samples > 0 {
+            write!(f, ", rect lights by Monte Carlo ({} samples)", self.area_samples)?;
+        }
+        Ok(())
     }
 }

@@ -64,6 +64,10 @@ pub struct PlanOptions {
     /// Each shadow view draws only the casters that can reach into it (default on,
     /// [`ShadowViews::cull`]); off, every caster in every view (what the test of it compares).
     pub cull_shadow_casters: bool,
+    /// Rect lights evaluated by Monte Carlo with this many samples per shaded point (`k²`: a
+    /// `k × k` grid over the rect jittered per point) instead of the polygon formula and the
+    /// LTC; 0 (default): the closed forms. What `shade bench area` sets its tables against.
+    pub area_samples: u32,
 }
 
 impl Default for PlanOptions {
@@ -78,6 +82,7 @@ impl Default for PlanOptions {
             arrays_for_exact_lists: true,
             shadow_atlas: true,
             cull_shadow_casters: true,
+            area_samples: 0,
         }
     }
 }
@@ -166,7 +171,11 @@ impl FramePlan {
     ) -> Self {
         crate::counters::bump(crate::counters::Counter::Plan);
         let variants: Vec<Variant> = scene.objects.iter().map(|o| Variant::of(scene, o)).collect();
-        let specialised = FeatureSet { half: options.half, ..FeatureSet::from_parts(scene, &lights, &variants) };
+        let specialised = FeatureSet {
+            half: options.half,
+            area_samples: options.area_samples,
+            ..FeatureSet::from_parts(scene, &lights, &variants)
+        };
         let baseline = options.everything || options.unspecialised;
         let mut features = if options.everything {
             specialised.everything()

@@ -95,6 +95,7 @@ pub fn forward_source_example() -> String {
         alpha_blend: false,
         msaa: 4,
         half: false,
+        area_samples: 0,
         shadowed_points: 0,
         shadowed_spots: 0,
         shadowed_directionals: 0,

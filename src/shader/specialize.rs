@@ -158,7 +158,11 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
         if count == 0 {
             continue;
         }
-        let term = if f.specular || f.runtime {
+        let term = if kind == "rect" && f.area_samples > 0 {
+            // The benchmark's Monte Carlo: k × k jittered samples over the rect.
+            let k = f.area_samples.isqrt().max(1);
+            format!("rect_sampled(material, light, x, n, v, {k}u, {})", f.blinn)
+        } else if f.specular || f.runtime {
             format!("{kind}_contribution(material, light, x, n, v)")
         } else {
             format!("{kind}_contribution_diffuse(material, light, x, n)")
