@@ -603,11 +603,12 @@ fn measured(name: &str) -> (f64, f64) {
         "sphere_phong_1" => (1.0, 6.0),
         "sphere_blinn_1" => (2.0, 6.5),
         "sphere_blinn_32" => (0.5, 3.5),
-        // The disc light (lavapipe): Phong α = 1 1.11 / 7.45, Blinn α = 1 2.00 / 4.14, Blinn α = 32
-        // 0.60 / 3.64 (the fit's shape at low α, as for the rect; α = 1000 0.01 / 0.16).
-        "disc_phong_1" => (1.25, 8.2),
-        "disc_blinn_1" => (2.2, 4.6),
-        "disc_blinn_32" => (0.7, 4.0),
+        // The disc light, in front of the ball (lavapipe): Phong α = 1 1.82 / 6.69, Blinn α = 1
+        // 2.92 / 22.5, Blinn α = 32 0.41 / 3.48 (α = 1000 0.005 / 0.11). A rect of its area in its
+        // place draws the same (Blinn α = 1 3.68 / 27.3): the tables' fit at α = 1, not the disc.
+        "disc_phong_1" => (2.0, 7.4),
+        "disc_blinn_1" => (3.2, 24.8),
+        "disc_blinn_32" => (0.45, 3.8),
         _ => (1.0, 3.0),
     }
 }
