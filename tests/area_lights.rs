@@ -549,16 +549,20 @@ fn diffuse_and_specular_meet_the_independent_truth() {
     }
 }
 
-#[test]
-fn sphere_light_meets_the_independent_truth() {
-    let (mean, p99, own_p99, _) = against_truth(&variant_of("sphere_light", 32.0, false, 0.0), "sphere_diffuse");
-    println!("sphere, diffuse only: mean {mean:.3}, p99 {p99:.3} steps; truth's own error p99 {own_p99:.4}");
-    assert!(own_p99 < 0.1 && p99 <= 1.0 && mean <= 0.5, "sphere diffuse: mean {mean:.3}, p99 {p99:.3}, own {own_p99}");
+/// The example `example` against the truth, diffuse only (p99 ≤ 1, mean ≤ 0.5 steps) and with the
+/// Phong and Blinn-Phong lobes at α ∈ {1, 32, 1000} (as [`measured`] holds `{prefix}_{lobe}_{α}`).
+fn meets_the_truth(example: &str, prefix: &str) {
+    let (mean, p99, own_p99, _) = against_truth(&variant_of(example, 32.0, false, 0.0), &format!("{prefix}_diffuse"));
+    println!("{prefix}, diffuse only: mean {mean:.3}, p99 {p99:.3} steps; truth's own error p99 {own_p99:.4}");
+    assert!(
+        own_p99 < 0.1 && p99 <= 1.0 && mean <= 0.5,
+        "{prefix} diffuse: mean {mean:.3}, p99 {p99:.3}, own {own_p99}"
+    );
     let mut results = vec![];
     for blinn in [false, true] {
         for alpha in [1.0, 32.0, 1000.0] {
-            let name = format!("sphere_{}_{alpha}", if blinn { "blinn" } else { "phong" });
-            let (mean, p99, own_p99, _) = against_truth(&variant_of("sphere_light", alpha, blinn, 0.5), &name);
+            let name = format!("{prefix}_{}_{alpha}", if blinn { "blinn" } else { "phong" });
+            let (mean, p99, own_p99, _) = against_truth(&variant_of(example, alpha, blinn, 0.5), &name);
             println!("{name}: mean {mean:.3}, p99 {p99:.3} steps; truth's own error p99 {own_p99:.4}");
             assert!(own_p99 < 0.1, "{name}: the truth's quadrature error {own_p99} steps at p99");
             results.push((name, mean, p99));
@@ -571,24 +575,13 @@ fn sphere_light_meets_the_independent_truth() {
 }
 
 #[test]
+fn sphere_light_meets_the_independent_truth() {
+    meets_the_truth("sphere_light", "sphere");
+}
+
+#[test]
 fn disc_light_meets_the_independent_truth() {
-    let (mean, p99, own_p99, _) = against_truth(&variant_of("disc_light", 32.0, false, 0.0), "disc_diffuse");
-    println!("disc, diffuse only: mean {mean:.3}, p99 {p99:.3} steps; truth's own error p99 {own_p99:.4}");
-    assert!(own_p99 < 0.1 && p99 <= 1.0 && mean <= 0.5, "disc diffuse: mean {mean:.3}, p99 {p99:.3}, own {own_p99}");
-    let mut results = vec![];
-    for blinn in [false, true] {
-        for alpha in [1.0, 32.0, 1000.0] {
-            let name = format!("disc_{}_{alpha}", if blinn { "blinn" } else { "phong" });
-            let (mean, p99, own_p99, _) = against_truth(&variant_of("disc_light", alpha, blinn, 0.5), &name);
-            println!("{name}: mean {mean:.3}, p99 {p99:.3} steps; truth's own error p99 {own_p99:.4}");
-            assert!(own_p99 < 0.1, "{name}: the truth's quadrature error {own_p99} steps at p99");
-            results.push((name, mean, p99));
-        }
-    }
-    for (name, mean, p99) in &results {
-        let (max_mean, max_p99) = measured(name);
-        assert!(*mean <= max_mean && *p99 <= max_p99, "{name}: mean {mean:.3}, p99 {p99:.3} steps");
-    }
+    meets_the_truth("disc_light", "disc");
 }
 
 /// Mean and p99 (steps) each case is held to: #28's goal (mean 1, p99 3) where the tables meet
@@ -611,38 +604,6 @@ fn measured(name: &str) -> (f64, f64) {
         "disc_blinn_32" => (0.45, 3.8),
         _ => (1.0, 3.0),
     }
-}
-
-/// The parity harness: `rect_diffuse` and `ltc_specular` of `shaders/fragments/area.wgsl` on a
-/// grid of points, normals, views and shininesses built from integers (exact on both sides),
-/// for each of 16 rect lights (binding 0, as the renderer binds them, with the Phong table).
-const AREA_PARITY_MAIN: &str = r#"
-@group(0) @binding(0) var<storage, read> area_lights: AreaLights;
-@group(0) @binding(1) var<storage, read_write> parity_out: array<vec4<f32>>;
-
-const PARITY_ALPHAS = array<f32, 5>(0.0, 1.0, 32.0, 1000.0, 10000.0);
-
-@compute @workgroup_size(64)
-fn area_parity_main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let i = id.x;
-    if i >= arrayLength(&parity_out) {
-        return;
-    }
-    let light = area_lights.rects[i % 16u];
-    let x = vec3<f32>(f32((i / 16u) % 9u) * 0.5 - 2.0, 0.0, f32((i / 144u) % 9u) * 0.5 - 2.0);
-    let n = normalize(vec3<f32>(f32((i / 1296u) % 3u) * 0.5 - 0.5, 1.0, 0.25));
-    let v = normalize(vec3<f32>(1.0, 0.5 + f32((i / 3888u) % 2u) * 2.0, 3.0) - x);
-    let alpha = PARITY_ALPHAS[(i / 7776u) % 5u];
-    parity_out[i] = vec4<f32>(rect_diffuse(light, x, n), ltc_specular(light, x, n, v, alpha), 0.0, 0.0);
-}
-"#;
-
-/// The same inputs in Rust.
-fn parity_inputs(i: u32) -> (usize, Vec3, Vec3, Vec3, f32) {
-    let x = Vec3::new(((i / 16) % 9) as f32 * 0.5 - 2.0, 0.0, ((i / 144) % 9) as f32 * 0.5 - 2.0);
-    let n = Vec3::new(((i / 1296) % 3) as f32 * 0.5 - 0.5, 1.0, 0.25).normalize();
-    let v = (Vec3::new(1.0, 0.5 + ((i / 3888) % 2) as f32 * 2.0, 3.0) - x).normalize();
-    (i as usize % 16, x, n, v, [0.0, 1.0, 32.0, 1000.0, 10000.0][(i as usize / 7776) % 5])
 }
 
 /// 16 rect lights: overhead facing down, tilted, walls cut by the floor's horizon, one edge on
@@ -687,17 +648,20 @@ fn wgsl_area_functions_match_their_rust_twins() {
     let set = lit::LightSet { rects: lights.clone(), ..Default::default() };
     let raw = AreaLightsRaw::new(&set, false, &Default::default());
     assert_eq!(raw.rects.len(), lights.len());
-    let rows = 5 * 7776;
-    let source =
-        [shade::shader::library_source(), shade::shader::fragments::AREA.to_owned(), AREA_PARITY_MAIN.to_owned()]
-            .join("\n");
+    let rows = common::AREA_PARITY_ROWS;
+    let source = [
+        shade::shader::library_source(),
+        shade::shader::fragments::AREA.to_owned(),
+        common::area_parity_main("rects", "rect_diffuse", "ltc_specular"),
+    ]
+    .join("\n");
     shade::shader::validate("area parity", &source).expect("the area parity harness validates");
     let bytes = common::run_compute(&source, "area_parity_main", bytemuck::bytes_of(&raw), rows, rows * 16);
     let gpu: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
     let table = lit::ltc_table(false);
     let (mut worst, mut clipped) = ([0.0f32; 2], 0);
     for (i, got) in gpu.iter().enumerate() {
-        let (k, x, n, v, alpha) = parity_inputs(i as u32);
+        let (k, x, n, v, alpha) = common::area_parity_inputs(i as u32);
         let light = &lights[k];
         let want = [lit::rect_diffuse(light, x, n), lit::ltc_specular(light, table, x, n, v, alpha)];
         clipped += usize::from(lit::rect_corners(light, x).iter().any(|c| c.dot(n) < 0.0));

@@ -268,38 +268,6 @@ impl Rng {
     }
 }
 
-/// The parity harness: `disc_diffuse` and `disc_specular` of `shaders/fragments/area.wgsl` on a
-/// grid of points, normals, views and shininesses built from integers (exact on both sides), for
-/// each of 16 disc lights (binding 0, as the renderer binds them, with the Phong table).
-const DISC_PARITY_MAIN: &str = r#"
-@group(0) @binding(0) var<storage, read> area_lights: AreaLights;
-@group(0) @binding(1) var<storage, read_write> parity_out: array<vec4<f32>>;
-
-const PARITY_ALPHAS = array<f32, 5>(0.0, 1.0, 32.0, 1000.0, 10000.0);
-
-@compute @workgroup_size(64)
-fn disc_parity_main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let i = id.x;
-    if i >= arrayLength(&parity_out) {
-        return;
-    }
-    let light = area_lights.discs[i % 16u];
-    let x = vec3<f32>(f32((i / 16u) % 9u) * 0.5 - 2.0, 0.0, f32((i / 144u) % 9u) * 0.5 - 2.0);
-    let n = normalize(vec3<f32>(f32((i / 1296u) % 3u) * 0.5 - 0.5, 1.0, 0.25));
-    let v = normalize(vec3<f32>(1.0, 0.5 + f32((i / 3888u) % 2u) * 2.0, 3.0) - x);
-    let alpha = PARITY_ALPHAS[(i / 7776u) % 5u];
-    parity_out[i] = vec4<f32>(disc_diffuse(light, x, n), disc_specular(light, x, n, v, alpha), 0.0, 0.0);
-}
-"#;
-
-/// The same inputs in Rust.
-fn parity_inputs(i: u32) -> (usize, Vec3, Vec3, Vec3, f32) {
-    let x = Vec3::new(((i / 16) % 9) as f32 * 0.5 - 2.0, 0.0, ((i / 144) % 9) as f32 * 0.5 - 2.0);
-    let n = Vec3::new(((i / 1296) % 3) as f32 * 0.5 - 0.5, 1.0, 0.25).normalize();
-    let v = (Vec3::new(1.0, 0.5 + ((i / 3888) % 2) as f32 * 2.0, 3.0) - x).normalize();
-    (i as usize % 16, x, n, v, [0.0, 1.0, 32.0, 1000.0, 10000.0][(i as usize / 7776) % 5])
-}
-
 /// 16 disc lights: overhead facing down, tilted, upright ones cut by the floor's horizon, one
 /// touching the floor, small and far, large and near, facing away, and the same turned and moved.
 fn parity_lights() -> Vec<shade::lighting::f32::DiscLight> {
@@ -339,17 +307,20 @@ fn wgsl_disc_functions_match_their_rust_twins() {
     let lights = parity_lights();
     let set = lit::LightSet { discs: lights.clone(), ..Default::default() };
     let raw = AreaLightsRaw::new(&set, false, &Default::default());
-    let rows = 5 * 7776;
-    let source =
-        [shade::shader::library_source(), shade::shader::fragments::AREA.to_owned(), DISC_PARITY_MAIN.to_owned()]
-            .join("\n");
+    let rows = common::AREA_PARITY_ROWS;
+    let source = [
+        shade::shader::library_source(),
+        shade::shader::fragments::AREA.to_owned(),
+        common::area_parity_main("discs", "disc_diffuse", "disc_specular"),
+    ]
+    .join("\n");
     shade::shader::validate("disc parity", &source).expect("the disc parity harness validates");
-    let bytes = common::run_compute(&source, "disc_parity_main", bytemuck::bytes_of(&raw), rows, rows * 16);
+    let bytes = common::run_compute(&source, "area_parity_main", bytemuck::bytes_of(&raw), rows, rows * 16);
     let gpu: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
     let table = lit::ltc_table(false);
     let (mut worst, mut clipped) = ([0.0f32; 2], 0);
     for (i, got) in gpu.iter().enumerate() {
-        let (k, x, n, v, alpha) = parity_inputs(i as u32);
+        let (k, x, n, v, alpha) = common::area_parity_inputs(i as u32);
         let light = &lights[k];
         let want = [lit::disc_diffuse(light, x, n), lit::disc_specular(light, table, x, n, v, alpha)];
         clipped += usize::from(lit::disc_octagon(light, x).iter().any(|c| c.dot(n) < 0.0));

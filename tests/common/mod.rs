@@ -557,3 +557,45 @@ pub fn run_compute(source: &str, entry: &str, input: &[u8], rows: usize, output_
     let view = readback.slice(..).get_mapped_range().expect("mapped");
     view.to_vec()
 }
+
+/// The area-light parity harness: `{kind}_diffuse` and `{specular}` of
+/// `shaders/fragments/area.wgsl` over the light array `area_lights.{array}` on a grid of
+/// points, normals, views and shininesses built from integers (exact on both sides,
+/// [`area_parity_inputs`]), for each of 16 lights (binding 0, as the renderer binds them, with
+/// the Phong table): its entry point is `area_parity_main`.
+pub fn area_parity_main(array: &str, diffuse: &str, specular: &str) -> String {
+    format!(
+        r#"
+@group(0) @binding(0) var<storage, read> area_lights: AreaLights;
+@group(0) @binding(1) var<storage, read_write> parity_out: array<vec4<f32>>;
+
+const PARITY_ALPHAS = array<f32, 5>(0.0, 1.0, 32.0, 1000.0, 10000.0);
+
+@compute @workgroup_size(64)
+fn area_parity_main(@builtin(global_invocation_id) id: vec3<u32>) {{
+    let i = id.x;
+    if i >= arrayLength(&parity_out) {{
+        return;
+    }}
+    let light = area_lights.{array}[i % 16u];
+    let x = vec3<f32>(f32((i / 16u) % 9u) * 0.5 - 2.0, 0.0, f32((i / 144u) % 9u) * 0.5 - 2.0);
+    let n = normalize(vec3<f32>(f32((i / 1296u) % 3u) * 0.5 - 0.5, 1.0, 0.25));
+    let v = normalize(vec3<f32>(1.0, 0.5 + f32((i / 3888u) % 2u) * 2.0, 3.0) - x);
+    let alpha = PARITY_ALPHAS[(i / 7776u) % 5u];
+    parity_out[i] = vec4<f32>({diffuse}(light, x, n), {specular}(light, x, n, v, alpha), 0.0, 0.0);
+}}
+"#
+    )
+}
+
+/// Rows of [`area_parity_main`]: 5 shininesses × 7776.
+pub const AREA_PARITY_ROWS: usize = 5 * 7776;
+
+/// Row `i`'s inputs of [`area_parity_main`] in Rust: (light, x, n, v, α).
+pub fn area_parity_inputs(i: u32) -> (usize, glam::Vec3, glam::Vec3, glam::Vec3, f32) {
+    use glam::Vec3;
+    let x = Vec3::new(((i / 16) % 9) as f32 * 0.5 - 2.0, 0.0, ((i / 144) % 9) as f32 * 0.5 - 2.0);
+    let n = Vec3::new(((i / 1296) % 3) as f32 * 0.5 - 0.5, 1.0, 0.25).normalize();
+    let v = (Vec3::new(1.0, 0.5 + ((i / 3888) % 2) as f32 * 2.0, 3.0) - x).normalize();
+    (i as usize % 16, x, n, v, [0.0, 1.0, 32.0, 1000.0, 10000.0][(i as usize / 7776) % 5])
+}
