@@ -582,6 +582,26 @@ fn sphere_light_meets_the_independent_truth() {
 #[test]
 fn disc_light_meets_the_independent_truth() {
     meets_the_truth("disc_light", "disc");
+    // Where the disc misses the goal at α = 1 the tables do, not the disc: a square rect of its
+    // area in its place (side √π R) is as far off the truth.
+    for blinn in [false, true] {
+        let disc = variant_of("disc_light", 1.0, blinn, 0.5);
+        let side = std::f64::consts::PI.sqrt() * 0.6;
+        assert!(disc.contains("kind = \"disc\"") && disc.contains("radius = 0.6\n"), "the example's disc");
+        let rect = disc
+            .replace(
+                "kind = \"disc\"",
+                &format!("kind = \"rect\"\ntangent = [1.0, 0.0, 0.0]\nwidth = {side:?}\nheight = {side:?}"),
+            )
+            .replace("radius = 0.6\n", "");
+        let (d_mean, d_p99, _, _) = against_truth(&disc, "disc_as_disc");
+        let (r_mean, r_p99, _, _) = against_truth(&rect, "disc_as_rect");
+        println!("α = 1, blinn {blinn}: disc {d_mean:.3} / {d_p99:.3}, a rect in its place {r_mean:.3} / {r_p99:.3}");
+        assert!(
+            d_mean <= 1.1 * r_mean + 0.1 && d_p99 <= 1.1 * r_p99 + 0.5,
+            "disc {d_mean} / {d_p99}, rect {r_mean} / {r_p99}"
+        );
+    }
 }
 
 /// Mean and p99 (steps) each case is held to: #28's goal (mean 1, p99 3) where the tables meet
@@ -713,11 +733,23 @@ fn monte_carlo_on_the_gpu_converges_to_the_closed_forms() {
         errors.push(stats.mean_steps);
     }
     assert!(errors[0] > 2.0 * errors[1] && errors[1] > 1.5 * errors[2] && errors[2] < 0.1, "{errors:?}");
-    // With the Phong lobe (α = 200 on the ball, 32 on the floor): 256 samples meet the LTC frame
-    // within its own error against the converged image (README: 0.12 steps).
-    let scene = example_named("rect_light", 160, 108);
-    let (mc, ltc) = (sampled(&mut renderer, &scene, 256), sampled(&mut renderer, &scene, 0));
-    let stats = shade::compare::compare(&mc, &ltc, None, 1);
-    println!("Phong: 256 samples against the LTC: mean {:.3} steps, p99 {}", stats.mean_steps, stats.p99_steps);
-    assert!(stats.mean_steps < 0.3 && stats.p99_steps <= 3, "mean {:.3}, p99 {}", stats.mean_steps, stats.p99_steps);
+    // With the Phong and the Blinn-Phong lobes (α = 200 on the ball, 32 on the floor): 256
+    // samples meet the LTC frame about as closely as the LTC meets the converged image (0.12
+    // steps, bench area; measured here 0.14 for Phong).
+    let mut scene = example_named("rect_light", 160, 108);
+    for lobe in [shade::scene::SpecularModel::Phong, shade::scene::SpecularModel::BlinnPhong] {
+        scene.specular_model = lobe;
+        let (mc, ltc) = (sampled(&mut renderer, &scene, 256), sampled(&mut renderer, &scene, 0));
+        let stats = shade::compare::compare(&mc, &ltc, None, 1);
+        println!("{lobe:?}: 256 samples against the LTC: mean {:.3} steps, p99 {}", stats.mean_steps, stats.p99_steps);
+        assert!(
+            stats.mean_steps < 0.3 && stats.p99_steps <= 3,
+            "{lobe:?}: mean {:.3}, p99 {}",
+            stats.mean_steps,
+            stats.p99_steps
+        );
+    }
+    // A count that is not a square is rounded down to one (what the shader's k × k grid draws).
+    let plan = shade::plan::PlanOptions { area_samples: 10, ..Default::default() };
+    assert_eq!(renderer.prepare(&scene, &plan.into()).expect("prepares").plan().features.area_samples, 9);
 }

@@ -64,9 +64,10 @@ pub struct PlanOptions {
     /// Each shadow view draws only the casters that can reach into it (default on,
     /// [`ShadowViews::cull`]); off, every caster in every view (what the test of it compares).
     pub cull_shadow_casters: bool,
-    /// Rect lights evaluated by Monte Carlo with this many samples per shaded point (`k²`: a
-    /// `k × k` grid over the rect jittered per point) instead of the polygon formula and the
-    /// LTC; 0 (default): the closed forms. What `shade bench area` sets its tables against.
+    /// Rect lights evaluated by Monte Carlo with this many samples per shaded point (rounded down
+    /// to a square `k²`: a `k × k` grid over the rect jittered per point) instead of the polygon
+    /// formula and the LTC; 0 (default): the closed forms. What `shade bench area` sets its
+    /// tables against.
     pub area_samples: u32,
 }
 
@@ -173,7 +174,8 @@ impl FramePlan {
         let variants: Vec<Variant> = scene.objects.iter().map(|o| Variant::of(scene, o)).collect();
         let specialised = FeatureSet {
             half: options.half,
-            area_samples: options.area_samples,
+            // A k × k grid: the requested count rounded down to a square.
+            area_samples: options.area_samples.isqrt().pow(2),
             ..FeatureSet::from_parts(scene, &lights, &variants)
         };
         let baseline = options.everything || options.unspecialised;

@@ -558,7 +558,7 @@ pub fn run_compute(source: &str, entry: &str, input: &[u8], rows: usize, output_
     view.to_vec()
 }
 
-/// The area-light parity harness: `{kind}_diffuse` and `{specular}` of
+/// The area-light parity harness: the WGSL functions `diffuse` and `specular` of
 /// `shaders/fragments/area.wgsl` over the light array `area_lights.{array}` on a grid of
 /// points, normals, views and shininesses built from integers (exact on both sides,
 /// [`area_parity_inputs`]), for each of 16 lights (binding 0, as the renderer binds them, with
