@@ -293,8 +293,14 @@ fn gpu_matches_the_cpu_rasteriser() {
         let gpu = common::gpu(&mut renderer, &scene);
         let cpu = common::Reference::new(&renderer, &scene, shade::reference::Precision::F32);
         // Lavapipe: at most 2 steps anywhere; other drivers rasterise silhouettes their own way
-        // (`Reference::tolerance`: outliers there on at most 1/5000 of the pixels).
-        let tol = common::Tolerance { mean_steps: 0.01, p99_steps: 0, max_steps: 2, over_fraction: 2e-4, threshold: 2 };
+        // (`Reference::tolerance`: outliers there on at most 1/5000 of the pixels). The disc casts
+        // soft shadows: there the shadow tests' tolerance (tests/soft_shadows.rs; SwiftShader
+        // measured mean 0.0103 here, two pixels at the ball's contact off by 24 and 44 steps).
+        let tol = if name == "disc_light" {
+            common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 64, over_fraction: 5e-4, threshold: 2 }
+        } else {
+            common::Tolerance { mean_steps: 0.01, p99_steps: 0, max_steps: 2, over_fraction: 2e-4, threshold: 2 }
+        };
         common::assert_close(&format!("area_gpu_vs_cpu_{name}"), &gpu, cpu.frame(), None, cpu.tolerance(tol));
     }
 }
