@@ -674,35 +674,24 @@ fn wgsl_area_functions_match_their_rust_twins() {
     let set = lit::LightSet { rects: lights.clone(), ..Default::default() };
     let raw = AreaLightsRaw::new(&set, false, &Default::default());
     assert_eq!(raw.rects.len(), lights.len());
-    let rows = common::AREA_PARITY_ROWS;
-    let source = [
-        shade::shader::library_source(),
-        shade::shader::fragments::AREA.to_owned(),
-        common::area_parity_main("rects", "rect_diffuse", "ltc_specular"),
-    ]
-    .join("\n");
-    shade::shader::validate("area parity", &source).expect("the area parity harness validates");
-    let bytes = common::run_compute(&source, "area_parity_main", bytemuck::bytes_of(&raw), rows, rows * 16);
-    let gpu: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
     let table = lit::ltc_table(false);
-    let (mut worst, mut clipped) = ([0.0f32; 2], 0);
-    for (i, got) in gpu.iter().enumerate() {
-        let (k, x, n, v, alpha) = common::area_parity_inputs(i as u32);
-        let light = &lights[k];
-        let want = [lit::rect_diffuse(light, x, n), lit::ltc_specular(light, table, x, n, v, alpha)];
-        clipped += usize::from(lit::rect_corners(light, x).iter().any(|c| c.dot(n) < 0.0));
-        for c in 0..2 {
-            // f32 on both sides, in a different order of operations: relative to the edge terms'
-            // size (up to π), not to a sum that may nearly cancel.
-            let err = (got[c] - want[c]).abs();
-            worst[c] = worst[c].max(err / (1e-3 + want[c].abs()));
-            // The diffuse term has measured bit-identical on lavapipe and SwiftShader; the
-            // specular one goes through log2, sqrt and the table's interpolation.
-            let bound = if c == 0 { 1e-6 + 1e-5 * want[c].abs() } else { 2e-5 + 2e-4 * want[c].abs() };
-            assert!(err <= bound, "row {i} ({k}, {x}, α {alpha}) term {c}: gpu {}, rust {}", got[c], want[c]);
-        }
-    }
+    // f32 on both sides, in a different order of operations: relative to the edge terms' size (up
+    // to π), not to a sum that may nearly cancel. The diffuse term has measured bit-identical on
+    // lavapipe and SwiftShader; the specular one goes through log2, sqrt and the table's
+    // interpolation.
+    let functions = ("rects", "rect_diffuse", "ltc_specular");
+    let (worst, clipped) = common::check_area_parity(
+        bytemuck::bytes_of(&raw),
+        functions,
+        [(1e-6, 1e-5), (2e-5, 2e-4)],
+        |k, x, n, v, alpha| {
+            let light = &lights[k];
+            let want = [lit::rect_diffuse(light, x, n), lit::ltc_specular(light, table, x, n, v, alpha)];
+            (want, lit::rect_corners(light, x).iter().any(|c| c.dot(n) < 0.0))
+        },
+    );
     println!("worst relative differences: diffuse {:.2e}, specular {:.2e}; {clipped} rows clipped", worst[0], worst[1]);
+    let rows = common::AREA_PARITY_ROWS;
     assert!(clipped > rows / 10, "{clipped} of {rows} rows cross the horizon");
 }
 

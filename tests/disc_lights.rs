@@ -307,33 +307,17 @@ fn wgsl_disc_functions_match_their_rust_twins() {
     let lights = parity_lights();
     let set = lit::LightSet { discs: lights.clone(), ..Default::default() };
     let raw = AreaLightsRaw::new(&set, false, &Default::default());
-    let rows = common::AREA_PARITY_ROWS;
-    let source = [
-        shade::shader::library_source(),
-        shade::shader::fragments::AREA.to_owned(),
-        common::area_parity_main("discs", "disc_diffuse", "disc_specular"),
-    ]
-    .join("\n");
-    shade::shader::validate("disc parity", &source).expect("the disc parity harness validates");
-    let bytes = common::run_compute(&source, "area_parity_main", bytemuck::bytes_of(&raw), rows, rows * 16);
-    let gpu: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
     let table = lit::ltc_table(false);
-    let (mut worst, mut clipped) = ([0.0f32; 2], 0);
-    for (i, got) in gpu.iter().enumerate() {
-        let (k, x, n, v, alpha) = common::area_parity_inputs(i as u32);
-        let light = &lights[k];
-        let want = [lit::disc_diffuse(light, x, n), lit::disc_specular(light, table, x, n, v, alpha)];
-        clipped += usize::from(lit::disc_octagon(light, x).iter().any(|c| c.dot(n) < 0.0));
-        for c in 0..2 {
-            // f32 on both sides, the GPU's own sin, cos, atan, acos and log: relative to the
-            // terms' size (up to π).
-            let err = (got[c] - want[c]).abs();
-            worst[c] = worst[c].max(err / (1e-3 + want[c].abs()));
-            let bound = 2e-5 + 2e-4 * want[c].abs();
-            assert!(err <= bound, "row {i} ({k}, {x}, α {alpha}) term {c}: gpu {}, rust {}", got[c], want[c]);
-        }
-    }
+    // f32 on both sides, the GPU's own log and sqrt: relative to the terms' size (up to π).
+    let functions = ("discs", "disc_diffuse", "disc_specular");
+    let (worst, clipped) =
+        common::check_area_parity(bytemuck::bytes_of(&raw), functions, [(2e-5, 2e-4); 2], |k, x, n, v, alpha| {
+            let light = &lights[k];
+            let want = [lit::disc_diffuse(light, x, n), lit::disc_specular(light, table, x, n, v, alpha)];
+            (want, lit::disc_octagon(light, x).iter().any(|c| c.dot(n) < 0.0))
+        });
     println!("worst relative differences: diffuse {:.2e}, specular {:.2e}; {clipped} rows clipped", worst[0], worst[1]);
+    let rows = common::AREA_PARITY_ROWS;
     assert!(clipped > rows / 10, "{clipped} of {rows} rows cross the horizon");
 }
 

@@ -599,3 +599,39 @@ pub fn area_parity_inputs(i: u32) -> (usize, glam::Vec3, glam::Vec3, glam::Vec3,
     let v = (Vec3::new(1.0, 0.5 + ((i / 3888) % 2) as f32 * 2.0, 3.0) - x).normalize();
     (i as usize % 16, x, n, v, [0.0, 1.0, 32.0, 1000.0, 10000.0][(i as usize / 7776) % 5])
 }
+
+/// Runs [`area_parity_main`] for `functions` (`(array, diffuse, specular)`) over `raw` (an
+/// `AreaLightsRaw`'s bytes) and holds every row's two terms to `want` (the Rust twins at the
+/// row's [`area_parity_inputs`], and whether the row's light is cut by the horizon) within
+/// `abs + rel · |want|` per term. Returns the worst differences relative to `10⁻³ + |want|` and
+/// the rows cut.
+pub fn check_area_parity(
+    raw: &[u8],
+    (array, diffuse, specular): (&str, &str, &str),
+    bounds: [(f32, f32); 2],
+    want: impl Fn(usize, glam::Vec3, glam::Vec3, glam::Vec3, f32) -> ([f32; 2], bool),
+) -> ([f32; 2], usize) {
+    let rows = AREA_PARITY_ROWS;
+    let source = [
+        shade::shader::library_source(),
+        shade::shader::fragments::AREA.to_owned(),
+        area_parity_main(array, diffuse, specular),
+    ]
+    .join("\n");
+    shade::shader::validate("area parity", &source).expect("the area parity harness validates");
+    let bytes = run_compute(&source, "area_parity_main", raw, rows, rows * 16);
+    let floats: Vec<f32> = bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
+    let (mut worst, mut clipped) = ([0.0f32; 2], 0);
+    for (i, got) in floats.chunks_exact(4).enumerate() {
+        let (k, x, n, v, alpha) = area_parity_inputs(i as u32);
+        let (expected, cut) = want(k, x, n, v, alpha);
+        clipped += usize::from(cut);
+        for c in 0..2 {
+            let err = (got[c] - expected[c]).abs();
+            worst[c] = worst[c].max(err / (1e-3 + expected[c].abs()));
+            let bound = bounds[c].0 + bounds[c].1 * expected[c].abs();
+            assert!(err <= bound, "row {i} ({k}, {x}, α {alpha}) term {c}: gpu {}, rust {}", got[c], expected[c]);
+        }
+    }
+    (worst, clipped)
+}
