@@ -30,3 +30,20 @@ fn the_floor_probes_cover_the_same_pixels_or_none() {
     assert!(covered(&shaded) > 1000);
     assert_eq!(covered(&render(Probe::EmptyPass, &scene)), 0, "the empty pass draws nothing");
 }
+
+#[test]
+fn the_windowed_minimal_loop_draws_the_same_image_as_the_clustered_lists() {
+    // The bench floor under 256 ranged lights (storage arrays): the hand-written loop over
+    // every light, skipping those out of range and windowing the rest, against the product's
+    // clustered frame — the same image, so the bench's ratio compares like with like.
+    let scene = shade::bench::lights::floor_scene(256, 320, 180);
+    let clustered = common::renderer().render(&scene).expect("renders");
+    let minimal = render(Probe::MinimalWindowed, &scene);
+    let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 2, over_fraction: 0.0, threshold: 2 };
+    let stats = common::assert_close("probe_minimal_windowed", &minimal, &clustered, None, tol);
+    println!("windowed minimal loop vs the clustered frame: {stats}");
+    // And the unwindowed yardstick does not: without the window the pools have no edge.
+    let unwindowed = render(Probe::MinimalPhong, &scene);
+    let stats = shade::compare::compare(&unwindowed, &clustered, None, 2);
+    assert!(stats.max_steps > 10, "the window is visible: {stats:?}");
+}

@@ -122,6 +122,49 @@ fn clustering_and_per_object_lists_draw_the_same_pixels() {
     assert!(listed * 10 < all, "clusters list {listed} of {all} light-cluster pairs");
 }
 
+#[test]
+fn per_object_lists_hold_storage_lights_on_a_tiled_floor() {
+    // The bench floor's 1 024 ranged lights (past the uniform arrays: storage) over its floor
+    // split into 16 × 16 tiles: each tile's own list holds the lights near it, far fewer than
+    // an object's 128 slots, so the per-object baseline keeps lists instead of clustering.
+    let floor = shade::bench::lights::floor_scene(1024, 320, 180);
+    let scene = shade::scene::generate::tiled_floor(floor.clone(), 16);
+    assert_eq!(scene.objects.len(), 256);
+    let options = PlanOptions { clusters: false, ..Default::default() };
+    let prepared = Prepared::new(&scene, &options.into(), &Capabilities::CPU).expect("prepares");
+    let p = prepared.plan();
+    assert!(p.features.storage_lights && p.features.object_lists && !p.features.clustered, "{}", p.features);
+    // Each tile lists exactly the lights whose range meets its bounding sphere: centre at its
+    // translation, radius half its diagonal (side 30/16).
+    let radius = 30.0 / 16.0 / 2.0 * 2f64.sqrt();
+    for (o, object) in p.objects.iter().zip(&scene.objects) {
+        let centre = object.transform.translate;
+        let near = |l: &&shade::lighting::f64::PointLight| l.position.distance(centre) < l.range + radius;
+        let expected: Vec<u32> = (0..1024u32).filter(|&i| near(&&p.lights.points[i as usize])).collect();
+        assert_eq!(o.lights.points, expected, "the tile at {centre}");
+        assert!(expected.len() < 40, "{} lights at {centre}", expected.len());
+    }
+    // The shader loops over the object's list, not over the storage arrays (the same image,
+    // at the cost of every light).
+    let source = shade::shader::forward_source(&p.features, &p.objects[0].variant);
+    assert!(source.contains("let i = object.point_lights[k / 4u][k % 4u];"), "no list read:\n{source}");
+    assert!(!source.contains("cluster_cell"), "cluster code in a per-object shader");
+    // A culled light adds exactly 0: the per-object frame is the clustered one and the one
+    // of every light, bit for bit.
+    let listed = render(&scene, options);
+    assert!(listed.pixels == render(&scene, PlanOptions::default()).pixels, "per-object vs clustered");
+    assert!(listed.pixels == render(&scene, every_light()).pixels, "per-object vs every light");
+    // The CPU rasteriser reads the same lists.
+    let cpu = shade::reference::raster::draw(&prepared, Precision::F64).frame;
+    let tol = Tolerance { mean_steps: 0.02, p99_steps: 1, max_steps: 2, over_fraction: 0.0, threshold: 2 };
+    let stats = assert_close("tiled_floor_object_lists", &listed, &cpu, None, tol);
+    println!("tiled floor, per-object lists over storage lights, GPU vs CPU: {stats}");
+    // The one floor would list all 1 024, past its 128 slots: clustered instead, no list cut short.
+    let one = Prepared::new(&floor, &options.into(), &Capabilities::CPU).expect("prepares");
+    let f = &one.plan().features;
+    assert!(f.clustered && !f.object_lists, "{f}");
+}
+
 /// A scene for the hard cases: a floor and a sphere, `lights` as given, seen by `camera`.
 fn hard(name: &str, camera: Camera, lights: Vec<Light>, scale: f64) -> Scene {
     let mut scene = Scene::new(name, camera);

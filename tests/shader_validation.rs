@@ -108,6 +108,7 @@ fn every_specialisation_validates() {
                         cascades: on(0) && on(4) && directional_lights > 0,
                         storage_lights: false,
                         clustered: false,
+                        object_lists: false,
                         runtime: false,
                     };
                     let variant = if on(4) { Variant::gouraud() } else { Variant::default() };

@@ -1,9 +1,11 @@
 //! `shade bench lights`: what many lights cost. One 30 × 30 floor under N ranged point
 //! lights on a grid (range 1: each reaches a small patch), N = 16 … 4 096, at 1280×720,
 //! side by side in one run: the clustered light lists, the tiled (2-D) Forward+ lists (one
-//! depth slice), the floor's per-object list (every light, with its range window; within the
-//! uniform arrays), and the minimal hand-written Phong loop over every light (no window).
-//! Prints the ratio t(1 024)/t(16) of the clustered frame and the CPU time of the cluster
+//! depth slice), the one floor's per-object list (every light, with its range window; within
+//! the uniform arrays), per-object lists on the floor split into tiles (as an engine without
+//! clusters culls: each tiling of [`tilings`], the fastest reported), and the minimal
+//! hand-written Phong loop over every light with the range window (tested to draw the same
+//! image; up to [`MINIMAL_MAX_LIGHTS`]). Prints the ratio t(1 024)/t(16) of the clustered frame and the CPU time of the cluster
 //! assignment; then the constant-density sweep to 100 000 lights ([`super::density`]).
 
 use super::interleaved_medians;
@@ -41,9 +43,12 @@ pub struct Row {
     pub clustered_ms: f64,
     /// Tiled (2-D) Forward+: the same tiles, one depth slice.
     pub tiled_ms: f64,
-    /// The floor's per-object list (`None` past the uniform arrays, which are always clustered).
+    /// The one floor's per-object list (`None` past the uniform arrays, which are always clustered).
     pub per_object_ms: Option<f64>,
-    /// The minimal Phong loop over every light (`None` past the uniform arrays).
+    /// Per-object lists on the floor split into tiles, each tiling tried ([`tilings`]; those
+    /// whose lists fit the objects' slots).
+    pub tiled_floors: Vec<TiledFloor>,
+    /// The minimal windowed Phong loop over every light (`None` past [`MINIMAL_MAX_LIGHTS`]).
     pub minimal_ms: Option<f64>,
     /// CPU time of the cluster assignment (median of the repetitions).
     pub assignment_ms: f64,
@@ -56,6 +61,32 @@ pub struct Row {
     /// Whether the GPU times are timestamps (else wall time).
     pub gpu_timestamps: bool,
 }
+
+impl Row {
+    /// The fastest tiling of the floor: the per-object baseline an engine would pick.
+    pub fn best_tiled_floor(&self) -> Option<&TiledFloor> {
+        self.tiled_floors.iter().min_by(|a, b| a.ms.total_cmp(&b.ms))
+    }
+}
+
+/// The floor split into `tiles × tiles` objects, each evaluating its own list.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct TiledFloor {
+    /// Tiles per side.
+    pub tiles: u32,
+    /// Median ms per frame.
+    pub ms: f64,
+    /// Lights a shaded pixel evaluates through its tile's list, on average.
+    pub listed: f64,
+}
+
+/// The floor's tilings for the per-object baseline, tiles per side.
+pub fn tilings(quick: bool) -> Vec<u32> {
+    if quick { vec![16, 32] } else { vec![8, 16, 32, 64] }
+}
+
+/// The most lights the minimal loop is timed with (every pixel loops over all of them).
+pub const MINIMAL_MAX_LIGHTS: u32 = 1024;
 
 /// The floor under `lights` point lights of range 1 at height 0.3, on a square grid
 /// (`lights` is rounded down to a square), seen from above and in front
@@ -120,46 +151,74 @@ fn floor_lists(frame: &Prepared, grid: &ClusterGrid) -> (f64, u32, f64) {
     (listed as f64 / n, most, reaching as f64 / n)
 }
 
+/// A configuration of the floor's table.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Config {
+    Clustered,
+    Tiled,
+    PerObject,
+    TiledFloor(u32),
+    Minimal,
+}
+
+/// The frames of one scene, each configuration's, those that apply at its light count.
+fn configurations(renderer: &mut Renderer, scene: &Scene, quick: bool) -> Result<Vec<(Config, Prepared, Recording)>> {
+    let per_object = PlanOptions { clusters: false, ..Default::default() };
+    let unculled = PlanOptions { cull_lights: false, clusters: false, ..Default::default() };
+    let tiled = PlanOptions { depth_slices: false, ..Default::default() };
+    let plain = Recording::default();
+    let clustered = super::prepare(renderer, scene, PlanOptions::default())?;
+    let uniform = !clustered.plan().features.storage_lights;
+    let n = clustered.plan().lights.points.len() as u32;
+    let mut frames =
+        vec![(Config::Clustered, clustered, plain), (Config::Tiled, super::prepare(renderer, scene, tiled)?, plain)];
+    if uniform {
+        frames.push((Config::PerObject, super::prepare(renderer, scene, per_object)?, plain));
+    }
+    for k in tilings(quick) {
+        let frame = super::prepare(renderer, &crate::scene::generate::tiled_floor(scene.clone(), k), per_object)?;
+        // Lists past an object's slots are clustered instead: no per-object baseline there.
+        if !frame.plan().features.clustered {
+            frames.push((Config::TiledFloor(k), frame, plain));
+        }
+    }
+    if n <= MINIMAL_MAX_LIGHTS {
+        let minimal = Recording { probe: Probe::MinimalWindowed, ..Default::default() };
+        frames.push((Config::Minimal, super::prepare(renderer, scene, unculled)?, minimal));
+    }
+    Ok(frames)
+}
+
 /// Measures every light count, every configuration interleaved with the others (one
 /// render of each per round, see [`interleaved_medians`]).
 fn floor_rows(renderer: &mut Renderer, s: Settings) -> Result<Vec<Row>> {
     let scenes: Vec<Scene> = counts(s.quick).into_iter().map(|n| floor_scene(n, s.width, s.height)).collect();
-    let per_object = PlanOptions { clusters: false, ..Default::default() };
-    let unculled = PlanOptions { cull_lights: false, clusters: false, ..Default::default() };
-    let tiled = PlanOptions { depth_slices: false, ..Default::default() };
-    let minimal = Recording { probe: Probe::MinimalPhong, ..Default::default() };
-    // Per scene: the clustered frame, and within the uniform arrays the per-object list and
-    // the minimal loop.
-    let mut frames = Vec::new();
-    for scene in &scenes {
-        let clustered = super::prepare(renderer, scene, PlanOptions::default())?;
-        let uniform = !clustered.plan().features.storage_lights;
-        let mut others = vec![(super::prepare(renderer, scene, tiled)?, Recording::default())];
-        if uniform {
-            others.push((super::prepare(renderer, scene, per_object)?, Recording::default()));
-            others.push((super::prepare(renderer, scene, unculled)?, minimal));
-        }
-        frames.push(((clustered, Recording::default()), others));
-    }
-    let jobs: Vec<(&Prepared, Recording)> =
-        frames.iter().flat_map(|(first, others)| std::iter::once(first).chain(others).map(|(f, r)| (f, *r))).collect();
+    let frames: Vec<_> = scenes.iter().map(|scene| configurations(renderer, scene, s.quick)).collect::<Result<_>>()?;
+    let jobs: Vec<(&Prepared, Recording)> = frames.iter().flatten().map(|(_, f, r)| (f, *r)).collect();
     let times = interleaved_medians(renderer, &jobs, s.reps)?;
-    let gpu_timestamps = renderer.draw(&frames[0].0.0, &Recording::timed())?.gpu_ms.is_some();
+    let gpu_timestamps = renderer.draw(&frames[0][0].1, &Recording::timed())?.gpu_ms.is_some();
     let mut times = times.into_iter();
     let mut rows = Vec::new();
-    for ((frame, _), others) in &frames {
-        let n = frame.plan().lights.points.len() as u32;
-        let clustered_ms = times.next().unwrap_or(f64::NAN);
-        let tiled_ms = times.next().unwrap_or(f64::NAN);
-        let (per_object_ms, minimal_ms) = if others.len() == 1 { (None, None) } else { (times.next(), times.next()) };
+    for configs in &frames {
+        let timed: Vec<(Config, &Prepared, f64)> =
+            configs.iter().map(|(c, f, _)| (*c, f, times.next().unwrap_or(f64::NAN))).collect();
+        let of = |want: Config| timed.iter().find(|(c, ..)| *c == want).map(|(_, _, t)| *t);
+        let tiled_floors = timed.iter().filter_map(|&(c, f, ms)| match c {
+            Config::TiledFloor(tiles) => {
+                Some(TiledFloor { tiles, ms, listed: f.list_stats(16).map_or(0.0, |l| l.listed) })
+            }
+            _ => None,
+        });
+        let frame = &configs[0].1;
         let (assignment_ms, grid) = assignment(frame, s.reps);
         let (mean_pixel_lights, max_pixel_lights, mean_reaching_lights) = floor_lists(frame, &grid);
         rows.push(Row {
-            lights: n,
-            clustered_ms,
-            tiled_ms,
-            per_object_ms,
-            minimal_ms,
+            lights: frame.plan().lights.points.len() as u32,
+            clustered_ms: of(Config::Clustered).unwrap_or(f64::NAN),
+            tiled_ms: of(Config::Tiled).unwrap_or(f64::NAN),
+            per_object_ms: of(Config::PerObject),
+            tiled_floors: tiled_floors.collect(),
+            minimal_ms: of(Config::Minimal),
             assignment_ms,
             mean_pixel_lights,
             max_pixel_lights,
@@ -209,12 +268,17 @@ pub fn floor_report(rows: &[Row], s: &Settings) -> String {
          frame ({clock}) of {} rounds, every configuration once per round\n\n",
         s.width, s.height, s.reps
     );
-    out += "| lights | clustered | tiled (2-D) | per-object list | minimal loop | assignment (CPU) | lights per pixel: listed mean / max, reaching |\n";
-    out += "|---:|---:|---:|---:|---:|---:|---:|\n";
+    out += "| lights | clustered | tiled (2-D) | per-object list, one floor | per-object lists, tiled floor (fastest \
+            tiling: ms, tiles, listed per pixel) | minimal windowed loop | assignment (CPU) | lights per pixel: listed \
+            mean / max, reaching |\n";
+    out += "|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for r in rows {
+        let floor = r
+            .best_tiled_floor()
+            .map_or_else(|| "-".into(), |t| format!("{:.3} ({}x{}, {:.2})", t.ms, t.tiles, t.tiles, t.listed));
         let _ = writeln!(
             out,
-            "| {} | {:.3} | {:.3} | {} | {} | {:.3} | {:.2} / {}, {:.2} |",
+            "| {} | {:.3} | {:.3} | {} | {floor} | {} | {:.3} | {:.2} / {}, {:.2} |",
             r.lights,
             r.clustered_ms,
             r.tiled_ms,
@@ -227,16 +291,17 @@ pub fn floor_report(rows: &[Row], s: &Settings) -> String {
         );
     }
     if let Some(q) = ratio(rows, 1024, 16) {
-        let _ = writeln!(out, "\nratio t(1024)/t(16) clustered: {q:.2}x (goal <= 3x)");
+        let _ = writeln!(out, "\nratio t(1024)/t(16) clustered: {q:.2}x (goal <= 2x)");
     }
-    if let Some(r) = rows.iter().rfind(|r| r.per_object_ms.is_some()) {
-        let _ = writeln!(
-            out,
-            "at {} lights: clustered {:.2}x faster than the per-object list, {:.2}x than the minimal loop",
-            r.lights,
-            r.per_object_ms.unwrap_or(0.0) / r.clustered_ms,
-            r.minimal_ms.unwrap_or(0.0) / r.clustered_ms
-        );
+    for r in rows {
+        let against = |name: &str, t: Option<f64>| t.map(|t| format!("{:.2}x faster than {name}", t / r.clustered_ms));
+        let baselines = [
+            against("the tiled floor's per-object lists", r.best_tiled_floor().map(|t| t.ms)),
+            against("the windowed minimal loop", r.minimal_ms),
+            against("the tiled (2-D) lists", Some(r.tiled_ms)),
+        ];
+        let said: Vec<String> = baselines.into_iter().flatten().collect();
+        let _ = writeln!(out, "at {} lights: clustered {}", r.lights, said.join(", "));
     }
     if let Some(r) = rows.last() {
         let _ = writeln!(out, "cluster assignment of {} lights: {:.3} ms on the CPU", r.lights, r.assignment_ms);

@@ -81,7 +81,13 @@ pub fn render(args: RenderArgs, cost: &CostModel) -> Result<()> {
 
 /// The frame of `scene` drawn by `args.backend`, its plan logged (`-v`).
 fn draw(scene: &Scene, args: &RenderArgs, request: &Request) -> Result<Frame> {
-    let log = |frame: &Prepared| frame.report().iter().for_each(|line| log::info!("{line}"));
+    // The report samples pixels and counts the lights reaching each by brute force (seconds
+    // at 100 000 lights): only where it is printed.
+    let log = |frame: &Prepared| {
+        if log::log_enabled!(log::Level::Info) {
+            frame.report().iter().for_each(|line| log::info!("{line}"));
+        }
+    };
     match args.backend {
         Backend::Gpu => {
             let mut renderer = Renderer::headless()?;

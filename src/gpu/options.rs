@@ -38,6 +38,9 @@ pub enum Probe {
     None,
     /// A minimal hand-written Phong loop over the point lights (`shaders/probes.wgsl`): the yardstick.
     MinimalPhong,
+    /// The minimal loop with the range window, skipping lights out of range: the yardstick
+    /// for ranged lights (`shade bench lights`; it draws what the shader draws).
+    MinimalWindowed,
     /// The same geometry with a trivial fragment shader: the floor of rasterising it.
     Trivial,
     /// The pass with nothing drawn: clears, resolve and readback only.
@@ -49,6 +52,7 @@ impl Probe {
     pub(super) fn entry_point(self, variant: &Variant) -> &'static str {
         match self {
             Probe::MinimalPhong => "fs_minimal_phong",
+            Probe::MinimalWindowed => "fs_minimal_windowed",
             Probe::Trivial => "fs_trivial",
             Probe::None | Probe::EmptyPass if variant.raycast => "fs_raycast_sphere",
             Probe::None | Probe::EmptyPass => "fs_main",

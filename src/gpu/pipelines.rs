@@ -156,7 +156,9 @@ impl Pipelines {
         if !self.cache.contains_key(&key) {
             let (name, source) = match probe {
                 Probe::None | Probe::EmptyPass => ("forward", shader::forward_source(&features, &variant)),
-                Probe::MinimalPhong | Probe::Trivial => ("probes", shader::probe_source(&features, &variant)),
+                Probe::MinimalPhong | Probe::MinimalWindowed | Probe::Trivial => {
+                    ("probes", shader::probe_source(&features, &variant))
+                }
             };
             shader::validate(name, &source)?;
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {

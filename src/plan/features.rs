@@ -76,6 +76,10 @@ pub struct FeatureSet {
     /// Point and spot lights are read from the clustered light lists of the view (the plan
     /// decides, where the per-object lists would evaluate many lights a pixel).
     pub clustered: bool,
+    /// Storage lights read through each object's own list, not looped over whole: the plan's
+    /// per-object baseline ([`crate::plan::PlanOptions::clusters`] off) where every object's
+    /// list fits the slots of its uniform (a tiled floor, as an engine without clusters culls).
+    pub object_lists: bool,
     /// The unspecialised baseline (a render option for `shade bench specialize`): one shader
     /// for every scene, light counts read at run time from uniforms, the specular lobe
     /// behind a run-time branch on the material — what a renderer without specialisation runs.
@@ -190,6 +194,7 @@ impl FeatureSet {
             cascades: scene.lights.iter().any(|l| l.shadow_views() > 1 && matches!(l, Light::Directional { .. })),
             storage_lights: set.needs_storage(),
             clustered: false,
+            object_lists: false,
             runtime: false,
         }
     }

@@ -65,6 +65,13 @@ impl LightList {
         radiances.into_iter().all(finite) && *self == Self::reaching(set, &LightReach::ranges(set), centre, radius)
     }
 
+    /// Whether the list fits an object's uniform slots (`UNIFORM_POINT_LIGHTS` point and
+    /// `UNIFORM_SPOT_LIGHTS` spot indices): what per-object lists over storage lights need.
+    pub fn fits_object_slots(&self) -> bool {
+        use crate::lighting::constants::{UNIFORM_POINT_LIGHTS, UNIFORM_SPOT_LIGHTS};
+        self.points.len() <= UNIFORM_POINT_LIGHTS as usize && self.spots.len() <= UNIFORM_SPOT_LIGHTS as usize
+    }
+
     /// The subset of `set` in this list, in order (what the CPU reference evaluates).
     pub fn select(&self, set: &LightSet) -> LightSet {
         LightSet {

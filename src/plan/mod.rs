@@ -48,7 +48,9 @@ pub struct PlanOptions {
     /// Reflectance in f16.
     pub half: bool,
     /// Clustered light lists where they win (default on); off, per-object lists wherever
-    /// they can hold the lights (the lights past the uniform arrays are always clustered).
+    /// they can hold the lights: within the uniform arrays always, past them where every
+    /// object's list fits its uniform's slots ([`LightList::fits_object_slots`]; else the
+    /// storage lights are clustered).
     pub clusters: bool,
     /// Clusters sliced in depth (default on); off, one slice: the tiled (2-D) Forward+ that
     /// lists per screen tile every light reaching any depth of it (a baseline).
@@ -195,8 +197,6 @@ impl FramePlan {
         // without a range).
         features.point_ranges |=
             reach.points.iter().any(|r| r.is_finite()) || reach.bound.is_some() && !lights.points.is_empty();
-        // Without culling nothing is listed: storage lights are then looped over whole.
-        let wanted = !baseline && options.cull_lights && (options.clusters || features.storage_lights);
         let list = |i: usize| {
             if options.everything {
                 // The capacity loop's view: every slot of the arrays.
@@ -211,6 +211,15 @@ impl FramePlan {
         };
         let objects = variants.into_iter().enumerate().map(|(i, variant)| ObjectPlan { variant, lights: list(i) });
         let mut objects: Vec<ObjectPlan> = objects.collect();
+        // Storage lights go through per-object lists only where clusters are off and every
+        // list fits its object's slots; else they are clustered. Without culling nothing is
+        // listed: storage lights are then looped over whole.
+        let object_lists = features.storage_lights
+            && !options.clusters
+            && !baseline
+            && options.cull_lights
+            && objects.iter().all(|o| o.lights.fits_object_slots());
+        let wanted = !baseline && options.cull_lights && (options.clusters || features.storage_lights && !object_lists);
         let (clusters, unclustered) = if wanted {
             let max_indices = caps.max_cluster_indices();
             let slices = if options.depth_slices { clusters::CLUSTER_SLICES } else { 1 };
@@ -223,8 +232,9 @@ impl FramePlan {
             (None, None)
         };
         features.clustered = clusters.is_some();
-        // Storage arrays without clusters: every fragment loops over the whole arrays.
-        if features.storage_lights && !features.clustered {
+        features.object_lists = object_lists;
+        // Storage arrays without clusters or lists: every fragment loops over the whole arrays.
+        if features.storage_lights && !features.clustered && !features.object_lists {
             objects.iter_mut().for_each(|o| o.lights = LightList::all(&lights));
         }
         if options.arrays_for_exact_lists && !baseline && options.cull_lights {
@@ -368,7 +378,7 @@ impl FramePlan {
                     all - listed
                 ));
             }
-            None if self.features.storage_lights => {
+            None if self.features.storage_lights && !self.features.object_lists => {
                 let why = self.unclustered.map(|u| format!(" ({u})")).unwrap_or_default();
                 out.push(format!("light lists: none, every fragment loops over the storage arrays{why}"));
             }

@@ -43,6 +43,25 @@ pub fn lit_floor(lights: u32, range: f64, width: u32, height: u32) -> Scene {
     scene
 }
 
+/// [`lit_floor`]'s scene with its floor split into `tiles × tiles` square planes of side
+/// `FLOOR / tiles` that cover it exactly (the same material and surface, corner to corner):
+/// what an engine without clusters draws, so that each tile's own light list holds only the
+/// lights near it.
+pub fn tiled_floor(mut scene: Scene, tiles: u32) -> Scene {
+    let tiles = tiles.max(1);
+    let Some(floor) = scene.objects.first().cloned() else { return scene };
+    let side = FLOOR / tiles as f64;
+    let at = |k: u32| (k as f64 + 0.5) * side - FLOOR / 2.0;
+    let tile = |(i, j): (u32, u32)| Object {
+        shape: Shape::Plane { size: side },
+        transform: Transform { translate: DVec3::new(at(i), 0.0, at(j)), ..Transform::default() },
+        ..floor.clone()
+    };
+    let grid = (0..tiles).flat_map(|i| (0..tiles).map(move |j| (i, j)));
+    scene.objects.splice(0..1, grid.map(tile));
+    scene
+}
+
 /// Radius of [`light_sphere`]'s sphere, in world units.
 pub const SPHERE_RADIUS: f64 = 50.0;
 

@@ -105,6 +105,7 @@ pub fn forward_source_example() -> String {
         cascades: false,
         storage_lights: false,
         clustered: false,
+        object_lists: false,
         runtime: false,
     };
     let variant = Variant {
