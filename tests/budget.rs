@@ -3,6 +3,9 @@
 //! rasteriser, and the hard cases (α = 10⁶, one pixel wide, filling the screen, E = 0.01).
 
 use shade_test_common as common;
+#[path = "common/truth.rs"]
+#[allow(dead_code)]
+mod truth;
 
 use glam::DVec3;
 use shade::bench::budget::{self as bench, Truth, random_scene};
@@ -433,6 +436,7 @@ fn proof_row(scene: &str, e: f64, (ms, met): (f64, bool), optimum: Option<f64>, 
         grid: grid.map(opponent),
         defaults,
         notes: Vec::new(),
+        raycaster: Default::default(),
     }
 }
 
@@ -443,7 +447,13 @@ fn bench_budget_json_prints_the_summary_overall_and_per_e() {
         proof_row("b", 1.0, (1.0, false), Some(1.0), Some(0.5)),
         proof_row("a", 2.0, (2.0, true), None, Some(4.0)),
     ];
-    let json: serde_json::Value = serde_json::to_value(bench::proof(rows)).expect("serialises");
+    let proof = bench::proof(rows, "the judge", vec!["c".into()]);
+    let json: serde_json::Value = serde_json::to_value(&proof).expect("serialises");
+    assert_eq!(json["judge"], "the judge");
+    assert_eq!(json["unjudged"], serde_json::json!(["c"]));
+    let report = bench::report(&proof);
+    assert!(report.contains("from the truth of the judge,"), "{report}");
+    assert!(report.contains("left out (the judge does not model them): c"), "{report}");
     let close = |v: &serde_json::Value, x: f64| (v.as_f64().expect("a number") - x).abs() < 1e-12;
     // Overall: 2 of 3 met; to the optimum 3/2 and 1/1 (mean 1.25, upper median 1.5); to the
     // grid 1, 2 and 0.5 (mean 7/6).
@@ -463,4 +473,75 @@ fn bench_budget_json_prints_the_summary_overall_and_per_e() {
     assert!(close(&per_e[1]["ratio_to_grid_mean"], 0.5), "{}", per_e[1]);
     assert_eq!(json["rows"].as_array().map(Vec::len), Some(3));
     assert!(close(&json["outside"]["met"], 2.0 / 3.0), "every row is hand-written here");
+}
+
+#[test]
+fn the_independent_judge_agrees_with_the_ray_caster_and_fails_a_coarse_frame() {
+    // The proof judged by the tests' own truth (`examples/budget_proof.rs`): on a seeded scene
+    // and two from outside the family (a thin torus, a shadow across a torus), both exact, so
+    // the product's ray-caster agrees with it; on the tori a frame of 16 flat-shaded segments
+    // does not meet E = 0.5 by its judgement (random_0's cubes and floor are flat already).
+    let s = bench::Settings { scenes: 1, seed: 0, size: (240, 180), reps: 1, quick: true };
+    let scenes = bench::proof_scenes(&s).expect("the proof's scenes");
+    let wanted = ["random_0", "thin_torus", "shadow_on_torus"];
+    let picked: Vec<&Scene> = scenes.iter().map(|(_, s)| s).filter(|s| wanted.contains(&s.name.as_str())).collect();
+    assert_eq!(picked.len(), 3, "{:?}", scenes.iter().map(|(_, s)| &s.name).collect::<Vec<_>>());
+    let mut renderer = common::renderer();
+    for scene in picked {
+        let (frame, ids) = truth::judge(scene).expect("the truth models the proof scene");
+        let judge = Truth::new(frame, ids);
+        let agree = judge.error(Truth::of(scene).frame());
+        assert!(agree.pixels > 100 && agree.p99 < 0.01, "{}: the ray-caster against the truth {agree:?}", scene.name);
+        if scene.name == "random_0" {
+            continue;
+        }
+        let coarse = bench::configured(scene, 16, Shading::Flat, None);
+        let error = judge.error(&renderer.render(&coarse).expect("renders"));
+        assert!(error.p99 > 0.5, "{}: 16 flat segments {error:?}", scene.name);
+    }
+    // What the truth does not model is left out, never judged: an error-bounded light list.
+    let mut bounded = scenes[0].1.clone();
+    bounded.output.light_error = 1.0;
+    assert!(truth::judge(&bounded).is_none());
+}
+
+/// A 10 × 10 floor at y = 0 under a shadowed point light at height 4, seen from (0, 6, 8) at
+/// 320 × 240, with `sphere` (centre, radius) as its only other object, if any.
+fn lit_floor(sphere: Option<(DVec3, f64)>) -> Scene {
+    let mut scene = Scene::new("lit_floor", Camera::looking_at(DVec3::new(0.0, 6.0, 8.0), DVec3::ZERO));
+    (scene.output.width, scene.output.height) = (320, 240);
+    let m = scene.add_material("m", Material::phong(DVec3::splat(0.6), DVec3::splat(0.2), 16.0));
+    scene.objects.push(Object::new(Shape::Plane { size: 10.0 }, m, Transform::default()));
+    if let Some((centre, radius)) = sphere {
+        let t = Transform { translate: centre, ..Default::default() };
+        scene.objects.push(Object::new(Shape::Sphere { radius, segments: 64, rings: 32 }, m, t));
+    }
+    let shadow = shade::scene::Shadow { enabled: true, ..Default::default() };
+    let position = DVec3::new(0.0, 4.0, 0.0);
+    scene.lights.push(Light::Point { position, color: DVec3::ONE, intensity: 10.0, range: None, shadow });
+    scene
+}
+
+#[test]
+fn shadow_maps_are_sized_where_a_shadow_edge_can_fall() {
+    let resolution = |scene: &Scene, e: f64| shade::budget::shadow_choices(scene, e)[0].resolution;
+    // A floor alone cannot shadow itself (it is flat): nothing in view can have a shadow edge,
+    // so the smallest map, however fine the pixels under the light.
+    assert_eq!(resolution(&lit_floor(None), 0.5), 256);
+    // Nor can a sphere below the floor, beyond every floor point seen from the light.
+    assert_eq!(resolution(&lit_floor(Some((DVec3::new(0.0, -2.0, 0.0), 1.0))), 0.5), 256);
+    // A sphere of radius 0.5 at height 2 under the light shadows the floor round its foot.
+    // There, by hand: a cube texel of a map of side 1 spans 2 |p − l| world units across the
+    // ray, and a pixel at view depth z spans z · 2 tan(22.5°) / 240 (45° field of view). At the
+    // foot, |p − l| = 4 and z = (0, −6, −8)/10 · (0, −6, −8) = 10: at E = 0.5 (the texel half a
+    // pixel) N ≥ 8 / 0.03452 / 0.5 = 463.5. At the shadow's rim nearer the camera (asin(0.5/2)
+    // + 2/256 = 14.9° off the light's axis: |p − l| = 4.14, z = 9.14) N ≥ 525. So 512 or 1024,
+    // as the samples fall.
+    let shaded = lit_floor(Some((DVec3::new(0.0, 2.0, 0.0), 0.5)));
+    let at_foot = 8.0 / (10.0 * 2.0 * (22.5f64).to_radians().tan() / 240.0) / 0.5;
+    assert!((at_foot - 463.5).abs() < 0.1, "{at_foot}");
+    let n = resolution(&shaded, 0.5);
+    assert!(n == 512 || n == 1024, "{n}");
+    // At E = 1 a texel may span a whole pixel: half the side.
+    assert_eq!(resolution(&shaded, 1.0), n / 2);
 }

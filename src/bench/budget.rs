@@ -3,8 +3,10 @@
 //! configuration of the accuracy study's grid (segments × shading, ray-cast spheres, and for
 //! shadowed scenes three shadow-map settings; MSAA 1, f32) and as planned for each
 //! `E ∈ {0.5, 1, 2, 4}`. Per scene and `E` it prints the budgeted frame's error against the
-//! ray-caster ([`crate::compare::budget_error`]), whether it met `E`, its GPU time, and the
-//! oracle: the fastest grid configuration that also meets `E`.
+//! [`Judge`]'s truth ([`crate::compare::budget_error`]; `shade bench budget`: the product's
+//! ray-caster, `examples/budget_proof.rs`: the tests' independent truth), whether it met `E`,
+//! its GPU time, and the opponents: the per-object optimum and the fastest grid configuration
+//! that also meets `E`.
 
 pub use super::truth::Truth;
 use crate::budget::{self, CostModel};
@@ -18,6 +20,22 @@ use crate::random::Rng;
 use crate::scene::{Camera, Light, Object, Scene, Shading, Shadow, Shape, Transform};
 use glam::DVec3;
 use std::fmt::Write;
+
+/// Who decides whether a frame met `E`: a name, and the truth of a scene (`None` where the
+/// judge does not model what the scene holds: the scene is then left out, and listed).
+pub struct Judge<'a> {
+    /// In words, for the report.
+    pub name: &'a str,
+    /// The truth of a scene.
+    pub truth: &'a dyn Fn(&Scene) -> Result<Option<Truth>>,
+}
+
+impl Judge<'_> {
+    /// The product's analytic ray-caster ([`Truth::of`]).
+    pub fn raycaster() -> Judge<'static> {
+        Judge { name: "the product's ray-caster", truth: &|scene| Ok(Some(Truth::of(scene))) }
+    }
+}
 
 /// The budgets the proof runs.
 pub const BUDGETS: [f64; 4] = [0.5, 1.0, 2.0, 4.0];
@@ -190,6 +208,8 @@ pub struct Row {
     pub defaults: Defaults,
     /// The planner's notes.
     pub notes: Vec<String>,
+    /// The product's ray-caster against the judge (all zero where it is the judge).
+    pub raycaster: BudgetError,
 }
 
 /// What to run.
@@ -270,15 +290,27 @@ fn grid_points(renderer: &mut Renderer, scene: &Scene, truth: &Truth, s: &Settin
     Ok(points)
 }
 
-/// Runs the proof: per scene its grid, its defaults, its budgeted frames and their optima.
-pub fn run(renderer: &mut Renderer, s: Settings, cost: &CostModel, progress: &dyn Fn(&str)) -> Result<Vec<Row>> {
-    let mut rows = Vec::new();
+/// Runs the proof: per scene its grid, its defaults, its budgeted frames and their optima,
+/// each frame's error against `judge`'s truth.
+pub fn run(
+    renderer: &mut Renderer,
+    s: Settings,
+    cost: &CostModel,
+    judge: &Judge<'_>,
+    progress: &dyn Fn(&str),
+) -> Result<Proof> {
+    let (mut rows, mut unjudged) = (Vec::new(), Vec::new());
     for (family, scene) in proof_scenes(&s)? {
         let start = std::time::Instant::now();
-        rows.extend(scene_rows(renderer, &scene, &s, cost)?.into_iter().map(|r| Row { family, ..r }));
+        let Some(truth) = (judge.truth)(&scene)? else {
+            progress(&format!("{}: left out ({} does not model it)", scene.name, judge.name));
+            unjudged.push(scene.name.clone());
+            continue;
+        };
+        rows.extend(scene_rows(renderer, &scene, &s, cost, &truth)?.into_iter().map(|r| Row { family, ..r }));
         progress(&format!("{} ({:.1} s)", scene.name, start.elapsed().as_secs_f64()));
     }
-    Ok(rows)
+    Ok(proof(rows, judge.name, unjudged))
 }
 
 /// One budget's frames of a scene before the timing rounds.
@@ -294,12 +326,18 @@ struct Case {
 /// One scene's rows: each budget planned, its grid pick and its optimum found, then every
 /// frame — defaults at their MSAA and at 1, and per `E` the planned frame, the grid's pick
 /// and the optimum — timed in the same interleaved rounds, `s.reps` each.
-fn scene_rows(renderer: &mut Renderer, scene: &Scene, s: &Settings, cost: &CostModel) -> Result<Vec<Row>> {
-    let truth = Truth::of(scene);
-    let points = grid_points(renderer, scene, &truth, s)?;
+fn scene_rows(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    s: &Settings,
+    cost: &CostModel,
+    truth: &Truth,
+) -> Result<Vec<Row>> {
+    let raycaster = truth.error(Truth::of(scene).frame());
+    let points = grid_points(renderer, scene, truth, s)?;
     let lights = crate::budget::shadow_choices(scene, 1.0).len();
     let search_reps = if s.quick { 1 } else { s.reps.min(3) };
-    let mut search = super::optimum::Search::new(scene, &truth, (search_reps, lights), s.quick);
+    let mut search = super::optimum::Search::new(scene, truth, (search_reps, lights), s.quick);
     let mut cases = Vec::new();
     for e in BUDGETS {
         let mut budgeted = scene.clone();
@@ -350,6 +388,7 @@ fn scene_rows(renderer: &mut Renderer, scene: &Scene, s: &Settings, cost: &CostM
             grid,
             defaults,
             notes: c.plan.notes.clone(),
+            raycaster,
         });
     }
     Ok(rows)
@@ -442,6 +481,10 @@ pub struct BudgetSummary {
 /// What `shade bench budget --json` prints: the summary over all rows and per `E`, then the rows.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Proof {
+    /// Who judged whether a frame met `E` ([`Judge::name`]).
+    pub judge: String,
+    /// The scenes the judge does not model, left out.
+    pub unjudged: Vec<String>,
     /// Over every row.
     pub overall: Summary,
     /// Per budget, ascending.
@@ -460,8 +503,8 @@ fn budgets(rows: &[Row]) -> Vec<f64> {
     budgets
 }
 
-/// The summaries of `rows` ([`Proof`]).
-pub fn proof(rows: Vec<Row>) -> Proof {
+/// The summaries of `rows` ([`Proof`]), judged by `judge`, without the scenes `unjudged`.
+pub fn proof(rows: Vec<Row>, judge: &str, unjudged: Vec<String>) -> Proof {
     let per_e = budgets(&rows)
         .into_iter()
         .map(|e| {
@@ -471,18 +514,19 @@ pub fn proof(rows: Vec<Row>) -> Proof {
         .collect();
     let outside: Vec<Row> =
         rows.iter().filter(|r| matches!(r.family, Family::Example | Family::HandWritten)).cloned().collect();
-    Proof { overall: summary(&rows), per_e, outside: summary(&outside), rows }
+    Proof { judge: judge.into(), unjudged, overall: summary(&rows), per_e, outside: summary(&outside), rows }
 }
 
 /// The table and the summary lines.
 pub fn report(proof: &Proof) -> String {
-    let mut out = String::from(
+    let mut out = format!(
         "error: p99 over covered interior pixels of the largest channel's unquantised difference \
-         from the ray-caster, 8-bit steps; time: median GPU ms, every frame of a scene in the same interleaved \
+         from the truth of {}, 8-bit steps; time: median GPU ms, every frame of a scene in the same interleaved \
          rounds; optimum: per-object coordinate descent in the planner's candidate space; grid: the fastest \
-         uniform setting meeting E\n\n\
-         | scene | E | p99 | met | GPU ms | optimum ms | / optimum | grid | grid ms | / grid | defaults ms: own MSAA, 1 (p99) |\n\
-         |---|---:|---:|---|---:|---:|---:|---|---:|---:|---:|\n",
+         uniform setting meeting E; ray-caster: the product's ray-caster against that truth (p99)\n\n\
+         | scene | E | p99 | met | GPU ms | optimum ms | / optimum | grid | grid ms | / grid | defaults ms: own MSAA, 1 (p99) \
+         | ray-caster |\n|---|---:|---:|---|---:|---:|---:|---|---:|---:|---:|---:|\n",
+        proof.judge
     );
     for r in &proof.rows {
         let cells = |o: &Option<Opponent>| match o {
@@ -493,7 +537,7 @@ pub fn report(proof: &Proof) -> String {
         let d = r.defaults;
         let _ = writeln!(
             out,
-            "| {} | {} | {:.3} | {} | {:.2} | {oms} | {oratio} | {grid} | {gms} | {gratio} | {:.2}, {:.2} ({:.2}) |",
+            "| {} | {} | {:.3} | {} | {:.2} | {oms} | {oratio} | {grid} | {gms} | {gratio} | {:.2}, {:.2} ({:.2}) | {:.3} |",
             r.scene,
             r.max_error,
             r.error.p99,
@@ -501,7 +545,8 @@ pub fn report(proof: &Proof) -> String {
             r.ms,
             d.ms,
             d.ms_at_planner_msaa,
-            d.p99
+            d.p99,
+            r.raycaster.p99
         );
     }
     out += "\n| E | scenes | met | / optimum, mean | median | / grid, mean | median | faster than the defaults \
@@ -527,6 +572,9 @@ pub fn report(proof: &Proof) -> String {
     }
     out += &line("all".into(), &proof.overall);
     out += &line("outside the family".into(), &proof.outside);
+    if !proof.unjudged.is_empty() {
+        let _ = writeln!(out, "left out ({} does not model them): {}", proof.judge, proof.unjudged.join(", "));
+    }
     for r in proof.rows.iter() {
         if let Some(o) = &r.optimum {
             let _ = writeln!(out, "optimum {} E={}: {}", r.scene, r.max_error, o.label);

@@ -1,5 +1,7 @@
-//! The truth a proof frame's error is measured against: the analytic ray-caster's frame of the
-//! scene at MSAA 1 and its object ids ([`crate::compare::budget_error`]'s statistic).
+//! The truth a proof frame's error is measured against: a frame of the scene at MSAA 1 and
+//! the object seen through each pixel ([`crate::compare::budget_error`]'s statistic) — by
+//! default the product's analytic ray-caster's ([`Truth::of`]); a judge that shares no code
+//! with the renderer gives its own ([`Truth::new`], `examples/budget_proof.rs`).
 
 use crate::compare::{BudgetError, budget_error};
 use crate::output::Frame;
@@ -13,6 +15,12 @@ pub struct Truth {
 }
 
 impl Truth {
+    /// A truth from elsewhere: its frame (at MSAA 1) and, per pixel, the object seen through
+    /// its centre (`u32::MAX` for none), row-major.
+    pub fn new(frame: Frame, ids: Vec<u32>) -> Self {
+        Self { frame, ids }
+    }
+
     /// The ray-cast truth of `scene` at MSAA 1.
     pub fn of(scene: &Scene) -> Self {
         let mut s = scene.clone();

@@ -23,23 +23,24 @@
 //! out of view (no coverage sample on an object 8 px or more in radius) the cheapest mesh; where
 //! no candidate meets the share the most accurate is taken and a note says so.
 //!
-//! **Per shadowed light**: the shadow map's texel, projected on the nearest receiver, is at
-//! most `k = clamp(E, 1/2, 1)` times that receiver's pixel footprint (resolution the next power
-//! of two, 256 … 4096), with a single bilinear comparison (PCF radius 0: the ray-caster's
+//! **Per shadowed light**: the shadow map's texel, at every point of the frame the light
+//! reaches (sampled), is at most `k = clamp(E, 1/2, 1)` times that point's pixel footprint
+//! ([`shadow_choices`]; resolution the next power of two, 256 … 4096), with a single bilinear comparison (PCF radius 0: the ray-caster's
 //! shadows are hard). **MSAA** is 1: the samples of a covered pixel share its shading, so
 //! MSAA changes only the silhouettes the promise leaves out.
 
 pub mod cost;
 pub mod model;
+mod shadows;
 
 pub use cost::CostModel;
 pub use model::{Exposure, Facets, Samples, Surface};
+pub use shadows::{SHADOW_SAMPLE_STEP, shadow_choices};
 
-use crate::lighting::constants::CASCADE_BLEND;
 use crate::lighting::f64::LightSet;
 pub use crate::plan::Capabilities;
 use crate::plan::{LightList, LightReach};
-use crate::scene::{Light, Object, Scene, Shading, Shape};
+use crate::scene::{Object, Scene, Shading, Shape};
 use glam::DVec3;
 
 /// The largest shadow map the planner picks (8192² depth maps cost more than any edge gains).
@@ -83,7 +84,7 @@ pub struct ShadowChoice {
     pub light: usize,
     /// Shadow-map side in texels.
     pub resolution: u32,
-    /// A texel's footprint on the nearest receiver, in that receiver's pixels.
+    /// A texel's largest footprint at a sampled point the light reaches, in that point's pixels.
     pub texel_px: f64,
 }
 
@@ -469,67 +470,6 @@ fn choose(
     ObjectChoice { index, kind: name, radius_px, config, predicted, cost_ms, note }
 }
 
-/// Each shadowed light's map resolution: its texel on every receiver at most
-/// `clamp(E, 1/2, 1)` times the receiver's pixel (see the module's rule): a shadow edge is a
-/// step of the whole light, so a texel wider than a pixel puts whole pixels on its wrong side.
-pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
-    let k = e.clamp(0.5, 1.0);
-    let tan = (scene.camera.fov_y_deg.to_radians() / 2.0).tan();
-    let pixel_at_distance = |z: f64| z.max(scene.camera.near) * 2.0 * tan / scene.output.height as f64;
-    let pixel_at = |(c, r): (DVec3, f64)| pixel_at_distance(c.distance(scene.camera.eye) - r);
-    let receivers: Vec<(DVec3, f64)> = scene.objects.iter().map(bounds).collect();
-    let all = scene_sphere(&receivers);
-    let aspect = f64::from(scene.output.width) / f64::from(scene.output.height);
-    let forward = (scene.camera.target - scene.camera.eye).normalize();
-    scene
-        .lights
-        .iter()
-        .enumerate()
-        // An area light's soft shadow is not planned: its map and reach stay as written.
-        .filter(|(_, l)| l.casts_shadows() && !l.is_area())
-        .map(|(i, light)| {
-            let slices = match light {
-                Light::Directional { cascades, .. } if cascades.count > 1 => {
-                    crate::plan::cascade_slices(cascades, (&scene.camera, aspect), all)
-                }
-                _ => Vec::new(),
-            };
-            // World size of one texel over a map of side 1, at a receiver, over that receiver's pixel:
-            // for cascades, the worst of the slices the receiver reaches into, at its nearest point there.
-            let ratio = |rc: (DVec3, f64)| match *light {
-                Light::Directional { .. } if !slices.is_empty() => {
-                    let z = forward.dot(rc.0 - scene.camera.eye);
-                    let (near, far) = (z - rc.1, z + rc.1);
-                    slices
-                        .iter()
-                        .filter(|s| s.far >= near && s.near <= far)
-                        .map(|s| 2.0 * s.radius / (1.0 - CASCADE_BLEND) / pixel_at_distance(near.max(s.near)))
-                        .fold(0.0, f64::max)
-                }
-                Light::Directional { .. } => 2.0 * all.1 / pixel_at(rc),
-                Light::Spot { position, cutoff_deg, .. } if light.shadow_views() == 1 => {
-                    2.0 * (position.distance(rc.0) + rc.1) * cutoff_deg.to_radians().tan() / pixel_at(rc)
-                }
-                Light::Point { position, .. } | Light::Spot { position, .. } => {
-                    2.0 * (position.distance(rc.0) + rc.1) / pixel_at(rc)
-                }
-                Light::Ambient { .. } | Light::Rect { .. } | Light::Sphere { .. } | Light::Disc { .. } => 0.0,
-            };
-            let needed = receivers.iter().map(|&rc| ratio(rc) / k).fold(1.0, f64::max);
-            let resolution = (needed.ceil() as u32).next_power_of_two().clamp(256, MAX_BUDGET_SHADOW);
-            let texel_px = receivers.iter().map(|&rc| ratio(rc) / resolution as f64).fold(0.0, f64::max);
-            ShadowChoice { light: i, resolution, texel_px }
-        })
-        .collect()
-}
-
-/// A sphere around `spheres` (centred on their centres' mean).
-fn scene_sphere(spheres: &[(DVec3, f64)]) -> (DVec3, f64) {
-    let n = spheres.len().max(1) as f64;
-    let centre = spheres.iter().map(|s| s.0).sum::<DVec3>() / n;
-    (centre, spheres.iter().map(|(c, r)| c.distance(centre) + r).fold(0.0, f64::max))
-}
-
 impl Budget {
     /// The plan, a line each: the budget and its split, each object's choice, each
     /// shadowed light's map, then the notes.
@@ -560,7 +500,7 @@ impl Budget {
         }
         for s in &self.shadows {
             out.push(format!(
-                "light {} shadow map: {} texels, PCF radius 0, a texel is {:.2} px on its nearest receiver",
+                "light {} shadow map: {} texels, PCF radius 0, a texel is at most {:.2} px where its shadow can have an edge",
                 s.light, s.resolution, s.texel_px
             ));
         }

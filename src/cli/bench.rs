@@ -183,8 +183,9 @@ impl BenchCommand {
                 if calibrate {
                     return bench::budget::calibrate(renderer, settings);
                 }
-                let rows = bench::budget::run(renderer, settings, cost, &|name| eprintln!("{name}"))?;
-                Ok(output(json, &bench::budget::proof(rows), bench::budget::report))
+                let judge = bench::budget::Judge::raycaster();
+                let proof = bench::budget::run(renderer, settings, cost, &judge, &|name| eprintln!("{name}"))?;
+                Ok(output(json, &proof, bench::budget::report))
             }
             Lights { width, height, reps, quick, json } => {
                 let settings = bench::lights::Settings { width, height, reps, quick };

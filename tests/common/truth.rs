@@ -718,6 +718,21 @@ pub fn interior(samples: &[Option<Sample>], width: u32) -> Vec<bool> {
         .collect()
 }
 
+/// The truth of a scene shade holds in memory (one it generated: the error budget's proof
+/// scenes), at MSAA 1 and without a budget (which [`Truth::from_scene`] refuses): the scene
+/// written as its TOML file — the text a user would write — and read back by the truth's own
+/// parser. Its frame and, per pixel, the object seen (`u32::MAX` for none); `None` where the
+/// truth does not model the scene.
+pub fn judge(scene: &shade::Scene) -> Option<(shade::Frame, Vec<u32>)> {
+    let mut s = scene.clone();
+    (s.output.msaa, s.output.max_error) = (1, 0.0);
+    let text = shade::scene::edit::to_toml(&s).ok()?;
+    let desc = scene::Scene::from_toml(&text, &s.name, std::path::Path::new("assets/scenes"));
+    let samples = image(&Truth::from_scene(&desc)?);
+    let ids = samples.iter().map(|p| p.map_or(u32::MAX, |p| p.object as u32)).collect();
+    Some((frame(&samples, desc.width, desc.background), ids))
+}
+
 /// The truth as a frame (alpha 1 where a ray hits, the background elsewhere).
 pub fn frame(samples: &[Option<Sample>], width: u32, background: DVec3) -> shade::Frame {
     let pixels = samples
