@@ -43,7 +43,7 @@ fn main() -> Result<()> {
         quick: args.iter().any(|a| a == "--quick"),
     };
     let mut renderer = shade::Renderer::headless()?;
-    let judge = Judge { name: "the independent truth (tests/common/truth.rs)", truth: &independent };
+    let judge = Judge { name: "the independent truth (tests/common/truth.rs)", truth: &independent, independent: true };
     let cost = shade::budget::CostModel::default();
     let proof = budget::run(&mut renderer, settings, &cost, &judge, &|line| eprintln!("{line}"))?;
     if args.iter().any(|a| a == "--json") {

@@ -436,7 +436,7 @@ fn proof_row(scene: &str, e: f64, (ms, met): (f64, bool), optimum: Option<f64>, 
         grid: grid.map(opponent),
         defaults,
         notes: Vec::new(),
-        raycaster: Default::default(),
+        raycaster: None,
     }
 }
 
@@ -505,9 +505,9 @@ fn the_independent_judge_agrees_with_the_ray_caster_and_fails_a_coarse_frame() {
     assert!(truth::judge(&bounded).is_none());
 }
 
-/// A 10 × 10 floor at y = 0 under a shadowed point light at height 4, seen from (0, 6, 8) at
-/// 320 × 240, with `sphere` (centre, radius) as its only other object, if any.
-fn lit_floor(sphere: Option<(DVec3, f64)>) -> Scene {
+/// A 10 × 10 floor at y = 0 under a shadowed `light`, seen from (0, 6, 8) at 320 × 240, with
+/// `sphere` (centre, radius) as its only other object, if any.
+fn floor_under(light: Light, sphere: Option<(DVec3, f64)>) -> Scene {
     let mut scene = Scene::new("lit_floor", Camera::looking_at(DVec3::new(0.0, 6.0, 8.0), DVec3::ZERO));
     (scene.output.width, scene.output.height) = (320, 240);
     let m = scene.add_material("m", Material::phong(DVec3::splat(0.6), DVec3::splat(0.2), 16.0));
@@ -516,32 +516,85 @@ fn lit_floor(sphere: Option<(DVec3, f64)>) -> Scene {
         let t = Transform { translate: centre, ..Default::default() };
         scene.objects.push(Object::new(Shape::Sphere { radius, segments: 64, rings: 32 }, m, t));
     }
-    let shadow = shade::scene::Shadow { enabled: true, ..Default::default() };
-    let position = DVec3::new(0.0, 4.0, 0.0);
-    scene.lights.push(Light::Point { position, color: DVec3::ONE, intensity: 10.0, range: None, shadow });
+    scene.lights.push(light);
     scene
+}
+
+fn shadowed() -> shade::scene::Shadow {
+    shade::scene::Shadow { enabled: true, ..Default::default() }
+}
+
+/// [`floor_under`] a point light at height 4 over the floor's centre.
+fn lit_floor(sphere: Option<(DVec3, f64)>) -> Scene {
+    let position = DVec3::new(0.0, 4.0, 0.0);
+    floor_under(Light::Point { position, color: DVec3::ONE, intensity: 10.0, range: None, shadow: shadowed() }, sphere)
+}
+
+fn map_side(scene: &Scene, e: f64) -> u32 {
+    shade::budget::shadow_choices(scene, e)[0].resolution
 }
 
 #[test]
 fn shadow_maps_are_sized_where_a_shadow_edge_can_fall() {
-    let resolution = |scene: &Scene, e: f64| shade::budget::shadow_choices(scene, e)[0].resolution;
     // A floor alone cannot shadow itself (it is flat): nothing in view can have a shadow edge,
     // so the smallest map, however fine the pixels under the light.
-    assert_eq!(resolution(&lit_floor(None), 0.5), 256);
+    assert_eq!(map_side(&lit_floor(None), 0.5), 256);
     // Nor can a sphere below the floor, beyond every floor point seen from the light.
-    assert_eq!(resolution(&lit_floor(Some((DVec3::new(0.0, -2.0, 0.0), 1.0))), 0.5), 256);
+    assert_eq!(map_side(&lit_floor(Some((DVec3::new(0.0, -2.0, 0.0), 1.0))), 0.5), 256);
     // A sphere of radius 0.5 at height 2 under the light shadows the floor round its foot.
     // There, by hand: a cube texel of a map of side 1 spans 2 |p − l| world units across the
     // ray, and a pixel at view depth z spans z · 2 tan(22.5°) / 240 (45° field of view). At the
     // foot, |p − l| = 4 and z = (0, −6, −8)/10 · (0, −6, −8) = 10: at E = 0.5 (the texel half a
     // pixel) N ≥ 8 / 0.03452 / 0.5 = 463.5. At the shadow's rim nearer the camera (asin(0.5/2)
-    // + 2/256 = 14.9° off the light's axis: |p − l| = 4.14, z = 9.14) N ≥ 525. So 512 or 1024,
+    // + 4/256 = 15.4° off the light's axis: |p − l| = 4.15, z = 9.11) N ≥ 528. So 512 or 1024,
     // as the samples fall.
     let shaded = lit_floor(Some((DVec3::new(0.0, 2.0, 0.0), 0.5)));
     let at_foot = 8.0 / (10.0 * 2.0 * (22.5f64).to_radians().tan() / 240.0) / 0.5;
     assert!((at_foot - 463.5).abs() < 0.1, "{at_foot}");
-    let n = resolution(&shaded, 0.5);
+    let n = map_side(&shaded, 0.5);
     assert!(n == 512 || n == 1024, "{n}");
     // At E = 1 a texel may span a whole pixel: half the side.
-    assert_eq!(resolution(&shaded, 1.0), n / 2);
+    assert_eq!(map_side(&shaded, 1.0), n / 2);
+}
+
+#[test]
+fn shadow_edges_are_found_for_every_kind_of_light() {
+    let sphere = Some((DVec3::new(0.0, 2.0, 0.0), 0.5));
+    let sun = |direction: DVec3| Light::Directional {
+        direction,
+        color: DVec3::ONE,
+        intensity: 1.0,
+        shadow: shadowed(),
+        cascades: Default::default(),
+    };
+    // The sun from above and a sphere below the floor: nothing stands between the floor's
+    // points and the sun (the sphere is on their far side): the smallest map.
+    assert_eq!(map_side(&floor_under(sun(-DVec3::Y), Some((DVec3::new(0.0, -2.0, 0.0), 0.5))), 0.5), 256);
+    // The sun from below: the floor stands between it and the sphere, whose points may then
+    // have an edge (the test knows only bounding spheres): a finer map.
+    assert!(map_side(&floor_under(sun(DVec3::Y), sphere), 0.5) > 256);
+    // From above the sphere's shadow falls on the floor: a finer map. Its texel is the fitted
+    // sphere's diameter over N: around the floor (radius 5√2 about the origin, the sphere's
+    // proxy inside it), 14.2 units, ×1.01 and the margin (256/252), against a pixel of
+    // 10 · 0.00345 = 0.0345 at the shadow (straight below the sphere, depth ≈ 10): N ≥
+    // 14.6 / 0.0345 / 0.5 = 846, so 1024 (2048 where a sample is nearer the camera).
+    let above = map_side(&floor_under(sun(-DVec3::Y), sphere), 0.5);
+    assert!(above == 1024 || above == 2048, "{above}");
+    // A 55° spot straight down from height 4 (one view: tan 55° = 1.43 times a cube face's
+    // texel, 2 · 4 · 1.43 / 0.0345 / 0.5 = 663 at the foot): 1024; the same spot with the
+    // sphere beside the cone, out of its light: no edge.
+    let spot = |direction: DVec3| Light::Spot {
+        position: DVec3::new(0.0, 4.0, 0.0),
+        direction,
+        cutoff_deg: 55.0,
+        exponent: 1.0,
+        color: DVec3::ONE,
+        intensity: 10.0,
+        range: None,
+        inner_cutoff_deg: None,
+        radius: 0.0,
+        shadow: shadowed(),
+    };
+    assert_eq!(map_side(&floor_under(spot(-DVec3::Y), sphere), 0.5), 1024);
+    assert_eq!(map_side(&floor_under(spot(-DVec3::Y), Some((DVec3::new(4.0, 8.0, 0.0), 0.5))), 0.5), 256);
 }

@@ -28,12 +28,15 @@ pub struct Judge<'a> {
     pub name: &'a str,
     /// The truth of a scene.
     pub truth: &'a dyn Fn(&Scene) -> Result<Option<Truth>>,
+    /// Whether it shares no code with the product's ray-caster (whose agreement with it the
+    /// rows then give).
+    pub independent: bool,
 }
 
 impl Judge<'_> {
     /// The product's analytic ray-caster ([`Truth::of`]).
     pub fn raycaster() -> Judge<'static> {
-        Judge { name: "the product's ray-caster", truth: &|scene| Ok(Some(Truth::of(scene))) }
+        Judge { name: "the product's ray-caster", truth: &|scene| Ok(Some(Truth::of(scene))), independent: false }
     }
 }
 
@@ -208,8 +211,8 @@ pub struct Row {
     pub defaults: Defaults,
     /// The planner's notes.
     pub notes: Vec<String>,
-    /// The product's ray-caster against the judge (all zero where it is the judge).
-    pub raycaster: BudgetError,
+    /// The product's ray-caster against an independent judge (`None`: it is the judge).
+    pub raycaster: Option<BudgetError>,
 }
 
 /// What to run.
@@ -307,7 +310,9 @@ pub fn run(
             unjudged.push(scene.name.clone());
             continue;
         };
-        rows.extend(scene_rows(renderer, &scene, &s, cost, &truth)?.into_iter().map(|r| Row { family, ..r }));
+        let raycaster = judge.independent.then(|| truth.error(Truth::of(&scene).frame()));
+        let scene_rows = scene_rows(renderer, &scene, &s, cost, &truth)?;
+        rows.extend(scene_rows.into_iter().map(|r| Row { family, raycaster, ..r }));
         progress(&format!("{} ({:.1} s)", scene.name, start.elapsed().as_secs_f64()));
     }
     Ok(proof(rows, judge.name, unjudged))
@@ -333,9 +338,8 @@ fn scene_rows(
     cost: &CostModel,
     truth: &Truth,
 ) -> Result<Vec<Row>> {
-    let raycaster = truth.error(Truth::of(scene).frame());
     let points = grid_points(renderer, scene, truth, s)?;
-    let lights = crate::budget::shadow_choices(scene, 1.0).len();
+    let lights = scene.lights.iter().filter(|l| l.casts_shadows() && !l.is_area()).count();
     let search_reps = if s.quick { 1 } else { s.reps.min(3) };
     let mut search = super::optimum::Search::new(scene, truth, (search_reps, lights), s.quick);
     let mut cases = Vec::new();
@@ -388,7 +392,7 @@ fn scene_rows(
             grid,
             defaults,
             notes: c.plan.notes.clone(),
-            raycaster,
+            raycaster: None,
         });
     }
     Ok(rows)
@@ -537,7 +541,7 @@ pub fn report(proof: &Proof) -> String {
         let d = r.defaults;
         let _ = writeln!(
             out,
-            "| {} | {} | {:.3} | {} | {:.2} | {oms} | {oratio} | {grid} | {gms} | {gratio} | {:.2}, {:.2} ({:.2}) | {:.3} |",
+            "| {} | {} | {:.3} | {} | {:.2} | {oms} | {oratio} | {grid} | {gms} | {gratio} | {:.2}, {:.2} ({:.2}) | {} |",
             r.scene,
             r.max_error,
             r.error.p99,
@@ -546,7 +550,7 @@ pub fn report(proof: &Proof) -> String {
             d.ms,
             d.ms_at_planner_msaa,
             d.p99,
-            r.raycaster.p99
+            r.raycaster.map_or("-".into(), |e| format!("{:.3}", e.p99))
         );
     }
     out += "\n| E | scenes | met | / optimum, mean | median | / grid, mean | median | faster than the defaults \

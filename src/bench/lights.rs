@@ -177,8 +177,10 @@ fn configurations(renderer: &mut Renderer, scene: &Scene, quick: bool) -> Result
     }
     for k in tilings(quick) {
         let frame = super::prepare(renderer, &crate::scene::generate::tiled_floor(scene.clone(), k), per_object)?;
-        // Lists past an object's slots are clustered instead: no per-object baseline there.
-        if !frame.plan().features.clustered {
+        // Lists past an object's slots are clustered instead (or, where clustering fails,
+        // loop over the whole arrays): no per-object baseline there.
+        let f = &frame.plan().features;
+        if f.object_lists || !f.storage_lights && !f.clustered {
             frames.push((Config::TiledFloor(k), frame, plain));
         }
     }

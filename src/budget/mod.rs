@@ -499,10 +499,12 @@ impl Budget {
             ));
         }
         for s in &self.shadows {
-            out.push(format!(
-                "light {} shadow map: {} texels, PCF radius 0, a texel is at most {:.2} px where its shadow can have an edge",
-                s.light, s.resolution, s.texel_px
-            ));
+            let texel = if s.texel_px > 0.0 {
+                format!("a texel is at most {:.2} px where its shadow can have an edge", s.texel_px)
+            } else {
+                "no shadow edge in view".into()
+            };
+            out.push(format!("light {} shadow map: {} texels, PCF radius 0, {texel}", s.light, s.resolution));
         }
         out.extend(self.notes.iter().map(|n| format!("note: {n}")));
         out

@@ -9,17 +9,25 @@
 //!
 //! **Sizes.** At view depth `z` a pixel spans `z · 2 tan(fov/2) / H`. A map of side 1 texel
 //! spans, across the ray from the light, `2 |p − l|` on a cube face (its largest, on the face's
-//! axis), `2 |p − l| tan(cutoff)` for a single-view spot, the scene sphere's diameter for a
-//! directional light, and for cascades the diameter of the coarsest slice holding `z` over its
-//! core `1 − CASCADE_BLEND`.
+//! axis), `2 |p − l| tan(cutoff)` for a single-view spot, for a directional light the diameter
+//! of the sphere its map is fitted to (the renderer's, at its largest: [`fitted_sphere`]), and
+//! for cascades the diameter of the coarsest slice holding `z` (the last past its far end) over
+//! its core `1 − CASCADE_BLEND`.
 //!
 //! **Where an edge can be** ([`may_be_shadowed`]): the light reaches `p` (within its range,
 //! inside a spot's cone) and some caster can stand between them — the ray from `p` to the light
-//! passes within one coarsest texel of the caster's bounding sphere beyond `p`'s side of it; a
-//! plane only for points on the far side of it from the light; never the point's own object
-//! where that is convex (a sphere, a cube, a plane shadows itself only past its terminator,
-//! where the light adds nothing). Elsewhere the map's texel changes no pixel. No such point in
-//! view: the smallest map.
+//! passes within two of the coarsest map's texels (a lookup's reach: normal offset and bilinear
+//! footprint) of the caster's bounding sphere, beyond `p`'s side of it; a plane only for points
+//! strictly on the far side of it from the light; never the point's own object where that is
+//! convex (a sphere, a cube, a plane shadows itself only past its terminator, where the light
+//! adds nothing — a tessellated sphere's map, just inside it, where the light adds little).
+//! Elsewhere the map's texel changes no pixel. No such point in view: the smallest map.
+//!
+//! Tried and measured against the optimum (`examples/budget_proof.rs --quick`): a rule that
+//! let the edges' pixels (their length from the sample's crossings of exact shadow rays, by
+//! Cauchy–Crofton, times the texel's width) spend 0.1 % of the frame asked for finer maps than
+//! this one, 2.9× the optimum on average against 1.3×: the misplaced edge costs far less than
+//! a whole texel's band at p99.
 
 use super::{MAX_BUDGET_SHADOW, ShadowChoice, bounds};
 use crate::lighting::constants::CASCADE_BLEND;
@@ -68,8 +76,7 @@ pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
     let forward = (scene.camera.target - scene.camera.eye).normalize();
     let depth = |p: DVec3| (p - scene.camera.eye).dot(forward).max(scene.camera.near);
     let pixel_at = |p: DVec3| depth(p) * 2.0 * tan / scene.output.height as f64;
-    let receivers: Vec<(DVec3, f64)> = scene.objects.iter().map(bounds).collect();
-    let all = scene_sphere(&receivers);
+    let all = fitted_sphere(scene);
     let aspect = f64::from(scene.output.width) / f64::from(scene.output.height);
     let hits = crate::reference::raycast::sample_hits(scene, SHADOW_SAMPLE_STEP);
     let casters = casters(scene);
@@ -86,52 +93,89 @@ pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
                 }
                 _ => Vec::new(),
             };
-            // World size of one texel of a map of side 1 at p (`None`: the light does not reach p).
-            let texel = |p: DVec3| match *light {
-                Light::Directional { .. } if !slices.is_empty() => slices
-                    .iter()
-                    .filter(|s| s.far >= depth(p) && s.near <= depth(p))
-                    .map(|s| 2.0 * s.radius / (1.0 - CASCADE_BLEND))
-                    .reduce(f64::max),
-                Light::Directional { .. } => Some(2.0 * all.1),
-                Light::Spot { position, direction, cutoff_deg, range, .. } => {
-                    let to = p - position;
-                    let inside =
-                        to.normalize_or_zero().dot(direction.normalize_or_zero()) >= cutoff_deg.to_radians().cos();
-                    let cone = if light.shadow_views() == 1 { cutoff_deg.to_radians().tan() } else { 1.0 };
-                    (inside && range.is_none_or(|r| to.length() < r)).then(|| 2.0 * to.length() * cone)
-                }
-                Light::Point { position, range, .. } => {
-                    let d = p.distance(position);
-                    range.is_none_or(|r| d < r).then_some(2.0 * d)
-                }
-                Light::Ambient { .. } | Light::Rect { .. } | Light::Sphere { .. } | Light::Disc { .. } => None,
+            let pad = 2.0 * coarsest_texel(light, &slices, all.1) / MIN_SHADOW;
+            // Per point the light reaches and may shadow: its texel in its pixels at side 1.
+            let ratio = |h: &Hit| {
+                let texel = texel_of(light, &slices, all.1, h.point, depth(h.point))?;
+                may_be_shadowed(light, h, &casters, pad).then(|| texel / pixel_at(h.point))
             };
-            let ratios: Vec<f64> = (hits.iter())
-                .filter(|h| may_be_shadowed(light, h, &casters, all.1))
-                .filter_map(|h| Some(texel(h.point)? / pixel_at(h.point)))
-                .collect();
-            let needed = ratios.iter().map(|r| r / k).fold(1.0, f64::max);
+            let widest = hits.iter().filter_map(ratio).fold(0.0, f64::max);
+            let needed = (widest / k).max(1.0);
             let resolution = (needed.ceil() as u32).next_power_of_two().clamp(MIN_SHADOW as u32, MAX_BUDGET_SHADOW);
-            let texel_px = ratios.iter().map(|r| r / resolution as f64).fold(0.0, f64::max);
-            ShadowChoice { light: i, resolution, texel_px }
+            ShadowChoice { light: i, resolution, texel_px: widest / resolution as f64 }
         })
         .collect()
 }
 
+/// World size of one texel of `light`'s map of side 1 at `p` (view depth `z`), across the ray
+/// from the light: `None` where the light does not reach `p`.
+fn texel_of(light: &Light, slices: &[crate::plan::CascadeSlice], scene_radius: f64, p: DVec3, z: f64) -> Option<f64> {
+    match *light {
+        // Past the last slice's far end the last cascade may still hold the point.
+        Light::Directional { .. } if !slices.is_empty() => (slices.iter().enumerate())
+            .filter(|&(k, s)| s.near <= z && (s.far >= z || k + 1 == slices.len()))
+            .map(|(_, s)| 2.0 * s.radius / (1.0 - CASCADE_BLEND))
+            .reduce(f64::max),
+        Light::Directional { .. } => Some(2.0 * scene_radius),
+        Light::Spot { position, direction, cutoff_deg, range, .. } => {
+            let to = p - position;
+            let inside = to.normalize_or_zero().dot(direction.normalize_or_zero()) >= cutoff_deg.to_radians().cos();
+            let cone = if light.shadow_views() == 1 { cutoff_deg.to_radians().tan() } else { 1.0 };
+            (inside && range.is_none_or(|r| to.length() < r)).then(|| 2.0 * to.length() * cone)
+        }
+        Light::Point { position, range, .. } => {
+            let d = p.distance(position);
+            range.is_none_or(|r| d < r).then_some(2.0 * d)
+        }
+        Light::Ambient { .. } | Light::Rect { .. } | Light::Sphere { .. } | Light::Disc { .. } => None,
+    }
+}
+
+/// The widest texel of `light`'s map of side 1, in world units (directional lights, whose
+/// texel is the same everywhere in a cascade) or radians across the ray (point and spot
+/// lights: a cube face's on its axis, `tan(cutoff)` times that for a single-view spot wider
+/// than 45°).
+fn coarsest_texel(light: &Light, slices: &[crate::plan::CascadeSlice], scene_radius: f64) -> f64 {
+    match *light {
+        Light::Directional { .. } => {
+            let cascades = slices.iter().map(|s| 2.0 * s.radius / (1.0 - CASCADE_BLEND));
+            cascades.fold(2.0 * scene_radius, f64::max)
+        }
+        Light::Spot { cutoff_deg, .. } if light.shadow_views() == 1 => 2.0 * cutoff_deg.to_radians().tan().max(1.0),
+        _ => 2.0,
+    }
+}
+
+/// The sphere a directional light's map is fitted to, at its largest: the renderer's
+/// ([`crate::plan::shadows::scene_bounds`] of the drawn objects' bounds, a sphere counted as
+/// the cube its ray-cast proxy is, `r √3`), widened by the smallest map's margin (PCF 0:
+/// two texels past each edge).
+fn fitted_sphere(scene: &Scene) -> (DVec3, f64) {
+    let drawn = scene.objects.iter().map(|o| match (bounds(o), &o.shape) {
+        ((c, r), Shape::Sphere { .. }) => (c, r * 3f64.sqrt()),
+        (b, _) => b,
+    });
+    let (centre, radius) = crate::plan::shadows::scene_bounds(&drawn.collect::<Vec<_>>());
+    (centre, radius * MIN_SHADOW / (MIN_SHADOW - 4.0))
+}
+
 /// Whether some caster of `casters` can stand between `hit`'s point and `light` (the
-/// module's "where an edge can be"), within one texel of the coarsest map: for a directional
-/// light over a scene of radius `scene_radius`, `2 scene_radius / 256` of world; for a point
-/// or spot light, `2 / 256` radians (a cube face's texel at its axis, the widest), `tan(cutoff)`
-/// times that for a single-view spot wider than 45°.
-fn may_be_shadowed(light: &Light, hit: &Hit, casters: &[Caster], scene_radius: f64) -> bool {
+/// module's "where an edge can be"), within `pad`: two texels of the coarsest map (world units
+/// for a directional light, radians for a point or spot light: [`coarsest_texel`]), as a
+/// lookup reaches (the normal offset and the bilinear footprint).
+fn may_be_shadowed(light: &Light, hit: &Hit, casters: &[Caster], pad: f64) -> bool {
     let p = hit.point;
+    // Strictly beyond a plane from the light: a point in it (a coplanar neighbour) is not.
+    let beyond = |light_side: f64, centre: DVec3, n: DVec3| {
+        let side = (p - centre).dot(n);
+        light_side * side < 0.0 && side.abs() > 1e-7 * (1.0 + (p - centre).length())
+    };
     let towards = |c: &Caster| {
         !(c.convex && c.index == hit.object)
             && c.plane.is_none_or(|(centre, n)| match *light {
-                Light::Directional { direction, .. } => (-direction).dot(n) * (p - centre).dot(n) <= 0.0,
+                Light::Directional { direction, .. } => beyond((-direction).dot(n), centre, n),
                 Light::Point { position, .. } | Light::Spot { position, .. } => {
-                    (position - centre).dot(n) * (p - centre).dot(n) <= 0.0
+                    beyond((position - centre).dot(n), centre, n)
                 }
                 _ => true,
             })
@@ -143,32 +187,18 @@ fn may_be_shadowed(light: &Light, hit: &Hit, casters: &[Caster], scene_radius: f
                 let up = -direction.normalize_or_zero();
                 let v = centre - p;
                 let t = v.dot(up);
-                t > -r && (v - up * t).length() <= r + 2.0 * scene_radius / MIN_SHADOW
+                t > -r && (v - up * t).length() <= r + pad
             }
             Light::Point { position, .. } | Light::Spot { position, .. } => {
-                // A single-view spot's texel spans tan(cutoff) times a cube face's.
-                let widest = match *light {
-                    Light::Spot { cutoff_deg, .. } if light.shadow_views() == 1 => {
-                        cutoff_deg.to_radians().tan().max(1.0)
-                    }
-                    _ => 1.0,
-                };
                 let (u, d) = (centre - position, p - position);
                 let (reach, along) = (u.length(), d.length());
                 if reach <= r {
                     return true;
                 }
                 let angle = (d.dot(u) / (along * reach).max(f64::MIN_POSITIVE)).clamp(-1.0, 1.0).acos();
-                along > reach - r && angle <= (r / reach).asin() + 2.0 * widest / MIN_SHADOW
+                along > reach - r && angle <= (r / reach).asin() + pad
             }
             _ => false,
         }
     })
-}
-
-/// A sphere around `spheres` (centred on their centres' mean).
-fn scene_sphere(spheres: &[(DVec3, f64)]) -> (DVec3, f64) {
-    let n = spheres.len().max(1) as f64;
-    let centre = spheres.iter().map(|s| s.0).sum::<DVec3>() / n;
-    (centre, spheres.iter().map(|(c, r)| c.distance(centre) + r).fold(0.0, f64::max))
 }

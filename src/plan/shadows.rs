@@ -309,7 +309,7 @@ fn frustum_planes(m: DMat4) -> [glam::DVec4; 6] {
 
 /// The sphere `(centre, radius)` around every object's bounds (an object without vertices
 /// has none: its centre is NaN, see [`super::bounding_sphere`]).
-fn scene_bounds(bounds: &[(DVec3, f64)]) -> (DVec3, f64) {
+pub(crate) fn scene_bounds(bounds: &[(DVec3, f64)]) -> (DVec3, f64) {
     let spheres: Vec<(DVec3, f64)> = bounds.iter().copied().filter(|(c, _)| !c.is_nan()).collect();
     let (lo, hi) = spheres.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), (c, r)| {
         (lo.min(*c - DVec3::splat(*r)), hi.max(*c + DVec3::splat(*r)))

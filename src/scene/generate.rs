@@ -46,7 +46,8 @@ pub fn lit_floor(lights: u32, range: f64, width: u32, height: u32) -> Scene {
 /// [`lit_floor`]'s scene with its floor split into `tiles × tiles` square planes of side
 /// `FLOOR / tiles` that cover it exactly (the same material and surface, corner to corner):
 /// what an engine without clusters draws, so that each tile's own light list holds only the
-/// lights near it.
+/// lights near it. With `tiles` a power of two every corner (a multiple of `30 / tiles`) is
+/// exact in binary, so neighbouring tiles share their edges bit for bit: no crack between them.
 pub fn tiled_floor(mut scene: Scene, tiles: u32) -> Scene {
     let tiles = tiles.max(1);
     let Some(floor) = scene.objects.first().cloned() else { return scene };
