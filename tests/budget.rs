@@ -575,11 +575,11 @@ fn shadow_edges_are_found_for_every_kind_of_light() {
     assert!(map_side(&floor_under(sun(DVec3::Y), sphere), 0.5) > 256);
     // From above the sphere's shadow falls on the floor: a finer map. Its texel is the fitted
     // sphere's diameter over N: around the floor (radius 5√2 about the origin, the sphere's
-    // proxy inside it), 14.2 units, ×1.01 and the margin (256/252), against a pixel of
-    // 10 · 0.00345 = 0.0345 at the shadow (straight below the sphere, depth ≈ 10): N ≥
-    // 14.6 / 0.0345 / 0.5 = 846, so 1024 (2048 where a sample is nearer the camera).
-    let above = map_side(&floor_under(sun(-DVec3::Y), sphere), 0.5);
-    assert!(above == 1024 || above == 2048, "{above}");
+    // proxy inside it), 14.14 units, ×1.01 and the margin (256/252): 14.51, against a pixel of
+    // 10 · 0.00345 = 0.0345 at the shadow (straight below the sphere, depth 10): N ≥
+    // 14.51 / 0.0345 / 0.5 = 841; at the padded shadow's rim nearest the camera (depth 9.5)
+    // 884: 1024.
+    assert_eq!(map_side(&floor_under(sun(-DVec3::Y), sphere), 0.5), 1024);
     // A 55° spot straight down from height 4 (one view: tan 55° = 1.43 times a cube face's
     // texel, 2 · 4 · 1.43 / 0.0345 / 0.5 = 663 at the foot): 1024; the same spot with the
     // sphere beside the cone, out of its light: no edge.

@@ -31,6 +31,7 @@
 
 use super::{MAX_BUDGET_SHADOW, ShadowChoice, bounds};
 use crate::lighting::constants::CASCADE_BLEND;
+use crate::plan::CascadeSlice;
 use crate::reference::raycast::Hit;
 use crate::scene::{Light, Scene, Shape};
 use glam::DVec3;
@@ -76,7 +77,7 @@ pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
     let forward = (scene.camera.target - scene.camera.eye).normalize();
     let depth = |p: DVec3| (p - scene.camera.eye).dot(forward).max(scene.camera.near);
     let pixel_at = |p: DVec3| depth(p) * 2.0 * tan / scene.output.height as f64;
-    let all = fitted_sphere(scene);
+    let all = fitted_sphere(scene, (true, true));
     let aspect = f64::from(scene.output.width) / f64::from(scene.output.height);
     let hits = crate::reference::raycast::sample_hits(scene, SHADOW_SAMPLE_STEP);
     let casters = casters(scene);
@@ -87,10 +88,18 @@ pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
         // An area light's soft shadow is not planned: its map and reach stay as written.
         .filter(|(_, l)| l.casts_shadows() && !l.is_area())
         .map(|(i, light)| {
-            let slices = match light {
-                Light::Directional { cascades, .. } if cascades.count > 1 => {
-                    crate::plan::cascade_slices(cascades, (&scene.camera, aspect), all)
-                }
+            // The renderer fits cascades to the drawn objects' sphere, which depends on which
+            // spheres the plan ray-casts: the slices of both extremes, the coarser at each depth.
+            let slices: Vec<Vec<CascadeSlice>> = match light {
+                Light::Directional { cascades, .. } if cascades.count > 1 => [false, true]
+                    .map(|proxies| {
+                        crate::plan::cascade_slices(
+                            cascades,
+                            (&scene.camera, aspect),
+                            fitted_sphere(scene, (proxies, false)),
+                        )
+                    })
+                    .into(),
                 _ => Vec::new(),
             };
             let pad = 2.0 * coarsest_texel(light, &slices, all.1) / MIN_SHADOW;
@@ -100,23 +109,34 @@ pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
                 may_be_shadowed(light, h, &casters, pad).then(|| texel / pixel_at(h.point))
             };
             let widest = hits.iter().filter_map(ratio).fold(0.0, f64::max);
-            let needed = (widest / k).max(1.0);
+            let needed = (widest / k).clamp(1.0, MAX_BUDGET_SHADOW as f64);
             let resolution = (needed.ceil() as u32).next_power_of_two().clamp(MIN_SHADOW as u32, MAX_BUDGET_SHADOW);
             ShadowChoice { light: i, resolution, texel_px: widest / resolution as f64 }
         })
         .collect()
 }
 
+/// The widening of a view of the smallest map (PCF 0: two texels past each edge), which bounds
+/// every larger map's: the renderer's texel of a view `x` wide at side `N` is `x / (N − 4)`.
+const MARGIN: f64 = MIN_SHADOW / (MIN_SHADOW - 4.0);
+
 /// World size of one texel of `light`'s map of side 1 at `p` (view depth `z`), across the ray
-/// from the light: `None` where the light does not reach `p`.
-fn texel_of(light: &Light, slices: &[crate::plan::CascadeSlice], scene_radius: f64, p: DVec3, z: f64) -> Option<f64> {
-    match *light {
-        // Past the last slice's far end the last cascade may still hold the point.
-        Light::Directional { .. } if !slices.is_empty() => (slices.iter().enumerate())
-            .filter(|&(k, s)| s.near <= z && (s.far >= z || k + 1 == slices.len()))
-            .map(|(_, s)| 2.0 * s.radius / (1.0 - CASCADE_BLEND))
-            .reduce(f64::max),
-        Light::Directional { .. } => Some(2.0 * scene_radius),
+/// from the light, the views' margin in: `None` where the light does not reach `p`. A
+/// directional light with cascades takes the coarsest slice holding `z` of each set of `slices`.
+fn texel_of(light: &Light, slices: &[Vec<CascadeSlice>], scene_radius: f64, p: DVec3, z: f64) -> Option<f64> {
+    let texel = match *light {
+        Light::Directional { .. } if !slices.is_empty() => {
+            // Past the last slice's far end the last cascade may still hold the point.
+            let holding = |set: &[CascadeSlice]| {
+                (set.iter().enumerate())
+                    .filter(|&(k, s)| s.near <= z && (s.far >= z || k + 1 == set.len()))
+                    .map(|(_, s)| 2.0 * s.radius / (1.0 - CASCADE_BLEND))
+                    .reduce(f64::max)
+            };
+            slices.iter().filter_map(|set| holding(set)).reduce(f64::max)
+        }
+        // `scene_radius` is the fitted sphere's, its margin in already.
+        Light::Directional { .. } => return Some(2.0 * scene_radius),
         Light::Spot { position, direction, cutoff_deg, range, .. } => {
             let to = p - position;
             let inside = to.normalize_or_zero().dot(direction.normalize_or_zero()) >= cutoff_deg.to_radians().cos();
@@ -128,35 +148,40 @@ fn texel_of(light: &Light, slices: &[crate::plan::CascadeSlice], scene_radius: f
             range.is_none_or(|r| d < r).then_some(2.0 * d)
         }
         Light::Ambient { .. } | Light::Rect { .. } | Light::Sphere { .. } | Light::Disc { .. } => None,
-    }
+    };
+    texel.map(|t| t * MARGIN)
 }
 
-/// The widest texel of `light`'s map of side 1, in world units (directional lights, whose
-/// texel is the same everywhere in a cascade) or radians across the ray (point and spot
-/// lights: a cube face's on its axis, `tan(cutoff)` times that for a single-view spot wider
-/// than 45°).
-fn coarsest_texel(light: &Light, slices: &[crate::plan::CascadeSlice], scene_radius: f64) -> f64 {
+/// The widest texel of `light`'s map of side 1, the margin in: in world units for a
+/// directional light (the whole fitted sphere's, or its coarsest cascade's), in radians
+/// across the ray for point and spot lights (a cube face's on its axis, `tan(cutoff)` times
+/// that for a single-view spot wider than 45°).
+fn coarsest_texel(light: &Light, slices: &[Vec<CascadeSlice>], scene_radius: f64) -> f64 {
     match *light {
-        Light::Directional { .. } => {
-            let cascades = slices.iter().map(|s| 2.0 * s.radius / (1.0 - CASCADE_BLEND));
-            cascades.fold(2.0 * scene_radius, f64::max)
+        Light::Directional { .. } if !slices.is_empty() => {
+            let cascades = slices.iter().flatten().map(|s| 2.0 * s.radius / (1.0 - CASCADE_BLEND) * MARGIN);
+            cascades.fold(0.0, f64::max)
         }
-        Light::Spot { cutoff_deg, .. } if light.shadow_views() == 1 => 2.0 * cutoff_deg.to_radians().tan().max(1.0),
-        _ => 2.0,
+        Light::Directional { .. } => 2.0 * scene_radius,
+        Light::Spot { cutoff_deg, .. } if light.shadow_views() == 1 => {
+            2.0 * cutoff_deg.to_radians().tan().max(1.0) * MARGIN
+        }
+        _ => 2.0 * MARGIN,
     }
 }
 
-/// The sphere a directional light's map is fitted to, at its largest: the renderer's
-/// ([`crate::plan::shadows::scene_bounds`] of the drawn objects' bounds, a sphere counted as
-/// the cube its ray-cast proxy is, `r √3`), widened by the smallest map's margin (PCF 0:
-/// two texels past each edge).
-fn fitted_sphere(scene: &Scene) -> (DVec3, f64) {
+/// The sphere a directional light's map is fitted to: the renderer's
+/// ([`crate::plan::shadows::scene_bounds`] of the drawn objects' bounds), with every sphere
+/// counted as the cube its ray-cast proxy is (`r √3`) where `proxies`; `widened` by the views'
+/// [`MARGIN`] (for the single map's texel, which the margin widens; cascades are fitted to the
+/// sphere itself).
+fn fitted_sphere(scene: &Scene, (proxies, widened): (bool, bool)) -> (DVec3, f64) {
     let drawn = scene.objects.iter().map(|o| match (bounds(o), &o.shape) {
-        ((c, r), Shape::Sphere { .. }) => (c, r * 3f64.sqrt()),
+        ((c, r), Shape::Sphere { .. }) if proxies => (c, r * 3f64.sqrt()),
         (b, _) => b,
     });
     let (centre, radius) = crate::plan::shadows::scene_bounds(&drawn.collect::<Vec<_>>());
-    (centre, radius * MIN_SHADOW / (MIN_SHADOW - 4.0))
+    (centre, if widened { radius * MARGIN } else { radius })
 }
 
 /// Whether some caster of `casters` can stand between `hit`'s point and `light` (the
