@@ -154,10 +154,9 @@ fn per_object_lists_hold_storage_lights_on_a_tiled_floor() {
     let listed = render(&scene, options);
     assert!(listed.pixels == render(&scene, PlanOptions::default()).pixels, "per-object vs clustered");
     assert!(listed.pixels == render(&scene, every_light()).pixels, "per-object vs every light");
-    // The CPU rasteriser reads the same lists.
-    let cpu = shade::reference::raster::draw(&prepared, Precision::F64).frame;
-    let tol = Tolerance { mean_steps: 0.02, p99_steps: 1, max_steps: 2, over_fraction: 0.0, threshold: 2 };
-    let stats = assert_close("tiled_floor_object_lists", &listed, &cpu, None, tol);
+    // The CPU rasteriser reads the same lists: within the bound a conformant driver must meet.
+    let reference = common::Reference::with(&common::renderer(), &scene, &options.into(), Precision::F64);
+    let stats = reference.assert_within("tiled_floor_object_lists", &listed, None);
     println!("tiled floor, per-object lists over storage lights, GPU vs CPU: {stats}");
     // The one floor would list all 1 024, past its 128 slots: clustered instead, no list cut short.
     let one = Prepared::new(&floor, &options.into(), &Capabilities::CPU).expect("prepares");

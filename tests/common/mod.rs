@@ -301,9 +301,19 @@ impl Reference {
     /// Rasterises `scene` on the CPU for comparison with `renderer`'s frames, as drawn and
     /// with its vertices moved by the snapping a driver may do.
     pub fn new(renderer: &Renderer, scene: &Scene, precision: shade::reference::Precision) -> Self {
+        Self::with(renderer, scene, &Default::default(), precision)
+    }
+
+    /// [`Reference::new`] of the frame `request` prepares (plan options as the GPU frame's).
+    pub fn with(
+        renderer: &Renderer,
+        scene: &Scene,
+        request: &shade::prepare::Request,
+        precision: shade::reference::Precision,
+    ) -> Self {
         use shade::plan::Capabilities;
-        use shade::prepare::{Prepared, Request};
-        let prepared = Prepared::new(scene, &Request::default(), &Capabilities::CPU).expect("the scene prepares");
+        use shade::prepare::Prepared;
+        let prepared = Prepared::new(scene, request, &Capabilities::CPU).expect("the scene prepares");
         let traced = shade::reference::raster::draw(&prepared, precision);
         Self {
             traced,
