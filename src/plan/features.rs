@@ -212,6 +212,12 @@ impl FeatureSet {
         }
     }
 
+    /// Whether point and spot lights not read through clusters are looped over the whole storage
+    /// arrays: storage lights without per-object lists ([`FeatureSet::object_lists`]).
+    pub fn unlisted_storage(&self) -> bool {
+        self.storage_lights && !self.object_lists
+    }
+
     /// Whether the scene has area lights (rect, sphere or disc: the frame binds them and the LTC table).
     pub fn area_lights(&self) -> bool {
         self.rect_lights + self.sphere_lights + self.disc_lights > 0

@@ -234,7 +234,7 @@ impl FramePlan {
         features.clustered = clusters.is_some();
         features.object_lists = object_lists;
         // Storage arrays without clusters or lists: every fragment loops over the whole arrays.
-        if features.storage_lights && !features.clustered && !features.object_lists {
+        if features.unlisted_storage() && !features.clustered {
             objects.iter_mut().for_each(|o| o.lights = LightList::all(&lights));
         }
         if options.arrays_for_exact_lists && !baseline && options.cull_lights {
@@ -378,7 +378,7 @@ impl FramePlan {
                     all - listed
                 ));
             }
-            None if self.features.storage_lights && !self.features.object_lists => {
+            None if self.features.unlisted_storage() => {
                 let why = self.unclustered.map(|u| format!(" ({u})")).unwrap_or_default();
                 out.push(format!("light lists: none, every fragment loops over the storage arrays{why}"));
             }

@@ -167,9 +167,7 @@ impl Prepared {
                 let (p, s) = grid.lights_at(x);
                 (p.len(), s.len())
             }
-            _ if plan.features.storage_lights && !plan.features.object_lists => {
-                (lights.points.len(), lights.spots.len())
-            }
+            _ if plan.features.unlisted_storage() => (lights.points.len(), lights.spots.len()),
             _ => (plan.objects[object].lights.points.len(), plan.objects[object].lights.spots.len()),
         };
         all_points.unwrap_or(points) + spots

@@ -96,7 +96,7 @@ pub fn features_wgsl(f: &FeatureSet, variant: &Variant) -> String {
     // (`Variant::light_arrays`), from the whole array.
     let culled = match (f.clustered, variant.gouraud) {
         (true, false) => Source::Cluster,
-        _ if f.storage_lights && !f.object_lists || variant.light_arrays => Source::Array,
+        _ if f.unlisted_storage() || variant.light_arrays => Source::Array,
         _ => Source::Object,
     };
     if culled == Source::Cluster && (f.point_ranges && f.point_lights > 0 || f.spot_lights > 0) {
