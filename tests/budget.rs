@@ -598,3 +598,96 @@ fn shadow_edges_are_found_for_every_kind_of_light() {
     assert_eq!(map_side(&floor_under(spot(-DVec3::Y), sphere), 0.5), 1024);
     assert_eq!(map_side(&floor_under(spot(-DVec3::Y), Some((DVec3::new(4.0, 8.0, 0.0), 0.5))), 0.5), 256);
 }
+
+/// A torus's samples seen from `eye` (far away: nearly parallel projection), the ring of radius
+/// 1 and tube 0.4 placed by `to_world`, its tube so large on screen that the silhouette band
+/// the samples leave out is negligible.
+fn torus_samples(to_world: glam::DMat4, eye: DVec3) -> Samples {
+    let material = Material::phong(DVec3::splat(0.5), DVec3::ZERO, 1.0);
+    let bounds = (to_world.transform_point3(DVec3::ZERO), 1.4);
+    let e = Exposure { material, lights: LightSet::default(), eye, bounds, blinn: false, cone: 0.0, spare: 0.01 };
+    let torus = shade::budget::Torus { to_world, major: 1.0, minor: 0.4 };
+    Samples::torus(e, torus, 1e6, shade::budget::model::GRID)
+}
+
+#[test]
+fn a_torus_is_sampled_on_its_own_surface_as_it_is_seen() {
+    use glam::DMat4;
+    // Weights dA (n·v) over the surface facing the eye, n = (sin φ cos θ, sin θ, cos φ cos θ),
+    // dA = r (R + r cos θ) dθ dφ. The weighted mean of n·v is ∫(n·v)² dA / ∫(n·v) dA:
+    // - seen along its axis (v = y, n·v = sin θ, θ ∈ (0, π)): ∫ sin θ (R + r cos θ) dθ = 2R and
+    //   ∫ sin²θ (R + r cos θ) dθ = πR/2, so the mean is π/4, whatever R and r;
+    // - seen edge-on (v = z, n·v = cos φ cos θ, positive where both cosines share a sign):
+    //   ∫(n·v) dA = r [2 (2R + πr/2) + (−2)(−2R + πr/2)] = 8Rr and
+    //   ∫(n·v)² dA = r [(π/2)(πR/2 + 4r/3) + (π/2)(πR/2 − 4r/3)] = π² R r / 2: the mean is π²/16.
+    let far = 1e4;
+    let face_on = torus_samples(DMat4::IDENTITY, DVec3::new(0.0, far, 0.0)).mean_facing();
+    let edge_on = torus_samples(DMat4::IDENTITY, DVec3::new(0.6 * far, 0.0, 0.8 * far)).mean_facing();
+    let pi = std::f64::consts::PI;
+    assert!((face_on - pi / 4.0).abs() < 3e-3, "face-on {face_on} against π/4");
+    assert!((edge_on - pi * pi / 16.0).abs() < 3e-3, "edge-on {edge_on} against π²/16");
+    // Placed by its transform: turned so its axis is z, scaled ×2 and moved, seen along z.
+    let placed = DMat4::from_translation(DVec3::new(3.0, -1.0, 2.0))
+        * DMat4::from_rotation_x(std::f64::consts::FRAC_PI_2)
+        * DMat4::from_scale(DVec3::splat(2.0));
+    let along_axis = torus_samples(placed, DVec3::new(3.0, -1.0, 2.0 + far)).mean_facing();
+    assert!((along_axis - pi / 4.0).abs() < 3e-3, "placed, along its axis: {along_axis}");
+}
+
+#[test]
+fn a_torus_seen_from_close_by_meets_the_budget() {
+    // The eye 0.2 units off the tube under a near point light: view and light directions turn
+    // across a facet, which Gouraud's vertices see and its interpolation does not (p99 11.7 at
+    // E = 4 when the model turned only the normals).
+    let scene = shade::bench::outside::hand_written((320, 240))
+        .into_iter()
+        .find(|s| s.name == "screen_filling_torus")
+        .expect("the hand-written scene");
+    let mut renderer = common::renderer();
+    for e in [2.0, 4.0] {
+        let budget = planned(&scene, e);
+        let gpu = renderer.render(&budget.scene).expect("renders");
+        let cpu = rasterize(&budget.scene, Precision::F64).expect("prepares");
+        let (g, c) = (error_of(&budget.scene, &gpu), error_of(&budget.scene, &cpu));
+        assert!(g <= e + driver_allowance(&renderer) && c <= e, "E {e}: GPU {g}, CPU {c}: {:?}", budget.report());
+    }
+}
+
+#[test]
+fn a_uniformly_shaded_surface_takes_any_tessellation_within_a_pixel_of_its_outline() {
+    // A unit sphere 4 units from the eye at 160×120, 45°: R = f tan(asin(1/4)) = f/√15 with
+    // f = 60 / tan 22.5° — 37.4 px. Its sagitta R (2π/n)²/8 is under 1 px from n = 16 (0.72 px;
+    // 12 gives 1.28) and under the models' quarter pixel from n = 32 (0.18 px; 24 gives 0.32).
+    let f = 60.0 / 22.5f64.to_radians().tan();
+    let r = f / 15f64.sqrt();
+    let sagitta = |n: f64| r * (std::f64::consts::TAU / n).powi(2) / 8.0;
+    assert!(sagitta(16.0) <= 1.0 && sagitta(12.0) > 1.0 && sagitta(32.0) <= 0.25 && sagitta(24.0) > 0.25);
+    let mut lit = sphere_scene(50.0, 1.0, DVec3::new(0.0, 0.0, 4.0));
+    lit.lights[1] = Light::Directional {
+        shadow: Default::default(),
+        direction: DVec3::new(-1.0, -1.0, -1.0),
+        color: DVec3::ONE,
+        intensity: 1.0,
+        cascades: Default::default(),
+    };
+    let coarsest = |scene: &Scene| {
+        let meshes = shade::budget::object_candidates(scene, 0).into_iter().filter(|c| c.shading != Shading::Raycast);
+        meshes.map(|c| c.segments).min().expect("mesh candidates")
+    };
+    assert_eq!(coarsest(&lit), 32, "lit: the models' domain");
+    let mut unlit = lit.clone();
+    unlit.lights.truncate(1);
+    assert_eq!(coarsest(&unlit), 16, "ambient light only");
+    let mut black = lit.clone();
+    let m = &mut black.materials[0].material;
+    (m.diffuse, m.specular, m.emissive) = (DVec3::ZERO, DVec3::ZERO, DVec3::new(0.2, 0.1, 0.0));
+    assert_eq!(coarsest(&black), 16, "no diffuse or specular reflectance");
+    // And it meets a tight budget as drawn: interior pixels are R_a L_a + emission wherever they are.
+    let mut renderer = common::renderer();
+    for scene in [&unlit, &black] {
+        let budget = planned(scene, 0.5);
+        let frame = renderer.render(&budget.scene).expect("renders");
+        let e = error_of(&budget.scene, &frame);
+        assert!(e <= 0.5 + driver_allowance(&renderer), "p99 {e}: {:?}", budget.report());
+    }
+}

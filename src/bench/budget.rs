@@ -627,7 +627,7 @@ pub fn calibrate(renderer: &mut Renderer, s: Settings) -> Result<String> {
                 let e = budget::Exposure { spare: 0.01, ..budget::exposure(&config, o, set.clone()) };
                 let r = budget::projected_radius(&config, budget::bounds(o));
                 let Some(facets) = budget::facets(o, n, r) else { continue };
-                let samples = model::Samples::new(e, r, model::GRID);
+                let samples = budget::samples(o, e, r, model::GRID);
                 let at = |c: f64| samples.raw_error(o.shading, facets, c) + model::FLOOR_STEPS;
                 let scale = solve_scale(&at, measured.p99);
                 if let Some(dir) = &debug {

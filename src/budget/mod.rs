@@ -34,7 +34,7 @@ pub mod model;
 mod shadows;
 
 pub use cost::CostModel;
-pub use model::{Exposure, Facets, Samples, Surface};
+pub use model::{Exposure, Facets, Samples, Surface, Torus};
 pub use shadows::{SHADOW_SAMPLE_STEP, shadow_choices};
 
 use crate::lighting::f64::LightSet;
@@ -292,24 +292,55 @@ fn model_radius(scene: &Scene, radius_px: f64) -> f64 {
 /// The configurations the planner chooses object `index` of `scene` from (its candidate
 /// space): [`SEGMENTS`] within the models' domain × flat, Gouraud, per-pixel for spheres and
 /// tori, spheres ray-cast too (not with the eye inside their bounds: the proxy cannot draw
-/// the sphere from within); one configuration for planes, cubes and meshes.
+/// the sphere from within); one configuration for planes, cubes and meshes. An object whose
+/// shading is the same at every point ([`uniformly_shaded`]) takes any tessellation whose
+/// outline stays within [`OUTLINE_PX`] of the true one: no interior pixel can change.
 pub fn object_candidates(scene: &Scene, index: usize) -> Vec<Config> {
     let object = &scene.objects[index];
     let radius_px = projected_radius(scene, bounds(object));
     let inside = radius_px.is_infinite();
-    let all = candidates(object, model_radius(scene, radius_px));
+    let domain = if uniformly_shaded(scene, object) { Domain::Outline } else { Domain::Models };
+    let all = candidates(object, model_radius(scene, radius_px), domain);
     all.into_iter().filter(|c| !(inside && c.shading == Shading::Raycast)).collect()
+}
+
+/// Whether `object`'s shading is `R_a L_a` + emission at every point, whatever its normal and
+/// position: no light but ambient ones in the scene, or a material with no diffuse and no
+/// specular reflectance; untextured (only spheres and tori have candidates: no vertex colours).
+pub fn uniformly_shaded(scene: &Scene, object: &Object) -> bool {
+    let named = &scene.materials[object.material];
+    let m = &named.material;
+    let unlit = scene.lights.iter().all(|l| matches!(l, crate::scene::Light::Ambient { .. }));
+    let plain = named.maps.base_color.is_none() && named.maps.emissive.is_none();
+    plain && (unlit || (m.diffuse == DVec3::ZERO && m.specular == DVec3::ZERO))
+}
+
+/// The largest sagitta, in pixels, of a uniformly shaded object's tessellation: its outline
+/// then stays within the pixel next to the true silhouette, which the promise leaves out.
+pub const OUTLINE_PX: f64 = 1.0;
+
+/// Which tessellations an object may take.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Domain {
+    /// Those the error models describe ([`model::Facets::modelled`]).
+    Models,
+    /// Those whose outline stays within [`OUTLINE_PX`] (uniform shading: no model needed).
+    Outline,
 }
 
 /// The shadow-map sides the planner chooses from (powers of two, 256 … [`MAX_BUDGET_SHADOW`]).
 pub const SHADOW_SIDES: [u32; 5] = [256, 512, 1024, 2048, MAX_BUDGET_SHADOW];
 
 /// The configurations an object may take.
-fn candidates(object: &Object, radius_px: f64) -> Vec<Config> {
+fn candidates(object: &Object, radius_px: f64, domain: Domain) -> Vec<Config> {
     let tessellated = |shadings: &[Shading]| {
-        // Within the models' domain; where none is (a surface filling the view), the finest.
+        // Within the domain; where none is (a surface filling the view), the finest.
         let finest = SEGMENTS[SEGMENTS.len() - 1];
-        let modelled = |&&n: &&u32| n == finest || facets(object, n, radius_px).is_some_and(|f| f.modelled());
+        let within = |f: model::Facets| match domain {
+            Domain::Models => f.modelled(),
+            Domain::Outline => f.sagitta_px <= OUTLINE_PX,
+        };
+        let modelled = |&&n: &&u32| n == finest || facets(object, n, radius_px).is_some_and(within);
         SEGMENTS
             .iter()
             .filter(modelled)
@@ -349,10 +380,27 @@ pub fn facets(object: &Object, segments: u32, radius_px: f64) -> Option<model::F
     match object.shape {
         Shape::Sphere { .. } => Some(model::Facets::of(Surface::Sphere, n, radius_px, radius_px)),
         Shape::Torus { major, minor, .. } => {
-            let tube = radius_px * minor / (major + minor).max(1e-12);
-            Some(model::Facets::of(Surface::Torus, n, radius_px, tube))
+            Some(model::Facets::of(Surface::Torus, n, radius_px, tube_px(major, minor, radius_px)))
         }
         _ => None,
+    }
+}
+
+/// A torus's tube radius in pixels where its outline is `radius_px` in radius.
+fn tube_px(major: f64, minor: f64, radius_px: f64) -> f64 {
+    radius_px * minor / (major + minor).max(1e-12)
+}
+
+/// The models' samples of `object` (a sphere or torus) drawn `radius_px` pixels in radius,
+/// on a `grid`² grid: a torus on its own surface ([`model::Samples::torus`]), anything else as
+/// its bounding sphere ([`model::Samples::new`]).
+pub fn samples(object: &Object, exposure: Exposure, radius_px: f64, grid: usize) -> model::Samples {
+    match object.shape {
+        Shape::Torus { major, minor, .. } => {
+            let torus = model::Torus { to_world: object.transform.matrix(), major, minor };
+            model::Samples::torus(exposure, torus, tube_px(major, minor, radius_px), grid)
+        }
+        _ => model::Samples::new(exposure, radius_px, grid),
     }
 }
 
@@ -433,7 +481,7 @@ fn choose(
     let curved = matches!(object.shape, Shape::Sphere { .. } | Shape::Torus { .. });
     let samples = (curved && radius_px >= 2.0 && !hidden).then(|| {
         let e = Exposure { spare: share.spare, ..exposure(scene, object, listed.select(set)) };
-        model::Samples::new(e, model_px, if count > MANY_LIGHTS { model::GRID / 2 } else { model::GRID })
+        samples(object, e, model_px, if count > MANY_LIGHTS { model::GRID / 2 } else { model::GRID })
     });
     let predict = |c: Config| predict(object, c, samples.as_ref(), model_px);
     let mut note = None;

@@ -12,10 +12,14 @@
 //! the point `(x, y)` of the unit disc has the normal `x t₁ + y t₂ + √(1 − x² − y²) v`. The
 //! samples are the centres of a [`GRID`]² grid over the disc, up to 1.5 px from the silhouette
 //! of `R` pixels (the promise leaves the outer pixel out), each at the point of the object's
-//! bounding sphere with that normal; a torus is modelled by the same normals (its outer half
-//! shows them; its inner half repeats them). At each sample the shading is the lighting maths
-//! itself ([`crate::lighting::f64::shade`], per channel: falloff, cones and windows where the
-//! sample is, the viewer where the eye is; shadows left out).
+//! bounding sphere with that normal. A torus does not show a sphere's normals (seen edge-on it
+//! shows almost only those facing the eye), so it is sampled on its own surface
+//! ([`Samples::torus`]): the centres of a [`GRID`]² grid over its two angles, where the
+//! surface faces the eye and lies over 1.5 px inside the tube's silhouette, each weighted by
+//! the pixels it covers, `dA (n·v) / d²` (the inner half's self-occlusion is not modelled).
+//! At each sample the shading is the lighting maths itself ([`crate::lighting::f64::shade`],
+//! per channel: falloff, cones and windows where the sample is, the viewer where the eye is;
+//! shadows left out).
 //!
 //! **The maths.** A mesh of `N` segments spans `h = 2π/N` radians of its surface per facet
 //! (a sphere's rings span `π/rings`, a torus's tube `2π/rings`: `h` is the larger). Its facets
@@ -30,8 +34,11 @@
 //!   error is the largest change of the encoded shading over normals `δ` away (four directions);
 //! - **flat**: `δ = 0.6 h + g` (the facet normal is off by up to half a facet's diagonal:
 //!   first order);
-//! - **Gouraud**: the shading interpolated between vertices `h/2` either side, against its
-//!   value at the midpoint (`(f(n₋) + f(n₊))/2 − f(n)`, the larger of two directions), plus the
+//! - **Gouraud**: the shading interpolated between vertices `h/2` either side — their normals
+//!   turned by `h/2` and their points moved along the surface by as much (`ρ h/2`, `ρ` the
+//!   surface's world length per radian of facet angle, so a near light's falloff and a near
+//!   eye's view vector change across the facet too) — against its value at the midpoint
+//!   (`(f(x₋, n₋) + f(x₊, n₊))/2 − f(x, n)`, the larger of two directions), plus the
 //!   grazing change over `g`; a highlight narrower than a facet (`≈ 1/√α`) is missed whole;
 //! - **ray-cast** spheres: exact (the floor [`FLOOR_STEPS`] only).
 //!
@@ -44,7 +51,7 @@
 use crate::lighting::f64::{LightSet, Material, shade};
 use crate::output::linear_to_srgb;
 use crate::scene::Shading;
-use glam::DVec3;
+use glam::{DMat3, DMat4, DVec3};
 
 /// The error of a perfect configuration: f32 shading, vertex snapping to 1/256 pixel and
 /// the rasteriser's interpolation, in steps (measured: ray-cast spheres and planes against
@@ -60,10 +67,11 @@ pub const GRID: usize = 40;
 /// facet, most pixels see less. Fitted by `shade bench budget --calibrate` on seeded scenes kept
 /// apart from the proof's (seeds 1000 … 1039, shadows off): per object and grid configuration
 /// with a measured p99 between 0.1 and 8 steps, the scale at which the model's p99 equals the
-/// measured one; these are the 95th percentiles (medians 0.55 / 0.63 / 0.71 and 0.45 / 0.46 /
-/// 0.67: the spread the quantile model leaves is under 3×). No frame-level factor: the frame's
-/// share of pixels is handled by the spare ([`crate::budget::spare_shares`]).
-pub const CALIBRATION: [[f64; 3]; 2] = [[0.74, 1.49, 1.09], [0.81, 1.13, 1.43]];
+/// measured one; these are the 95th percentiles (medians 0.55 / 0.60 / 0.71 and, on the
+/// torus's own samples, 0.41 / 0.44 / 0.50: the spread the quantile model leaves is under 3×).
+/// No frame-level factor: the frame's share of pixels is handled by the spare
+/// ([`crate::budget::spare_shares`]).
+pub const CALIBRATION: [[f64; 3]; 2] = [[0.74, 1.26, 1.09], [0.57, 0.86, 0.91]];
 
 /// The coarsest facet the models are used for, radians: the calibration's errors fall as
 /// `h²` from there on, and grow faster on coarser meshes (a 16-segment torus's tube has
@@ -186,6 +194,23 @@ struct Sample {
     v: DVec3,
     tan_view: f64,
     value: DVec3,
+    /// The share of the object's pixels it stands for, unnormalised.
+    weight: f64,
+    /// The surface's world length per radian of facet angle here (`ρ`: a sphere's radius; on a
+    /// torus the longer of a facet's two sides over the facet angle).
+    spread: f64,
+}
+
+/// A torus as [`Samples::torus`] samples it: local to world, the ring's and the tube's radii
+/// (the ring in the local xz plane about y, as `geometry::shapes::torus` builds it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Torus {
+    /// Local to world.
+    pub to_world: DMat4,
+    /// The ring's radius, local units.
+    pub major: f64,
+    /// The tube's radius, local units.
+    pub minor: f64,
 }
 
 /// An object's samples (see the module's text), evaluated once for all its configurations.
@@ -219,15 +244,72 @@ impl Samples {
                 let p = centre + n * radius;
                 let v = (exposure.eye - p).normalize_or(view);
                 let value = shade_at(&exposure, p, n, v);
-                Sample { x: p, n, rim, across: n.cross(rim), v, tan_view: rho / z.max(1e-9), value }
+                Sample {
+                    x: p,
+                    n,
+                    rim,
+                    across: n.cross(rim),
+                    v,
+                    tan_view: rho / z.max(1e-9),
+                    value,
+                    weight: 1.0,
+                    spread: radius,
+                }
             })
             .collect();
         Self { exposure, samples, tan_reach: reach / (1.0 - reach * reach).sqrt().max(1e-9) }
     }
 
+    /// The samples of a torus whose tube is drawn `tube_px` pixels in radius, on a `grid`² grid
+    /// over its angles: the point `x = M (R (sin φ, 0, cos φ) + r d)`, `d = (sin φ cos θ, sin θ,
+    /// cos φ cos θ)`, its normal `M⁻ᵀ d`, kept where `n·v` is at least the cosine at 1.5 px inside
+    /// the tube's silhouette, weighted by `|M ∂p/∂φ × M ∂p/∂θ| (n·v) / |x − eye|²` (the pixels a
+    /// grid cell covers, up to a constant).
+    pub fn torus(exposure: Exposure, torus: Torus, tube_px: f64, grid: usize) -> Self {
+        let m = DMat3::from_mat4(torus.to_world);
+        let normals = m.inverse().transpose();
+        let reach = (1.0 - 1.5 / tube_px.max(1.5)).max(0.0);
+        let min_facing = (1.0 - reach * reach).sqrt();
+        let angle = |i: usize| std::f64::consts::TAU * (i as f64 + 0.5) / grid as f64;
+        let cells = (0..grid).flat_map(|i| (0..grid).map(move |j| (angle(i), angle(j))));
+        let samples = cells
+            .filter_map(|(phi, theta)| {
+                let ((sp, cp), (st, ct)) = (phi.sin_cos(), theta.sin_cos());
+                let d = DVec3::new(sp * ct, st, cp * ct);
+                let local = DVec3::new(sp, 0.0, cp) * torus.major + d * torus.minor;
+                let along = DVec3::new(cp, 0.0, -sp) * (torus.major + torus.minor * ct);
+                let across = DVec3::new(-sp * st, ct, -cp * st) * torus.minor;
+                let x = torus.to_world.transform_point3(local);
+                let n = (normals * d).try_normalize()?;
+                let to_eye = exposure.eye - x;
+                let v = to_eye.try_normalize()?;
+                let facing = n.dot(v);
+                if facing < min_facing.max(1e-6) {
+                    return None;
+                }
+                let weight = (m * along).cross(m * across).length() * facing / to_eye.length_squared();
+                let rim = (n * facing - v).try_normalize().unwrap_or_else(|| n.any_orthonormal_vector());
+                let tan_view = (1.0 - facing * facing).max(0.0).sqrt() / facing;
+                let value = shade_at(&exposure, x, n, v);
+                // Segments around span h/2 of the ring (rings = segments/2 span h of the tube).
+                let spread = ((m * along).length() / 2.0).max((m * across).length());
+                Some(Sample { x, n, rim, across: n.cross(rim), v, tan_view, value, weight, spread })
+            })
+            .collect();
+        Self { exposure, samples, tan_reach: reach / min_facing.max(1e-9) }
+    }
+
     /// The exposure sampled.
     pub fn exposure(&self) -> &Exposure {
         &self.exposure
+    }
+
+    /// The mean cosine `n·v` between the surface's normal and the view over the object's
+    /// pixels (the samples' weighted mean; a torus seen along its axis from afar: π/4, edge-on:
+    /// π²/16).
+    pub fn mean_facing(&self) -> f64 {
+        let total: f64 = self.samples.iter().map(|s| s.weight).sum();
+        self.samples.iter().map(|s| s.weight * s.n.dot(s.v)).sum::<f64>() / total
     }
 
     /// The error at one sample, in steps, of `facets` shaded `shading` (`scale`: the calibration).
@@ -246,7 +328,11 @@ impl Samples {
             Shading::Phong => normal_error(scale * h * h / 8.0),
             Shading::Flat => normal_error(scale * 0.6 * h),
             Shading::Gouraud => {
-                let mid = |t: DVec3| (f(turned(s.n, t, h / 2.0)) + f(turned(s.n, -t, h / 2.0))) / 2.0;
+                let vertex = |t: DVec3| {
+                    let x = s.x + t * (s.spread * h / 2.0);
+                    shade_at(e, x, turned(s.n, t, h / 2.0), (e.eye - x).normalize_or(s.v))
+                };
+                let mid = |t: DVec3| (vertex(t) + vertex(-t)) / 2.0;
                 let interp = (mid(s.rim) - s.value).abs().max((mid(s.across) - s.value).abs()) * scale;
                 let grazing = (f(turned(s.n, s.rim, graze)) - s.value).abs();
                 steps3(s.value, interp + grazing)
@@ -263,8 +349,9 @@ impl Samples {
         let e = &self.exposure;
         // The cone edge's share of the pixels, each off by the whole step; the samples share the rest.
         let band = if e.cone > 0.0 { cone_band(shading, scale * facets.h).min(1.0) } else { 0.0 };
-        let each = (1.0 - band) / self.samples.len().max(1) as f64;
-        let errors = self.samples.iter().map(|s| (self.error(s, shading, facets, scale), each));
+        let total: f64 = self.samples.iter().map(|s| s.weight).sum();
+        let each = (1.0 - band) / if total > 0.0 { total } else { 1.0 };
+        let errors = self.samples.iter().map(|s| (self.error(s, shading, facets, scale), s.weight * each));
         let mut weighted: Vec<(f64, f64)> = errors.collect();
         weighted.push((steps3(e.base(), DVec3::splat(e.cone)), band));
         quantile(weighted, e.spare)
