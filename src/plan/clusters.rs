@@ -406,7 +406,7 @@ impl ClusterGrid {
                     let s = hit.trailing_zeros();
                     hit &= hit - 1;
                     let cell = first + (mask & ((1 << s) - 1)).count_ones();
-                    if frustum.sphere_meets(self, cell as usize, c, r) {
+                    if frustum.sphere_meets(cell as usize, (tx as usize, ty as usize), c, r) {
                         out.push(cell);
                     }
                 }
@@ -495,6 +495,34 @@ struct Frustum {
     rows: Vec<(f64, f64)>,
     /// Per occupied cluster, its view-space box ([`Frustum::cluster_box`]).
     boxes: Vec<(DVec3, DVec3)>,
+    /// Per tile column and per tile row, the planes through the eye that bound it
+    /// ([`Frustum::sides`]).
+    sides: (Vec<Sides>, Vec<Sides>),
+}
+
+/// The two planes `a = t z` (a = x for a tile column, y for a row) that bound a tile column or
+/// row, their tangents widened by the margin: `(t₀, t₁)` and `√(1 + t²)` of each, which turns
+/// `a − t z` into a distance.
+#[derive(Clone, Copy, Debug)]
+struct Sides {
+    tangents: (f64, f64),
+    norms: (f64, f64),
+}
+
+impl Sides {
+    fn of((a, b): (f64, f64)) -> Self {
+        let tangents = (a - (b - a) * MARGIN, b + (b - a) * MARGIN);
+        let norm = |t: f64| (1.0 + t * t).sqrt();
+        Self { tangents, norms: (norm(tangents.0), norm(tangents.1)) }
+    }
+
+    /// Whether the sphere of radius `r` around `(a, z)` (a = its x or y) reaches inside both
+    /// planes: its signed distance inside the lower (`a ≥ t₀ z`) and the upper (`a ≤ t₁ z`)
+    /// at least `−r`.
+    fn hold(&self, a: f64, z: f64, r: f64) -> bool {
+        let ((t0, t1), (n0, n1)) = (self.tangents, self.norms);
+        (a - t0 * z) / n0 >= -r && -(a - t1 * z) / n1 >= -r
+    }
 }
 
 impl Frustum {
@@ -509,7 +537,10 @@ impl Frustum {
         let columns = (0..grid.tiles.0).map(|i| (nx(i as f64 * t), nx(((i + 1) as f64 * t).min(w)))).collect();
         let rows = (0..grid.tiles.1).map(|j| (ny(((j + 1) as f64 * t).min(h)), ny(j as f64 * t))).collect();
         let view = camera.view();
-        let mut frustum = Self { view, world: view.inverse(), tan_x, tan_y, columns, rows, boxes: Vec::new() };
+        let columns: Vec<(f64, f64)> = columns;
+        let rows: Vec<(f64, f64)> = rows;
+        let sides = (columns.iter().map(|&c| Sides::of(c)).collect(), rows.iter().map(|&r| Sides::of(r)).collect());
+        let mut frustum = Self { view, world: view.inverse(), tan_x, tan_y, columns, rows, boxes: Vec::new(), sides };
         frustum.boxes = (0..grid.occupied.len()).map(|c| frustum.cluster_box(grid, c)).collect();
         frustum
     }
@@ -573,29 +604,17 @@ impl Frustum {
         (lo - pad, hi + pad)
     }
 
-    /// Whether the view-space sphere `(c, r)` can meet cluster `k`: it meets the cluster's
-    /// box, and lies within `r` of each of the four planes through the eye that bound the
-    /// tile (the box of a tile's frustum piece is sheared wide off the axis; the planes are
-    /// not). Both tests are conservative, so both passing is.
-    fn sphere_meets(&self, grid: &ClusterGrid, k: usize, c: DVec3, r: f64) -> bool {
+    /// Whether the view-space sphere `(c, r)` can meet cluster `k` of tile column and row
+    /// `(i, j)`: it meets the cluster's box, and lies within `r` of each of the four planes
+    /// through the eye that bound the tile (the box of a tile's frustum piece is sheared wide
+    /// off the axis; the planes are not). Both tests are conservative, so both passing is.
+    fn sphere_meets(&self, k: usize, (i, j): (usize, usize), c: DVec3, r: f64) -> bool {
         let (lo, hi) = self.boxes[k];
         let nearest = c.clamp(lo, hi);
         if (nearest - c).length_squared() > r * r {
             return false;
         }
-        let ((x0, x1), (y0, y1)) = self.tile_tangents(grid, k);
-        // Signed distance of c inside the plane `a = t z` (a = x or y), with `sign` = 1 for
-        // the lower plane (inside: a ≥ t z), −1 for the upper.
-        let inside = |a: f64, t: f64, sign: f64| sign * (a - t * c.z) / (1.0 + t * t).sqrt() >= -r;
-        inside(c.x, x0, 1.0) && inside(c.x, x1, -1.0) && inside(c.y, y0, 1.0) && inside(c.y, y1, -1.0)
-    }
-
-    /// The tangents `x/z` and `y/z` that bound cluster `k`'s tile (x right, y up), each
-    /// interval widened by the margin.
-    fn tile_tangents(&self, grid: &ClusterGrid, k: usize) -> ((f64, f64), (f64, f64)) {
-        let (i, j, _) = Self::coordinates(grid, k);
-        let widen = |(a, b): (f64, f64)| (a - (b - a) * MARGIN, b + (b - a) * MARGIN);
-        (widen(self.columns[i]), widen(self.rows[j]))
+        self.sides.0[i].hold(c.x, c.z, r) && self.sides.1[j].hold(c.y, c.z, r)
     }
 
     /// Cluster `k`'s bounding sphere in world space (for the spot-cone test).

@@ -115,11 +115,7 @@ impl Occupancy {
         let tan_y = (fov_y_deg.to_radians() / 2.0).tan();
         let size = (grid.size.0 as f64, grid.size.1 as f64);
         let screen = Screen { view, tan: (tan_y * size.0 / size.1, tan_y), size, clip };
-        let slices = grid.slices() as usize;
-        let mut dense = Dense {
-            slices,
-            depths: vec![[f32::INFINITY, f32::NEG_INFINITY]; grid.tiles.0 as usize * grid.tiles.1 as usize * slices],
-        };
+        let mut records = Records::default();
         for object in objects {
             let mut hull = std::collections::HashMap::<u32, (f64, f64)>::new();
             let positions = &object.mesh.positions;
@@ -132,39 +128,97 @@ impl Occupancy {
                         let e = hull.entry(tile).or_insert((lo, hi));
                         *e = (e.0.min(lo), e.1.max(hi));
                     }
-                    false => dense.add(grid, tile, lo, hi),
+                    false => records.push(tile, lo, hi),
                 });
             }
             for (tile, (lo, hi)) in hull {
-                dense.add(grid, tile, lo, hi);
+                records.push(tile, lo, hi);
             }
         }
-        let clusters = dense.depths.iter().enumerate().filter(|(_, d)| d[0] <= d[1]);
-        let split = |k: usize| ((k / slices) as u32, (k % slices) as u32);
-        let clusters = clusters.map(|(k, d)| (split(k).0, split(k).1, (d[0] as f64, d[1] as f64))).collect();
-        Self { clusters }
+        Self { clusters: records.clusters(grid) }
     }
 }
 
-/// Every cluster's depths while they are gathered, tile-major (a tile's slices together),
-/// in `f32` rounded outwards (the bound is widened by far more than `f32`'s precision).
-struct Dense {
-    slices: usize,
-    depths: Vec<[f32; 2]>,
+/// The depths `(tile, lo, hi)` each triangle can shade in each tile it meets, while they are
+/// gathered (sparse: a frame's geometry meets a few of a tile's slices, so a dense tiles ×
+/// slices array would be mostly empty — 44 MB at 2 px tiles of 1280×720).
+#[derive(Default)]
+struct Records {
+    tiles: Vec<u32>,
+    depths: Vec<(f64, f64)>,
 }
 
-impl Dense {
-    /// Records depths `lo ..= hi` in tile `tile`: each slice they meet, its range widened by
-    /// the margin, gets their part within it (so a depth just past a slice's boundary is also
-    /// bounded in the slice before, where the lookup's rounding may put it).
-    fn add(&mut self, grid: &Slicing, tile: u32, lo: f64, hi: f64) {
+impl Records {
+    fn push(&mut self, tile: u32, lo: f64, hi: f64) {
+        self.tiles.push(tile);
+        self.depths.push((lo, hi));
+    }
+
+    /// The occupied clusters, in tile then slice order: the records sorted by tile (a
+    /// counting sort), each tile's slices gathered ([`Tile::add`]).
+    fn clusters(&self, grid: &Slicing) -> Vec<(u32, u32, (f64, f64))> {
+        let tiles = grid.tiles.0 as usize * grid.tiles.1 as usize;
+        let mut start = vec![0u32; tiles + 1];
+        for &t in &self.tiles {
+            start[t as usize + 1] += 1;
+        }
+        for k in 0..tiles {
+            start[k + 1] += start[k];
+        }
+        let mut cursor = start.clone();
+        let mut sorted = vec![(0.0, 0.0); self.depths.len()];
+        for (&t, &d) in self.tiles.iter().zip(&self.depths) {
+            sorted[cursor[t as usize] as usize] = d;
+            cursor[t as usize] += 1;
+        }
+        let mut clusters = Vec::new();
+        for tile in 0..tiles {
+            let range = start[tile] as usize..start[tile + 1] as usize;
+            if range.is_empty() {
+                continue;
+            }
+            let mut gathered = Tile::default();
+            for &(lo, hi) in &sorted[range] {
+                gathered.add(grid, lo, hi);
+            }
+            let mut mask = gathered.mask;
+            while mask != 0 {
+                let s = mask.trailing_zeros();
+                mask &= mask - 1;
+                let d = gathered.depths[s as usize];
+                clusters.push((tile as u32, s, (d[0] as f64, d[1] as f64)));
+            }
+        }
+        clusters
+    }
+}
+
+/// One tile's slices while they are gathered: the mask of those met and their depths, in
+/// `f32` rounded outwards (the bound is widened by far more than `f32`'s precision).
+struct Tile {
+    mask: u32,
+    depths: [[f32; 2]; 32],
+}
+
+impl Default for Tile {
+    fn default() -> Self {
+        Self { mask: 0, depths: [[f32::INFINITY, f32::NEG_INFINITY]; 32] }
+    }
+}
+
+impl Tile {
+    /// Records depths `lo ..= hi`: each slice they meet, its range widened by the margin, gets
+    /// their part within it (so a depth just past a slice's boundary is also bounded in the
+    /// slice before, where the lookup's rounding may put it).
+    fn add(&mut self, grid: &Slicing, lo: f64, hi: f64) {
         let (lo, hi) = (lo * (1.0 - MARGIN), hi * (1.0 + MARGIN));
         for s in grid.slice_of(lo)..=grid.slice_of(hi) {
             let (z0, z1) = grid.slice_depths(s);
             let (a, b) = (lo.max(z0 * (1.0 - MARGIN)), hi.min(z1 * (1.0 + MARGIN)));
             if a <= b {
-                let d = &mut self.depths[tile as usize * self.slices + s as usize];
+                let d = &mut self.depths[s as usize];
                 *d = [d[0].min((a * (1.0 - 1e-6)) as f32), d[1].max((b * (1.0 + 1e-6)) as f32)];
+                self.mask |= 1 << s;
             }
         }
     }
