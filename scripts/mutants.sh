@@ -72,7 +72,7 @@ case "$group" in
     display) files=(src/output/display.rs) tests=(--test=display) ;;
     compare) files=(src/compare/mod.rs) tests=(--test=compare) ;;
     clusters) files=(src/plan/clusters.rs) tests=(--test=many_lights) ;;
-    model) files=(src/budget/model.rs) tests=(--lib) ;;
+    model) files=(src/budget/model.rs) tests=(--lib --test=budget_model) ;;
     all)
         for g in reach display compare clusters model; do
             "$0" core "$g" "$@"
