@@ -129,3 +129,212 @@ fn a_torus_is_sampled_on_its_own_surface_as_it_is_seen() {
     let along_axis = torus_samples(placed, DVec3::new(3.0, -1.0, 2.0 + far)).mean_facing();
     assert!((along_axis - pi / 4.0).abs() < 3e-3, "placed, along its axis: {along_axis}");
 }
+
+/// The sRGB encoding of IEC 61966-2-1, written out here (not the crate's), clamped to [0, 1].
+fn srgb(c: f64) -> f64 {
+    let c = c.clamp(0.0, 1.0);
+    if c <= 0.0031308 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+}
+
+#[test]
+fn the_base_is_the_ambient_reflectance_under_the_ambient_light_plus_emission() {
+    let mut material = Material::phong(DVec3::ZERO, DVec3::ZERO, 1.0);
+    (material.ambient, material.emissive) = (DVec3::new(0.5, 0.2, 0.1), DVec3::new(0.1, 0.0, 0.05));
+    let lights = LightSet { ambient: DVec3::new(0.4, 0.5, 1.0), ..Default::default() };
+    let e =
+        Exposure { material, lights, eye: DVec3::Z, bounds: (DVec3::ZERO, 1.0), blinn: false, cone: 0.0, spare: 0.0 };
+    // (0.5·0.4 + 0.1, 0.2·0.5 + 0, 0.1·1 + 0.05).
+    assert!((e.base() - DVec3::new(0.3, 0.1, 0.15)).abs().max_element() < 1e-12, "{}", e.base());
+}
+
+#[test]
+fn steps_take_the_larger_side_of_the_srgb_curve() {
+    use shade::budget::model::steps;
+    // The curve is concave: below a value it falls faster than it rises above, so the lower side
+    // is the larger; the sign of the error does not matter.
+    let lower = 255.0 * (srgb(0.5) - srgb(0.49));
+    assert!(lower > 255.0 * (srgb(0.51) - srgb(0.5)));
+    assert!((steps(0.5, 0.01) - lower).abs() < 1e-9 && (steps(0.5, -0.01) - lower).abs() < 1e-9);
+    // At black the lower side is clamped away: the upper one, 255 srgb(0.01).
+    assert!((steps(0.0, 0.01) - 255.0 * srgb(0.01)).abs() < 1e-9, "{}", steps(0.0, 0.01));
+}
+
+#[test]
+fn a_per_pixel_cone_edge_moves_by_the_sagitta() {
+    // Flat and Phong shading evaluate the cone per pixel: the chord moves its edge by the
+    // sagitta, a share h²/8 = (π/32)²/8 = 1.2·10⁻³ of the pixels at 64 segments, each off by the
+    // whole step, 255 srgb(0.5) on black.
+    let behind = DVec3::new(0.0, 0.0, -1.0);
+    let step = 255.0 * srgb(0.5);
+    for shading in [Shading::Flat, Shading::Phong] {
+        let at = |spare| lit_sphere(behind, (0.5, 10.0), (0.0, 0.5), spare).raw_error(shading, sphere_facets(64), 1.0);
+        assert!((at(0.001) - step).abs() < 1e-9, "{shading:?}: band 1.2e-3 over a spare of 1e-3: {}", at(0.001));
+        assert_eq!(at(0.0015), 0.0, "{shading:?}: band 1.2e-3 under a spare of 1.5e-3");
+    }
+}
+
+/// A torus of ring 2 and tube 0.5, turned, scaled ×1.5 and moved, seen from close by (6 units),
+/// its tube `tube_px` pixels in radius; a matte grey material and no lights.
+fn placed_torus(tube_px: f64) -> (Samples, glam::DMat4, DVec3) {
+    use glam::DMat4;
+    let to_world = DMat4::from_translation(DVec3::new(1.0, -2.0, 0.5))
+        * DMat4::from_rotation_x(0.7)
+        * DMat4::from_rotation_y(0.3)
+        * DMat4::from_scale(DVec3::splat(1.5));
+    let eye = DVec3::new(1.5, 3.0, 4.0);
+    let material = Material::phong(DVec3::splat(0.5), DVec3::ZERO, 1.0);
+    let bounds = (to_world.transform_point3(DVec3::ZERO), 3.75);
+    let e = Exposure { material, lights: LightSet::default(), eye, bounds, blinn: false, cone: 0.0, spare: 0.01 };
+    let torus = shade::budget::Torus { to_world, major: 2.0, minor: 0.5 };
+    (Samples::torus(e, torus, tube_px, shade::budget::model::GRID), to_world, eye)
+}
+
+#[test]
+fn a_torus_sample_lies_on_the_surface_with_its_normal_tangents_and_pixel_weight() {
+    // In the torus's own frame (x = M p, M = T R · 1.5): p lies on (√(p_x² + p_z²) − R)² + p_y² = r²
+    // with R = 2, r = 0.5; the normal is the rotation of (p − c)/r, c = R (p_x, 0, p_z)/√(p_x² + p_z²)
+    // the nearest ring point; cos θ = (√(p_x² + p_z²) − R)/r. Its cell covers
+    // |∂x/∂φ × ∂x/∂θ| = s² r (R + r cos θ) (s = 1.5) of surface, seen as that × (n·v)/d²; the facet
+    // spans s (R + r cos θ)/2 per radian along the ring (segments = 2 rings) and s r across.
+    let (samples, to_world, eye) = placed_torus(1e6);
+    let (s, big_r, r) = (1.5, 2.0, 0.5);
+    let to_local = to_world.inverse();
+    let rotation = glam::DMat3::from_mat4(to_world) / s;
+    assert!(samples.samples().len() > 500, "{} samples", samples.samples().len());
+    for q in samples.samples() {
+        let p = to_local.transform_point3(q.x);
+        let ring = (p.x * p.x + p.z * p.z).sqrt();
+        assert!(((ring - big_r).powi(2) + p.y * p.y - r * r).abs() < 1e-9, "off the surface: {q:?}");
+        let centre = DVec3::new(p.x, 0.0, p.z) * (big_r / ring);
+        let n = rotation * ((p - centre) / r);
+        assert!((q.n - n).length() < 1e-9, "normal {} against {n}", q.n);
+        let to_eye = eye - q.x;
+        let v = to_eye.normalize();
+        assert!((q.v - v).length() < 1e-12 && n.dot(v) > 0.0, "{q:?}");
+        let facing = n.dot(v);
+        assert!((q.tan_view - (1.0 - facing * facing).sqrt() / facing).abs() < 1e-9 * (1.0 + q.tan_view), "{q:?}");
+        // The rim tangent: unit, on the surface, in the plane of n and v, away from the eye.
+        assert!((q.rim.length() - 1.0).abs() < 1e-12 && q.rim.dot(n).abs() < 1e-12, "{q:?}");
+        assert!(q.rim.dot(n.cross(v)).abs() < 1e-9 && q.rim.dot(v) < 0.0, "{q:?}");
+        assert!((q.across - n.cross(q.rim)).length() < 1e-9, "{q:?}");
+        let cos_theta = (ring - big_r) / r;
+        let weight = s * s * r * (big_r + r * cos_theta) * facing / to_eye.length_squared();
+        assert!((q.weight - weight).abs() < 1e-9 * weight, "weight {} against {weight}", q.weight);
+        let spread = (s * (big_r + r * cos_theta) / 2.0).max(s * r);
+        assert!((q.spread - spread).abs() < 1e-9, "spread {} against {spread}", q.spread);
+    }
+}
+
+#[test]
+fn a_thin_tube_keeps_the_samples_one_and_a_half_pixels_inside_its_silhouette() {
+    // A tube 3 px in radius: the samples reach 1 − 1.5/3 = 0.5 of the way out, where
+    // n·v = √(1 − 0.5²) = √3/2 and tan θ_v = 0.5/(√3/2) = 1/√3; a wide tube reaches nearly the rim.
+    let (thin, _, _) = placed_torus(3.0);
+    let min_facing = 0.75f64.sqrt();
+    assert!(thin.samples().iter().all(|q| q.n.dot(q.v) >= min_facing - 1e-12));
+    assert!(thin.samples().iter().any(|q| q.n.dot(q.v) < 0.9), "the band up to 0.5 is sampled");
+    assert!((thin.tan_reach() - 1.0 / 3.0f64.sqrt()).abs() < 1e-12, "{}", thin.tan_reach());
+    let (wide, _, _) = placed_torus(1e6);
+    assert!(wide.samples().iter().any(|q| q.n.dot(q.v) < 0.2));
+}
+
+#[test]
+fn the_grazing_error_grows_with_the_view_angle_to_the_facets_graze_at_the_outermost_sample() {
+    // Facets whose only error is the grazing one, g = 0.01 rad at the outermost sample: a sample
+    // at view angle θ has its normal off by g tan θ / tan θ_reach towards or away from the rim.
+    // Matte, lit along the view's axis by radiance 1: value 0.2 + 0.5 max(n·l, 0); with no
+    // spare the prediction is the largest error of any sample, by hand from its normal and rim.
+    let s = lit_sphere(DVec3::Z, (0.0, 1.0), (0.4, 0.0), 0.0);
+    let g = 0.01;
+    let facets = Facets { h: 0.0, graze: g, sagitta_px: 0.0 };
+    let value = |n: DVec3| 0.2 + 0.5 * n.z.max(0.0);
+    let expected = s
+        .samples()
+        .iter()
+        .flat_map(|q| {
+            let delta = g * q.tan_view / s.tan_reach();
+            [q.rim, -q.rim].map(|t| {
+                let turned = q.n * delta.cos() + t * delta.sin();
+                255.0 * (srgb(value(turned)) - srgb(value(q.n))).abs()
+            })
+        })
+        .fold(0.0, f64::max);
+    let predicted = s.raw_error(Shading::Phong, facets, 1.0);
+    assert!(expected > 0.1 && (predicted - expected).abs() < 1e-9 * expected, "{predicted} against {expected}");
+}
+
+/// `255 |srgb(v ± d) − srgb(v)|`, the larger side (the model's [`steps`] by hand).
+///
+/// [`steps`]: shade::budget::model::steps
+fn steps_by_hand(v: f64, d: f64) -> f64 {
+    255.0 * (srgb(v + d.abs()) - srgb(v)).max(srgb(v) - srgb(v - d.abs()))
+}
+
+/// `n` turned by `angle` towards the unit tangent `t`.
+fn turned(n: DVec3, t: DVec3, angle: f64) -> DVec3 {
+    n * angle.cos() + t * angle.sin()
+}
+
+#[test]
+fn per_pixel_and_flat_errors_turn_the_normal_by_the_facets_error_and_the_graze() {
+    // Matte, lit from (1, 0.4, 0.2) by radiance 1: value 0.2 + 0.5 max(n·l, 0). At each sample
+    // the normal turns by the facets' own error (per pixel h²/8, flat 0.6 h) across, plus the
+    // graze g tan θ / tan θ_reach towards and away from the rim; with no spare the prediction is
+    // the largest change of any sample.
+    let l = DVec3::new(1.0, 0.4, 0.2).normalize();
+    let s = lit_sphere(l, (0.0, 1.0), (0.4, 0.0), 0.0);
+    let (h, g) = (0.2, 0.01);
+    let facets = Facets { h, graze: g, sagitta_px: 0.0 };
+    let value = |n: DVec3| 0.2 + 0.5 * n.dot(l).max(0.0);
+    for (shading, own) in [(Shading::Phong, h * h / 8.0), (Shading::Flat, 0.6 * h)] {
+        let expected = s
+            .samples()
+            .iter()
+            .flat_map(|q| {
+                let along = own + g * q.tan_view / s.tan_reach();
+                [(q.rim, along), (-q.rim, along), (q.across, own), (-q.across, own)]
+                    .map(|(t, a)| 255.0 * (srgb(value(turned(q.n, t, a))) - srgb(value(q.n))).abs())
+            })
+            .fold(0.0, f64::max);
+        let predicted = s.raw_error(shading, facets, 1.0);
+        assert!(
+            expected > 0.1 && (predicted - expected).abs() < 1e-9 * expected,
+            "{shading:?}: {predicted} against {expected}"
+        );
+    }
+}
+
+#[test]
+fn gouraud_interpolates_between_vertices_half_a_facet_away_in_normal_and_position() {
+    // Matte, under a point light of radiance 2 at (0.5, 1, 2), 1.3 units off the unit sphere:
+    // value(x, n) = 0.2 + 0.5 · 2 max(n·l, 0) / d², l and d from x to the light. The vertices
+    // half a facet either side along a tangent t sit at x ± t ρ h/2 (ρ = 1, the radius) with
+    // their normals turned by ± h/2; the pixel's error is the larger gap of their mean to the
+    // value (along the rim or across) plus the graze's change, in steps, the larger side.
+    let light = DVec3::new(0.5, 1.0, 2.0);
+    let mut s = lit_sphere(DVec3::Z, (0.0, 1.0), (0.4, 0.0), 0.0);
+    let point = shade::lighting::f64::PointLight { position: light, radiance: DVec3::splat(2.0), range: 0.0 };
+    let lights = LightSet { ambient: DVec3::splat(0.4), points: vec![point], ..Default::default() };
+    let e = Exposure { lights, ..s.exposure().clone() };
+    s = Samples::new(e, 100.0, 40);
+    let (h, g) = (0.2, 0.01);
+    let value = |x: DVec3, n: DVec3| {
+        let to_light = light - x;
+        0.2 + 1.0 * n.dot(to_light.normalize()).max(0.0) / to_light.length_squared()
+    };
+    let expected = s
+        .samples()
+        .iter()
+        .map(|q| {
+            let v = value(q.x, q.n);
+            let vertex = |t: DVec3| value(q.x + t * (q.spread * h / 2.0), turned(q.n, t, h / 2.0));
+            let mid = |t: DVec3| (vertex(t) + vertex(-t)) / 2.0;
+            let interp = (mid(q.rim) - v).abs().max((mid(q.across) - v).abs());
+            let graze = g * q.tan_view / s.tan_reach();
+            steps_by_hand(v, interp + (value(q.x, turned(q.n, q.rim, graze)) - v).abs())
+        })
+        .fold(0.0, f64::max);
+    let predicted = s.raw_error(Shading::Gouraud, Facets { h, graze: g, sagitta_px: 0.0 }, 1.0);
+    assert!(s.samples().iter().all(|q| q.spread == 1.0 && value(q.x, q.n) < 1.0));
+    assert!(expected > 0.1 && (predicted - expected).abs() < 1e-9 * expected, "{predicted} against {expected}");
+}

@@ -34,7 +34,7 @@ pub mod model;
 mod shadows;
 
 pub use cost::CostModel;
-pub use model::{Exposure, Facets, Samples, Surface, Torus};
+pub use model::{Exposure, Facets, Sample, Samples, Surface, Torus};
 pub use shadows::{SHADOW_SAMPLE_STEP, shadow_choices};
 
 use crate::lighting::f64::LightSet;

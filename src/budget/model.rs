@@ -183,22 +183,30 @@ pub fn steps(v: f64, delta: f64) -> f64 {
     255.0 * (enc(v + d) - enc(v)).max(enc(v) - enc(v - d))
 }
 
-/// One sample of the visible surface: where it is, its normal, two tangents (`t₁` towards
-/// the rim), towards the eye, `tan θ_v` and the shading there.
+/// One sample of the visible surface (see the module's text), as the error model sees it.
 #[derive(Clone, Copy, Debug)]
-struct Sample {
-    x: DVec3,
-    n: DVec3,
-    rim: DVec3,
-    across: DVec3,
-    v: DVec3,
-    tan_view: f64,
-    value: DVec3,
-    /// The share of the object's pixels it stands for, unnormalised.
-    weight: f64,
+pub struct Sample {
+    /// Where it is, world units.
+    pub x: DVec3,
+    /// The surface's unit normal there.
+    pub n: DVec3,
+    /// The unit tangent towards the rim: in the plane of `n` and `v`, away from the eye.
+    pub rim: DVec3,
+    /// The other unit tangent, `n × rim`.
+    pub across: DVec3,
+    /// The unit vector towards the eye.
+    pub v: DVec3,
+    /// `tan θ_v`, `θ_v` the angle between `n` and `v`.
+    pub tan_view: f64,
+    /// The shading there, linear, per channel.
+    pub value: DVec3,
+    /// The share of the object's pixels it stands for, unnormalised: a sphere's 1 (its grid is
+    /// uniform over the projected disc), a torus's the solid angle `dA (n·v) / d²` of its cell
+    /// over the cell's `dφ dθ`.
+    pub weight: f64,
     /// The surface's world length per radian of facet angle here (`ρ`: a sphere's radius; on a
     /// torus the longer of a facet's two sides over the facet angle).
-    spread: f64,
+    pub spread: f64,
 }
 
 /// A torus as [`Samples::torus`] samples it: local to world, the ring's and the tube's radii
@@ -302,6 +310,16 @@ impl Samples {
     /// The exposure sampled.
     pub fn exposure(&self) -> &Exposure {
         &self.exposure
+    }
+
+    /// The samples (for reports and tests).
+    pub fn samples(&self) -> &[Sample] {
+        &self.samples
+    }
+
+    /// `tan θ_v` at the outermost sample: where the grazing error reaches [`Facets::graze`].
+    pub fn tan_reach(&self) -> f64 {
+        self.tan_reach
     }
 
     /// The mean cosine `n·v` between the surface's normal and the view over the object's
