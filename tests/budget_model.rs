@@ -310,19 +310,21 @@ fn gouraud_interpolates_between_vertices_half_a_facet_away_in_normal_and_positio
     // value(x, n) = 0.2 + 0.5 · 2 max(n·l, 0) / d², l and d from x to the light. The vertices
     // half a facet either side along a tangent t sit at x ± t ρ h/2 (ρ = 1, the radius) with
     // their normals turned by ± h/2; the pixel's error is the larger gap of their mean to the
-    // value (along the rim or across) plus the graze's change, in steps, the larger side.
+    // value (along the rim or across) plus the graze's change, in steps, the larger side. The
+    // prediction leaves out the worst 5 % (every sample weighs the same; no cone edge, so no
+    // band takes a share): the largest error with more than 5 % of the samples at or above it.
     let light = DVec3::new(0.5, 1.0, 2.0);
     let mut s = lit_sphere(DVec3::Z, (0.0, 1.0), (0.4, 0.0), 0.0);
     let point = shade::lighting::f64::PointLight { position: light, radiance: DVec3::splat(2.0), range: 0.0 };
     let lights = LightSet { ambient: DVec3::splat(0.4), points: vec![point], ..Default::default() };
-    let e = Exposure { lights, ..s.exposure().clone() };
+    let e = Exposure { lights, spare: 0.05, ..s.exposure().clone() };
     s = Samples::new(e, 100.0, 40);
     let (h, g) = (0.2, 0.01);
     let value = |x: DVec3, n: DVec3| {
         let to_light = light - x;
         0.2 + 1.0 * n.dot(to_light.normalize()).max(0.0) / to_light.length_squared()
     };
-    let expected = s
+    let mut errors: Vec<f64> = s
         .samples()
         .iter()
         .map(|q| {
@@ -333,7 +335,12 @@ fn gouraud_interpolates_between_vertices_half_a_facet_away_in_normal_and_positio
             let graze = g * q.tan_view / s.tan_reach();
             steps_by_hand(v, interp + (value(q.x, turned(q.n, q.rim, graze)) - v).abs())
         })
-        .fold(0.0, f64::max);
+        .collect();
+    errors.sort_by(|a, b| b.total_cmp(a));
+    let n = errors.len() as f64;
+    assert!((0.05 * n - (0.05 * n).round()).abs() > 0.01, "5 % of {n} samples falls between two of them");
+    let expected = (0..errors.len()).find(|&i| (i + 1) as f64 / n > 0.05).map_or(0.0, |i| errors[i]);
+    assert!(expected < errors[0], "the worst 5 % are left out");
     let predicted = s.raw_error(Shading::Gouraud, Facets { h, graze: g, sagitta_px: 0.0 }, 1.0);
     assert!(s.samples().iter().all(|q| q.spread == 1.0 && value(q.x, q.n) < 1.0));
     assert!(expected > 0.1 && (predicted - expected).abs() < 1e-9 * expected, "{predicted} against {expected}");
