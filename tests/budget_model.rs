@@ -345,3 +345,25 @@ fn gouraud_interpolates_between_vertices_half_a_facet_away_in_normal_and_positio
     assert!(s.samples().iter().all(|q| q.spread == 1.0 && value(q.x, q.n) < 1.0));
     assert!(expected > 0.1 && (predicted - expected).abs() < 1e-9 * expected, "{predicted} against {expected}");
 }
+
+#[test]
+fn the_prediction_is_the_raw_error_at_its_surface_and_shadings_calibration_plus_the_floor() {
+    use shade::budget::model::{CALIBRATION, FLOOR_STEPS, HALF_FLOOR_STEPS, scale};
+    // The table's rows are the surfaces (sphere, torus), its columns flat, Gouraud, Phong.
+    let s = lit_sphere(DVec3::new(1.0, 1.0, 1.0), (0.3, 20.0), (0.4, 0.0), 0.01);
+    let f = sphere_facets(32);
+    let shadings = [Shading::Flat, Shading::Gouraud, Shading::Phong];
+    for (row, surface) in [Surface::Sphere, Surface::Torus].into_iter().enumerate() {
+        for (column, shading) in shadings.into_iter().enumerate() {
+            let k = CALIBRATION[row][column];
+            assert_eq!(scale(surface, shading), k, "{surface:?} {shading:?}");
+            let expected = s.raw_error(shading, f, k) + FLOOR_STEPS;
+            assert!(expected > 0.1 && s.predicted(surface, shading, f) == expected, "{surface:?} {shading:?}");
+        }
+        assert_eq!(scale(surface, Shading::Raycast), 0.0);
+        assert_eq!(s.predicted(surface, Shading::Raycast, f), FLOOR_STEPS);
+    }
+    // f16's floor: a relative error of 3·10⁻³ through the sRGB curve's largest v · srgb'(v),
+    // 1.055/2.4 at v = 1 (rounded to 0.44 in the constant).
+    assert!((HALF_FLOOR_STEPS - 255.0 * 1.055 / 2.4 * 3e-3).abs() < 1e-3, "{HALF_FLOOR_STEPS}");
+}
