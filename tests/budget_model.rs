@@ -242,25 +242,29 @@ fn a_thin_tube_keeps_the_samples_one_and_a_half_pixels_inside_its_silhouette() {
 fn the_grazing_error_grows_with_the_view_angle_to_the_facets_graze_at_the_outermost_sample() {
     // Facets whose only error is the grazing one, g = 0.01 rad at the outermost sample: a sample
     // at view angle θ has its normal off by g tan θ / tan θ_reach towards or away from the rim.
-    // Matte, lit along the view's axis by radiance 1: value 0.2 + 0.5 max(n·l, 0); with no
-    // spare the prediction is the largest error of any sample, by hand from its normal and rim.
-    let s = lit_sphere(DVec3::Z, (0.0, 1.0), (0.4, 0.0), 0.0);
-    let g = 0.01;
-    let facets = Facets { h: 0.0, graze: g, sagitta_px: 0.0 };
-    let value = |n: DVec3| 0.2 + 0.5 * n.z.max(0.0);
-    let expected = s
-        .samples()
-        .iter()
-        .flat_map(|q| {
-            let delta = g * q.tan_view / s.tan_reach();
-            [q.rim, -q.rim].map(|t| {
-                let turned = q.n * delta.cos() + t * delta.sin();
-                255.0 * (srgb(value(turned)) - srgb(value(q.n))).abs()
+    // Matte, lit by radiance 1 along the view's axis (turning towards the rim darkens most) or
+    // across it (at the rim turning towards the centre darkens most): value 0.2 + 0.5 max(n·l, 0);
+    // with no spare the prediction is the largest error of any sample, by hand from its normal
+    // and rim.
+    for l in [DVec3::Z, DVec3::X] {
+        let s = lit_sphere(l, (0.0, 1.0), (0.4, 0.0), 0.0);
+        let g = 0.01;
+        let facets = Facets { h: 0.0, graze: g, sagitta_px: 0.0 };
+        let value = |n: DVec3| 0.2 + 0.5 * n.dot(l).max(0.0);
+        let expected = s
+            .samples()
+            .iter()
+            .flat_map(|q| {
+                let delta = g * q.tan_view / s.tan_reach();
+                [q.rim, -q.rim].map(|t| 255.0 * (srgb(value(turned(q.n, t, delta))) - srgb(value(q.n))).abs())
             })
-        })
-        .fold(0.0, f64::max);
-    let predicted = s.raw_error(Shading::Phong, facets, 1.0);
-    assert!(expected > 0.1 && (predicted - expected).abs() < 1e-9 * expected, "{predicted} against {expected}");
+            .fold(0.0, f64::max);
+        let predicted = s.raw_error(Shading::Phong, facets, 1.0);
+        assert!(
+            expected > 0.1 && (predicted - expected).abs() < 1e-9 * expected,
+            "{l}: {predicted} against {expected}"
+        );
+    }
 }
 
 /// `255 |srgb(v ± d) − srgb(v)|`, the larger side (the model's [`steps`] by hand).
@@ -268,6 +272,23 @@ fn the_grazing_error_grows_with_the_view_angle_to_the_facets_graze_at_the_outerm
 /// [`steps`]: shade::budget::model::steps
 fn steps_by_hand(v: f64, d: f64) -> f64 {
     255.0 * (srgb(v + d.abs()) - srgb(v)).max(srgb(v) - srgb(v - d.abs()))
+}
+
+/// The largest error with more than `spare` of the weight at or above it, the samples sharing
+/// `1 − band` equally and a cone's band weighing `band` at `band_error` (the quantile the
+/// model's text defines).
+fn quantile_by_hand(errors: &[f64], (band_error, band): (f64, f64), spare: f64) -> f64 {
+    let each = (1.0 - band) / errors.len() as f64;
+    let mut all: Vec<(f64, f64)> = errors.iter().map(|&e| (e, each)).collect();
+    all.push((band_error, band));
+    all.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut above = 0.0;
+    all.into_iter()
+        .find(|&(_, w)| {
+            above += w;
+            above > spare
+        })
+        .map_or(0.0, |(e, _)| e)
 }
 
 /// `n` turned by `angle` towards the unit tangent `t`.
@@ -306,23 +327,29 @@ fn per_pixel_and_flat_errors_turn_the_normal_by_the_facets_error_and_the_graze()
 
 #[test]
 fn gouraud_interpolates_between_vertices_half_a_facet_away_in_normal_and_position() {
-    // Matte, under a point light of radiance 2 at (0.5, 1, 2), 1.3 units off the unit sphere:
-    // value(x, n) = 0.2 + 0.5 · 2 max(n·l, 0) / d², l and d from x to the light. The vertices
+    // Under a point light of radiance 1.5 at (0.5, 1, 2), 1.3 units off the unit sphere, seen
+    // from (0, 0, 5): value(x, n) = 0.2 + 1.5 (0.5 max(n·l, 0) + 0.3 max(v·r, 0)²⁰ [n·l > 0]) / d²,
+    // l and d from x to the light, v from x to the eye, r = 2 (n·l) n − l. The vertices
     // half a facet either side along a tangent t sit at x ± t ρ h/2 (ρ = 1, the radius) with
     // their normals turned by ± h/2; the pixel's error is the larger gap of their mean to the
-    // value (along the rim or across) plus the graze's change, in steps, the larger side. The
-    // prediction leaves out the worst 5 % (every sample weighs the same; no cone edge, so no
-    // band takes a share): the largest error with more than 5 % of the samples at or above it.
+    // value (along the rim or across) plus the change over the graze, both at the calibration's
+    // scale (0.8 here), in steps, the larger side. The prediction leaves out the worst 5 % (every
+    // sample weighs the same; no cone edge, so no band takes a share): the largest error with
+    // more than 5 % of the samples at or above it.
     let light = DVec3::new(0.5, 1.0, 2.0);
-    let mut s = lit_sphere(DVec3::Z, (0.0, 1.0), (0.4, 0.0), 0.0);
-    let point = shade::lighting::f64::PointLight { position: light, radiance: DVec3::splat(2.0), range: 0.0 };
+    let mut s = lit_sphere(DVec3::Z, (0.3, 20.0), (0.4, 0.0), 0.0);
+    let point = shade::lighting::f64::PointLight { position: light, radiance: DVec3::splat(1.5), range: 0.0 };
     let lights = LightSet { ambient: DVec3::splat(0.4), points: vec![point], ..Default::default() };
     let e = Exposure { lights, spare: 0.05, ..s.exposure().clone() };
     s = Samples::new(e, 100.0, 40);
     let (h, g) = (0.2, 0.01);
+    let eye = DVec3::new(0.0, 0.0, 5.0);
     let value = |x: DVec3, n: DVec3| {
-        let to_light = light - x;
-        0.2 + 1.0 * n.dot(to_light.normalize()).max(0.0) / to_light.length_squared()
+        let (to_light, v) = (light - x, (eye - x).normalize());
+        let l = to_light.normalize();
+        let n_l = n.dot(l);
+        let specular = if n_l > 0.0 { 0.3 * v.dot(2.0 * n_l * n - l).max(0.0).powi(20) } else { 0.0 };
+        0.2 + 1.5 * (0.5 * n_l.max(0.0) + specular) / to_light.length_squared()
     };
     let mut errors: Vec<f64> = s
         .samples()
@@ -331,19 +358,29 @@ fn gouraud_interpolates_between_vertices_half_a_facet_away_in_normal_and_positio
             let v = value(q.x, q.n);
             let vertex = |t: DVec3| value(q.x + t * (q.spread * h / 2.0), turned(q.n, t, h / 2.0));
             let mid = |t: DVec3| (vertex(t) + vertex(-t)) / 2.0;
-            let interp = (mid(q.rim) - v).abs().max((mid(q.across) - v).abs());
-            let graze = g * q.tan_view / s.tan_reach();
+            let interp = (mid(q.rim) - v).abs().max((mid(q.across) - v).abs()) * 0.8;
+            let graze = 0.8 * g * q.tan_view / s.tan_reach();
             steps_by_hand(v, interp + (value(q.x, turned(q.n, q.rim, graze)) - v).abs())
         })
         .collect();
     errors.sort_by(|a, b| b.total_cmp(a));
     let n = errors.len() as f64;
     assert!((0.05 * n - (0.05 * n).round()).abs() > 0.01, "5 % of {n} samples falls between two of them");
-    let expected = (0..errors.len()).find(|&i| (i + 1) as f64 / n > 0.05).map_or(0.0, |i| errors[i]);
+    let expected = quantile_by_hand(&errors, (0.0, 0.0), 0.05);
     assert!(expected < errors[0], "the worst 5 % are left out");
-    let predicted = s.raw_error(Shading::Gouraud, Facets { h, graze: g, sagitta_px: 0.0 }, 1.0);
+    let facets = Facets { h, graze: g, sagitta_px: 0.0 };
+    let predicted = s.raw_error(Shading::Gouraud, facets, 0.8);
     assert!(s.samples().iter().all(|q| q.spread == 1.0 && value(q.x, q.n) < 1.0));
     assert!(expected > 0.1 && (predicted - expected).abs() < 1e-9 * expected, "{predicted} against {expected}");
+    // A hard cone edge of 0.3 over the base 0.2: a band of 0.8 h = 0.16 of the pixels (Gouraud
+    // evaluates the cone per vertex), each off by steps(0.2, 0.3), more than any sample; the
+    // samples share the other 0.84. Leaving out 20 %, the quantile falls among the samples.
+    let band = (steps_by_hand(0.2, 0.3), 0.8 * h);
+    assert!(band.0 > errors[0]);
+    let expected = quantile_by_hand(&errors, band, 0.2);
+    let banded = Samples::new(Exposure { cone: 0.3, spare: 0.2, ..s.exposure().clone() }, 100.0, 40);
+    let predicted = banded.raw_error(Shading::Gouraud, facets, 0.8);
+    assert!(expected < band.0 && (predicted - expected).abs() < 1e-9 * expected, "{predicted} against {expected}");
 }
 
 #[test]
