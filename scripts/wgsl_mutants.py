@@ -61,7 +61,7 @@ TESTS = {
         ("gpu_vs_cpu", []),
         ("stability", []),
     ],
-    "shadow.wgsl": [("lighting_parity", ["wgsl_shadow_lookup_matches_rust"])]
+    "shadow.wgsl": [("lighting_parity", ["wgsl_shadow_lookup_matches_rust", "wgsl_shadow_lookup_guards_match_rust"])]
     + each(
         "shadows",
         "shadow_passes_only_for_lights_that_ask",
@@ -193,6 +193,9 @@ def is_operand_end(t: Tok) -> bool:
     return (t.kind in ("ident", "number") and t.text not in KEYWORDS) or t.text in (")", "]")
 
 
+F32_MAX = 3.4028234663852886e38
+
+
 def f32(x: float) -> float:
     return struct.unpack("<f", struct.pack("<f", x))[0]
 
@@ -287,7 +290,8 @@ def mutants_of(src: str, quick: bool) -> list[Mutant]:
             if is_float:
                 x = f32(float(body))
                 values = [] if quick else [f32_step(x, True), f32_step(x, False)]
-                values.append(f32(2 * x))
+                if abs(2 * x) <= F32_MAX:  # twice the largest f32 is no f32 literal: no mutant
+                    values.append(f32(2 * x))
                 for v in values:
                     out.append(Mutant("constant", t.start, t.end, f32_literal(v) + suffix))
             else:
@@ -333,6 +337,13 @@ def build(names: list[str]) -> None:
     missing = [n for n in names if n not in BINARIES]
     if missing:
         sys.exit(f"cargo built no test binary for {missing}")
+
+
+def listed_tests(name: str, filters: list[str], env: dict) -> int:
+    """How many tests of binary `name` the exact `filters` name (a filter naming none would pass)."""
+    args = [str(BINARIES[name]), "--list", *filters, "--exact"]
+    out = subprocess.run(args, env=env, cwd=ROOT, capture_output=True, text=True).stdout
+    return sum(line.endswith(": test") for line in out.splitlines())
 
 
 def run_binary(name: str, filters: list[str], env: dict, timeout: float) -> tuple[str, float]:
@@ -384,6 +395,8 @@ def main() -> int:
     # Clean runs: each binary must pass unmutated; its time sets its timeout.
     clean: dict[tuple, float] = {}
     for n, flt in sorted({(n, tuple(flt)) for f in files for n, flt in TESTS[f]} | {(n, tuple(flt)) for n, flt in gate}):
+        if flt and listed_tests(n, list(flt), base_env) != len(flt):
+            sys.exit(f"{n}: the filters {' '.join(flt)} do not each name one test")
         verdict, secs = run_binary(n, list(flt), base_env, 1200)
         if verdict != "pass":
             sys.exit(f"{n} {' '.join(flt)} fails without a mutant: fix that first")

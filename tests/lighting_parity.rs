@@ -388,6 +388,118 @@ fn wgsl_shadow_lookup_matches_rust() {
     }
 }
 
+const LOOKUP_PARITY_MAIN: &str = r#"
+@group(0) @binding(0) var<storage, read> lookup_inputs: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> lookup_outputs: array<vec4<f32>>;
+
+// Per row, in: the four columns of view_proj, the four of its inverse, (x, resolution),
+// (g, texel), (tx, ty, stored, 0); out: (valid, u, v, z), (w, slope, bias),
+// (occludes(lookup, tx, ty, stored), 0, 0, 0).
+@compute @workgroup_size(64)
+fn lookup_parity_main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    if 11u * i + 10u >= arrayLength(&lookup_inputs) {
+        return;
+    }
+    let b = 11u * i;
+    let m = mat4x4<f32>(lookup_inputs[b], lookup_inputs[b + 1u], lookup_inputs[b + 2u], lookup_inputs[b + 3u]);
+    let inv = mat4x4<f32>(lookup_inputs[b + 4u], lookup_inputs[b + 5u], lookup_inputs[b + 6u], lookup_inputs[b + 7u]);
+    let x = lookup_inputs[b + 8u];
+    let g = lookup_inputs[b + 9u];
+    let t = lookup_inputs[b + 10u];
+    let view = ShadowView(m, inv, g.w, x.w, 0u, 0u, vec2<u32>(0u), vec2<u32>(0u));
+    let at = shadow_lookup(view, x.xyz, g.xyz);
+    lookup_outputs[3u * i] = vec4<f32>(select(0.0, 1.0, at.valid), at.u, at.v, at.z);
+    lookup_outputs[3u * i + 1u] = vec4<f32>(at.w, at.slope, at.bias);
+    lookup_outputs[3u * i + 2u] = vec4<f32>(select(0.0, 1.0, at.valid && occludes(at, t.x, t.y, t.z)), 0.0, 0.0, 0.0);
+}
+"#;
+
+/// `shadow_lookup` and `occludes` of `shaders/shadow.wgsl` against their Rust twins: the
+/// frustum guard exactly at its bounds and one ulp past them (an identity view, where device
+/// coordinates are the point's own, so `|x| = 1`, `z = 0` and `z = 1` are exact), each bound
+/// broken alone (a point outside in one coordinate only, half a unit or a whole one past),
+/// points behind and at the eye of a perspective (spot) view and random points with random
+/// normals around it and an orthographic (directional) one. Validity exactly; depth, w, slope
+/// and bias to 1e-5 · max(|rust|, 1), texel coordinates to 1e-5 of the map's side; occlusion
+/// exactly, away from its boundary (10⁻⁴ in depth).
+#[test]
+fn wgsl_shadow_lookup_guards_match_rust() {
+    use glam::camera::rh::proj::directx as proj;
+    use glam::{Mat4, Vec3};
+    use lit::ShadowView;
+    let identity =
+        ShadowView { view_proj: Mat4::IDENTITY, inverse: Mat4::IDENTITY, texel: 0.01, resolution: 512.0, softness: 0 };
+    let eye = Vec3::new(0.5, 4.0, 1.0);
+    let look = glam::camera::rh::view::look_at_mat4(eye, Vec3::ZERO, Vec3::Y);
+    let spot = proj::perspective(1.2, 1.0, 0.1, 20.0) * look;
+    let spot = ShadowView { view_proj: spot, inverse: spot.inverse(), texel: 2e-3, resolution: 1024.0, softness: 0 };
+    let sun = proj::orthographic(-3.0, 3.0, -3.0, 3.0, 0.5, 12.0) * look;
+    let sun =
+        ShadowView { view_proj: sun, inverse: sun.inverse(), texel: 6.0 / 2048.0, resolution: 2048.0, softness: 0 };
+    let past = 1.0 + f32::EPSILON;
+    let values = [0.25, 1.0, -1.0, past, -past, 1.5, -1.5, 2.0, -2.0];
+    let depths = [0.5, 0.0, 1.0, -f32::EPSILON, past, -0.5, 1.5, 2.0];
+    let mut rows: Vec<(ShadowView, Vec3, Vec3, [f32; 3])> = Vec::new();
+    for &x in &values {
+        for &y in &values {
+            for &z in &depths {
+                rows.push((identity, Vec3::new(x, y, z), Vec3::ZERO, [200.0, 300.0, 0.25]));
+            }
+        }
+    }
+    rows.push((spot, eye, Vec3::Y, [0.0; 3]));
+    rows.push((spot, eye + Vec3::new(0.0, 1.0, 0.5), Vec3::Y, [0.0; 3]));
+    let mut rng = Rng::new(0x9E37_79B9_7F4A_7C15);
+    let mut signed = move || rng.unit_f32() * 2.0 - 1.0;
+    for k in 0..600 {
+        let view = if k % 2 == 0 { spot } else { sun };
+        let x = Vec3::new(signed() * 4.0, signed() * 4.0 + 1.0, signed() * 4.0);
+        let g = Vec3::new(signed(), signed(), signed()).normalize_or(Vec3::Y);
+        let (tx, ty) = ((signed() * 0.5 + 0.5) * view.resolution, (signed() * 0.5 + 0.5) * view.resolution);
+        rows.push((view, x, g, [tx, ty, signed() * 0.5 + 0.5]));
+    }
+    let mut inputs: Vec<[f32; 4]> = Vec::new();
+    for (view, x, g, t) in &rows {
+        inputs.extend(view.view_proj.to_cols_array_2d());
+        inputs.extend(view.inverse.to_cols_array_2d());
+        inputs.push([x.x, x.y, x.z, view.resolution]);
+        inputs.push([g.x, g.y, g.z, view.texel]);
+        inputs.push([t[0], t[1], t[2], 0.0]);
+    }
+    let n = rows.len();
+    let source = [shade::shader::library_source(), shadow_wgsl(), LOOKUP_PARITY_MAIN.to_owned()].join("\n");
+    shade::shader::validate("lookup parity", &source).expect("the lookup parity harness validates");
+    let bytes = common::run_compute(&source, "lookup_parity_main", bytemuck::cast_slice(&inputs), n, n * 48);
+    let gpu: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
+    let close = |a: f32, b: f32| (a - b).abs() <= 1e-5 * b.abs().max(1.0);
+    let (mut valid, mut invalid, mut occluded) = (0, 0, 0);
+    for (i, (view, x, g, t)) in rows.iter().enumerate() {
+        let (a, b, c) = (gpu[3 * i], gpu[3 * i + 1], gpu[3 * i + 2]);
+        let what = format!("row {i}: x {x}, g {g}, resolution {}", view.resolution);
+        let Some(want) = lit::shadow_lookup(view, *x, *g) else {
+            assert_eq!(a[0], 0.0, "valid on the GPU only, {what}");
+            invalid += 1;
+            continue;
+        };
+        assert_eq!(a[0], 1.0, "valid in Rust only, {what}");
+        valid += 1;
+        // Texel coordinates: the device coordinates' 1e-5 times the map's side, in texels.
+        let texels = |a: f32, b: f32| (a - b).abs() <= 1e-5 * view.resolution;
+        assert!(texels(a[1], want.u) && texels(a[2], want.v), "u, v {:?} vs {}, {}, {what}", &a[1..3], want.u, want.v);
+        assert!(close(a[3], want.z) && close(b[0], want.w), "z, w {}, {} vs {want:?}, {what}", a[3], b[0]);
+        assert!(close(b[1], want.slope.x) && close(b[2], want.slope.y), "slope {:?} vs {want:?}, {what}", &b[1..3]);
+        assert!(close(b[3], want.bias), "bias {} vs {}, {what}", b[3], want.bias);
+        let z = want.z + want.slope.x * (t[0] - want.u) + want.slope.y * (t[1] - want.v) - want.bias;
+        if (z - t[2]).abs() > 1e-4 {
+            let occludes = lit::occludes(&want, t[0], t[1], t[2]);
+            assert_eq!(c[0], f32::from(u8::from(occludes)), "occludes {t:?}, {what}");
+            occluded += usize::from(occludes);
+        }
+    }
+    assert!(valid > 150 && invalid > 300 && occluded > 20, "{valid} valid, {invalid} outside, {occluded} occluded");
+}
+
 /// `shaders/fragments/cascades.wgsl` as the shaders are built from it (the test hook's file
 /// where there is one, as for [`shadow_wgsl`]).
 fn cascades_wgsl() -> String {
