@@ -404,3 +404,101 @@ fn the_prediction_is_the_raw_error_at_its_surface_and_shadings_calibration_plus_
     // 1.055/2.4 at v = 1 (rounded to 0.44 in the constant).
     assert!((HALF_FLOOR_STEPS - 255.0 * 1.055 / 2.4 * 3e-3).abs() < 1e-3, "{HALF_FLOOR_STEPS}");
 }
+
+/// A cost model that charges only the shadow maps' lookups.
+fn shadow_only() -> shade::budget::CostModel {
+    shade::budget::CostModel {
+        ms_per_ktri: 0.0,
+        ms_per_ktri_light: 0.0,
+        ms_per_mpx: 0.0,
+        ms_per_mpx_light: 0.0,
+        raycast_factor: 0.0,
+        ms_per_kvertex_light: 0.0,
+        mesh_ms_per_list: 0.0,
+        gouraud_ms_per_list: 0.0,
+        raycast_ms_per_list: 0.0,
+        ms_per_mpx_shadow: 160.0,
+        raycast_ms_per_mpx_shadow: 100.0,
+        half_factor: 1.0,
+    }
+}
+
+#[test]
+fn a_shadowed_light_costs_its_lookups_per_covered_pixel_and_nothing_under_gouraud() {
+    // 20 000 pixels = 0.02 Mpx under two shadowed lights: 160 · 2 · 0.02 = 6.4 ms per pixel
+    // shaded, 100 · 2 · 0.02 = 4 ray-cast (the disc's pixels, not the proxy's); Gouraud looks
+    // its maps up per vertex: 0.
+    let model = shadow_only();
+    let cost = |s: Shading, shadows: f64| model.object_ms(s, (2000.0, 1000.0), 2e4, (3.0, 1.0, shadows));
+    for s in [Shading::Flat, Shading::Phong] {
+        assert!((cost(s, 2.0) - 6.4).abs() < 1e-12, "{s:?}: {}", cost(s, 2.0));
+        assert_eq!(cost(s, 0.0), 0.0);
+    }
+    assert!((cost(Shading::Raycast, 2.0) - 4.0).abs() < 1e-12, "{}", cost(Shading::Raycast, 2.0));
+    assert_eq!(cost(Shading::Gouraud, 2.0), 0.0);
+    // And the lavapipe defaults carry the measured slopes.
+    let lavapipe = shade::budget::CostModel::default();
+    assert_eq!((lavapipe.ms_per_mpx_shadow, lavapipe.raycast_ms_per_mpx_shadow), (160.0, 100.0));
+}
+
+/// A unit sphere at the origin (object 0) and one of radius ½ at `other` (object 1), under
+/// `light` with its shadow on where `shadowed`, seen from 8 units.
+fn two_spheres(other: DVec3, light: shade::scene::Light) -> shade::scene::Scene {
+    use shade::scene::{Camera, Object, Scene, Shape, Transform};
+    let mut scene = Scene::new("two", Camera::looking_at(DVec3::new(0.0, 1.0, 8.0), DVec3::ZERO));
+    let m = scene.add_material("m", shade::lighting::f64::Material::phong(DVec3::splat(0.5), DVec3::splat(0.5), 32.0));
+    let sphere = |radius: f64| Shape::Sphere { radius, segments: 32, rings: 16 };
+    scene.objects.push(Object::new(sphere(1.0), m, Transform::default()));
+    let placed = Transform { translate: other, ..Default::default() };
+    scene.objects.push(Object::new(sphere(0.5), m, placed));
+    scene.lights.push(light);
+    scene
+}
+
+fn sun(direction: DVec3, enabled: bool) -> shade::scene::Light {
+    let shadow = shade::scene::Shadow { enabled, ..Default::default() };
+    shade::scene::Light::Directional {
+        cascades: Default::default(),
+        shadow,
+        direction,
+        color: DVec3::ONE,
+        intensity: 1.0,
+    }
+}
+
+fn lamp(position: DVec3) -> shade::scene::Light {
+    let shadow = shade::scene::Shadow { enabled: true, ..Default::default() };
+    shade::scene::Light::Point { shadow, position, color: DVec3::ONE, intensity: 10.0, range: None }
+}
+
+#[test]
+fn a_sphere_a_shadow_edge_can_fall_on_is_never_planned_gouraud() {
+    use shade::budget::{object_candidates, receives_shadow_edge};
+    let gouraud = |scene: &shade::scene::Scene, i: usize| {
+        object_candidates(scene, i).iter().any(|c| c.shading == Shading::Gouraud)
+    };
+    // The small sphere 3 units above the unit one, the sun overhead: it shadows the unit
+    // sphere (the ray up from its top passes through it), which shadows nothing of it (it is
+    // below); a convex sphere's own shadow is its unlit side.
+    let above = two_spheres(DVec3::new(0.0, 3.0, 0.0), sun(-DVec3::Y, true));
+    assert!(receives_shadow_edge(&above, 0) && !receives_shadow_edge(&above, 1));
+    assert!(!gouraud(&above, 0) && gouraud(&above, 1));
+    // Beside it instead, 2 units off the vertical through the unit sphere's centre (more than
+    // the radii's 1.5 plus two texels of the 256² map fitted to the scene): no shadow.
+    let beside = two_spheres(DVec3::new(2.0, 3.0, 0.0), sun(-DVec3::Y, true));
+    assert!(!receives_shadow_edge(&beside, 0) && gouraud(&beside, 0));
+    // Just inside the radii's reach (1.4 off the vertical): the unit sphere's edge can be.
+    let grazing = two_spheres(DVec3::new(1.4, 3.0, 0.0), sun(-DVec3::Y, true));
+    assert!(receives_shadow_edge(&grazing, 0));
+    // The sun's shadow off: Gouraud is a candidate again.
+    let off = two_spheres(DVec3::new(0.0, 3.0, 0.0), sun(-DVec3::Y, false));
+    assert!(!receives_shadow_edge(&off, 0) && gouraud(&off, 0));
+    // A shadowed point light 6 units up: the small sphere, 3 units below it on the axis, stands
+    // in front of the unit sphere; moved 2.5 units off the axis it is 39.8° from the light's
+    // line to the unit sphere, past its own asin(0.5/3.905) = 7.4°, the unit sphere's
+    // asin(1/6) = 9.6° and two texels: it hides none of it.
+    let lit = two_spheres(DVec3::new(0.0, 3.0, 0.0), lamp(DVec3::new(0.0, 6.0, 0.0)));
+    assert!(receives_shadow_edge(&lit, 0) && !receives_shadow_edge(&lit, 1));
+    let away = two_spheres(DVec3::new(2.5, 3.0, 0.0), lamp(DVec3::new(0.0, 6.0, 0.0)));
+    assert!(!receives_shadow_edge(&away, 0));
+}

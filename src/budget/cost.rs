@@ -4,7 +4,9 @@
 //!
 //! ```text
 //! cost = (t_tri + t_tri_light · lights) · triangles + (t_px + t_px_light · lights) · pixels
+//!          + t_px_shadow · shadows · pixels
 //!   ray-cast: t_tri · 12 + f_ray · (t_px + t_px_light · lights) · proxy pixels + t_ray_list · lists
+//!             + t_ray_shadow · shadows · pixels
 //!   Gouraud:  t_tri · triangles + t_px · pixels + t_vertex_light · vertices · lights + t_gouraud_list · lists
 //!   per-pixel meshes add t_mesh_list · lists
 //! ```
@@ -19,6 +21,14 @@
 //! Gouraud or ray-cast object's list drops only exact zeros the plan reads the whole arrays
 //! instead ([`crate::plan::lights::reads_arrays`]) and `lists` is 0 for it: measured on lavapipe
 //! (2 shared cores), 1.9–2.2 → 0.00 ms per list Gouraud, 2.9–3.0 → 0.05–0.09 ms ray-cast.
+//!
+//! `shadows` are the shadowed lights reaching the object: each adds a map lookup (the normal
+//! offset, the view's two matrix products, a 2 × 2 bilinear comparison) at every covered pixel
+//! — a ray-cast sphere's at the pixels its ray hits, not its proxy's. On lavapipe a lookup costs
+//! far more than a light's evaluation (`shade bench budget --calibrate`: 120–200 ms/Mpx per
+//! shadowed light on meshes, 70–125 ray-cast, against 1.9 per light), and nothing per object
+//! besides (−0.1 … 0.2 ms). A Gouraud object looks its maps up at its vertices, which measured
+//! nothing (0.0 ± 0.03 ms per megapixel and per object): not in the model.
 
 use crate::scene::Shading;
 
@@ -50,6 +60,10 @@ pub struct CostModel {
     pub gouraud_ms_per_list: f64,
     /// Per light list per ray-cast object (see the module's text).
     pub raycast_ms_per_list: f64,
+    /// Per megapixel per shadowed light, a per-pixel (flat or Phong) mesh's map lookups.
+    pub ms_per_mpx_shadow: f64,
+    /// Per megapixel (of the sphere's disc) per shadowed light, a ray-cast sphere's map lookups.
+    pub raycast_ms_per_mpx_shadow: f64,
     /// f16 reflectance's per-light cost over f32's (1: no faster, f16 is never chosen;
     /// `shade bench accuracy` on lavapipe: 12.6 against 7.5 ms).
     pub half_factor: f64,
@@ -60,7 +74,8 @@ impl Default for CostModel {
     /// 2 cores): triangles 0.123 ms/k trivially shaded and 0.171 lit with 8 lights, pixels
     /// 5.8 ms/Mpx trivially shaded and 20.7 lit with 8 lights; the ray-cast factor from
     /// `shade bench accuracy` on the same machine; the light lists' from `shade bench budget
-    /// --calibrate` (0.15 per-pixel, 0.9 Gouraud, 1.2 ray-cast ms).
+    /// --calibrate` (0.15 per-pixel, 0.9 Gouraud, 1.2 ray-cast ms), the shadows' from its
+    /// shadowed light (two runs: per-pixel meshes 117–198 ms/Mpx, ray-cast 69–124).
     fn default() -> Self {
         Self {
             ms_per_ktri: 0.123,
@@ -72,6 +87,8 @@ impl Default for CostModel {
             mesh_ms_per_list: 0.15,
             gouraud_ms_per_list: 0.9,
             raycast_ms_per_list: 1.2,
+            ms_per_mpx_shadow: 160.0,
+            raycast_ms_per_mpx_shadow: 100.0,
             half_factor: 1.0,
         }
     }
@@ -106,6 +123,8 @@ impl CostModel {
             ("mesh_ms_per_list", self.mesh_ms_per_list),
             ("gouraud_ms_per_list", self.gouraud_ms_per_list),
             ("raycast_ms_per_list", self.raycast_ms_per_list),
+            ("ms_per_mpx_shadow", self.ms_per_mpx_shadow),
+            ("raycast_ms_per_mpx_shadow", self.raycast_ms_per_mpx_shadow),
         ];
         let mut errors: Vec<crate::FieldError> = fields
             .iter()
@@ -133,13 +152,14 @@ impl CostModel {
     }
 
     /// The cost of drawing `triangles` (with `vertices`) over `pixels` with `lights`
-    /// evaluated per fragment (or per vertex), `lists` light lists looped over, shaded `shading`.
+    /// evaluated per fragment (or per vertex), `lists` light lists looped over and `shadows`
+    /// of the lights shadowed, shaded `shading`.
     pub fn object_ms(
         &self,
         shading: Shading,
         (triangles, vertices): (f64, f64),
         pixels: f64,
-        (lights, lists): (f64, f64),
+        (lights, lists, shadows): (f64, f64, f64),
     ) -> f64 {
         let (ktri, mpx) = (triangles / 1e3, pixels / 1e6);
         let lit = |mpx: f64| mpx * (self.ms_per_mpx + self.ms_per_mpx_light * lights);
@@ -147,7 +167,10 @@ impl CostModel {
             Shading::Raycast => {
                 // The proxy cube covers 6/π of the disc on average (Cauchy: a quarter of its surface).
                 let proxy = mpx * 6.0 / std::f64::consts::PI;
-                self.ms_per_ktri * ktri + self.raycast_factor * lit(proxy) + self.raycast_ms_per_list * lists
+                self.ms_per_ktri * ktri
+                    + self.raycast_factor * lit(proxy)
+                    + self.raycast_ms_per_list * lists
+                    + self.raycast_ms_per_mpx_shadow * shadows * mpx
             }
             Shading::Gouraud => {
                 let per_vertex = self.ms_per_kvertex_light * vertices / 1e3 * lights;
@@ -155,7 +178,7 @@ impl CostModel {
             }
             Shading::Flat | Shading::Phong => {
                 let per_triangle = (self.ms_per_ktri + self.ms_per_ktri_light * lights) * ktri;
-                per_triangle + lit(mpx) + self.mesh_ms_per_list * lists
+                per_triangle + lit(mpx) + self.mesh_ms_per_list * lists + self.ms_per_mpx_shadow * shadows * mpx
             }
         }
     }

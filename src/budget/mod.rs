@@ -35,7 +35,7 @@ mod shadows;
 
 pub use cost::CostModel;
 pub use model::{Exposure, Facets, Sample, Samples, Surface, Torus};
-pub use shadows::{SHADOW_SAMPLE_STEP, shadow_choices};
+pub use shadows::{SHADOW_SAMPLE_STEP, receives_shadow_edge, shadow_choices};
 
 use crate::lighting::f64::LightSet;
 pub use crate::plan::Capabilities;
@@ -292,7 +292,8 @@ fn model_radius(scene: &Scene, radius_px: f64) -> f64 {
 /// The configurations the planner chooses object `index` of `scene` from (its candidate
 /// space): [`SEGMENTS`] within the models' domain × flat, Gouraud, per-pixel for spheres and
 /// tori, spheres ray-cast too (not with the eye inside their bounds: the proxy cannot draw
-/// the sphere from within); one configuration for planes, cubes and meshes. An object whose
+/// the sphere from within), not Gouraud where a shadow edge can fall on it
+/// ([`receives_shadow_edge`]); one configuration for planes, cubes and meshes. An object whose
 /// shading is the same at every point ([`uniformly_shaded`]) takes any tessellation whose
 /// outline stays within [`OUTLINE_PX`] of the true one: no interior pixel can change.
 pub fn object_candidates(scene: &Scene, index: usize) -> Vec<Config> {
@@ -301,7 +302,9 @@ pub fn object_candidates(scene: &Scene, index: usize) -> Vec<Config> {
     let inside = radius_px.is_infinite();
     let domain = if uniformly_shaded(scene, object) { Domain::Outline } else { Domain::Models };
     let all = candidates(object, model_radius(scene, radius_px), domain);
-    all.into_iter().filter(|c| !(inside && c.shading == Shading::Raycast)).collect()
+    let edged = all.iter().any(|c| c.shading == Shading::Gouraud) && receives_shadow_edge(scene, index);
+    let allowed = |c: &Config| !(inside && c.shading == Shading::Raycast) && !(edged && c.shading == Shading::Gouraud);
+    all.into_iter().filter(allowed).collect()
 }
 
 /// Whether `object`'s shading is `R_a L_a` + emission at every point, whatever its normal and
@@ -459,6 +462,7 @@ fn choose(
     let listed = LightList::reaching(set, reach, sphere.0, sphere.1);
     let count = listed.points.len() + listed.spots.len() + set.directionals.len();
     let lights = if half { count as f64 * cost.half_factor } else { count as f64 };
+    let shadows = (listed.shadowed_points + listed.shadowed_spots) as usize + set.shadowed_directionals;
     // The light lists its shader loops over: spots, and point lights where any has a range;
     // none where the plan reads the whole arrays instead (Gouraud and ray-cast objects whose
     // list drops only exact zeros: `plan::lights::reads_arrays`).
@@ -471,7 +475,7 @@ fn choose(
         .into_iter()
         .map(|c| {
             let lists = if arrays(c.shading) { 0.0 } else { lists };
-            (c, cost.object_ms(c.shading, work(object, c), pixels, (lights, lists)))
+            (c, cost.object_ms(c.shading, work(object, c), pixels, (lights, lists, shadows as f64)))
         })
         .collect();
     priced.sort_by(|a, b| a.1.total_cmp(&b.1));

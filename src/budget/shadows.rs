@@ -116,6 +116,23 @@ pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
         .collect()
 }
 
+/// Whether a shadow edge can fall on object `index` of `scene`: some shadowed light (but area
+/// lights, which the budget does not plan) and some caster can stand between them
+/// ([`may_be_shadowed`] for the object's bounding sphere, padded by two of the coarsest map's
+/// texels). A Gouraud object looks its maps up at its vertices and spreads such an edge over
+/// its facets, which the error models do not describe: [`super::object_candidates`] leaves
+/// Gouraud out for it.
+pub fn receives_shadow_edge(scene: &Scene, index: usize) -> bool {
+    let casters = casters(scene);
+    let radius = fitted_sphere(scene, (true, true)).1;
+    let ball = bounds(&scene.objects[index]);
+    let shadowed = scene.lights.iter().filter(|l| l.casts_shadows() && !l.is_area());
+    shadowed.into_iter().any(|light| {
+        let pad = 2.0 * coarsest_texel(light, &[], radius) / MIN_SHADOW;
+        may_shadow_sphere(light, (ball, index), &casters, pad)
+    })
+}
+
 /// The widening of a view of the smallest map (PCF 0: two texels past each edge), which bounds
 /// every larger map's: the renderer's texel of a view `x` wide at side `N` is `x / (N − 4)`.
 const MARGIN: f64 = MIN_SHADOW / (MIN_SHADOW - 4.0);
@@ -189,14 +206,20 @@ fn fitted_sphere(scene: &Scene, (proxies, widened): (bool, bool)) -> (DVec3, f64
 /// for a directional light, radians for a point or spot light: [`coarsest_texel`]), as a
 /// lookup reaches (the normal offset and the bilinear footprint).
 fn may_be_shadowed(light: &Light, hit: &Hit, casters: &[Caster], pad: f64) -> bool {
-    let p = hit.point;
+    may_shadow_sphere(light, ((hit.point, 0.0), hit.object), casters, pad)
+}
+
+/// [`may_be_shadowed`] for any point of the ball `(p, radius)` of object `own`: the tests
+/// widened by `radius` (a caster's sphere within `r + radius + pad` of the ray, a plane with
+/// some of the ball strictly beyond it).
+fn may_shadow_sphere(light: &Light, ((p, radius), own): ((DVec3, f64), usize), casters: &[Caster], pad: f64) -> bool {
     // Strictly beyond a plane from the light: a point in it (a coplanar neighbour) is not.
     let beyond = |light_side: f64, centre: DVec3, n: DVec3| {
-        let side = (p - centre).dot(n);
-        light_side * side < 0.0 && side.abs() > 1e-7 * (1.0 + (p - centre).length())
+        let side = light_side.signum() * (p - centre).dot(n);
+        light_side != 0.0 && side - radius < -1e-7 * (1.0 + (p - centre).length())
     };
     let towards = |c: &Caster| {
-        !(c.convex && c.index == hit.object)
+        !(c.convex && c.index == own)
             && c.plane.is_none_or(|(centre, n)| match *light {
                 Light::Directional { direction, .. } => beyond((-direction).dot(n), centre, n),
                 Light::Point { position, .. } | Light::Spot { position, .. } => {
@@ -207,6 +230,7 @@ fn may_be_shadowed(light: &Light, hit: &Hit, casters: &[Caster], pad: f64) -> bo
     };
     casters.iter().filter(|c| towards(c)).any(|c| {
         let (centre, r) = c.sphere;
+        let r = r + radius;
         match *light {
             Light::Directional { direction, .. } => {
                 let up = -direction.normalize_or_zero();
@@ -217,11 +241,13 @@ fn may_be_shadowed(light: &Light, hit: &Hit, casters: &[Caster], pad: f64) -> bo
             Light::Point { position, .. } | Light::Spot { position, .. } => {
                 let (u, d) = (centre - position, p - position);
                 let (reach, along) = (u.length(), d.length());
-                if reach <= r {
+                if reach <= r || along <= radius {
                     return true;
                 }
                 let angle = (d.dot(u) / (along * reach).max(f64::MIN_POSITIVE)).clamp(-1.0, 1.0).acos();
-                along > reach - r && angle <= (r / reach).asin() + pad
+                // The ball's own angular radius as the light sees it, on top of the caster's.
+                let ball = (radius / along).asin();
+                along + radius > reach - c.sphere.1 && angle <= (c.sphere.1 / reach).asin() + ball + pad
             }
             _ => false,
         }
