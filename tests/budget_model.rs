@@ -436,9 +436,9 @@ fn a_shadowed_light_costs_its_lookups_per_covered_pixel_and_nothing_under_gourau
     }
     assert!((cost(Shading::Raycast, 2.0) - 4.0).abs() < 1e-12, "{}", cost(Shading::Raycast, 2.0));
     assert_eq!(cost(Shading::Gouraud, 2.0), 0.0);
-    // And the lavapipe defaults carry the measured slopes.
+    // And the lavapipe defaults carry the measured slopes (`shade bench budget --calibrate`).
     let lavapipe = shade::budget::CostModel::default();
-    assert_eq!((lavapipe.ms_per_mpx_shadow, lavapipe.raycast_ms_per_mpx_shadow), (160.0, 100.0));
+    assert_eq!((lavapipe.ms_per_mpx_shadow, lavapipe.raycast_ms_per_mpx_shadow), (33.0, 27.0));
 }
 
 /// A unit sphere at the origin (object 0) and one of radius ½ at `other` (object 1), under

@@ -664,58 +664,60 @@ pub fn calibrate(renderer: &mut Renderer, s: Settings) -> Result<String> {
     Ok(out)
 }
 
-/// What a shadowed light's lookups cost an object, per shading: [`listed_scene`]'s spheres
-/// (no spot) with the directional light's shadow (256², PCF radius 0, as the planner draws
-/// maps) on against off, one sphere and three at `size`, three at twice its width and height,
-/// interleaved medians of 15. The per-megapixel slope from the two image sizes (the map and
-/// its pass are the same; the spheres' covered pixels, `π r_px²` each, four times), the
-/// per-object constant from one sphere against three less their pixels (a 256² map's pass
-/// barely changes with the casters, measured near 0 and left out of the model) —
-/// [`crate::budget::CostModel`]'s `ms_per_mpx_shadow` and `raycast_ms_per_mpx_shadow`.
+/// What a shadowed light's lookups cost per covered pixel, per shading: one sphere 1.6 in
+/// radius, 5 units from the eye (64 segments; ray-cast), lit by [`listed_scene`]'s directional
+/// light with its shadow (256², PCF radius 0, as the planner draws maps) on against off, at
+/// `size` and at twice its width and height, interleaved medians of 15 — the per-megapixel
+/// slope from the two sizes over the disc's `π r_px²` ([`crate::budget::CostModel`]'s
+/// `ms_per_mpx_shadow` and `raycast_ms_per_mpx_shadow`), and what is left at `size` (the
+/// map's pass, which interleaved frames redraw, and the pipeline's fixed costs). The sphere
+/// fills about half the frame: the first version timed three spheres 0.4 in radius, whose
+/// lookups (≈ 0.5 ms) drowned in the medians' noise and gave 117–198 ms/Mpx in one run, −6
+/// … 8 in the next.
 pub fn shadow_costs(renderer: &mut Renderer, (w, h): (u32, u32)) -> Result<String> {
     let shadings = [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Raycast];
-    let cases = [(1, (w, h), 0.4), (3, (w, h), 0.4), (3, (2 * w, 2 * h), 0.4), (3, (w, h), 0.7)];
+    let sizes = [(w, h), (2 * w, 2 * h)];
     let scenes: Vec<Scene> = shadings
         .iter()
-        .flat_map(|&s| cases.iter().flat_map(move |&c| [false, true].map(|on| shadowed_scene(s, c, on))))
+        .flat_map(|&s| sizes.iter().flat_map(move |&z| [false, true].map(|on| shadowed_scene(s, z, on))))
         .collect();
     let frames =
         scenes.iter().map(|s| super::prepare(renderer, s, PlanOptions::default())).collect::<Result<Vec<_>>>()?;
     let jobs: Vec<(&crate::prepare::Prepared, Recording)> = frames.iter().map(|f| (f, Recording::default())).collect();
     let ms = super::interleaved_medians(renderer, &jobs, 15)?;
-    let mpx = |c: usize| {
-        let scene = &scenes[2 * c];
-        let r_px = budget::projected_radius(scene, (DVec3::ZERO, cases[c].2));
-        3.0 * std::f64::consts::PI * r_px * r_px / 1e6
+    let mpx = |z: usize| {
+        let r_px = budget::projected_radius(&scenes[2 * z], (DVec3::ZERO, SHADOW_SPHERE));
+        std::f64::consts::PI * r_px * r_px / 1e6
     };
     let mut out = String::new();
     for (k, shading) in shadings.iter().enumerate() {
-        let delta = |c: usize| ms[2 * (cases.len() * k + c) + 1] - ms[2 * (cases.len() * k + c)];
-        let per_mpx = (delta(2) - delta(1)) / (mpx(2) - mpx(1));
-        let per_object = (delta(1) - delta(0) - per_mpx * mpx(1) * 2.0 / 3.0) / 2.0;
-        let by_radius = (delta(3) - delta(1)) / (mpx(3) - mpx(1));
+        let delta = |z: usize| ms[2 * (sizes.len() * k + z) + 1] - ms[2 * (sizes.len() * k + z)];
+        let per_mpx = (delta(1) - delta(0)) / (mpx(1) - mpx(0));
         let _ = writeln!(
             out,
-            "a shadowed light, {shading:?}: {per_mpx:.2} ms/Mpx ({by_radius:.2} by the radius), {per_object:.3} ms per object besides \
-             (one sphere {:.3}, three {:.3}, three at twice the size {:.3} ms more than unshadowed)",
+            "a shadowed light, {shading:?}: {per_mpx:.1} ms/Mpx, {:.3} ms besides ({:.3} and {:.3} ms more than unshadowed \
+             over {:.3} and {:.3} Mpx)",
+            delta(0) - per_mpx * mpx(0),
             delta(0),
             delta(1),
-            delta(2)
+            mpx(0),
+            mpx(1)
         );
     }
     Ok(out)
 }
 
-/// [`shadow_costs`]' scene: [`listed_scene`]'s first `count` spheres at `size`, its directional
-/// light's shadow (256², PCF radius 0) on where `on`.
-fn shadowed_scene(shading: Shading, (count, size, radius): (usize, (u32, u32), f64), on: bool) -> Scene {
+/// The radius of [`shadow_costs`]' sphere.
+const SHADOW_SPHERE: f64 = 1.6;
+
+/// [`shadow_costs`]' scene: [`listed_scene`] with one sphere [`SHADOW_SPHERE`] in radius at
+/// the origin (64 segments), its directional light's shadow (256², PCF radius 0) on where `on`.
+fn shadowed_scene(shading: Shading, size: (u32, u32), on: bool) -> Scene {
     let mut scene = listed_scene(size, shading, false);
-    scene.objects.truncate(count);
-    for o in &mut scene.objects {
-        if let Shape::Sphere { radius: r, .. } = &mut o.shape {
-            *r = radius;
-        }
-    }
+    scene.objects.truncate(1);
+    let sphere = &mut scene.objects[0];
+    sphere.shape = Shape::Sphere { radius: SHADOW_SPHERE, segments: 64, rings: 32 };
+    sphere.transform = Transform::default();
     let shadow = Shadow { enabled: on, resolution: 256, softness: 0 };
     scene.lights.iter_mut().filter_map(Light::shadow_mut).for_each(|s| *s = shadow);
     scene

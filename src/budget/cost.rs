@@ -25,10 +25,12 @@
 //! `shadows` are the shadowed lights reaching the object: each adds a map lookup (the normal
 //! offset, the view's two matrix products, a 2 × 2 bilinear comparison) at every covered pixel
 //! — a ray-cast sphere's at the pixels its ray hits, not its proxy's. On lavapipe a lookup costs
-//! far more than a light's evaluation (`shade bench budget --calibrate`: 120–200 ms/Mpx per
-//! shadowed light on meshes, 70–125 ray-cast, against 1.9 per light), and nothing per object
-//! besides (−0.1 … 0.2 ms). A Gouraud object looks its maps up at its vertices, which measured
-//! nothing (0.0 ± 0.03 ms per megapixel and per object): not in the model.
+//! as much as some 15 lights' evaluations (`shade bench budget --calibrate`, a sphere filling
+//! half the frame at 320×240 and 640×480, three runs: 25–33 ms/Mpx per shadowed light on a
+//! flat mesh, 30–46 per-pixel, 21–36 ray-cast, against 1.9 per light). A Gouraud object looks
+//! its maps up at its vertices, which measured nothing per pixel (−22 … −7 ms/Mpx, noise
+//! about 0): not in the model. The map's own pass (its casters' triangles, 1.3–3.6 ms a frame
+//! for a 4 096-triangle sphere into 256²) is the same for every candidate of a receiver.
 
 use crate::scene::Shading;
 
@@ -75,7 +77,7 @@ impl Default for CostModel {
     /// 5.8 ms/Mpx trivially shaded and 20.7 lit with 8 lights; the ray-cast factor from
     /// `shade bench accuracy` on the same machine; the light lists' from `shade bench budget
     /// --calibrate` (0.15 per-pixel, 0.9 Gouraud, 1.2 ray-cast ms), the shadows' from its
-    /// shadowed light (two runs: per-pixel meshes 117–198 ms/Mpx, ray-cast 69–124).
+    /// shadowed light (three runs: meshes 25–46 ms/Mpx, ray-cast 21–36).
     fn default() -> Self {
         Self {
             ms_per_ktri: 0.123,
@@ -87,8 +89,8 @@ impl Default for CostModel {
             mesh_ms_per_list: 0.15,
             gouraud_ms_per_list: 0.9,
             raycast_ms_per_list: 1.2,
-            ms_per_mpx_shadow: 160.0,
-            raycast_ms_per_mpx_shadow: 100.0,
+            ms_per_mpx_shadow: 33.0,
+            raycast_ms_per_mpx_shadow: 27.0,
             half_factor: 1.0,
         }
     }
