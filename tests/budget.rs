@@ -443,31 +443,35 @@ fn lit_floor(sphere: Option<(DVec3, f64)>) -> Scene {
     floor_under(Light::Point { position, color: DVec3::ONE, intensity: 10.0, range: None, shadow: shadowed() }, sphere)
 }
 
-fn map_side(scene: &Scene, e: f64) -> u32 {
-    shade::budget::shadow_choices(scene, e)[0].resolution
+fn map_side(scene: &Scene) -> u32 {
+    shade::budget::shadow_choices(scene)[0].resolution
 }
 
 #[test]
 fn shadow_maps_are_sized_where_a_shadow_edge_can_fall() {
     // A floor alone cannot shadow itself (it is flat): nothing in view can have a shadow edge,
     // so the smallest map, however fine the pixels under the light.
-    assert_eq!(map_side(&lit_floor(None), 0.5), 256);
+    assert_eq!(map_side(&lit_floor(None)), 256);
     // Nor can a sphere below the floor, beyond every floor point seen from the light.
-    assert_eq!(map_side(&lit_floor(Some((DVec3::new(0.0, -2.0, 0.0), 1.0))), 0.5), 256);
+    assert_eq!(map_side(&lit_floor(Some((DVec3::new(0.0, -2.0, 0.0), 1.0)))), 256);
     // A sphere of radius 0.5 at height 2 under the light shadows the floor round its foot.
     // There, by hand: a cube texel of a map of side 1 spans 2 |p − l| world units across the
     // ray, and a pixel at view depth z spans z · 2 tan(22.5°) / 240 (45° field of view). At the
-    // foot, |p − l| = 4 and z = (0, −6, −8)/10 · (0, −6, −8) = 10: at E = 0.5 (the texel half a
-    // pixel) N ≥ 8 / 0.03452 / 0.5 = 463.5. At the shadow's rim nearer the camera (asin(0.5/2)
-    // + 4/256 = 15.4° off the light's axis: |p − l| = 4.15, z = 9.11) N ≥ 528. So 512 or 1024,
-    // as the samples fall.
+    // foot, |p − l| = 4 and z = (0, −6, −8)/10 · (0, −6, −8) = 10: the texel at most a pixel
+    // needs N ≥ 8 / 0.03452 = 231.7. At the shadow's rim nearer the camera (asin(0.5/2) + 4/256
+    // = 15.4° off the light's axis: |p − l| = 4.15, z = 9.11) N ≥ 264. So 256 or 512, as the
+    // samples fall, and more than the floor alone needs only where the rim is sampled.
     let shaded = lit_floor(Some((DVec3::new(0.0, 2.0, 0.0), 0.5)));
-    let at_foot = 8.0 / (10.0 * 2.0 * (22.5f64).to_radians().tan() / 240.0) / 0.5;
-    assert!((at_foot - 463.5).abs() < 0.1, "{at_foot}");
-    let n = map_side(&shaded, 0.5);
-    assert!(n == 512 || n == 1024, "{n}");
-    // At E = 1 a texel may span a whole pixel: half the side.
-    assert_eq!(map_side(&shaded, 1.0), n / 2);
+    let at_foot = 8.0 / (10.0 * 2.0 * (22.5f64).to_radians().tan() / 240.0);
+    assert!((at_foot - 231.7).abs() < 0.1, "{at_foot}");
+    let n = map_side(&shaded);
+    assert!(n == 256 || n == 512, "{n}");
+    // Twice the pixels across: each pixel half as wide, the map twice the side (463.5 … 528:
+    // 512 or 1024).
+    let mut finer = shaded.clone();
+    (finer.output.width, finer.output.height) = (640, 480);
+    let m = map_side(&finer);
+    assert!(m == 512 || m == 1024, "{m}");
 }
 
 #[test]
@@ -482,20 +486,19 @@ fn shadow_edges_are_found_for_every_kind_of_light() {
     };
     // The sun from above and a sphere below the floor: nothing stands between the floor's
     // points and the sun (the sphere is on their far side): the smallest map.
-    assert_eq!(map_side(&floor_under(sun(-DVec3::Y), Some((DVec3::new(0.0, -2.0, 0.0), 0.5))), 0.5), 256);
+    assert_eq!(map_side(&floor_under(sun(-DVec3::Y), Some((DVec3::new(0.0, -2.0, 0.0), 0.5)))), 256);
     // The sun from below: the floor stands between it and the sphere, whose points may then
     // have an edge (the test knows only bounding spheres): a finer map.
-    assert!(map_side(&floor_under(sun(DVec3::Y), sphere), 0.5) > 256);
+    assert!(map_side(&floor_under(sun(DVec3::Y), sphere)) > 256);
     // From above the sphere's shadow falls on the floor: a finer map. Its texel is the fitted
     // sphere's diameter over N: around the floor (radius 5√2 about the origin, the sphere's
     // proxy inside it), 14.14 units, ×1.01 and the margin (256/252): 14.51, against a pixel of
     // 10 · 0.00345 = 0.0345 at the shadow (straight below the sphere, depth 10): N ≥
-    // 14.51 / 0.0345 / 0.5 = 841; at the padded shadow's rim nearest the camera (depth 9.5)
-    // 884: 1024.
-    assert_eq!(map_side(&floor_under(sun(-DVec3::Y), sphere), 0.5), 1024);
+    // 14.51 / 0.0345 = 421; at the padded shadow's rim nearest the camera (depth 9.5) 442: 512.
+    assert_eq!(map_side(&floor_under(sun(-DVec3::Y), sphere)), 512);
     // A 55° spot straight down from height 4 (one view: tan 55° = 1.43 times a cube face's
-    // texel, 2 · 4 · 1.43 / 0.0345 / 0.5 = 663 at the foot): 1024; the same spot with the
-    // sphere beside the cone, out of its light: no edge.
+    // texel, 2 · 4 · 1.43 / 0.0345 = 331 at the foot): 512; the same spot with the sphere
+    // beside the cone, out of its light: no edge.
     let spot = |direction: DVec3| Light::Spot {
         position: DVec3::new(0.0, 4.0, 0.0),
         direction,
@@ -508,8 +511,8 @@ fn shadow_edges_are_found_for_every_kind_of_light() {
         radius: 0.0,
         shadow: shadowed(),
     };
-    assert_eq!(map_side(&floor_under(spot(-DVec3::Y), sphere), 0.5), 1024);
-    assert_eq!(map_side(&floor_under(spot(-DVec3::Y), Some((DVec3::new(4.0, 8.0, 0.0), 0.5))), 0.5), 256);
+    assert_eq!(map_side(&floor_under(spot(-DVec3::Y), sphere)), 512);
+    assert_eq!(map_side(&floor_under(spot(-DVec3::Y), Some((DVec3::new(4.0, 8.0, 0.0), 0.5)))), 256);
 }
 #[test]
 fn a_torus_seen_from_close_by_meets_the_budget() {

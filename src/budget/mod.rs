@@ -23,10 +23,10 @@
 //! out of view (no coverage sample on an object 8 px or more in radius) the cheapest mesh; where
 //! no candidate meets the share the most accurate is taken and a note says so.
 //!
-//! **Per shadowed light**: the shadow map's texel, at every point of the frame the light
-//! reaches (sampled), is at most `k = clamp(E, 1/2, 1)` times that point's pixel footprint
-//! ([`shadow_choices`]; resolution the next power of two, 256 … 4096), with a single bilinear comparison (PCF radius 0: the ray-caster's
-//! shadows are hard). **MSAA** is 1: the samples of a covered pixel share its shading, so
+//! **Per shadowed light**: the shadow map's texel, at every point of the frame where its shadow
+//! can have an edge (sampled), is at most that point's pixel footprint, whatever E
+//! ([`shadow_choices`]; resolution the next power of two, 256 … 4096), with a single bilinear
+//! comparison (PCF radius 0: the ray-caster's shadows are hard). **MSAA** is 1: the samples of a covered pixel share its shading, so
 //! MSAA changes only the silhouettes the promise leaves out.
 
 pub mod cost;
@@ -139,7 +139,7 @@ pub fn plan_to(scene: &Scene, set: &LightSet, e: f64, cost: &CostModel, caps: Ca
             choose(scene, i, (set, &reach, &features), share, cost, half, &mut notes)
         })
         .collect();
-    let shadows = shadow_choices(scene, e);
+    let shadows = shadow_choices(scene);
     if scene.materials.iter().any(|m| m.maps.base_color.is_some() || m.maps.emissive.is_some()) {
         notes.push("textures: the promise covers the lighting; the ray-caster draws surfaces untextured".into());
     }

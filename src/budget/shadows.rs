@@ -3,9 +3,15 @@
 //!
 //! **Rule.** At every point `p` of the frame (sampled: what the centre of every
 //! [`SHADOW_SAMPLE_STEP`]th pixel in each direction sees) where the light can cast a shadow
-//! edge, the map's texel is at most `k = clamp(E, ½, 1)` times `p`'s pixel: a shadow edge is a
-//! step of the whole light, so a texel wider than a pixel puts whole pixels on its wrong side.
-//! The resolution is the next power of two, 256 … [`MAX_BUDGET_SHADOW`].
+//! edge, the map's texel is at most `p`'s pixel, whatever E: a shadow edge is a step of the
+//! whole light, tens to hundreds of steps, so no map brings a pixel on the edge's wrong side
+//! within E — what keeps the 99th percentile within E is that few pixels are: a texel of at most
+//! a pixel misplaces the edge by less than a pixel, a band the pixels the quantile leaves out
+//! hold (a wider texel puts whole pixels on its wrong side). A finer map only narrows the band.
+//! The resolution is the next power of two, 256 … [`MAX_BUDGET_SHADOW`]. (The rule asked for
+//! `clamp(E, ½, 1)` of a pixel until the per-object optimum showed that at E = ½ the maps of
+//! E = 1 meet it in every proof scene: 2048² planned where 1024² met E, 2.9–3.2× the optimum's
+//! time in the shadow scenes.)
 //!
 //! **Sizes.** At view depth `z` a pixel spans `z · 2 tan(fov/2) / H`. A map of side 1 texel
 //! spans, across the ray from the light, `2 |p − l|` on a cube face (its largest, on the face's
@@ -71,8 +77,7 @@ fn casters(scene: &Scene) -> Vec<Caster> {
 }
 
 /// Each shadowed light's map resolution (the module's rule).
-pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
-    let k = e.clamp(0.5, 1.0);
+pub fn shadow_choices(scene: &Scene) -> Vec<ShadowChoice> {
     let tan = (scene.camera.fov_y_deg.to_radians() / 2.0).tan();
     let forward = (scene.camera.target - scene.camera.eye).normalize();
     let depth = |p: DVec3| (p - scene.camera.eye).dot(forward).max(scene.camera.near);
@@ -109,7 +114,7 @@ pub fn shadow_choices(scene: &Scene, e: f64) -> Vec<ShadowChoice> {
                 may_be_shadowed(light, h, &casters, pad).then(|| texel / pixel_at(h.point))
             };
             let widest = hits.iter().filter_map(ratio).fold(0.0, f64::max);
-            let needed = (widest / k).clamp(1.0, MAX_BUDGET_SHADOW as f64);
+            let needed = widest.clamp(1.0, MAX_BUDGET_SHADOW as f64);
             let resolution = (needed.ceil() as u32).next_power_of_two().clamp(MIN_SHADOW as u32, MAX_BUDGET_SHADOW);
             ShadowChoice { light: i, resolution, texel_px: widest / resolution as f64 }
         })
