@@ -665,7 +665,7 @@ pub fn calibrate(renderer: &mut Renderer, s: Settings) -> Result<String> {
 }
 
 /// What a shadowed light's lookups cost per covered pixel, per shading: one sphere 1.6 in
-/// radius, 5 units from the eye (64 segments; ray-cast), lit by [`listed_scene`]'s directional
+/// radius, 5 units from the eye (64 segments; ray-cast), lit by `listed_scene`'s directional
 /// light with its shadow (256², PCF radius 0, as the planner draws maps) on against off, at
 /// `size` and at twice its width and height, interleaved medians of 15 — the per-megapixel
 /// slope from the two sizes over the disc's `π r_px²` ([`crate::budget::CostModel`]'s

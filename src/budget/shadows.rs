@@ -123,7 +123,7 @@ pub fn shadow_choices(scene: &Scene) -> Vec<ShadowChoice> {
 
 /// Whether a shadow edge can fall on object `index` of `scene`: some shadowed light (but area
 /// lights, which the budget does not plan) and some caster can stand between them
-/// ([`may_be_shadowed`] for the object's bounding sphere, padded by two of the coarsest map's
+/// (`may_be_shadowed` for the object's bounding sphere, padded by two of the coarsest map's
 /// texels). A Gouraud object looks its maps up at its vertices and spreads such an edge over
 /// its facets, which the error models do not describe: [`super::object_candidates`] leaves
 /// Gouraud out for it.
