@@ -303,8 +303,8 @@ pub fn object_candidates(scene: &Scene, index: usize) -> Vec<Config> {
     let domain = if uniformly_shaded(scene, object) { Domain::Outline } else { Domain::Models };
     let all = candidates(object, model_radius(scene, radius_px), domain);
     let edged = all.iter().any(|c| c.shading == Shading::Gouraud) && receives_shadow_edge(scene, index);
-    let allowed = |c: &Config| !(inside && c.shading == Shading::Raycast) && !(edged && c.shading == Shading::Gouraud);
-    all.into_iter().filter(allowed).collect()
+    let excluded = |c: &Config| (inside && c.shading == Shading::Raycast) || (edged && c.shading == Shading::Gouraud);
+    all.into_iter().filter(|c| !excluded(c)).collect()
 }
 
 /// Whether `object`'s shading is `R_a L_a` + emission at every point, whatever its normal and

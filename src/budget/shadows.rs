@@ -128,11 +128,15 @@ pub fn shadow_choices(scene: &Scene) -> Vec<ShadowChoice> {
 /// its facets, which the error models do not describe: [`super::object_candidates`] leaves
 /// Gouraud out for it.
 pub fn receives_shadow_edge(scene: &Scene, index: usize) -> bool {
+    let mut shadowed = scene.lights.iter().filter(|l| l.casts_shadows() && !l.is_area()).peekable();
+    // Without a shadowed light, none of the scene-wide work below.
+    if shadowed.peek().is_none() {
+        return false;
+    }
     let casters = casters(scene);
     let radius = fitted_sphere(scene, (true, true)).1;
     let ball = bounds(&scene.objects[index]);
-    let shadowed = scene.lights.iter().filter(|l| l.casts_shadows() && !l.is_area());
-    shadowed.into_iter().any(|light| {
+    shadowed.any(|light| {
         let pad = 2.0 * coarsest_texel(light, &[], radius) / MIN_SHADOW;
         may_shadow_sphere(light, (ball, index), &casters, pad)
     })
