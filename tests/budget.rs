@@ -571,3 +571,46 @@ fn a_uniformly_shaded_surface_takes_any_tessellation_within_a_pixel_of_its_outli
         assert!(e <= 0.5 + driver_allowance(&renderer), "p99 {e}: {:?}", budget.report());
     }
 }
+
+#[test]
+fn a_ring_torus_is_priced_by_its_ring_not_its_bounding_disc() {
+    // A torus of ring 1 and tube 0.1 seen face-on from 5 units at 160 × 120 (45°): the focal
+    // length is 60 / tan 22.5° = 144.85 px, the bounding sphere (radius 1.1) f · 1.1 / √(25 −
+    // 1.21) = 32.67 px in radius, so the ring 29.70 px and the tube 2.970: 4π · 29.70 · 2.970
+    // = 1 108.5 px, where its disc is π · 32.67² = 3 353 and the ring's true face-on area at
+    // 28.97 px per unit, 4π · 0.1 · 28.97², is 1 054.6. A cost model charging 1 000 ms per
+    // megapixel and nothing else prices each of its configurations at 1.1085 ms.
+    let mut scene = Scene::new("ring", Camera::looking_at(DVec3::new(0.0, 5.0, 0.0), DVec3::ZERO));
+    scene.camera.up = DVec3::Z;
+    (scene.output.width, scene.output.height) = (160, 120);
+    let m = scene.add_material("m", Material::phong(DVec3::splat(0.5), DVec3::splat(0.5), 32.0));
+    let shape = Shape::Torus { major: 1.0, minor: 0.1, segments: 64, rings: 32 };
+    scene.objects.push(Object::new(shape, m, Transform::default()));
+    scene.lights.push(Light::Directional {
+        cascades: Default::default(),
+        shadow: Default::default(),
+        direction: DVec3::new(0.2, -1.0, 0.3),
+        color: DVec3::ONE,
+        intensity: 1.0,
+    });
+    scene.output.max_error = 1.0;
+    let zero = CostModel {
+        ms_per_ktri: 0.0,
+        ms_per_ktri_light: 0.0,
+        ms_per_mpx: 1000.0,
+        ms_per_mpx_light: 0.0,
+        raycast_factor: 0.0,
+        ms_per_kvertex_light: 0.0,
+        mesh_ms_per_list: 0.0,
+        gouraud_ms_per_list: 0.0,
+        raycast_ms_per_list: 0.0,
+        ms_per_mpx_shadow: 0.0,
+        raycast_ms_per_mpx_shadow: 0.0,
+        half_factor: 1.0,
+    };
+    let request = shade::prepare::Request { cost: zero, ..Default::default() };
+    let frame = Prepared::new(&scene, &request, &Capabilities::default()).expect("prepares");
+    let torus = &frame.budget().expect("a budget").objects[0];
+    assert!((torus.radius_px - 32.67).abs() < 0.01, "{}", torus.radius_px);
+    assert!((torus.cost_ms - 1.1085).abs() < 1e-3, "{torus:?}");
+}

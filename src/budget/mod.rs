@@ -389,6 +389,21 @@ pub fn facets(object: &Object, segments: u32, radius_px: f64) -> Option<model::F
     }
 }
 
+/// The pixels `object` can cover drawn `radius_px` pixels in radius (its bounding sphere's):
+/// that disc, `π R²`, but for a torus with a hole the ring seen face-on, at most
+/// `π (R_ring + r)² − π (R_ring − r)² = 4π R_ring r` in its ring's and tube's pixels — a thin
+/// ring covers a small part of its disc (`thin_torus`: 7 %).
+fn drawn_pixels(object: &Object, radius_px: f64) -> f64 {
+    let disc = std::f64::consts::PI * radius_px * radius_px;
+    match object.shape {
+        Shape::Torus { major, minor, .. } if major > minor => {
+            let ring = radius_px * major / (major + minor);
+            (4.0 * std::f64::consts::PI * ring * tube_px(major, minor, radius_px)).min(disc)
+        }
+        _ => disc,
+    }
+}
+
 /// A torus's tube radius in pixels where its outline is `radius_px` in radius.
 fn tube_px(major: f64, minor: f64, radius_px: f64) -> f64 {
     radius_px * minor / (major + minor).max(1e-12)
@@ -458,7 +473,7 @@ fn choose(
     let sphere = bounds(object);
     let radius_px = projected_radius(scene, sphere);
     let frame = scene.output.width as f64 * scene.output.height as f64;
-    let pixels = (std::f64::consts::PI * radius_px * radius_px).min(frame);
+    let pixels = drawn_pixels(object, radius_px).min(frame);
     let listed = LightList::reaching(set, reach, sphere.0, sphere.1);
     let count = listed.points.len() + listed.spots.len() + set.directionals.len();
     let lights = if half { count as f64 * cost.half_factor } else { count as f64 };
