@@ -594,21 +594,16 @@ fn a_ring_torus_is_priced_by_its_ring_not_its_bounding_disc() {
         intensity: 1.0,
     });
     scene.output.max_error = 1.0;
-    let zero = CostModel {
+    // (No light list, no shadow: the list and shadow terms are 0 whatever they cost.)
+    let pixels_only = CostModel {
         ms_per_ktri: 0.0,
         ms_per_ktri_light: 0.0,
         ms_per_mpx: 1000.0,
         ms_per_mpx_light: 0.0,
-        raycast_factor: 0.0,
         ms_per_kvertex_light: 0.0,
-        mesh_ms_per_list: 0.0,
-        gouraud_ms_per_list: 0.0,
-        raycast_ms_per_list: 0.0,
-        ms_per_mpx_shadow: 0.0,
-        raycast_ms_per_mpx_shadow: 0.0,
-        half_factor: 1.0,
+        ..CostModel::default()
     };
-    let request = shade::prepare::Request { cost: zero, ..Default::default() };
+    let request = shade::prepare::Request { cost: pixels_only, ..Default::default() };
     let frame = Prepared::new(&scene, &request, &Capabilities::default()).expect("prepares");
     let torus = &frame.budget().expect("a budget").objects[0];
     assert!((torus.radius_px - 32.67).abs() < 0.01, "{}", torus.radius_px);
