@@ -51,6 +51,8 @@ fn rust_and_wgsl_layouts_agree() {
     check::<ParityOutputRaw>(&parity);
     let (present, _) = shader::validate("present", &shader::present_source()).expect("present shader validates");
     check::<PresentRaw>(&present);
+    let (assign, _) = shader::validate("assign", &shader::assign_source()).expect("assign shader validates");
+    check::<AssignRaw>(&assign);
 }
 
 #[test]

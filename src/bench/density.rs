@@ -8,6 +8,7 @@
 use super::interleaved_medians;
 use crate::error::Result;
 use crate::gpu::{Recording, Renderer};
+use crate::plan::{Assignment, PlanOptions};
 use crate::prepare::{Prepared, Request};
 use crate::scene::Scene;
 use crate::scene::generate::{light_sphere, lit_floor};
@@ -27,6 +28,10 @@ pub struct DensityRow {
     /// Preparing the frame on the CPU, ms: validation, light set, plan with the cluster
     /// assignment (the meshes cached, as from the second frame on).
     pub prepare_ms: f64,
+    /// The same frame with its lists built on the GPU ([`Assignment::Gpu`]; the same image,
+    /// tested), ms: the assignment's passes alone (wall time, submitted and waited for), and
+    /// the CPU preparation (the grid laid out and the assignment's input, no lists).
+    pub gpu_lists: (f64, f64),
     /// The tile side the plan chose, pixels.
     pub tile_px: u32,
     /// Lights a shaded pixel evaluates, on average (every 16th pixel's point, each way).
@@ -39,6 +44,12 @@ impl DensityRow {
     /// What a frame costs, assignment included: GPU frame plus CPU preparation, ms.
     pub fn total_ms(&self) -> f64 {
         self.frame_ms + self.prepare_ms
+    }
+
+    /// [`DensityRow::total_ms`] with the lists built on the GPU: the same forward pass, the
+    /// assignment's passes, the lighter preparation.
+    pub fn gpu_lists_total_ms(&self) -> f64 {
+        self.frame_ms + self.gpu_lists.0 + self.gpu_lists.1
     }
 }
 
@@ -58,26 +69,38 @@ pub fn run(renderer: &mut Renderer, (width, height): (u32, u32), reps: usize, qu
         })
         .collect();
     scenes.push((light_sphere(100_000, 1), 0.3));
-    let request = Request::default();
+    // Each scene with its lists built on the CPU, then on the GPU.
+    let requests = [Assignment::Cpu, Assignment::Gpu]
+        .map(|assignment| Request::from(PlanOptions { assignment, ..Default::default() }));
+    let median = |mut t: Vec<f64>| {
+        t.sort_by(f64::total_cmp);
+        t[t.len() / 2]
+    };
     let mut frames = Vec::new();
-    let mut prepare_ms = Vec::new();
+    let mut times = Vec::new();
     for (scene, _) in &scenes {
-        let mut times = Vec::new();
-        let mut frame = renderer.prepare(scene, &request)?;
+        // Interleaved: the CPU's preparation, the GPU's, its lists' passes.
+        let mut t = [(); 3].map(|_| Vec::new());
+        let mut last = None;
         for _ in 0..reps.max(1) {
-            let start = Instant::now();
-            frame = renderer.prepare(scene, &request)?;
-            times.push(start.elapsed().as_secs_f64() * 1e3);
+            let mut prepared = Vec::new();
+            for (request, t) in requests.iter().zip(&mut t) {
+                let start = Instant::now();
+                prepared.push(renderer.prepare(scene, request)?);
+                t.push(start.elapsed().as_secs_f64() * 1e3);
+            }
+            let gpu = renderer.time_gpu_lists(&prepared[1])?;
+            t[2].push(gpu.ok_or(crate::error::Error::Internal("the GPU did not take the lists"))?);
+            last = prepared.into_iter().next();
         }
-        times.sort_by(f64::total_cmp);
-        prepare_ms.push(times[times.len() / 2]);
-        frames.push(frame);
+        frames.push(last.ok_or(crate::error::Error::Internal("no repetition"))?);
+        times.push(t.map(median));
     }
     let jobs: Vec<(&Prepared, Recording)> = frames.iter().map(|f| (f, Recording::default())).collect();
     let frame_ms = interleaved_medians(renderer, &jobs, reps)?;
-    let rows = scenes.iter().zip(&frames).zip(frame_ms.into_iter().zip(prepare_ms));
+    let rows = scenes.iter().zip(&frames).zip(frame_ms.into_iter().zip(times));
     Ok(rows
-        .map(|(((scene, range), frame), (frame_ms, prepare_ms))| {
+        .map(|(((scene, range), frame), (frame_ms, [prepare_ms, gpu_prepare_ms, gpu_ms]))| {
             let stats = frame.list_stats(16).unwrap_or_default();
             DensityRow {
                 scene: scene.name.clone(),
@@ -85,6 +108,7 @@ pub fn run(renderer: &mut Renderer, (width, height): (u32, u32), reps: usize, qu
                 range: *range,
                 frame_ms,
                 prepare_ms,
+                gpu_lists: (gpu_ms, gpu_prepare_ms),
                 tile_px: frame.plan().clusters.as_ref().map_or(0, |g| g.tile_px),
                 listed: stats.listed,
                 reaching: stats.reaching,
@@ -98,19 +122,23 @@ pub fn report(rows: &[DensityRow]) -> String {
     use std::fmt::Write;
     let mut out = String::from(
         "\nconstant lights per pixel: N lights of range sqrt(1024 / N) over the same floor (N pi r^2 constant), \
-         and Bevy's many_lights twin\n\n| scene | lights | range | frame (GPU) | prepare (CPU) | total | tile | lights \
-         per pixel: listed, reaching |\n|---|---:|---:|---:|---:|---:|---:|---:|\n",
+         and Bevy's many_lights twin; lists built on the CPU, and on the GPU (the assignment's passes alone, wall \
+         time)\n\n| scene | lights | range | frame (GPU) | prepare (CPU) | total | lists on the GPU: assignment, \
+         prepare, total | tile | lights per pixel: listed, reaching |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in rows {
         let _ = writeln!(
             out,
-            "| {} | {} | {:.3} | {:.2} | {:.2} | {:.2} | {} px | {:.2}, {:.2} |",
+            "| {} | {} | {:.3} | {:.2} | {:.2} | {:.2} | {:.2}, {:.2}, {:.2} | {} px | {:.2}, {:.2} |",
             r.scene,
             r.lights,
             r.range,
             r.frame_ms,
             r.prepare_ms,
             r.total_ms(),
+            r.gpu_lists.0,
+            r.gpu_lists.1,
+            r.gpu_lists_total_ms(),
             r.tile_px,
             r.listed,
             r.reaching
@@ -121,11 +149,13 @@ pub fn report(rows: &[DensityRow]) -> String {
         let _ = writeln!(
             out,
             "\nratio t({})/t({}) at constant lights per pixel, assignment included: {:.2}x (goal <= 1.5x; frame only \
-             {:.2}x); the limit: lights listed per pixel {:.2} -> {:.2} while {:.2} -> {:.2} reach",
+             {:.2}x; lists on the GPU {:.2}x); the limit: lights listed per pixel {:.2} -> {:.2} while {:.2} -> {:.2} \
+             reach",
             last.lights,
             first.lights,
             last.total_ms() / first.total_ms(),
             last.frame_ms / first.frame_ms,
+            last.gpu_lists_total_ms() / first.gpu_lists_total_ms(),
             first.listed,
             last.listed,
             first.reaching,

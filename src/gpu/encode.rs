@@ -1,5 +1,6 @@
-//! Recording a frame: the shadow passes where the plan has shadow views (unless the last
-//! frame's maps still hold), then the forward pass over the plan's draw order.
+//! Recording a frame: the cluster lists where the GPU builds them, the shadow passes where the
+//! plan has shadow views (unless the last frame's maps still hold), then the forward pass
+//! over the plan's draw order.
 
 use super::meshes::GpuMesh;
 use super::options::{Probe, Recording};
@@ -22,6 +23,8 @@ pub(super) struct FrameResources<'a> {
     pub meshes: Vec<&'a GpuMesh>,
     /// Per caster of the plan, its mesh as it casts.
     pub caster_meshes: Vec<&'a GpuMesh>,
+    /// The cluster lists the GPU builds, where the plan leaves them to it.
+    pub lists: Option<(&'a super::assign::FrameLists, &'a super::assign::ListPipelines)>,
 }
 
 /// Records `frame`'s passes into a new encoder (its pipelines compiled, its maps allocated);
@@ -41,6 +44,9 @@ pub(super) fn record(
     let (width, height) = (scene.output.width, scene.output.height);
     let targets = Targets::new(device, width, height, features.msaa, pipelines.color_format);
     let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+    if let Some((lists, pipelines)) = res.lists {
+        lists.encode(pipelines, &mut encoder, timer.as_ref());
+    }
     let casters: Vec<Caster<'_>> = plan
         .casters
         .iter()

@@ -221,6 +221,47 @@ gpu_struct! {
 }
 
 gpu_struct! {
+    /// The GPU cluster assignment's parameters (`shaders/assign.wgsl`, see
+    /// `crate::plan::gpu_lists`).
+    AssignRaw => "Assign" {
+        /// Tiles across and down.
+        tiles: [u32; 2],
+        /// Depth slices.
+        slices: u32,
+        /// Occupied clusters.
+        cells: u32,
+        /// Image size in pixels.
+        size: [f32; 2],
+        /// Tile side in pixels.
+        tile_px: f32,
+        /// The sliced view depths' near end.
+        near: f32,
+        /// Their far end.
+        far: f32,
+        /// `ln(far/near) / slices`.
+        slice_log: f32,
+        /// Tangents of the half fields of view (x, y).
+        tan_half: [f32; 2],
+        /// Point lights.
+        points: u32,
+        /// Spot lights.
+        spots: u32,
+        /// Shadowed point lights (the first ones).
+        shadowed_points: u32,
+        /// Shadowed spot lights (the first ones).
+        shadowed_spots: u32,
+        /// Light indices the list buffer holds.
+        capacity: u32,
+        /// Padding.
+        _pad0: u32,
+        /// Padding.
+        _pad1: u32,
+        /// Padding.
+        _pad2: u32,
+    }
+}
+
+gpu_struct! {
     /// A Phong material.
     MaterialRaw => "Material" {
         /// `R_a`.

@@ -1,6 +1,7 @@
 //! Everything that touches wgpu: device set-up, GPU-layout structs, pipelines specialised
 //! per feature set, uniform packing, recording a frame's passes from its plan, readback.
 
+mod assign;
 mod context;
 mod encode;
 pub mod layout;

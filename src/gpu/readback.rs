@@ -76,3 +76,17 @@ pub fn map_read(ctx: &Context, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
     buffer.unmap();
     Ok(bytes)
 }
+
+/// Copies `buffer` (which must allow `COPY_SRC`) into a mappable one, waits, and returns its bytes.
+pub fn read_buffer(ctx: &Context, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
+    let copy = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("buffer readback"),
+        size: buffer.size(),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(buffer, 0, &copy, 0, buffer.size());
+    ctx.queue.submit([encoder.finish()]);
+    map_read(ctx, &copy)
+}

@@ -6,6 +6,7 @@
 //! and the frame is read back ([`Renderer::draw`]) or its texture handed on
 //! ([`Renderer::draw_texture`]).
 
+use super::assign::{FrameLists, ListPipelines};
 use super::context::Context;
 use super::encode::{FrameResources, Targets, record};
 use super::layout::LightsRaw;
@@ -33,13 +34,27 @@ pub struct Renderer {
     textures: TextureCache,
     cpu_meshes: MeshCache,
     meshes: GpuMeshes,
+    /// The GPU cluster assignment's pipelines, made on the first frame that needs them.
+    lists: Option<ListPipelines>,
+    /// Light indices the GPU's lists last needed: the next frame's lists have room for them.
+    list_room: usize,
+    /// Room the GPU's lists get at first instead of the plan's estimate (tests of the regrowth).
+    first_room: Option<usize>,
+    /// Frames drawn again because the GPU's lists were cut short.
+    list_redraws: u64,
 }
+
+/// Cluster lists read back from the GPU ([`Renderer::read_gpu_lists`]): the cells' records
+/// and the light indices.
+pub type GpuListsRead = (Vec<[u32; 4]>, Vec<u32>);
 
 /// A frame recorded and not yet submitted.
 struct Recorded {
     encoder: wgpu::CommandEncoder,
     targets: Targets,
     timer: Option<PassTimer>,
+    /// The lists the GPU builds in this frame, where it does.
+    lists: Option<FrameLists>,
 }
 
 impl Renderer {
@@ -55,7 +70,9 @@ impl Renderer {
         let pipelines = Pipelines::new(&ctx, &textures.layout);
         let stride = std::mem::size_of::<super::layout::VertexRaw>() as u64;
         let shadows = ShadowPass::new(device, &pipelines.object_layout, &textures.layout, stride);
-        Ok(Self { ctx, pipelines, shadows, textures, cpu_meshes: MeshCache::new(), meshes: GpuMeshes::new() })
+        let (cpu_meshes, meshes) = (MeshCache::new(), GpuMeshes::new());
+        let (lists, list_room, first_room, list_redraws) = (None, 0, None, 0);
+        Ok(Self { ctx, pipelines, shadows, textures, cpu_meshes, meshes, lists, list_room, first_room, list_redraws })
     }
 
     /// The context this renderer draws with.
@@ -93,6 +110,7 @@ impl Renderer {
             half: device.features().contains(wgpu::Features::SHADER_F16),
             max_texture_side: device.limits().max_texture_dimension_2d,
             max_storage_bytes: device.limits().max_storage_buffer_binding_size,
+            gpu_assignment: self.ctx.adapter.get_info().device_type != wgpu::DeviceType::Cpu,
         }
     }
 
@@ -172,17 +190,58 @@ impl Renderer {
     }
 
     /// The one path of every frame: records, and `finish`es it inside the device's
-    /// validation and out-of-memory scopes, so a GPU error comes back as an error.
+    /// validation and out-of-memory scopes, so a GPU error comes back as an error. Where the
+    /// GPU builds the cluster lists and they needed more room than they had, the frame is
+    /// drawn once more with that room (its first image had short lists); past the device's
+    /// storage binding it fails.
     fn run<T>(
         &mut self,
         frame: &Prepared,
         recording: &Recording,
-        finish: impl FnOnce(&Self, Recorded) -> Result<T>,
+        finish: impl Fn(&Self, Recorded) -> Result<T>,
     ) -> Result<T> {
+        let (out, short) = self.run_once(frame, recording, &finish)?;
+        if !short {
+            return Ok(out);
+        }
+        let limit = self.capabilities().max_storage_bytes;
+        if self.list_room.saturating_mul(4) as u64 > limit || self.list_room > crate::plan::MAX_CLUSTER_INDICES {
+            let what = format!("cluster lists of {} light indices", self.list_room);
+            return Err(Error::StorageLimit { what, bytes: self.list_room as u64 * 4, limit });
+        }
+        self.list_redraws += 1;
+        match self.run_once(frame, recording, &finish)? {
+            (out, false) => Ok(out),
+            (_, true) => Err(Error::Internal("the GPU's cluster lists outgrew the room they were given")),
+        }
+    }
+
+    /// [`Renderer::run`]'s one attempt, and whether the GPU's lists were cut short.
+    fn run_once<T>(
+        &mut self,
+        frame: &Prepared,
+        recording: &Recording,
+        finish: &impl Fn(&Self, Recorded) -> Result<T>,
+    ) -> Result<(T, bool)> {
         self.ctx.check_alive()?;
         let scope = self.ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = self.ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let result = self.record(frame, recording).and_then(|r| finish(self, r));
+        let result = self.record(frame, recording).and_then(|mut r| {
+            let lists = r.lists.take();
+            let out = finish(self, r)?;
+            let short = match lists {
+                Some(l) => {
+                    let needed = l.needed(&self.ctx)?;
+                    (needed > l.capacity, needed)
+                }
+                None => (false, 0),
+            };
+            Ok((out, short))
+        });
+        let result = result.map(|(out, (short, needed))| {
+            self.list_room = needed;
+            (out, short)
+        });
         let oom = pollster::block_on(oom.pop()).map(Error::OutOfMemory);
         let invalid = pollster::block_on(scope.pop()).map(Error::Device);
         let result = match oom.or(invalid) {
@@ -216,7 +275,13 @@ impl Renderer {
         }
         let layout =
             self.pipelines.frame_layout(&self.ctx.device, super::pipelines::FrameKind::of(&plan.features)).clone();
-        let frame_group = frame_bind_group(&self.ctx, &layout, scene, plan, self.shadows.array());
+        let lists = plan.clusters.as_ref().and_then(|grid| Some((grid, grid.gpu.as_deref()?)));
+        let lists = lists.map(|(grid, input)| {
+            let pipelines = self.lists.get_or_insert_with(|| ListPipelines::new(&self.ctx.device));
+            let room = self.first_room.unwrap_or(input.capacity).max(self.list_room);
+            FrameLists::new(&self.ctx.device, pipelines, grid, input, room)
+        });
+        let frame_group = frame_bind_group(&self.ctx, &layout, scene, plan, self.shadows.array(), lists.as_ref());
         let raws = object_uniforms(scene, plan);
         let (object_group, stride) = dynamic_uniforms(&self.ctx, "objects", &self.pipelines.object_layout, &raws);
         let map_groups = scene
@@ -242,13 +307,75 @@ impl Renderer {
             map_groups,
             meshes: gpu(frame.meshes())?,
             caster_meshes: gpu(frame.caster_meshes())?,
+            lists: lists.as_ref().zip(self.lists.as_ref()),
         };
         let recorded = record(&self.ctx, (&self.pipelines, &mut self.shadows), frame, &resources, recording);
         drop(resources);
         // The passes hold their buffers; meshes this frame did not draw are let go.
         self.meshes.end_frame();
         let (encoder, targets, timer) = recorded?;
-        Ok(Recorded { encoder, targets, timer })
+        Ok(Recorded { encoder, targets, timer, lists })
+    }
+
+    /// Wall milliseconds of building `frame`'s cluster lists on the GPU, those passes alone
+    /// (submitted and waited for; the buffers made, their contents written, before the clock
+    /// starts): `None` where the plan builds them on the CPU. What `shade bench lights`
+    /// reports as the GPU assignment (lavapipe's timestamps do not bound compute passes
+    /// reliably).
+    pub fn time_gpu_lists(&mut self, frame: &Prepared) -> Result<Option<f64>> {
+        let Some((_, start)) = self.lists_alone(frame)? else {
+            return Ok(None);
+        };
+        self.ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|_| Error::DeviceLost)?;
+        Ok(Some(start.elapsed().as_secs_f64() * 1e3))
+    }
+
+    /// The cluster lists the GPU builds for `frame`, read back: per tile `[first, occupied, 0,
+    /// 0]`, then per occupied cluster `[offset, points, spots, shadowed]`, and the indices
+    /// (as [`crate::plan::ClusterGrid::gpu_cells`] and `indices` of the CPU's lists); `None`
+    /// where the plan builds them on the CPU.
+    pub fn read_gpu_lists(&mut self, frame: &Prepared) -> Result<Option<GpuListsRead>> {
+        let Some((lists, _)) = self.lists_alone(frame)? else {
+            return Ok(None);
+        };
+        let needed = lists.needed(&self.ctx)?;
+        if needed > lists.capacity {
+            return Err(Error::Internal("the GPU's lists outgrew their estimate (read back at its size only)"));
+        }
+        let read = |b: &wgpu::Buffer| super::readback::read_buffer(&self.ctx, b);
+        let mut indices: Vec<u32> = bytemuck::pod_collect_to_vec(&read(&lists.indices)?);
+        indices.truncate(needed);
+        Ok(Some((bytemuck::pod_collect_to_vec(&read(&lists.cells)?), indices)))
+    }
+
+    /// `frame`'s GPU lists built alone: their buffers made, earlier work waited for, then
+    /// their passes submitted (not waited for) at the instant returned.
+    fn lists_alone(&mut self, frame: &Prepared) -> Result<Option<(FrameLists, std::time::Instant)>> {
+        let Some((grid, input)) = frame.plan().clusters.as_ref().and_then(|g| Some((g, g.gpu.as_deref()?))) else {
+            return Ok(None);
+        };
+        let device = &self.ctx.device;
+        let pipelines = self.lists.get_or_insert_with(|| ListPipelines::new(device));
+        let lists = FrameLists::new(device, pipelines, grid, input, input.capacity.max(self.list_room));
+        // The buffers' zeroing (on their first use) is in the submission, as in a frame.
+        device.poll(wgpu::PollType::wait_indefinitely()).map_err(|_| Error::DeviceLost)?;
+        let start = std::time::Instant::now();
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("lists") });
+        lists.encode(pipelines, &mut encoder, None);
+        self.ctx.queue.submit([encoder.finish()]);
+        Ok(Some((lists, start)))
+    }
+
+    /// Makes the GPU's cluster lists start from room for `indices` light indices instead of
+    /// the plan's estimate (`None`: the estimate): fewer than they need, and the frame is drawn
+    /// again with room for what they needed ([`Renderer::list_redraws`]).
+    pub fn set_first_list_room(&mut self, indices: Option<usize>) {
+        self.first_room = indices;
+    }
+
+    /// Frames drawn again since the renderer was made because the GPU's lists were cut short.
+    pub fn list_redraws(&self) -> u64 {
+        self.list_redraws
     }
 
     /// Shadow passes (one per shadow view) encoded since the renderer was made: a scene

@@ -41,6 +41,15 @@ impl PassTimer {
         }
     }
 
+    /// [`PassTimer::span`]'s start, for a compute pass that begins the span.
+    pub fn compute_start(&self) -> wgpu::ComputePassTimestampWrites<'_> {
+        wgpu::ComputePassTimestampWrites {
+            query_set: &self.queries,
+            beginning_of_pass_write_index: Some(0),
+            end_of_pass_write_index: None,
+        }
+    }
+
     /// Resolves the timestamps after the pass.
     pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
         encoder.resolve_query_set(&self.queries, 0..2, &self.resolve, 0);

@@ -63,6 +63,7 @@ pub(super) fn frame_bind_group(
     scene: &Scene,
     plan: &FramePlan,
     maps: Option<&wgpu::TextureView>,
+    lists: Option<&super::assign::FrameLists>,
 ) -> wgpu::BindGroup {
     let (width, height) = (scene.output.width, scene.output.height);
     let lights = plan.lights.to_f32();
@@ -90,14 +91,21 @@ pub(super) fn frame_bind_group(
     if let Some(grid) = &plan.clusters {
         let raw = ClustersRaw::new(grid);
         buffers.push((4, upload(ctx, "clusters", bytemuck::bytes_of(&raw), wgpu::BufferUsages::UNIFORM)));
-        let storage = wgpu::BufferUsages::STORAGE;
-        buffers.push((5, upload(ctx, "cluster-cells", bytemuck::cast_slice(&grid.gpu_cells()), storage)));
-        buffers.push((6, upload(ctx, "cluster-lights", bytemuck::cast_slice(&grid.indices), storage)));
+        if lists.is_none() {
+            let storage = wgpu::BufferUsages::STORAGE;
+            buffers.push((5, upload(ctx, "cluster-cells", bytemuck::cast_slice(&grid.gpu_cells()), storage)));
+            buffers.push((6, upload(ctx, "cluster-lights", bytemuck::cast_slice(&grid.indices), storage)));
+        }
     }
     let mut entries: Vec<wgpu::BindGroupEntry> = buffers
         .iter()
         .map(|(binding, b)| wgpu::BindGroupEntry { binding: *binding, resource: b.as_entire_binding() })
         .collect();
+    // Lists the GPU builds: the buffers its assignment passes fill.
+    if let Some(l) = lists.filter(|_| plan.clusters.is_some()) {
+        entries.push(wgpu::BindGroupEntry { binding: 5, resource: l.cells.as_entire_binding() });
+        entries.push(wgpu::BindGroupEntry { binding: 6, resource: l.indices.as_entire_binding() });
+    }
     if let Some(array) = maps {
         entries.push(wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(array) });
     }

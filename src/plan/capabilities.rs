@@ -15,12 +15,17 @@ pub struct Capabilities {
     /// it bounds the cluster lists ([`Capabilities::max_cluster_indices`]) and the storage
     /// light arrays.
     pub max_storage_bytes: u64,
+    /// The device builds cluster lists faster than the CPU: a GPU of its own (wgpu's device
+    /// type is not `Cpu`). On lavapipe and SwiftShader, where the "GPU" is these same cores,
+    /// the CPU's assignment was measured faster (`shade bench lights`).
+    pub gpu_assignment: bool,
 }
 
 impl Capabilities {
     /// The CPU references: f64 shading (no f16), frames up to the scene's own limit, and the
     /// storage binding every WebGPU adapter offers (128 MiB).
-    pub const CPU: Self = Self { half: false, max_texture_side: MAX_IMAGE_SIDE, max_storage_bytes: 1 << 27 };
+    pub const CPU: Self =
+        Self { half: false, max_texture_side: MAX_IMAGE_SIDE, max_storage_bytes: 1 << 27, gpu_assignment: false };
 
     /// The most light indices the cluster lists may hold: the storage binding's u32s, at most
     /// [`super::MAX_CLUSTER_INDICES`].

@@ -30,6 +30,7 @@
 //! are widened by a margin, so f32 rounding in the GPU's lookup, which may put a point on
 //! a cluster boundary into its neighbour, still finds every light that reaches it.
 
+use super::gpu_lists::GpuLists;
 use super::lights::{LightReach, spot_reaches_sphere};
 use super::occupancy::{Drawn, Occupancy, Slicing};
 use super::reach::GROUP_TILES;
@@ -148,6 +149,9 @@ pub struct ClusterGrid {
     pub indices: Vec<u32>,
     /// The slices' boundary depths ([`ClusterGrid::slice_depths`]).
     bounds: Vec<f64>,
+    /// Where the lists are to be built on the GPU ([`ClusterGrid::assign_on_gpu`]): its
+    /// input. `cells` and `indices` are then empty ([`ClusterGrid::cpu_lists`] builds them).
+    pub gpu: Option<Box<GpuLists>>,
 }
 
 impl ClusterGrid {
@@ -180,6 +184,7 @@ impl ClusterGrid {
             occupied: Vec::new(),
             indices: Vec::new(),
             bounds: Vec::new(),
+            gpu: None,
         };
         let z = |k: u32| match k {
             0 => 0.0,
@@ -275,6 +280,98 @@ impl ClusterGrid {
         }
         self.fill(&point_pairs, &spot_pairs, (set.shadowed_points as u32, set.shadowed_spots as u32));
         true
+    }
+
+    /// Leaves the lists to the GPU (`shaders/assign.wgsl`): stores the assignment's input
+    /// ([`GpuLists`]) instead of assigning. Only where every light has a range: `false` (and
+    /// nothing stored) where some light reaches everywhere or falls under an error bound, or
+    /// where the lists could pass `max_indices`; the CPU's [`ClusterGrid::assign`] decides
+    /// those exactly.
+    pub fn assign_on_gpu(
+        &mut self,
+        camera: &Camera,
+        (set, reach): (&LightSet, &LightReach),
+        max_indices: usize,
+    ) -> bool {
+        if reach.bound.is_some() || reach.points.iter().chain(&reach.spots).any(|r| !r.is_finite()) {
+            return false;
+        }
+        self.gpu = self.gpu_lists(camera, (set, reach), max_indices).map(Box::new);
+        self.gpu.is_some()
+    }
+
+    /// The input of this grid's assignment of `set` by `reach` (every reach finite) on the
+    /// GPU, seen by `camera` ([`GpuLists`]); `None` where the capacity bound passes
+    /// `max_indices`.
+    fn gpu_lists(
+        &self,
+        camera: &Camera,
+        (set, reach): (&LightSet, &LightReach),
+        max_indices: usize,
+    ) -> Option<GpuLists> {
+        let frustum = Frustum::of(camera, self);
+        let positions = set.points.iter().map(|l| l.position).chain(set.spots.iter().map(|l| l.position));
+        let mut bound = 0usize;
+        let mut lights = Vec::with_capacity(set.points.len() + set.spots.len());
+        for (p, &r) in positions.zip(reach.points.iter().chain(&reach.spots)) {
+            let c = frustum.to_view(p);
+            let r = r * (1.0 + MARGIN);
+            bound = bound.saturating_add(self.candidates(&frustum, c, r));
+            lights.push([c.x as f32, c.y as f32, c.z as f32, r as f32]);
+        }
+        if bound > max_indices {
+            return None;
+        }
+        let cone = |s: &crate::lighting::f64::SpotLight| {
+            let axis = frustum.to_view(s.position + s.axis) - frustum.to_view(s.position);
+            let cutoff = s.cos_cutoff.clamp(-1.0, 1.0).acos() * (1.0 + MARGIN) + MARGIN + super::gpu_lists::CONE_SLACK;
+            [axis.x as f32, axis.y as f32, axis.z as f32, cutoff as f32]
+        };
+        let side = |s: &Sides| {
+            let ((t0, t1), (n0, n1)) = (s.tangents, s.norms);
+            [t0 as f32, t1 as f32, n0 as f32, n1 as f32]
+        };
+        // Rounded outwards: the f32 box holds the f64 one.
+        let round = |v: DVec3, out: fn(f32) -> f32| [out(v.x as f32), out(v.y as f32), out(v.z as f32), 0.0];
+        let boxes = frustum.boxes.iter().flat_map(|&(lo, hi)| [round(lo, f32::next_down), round(hi, f32::next_up)]);
+        Some(GpuLists {
+            camera: *camera,
+            lights,
+            cones: set.spots.iter().map(cone).collect(),
+            sides: frustum.sides.0.iter().chain(&frustum.sides.1).map(side).collect(),
+            boxes: boxes.collect(),
+            tan_half: [frustum.tan_x as f32, frustum.tan_y as f32],
+            counts: (set.points.len() as u32, set.spots.len() as u32),
+            shadowed: (set.shadowed_points as u32, set.shadowed_spots as u32),
+            capacity: bound.saturating_add(bound / 4).saturating_add(1024).min(max_indices).max(1),
+        })
+    }
+
+    /// The clusters the view-space sphere `(c, r)` can be listed in, as the CPU bounds them:
+    /// the tiles of its box times the slices its depths span (the GPU's f32 box may reach a
+    /// tile further at an edge; [`GpuLists::capacity`]'s slack covers that, and the count read
+    /// back catches the rest).
+    fn candidates(&self, frustum: &Frustum, c: DVec3, r: f64) -> usize {
+        let (z0, z1) = (c.z - r, c.z + r);
+        if r <= 0.0 || z1 < self.near || z0 > self.far {
+            return 0;
+        }
+        let (xs, ys) = frustum.tile_box(self, c, r, (z0.max(self.near), z1));
+        let slices = self.slice_of(z1.min(self.far)) - self.slice_of(z0.max(self.near)) + 1;
+        (xs.1 - xs.0 + 1) as usize * (ys.1 - ys.0 + 1) as usize * slices as usize
+    }
+
+    /// The grid with its lists built on the CPU: itself where they are, else a copy assigned
+    /// by [`ClusterGrid::assign`] (what the CPU rasteriser and the reports read; the GPU's
+    /// lists are these, plus lights that add exact zeros).
+    pub fn cpu_lists(&self, lights: (&LightSet, &LightReach)) -> std::borrow::Cow<'_, Self> {
+        let Some(gpu) = &self.gpu else {
+            return std::borrow::Cow::Borrowed(self);
+        };
+        let mut grid = Self { gpu: None, ..self.clone() };
+        // Without a limit: the GPU's lists already fitted.
+        grid.assign(&gpu.camera, lights, usize::MAX);
+        std::borrow::Cow::Owned(grid)
     }
 
     /// The view depths slice `s` spans: the first reaches back to the eye (0) and the last

@@ -10,6 +10,7 @@
 pub mod capabilities;
 pub mod clusters;
 pub mod features;
+pub mod gpu_lists;
 pub mod lights;
 pub mod meshes;
 pub mod objects;
@@ -71,6 +72,35 @@ pub struct PlanOptions {
     /// formula and the LTC; 0 (default): the closed forms. What `shade bench area` sets its
     /// tables against.
     pub area_samples: u32,
+    /// Where the cluster lists are built (default [`Assignment::Auto`]).
+    pub assignment: Assignment,
+}
+
+/// Where a frame's cluster lists are built: on the CPU ([`ClusterGrid::assign`]) or in a
+/// compute pass on the GPU ([`ClusterGrid::assign_on_gpu`]; the same lists plus lights that
+/// add exact zeros, so the same frame bit for bit). The GPU takes only grids whose every
+/// light has a range; the others are assigned on the CPU whatever this says.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Assignment {
+    /// On the GPU where the device assigns faster than the CPU
+    /// ([`Capabilities::gpu_assignment`]), else on the CPU.
+    #[default]
+    Auto,
+    /// On the CPU.
+    Cpu,
+    /// On the GPU (where the grid allows).
+    Gpu,
+}
+
+impl Assignment {
+    /// Whether lists go to the GPU on a device offering `caps`.
+    pub fn on_gpu(self, caps: &Capabilities) -> bool {
+        match self {
+            Self::Auto => caps.gpu_assignment,
+            Self::Cpu => false,
+            Self::Gpu => true,
+        }
+    }
 }
 
 impl Default for PlanOptions {
@@ -86,6 +116,7 @@ impl Default for PlanOptions {
             shadow_atlas: true,
             cull_shadow_casters: true,
             area_samples: 0,
+            assignment: Assignment::Auto,
         }
     }
 }
@@ -223,7 +254,7 @@ impl FramePlan {
         let (clusters, unclustered) = if wanted {
             let max_indices = caps.max_cluster_indices();
             let slices = if options.depth_slices { clusters::CLUSTER_SLICES } else { 1 };
-            let limits = (max_indices, slices);
+            let limits = (max_indices, slices, options.assignment.on_gpu(caps));
             match Self::clusters(scene, &features, (&lights, &reach), &objects, (meshes, bounds), limits) {
                 Ok(grid) => (grid, None),
                 Err(why) => (None, why),
@@ -275,7 +306,7 @@ impl FramePlan {
         (lights, reach): (&LightSet, &LightReach),
         objects: &[ObjectPlan],
         (meshes, bounds): (&[&CpuMesh], &[(glam::DVec3, f64)]),
-        (max_indices, slices): (usize, u32),
+        (max_indices, slices, on_gpu): (usize, u32, bool),
     ) -> Result<Option<ClusterGrid>, Option<Unclustered>> {
         let longest = objects.iter().map(|o| o.lights.points.len() + o.lights.spots.len()).max().unwrap_or(0);
         if !reach.can_cull() {
@@ -302,6 +333,10 @@ impl FramePlan {
         let too_many = Err(Some(Unclustered::TooManyIndices(max_indices)));
         if reach.bound.is_none() && unlimited.saturating_mul(grid.occupied.len()) > max_indices {
             return too_many;
+        }
+        // The GPU builds the lists only of storage scenes, which cluster whatever the lists hold.
+        if on_gpu && features.storage_lights && grid.assign_on_gpu(&scene.camera, (lights, reach), max_indices) {
+            return Ok(Some(grid));
         }
         if !grid.assign(&scene.camera, (lights, reach), max_indices) {
             return too_many;
@@ -363,11 +398,13 @@ impl FramePlan {
         )];
         match &self.clusters {
             Some(grid) => {
+                let built = if grid.gpu.is_some() { "built on the GPU; " } else { "" };
+                let grid = grid.cpu_lists((&self.lights, &self.reach));
                 let (listed, all) = grid.evaluations(&self.lights);
                 out.push(format!(
-                    "light lists: clustered, {}x{} tiles of {} px x {} depth slices, {} clusters hold geometry; a cluster \
-                     lists {:.1} lights on average (culling keeps {listed} of {all} light-cluster evaluations, {:.2} %: it \
-                     saves {})",
+                    "light lists: clustered, {}x{} tiles of {} px x {} depth slices, {} clusters hold geometry; {built}a \
+                     cluster lists {:.1} lights on average (culling keeps {listed} of {all} light-cluster evaluations, \
+                     {:.2} %: it saves {})",
                     grid.tiles.0,
                     grid.tiles.1,
                     grid.tile_px,

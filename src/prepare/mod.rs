@@ -138,8 +138,9 @@ impl Prepared {
         }
         let hits = crate::reference::raycast::sample_hits(&self.scene, step);
         let mut stats = ListStats { pixels: hits.len(), step, ..Default::default() };
+        let grid = self.plan.clusters.as_ref().map(|g| g.cpu_lists((lights, &self.plan.reach)));
         for hit in &hits {
-            let listed = self.listed_at(hit.object, hit.point);
+            let listed = self.listed_at(grid.as_deref(), hit.object, hit.point);
             let reaches = |p: glam::DVec3, range: f64| range <= 0.0 || p.distance(hit.point) < range;
             let points = lights.points.iter().filter(|l| reaches(l.position, l.range)).count();
             let spots = lights.spots.iter().filter(|l| {
@@ -158,11 +159,12 @@ impl Prepared {
     /// How many point and spot lights a fragment of `object` at `x` loops over: its cluster's
     /// list (per-pixel shading in clustered frames), else its object's list, else (storage
     /// arrays without lists, or point lights that no list culls) the whole arrays.
-    fn listed_at(&self, object: usize, x: glam::DVec3) -> usize {
+    /// (`grid`: the plan's cluster grid with its lists on the CPU, [`crate::plan::ClusterGrid::cpu_lists`].)
+    fn listed_at(&self, grid: Option<&crate::plan::ClusterGrid>, object: usize, x: glam::DVec3) -> usize {
         let (plan, lights) = (&self.plan, &self.plan.lights);
         let gouraud = plan.objects[object].variant.gouraud;
         let all_points = if plan.features.point_ranges { None } else { Some(lights.points.len()) };
-        let (points, spots) = match &plan.clusters {
+        let (points, spots) = match grid {
             Some(grid) if !gouraud => {
                 let (p, s) = grid.lights_at(x);
                 (p.len(), s.len())

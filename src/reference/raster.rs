@@ -310,7 +310,9 @@ pub fn draw_moved(frame: &Prepared, precision: Precision, moves: &[glam::DVec2],
     let (w, h) = (scene.output.width, scene.output.height);
     let set = std::sync::Arc::new(plan.lights.clone());
     let lights: Vec<Lights> = plan.objects.iter().map(|o| Lights::of(o.lights.clone(), &set)).collect();
-    let clusters = plan.clusters.as_ref().map(|grid| Clustered {
+    // Lists the GPU builds are built here on the CPU: the same, but for lights adding zeros.
+    let grid = plan.clusters.as_ref().map(|g| g.cpu_lists((&plan.lights, &plan.reach)));
+    let clusters = grid.as_deref().map(|grid| Clustered {
         grid,
         cells: (0..grid.cells.len()).map(|_| std::sync::OnceLock::new()).collect(),
         every: Lights::of(LightList::all(&set), &set),

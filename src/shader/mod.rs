@@ -151,6 +151,11 @@ pub fn probe_source(features: &FeatureSet, variant: &Variant) -> String {
     [forward_source(features, variant).as_str(), &file("probes.wgsl", PROBES_WGSL)].join("\n")
 }
 
+/// The cluster assignment's compute shader (`shaders/assign.wgsl`, standalone).
+pub fn assign_source() -> String {
+    file("assign.wgsl", ASSIGN_WGSL).into_owned()
+}
+
 /// The lighting parity compute shader (tests only).
 pub fn parity_source() -> String {
     [library_source().as_str(), &file("parity.wgsl", PARITY_WGSL)].join("\n")
@@ -176,6 +181,7 @@ pub fn all_sources() -> Vec<(&'static str, String)> {
         ("display", display_source()),
         ("present", present_source()),
         ("lines", file("lines.wgsl", LINES_WGSL).into_owned()),
+        ("assign", assign_source()),
     ]
 }
 

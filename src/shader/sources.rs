@@ -61,6 +61,9 @@ pub const PRESENT_WGSL: &str = include_str!("../../shaders/present.wgsl");
 /// `shaders/lines.wgsl`: the viewer's normals overlay (standalone).
 pub const LINES_WGSL: &str = include_str!("../../shaders/lines.wgsl");
 
+/// `shaders/assign.wgsl`: the cluster assignment's compute passes (standalone).
+pub const ASSIGN_WGSL: &str = include_str!("../../shaders/assign.wgsl");
+
 /// `shaders/half.wgsl`: the mixed-precision accumulation.
 pub const HALF_WGSL: &str = include_str!("../../shaders/half.wgsl");
 

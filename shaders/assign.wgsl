@@ -1,0 +1,244 @@
+// Cluster assignment on the GPU: the twin of ClusterGrid::assign's ranged path
+// (src/plan/clusters.rs; its input from src/plan/gpu_lists.rs). Four passes:
+//   count_lists   per light: every occupied cluster its reach sphere (and a spot's cone)
+//                 meets, counted per cluster and kind;
+//   offset_lists  one workgroup: each cluster's first index (an exclusive scan of the
+//                 counts), its record [offset, points, spots, 0], and the total;
+//   write_lists   per light: the same clusters, its index appended to each one's list;
+//   order_lists   per cluster: its point and spot lists sorted ascending (the CPU's order,
+//                 so the sums are the CPU-assigned frame's), how many of each cast shadows.
+
+struct Assign {
+    tiles: vec2<u32>,
+    slices: u32,
+    cells: u32,          // occupied clusters
+    size: vec2<f32>,     // image size in pixels
+    tile_px: f32,
+    near: f32,           // the sliced view depths
+    far: f32,
+    slice_log: f32,      // ln(far/near) / slices
+    tan_half: vec2<f32>, // tangents of the half fields of view
+    points: u32,
+    spots: u32,
+    shadowed_points: u32,
+    shadowed_spots: u32,
+    capacity: u32,       // light indices `indices` holds
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+@group(0) @binding(0) var<uniform> assign: Assign;
+// Points then spots: view-space centre (x, y, depth) and reach (widened by the margin).
+@group(0) @binding(1) var<storage, read> lights: array<vec4<f32>>;
+// Per spot: view-space unit axis, cutoff angle in radians (widened).
+@group(0) @binding(2) var<storage, read> cones: array<vec4<f32>>;
+// Per tile column, then per tile row: side tangents t0, t1 and their norms sqrt(1 + t²).
+@group(0) @binding(3) var<storage, read> sides: array<vec4<f32>>;
+// Per occupied cluster: its view-space box's low, then high corner.
+@group(0) @binding(4) var<storage, read> boxes: array<vec4<f32>>;
+// The fragment shader's cluster_cells: per tile [first, occupied mask] (written by the CPU),
+// then per occupied cluster [offset, points, spots, shadowed] (written here).
+@group(0) @binding(5) var<storage, read_write> cells: array<vec4<u32>>;
+// Two per cluster (points, spots): counts, then cursors; the last entry the total.
+@group(0) @binding(6) var<storage, read_write> counts: array<atomic<u32>>;
+@group(0) @binding(7) var<storage, read_write> indices: array<u32>;
+
+const ASSIGN_GROUP: u32 = 64u;
+const SCAN_GROUP: u32 = 256u;
+
+// The item of a 1-D workload dispatched as x × y workgroups of ASSIGN_GROUP.
+fn item(id: vec3<u32>, groups: vec3<u32>) -> u32 {
+    return id.y * groups.x * ASSIGN_GROUP + id.x;
+}
+
+// The slice of view depth z, clamped to the grid (twin of ClusterGrid::slice_of).
+fn slice_of(z: f32) -> u32 {
+    let s = floor(log(max(z / assign.near, 1e-30)) / assign.slice_log);
+    return u32(clamp(s, 0.0, f32(assign.slices) - 1.0));
+}
+
+// The least and greatest a/z over a in [lo, hi] and z in [z0, z1] (z0 > 0): at the corners.
+fn ratio_range(lo: f32, hi: f32, z0: f32, z1: f32) -> vec2<f32> {
+    let v = vec4<f32>(lo / z0, lo / z1, hi / z0, hi / z1);
+    return vec2<f32>(min(min(v.x, v.y), min(v.z, v.w)), max(max(v.x, v.y), max(v.z, v.w)));
+}
+
+fn tile_of(p: f32, n: u32) -> u32 {
+    return u32(clamp(floor(p / assign.tile_px), 0.0, f32(n) - 1.0));
+}
+
+// Whether the sphere (c, r) lies within r of both side planes a = t0 z and a = t1 z
+// (twin of Sides::hold).
+fn holds(s: vec4<f32>, a: f32, z: f32, r: f32) -> bool {
+    return (a - s.x * z) / s.z >= -r && -(a - s.y * z) / s.w >= -r;
+}
+
+// Whether the sphere (c, r) can meet cluster k of tile column i, row j (twin of
+// Frustum::sphere_meets): it meets the cluster's box, and the tile's four side planes.
+fn sphere_meets(k: u32, i: u32, j: u32, c: vec3<f32>, r: f32) -> bool {
+    let nearest = clamp(c, boxes[2u * k].xyz, boxes[2u * k + 1u].xyz);
+    let d = nearest - c;
+    if dot(d, d) > r * r {
+        return false;
+    }
+    return holds(sides[i], c.x, c.z, r) && holds(sides[assign.tiles.x + j], c.y, c.z, r);
+}
+
+// Whether spot s at c can light cluster k's bounding sphere (twin of spot_reaches_sphere):
+// the sphere within reach, and its angle from the axis, less its angular radius, within the
+// cutoff. The angle by atan2, exact near the axis where acos is not.
+fn cone_meets(s: u32, c: vec3<f32>, r: f32, k: u32) -> bool {
+    let lo = boxes[2u * k].xyz;
+    let hi = boxes[2u * k + 1u].xyz;
+    let centre = (lo + hi) * 0.5;
+    let radius = length(hi - lo) * 0.5 * (1.0 + 1e-4);
+    let to = centre - c;
+    let d = length(to);
+    if d - radius >= r {
+        return false;
+    }
+    if d <= radius {
+        return true;
+    }
+    let cone = cones[s];
+    let angle = atan2(length(cross(to, cone.xyz)), dot(to, cone.xyz));
+    return angle - asin(min(radius / d, 1.0)) <= cone.w;
+}
+
+// Light i's clusters: counted (write = false) or its index appended (write = true).
+fn visit(i: u32, write: bool) {
+    let light = lights[i];
+    let c = light.xyz;
+    let r = light.w;
+    let z0 = max(c.z - r, assign.near);
+    let z1 = c.z + r;
+    if r <= 0.0 || z1 < assign.near || c.z - r > assign.far {
+        return;
+    }
+    let spot = i >= assign.points;
+    let kind = select(0u, 1u, spot);
+    let local = select(i, i - assign.points, spot);
+    let first_slice = slice_of(z0);
+    let last_slice = slice_of(min(z1, assign.far));
+    let span = (2u << last_slice) - (1u << first_slice);
+    // Tangents to pixels: ndc x = (x/z)/tan_x → (ndc/2 + 1/2)·w; ndc y is up, rows go down.
+    let xr = ratio_range(c.x - r, c.x + r, z0, z1) / assign.tan_half.x;
+    let yr = ratio_range(c.y - r, c.y + r, z0, z1) / assign.tan_half.y;
+    let x0 = tile_of((xr.x * 0.5 + 0.5) * assign.size.x, assign.tiles.x);
+    let x1 = tile_of((xr.y * 0.5 + 0.5) * assign.size.x, assign.tiles.x);
+    let y0 = tile_of((0.5 - yr.y * 0.5) * assign.size.y, assign.tiles.y);
+    let y1 = tile_of((0.5 - yr.x * 0.5) * assign.size.y, assign.tiles.y);
+    for (var ty = y0; ty <= y1; ty++) {
+        for (var tx = x0; tx <= x1; tx++) {
+            let tile = cells[ty * assign.tiles.x + tx];
+            var hit = tile.y & span;
+            while hit != 0u {
+                let s = firstTrailingBit(hit);
+                hit &= hit - 1u;
+                let k = tile.x + countOneBits(tile.y & ((1u << s) - 1u));
+                if !sphere_meets(k, tx, ty, c, r) || (spot && !cone_meets(local, c, r, k)) {
+                    continue;
+                }
+                if write {
+                    let slot = atomicAdd(&counts[2u * k + kind], 1u);
+                    if slot < assign.capacity {
+                        indices[slot] = local;
+                    }
+                } else {
+                    atomicAdd(&counts[2u * k + kind], 1u);
+                }
+            }
+        }
+    }
+}
+
+@compute @workgroup_size(64)
+fn count_lists(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let i = item(id, groups);
+    if i < assign.points + assign.spots {
+        visit(i, false);
+    }
+}
+
+@compute @workgroup_size(64)
+fn write_lists(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let i = item(id, groups);
+    if i < assign.points + assign.spots {
+        visit(i, true);
+    }
+}
+
+var<workgroup> partial: array<u32, SCAN_GROUP>;
+
+// One workgroup: thread t takes a run of clusters, sums their counts, the workgroup scans
+// the sums, and each thread writes its run's offsets and records and turns the counts into
+// cursors (points from the offset, spots after the points).
+@compute @workgroup_size(256)
+fn offset_lists(@builtin(local_invocation_index) t: u32) {
+    let tile_count = assign.tiles.x * assign.tiles.y;
+    let per = (assign.cells + SCAN_GROUP - 1u) / SCAN_GROUP;
+    let first = min(t * per, assign.cells);
+    let last = min(first + per, assign.cells);
+    var sum = 0u;
+    for (var k = first; k < last; k++) {
+        sum += atomicLoad(&counts[2u * k]) + atomicLoad(&counts[2u * k + 1u]);
+    }
+    partial[t] = sum;
+    workgroupBarrier();
+    for (var step = 1u; step < SCAN_GROUP; step <<= 1u) {
+        var below = 0u;
+        if t >= step {
+            below = partial[t - step];
+        }
+        workgroupBarrier();
+        partial[t] += below;
+        workgroupBarrier();
+    }
+    var offset = partial[t] - sum;
+    for (var k = first; k < last; k++) {
+        let p = atomicLoad(&counts[2u * k]);
+        let s = atomicLoad(&counts[2u * k + 1u]);
+        cells[tile_count + k] = vec4<u32>(offset, p, s, 0u);
+        atomicStore(&counts[2u * k], offset);
+        atomicStore(&counts[2u * k + 1u], offset + p);
+        offset += p + s;
+    }
+    if t == SCAN_GROUP - 1u {
+        atomicStore(&counts[2u * assign.cells], partial[t]);
+    }
+}
+
+// Sorts indices[first, first + n) ascending (insertion: the lists are short) and returns how
+// many are below `shadowed`.
+fn sort_list(first: u32, n: u32, shadowed: u32) -> u32 {
+    var below = 0u;
+    for (var a = first; a < first + n; a++) {
+        let v = indices[a];
+        below += select(0u, 1u, v < shadowed);
+        var b = a;
+        while b > first && indices[b - 1u] > v {
+            indices[b] = indices[b - 1u];
+            b--;
+        }
+        indices[b] = v;
+    }
+    return below;
+}
+
+@compute @workgroup_size(64)
+fn order_lists(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let k = item(id, groups);
+    if k >= assign.cells {
+        return;
+    }
+    let at = assign.tiles.x * assign.tiles.y + k;
+    let cell = cells[at];
+    // Past the capacity the lists are incomplete: the renderer draws the frame again.
+    if cell.x + cell.y + cell.z > assign.capacity {
+        return;
+    }
+    let points = sort_list(cell.x, cell.y, assign.shadowed_points);
+    let spots = sort_list(cell.x + cell.y, cell.z, assign.shadowed_spots);
+    cells[at].w = points | (spots << 16u);
+}
