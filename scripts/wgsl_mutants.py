@@ -98,8 +98,13 @@ TESTS = {
         "clustering_and_per_object_lists_draw_the_same_pixels",
         "the_last_depth_slice_lists_its_own_lights",
         "no_light_is_missing_where_it_reaches_in_the_hard_cases",
-        "the_culling_error_stays_below_the_stated_bound",
+        "the_culling_error_stays_within_the_bound_and_near_it",
         "four_thousand_ranged_lights_render_on_both_backends_and_agree",
+    ),
+    "assign.wgsl": each(
+        "gpu_lists",
+        "gpu_lists_past_their_room_are_drawn_again_with_room_for_them",
+        "gpu_lists_hold_every_light_that_reaches_and_draw_the_cpu_frame_bit_for_bit",
     ),
 }
 TIMEOUT_FACTOR = 3  # a binary's timeout: this times its clean run, plus 20 s

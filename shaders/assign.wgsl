@@ -1,23 +1,17 @@
 // Cluster assignment on the GPU: the twin of ClusterGrid::assign's ranged path
 // (src/plan/clusters.rs; its input from src/plan/gpu_lists.rs). Four passes:
-//   count_lists   per light: every occupied cluster its reach sphere (and a spot's cone)
-//                 meets, counted per cluster and kind;
+//   count_lists   per row of a light's tile box: every occupied cluster there its reach
+//                 sphere (and a spot's cone) meets, counted per cluster and kind;
 //   offset_lists  one workgroup: each cluster's first index (an exclusive scan of the
 //                 counts), its record [offset, points, spots, 0], and the total;
-//   write_lists   per light: the same clusters, its index appended to each one's list;
+//   write_lists   per row again: the same clusters, the light's index appended to each list;
 //   order_lists   per cluster: its point and spot lists sorted ascending (the CPU's order,
 //                 so the sums are the CPU-assigned frame's), how many of each cast shadows.
 
 struct Assign {
     tiles: vec2<u32>,
-    slices: u32,
     cells: u32,          // occupied clusters
-    size: vec2<f32>,     // image size in pixels
-    tile_px: f32,
-    near: f32,           // the sliced view depths
-    far: f32,
-    slice_log: f32,      // ln(far/near) / slices
-    tan_half: vec2<f32>, // tangents of the half fields of view
+    items: u32,          // work items: one per row of a light's tile box
     points: u32,
     spots: u32,
     shadowed_points: u32,
@@ -43,29 +37,31 @@ struct Assign {
 // Two per cluster (points, spots): counts, then cursors; the last entry the total.
 @group(0) @binding(6) var<storage, read_write> counts: array<atomic<u32>>;
 @group(0) @binding(7) var<storage, read_write> indices: array<u32>;
+// Per light, its tile box (by the CPU, Frustum::tile_box): [first column | last column << 16,
+// first row, first work item, slice mask]; one entry more, whose item is the total.
+@group(0) @binding(8) var<storage, read> rows: array<vec4<u32>>;
 
-const ASSIGN_GROUP: u32 = 64u;
-const SCAN_GROUP: u32 = 256u;
+// ASSIGN_GROUP and SCAN_GROUP come first, from src/plan/gpu_lists.rs.
 
 // The item of a 1-D workload dispatched as x × y workgroups of ASSIGN_GROUP.
 fn item(id: vec3<u32>, groups: vec3<u32>) -> u32 {
     return id.y * groups.x * ASSIGN_GROUP + id.x;
 }
 
-// The slice of view depth z, clamped to the grid (twin of ClusterGrid::slice_of).
-fn slice_of(z: f32) -> u32 {
-    let s = floor(log(max(z / assign.near, 1e-30)) / assign.slice_log);
-    return u32(clamp(s, 0.0, f32(assign.slices) - 1.0));
-}
-
-// The least and greatest a/z over a in [lo, hi] and z in [z0, z1] (z0 > 0): at the corners.
-fn ratio_range(lo: f32, hi: f32, z0: f32, z1: f32) -> vec2<f32> {
-    let v = vec4<f32>(lo / z0, lo / z1, hi / z0, hi / z1);
-    return vec2<f32>(min(min(v.x, v.y), min(v.z, v.w)), max(max(v.x, v.y), max(v.z, v.w)));
-}
-
-fn tile_of(p: f32, n: u32) -> u32 {
-    return u32(clamp(floor(p / assign.tile_px), 0.0, f32(n) - 1.0));
+// The light whose rows hold work item `w`: the last whose first item is at most w (lights
+// with no rows share their first item with the next one).
+fn light_of(w: u32) -> u32 {
+    var lo = 0u;
+    var hi = assign.points + assign.spots - 1u;
+    while lo < hi {
+        let mid = (lo + hi + 1u) / 2u;
+        if rows[mid].z <= w {
+            lo = mid;
+        } else {
+            hi = mid - 1u;
+        }
+    }
+    return lo;
 }
 
 // Whether the sphere (c, r) lies within r of both side planes a = t0 z and a = t1 z
@@ -106,40 +102,30 @@ fn cone_meets(s: u32, c: vec3<f32>, r: f32, k: u32) -> bool {
     return angle - asin(min(radius / d, 1.0)) <= cone.w;
 }
 
-// Light i's clusters: counted (write = false) or its index appended (write = true).
-fn visit(i: u32, write: bool) {
+// Work item w's clusters, one row of its light's tile box: counted (write = false) or the
+// light's index appended (write = true). One row per item keeps an invocation's loops short:
+// lavapipe (Mesa 22.3) ends an invocation's loops after 65 535 iterations in all.
+fn visit(w: u32, write: bool) {
+    let i = light_of(w);
     let light = lights[i];
     let c = light.xyz;
     let r = light.w;
-    let z0 = max(c.z - r, assign.near);
-    let z1 = c.z + r;
-    if r <= 0.0 || z1 < assign.near || c.z - r > assign.far {
-        return;
-    }
     let spot = i >= assign.points;
     let kind = select(0u, 1u, spot);
     let local = select(i, i - assign.points, spot);
-    let first_slice = slice_of(z0);
-    let last_slice = slice_of(min(z1, assign.far));
-    let span = (2u << last_slice) - (1u << first_slice);
-    // Tangents to pixels: ndc x = (x/z)/tan_x → (ndc/2 + 1/2)·w; ndc y is up, rows go down.
-    let xr = ratio_range(c.x - r, c.x + r, z0, z1) / assign.tan_half.x;
-    let yr = ratio_range(c.y - r, c.y + r, z0, z1) / assign.tan_half.y;
-    let x0 = tile_of((xr.x * 0.5 + 0.5) * assign.size.x, assign.tiles.x);
-    let x1 = tile_of((xr.y * 0.5 + 0.5) * assign.size.x, assign.tiles.x);
-    let y0 = tile_of((0.5 - yr.y * 0.5) * assign.size.y, assign.tiles.y);
-    let y1 = tile_of((0.5 - yr.x * 0.5) * assign.size.y, assign.tiles.y);
-    for (var ty = y0; ty <= y1; ty++) {
-        for (var tx = x0; tx <= x1; tx++) {
-            let tile = cells[ty * assign.tiles.x + tx];
-            var hit = tile.y & span;
-            while hit != 0u {
-                let s = firstTrailingBit(hit);
-                hit &= hit - 1u;
-                let k = tile.x + countOneBits(tile.y & ((1u << s) - 1u));
-                if !sphere_meets(k, tx, ty, c, r) || (spot && !cone_meets(local, c, r, k)) {
-                    continue;
-                }
+    let tiles = rows[i];
+    let ty = tiles.y + (w - tiles.z);
+    let span = tiles.w;
+    let x0 = tiles.x & 0xffffu;
+    let x1 = tiles.x >> 16u;
+    for (var tx = x0; tx <= x1; tx++) {
+        let tile = cells[ty * assign.tiles.x + tx];
+        var hit = tile.y & span;
+        while hit != 0u {
+            let s = firstTrailingBit(hit);
+            hit &= hit - 1u;
+            let k = tile.x + countOneBits(tile.y & ((1u << s) - 1u));
+            if sphere_meets(k, tx, ty, c, r) && (!spot || cone_meets(local, c, r, k)) {
                 if write {
                     let slot = atomicAdd(&counts[2u * k + kind], 1u);
                     if slot < assign.capacity {
@@ -153,18 +139,18 @@ fn visit(i: u32, write: bool) {
     }
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(ASSIGN_GROUP)
 fn count_lists(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let i = item(id, groups);
-    if i < assign.points + assign.spots {
+    if i < assign.items {
         visit(i, false);
     }
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(ASSIGN_GROUP)
 fn write_lists(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let i = item(id, groups);
-    if i < assign.points + assign.spots {
+    if i < assign.items {
         visit(i, true);
     }
 }
@@ -174,7 +160,7 @@ var<workgroup> partial: array<u32, SCAN_GROUP>;
 // One workgroup: thread t takes a run of clusters, sums their counts, the workgroup scans
 // the sums, and each thread writes its run's offsets and records and turns the counts into
 // cursors (points from the offset, spots after the points).
-@compute @workgroup_size(256)
+@compute @workgroup_size(SCAN_GROUP)
 fn offset_lists(@builtin(local_invocation_index) t: u32) {
     let tile_count = assign.tiles.x * assign.tiles.y;
     let per = (assign.cells + SCAN_GROUP - 1u) / SCAN_GROUP;
@@ -226,7 +212,7 @@ fn sort_list(first: u32, n: u32, shadowed: u32) -> u32 {
     return below;
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(ASSIGN_GROUP)
 fn order_lists(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let k = item(id, groups);
     if k >= assign.cells {

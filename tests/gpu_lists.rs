@@ -59,15 +59,56 @@ fn spots_and_points() -> Scene {
     scene
 }
 
+/// A sphere seen from close by and a box behind it, no floor (so the grid's first depth slice
+/// holds the sphere's front): 40 ranged point lights around it and 200 ranged spots aimed at it
+/// (more spots than points in a cluster), a light between the eye and the sphere whose reach
+/// crosses the near plane, and one past the box whose reach crosses the grid's far end.
+fn close_spots() -> Scene {
+    let mut scene = Scene::new("close spots", Camera::looking_at(DVec3::new(0.0, 3.0, 5.0), DVec3::ZERO));
+    scene.camera.far = 20.0;
+    (scene.output.width, scene.output.height, scene.output.msaa) = (240, 180, 1);
+    let m = scene.add_material("m", Material::phong(DVec3::splat(0.6), DVec3::splat(0.4), 16.0));
+    scene.objects.push(Object::new(Shape::Sphere { radius: 1.5, segments: 48, rings: 24 }, m, Transform::default()));
+    let at = Transform { translate: DVec3::new(2.5, 0.0, -3.0), ..Default::default() };
+    scene.objects.push(Object::new(Shape::Cube { size: 2.0 }, m, at));
+    let point = |position: DVec3, range: f64| Light::Point {
+        position,
+        color: DVec3::ONE,
+        intensity: 0.5,
+        range: Some(range),
+        shadow: Shadow::default(),
+    };
+    for k in 0..40 {
+        let a = k as f64 * 0.157;
+        scene.lights.push(point(DVec3::new(2.0 * a.cos(), -1.0 + (k % 5) as f64 * 0.6, 2.0 * a.sin()), 1.5));
+    }
+    scene.lights.push(point(DVec3::new(0.0, 2.6, 4.3), 3.5));
+    scene.lights.push(point(DVec3::new(2.5, 1.5, -3.8), 2.5));
+    for k in 0..200 {
+        let a = k as f64 * 2.399_963;
+        let position = DVec3::new(2.4 * a.cos(), 1.8 * ((k % 7) as f64 / 6.0) - 0.6, 2.4 * a.sin());
+        scene.lights.push(Light::Spot {
+            position,
+            direction: -position + DVec3::new(0.3 * a.sin(), 0.0, 0.3 * a.cos()),
+            cutoff_deg: 5.0 + (k % 6) as f64 * 12.0,
+            exponent: 1.0,
+            color: DVec3::new(0.8, 0.7, 1.0),
+            intensity: 0.8,
+            range: Some(2.0 + (k % 3) as f64),
+            inner_cutoff_deg: None,
+            shadow: Shadow::default(),
+            radius: 0.0,
+        });
+    }
+    scene
+}
+
 /// The floor of `shade bench lights` under 1 024 lights (4-px tiles) and under 99 856 (2-px
-/// tiles, the density sweep's last), and the spots scene.
+/// tiles, the density sweep's last), the spots scene and the close one.
 fn scenes() -> Vec<Scene> {
     use shade::scene::generate::lit_floor;
-    vec![
-        lit_floor(1024, 1.0, 320, 180),
-        lit_floor(99_856, (1024.0f64 / 99_856.0).sqrt(), 1280, 720),
-        spots_and_points(),
-    ]
+    let floor = lit_floor(99_856, (1024.0f64 / 99_856.0).sqrt(), 1280, 720);
+    vec![lit_floor(1024, 1.0, 320, 180), floor, spots_and_points(), close_spots()]
 }
 
 /// Light `i` (a spot where `spot`) reaches `x`: by hand from the scene's own light.
@@ -117,9 +158,19 @@ fn gpu_lists_hold_every_light_that_reaches_and_draw_the_cpu_frame_bit_for_bit() 
         let (mut cpu_total, mut extra) = (0, 0);
         for (c, (points, spots, shadowed)) in lists.iter().enumerate() {
             let (cpu_points, cpu_spots) = cpu_grid.lights_of(c);
-            for (gpu_list, cpu_list) in [(points, cpu_points), (spots, cpu_spots)] {
+            for (gpu_list, cpu_list, n) in [(points, cpu_points, set.points.len()), (spots, cpu_spots, set.spots.len())]
+            {
                 assert!(gpu_list.windows(2).all(|w| w[0] < w[1]), "{name}: cluster {c}'s list is not ascending");
-                assert!(cpu_list.iter().all(|i| gpu_list.binary_search(i).is_ok()), "{name}: cluster {c} lost a light");
+                assert!(
+                    gpu_list.last().is_none_or(|&i| (i as usize) < n),
+                    "{name}: cluster {c} lists a light past {n}"
+                );
+                let lost: Vec<&u32> = cpu_list.iter().filter(|i| gpu_list.binary_search(i).is_err()).collect();
+                assert!(
+                    lost.is_empty(),
+                    "{name}: cluster {c} ({:?}) lost lights {lost:?} of {n}",
+                    cpu_grid.occupied[c]
+                );
                 cpu_total += cpu_list.len();
                 extra += gpu_list.len() - cpu_list.len();
             }

@@ -7,8 +7,11 @@ use crate::plan::ClusterGrid;
 use crate::plan::gpu_lists::GpuLists;
 use wgpu::util::DeviceExt;
 
-/// Threads per workgroup of the per-light and per-cluster passes (`ASSIGN_GROUP` in WGSL).
-const GROUP: u32 = 64;
+use crate::plan::gpu_lists::ASSIGN_GROUP as GROUP;
+
+/// Workgroups across a dispatch at most: larger dispatches go on in rows (`item` in WGSL), so
+/// the rows are in use, and tested, from 16 384 items on (the device allows 65 535).
+const ROW_GROUPS: usize = 256;
 
 /// The assignment's four compute pipelines and their one bind group layout.
 pub(super) struct ListPipelines {
@@ -34,7 +37,7 @@ impl ListPipelines {
         let read = wgpu::BufferBindingType::Storage { read_only: true };
         let read_write = wgpu::BufferBindingType::Storage { read_only: false };
         let mut entries = vec![entry(0, wgpu::BufferBindingType::Uniform)];
-        entries.extend((1..=4).map(|b| entry(b, read)));
+        entries.extend((1..=4).chain([8]).map(|b| entry(b, read)));
         entries.extend((5..=7).map(|b| entry(b, read_write)));
         let layout = device
             .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("assign"), entries: &entries });
@@ -74,15 +77,15 @@ pub(super) struct FrameLists {
     group: wgpu::BindGroup,
     counts: wgpu::Buffer,
     readback: wgpu::Buffer,
-    /// Workgroups of the per-light and the per-cluster passes.
+    /// Workgroups of the per-row (of a light's tile box) and the per-cluster passes.
     dispatch: ([u32; 2], [u32; 2]),
     total_offset: u64,
 }
 
-/// `items` in workgroups of [`GROUP`], as `x × y` within the 65 535 a dimension allows.
+/// `items` in workgroups of `ASSIGN_GROUP`, as rows of at most [`ROW_GROUPS`].
 fn workgroups(items: usize) -> [u32; 2] {
     let groups = items.div_ceil(GROUP as usize).max(1);
-    let x = groups.min(65_535);
+    let x = groups.min(ROW_GROUPS);
     [x as u32, groups.div_ceil(x) as u32]
 }
 
@@ -108,16 +111,11 @@ impl FrameLists {
             })
         };
         let cells_n = grid.occupied.len();
+        let items = lists.rows.last().map_or(0, |r| r[2]);
         let raw = AssignRaw {
             tiles: [grid.tiles.0, grid.tiles.1],
-            slices: grid.slices,
             cells: cells_n as u32,
-            size: [grid.size.0 as f32, grid.size.1 as f32],
-            tile_px: grid.tile_px as f32,
-            near: grid.near as f32,
-            far: grid.far as f32,
-            slice_log: grid.slice_log() as f32,
-            tan_half: lists.tan_half,
+            items,
             points: lists.counts.0,
             spots: lists.counts.1,
             shadowed_points: lists.shadowed.0,
@@ -158,12 +156,14 @@ impl FrameLists {
                 .zip([&cells, &counts, &indices])
                 .map(|(binding, b)| wgpu::BindGroupEntry { binding, resource: b.as_entire_binding() }),
         );
+        let rows = init("assign-rows", bytemuck::cast_slice(&lists.rows), storage);
+        entries.push(wgpu::BindGroupEntry { binding: 8, resource: rows.as_entire_binding() });
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("assign"),
             layout: &pipelines.layout,
             entries: &entries,
         });
-        let lights = (lists.counts.0 + lists.counts.1) as usize;
+
         Self {
             cells,
             indices,
@@ -171,7 +171,7 @@ impl FrameLists {
             group,
             counts,
             readback,
-            dispatch: (workgroups(lights), workgroups(cells_n)),
+            dispatch: (workgroups(items as usize), workgroups(cells_n)),
             total_offset,
         }
     }

@@ -226,22 +226,10 @@ gpu_struct! {
     AssignRaw => "Assign" {
         /// Tiles across and down.
         tiles: [u32; 2],
-        /// Depth slices.
-        slices: u32,
         /// Occupied clusters.
         cells: u32,
-        /// Image size in pixels.
-        size: [f32; 2],
-        /// Tile side in pixels.
-        tile_px: f32,
-        /// The sliced view depths' near end.
-        near: f32,
-        /// Their far end.
-        far: f32,
-        /// `ln(far/near) / slices`.
-        slice_log: f32,
-        /// Tangents of the half fields of view (x, y).
-        tan_half: [f32; 2],
+        /// Work items: one per row of a light's tile box.
+        items: u32,
         /// Point lights.
         points: u32,
         /// Spot lights.

@@ -310,16 +310,25 @@ impl ClusterGrid {
         max_indices: usize,
     ) -> Option<GpuLists> {
         let frustum = Frustum::of(camera, self);
+        let occupied = self.occupied_table();
         let positions = set.points.iter().map(|l| l.position).chain(set.spots.iter().map(|l| l.position));
         let mut bound = 0usize;
-        let mut lights = Vec::with_capacity(set.points.len() + set.spots.len());
+        let n = set.points.len() + set.spots.len();
+        let (mut lights, mut rows) = (Vec::with_capacity(n), Vec::with_capacity(n + 1));
+        let mut items = 0u32;
         for (p, &r) in positions.zip(reach.points.iter().chain(&reach.spots)) {
             let c = frustum.to_view(p);
             let r = r * (1.0 + MARGIN);
-            bound = bound.saturating_add(self.candidates(&frustum, c, r));
+            let (held, tiles) = self.candidates(&frustum, &occupied, c, r);
+            bound = bound.saturating_add(held);
             lights.push([c.x as f32, c.y as f32, c.z as f32, r as f32]);
+            // One work item per row of its tile box.
+            let ((x0, x1), (y0, y1), span) = tiles.unwrap_or(((0, 0), (0, 0), 0));
+            rows.push([x0 | x1 << 16, y0, items, span]);
+            items = items.checked_add(if tiles.is_some() { y1 - y0 + 1 } else { 0 })?;
         }
-        if bound > max_indices {
+        rows.push([0, 0, items, 0]);
+        if bound > max_indices || self.tiles.0 > u16::MAX as u32 {
             return None;
         }
         let cone = |s: &crate::lighting::f64::SpotLight| {
@@ -340,25 +349,52 @@ impl ClusterGrid {
             cones: set.spots.iter().map(cone).collect(),
             sides: frustum.sides.0.iter().chain(&frustum.sides.1).map(side).collect(),
             boxes: boxes.collect(),
-            tan_half: [frustum.tan_x as f32, frustum.tan_y as f32],
+            rows,
             counts: (set.points.len() as u32, set.spots.len() as u32),
             shadowed: (set.shadowed_points as u32, set.shadowed_spots as u32),
             capacity: bound.saturating_add(bound / 4).saturating_add(1024).min(max_indices).max(1),
         })
     }
 
-    /// The clusters the view-space sphere `(c, r)` can be listed in, as the CPU bounds them:
-    /// the tiles of its box times the slices its depths span (the GPU's f32 box may reach a
-    /// tile further at an edge; [`GpuLists::capacity`]'s slack covers that, and the count read
-    /// back catches the rest).
-    fn candidates(&self, frustum: &Frustum, c: DVec3, r: f64) -> usize {
+    /// How many clusters the view-space sphere `(c, r)` can be listed in, as the CPU bounds
+    /// them: the tiles of its box times the slices its depths span, or the occupied clusters of
+    /// those tiles (`occupied`, [`ClusterGrid::occupied_table`]) where fewer; and the box's
+    /// columns, rows and slice mask (`None`: no cluster's depths).
+    #[allow(clippy::type_complexity)]
+    fn candidates(
+        &self,
+        frustum: &Frustum,
+        occupied: &[u32],
+        c: DVec3,
+        r: f64,
+    ) -> (usize, Option<((u32, u32), (u32, u32), u32)>) {
         let (z0, z1) = (c.z - r, c.z + r);
         if r <= 0.0 || z1 < self.near || z0 > self.far {
-            return 0;
+            return (0, None);
         }
-        let (xs, ys) = frustum.tile_box(self, c, r, (z0.max(self.near), z1));
-        let slices = self.slice_of(z1.min(self.far)) - self.slice_of(z0.max(self.near)) + 1;
-        (xs.1 - xs.0 + 1) as usize * (ys.1 - ys.0 + 1) as usize * slices as usize
+        let ((x0, x1), (y0, y1)) = frustum.tile_box(self, c, r, (z0.max(self.near), z1));
+        let slices = (self.slice_of(z0.max(self.near)), self.slice_of(z1.min(self.far)));
+        let span = ((2u64 << slices.1) - (1u64 << slices.0)) as u32;
+        let boxed = (x1 - x0 + 1) as usize * (y1 - y0 + 1) as usize * (slices.1 - slices.0 + 1) as usize;
+        let row = self.tiles.0 as usize + 1;
+        let at = |x: u32, y: u32| occupied[y as usize * row + x as usize] as usize;
+        let held = at(x1 + 1, y1 + 1) + at(x0, y0) - at(x0, y1 + 1) - at(x1 + 1, y0);
+        (boxed.min(held), Some(((x0, x1), (y0, y1), span)))
+    }
+
+    /// The summed-area table of the tiles' occupied clusters: entry `(x, y)` (of `tiles.0 + 1`
+    /// across) counts those of the tiles left of column `x` and above row `y`.
+    fn occupied_table(&self) -> Vec<u32> {
+        let (w, h) = (self.tiles.0 as usize, self.tiles.1 as usize);
+        let mut table = vec![0u32; (w + 1) * (h + 1)];
+        for y in 0..h {
+            let mut across = 0;
+            for x in 0..w {
+                across += self.tile_cells[y * w + x][1].count_ones();
+                table[(y + 1) * (w + 1) + x + 1] = table[y * (w + 1) + x + 1] + across;
+            }
+        }
+        table
     }
 
     /// The grid with its lists built on the CPU: itself where they are, else a copy assigned

@@ -151,9 +151,10 @@ pub fn probe_source(features: &FeatureSet, variant: &Variant) -> String {
     [forward_source(features, variant).as_str(), &file("probes.wgsl", PROBES_WGSL)].join("\n")
 }
 
-/// The cluster assignment's compute shader (`shaders/assign.wgsl`, standalone).
+/// The cluster assignment's compute shader: its constants from `plan::gpu_lists`, then
+/// `shaders/assign.wgsl`.
 pub fn assign_source() -> String {
-    file("assign.wgsl", ASSIGN_WGSL).into_owned()
+    [crate::plan::gpu_lists::wgsl_constants().as_str(), &file("assign.wgsl", ASSIGN_WGSL)].join("\n")
 }
 
 /// The lighting parity compute shader (tests only).
