@@ -15,9 +15,10 @@ pub struct Capabilities {
     /// it bounds the cluster lists ([`Capabilities::max_cluster_indices`]) and the storage
     /// light arrays.
     pub max_storage_bytes: u64,
-    /// The device builds cluster lists faster than the CPU: a GPU of its own (wgpu's device
-    /// type is not `Cpu`). On lavapipe and SwiftShader, where the "GPU" is these same cores,
-    /// the CPU's assignment was measured faster (`shade bench lights`).
+    /// Cluster lists go to the device under [`super::Assignment::Auto`]: it is a GPU of its
+    /// own (wgpu's device type is not `Cpu`). On lavapipe, where the "GPU" is these same
+    /// cores, the CPU's assignment was measured 10–20× faster (`shade bench lights`); no
+    /// discrete GPU has been measured.
     pub gpu_assignment: bool,
 }
 
