@@ -125,8 +125,9 @@ impl FrameLists {
             _pad1: 0,
             _pad2: 0,
         };
-        let tiles = grid.tile_cells.iter().map(|&[first, mask]| [first, mask, 0, 0]);
-        let records: Vec<[u32; 4]> = tiles.chain(std::iter::repeat_n([0; 4], cells_n)).collect();
+        // The tiles' records (a grid left to the GPU has no cells yet), room for the cells'.
+        let mut records = grid.gpu_cells();
+        records.resize(grid.tile_cells.len() + cells_n, [0; 4]);
         let params = init("assign", bytemuck::bytes_of(&raw), wgpu::BufferUsages::UNIFORM);
         let buffers = [
             init("assign-lights", bytemuck::cast_slice(&lists.lights), storage),
