@@ -4,9 +4,14 @@
 //                 sphere (and a spot's cone) meets, counted per cluster and kind;
 //   offset_lists  one workgroup: each cluster's first index (an exclusive scan of the
 //                 counts), its record [offset, points, spots, 0], and the total;
-//   write_lists   per row again: the same clusters, the light's index appended to each list;
-//   order_lists   per cluster: its point and spot lists sorted ascending (the CPU's order,
-//                 so the sums are the CPU-assigned frame's), how many of each cast shadows.
+//   write_lists   per row again: the same clusters, the light's index appended to each list
+//                 (in the order the atomics give, into the scratch after the counts, with
+//                 its cluster);
+//   rank_lists    per index: its place in its list sorted ascending (the lights in it below
+//                 it), so the lists are in the CPU's order and the sums the CPU-assigned
+//                 frame's; every invocation's loop is one list long (lavapipe ends an
+//                 invocation's loops after 65 535 iterations in all, see `visit`);
+//   order_lists   per cluster: how many of its points and spots cast shadows.
 
 struct Assign {
     tiles: vec2<u32>,
@@ -34,7 +39,8 @@ struct Assign {
 // The fragment shader's cluster_cells: per tile [first, occupied mask] (written by the CPU),
 // then per occupied cluster [offset, points, spots, shadowed] (written here).
 @group(0) @binding(5) var<storage, read_write> cells: array<vec4<u32>>;
-// Two per cluster (points, spots): counts, then cursors; the last entry the total.
+// Two per cluster (points, spots): counts, then cursors; then the total; then the lists as
+// written, unordered, and each slot's cluster (`scratch`).
 @group(0) @binding(6) var<storage, read_write> counts: array<atomic<u32>>;
 @group(0) @binding(7) var<storage, read_write> indices: array<u32>;
 // Per light, its tile box (by the CPU, Frustum::tile_box): [first column | last column << 16,
@@ -102,6 +108,12 @@ fn cone_meets(s: u32, c: vec3<f32>, r: f32, k: u32) -> bool {
     return angle - asin(min(radius / d, 1.0)) <= cone.w;
 }
 
+// Where slot j of the lists is held while they are written, unordered, past the counts and
+// the total; the slot's cluster `capacity` entries later.
+fn scratch(j: u32) -> u32 {
+    return 2u * assign.cells + 1u + j;
+}
+
 // Work item w's clusters, one row of its light's tile box: counted (write = false) or the
 // light's index appended (write = true). One row per item keeps an invocation's loops short:
 // lavapipe (Mesa 22.3) ends an invocation's loops after 65 535 iterations in all.
@@ -129,7 +141,8 @@ fn visit(w: u32, write: bool) {
                 if write {
                     let slot = atomicAdd(&counts[2u * k + kind], 1u);
                     if slot < assign.capacity {
-                        indices[slot] = local;
+                        atomicStore(&counts[scratch(slot)], local);
+                        atomicStore(&counts[scratch(assign.capacity + slot)], k);
                     }
                 } else {
                     atomicAdd(&counts[2u * k + kind], 1u);
@@ -195,21 +208,41 @@ fn offset_lists(@builtin(local_invocation_index) t: u32) {
     }
 }
 
-// Sorts indices[first, first + n) ascending (insertion: the lists are short) and returns how
-// many are below `shadowed`.
-fn sort_list(first: u32, n: u32, shadowed: u32) -> u32 {
-    var below = 0u;
-    for (var a = first; a < first + n; a++) {
-        let v = indices[a];
-        below += select(0u, 1u, v < shadowed);
-        var b = a;
-        while b > first && indices[b - 1u] > v {
-            indices[b] = indices[b - 1u];
-            b--;
-        }
-        indices[b] = v;
+// Slot j's light moved to its place in its list: after the lights of the list below it
+// (a cluster holds a light once, so the places are distinct).
+@compute @workgroup_size(ASSIGN_GROUP)
+fn rank_lists(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let j = item(id, groups);
+    let total = atomicLoad(&counts[2u * assign.cells]);
+    // Past the capacity the lists are incomplete: the renderer draws the frame again.
+    if j >= total || total > assign.capacity {
+        return;
     }
-    return below;
+    let cell = cells[assign.tiles.x * assign.tiles.y + atomicLoad(&counts[scratch(assign.capacity + j)])];
+    let spots = cell.x + cell.y;
+    let first = select(cell.x, spots, j >= spots);
+    let n = select(cell.y, cell.z, j >= spots);
+    let v = atomicLoad(&counts[scratch(j)]);
+    var below = 0u;
+    for (var b = first; b < first + n; b++) {
+        below += select(0u, 1u, atomicLoad(&counts[scratch(b)]) < v);
+    }
+    indices[first + below] = v;
+}
+
+// How many of the ascending indices[first, first + n) are below `shadowed` (a binary search).
+fn count_below(first: u32, n: u32, shadowed: u32) -> u32 {
+    var lo = 0u;
+    var hi = n;
+    while lo < hi {
+        let mid = (lo + hi) / 2u;
+        if indices[first + mid] < shadowed {
+            lo = mid + 1u;
+        } else {
+            hi = mid;
+        }
+    }
+    return lo;
 }
 
 @compute @workgroup_size(ASSIGN_GROUP)
@@ -224,7 +257,7 @@ fn order_lists(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgr
     if cell.x + cell.y + cell.z > assign.capacity {
         return;
     }
-    let points = sort_list(cell.x, cell.y, assign.shadowed_points);
-    let spots = sort_list(cell.x + cell.y, cell.z, assign.shadowed_spots);
+    let points = count_below(cell.x, cell.y, assign.shadowed_points);
+    let spots = count_below(cell.x + cell.y, cell.z, assign.shadowed_spots);
     cells[at].w = points | (spots << 16u);
 }

@@ -252,3 +252,39 @@ fn gpu_lists_past_their_room_are_drawn_again_with_room_for_them() {
     assert_eq!(renderer.list_redraws(), 1);
     assert!(again.pixels == reference.pixels);
 }
+
+/// A small floor under 1 500 point lights that each reach all of it: every cluster lists them
+/// all, so its list is far longer than any of the other scenes' (lavapipe ends an invocation's
+/// loops after 65 535 iterations, which a per-cluster insertion sort of 1 500 passes).
+#[test]
+fn crowded_clusters_get_their_whole_lists_in_order() {
+    let mut renderer = common::renderer();
+    let mut scene = Scene::new("crowded", Camera::looking_at(DVec3::new(0.0, 3.0, 3.0), DVec3::ZERO));
+    (scene.output.width, scene.output.height, scene.output.msaa) = (64, 48, 1);
+    let m = scene.add_material("m", Material::phong(DVec3::splat(0.6), DVec3::splat(0.3), 8.0));
+    scene.objects.push(Object::new(Shape::Plane { size: 4.0 }, m, Transform::default()));
+    for k in 0..1500 {
+        let a = k as f64 * 2.399_963;
+        let position = DVec3::new(3.0 * a.cos(), 1.0 + (k % 11) as f64 * 0.1, 3.0 * a.sin());
+        let color = DVec3::new(1.0, 0.9, 0.8);
+        let shadow = Shadow::default();
+        scene.lights.push(Light::Point { position, color, intensity: 0.001, range: Some(12.0), shadow });
+    }
+    let cpu = renderer.prepare(&scene, &request(Assignment::Cpu)).expect("prepares");
+    let gpu = renderer.prepare(&scene, &request(Assignment::Gpu)).expect("prepares");
+    let grid = gpu.plan().clusters.as_ref().expect("clustered");
+    let cpu_grid = cpu.plan().clusters.as_ref().expect("clustered");
+    let lists = gpu_lists(&mut renderer, &gpu, grid);
+    let all: Vec<u32> = (0..1500).collect();
+    for (c, (points, spots, shadowed)) in lists.iter().enumerate() {
+        assert_eq!(cpu_grid.lights_of(c).0, &all[..], "cluster {c}: the CPU lists every light");
+        assert!(
+            points == &all && spots.is_empty() && *shadowed == 0,
+            "cluster {c}: {} points, not in order",
+            points.len()
+        );
+    }
+    let a = renderer.draw(&cpu, &Default::default()).expect("draws").frame;
+    let b = renderer.draw(&gpu, &Default::default()).expect("draws").frame;
+    assert!(a.pixels == b.pixels, "the GPU's lists draw the CPU's frame");
+}

@@ -13,12 +13,13 @@ use crate::plan::gpu_lists::ASSIGN_GROUP as GROUP;
 /// the rows are in use, and tested, from 16 384 items on (the device allows 65 535).
 const ROW_GROUPS: usize = 256;
 
-/// The assignment's four compute pipelines and their one bind group layout.
+/// The assignment's five compute pipelines and their one bind group layout.
 pub(super) struct ListPipelines {
     layout: wgpu::BindGroupLayout,
     count: wgpu::ComputePipeline,
     offsets: wgpu::ComputePipeline,
     write: wgpu::ComputePipeline,
+    rank: wgpu::ComputePipeline,
     order: wgpu::ComputePipeline,
 }
 
@@ -60,6 +61,7 @@ impl ListPipelines {
             count: pipeline("count_lists"),
             offsets: pipeline("offset_lists"),
             write: pipeline("write_lists"),
+            rank: pipeline("rank_lists"),
             order: pipeline("order_lists"),
             layout,
         }
@@ -77,9 +79,17 @@ pub(super) struct FrameLists {
     group: wgpu::BindGroup,
     counts: wgpu::Buffer,
     readback: wgpu::Buffer,
-    /// Workgroups of the per-row (of a light's tile box) and the per-cluster passes.
-    dispatch: ([u32; 2], [u32; 2]),
+    /// Workgroups of the per-row (of a light's tile box), the per-index and the per-cluster
+    /// passes.
+    dispatch: [[u32; 2]; 3],
     total_offset: u64,
+}
+
+/// Bytes of the passes' counts buffer for `cells` occupied clusters and room for `capacity`
+/// light indices: two counts per cluster, the total, and the lists as written (unordered),
+/// each index with its cluster, before `rank_lists` puts them in order.
+pub(super) fn counts_bytes(cells: usize, capacity: usize) -> u64 {
+    4 * (2 * cells as u64 + 1 + 2 * capacity as u64)
 }
 
 /// `items` in workgroups of `ASSIGN_GROUP`, as rows of at most [`ROW_GROUPS`].
@@ -145,7 +155,7 @@ impl FrameLists {
             })
         };
         let total_offset = 8 * cells_n as u64;
-        let counts = empty("assign-counts", total_offset + 4, storage);
+        let counts = empty("assign-counts", counts_bytes(cells_n, capacity), storage);
         let indices = empty("cluster-lights", 4 * capacity as u64, storage);
         let readback = empty("assign-total", 4, wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ);
         let mut entries = vec![wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() }];
@@ -172,12 +182,12 @@ impl FrameLists {
             group,
             counts,
             readback,
-            dispatch: (workgroups(items as usize), workgroups(cells_n)),
+            dispatch: [workgroups(items as usize), workgroups(capacity), workgroups(cells_n)],
             total_offset,
         }
     }
 
-    /// Records the four passes, then the copy of the indices they needed for read-back;
+    /// Records the five passes, then the copy of the indices they needed for read-back;
     /// `timer`'s span (the frame's GPU time) begins with the first.
     pub(super) fn encode(
         &self,
@@ -185,11 +195,12 @@ impl FrameLists {
         encoder: &mut wgpu::CommandEncoder,
         timer: Option<&super::timing::PassTimer>,
     ) {
-        let (lights, cells) = self.dispatch;
-        let passes: [(&wgpu::ComputePipeline, [u32; 2]); 4] = [
+        let [lights, indices, cells] = self.dispatch;
+        let passes: [(&wgpu::ComputePipeline, [u32; 2]); 5] = [
             (&pipelines.count, lights),
             (&pipelines.offsets, [1, 1]),
             (&pipelines.write, lights),
+            (&pipelines.rank, indices),
             (&pipelines.order, cells),
         ];
         for (i, (pipeline, [x, y])) in passes.into_iter().enumerate() {

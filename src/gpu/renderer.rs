@@ -205,9 +205,12 @@ impl Renderer {
             return Ok(out);
         }
         let limit = self.capabilities().max_storage_bytes;
-        if self.list_room.saturating_mul(4) as u64 > limit || self.list_room > crate::plan::MAX_CLUSTER_INDICES {
+        // The passes' counts hold the lists too, unordered, beside two counts per cluster.
+        let cells = frame.plan().clusters.as_ref().map_or(0, |g| g.occupied.len());
+        let bytes = super::assign::counts_bytes(cells, self.list_room);
+        if bytes > limit || self.list_room > crate::plan::MAX_CLUSTER_INDICES {
             let what = format!("cluster lists of {} light indices", self.list_room);
-            return Err(Error::StorageLimit { what, bytes: self.list_room as u64 * 4, limit });
+            return Err(Error::StorageLimit { what, bytes, limit });
         }
         self.list_redraws += 1;
         match self.run_once(frame, recording, &finish)? {
