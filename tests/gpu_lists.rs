@@ -232,7 +232,11 @@ fn lists_go_to_the_gpu_only_where_asked_or_the_device_is_a_gpu_and_every_light_h
     // `shade info`'s lines say where the lists are built, and what they hold: the CPU's count.
     let mut report = |a| renderer.prepare(&scene, &request(a)).expect("prepares").plan().light_report().join("\n");
     let (gpu, cpu) = (report(Assignment::Gpu), report(Assignment::Cpu));
-    assert!(gpu.contains("clusters hold geometry; built on the GPU; a cluster lists 4.8 lights on average"), "{gpu}");
+    // 17 472 listed in the 2 762 clusters that hold the floor: 6.33 a cluster.
+    assert!(
+        gpu.contains("2762 clusters hold geometry; built on the GPU; a cluster lists 6.3 lights on average"),
+        "{gpu}"
+    );
     assert_eq!(gpu.replace("built on the GPU; ", ""), cpu);
 }
 

@@ -396,18 +396,19 @@ fn storage_lights_that_nothing_culls_are_looped_without_lists() {
     assert!(lit > 2000, "only {lit} pixels lit and unsaturated");
     // Lights of unlimited reach would be listed in every cluster that holds geometry: where
     // those lists would pass the budget, the plan loops over the arrays instead (1280×720:
-    // the floor occupies about 50 000 of the 4-px tiles' clusters, × 392 unlimited lights =
-    // 19.7 M indices > 2^24).
+    // the floor occupies 35 698 of the 4-px tiles' clusters, × 588 unlimited lights =
+    // 21.0 M indices > 2^24).
     let mut mixed = floor_with_lights(60, 30.0, Some(1.0), 1280, 720);
-    let unlimited = lights_over_floor(14, 30.0, 2.0, 0.01, None, 1, 1).lights;
-    mixed.lights.extend(unlimited.into_iter().chain(lights_over_floor(14, 20.0, 2.0, 0.01, None, 1, 1).lights));
+    for side in [30.0, 20.0, 10.0] {
+        mixed.lights.extend(lights_over_floor(14, side, 2.0, 0.01, None, 1, 1).lights);
+    }
     let p = plan(&mixed);
     assert!(p.features.storage_lights && p.clusters.is_none(), "{}", p.features);
     // The shader loops over the arrays: no object list (it holds 128 lights), no cluster.
     let source = shade::shader::forward_source(&p.features, &p.objects[0].variant);
     assert!(!source.contains("object.point_lights") && !source.contains("cluster_cell("), "{source}");
     assert!(source.contains("let light = lights.points[i];"));
-    assert!(p.objects.iter().all(|o| o.lights.points.len() == 3600 + 392));
+    assert!(p.objects.iter().all(|o| o.lights.points.len() == 3600 + 588));
     // With fewer of them the lists fit and the ranged lights are clustered.
     mixed.lights.truncate(3600 + 100);
     assert!(plan(&mixed).clusters.is_some());
@@ -948,6 +949,51 @@ fn cluster_lists_hold_little_more_than_what_reaches() {
     let frame = Prepared::new(&example, &Default::default(), &Capabilities::CPU).expect("prepares");
     let stats = frame.list_stats(8).expect("lights are listed");
     assert!(stats.listed <= 1.5 * stats.reaching, "many_lights.toml: {stats:?}");
+}
+
+/// Clusters hold geometry only where it is drawn: on the bench floor (a 30 × 30 plane seen at
+/// an angle: a trapezoid on screen) at 320 × 180, every tile holding a point of the floor's
+/// projected quad is occupied, and every occupied tile lies within 1.5 px of it (the
+/// occupancy's bound widens the footprint by a pixel and the tile by 1/16 px). The quad is
+/// the floor's corners through the camera's matrix; points are sampled every ¼ px.
+#[test]
+fn clusters_are_occupied_only_within_a_pixel_of_the_drawn_floor() {
+    let (w, h) = (320u32, 180u32);
+    let scene = shade::bench::lights::floor_scene(1024, w, h);
+    let grid = plan(&scene).clusters.expect("clustered");
+    let view_proj = scene.camera.view_projection(w, h);
+    let half = shade::bench::lights::FLOOR / 2.0;
+    let quad = [(-half, -half), (half, -half), (half, half), (-half, half)].map(|(x, z)| {
+        let ndc = view_proj.project_point3(DVec3::new(x, 0.0, z));
+        ((ndc.x * 0.5 + 0.5) * w as f64, (0.5 - ndc.y * 0.5) * h as f64)
+    });
+    // Convex: inside where every edge's cross product has the sign of the quad's turn.
+    let cross = |k: usize, (x, y): (f64, f64)| {
+        let ((ax, ay), (bx, by)) = (quad[k], quad[(k + 1) % 4]);
+        (bx - ax) * (y - ay) - (by - ay) * (x - ax)
+    };
+    let turn = cross(0, quad[2]).signum();
+    let inside = |p: (f64, f64)| (0..4).all(|k| cross(k, p) * turn >= 0.0);
+    let t = grid.tile_px as f64;
+    let near = |(tx, ty): (u32, u32), r: f64| {
+        let steps = ((t + 2.0 * r) / 0.25) as u32;
+        let at = |i: u32, base: u32| base as f64 * t - r + i as f64 * 0.25;
+        (0..=steps).any(|i| (0..=steps).any(|j| inside((at(i, tx), at(j, ty)))))
+    };
+    let (mut occupied, mut drawn) = (0, 0);
+    for ty in 0..grid.tiles.1 {
+        for tx in 0..grid.tiles.0 {
+            let held = grid.tile_cells[(ty * grid.tiles.0 + tx) as usize][1] != 0;
+            let on = near((tx, ty), 0.0);
+            assert!(held || !on, "tile ({tx}, {ty}) holds floor but no cluster");
+            assert!(!held || near((tx, ty), 1.5), "tile ({tx}, {ty}) is occupied, more than 1.5 px from the floor");
+            occupied += held as u32;
+            drawn += on as u32;
+        }
+    }
+    let tiles = grid.tiles.0 * grid.tiles.1;
+    eprintln!("{occupied} of {tiles} tiles occupied, {drawn} hold floor");
+    assert!(drawn > tiles / 2 && drawn < tiles, "the floor covers part of the frame: {drawn} of {tiles}");
 }
 
 /// Under an error bound a cluster lists little more than a shaded point needs: on a 600 × 600

@@ -247,34 +247,20 @@ impl ClusterGrid {
         }
         // Each light's clusters, as (cell, light) pairs in light order; a stable counting
         // sort by cell then gives every cluster its lights in ascending order.
-        // The point lights in parallel (each its own clusters; the pairs collected in order).
-        let point_pairs: Vec<(u32, u32)> = set
-            .points
-            .par_iter()
-            .enumerate()
-            .map_init(Vec::new, |touched, (i, light)| {
-                match &groups {
-                    Some(g) if !reach.points[i].is_finite() => g.cells_keeping(false, i, touched),
-                    _ => self.clusters_touched(&frustum, light.position, reach.points[i], touched),
-                }
-                touched.iter().map(|&c| (c, i as u32)).collect::<Vec<_>>()
-            })
-            .flatten_iter()
-            .collect();
-        let mut touched = Vec::new();
-        let mut spot_pairs = Vec::new();
-        for (i, light) in set.spots.iter().enumerate() {
+        let point_pairs = in_parallel(&set.points, |i, light, touched| match &groups {
+            Some(g) if !reach.points[i].is_finite() => g.cells_keeping(false, i, touched),
+            _ => self.clusters_touched(&frustum, light.position, reach.points[i], touched),
+        });
+        let spot_pairs = in_parallel(&set.spots, |i, light, touched| {
             match &groups {
-                Some(g) if !reach.spots[i].is_finite() => g.cells_keeping(true, i, &mut touched),
-                _ => self.clusters_touched(&frustum, light.position, reach.spots[i], &mut touched),
+                Some(g) if !reach.spots[i].is_finite() => g.cells_keeping(true, i, touched),
+                _ => self.clusters_touched(&frustum, light.position, reach.spots[i], touched),
             }
-            for &c in &touched {
+            touched.retain(|&c| {
                 let (centre, radius) = frustum.cluster_sphere(c as usize);
-                if spot_reaches_sphere(light, reach.spots[i], centre, radius) {
-                    spot_pairs.push((c, i as u32));
-                }
-            }
-        }
+                spot_reaches_sphere(light, reach.spots[i], centre, radius)
+            });
+        });
         if point_pairs.len() + spot_pairs.len() > max_indices {
             return false;
         }
@@ -550,6 +536,30 @@ impl ClusterGrid {
     }
 }
 
+/// Lights per parallel task of [`ClusterGrid::assign`].
+const LIGHTS_PER_TASK: usize = 1024;
+
+/// The `(cell, light)` pairs of `lights`, in light order: `clusters(i, light, out)` puts
+/// light `i`'s cells into `out` (cleared first); tasks of [`LIGHTS_PER_TASK`] lights in
+/// parallel.
+fn in_parallel<L: Sync>(lights: &[L], clusters: impl Fn(usize, &L, &mut Vec<u32>) + Sync) -> Vec<(u32, u32)> {
+    let tasks: Vec<Vec<(u32, u32)>> = lights
+        .par_chunks(LIGHTS_PER_TASK)
+        .enumerate()
+        .map(|(task, chunk)| {
+            let (mut touched, mut pairs) = (Vec::new(), Vec::new());
+            for (k, light) in chunk.iter().enumerate() {
+                let i = task * LIGHTS_PER_TASK + k;
+                touched.clear();
+                clusters(i, light, &mut touched);
+                pairs.extend(touched.iter().map(|&c| (c, i as u32)));
+            }
+            pairs
+        })
+        .collect();
+    tasks.concat()
+}
+
 /// Clusters accounted together under an error bound: [`GROUP_TILES`]² tiles of one slice,
 /// the box around their clusters, and which lights without a range each group keeps.
 struct Groups {
@@ -676,7 +686,7 @@ impl Frustum {
         let rows: Vec<(f64, f64)> = rows;
         let sides = (columns.iter().map(|&c| Sides::of(c)).collect(), rows.iter().map(|&r| Sides::of(r)).collect());
         let mut frustum = Self { view, world: view.inverse(), tan_x, tan_y, columns, rows, boxes: Vec::new(), sides };
-        frustum.boxes = (0..grid.occupied.len()).map(|c| frustum.cluster_box(grid, c)).collect();
+        frustum.boxes = (0..grid.occupied.len()).into_par_iter().map(|c| frustum.cluster_box(grid, c)).collect();
         frustum
     }
 

@@ -10,18 +10,24 @@
 //! far planes (clipping). On a plane `N·p = d` seen through the pixel direction
 //! `D = (ndc_x tan_x, ndc_y tan_y, 1)` the view depth is `z = d / (N·D)`, so `1/z` is affine
 //! in screen space and its extremes over a screen rectangle are at the rectangle's corners.
-//! For each triangle and each tile its footprint meets, the depths at the corners of the
-//! rectangle `R` (the tile, widened by 1/16 px for the lookup's rounding, met with the
-//! triangle's screen box widened by one pixel) therefore bound every point the triangle can
-//! shade in the tile. A ray-cast sphere shades points inside its proxy cube, not on it: its
-//! tiles get the hull of its faces' depths. Where a plane passes through the eye within `R`
-//! (no finite depth at a corner) the tile gets the triangle's whole clipped depth range.
+//! For each triangle and each tile that its footprint, widened by a pixel in x and y, meets,
+//! the depths at the corners of the rectangle `R` (the tile, widened by 1/16 px for the
+//! lookup's rounding, met with the triangle's screen box widened by one pixel) therefore bound
+//! every point the triangle can shade in the tile (`R` holds the tile's part of the widened
+//! footprint). A tile the widened footprint misses — outside one of the polygon's edges by more
+//! than a pixel's reach, `|e.x| + |e.y|` — gets nothing from the triangle: the corners of a
+//! floor's box that the floor's trapezoid leaves empty (a quarter of the bench floor's
+//! clusters) hold no geometry and list no light. A ray-cast sphere shades points inside its
+//! proxy cube, not on it: its tiles (those its faces' footprints meet) get the hull of its
+//! faces' depths. Where a plane passes through the eye within `R` (no finite depth at a
+//! corner) the tile gets the triangle's whole clipped depth range.
 //!
 //! Slices are widened as the grid's tests are (by 10⁻³, relative), so that a point the GPU's f32
 //! lookup puts into a neighbouring slice is still bounded there.
 
 use crate::geometry::CpuMesh;
-use glam::{DMat4, DVec3};
+use glam::{DMat4, DVec2, DVec3};
+use rayon::prelude::*;
 
 /// Relative widening of depths and slices (f32 rounding in the lookup).
 const MARGIN: f64 = 1e-3;
@@ -110,84 +116,92 @@ impl Screen {
 
 impl Occupancy {
     /// Where `objects` can be shaded in `grid`'s clusters, for a camera of `view` matrix,
-    /// vertical field of view `fov_y_deg` and near and far planes `clip`.
+    /// vertical field of view `fov_y_deg` and near and far planes `clip`: each triangle's
+    /// footprint once, then the tile rows in parallel.
     pub fn new(grid: &Slicing, (view, fov_y_deg): (DMat4, f64), clip: (f64, f64), objects: &[Drawn<'_>]) -> Self {
         let tan_y = (fov_y_deg.to_radians() / 2.0).tan();
         let size = (grid.size.0 as f64, grid.size.1 as f64);
         let screen = Screen { view, tan: (tan_y * size.0 / size.1, tan_y), size, clip };
-        let mut records = Records::default();
+        let mut footprints = Vec::new();
+        let mut hulls = 0;
         for object in objects {
-            let mut hull = std::collections::HashMap::<u32, (f64, f64)>::new();
+            let hull = object.hull.then(|| {
+                hulls += 1;
+                hulls - 1
+            });
             let positions = &object.mesh.positions;
             for tri in object.mesh.indices.chunks_exact(3) {
                 let corner =
                     |k: usize| screen.to_view(object.model.transform_point3(positions[tri[k] as usize].as_dvec3()));
-                let triangle = [corner(0), corner(1), corner(2)];
-                for_each_tile(grid, &screen, triangle, |tile, lo, hi| match object.hull {
-                    true => {
-                        let e = hull.entry(tile).or_insert((lo, hi));
+                footprints.extend(Footprint::of(grid, &screen, [corner(0), corner(1), corner(2)], hull));
+            }
+        }
+        // Per tile row, the footprints that meet it.
+        let mut rows = vec![Vec::new(); grid.tiles.1 as usize];
+        for (i, f) in footprints.iter().enumerate() {
+            for ty in f.rows.0..=f.rows.1 {
+                rows[ty as usize].push(i as u32);
+            }
+        }
+        let clusters: Vec<Vec<_>> = rows
+            .par_iter()
+            .enumerate()
+            .map_init(
+                || Row::new(grid.tiles.0),
+                |row, (ty, of)| row.clusters(grid, &screen, ty as u32, of.iter().map(|&i| &footprints[i as usize])),
+            )
+            .collect();
+        Self { clusters: clusters.concat() }
+    }
+}
+
+/// One tile row's slices while they are gathered, per column, and the depths of the
+/// hull objects' tiles (merged over each object's triangles before they are recorded).
+struct Row {
+    tiles: Vec<Tile>,
+    hulls: std::collections::HashMap<(usize, u32), (f64, f64)>,
+}
+
+impl Row {
+    fn new(columns: u32) -> Self {
+        Self { tiles: (0..columns).map(|_| Tile::default()).collect(), hulls: Default::default() }
+    }
+
+    /// Row `ty`'s occupied clusters `(tile, slice, (lo, hi))`, in tile then slice order, from
+    /// the `footprints` that meet it; the row left empty for the next.
+    fn clusters<'a>(
+        &mut self,
+        grid: &Slicing,
+        screen: &Screen,
+        ty: u32,
+        footprints: impl Iterator<Item = &'a Footprint>,
+    ) -> Vec<(u32, u32, (f64, f64))> {
+        for f in footprints {
+            for tx in f.columns.0..=f.columns.1 {
+                let Some((lo, hi)) = f.depths(grid, screen, (tx, ty)) else { continue };
+                match f.hull {
+                    Some(h) => {
+                        let e = self.hulls.entry((h, tx)).or_insert((lo, hi));
                         *e = (e.0.min(lo), e.1.max(hi));
                     }
-                    false => records.push(tile, lo, hi),
-                });
-            }
-            for (tile, (lo, hi)) in hull {
-                records.push(tile, lo, hi);
+                    None => self.tiles[tx as usize].add(grid, lo, hi),
+                }
             }
         }
-        Self { clusters: records.clusters(grid) }
-    }
-}
-
-/// The depths `(tile, lo, hi)` each triangle can shade in each tile it meets, while they are
-/// gathered (sparse: a frame's geometry meets a few of a tile's slices, so a dense tiles ×
-/// slices array would be mostly empty — 44 MB at 2 px tiles of 1280×720).
-#[derive(Default)]
-struct Records {
-    tiles: Vec<u32>,
-    depths: Vec<(f64, f64)>,
-}
-
-impl Records {
-    fn push(&mut self, tile: u32, lo: f64, hi: f64) {
-        self.tiles.push(tile);
-        self.depths.push((lo, hi));
-    }
-
-    /// The occupied clusters, in tile then slice order: the records sorted by tile (a
-    /// counting sort), each tile's slices gathered ([`Tile::add`]).
-    fn clusters(&self, grid: &Slicing) -> Vec<(u32, u32, (f64, f64))> {
-        let tiles = grid.tiles.0 as usize * grid.tiles.1 as usize;
-        let mut start = vec![0u32; tiles + 1];
-        for &t in &self.tiles {
-            start[t as usize + 1] += 1;
-        }
-        for k in 0..tiles {
-            start[k + 1] += start[k];
-        }
-        let mut cursor = start.clone();
-        let mut sorted = vec![(0.0, 0.0); self.depths.len()];
-        for (&t, &d) in self.tiles.iter().zip(&self.depths) {
-            sorted[cursor[t as usize] as usize] = d;
-            cursor[t as usize] += 1;
+        for ((_, tx), (lo, hi)) in self.hulls.drain() {
+            self.tiles[tx as usize].add(grid, lo, hi);
         }
         let mut clusters = Vec::new();
-        for tile in 0..tiles {
-            let range = start[tile] as usize..start[tile + 1] as usize;
-            if range.is_empty() {
-                continue;
-            }
-            let mut gathered = Tile::default();
-            for &(lo, hi) in &sorted[range] {
-                gathered.add(grid, lo, hi);
-            }
+        for (tx, gathered) in self.tiles.iter_mut().enumerate().filter(|(_, t)| t.mask != 0) {
+            let tile = ty * grid.tiles.0 + tx as u32;
             let mut mask = gathered.mask;
             while mask != 0 {
                 let s = mask.trailing_zeros();
                 mask &= mask - 1;
                 let d = gathered.depths[s as usize];
-                clusters.push((tile as u32, s, (d[0] as f64, d[1] as f64)));
+                clusters.push((tile, s, (d[0] as f64, d[1] as f64)));
             }
+            *gathered = Tile::default();
         }
         clusters
     }
@@ -247,48 +261,86 @@ fn clip_depth(polygon: &[DVec3], (lo, hi): (f64, f64)) -> Vec<DVec3> {
     cut(near, &|p| hi - p.z)
 }
 
-/// Calls `f(tile, lo, hi)` for each tile the triangle's footprint (widened by a pixel) meets,
-/// with the depths it can shade there (see the module's argument).
-fn for_each_tile(grid: &Slicing, screen: &Screen, triangle: [DVec3; 3], mut f: impl FnMut(u32, f64, f64)) {
-    let polygon = clip_depth(&triangle, screen.clip);
-    if polygon.len() < 3 {
-        return;
-    }
-    let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
-    for &p in &polygon {
-        let (px, py) = screen.pixel(p);
-        (x0, y0, x1, y1) = (x0.min(px), y0.min(py), x1.max(px), y1.max(py));
-    }
-    let (x0, y0, x1, y1) = (x0 - 1.0, y0 - 1.0, x1 + 1.0, y1 + 1.0);
-    let (w, h) = screen.size;
-    if !(x1 >= 0.0 && y1 >= 0.0 && x0 <= w && y0 <= h) {
-        return;
-    }
-    let normal = (triangle[1] - triangle[0]).cross(triangle[2] - triangle[0]);
-    let d = normal.dot(triangle[0]);
-    let t = grid.tile_px as f64;
-    let tile = |p: f64, n: u32| ((p / t).floor().max(0.0) as u32).min(n - 1);
-    for ty in tile(y0.max(0.0), grid.tiles.1)..=tile(y1.min(h), grid.tiles.1) {
-        for tx in tile(x0.max(0.0), grid.tiles.0)..=tile(x1.min(w), grid.tiles.0) {
-            let rx = ((tx as f64 * t - TILE_PAD).max(x0), ((tx + 1) as f64 * t + TILE_PAD).min(x1));
-            let ry = ((ty as f64 * t - TILE_PAD).max(y0), ((ty + 1) as f64 * t + TILE_PAD).min(y1));
-            if rx.0 > rx.1 || ry.0 > ry.1 {
-                continue;
-            }
-            let corners = [(rx.0, ry.0), (rx.1, ry.0), (rx.0, ry.1), (rx.1, ry.1)];
-            let depths = corners.map(|c| d / normal.dot(screen.direction(c)));
-            let finite = depths.iter().all(|z| z.is_finite() && *z > 0.0);
-            let (lo, hi) = if finite {
-                let (lo, hi) =
-                    depths.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &z| (a.min(z), b.max(z)));
-                (lo.max(screen.clip.0), hi.min(screen.clip.1))
-            } else {
-                // The plane passes through the eye within R: depths are unbounded along it.
-                screen.clip
-            };
-            if lo <= hi {
-                f(ty * grid.tiles.0 + tx, lo, hi);
-            }
+/// A triangle as the tiles see it: its depth-clipped polygon's pixel box widened by a pixel,
+/// the tiles that box spans, its plane in view space, and the polygon's edges on screen.
+struct Footprint {
+    /// Pixel box `(x0, y0, x1, y1)`, widened by a pixel.
+    bounds: (f64, f64, f64, f64),
+    /// First and last tile column, and row, of the box (clamped to the grid).
+    columns: (u32, u32),
+    rows: (u32, u32),
+    /// The plane `normal · p = d` (view space).
+    normal: DVec3,
+    d: f64,
+    /// Per edge of the projected polygon, its start and its direction, turned so that the
+    /// polygon lies to the left (`cross(e, q − a) ≥ 0`); none where the polygon has no area
+    /// on screen (then the box alone bounds it).
+    edges: Vec<(DVec2, DVec2)>,
+    /// The hull object it belongs to, if any (see [`Drawn::hull`]).
+    hull: Option<usize>,
+}
+
+impl Footprint {
+    /// `triangle` (view space) clipped to the depths, `None` where nothing of it is in view.
+    fn of(grid: &Slicing, screen: &Screen, triangle: [DVec3; 3], hull: Option<usize>) -> Option<Self> {
+        let polygon = clip_depth(&triangle, screen.clip);
+        if polygon.len() < 3 {
+            return None;
         }
+        let pixels: Vec<DVec2> = polygon.iter().map(|&p| DVec2::from(screen.pixel(p))).collect();
+        let (lo, hi) =
+            pixels.iter().fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+        let (x0, y0, x1, y1) = (lo.x - 1.0, lo.y - 1.0, hi.x + 1.0, hi.y + 1.0);
+        let (w, h) = screen.size;
+        if !(x1 >= 0.0 && y1 >= 0.0 && x0 <= w && y0 <= h) {
+            return None;
+        }
+        let t = grid.tile_px as f64;
+        let tile = |p: f64, n: u32| ((p / t).floor().max(0.0) as u32).min(n - 1);
+        let columns = (tile(x0.max(0.0), grid.tiles.0), tile(x1.min(w), grid.tiles.0));
+        let rows = (tile(y0.max(0.0), grid.tiles.1), tile(y1.min(h), grid.tiles.1));
+        let normal = (triangle[1] - triangle[0]).cross(triangle[2] - triangle[0]);
+        let next = |i: usize| pixels[(i + 1) % pixels.len()];
+        let area: f64 = (0..pixels.len()).map(|i| pixels[i].perp_dot(next(i))).sum();
+        let turn = area.signum();
+        let edges = match area.is_finite() && area.abs() > 1e-9 * (hi - lo).length_squared() {
+            true => (0..pixels.len()).map(|i| (pixels[i], (next(i) - pixels[i]) * turn)).collect(),
+            false => Vec::new(),
+        };
+        Some(Self { bounds: (x0, y0, x1, y1), columns, rows, normal, d: normal.dot(triangle[0]), edges, hull })
+    }
+
+    /// The depths `(lo, hi)` the triangle can shade in tile `(tx, ty)` (see the module's
+    /// argument); `None` where the footprint, widened by a pixel, misses the tile.
+    fn depths(&self, grid: &Slicing, screen: &Screen, (tx, ty): (u32, u32)) -> Option<(f64, f64)> {
+        let (x0, y0, x1, y1) = self.bounds;
+        let t = grid.tile_px as f64;
+        let rx = ((tx as f64 * t - TILE_PAD).max(x0), ((tx + 1) as f64 * t + TILE_PAD).min(x1));
+        let ry = ((ty as f64 * t - TILE_PAD).max(y0), ((ty + 1) as f64 * t + TILE_PAD).min(y1));
+        if rx.0 > rx.1 || ry.0 > ry.1 || self.misses(rx, ry) {
+            return None;
+        }
+        let corners = [(rx.0, ry.0), (rx.1, ry.0), (rx.0, ry.1), (rx.1, ry.1)];
+        let depths = corners.map(|c| self.d / self.normal.dot(screen.direction(c)));
+        let finite = depths.iter().all(|z| z.is_finite() && *z > 0.0);
+        let (lo, hi) = if finite {
+            let (lo, hi) = depths.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &z| (a.min(z), b.max(z)));
+            (lo.max(screen.clip.0), hi.min(screen.clip.1))
+        } else {
+            // The plane passes through the eye within R: depths are unbounded along it.
+            screen.clip
+        };
+        (lo <= hi).then_some((lo, hi))
+    }
+
+    /// Whether the rectangle `rx × ry` lies wholly outside the polygon widened by a pixel in
+    /// x and y (a point within a pixel of an inside point q has `cross(e, p − a)` at least
+    /// `cross(e, q − a) − |e.x| − |e.y|`; widened a further 0.1 % for rounding).
+    fn misses(&self, rx: (f64, f64), ry: (f64, f64)) -> bool {
+        self.edges.iter().any(|&(a, e)| {
+            // The rectangle's corner farthest to the edge's left.
+            let c = DVec2::new(if e.y > 0.0 { rx.0 } else { rx.1 }, if e.x > 0.0 { ry.1 } else { ry.0 });
+            e.perp_dot(c - a) < -(e.x.abs() + e.y.abs()) * 1.001
+        })
     }
 }
