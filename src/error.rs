@@ -150,6 +150,21 @@ pub enum Error {
         /// The adapter's limit, in bytes.
         limit: u64,
     },
+    /// A fragment would loop more often than the driver lets a shader invocation loop
+    /// ([`crate::plan::Capabilities::loop_limit`]).
+    #[error(
+        "a fragment of this frame loops up to {iterations} times ({what}), more than the {limit} loop iterations \
+         this driver runs a shader invocation (llvmpipe ends its loops there): give the lights a range or use \
+         fewer of them"
+    )]
+    LoopLimit {
+        /// What the loops go over (`70000 lights`).
+        what: String,
+        /// The iterations the frame's fragment shader may run, at most.
+        iterations: u64,
+        /// The driver's limit.
+        limit: u64,
+    },
     /// A request the adapter lacks a feature for.
     #[error("{what} needs an adapter with {feature}")]
     MissingFeature {
@@ -252,6 +267,7 @@ impl Error {
                 Kind::Input
             }
             TextureSide { .. } | TextureBudget { .. } | ShadowBudget { .. } | StorageLimit { .. } => Kind::Input,
+            LoopLimit { .. } => Kind::Input,
             NotSavable { .. } => Kind::Input,
             SizeMismatch { .. } | BatchFailed { .. } => Kind::Input,
             Usage { .. } | Conflict(_) => Kind::Usage,

@@ -18,7 +18,7 @@ use shade_test_common as common;
 use common::{Tolerance, assert_close};
 use glam::DVec3;
 use shade::lighting::f64::Material;
-use shade::plan::{Capabilities, FramePlan, PlanOptions};
+use shade::plan::{Assignment, Capabilities, FramePlan, PlanOptions};
 use shade::prepare::Prepared;
 use shade::reference::Precision;
 use shade::scene::{Camera, Light, Object, Shape, Transform};
@@ -414,6 +414,64 @@ fn storage_lights_that_nothing_culls_are_looped_without_lists() {
     assert!(plan(&mixed).clusters.is_some());
 }
 
+/// A small floor under `n` unranged point lights at one place, at 8 × 8 pixels.
+fn lights_at_one_place(n: usize) -> Scene {
+    let mut scene = Scene::new("one place", Camera::looking_at(DVec3::new(0.0, 3.0, 3.0), DVec3::ZERO));
+    (scene.output.width, scene.output.height, scene.output.msaa) = (8, 8, 1);
+    let m = scene.add_material("m", Material::phong(DVec3::splat(0.6), DVec3::ZERO, 8.0));
+    scene.objects.push(Object::new(Shape::Plane { size: 4.0 }, m, Transform::default()));
+    let light = point(DVec3::Y, None, 1e-5);
+    scene.lights.extend(std::iter::repeat_n(light, n));
+    scene
+}
+
+/// A fragment that would loop past the driver's limit is refused, never summed in part:
+/// llvmpipe ends an invocation's loops after 65 535 iterations, and 70 000 unranged lights
+/// (nothing culls them: every fragment loops over all) summed 65 535 of them, silently. The
+/// plan bounds the loops (70 000, by hand: one list of every light, no shadow); where the
+/// adapter has the limit the frame is one clear error, elsewhere it renders, and 70 000
+/// lights at one place give twice the light of 35 000 (within 3 %: f32 sums).
+#[test]
+fn fragments_never_loop_past_the_drivers_limit() {
+    let scene = lights_at_one_place(70_000);
+    assert_eq!(plan(&scene).fragment_loops(), (70_000, 70_000));
+    let mut renderer = common::renderer();
+    let half = renderer.render(&lights_at_one_place(35_000)).expect("35 000 lights render");
+    match (renderer.capabilities().loop_limit, renderer.render(&scene)) {
+        (Some(limit), Err(e)) => assert_eq!(
+            e.to_string(),
+            format!(
+                "a fragment of this frame loops up to 70000 times (70000 lights), more than the {limit} loop \
+                 iterations this driver runs a shader invocation (llvmpipe ends its loops there): give the lights \
+                 a range or use fewer of them"
+            )
+        ),
+        (None, Ok(whole)) => {
+            let centre = |f: &Frame| f.pixels[4 * 8 + 4][0] as f64;
+            let ratio = centre(&whole) / centre(&half);
+            assert!((ratio - 2.0).abs() < 0.06, "70 000 lights give {ratio} times the light of 35 000");
+        }
+        (limit, result) => panic!("limit {limit:?}: {:?}", result.map(|_| "rendered")),
+    }
+    // Ranged, so clustered: one cluster's list holds all 70 000 (the GPU's lists: tests/gpu_lists.rs).
+    let mut ranged = scene.clone();
+    for light in &mut ranged.lights {
+        if let Light::Point { range, .. } = light {
+            *range = Some(12.0);
+        }
+    }
+    let request = PlanOptions { assignment: Assignment::Cpu, ..Default::default() }.into();
+    match (renderer.capabilities().loop_limit, renderer.render_with(&ranged, &request, &Default::default())) {
+        (Some(limit), Err(e)) => {
+            let start =
+                format!("a fragment of this frame loops up to 70000 times (70000 lights), more than the {limit} ");
+            assert!(e.to_string().starts_with(&start), "{e}");
+        }
+        (None, Ok(r)) => assert_eq!(r.frame.non_finite_counts(), (0, 0)),
+        (limit, result) => panic!("limit {limit:?}: {:?}", result.map(|_| "rendered")),
+    }
+}
+
 /// The capacity comes from the device's storage binding. On a device offering 1 MiB (the
 /// arrays: 32 B a point light, 64 B a spot, 16 × 32 B directionals): 16 384 point lights fit
 /// (16 384 · 32 + 1 024 · 64 + 512 = 590 336 B, and the next power of two, 32 768, would take
@@ -622,6 +680,10 @@ fn shade_info_and_render_v_report_each_lights_reach() {
     let (ok, out, err) = shade_cli(&["info", example]);
     assert!(ok, "{err}");
     assert!(out.contains("\n  lights: 1024 point, 0 spot, 0 directional (storage arrays)\n"), "{out}");
+    // The driver's loop limit, where it has one (llvmpipe's).
+    let limited = common::renderer().capabilities().loop_limit.is_some();
+    let line = "\nloop limit:           65535 loop iterations per shader invocation (llvmpipe): frames whose fragments";
+    assert_eq!(out.contains(line), limited, "{out}");
     assert!(out.contains("\n  light lists: clustered, 320x180 tiles of 4 px x 24 depth slices, "), "{out}");
     assert!(out.contains(" clusters hold geometry; a cluster lists "), "{out}");
     assert!(out.contains(" light-cluster evaluations, ") && out.contains(": it saves "), "{out}");

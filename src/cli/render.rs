@@ -238,6 +238,11 @@ pub fn info(scene: Option<&Path>, max_error: Option<f64>, cost: &CostModel) -> R
     let (points, spots) = renderer.light_capacity();
     let storage = renderer.capabilities().max_storage_bytes >> 20;
     println!("light capacity:       {points} point or {spots} spot lights ({storage} MiB storage binding)");
+    if let Some(limit) = renderer.capabilities().loop_limit {
+        println!(
+            "loop limit:           {limit} loop iterations per shader invocation (llvmpipe): frames whose fragments loop more are refused"
+        );
+    }
     println!(
         "shadow capacity:      {} shadow views (a spot light 1, a directional light 1 per cascade, a point light 6) in an \
          atlas of at most {} MiB; past it, maps are sized by their light's screen coverage",

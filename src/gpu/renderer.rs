@@ -42,6 +42,9 @@ pub struct Renderer {
     first_room: Option<usize>,
     /// Frames drawn again because the GPU's lists were cut short.
     list_redraws: u64,
+    /// The driver's loop limit ([`Capabilities::loop_limit`]: llvmpipe's, from the adapter's
+    /// name), or the one a test set ([`Renderer::set_loop_limit`]).
+    loop_limit: Option<u64>,
 }
 
 /// Cluster lists read back from the GPU ([`Renderer::read_gpu_lists`]): the cells' records
@@ -56,6 +59,10 @@ struct Recorded {
     /// The lists the GPU builds in this frame, where it does.
     lists: Option<FrameLists>,
 }
+
+/// The loop iterations an llvmpipe shader invocation runs in all (Mesa's
+/// `LP_MAX_TGSI_LOOP_ITERATIONS`, see [`Capabilities::loop_limit`]).
+pub const LLVMPIPE_LOOP_LIMIT: u64 = 65_535;
 
 impl Renderer {
     /// A renderer on a new headless context.
@@ -72,7 +79,20 @@ impl Renderer {
         let shadows = ShadowPass::new(device, &pipelines.object_layout, &textures.layout, stride);
         let (cpu_meshes, meshes) = (MeshCache::new(), GpuMeshes::new());
         let (lists, list_room, first_room, list_redraws) = (None, 0, None, 0);
-        Ok(Self { ctx, pipelines, shadows, textures, cpu_meshes, meshes, lists, list_room, first_room, list_redraws })
+        let loop_limit = ctx.adapter.get_info().name.contains("llvmpipe").then_some(LLVMPIPE_LOOP_LIMIT);
+        Ok(Self {
+            ctx,
+            pipelines,
+            shadows,
+            textures,
+            cpu_meshes,
+            meshes,
+            lists,
+            list_room,
+            first_room,
+            list_redraws,
+            loop_limit,
+        })
     }
 
     /// The context this renderer draws with.
@@ -111,6 +131,7 @@ impl Renderer {
             max_texture_side: device.limits().max_texture_dimension_2d,
             max_storage_bytes: device.limits().max_storage_buffer_binding_size,
             gpu_assignment: self.ctx.adapter.get_info().device_type != wgpu::DeviceType::Cpu,
+            loop_limit: self.loop_limit,
         }
     }
 
@@ -139,6 +160,22 @@ impl Renderer {
         let points = largest(&|n| LightsRaw::storage_size((n, STORAGE_SPOT_LIGHTS)) <= limit);
         let spots = largest(&|n| LightsRaw::storage_size((STORAGE_POINT_LIGHTS, n)) <= limit);
         (points, spots)
+    }
+
+    /// One clear error where a fragment looping over the longest list the GPU built (`longest`
+    /// lights), besides its other loops ([`crate::plan::FramePlan::fragment_loops`]), passes
+    /// the driver's loop limit: the frame just drawn summed part of them.
+    fn check_list_loops(&self, frame: &Prepared, longest: u64) -> Result<()> {
+        let Some(limit) = self.capabilities().loop_limit else { return Ok(()) };
+        let (loops, lights) = frame.plan().fragment_loops();
+        if loops + longest <= limit {
+            return Ok(());
+        }
+        let what = match loops > lights {
+            true => format!("a cluster list of {longest} lights built on the GPU, {lights} more and shadow lookups"),
+            false => format!("a cluster list of {longest} lights built on the GPU and {lights} more"),
+        };
+        Err(Error::LoopLimit { what, iterations: loops + longest, limit })
     }
 
     /// One clear error where the plan's storage light arrays pass the device's storage binding.
@@ -234,7 +271,8 @@ impl Renderer {
             let out = finish(self, r)?;
             let short = match lists {
                 Some(l) => {
-                    let needed = l.needed(&self.ctx)?;
+                    let (needed, longest) = l.needed(&self.ctx)?;
+                    self.check_list_loops(frame, longest)?;
                     (needed > l.capacity, needed)
                 }
                 None => (false, 0),
@@ -341,7 +379,7 @@ impl Renderer {
         let Some((lists, _)) = self.lists_alone(frame)? else {
             return Ok(None);
         };
-        let needed = lists.needed(&self.ctx)?;
+        let (needed, _) = lists.needed(&self.ctx)?;
         if needed > lists.capacity {
             return Err(Error::Internal("the GPU's lists outgrew their estimate (read back at its size only)"));
         }
@@ -374,6 +412,13 @@ impl Renderer {
     /// again with room for what they needed ([`Renderer::list_redraws`]).
     pub fn set_first_list_room(&mut self, indices: Option<usize>) {
         self.first_room = indices;
+    }
+
+    /// Makes the renderer hold its frames to a loop limit of `limit` iterations per shader
+    /// invocation (`None`: none), as on a driver that has it: to test on any driver what one
+    /// with a small limit does.
+    pub fn set_loop_limit(&mut self, limit: Option<u64>) {
+        self.loop_limit = limit;
     }
 
     /// Frames drawn again since the renderer was made because the GPU's lists were cut short.

@@ -20,13 +20,25 @@ pub struct Capabilities {
     /// cores, the CPU's assignment was measured 10–20× faster (`shade bench lights`); no
     /// discrete GPU has been measured.
     pub gpu_assignment: bool,
+    /// The loop iterations one shader invocation may run in all, where the driver ends its
+    /// loops there (`None`: no limit). llvmpipe (lavapipe, Mesa 22.3.6) stops every loop of an
+    /// invocation after 65 535 iterations together (`LP_MAX_TGSI_LOOP_ITERATIONS`): a fragment
+    /// looping over 70 000 lights silently summed 65 535 of them (measured; SwiftShader summed
+    /// all). The frame's plan bounds its fragments' loops ([`super::FramePlan::fragment_loops`])
+    /// and is refused past it.
+    pub loop_limit: Option<u64>,
 }
 
 impl Capabilities {
     /// The CPU references: f64 shading (no f16), frames up to the scene's own limit, and the
     /// storage binding every WebGPU adapter offers (128 MiB).
-    pub const CPU: Self =
-        Self { half: false, max_texture_side: MAX_IMAGE_SIDE, max_storage_bytes: 1 << 27, gpu_assignment: false };
+    pub const CPU: Self = Self {
+        half: false,
+        max_texture_side: MAX_IMAGE_SIDE,
+        max_storage_bytes: 1 << 27,
+        gpu_assignment: false,
+        loop_limit: None,
+    };
 
     /// The most light indices the cluster lists may hold: the storage binding's u32s, at most
     /// [`super::MAX_CLUSTER_INDICES`].

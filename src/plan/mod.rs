@@ -353,6 +353,38 @@ impl FramePlan {
 pub const REACH_LINES: usize = 16;
 
 impl FramePlan {
+    /// A bound on the loop iterations one fragment of this frame runs, and the lights its
+    /// longest light loops go over: per object, the lights its fragments loop over (its
+    /// cluster's longest lists where clustered per pixel, the whole arrays where unlisted,
+    /// else its own list; the directional and area lights besides), the area lights' sample
+    /// grids, and per shadowed light one lookup (a cascade each for a directional light) of
+    /// the frame's widest filter radius r (`shadow.wgsl`: a point, spot or directional light's
+    /// PCF runs (2r + 2) + (2r + 2)² iterations, an area light's soft search and filter
+    /// (2t + 1) + (2t + 1)² with t = ⌊r / 2⌋ and at most (2r + 5) + (2r + 5)²). Lists the GPU
+    /// builds are not known here: their clusters count as none.
+    pub fn fragment_loops(&self) -> (u64, u64) {
+        let f = &self.features;
+        let cluster = self.clusters.as_ref().map_or(0, |g| g.cells.iter().map(|c| c[1] + c[2]).max().unwrap_or(0));
+        let arrays = (self.lights.points.len() + self.lights.spots.len()) as u64;
+        let looped = |o: &ObjectPlan| match (f.clustered, o.variant.gouraud) {
+            (true, false) => cluster as u64,
+            _ if f.unlisted_storage() || o.variant.light_arrays => arrays,
+            _ => (o.lights.points.len() + o.lights.spots.len()) as u64,
+        };
+        let areas = u64::from(f.rect_lights + f.sphere_lights + f.disc_lights);
+        let lights = self.objects.iter().map(looped).max().unwrap_or(0) + u64::from(f.directional_lights) + areas;
+        let k = u64::from(f.area_samples.isqrt());
+        let samples = u64::from(f.rect_lights) * (k + k * k);
+        let s = &self.shadows;
+        let cascades: u64 = s.directionals.iter().map(|&(_, n)| u64::from(n.max(1))).sum();
+        let hard = (s.points.len() + s.spots.len()) as u64 + cascades;
+        let soft = (s.spheres.len() + s.rects.len() + s.discs.len()) as u64;
+        let r = u64::from(s.views.iter().map(|v| v.softness).max().unwrap_or(0));
+        let square = |n: u64| n + n * n;
+        let lookups = hard * (square(2 * r + 2) + 1) + soft * (square(r / 2 * 2 + 1) + square(2 * r + 5) + 1);
+        (lights + samples + lookups, lights)
+    }
+
     /// The shadow maps, in one line (none without shadowed lights): the views, the atlas and
     /// its tiles' sides.
     pub fn shadow_report(&self) -> Option<String> {

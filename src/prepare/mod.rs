@@ -78,6 +78,7 @@ impl Prepared {
         let casters = plan.casters.iter().map(|&(i, _)| meshes.get(&shadow_caster(&scene.objects[i]))).collect();
         meshes.end_frame();
         check_shadow_maps(&plan, caps)?;
+        check_loops(&plan, caps)?;
         let shadow_key = ShadowKey::of(&scene, &plan);
         Ok(Self { scene, budget, meshes: drawn, casters, bounds, plan, shadow_key })
     }
@@ -222,6 +223,20 @@ fn check_device(scene: &Scene, request: &Request, caps: &Capabilities) -> Result
         return Err(Error::MissingFeature { what: "f16 shading", feature: "shader-f16" });
     }
     Ok(())
+}
+
+/// Refuses a frame whose fragments could loop past the driver's limit.
+fn check_loops(plan: &FramePlan, caps: &Capabilities) -> Result<()> {
+    let Some(limit) = caps.loop_limit else { return Ok(()) };
+    let (iterations, lights) = plan.fragment_loops();
+    if iterations <= limit {
+        return Ok(());
+    }
+    let what = match iterations > lights {
+        true => format!("{lights} lights and their shadow lookups"),
+        false => format!("{lights} lights"),
+    };
+    Err(Error::LoopLimit { what, iterations, limit })
 }
 
 /// Refuses shadow maps past the device's textures.
