@@ -105,6 +105,7 @@ TESTS = {
         "gpu_lists",
         "gpu_lists_past_their_room_are_drawn_again_with_room_for_them",
         "gpu_lists_hold_every_light_that_reaches_and_draw_the_cpu_frame_bit_for_bit",
+        "crowded_clusters_get_their_whole_lists_in_order",
     ),
 }
 TIMEOUT_FACTOR = 3  # a binary's timeout: this times its clean run, plus 20 s

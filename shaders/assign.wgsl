@@ -1,9 +1,10 @@
 // Cluster assignment on the GPU: the twin of ClusterGrid::assign's ranged path
-// (src/plan/clusters.rs; its input from src/plan/gpu_lists.rs). Four passes:
+// (src/plan/clusters.rs; its input from src/plan/gpu_lists.rs). Five passes:
 //   count_lists   per row of a light's tile box: every occupied cluster there its reach
 //                 sphere (and a spot's cone) meets, counted per cluster and kind;
 //   offset_lists  one workgroup: each cluster's first index (an exclusive scan of the
-//                 counts), its record [offset, points, spots, 0], the total and the longest;
+//                 counts), its record [offset, points, spots, 0], the total and the longest
+//                 point and spot lists;
 //   write_lists   per row again: the same clusters, the light's index appended to each list
 //                 (in the order the atomics give, into the scratch after the counts, with
 //                 its cluster);
@@ -39,8 +40,8 @@ struct Assign {
 // The fragment shader's cluster_cells: per tile [first, occupied mask] (written by the CPU),
 // then per occupied cluster [offset, points, spots, shadowed] (written here).
 @group(0) @binding(5) var<storage, read_write> cells: array<vec4<u32>>;
-// Two per cluster (points, spots): counts, then cursors; then the total and the longest
-// cluster's lights (read back: a fragment loops over them); then the lists as written,
+// Two per cluster (points, spots): counts, then cursors; then the total and the longest point
+// and spot lists (read back: a fragment loops over them); then the lists as written,
 // unordered, and each slot's cluster (`scratch`).
 @group(0) @binding(6) var<storage, read_write> counts: array<atomic<u32>>;
 @group(0) @binding(7) var<storage, read_write> indices: array<u32>;
@@ -110,9 +111,9 @@ fn cone_meets(s: u32, c: vec3<f32>, r: f32, k: u32) -> bool {
 }
 
 // Where slot j of the lists is held while they are written, unordered, past the counts, the
-// total and the longest; the slot's cluster `capacity` entries later.
+// total and the longest lists; the slot's cluster `capacity` entries later.
 fn scratch(j: u32) -> u32 {
-    return 2u * assign.cells + 2u + j;
+    return 2u * assign.cells + 3u + j;
 }
 
 // Work item w's clusters, one row of its light's tile box: counted (write = false) or the
@@ -196,7 +197,7 @@ fn offset_lists(@builtin(local_invocation_index) t: u32) {
         workgroupBarrier();
     }
     var offset = partial[t] - sum;
-    var longest = 0u;
+    var longest = vec2<u32>(0u);
     for (var k = first; k < last; k++) {
         let p = atomicLoad(&counts[2u * k]);
         let s = atomicLoad(&counts[2u * k + 1u]);
@@ -204,9 +205,10 @@ fn offset_lists(@builtin(local_invocation_index) t: u32) {
         atomicStore(&counts[2u * k], offset);
         atomicStore(&counts[2u * k + 1u], offset + p);
         offset += p + s;
-        longest = max(longest, p + s);
+        longest = max(longest, vec2<u32>(p, s));
     }
-    atomicMax(&counts[2u * assign.cells + 1u], longest);
+    atomicMax(&counts[2u * assign.cells + 1u], longest.x);
+    atomicMax(&counts[2u * assign.cells + 2u], longest.y);
     if t == SCAN_GROUP - 1u {
         atomicStore(&counts[2u * assign.cells], partial[t]);
     }

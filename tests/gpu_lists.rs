@@ -293,18 +293,19 @@ fn crowded_clusters_get_their_whole_lists_in_order() {
     assert!(a.pixels == b.pixels, "the GPU's lists draw the CPU's frame");
     // Under a driver's loop limit of 1 000 iterations a fragment cannot loop over a cluster of
     // 1 500: the CPU's lists are refused as they are planned, the GPU's when their longest
-    // list is read back with the frame. Never a frame that summed part of them.
+    // lists are read back with the frame (1 500 lights and 64 for the loops of fixed count).
+    // Never a frame that summed part of them.
     renderer.set_loop_limit(Some(1000));
     let message = |what: &str| {
         format!(
-            "a fragment of this frame loops up to 1500 times ({what}), more than the 1000 loop iterations this driver \
+            "a fragment of this frame loops up to 1564 times ({what}), more than the 1000 loop iterations this driver \
              runs a shader invocation (llvmpipe ends its loops there): give the lights a range or use fewer of them"
         )
     };
     let refused = renderer.prepare(&scene, &request(Assignment::Cpu)).map(|_| ()).expect_err("refused");
     assert_eq!(refused.to_string(), message("1500 lights"));
     let refused = renderer.draw(&gpu, &Default::default()).map(|_| ()).expect_err("refused");
-    assert_eq!(refused.to_string(), message("a cluster list of 1500 lights built on the GPU and 0 more"));
+    assert_eq!(refused.to_string(), message("cluster lists of 1500 point and 0 spot lights built on the GPU, 0 more"));
     renderer.set_loop_limit(None);
     assert!(renderer.draw(&gpu, &Default::default()).expect("draws").frame.pixels == a.pixels);
 }

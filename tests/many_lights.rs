@@ -428,20 +428,22 @@ fn lights_at_one_place(n: usize) -> Scene {
 /// A fragment that would loop past the driver's limit is refused, never summed in part:
 /// llvmpipe ends an invocation's loops after 65 535 iterations, and 70 000 unranged lights
 /// (nothing culls them: every fragment loops over all) summed 65 535 of them, silently. The
-/// plan bounds the loops (70 000, by hand: one list of every light, no shadow); where the
+/// plan bounds the loops (70 064, by hand: one list of every light, no shadow, 64 for loops of
+/// fixed count); where the
 /// adapter has the limit the frame is one clear error, elsewhere it renders, and 70 000
 /// lights at one place give twice the light of 35 000 (within 3 %: f32 sums).
 #[test]
 fn fragments_never_loop_past_the_drivers_limit() {
     let scene = lights_at_one_place(70_000);
-    assert_eq!(plan(&scene).fragment_loops(), (70_000, 70_000));
+    // 70 000 lights, and the 64 iterations allowed for the loops of fixed count.
+    assert_eq!(plan(&scene).fragment_loops(), (70_064, 70_000));
     let mut renderer = common::renderer();
     let half = renderer.render(&lights_at_one_place(35_000)).expect("35 000 lights render");
     match (renderer.capabilities().loop_limit, renderer.render(&scene)) {
         (Some(limit), Err(e)) => assert_eq!(
             e.to_string(),
             format!(
-                "a fragment of this frame loops up to 70000 times (70000 lights), more than the {limit} loop \
+                "a fragment of this frame loops up to 70064 times (70000 lights), more than the {limit} loop \
                  iterations this driver runs a shader invocation (llvmpipe ends its loops there): give the lights \
                  a range or use fewer of them"
             )
@@ -464,7 +466,7 @@ fn fragments_never_loop_past_the_drivers_limit() {
     match (renderer.capabilities().loop_limit, renderer.render_with(&ranged, &request, &Default::default())) {
         (Some(limit), Err(e)) => {
             let start =
-                format!("a fragment of this frame loops up to 70000 times (70000 lights), more than the {limit} ");
+                format!("a fragment of this frame loops up to 70064 times (70000 lights), more than the {limit} ");
             assert!(e.to_string().starts_with(&start), "{e}");
         }
         (None, Ok(r)) => assert_eq!(r.frame.non_finite_counts(), (0, 0)),

@@ -86,10 +86,11 @@ pub(super) struct FrameLists {
 }
 
 /// Bytes of the passes' counts buffer for `cells` occupied clusters and room for `capacity`
-/// light indices: two counts per cluster, the total and the longest list, and the lists as
-/// written (unordered), each index with its cluster, before `rank_lists` puts them in order.
+/// light indices: two counts per cluster, the total and the longest point and spot lists, and
+/// the lists as written (unordered), each index with its cluster, before `rank_lists` puts
+/// them in order.
 pub(super) fn counts_bytes(cells: usize, capacity: usize) -> u64 {
-    4 * (2 * cells as u64 + 2 + 2 * capacity as u64)
+    4 * (2 * cells as u64 + 3 + 2 * capacity as u64)
 }
 
 /// `items` in workgroups of `ASSIGN_GROUP`, as rows of at most [`ROW_GROUPS`].
@@ -157,7 +158,7 @@ impl FrameLists {
         let total_offset = 8 * cells_n as u64;
         let counts = empty("assign-counts", counts_bytes(cells_n, capacity), storage);
         let indices = empty("cluster-lights", 4 * capacity as u64, storage);
-        let readback = empty("assign-total", 8, wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ);
+        let readback = empty("assign-total", 12, wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ);
         let mut entries = vec![wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() }];
         entries.extend(
             (1..).zip(&buffers).map(|(binding, b)| wgpu::BindGroupEntry { binding, resource: b.as_entire_binding() }),
@@ -211,15 +212,16 @@ impl FrameLists {
             pass.set_bind_group(0, &self.group, &[]);
             pass.dispatch_workgroups(x, y, 1);
         }
-        encoder.copy_buffer_to_buffer(&self.counts, self.total_offset, &self.readback, 0, 8);
+        encoder.copy_buffer_to_buffer(&self.counts, self.total_offset, &self.readback, 0, 12);
     }
 
     /// The light indices the lists needed, once the submission has completed (more than
     /// [`FrameLists::capacity`] means they were cut short, and the frame must be drawn again),
-    /// and the most lights a cluster lists (a fragment's loop over them).
-    pub(super) fn needed(&self, ctx: &super::context::Context) -> crate::error::Result<(usize, u64)> {
+    /// and the most point lights and the most spot lights a cluster lists (a fragment's loops
+    /// over them).
+    pub(super) fn needed(&self, ctx: &super::context::Context) -> crate::error::Result<(usize, [u64; 2])> {
         let bytes = super::readback::map_read(ctx, &self.readback)?;
         let word = |k: usize| bytemuck::pod_read_unaligned::<u32>(&bytes[4 * k..4 * k + 4]);
-        Ok((word(0) as usize, u64::from(word(1))))
+        Ok((word(0) as usize, [u64::from(word(1)), u64::from(word(2))]))
     }
 }

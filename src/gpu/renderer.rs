@@ -162,20 +162,18 @@ impl Renderer {
         (points, spots)
     }
 
-    /// One clear error where a fragment looping over the longest list the GPU built (`longest`
-    /// lights), besides its other loops ([`crate::plan::FramePlan::fragment_loops`]), passes
-    /// the driver's loop limit: the frame just drawn summed part of them.
-    fn check_list_loops(&self, frame: &Prepared, longest: u64) -> Result<()> {
+    /// One clear error where a fragment looping over the longest point and spot lists the GPU
+    /// built (`longest`), besides its other loops ([`crate::plan::FramePlan::fragment_loops`]),
+    /// passes the driver's loop limit: the frame just drawn summed part of them.
+    fn check_list_loops(&self, frame: &Prepared, [points, spots]: [u64; 2]) -> Result<()> {
         let Some(limit) = self.capabilities().loop_limit else { return Ok(()) };
         let (loops, lights) = frame.plan().fragment_loops();
-        if loops + longest <= limit {
+        let iterations = loops + points + spots;
+        if iterations <= limit {
             return Ok(());
         }
-        let what = match loops > lights {
-            true => format!("a cluster list of {longest} lights built on the GPU, {lights} more and shadow lookups"),
-            false => format!("a cluster list of {longest} lights built on the GPU and {lights} more"),
-        };
-        Err(Error::LoopLimit { what, iterations: loops + longest, limit })
+        let what = format!("cluster lists of {points} point and {spots} spot lights built on the GPU, {lights} more");
+        Err(Error::LoopLimit { what, iterations, limit })
     }
 
     /// One clear error where the plan's storage light arrays pass the device's storage binding.
@@ -301,6 +299,8 @@ impl Renderer {
     fn record(&mut self, frame: &Prepared, recording: &Recording) -> Result<Recorded> {
         let (scene, plan) = (frame.scene(), frame.plan());
         self.check_storage(plan)?;
+        // A frame prepared for other capabilities is held to this driver's loop limit too.
+        crate::prepare::check_loops(plan, &self.capabilities())?;
         let ctx = &self.ctx;
         for drawn in frame.meshes().iter().chain(frame.caster_meshes()) {
             self.meshes.upload(drawn, |m| upload_mesh(ctx, m));
@@ -317,11 +317,19 @@ impl Renderer {
         let layout =
             self.pipelines.frame_layout(&self.ctx.device, super::pipelines::FrameKind::of(&plan.features)).clone();
         let lists = plan.clusters.as_ref().and_then(|grid| Some((grid, grid.gpu.as_deref()?)));
+        let limit = self.capabilities().max_storage_bytes;
         let lists = lists.map(|(grid, input)| {
             let pipelines = self.lists.get_or_insert_with(|| ListPipelines::new(&self.ctx.device));
             let room = self.first_room.unwrap_or(input.capacity).max(self.list_room);
-            FrameLists::new(&self.ctx.device, pipelines, grid, input, room)
+            // The room kept from the last frame, beside this frame's clusters.
+            let bytes = super::assign::counts_bytes(grid.occupied.len(), room);
+            if bytes > limit {
+                let what = format!("cluster lists of {room} light indices");
+                return Err(Error::StorageLimit { what, bytes, limit });
+            }
+            Ok(FrameLists::new(&self.ctx.device, pipelines, grid, input, room))
         });
+        let lists = lists.transpose()?;
         let frame_group = frame_bind_group(&self.ctx, &layout, scene, plan, self.shadows.array(), lists.as_ref());
         let raws = object_uniforms(scene, plan);
         let (object_group, stride) = dynamic_uniforms(&self.ctx, "objects", &self.pipelines.object_layout, &raws);

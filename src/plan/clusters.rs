@@ -271,8 +271,8 @@ impl ClusterGrid {
     /// Leaves the lists to the GPU (`shaders/assign.wgsl`): stores the assignment's input
     /// ([`GpuLists`]) instead of assigning. Only where every light has a range: `false` (and
     /// nothing stored) where some light reaches everywhere or falls under an error bound, or
-    /// where the lists could pass `max_indices`; the CPU's [`ClusterGrid::assign`] decides
-    /// those exactly.
+    /// where the lists, with what the passes keep beside them in one binding, could pass
+    /// `max_indices`; the CPU's [`ClusterGrid::assign`] decides those exactly.
     pub fn assign_on_gpu(
         &mut self,
         camera: &Camera,
@@ -289,14 +289,14 @@ impl ClusterGrid {
     /// The input of this grid's assignment of `set` by `reach` (every reach finite) on the
     /// GPU, seen by `camera` ([`GpuLists`]); `None` where the capacity bound passes
     /// what one binding of `max_indices` u32s holds while the lists are written: two counts per
-    /// cluster, the total and the longest list, and per listed light its index and its cluster.
+    /// cluster, the total and the longest lists, and per listed light its index and its cluster.
     fn gpu_lists(
         &self,
         camera: &Camera,
         (set, reach): (&LightSet, &LightReach),
         max_indices: usize,
     ) -> Option<GpuLists> {
-        let max_indices = max_indices.checked_sub(2 * self.occupied.len() + 2)? / 2;
+        let max_indices = max_indices.checked_sub(2 * self.occupied.len() + 3)? / 2;
         let frustum = Frustum::of(camera, self);
         let occupied = self.occupied_table();
         let positions = set.points.iter().map(|l| l.position).chain(set.spots.iter().map(|l| l.position));

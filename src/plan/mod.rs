@@ -352,27 +352,43 @@ impl FramePlan {
 /// rest in one line: how many, and their least and greatest reach).
 pub const REACH_LINES: usize = 16;
 
+/// A bound on a fragment's loops of fixed count, once and per area light
+/// ([`FramePlan::fragment_loops`]: `fragments/area.wgsl` sums a light's 4 or 8 edges up to
+/// six times, 36 iterations; a ray-cast pixel takes at most 4 samples).
+const FIXED_LOOPS: u64 = 64;
+
 impl FramePlan {
     /// A bound on the loop iterations one fragment of this frame runs, and the lights its
     /// longest light loops go over: per object, the lights its fragments loop over (its
     /// cluster's longest lists where clustered per pixel, the whole arrays where unlisted,
     /// else its own list; the directional and area lights besides), the area lights' sample
-    /// grids, and per shadowed light one lookup (a cascade each for a directional light) of
-    /// the frame's widest filter radius r (`shadow.wgsl`: a point, spot or directional light's
-    /// PCF runs (2r + 2) + (2r + 2)² iterations, an area light's soft search and filter
-    /// (2t + 1) + (2t + 1)² with t = ⌊r / 2⌋ and at most (2r + 5) + (2r + 5)²). Lists the GPU
-    /// builds are not known here: their clusters count as none.
+    /// grids, the loops of fixed count (64 iterations, and 64 per area light), and per shadowed
+    /// light one lookup (a cascade each for a directional light) of the frame's widest filter
+    /// radius r
+    /// (`shadow.wgsl`: a point, spot or directional light's PCF runs (2r + 2) + (2r + 2)²
+    /// iterations, an area light's soft search and filter (2t + 1) + (2t + 1)² with t = ⌊r / 2⌋
+    /// and at most (2r + 5) + (2r + 5)² taps, 9 iterations each). The loops of a batch of
+    /// fragments run until its every fragment is done: a clustered fragment counts the longest
+    /// point list and the longest spot list of the frame. Lists the GPU builds are not known
+    /// here: their clusters count as none.
     pub fn fragment_loops(&self) -> (u64, u64) {
         let f = &self.features;
-        let cluster = self.clusters.as_ref().map_or(0, |g| g.cells.iter().map(|c| c[1] + c[2]).max().unwrap_or(0));
-        let arrays = (self.lights.points.len() + self.lights.spots.len()) as u64;
+        // A batch of fragments loops until its every fragment is done, and neighbours may be in
+        // different clusters: the longest point list and the longest spot list, each.
+        let longest = |k: usize| self.clusters.as_ref().map_or(0, |g| g.cells.iter().map(|c| c[k]).max().unwrap_or(0));
+        let cluster = u64::from(longest(1)) + u64::from(longest(2));
+        // The whole arrays, as the shader's loops bound them.
+        let arrays = u64::from(f.point_lights + f.spot_lights);
         let looped = |o: &ObjectPlan| match (f.clustered, o.variant.gouraud) {
-            (true, false) => cluster as u64,
+            (true, false) => cluster,
             _ if f.unlisted_storage() || o.variant.light_arrays => arrays,
             _ => (o.lights.points.len() + o.lights.spots.len()) as u64,
         };
         let areas = u64::from(f.rect_lights + f.sphere_lights + f.disc_lights);
         let lights = self.objects.iter().map(looped).max().unwrap_or(0) + u64::from(f.directional_lights) + areas;
+        // The loops of fixed count, where the compiler keeps them: each area light's polygon
+        // and octagon sums, a ray-cast pixel's samples, the cascades.
+        let fixed = FIXED_LOOPS * (1 + areas);
         let k = u64::from(f.area_samples.isqrt());
         let samples = u64::from(f.rect_lights) * (k + k * k);
         let s = &self.shadows;
@@ -381,8 +397,10 @@ impl FramePlan {
         let soft = (s.spheres.len() + s.rects.len() + s.discs.len()) as u64;
         let r = u64::from(s.views.iter().map(|v| v.softness).max().unwrap_or(0));
         let square = |n: u64| n + n * n;
-        let lookups = hard * (square(2 * r + 2) + 1) + soft * (square(r / 2 * 2 + 1) + square(2 * r + 5) + 1);
-        (lights + samples + lookups, lights)
+        // A soft tap measures its distance to the light's quad (`quad_distance`: 2 × 4).
+        let soft_taps = square(r / 2 * 2 + 1) + square(2 * r + 5);
+        let lookups = hard * (square(2 * r + 2) + 1) + soft * (soft_taps * 9 + 1);
+        (lights + samples + lookups + fixed, lights)
     }
 
     /// The shadow maps, in one line (none without shadowed lights): the views, the atlas and

@@ -226,17 +226,13 @@ fn check_device(scene: &Scene, request: &Request, caps: &Capabilities) -> Result
 }
 
 /// Refuses a frame whose fragments could loop past the driver's limit.
-fn check_loops(plan: &FramePlan, caps: &Capabilities) -> Result<()> {
+pub(crate) fn check_loops(plan: &FramePlan, caps: &Capabilities) -> Result<()> {
     let Some(limit) = caps.loop_limit else { return Ok(()) };
     let (iterations, lights) = plan.fragment_loops();
     if iterations <= limit {
         return Ok(());
     }
-    let what = match iterations > lights {
-        true => format!("{lights} lights and their shadow lookups"),
-        false => format!("{lights} lights"),
-    };
-    Err(Error::LoopLimit { what, iterations, limit })
+    Err(Error::LoopLimit { what: format!("{lights} lights"), iterations, limit })
 }
 
 /// Refuses shadow maps past the device's textures.
