@@ -239,16 +239,10 @@ impl Renderer {
         if !short {
             return Ok(out);
         }
-        let limit = self.capabilities().max_storage_bytes;
-        // The passes' counts hold the lists too, unordered, beside two counts per cluster.
-        let cells = frame.plan().clusters.as_ref().map_or(0, |g| g.occupied.len());
-        let bytes = super::assign::counts_bytes(cells, self.list_room);
-        if bytes > limit || self.list_room > crate::plan::MAX_CLUSTER_INDICES {
-            let what = format!("cluster lists of {} light indices", self.list_room);
-            return Err(Error::StorageLimit { what, bytes, limit });
-        }
+        // Drawn again with the room they needed (`record` refuses it past the storage binding).
+        let again = self.run_once(frame, recording, &finish)?;
         self.list_redraws += 1;
-        match self.run_once(frame, recording, &finish)? {
+        match again {
             (out, false) => Ok(out),
             (_, true) => Err(Error::Internal("the GPU's cluster lists outgrew the room they were given")),
         }
@@ -321,9 +315,10 @@ impl Renderer {
         let lists = lists.map(|(grid, input)| {
             let pipelines = self.lists.get_or_insert_with(|| ListPipelines::new(&self.ctx.device));
             let room = self.first_room.unwrap_or(input.capacity).max(self.list_room);
-            // The room kept from the last frame, beside this frame's clusters.
+            // The room kept from the last frame or the one a short frame needed, beside this
+            // frame's clusters: the passes' counts hold the lists too, unordered.
             let bytes = super::assign::counts_bytes(grid.occupied.len(), room);
-            if bytes > limit {
+            if bytes > limit || room > crate::plan::MAX_CLUSTER_INDICES {
                 let what = format!("cluster lists of {room} light indices");
                 return Err(Error::StorageLimit { what, bytes, limit });
             }
