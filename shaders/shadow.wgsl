@@ -1,7 +1,8 @@
 // Shadow-map lookups: cube_face, receiver_slope, pcf_weight, facing_light, shadow_lookup,
 // occludes, view_visibility, stored_distance, soft_visibility, soft_distance, soft_radius, soft_quad, filter_quad,
-// quad_extent and quad_distance are twins of those of the same name in
-// src/lighting/shadow.rs (which documents the method); the rest read this frame's maps.
+// quad_extent and quad_distance (its edges written out with perp_dot and edge_inside) are twins of
+// those of the same name in src/lighting/shadow.rs (which documents the method); the rest read
+// this frame's maps.
 // Included only in shaders whose feature set has shadowed lights. The views are read from a
 // read-only storage buffer, not a uniform: lavapipe (Mesa 22.3.6) crashes in its draw path
 // (stack smashing, or SIGSEGV) when a uniform array of these structs is indexed dynamically
@@ -343,24 +344,28 @@ fn quad_extent(quad: array<vec2<f32>, 4>) -> f32 {
 // The least signed distance of d inside a quad's edges (either winding; an edge of length 0
 // bounds nothing): positive inside.
 fn quad_distance(quad: array<vec2<f32>, 4>, d: vec2<f32>) -> f32 {
-    var area = 0.0;
-    for (var i = 0u; i < 4u; i++) {
-        let a = quad[i];
-        let b = quad[(i + 1u) % 4u];
-        area += a.x * b.y - a.y * b.x;
-    }
+    // The edges written out, not looped: no loop iterations (llvmpipe counts them, all loops together).
+    let area = ((perp_dot(quad[0], quad[1]) + perp_dot(quad[1], quad[2])) + perp_dot(quad[2], quad[3])) + perp_dot(quad[3], quad[0]);
     let winding = select(1.0, -1.0, area < 0.0);
-    var inside = 3.4028234e38;
-    for (var i = 0u; i < 4u; i++) {
-        let a = quad[i];
-        let e = quad[(i + 1u) % 4u] - a;
-        let length_e = length(e);
-        if length_e > 0.0 {
-            let r = d - a;
-            inside = min(inside, winding * (e.x * r.y - e.y * r.x) / length_e);
-        }
+    let inside = min(edge_inside(quad[0], quad[1], d, winding), edge_inside(quad[1], quad[2], d, winding));
+    return min(min(inside, edge_inside(quad[2], quad[3], d, winding)), edge_inside(quad[3], quad[0], d, winding));
+}
+
+// a.x b.y − a.y b.x.
+fn perp_dot(a: vec2<f32>, b: vec2<f32>) -> f32 {
+    return a.x * b.y - a.y * b.x;
+}
+
+// How far d lies inside the edge a → b of a quad of this winding (the f32 maximum for an edge of
+// length 0: it bounds nothing).
+fn edge_inside(a: vec2<f32>, b: vec2<f32>, d: vec2<f32>, winding: f32) -> f32 {
+    let e = b - a;
+    let length_e = length(e);
+    if !(length_e > 0.0) {
+        return 3.4028234e38;
     }
-    return inside;
+    let r = d - a;
+    return winding * (e.x * r.y - e.y * r.x) / length_e;
 }
 
 // A shadowed area light's contribution `c` (not 0) scaled by its soft visibility from its view

@@ -193,7 +193,7 @@ fn the_wgsl_and_rust_twins_have_the_same_names() {
         // the `*_shadowed` lookups and `stored_depth` read the frame's maps, which the CPU reads in
         // src/reference/shadow.rs.
         // `wgsl_constants` writes the WGSL's constants. `cascade_blend`'s loop is written out in
-        // `directional_cascaded`, the cascades' lookup.
+        // `directional_cascaded`, the cascades' lookup. `perp_dot` is glam's `Vec2::perp_dot` in Rust.
         let rust_only = ["shade", "shade_visible", "wgsl_constants", "cascade_blend"];
         let wgsl_only = [
             "point_shadowed",
@@ -202,6 +202,7 @@ fn the_wgsl_and_rust_twins_have_the_same_names() {
             "directional_cascaded",
             "soft_shadowed",
             "stored_depth",
+            "perp_dot",
         ];
         let missing_wgsl: Vec<_> = r.iter().filter(|n| !w.contains(*n) && !rust_only.contains(&n.as_str())).collect();
         let missing_rust: Vec<_> = w.iter().filter(|n| !r.contains(*n) && !wgsl_only.contains(&n.as_str())).collect();

@@ -417,3 +417,26 @@ fn a_disc_lights_penumbrae_grow_as_the_truth_says() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// Eight soft-shadowed rect lights stay inside llvmpipe's loop limit (65 535 iterations an
+/// invocation, every loop counted together) and are all summed. The plan's bound by hand: per
+/// light the search's 17 rows of 17 taps and the filter's at most 37 rows of 37 (its reach 16:
+/// 2 · 16 + 5), + 1, the taps' distances to the quad loop-free (`quad_distance`'s edges written
+/// out); the 8 lights; 64 for the loops of fixed count, once and per area light:
+/// 8 · 1 713 + 8 + 64 · 9 = 14 288 (counted 9 times a tap before, 123 856 refused the bench's
+/// eight). On the GPU the eight at one place, an eighth as bright each, draw the one's image.
+#[test]
+fn eight_soft_shadowed_rect_lights_are_all_drawn() {
+    let light = rect_light([1.0, 0.0, 0.0], (0.8, 0.3), 256, true);
+    let eighth = vec![light.replace("intensity = 100.0", "intensity = 12.5"); 8].join("\n\n[[lights]]\n");
+    let parse = |text: String| Scene::from_toml_str_in(&text, "s", "s", Path::new(".")).expect("parses");
+    let (one, eight) = (parse(strip(2.0, 0.3, 2.0, &light)), parse(strip(2.0, 0.3, 2.0, &eighth)));
+    let plan =
+        shade::prepare::Prepared::new(&eight, &Default::default(), &shade::plan::Capabilities::CPU).expect("plans");
+    assert_eq!(plan.plan().fragment_loops(), (14_288, 8));
+    let mut renderer = common::renderer();
+    let (a, b) = (common::gpu(&mut renderer, &one), common::gpu(&mut renderer, &eight));
+    // f32 sums of eight eighths: a step at most.
+    let tol = common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 1, over_fraction: 0.0, threshold: 1 };
+    common::assert_close("eight_soft_rects", &b, &a, None, tol);
+}

@@ -398,15 +398,17 @@ pub fn quad_extent(quad: &[Vec2; 4]) -> Real {
 pub fn quad_distance(quad: &[Vec2; 4], d: Vec2) -> Real {
     let area = (0..4).map(|i| quad[i].perp_dot(quad[(i + 1) % 4])).sum::<Real>();
     let winding = if area < 0.0 { -1.0 } else { 1.0 };
-    let mut inside = Real::MAX;
-    for i in 0..4 {
-        let (a, b) = (quad[i], quad[(i + 1) % 4]);
-        let length = (b - a).length();
-        if length > 0.0 {
-            inside = inside.min(winding * (b - a).perp_dot(d - a) / length);
-        }
+    (0..4).map(|i| edge_inside(quad[i], quad[(i + 1) % 4], d, winding)).fold(Real::MAX, Real::min)
+}
+
+/// How far `d` lies inside the edge `a → b` of a quad of this `winding` (±1):
+/// `winding · (b − a) × (d − a) / |b − a|`; `Real::MAX` for an edge of length 0 (it bounds nothing).
+pub fn edge_inside(a: Vec2, b: Vec2, d: Vec2, winding: Real) -> Real {
+    let length = (b - a).length();
+    if !(length > 0.0) {
+        return Real::MAX;
     }
-    inside
+    winding * (b - a).perp_dot(d - a) / length
 }
 
 /// Weight in `[0, 1]` of the cascade `view` (orthographic) at `x`: with `e` the larger of

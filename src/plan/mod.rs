@@ -367,7 +367,7 @@ impl FramePlan {
     /// radius r
     /// (`shadow.wgsl`: a point, spot or directional light's PCF runs (2r + 2) + (2r + 2)²
     /// iterations, an area light's soft search and filter (2t + 1) + (2t + 1)² with t = ⌊r / 2⌋
-    /// and at most (2r + 5) + (2r + 5)² taps, 9 iterations each). The loops of a batch of
+    /// and at most (2r + 5) + (2r + 5)², its taps' distances to the light's shape loop-free). The loops of a batch of
     /// fragments run until its every fragment is done: a clustered fragment counts the longest
     /// point list and the longest spot list of the frame. Lists the GPU builds are not known
     /// here: their clusters count as none.
@@ -397,9 +397,8 @@ impl FramePlan {
         let soft = (s.spheres.len() + s.rects.len() + s.discs.len()) as u64;
         let r = u64::from(s.views.iter().map(|v| v.softness).max().unwrap_or(0));
         let square = |n: u64| n + n * n;
-        // A soft tap measures its distance to the light's quad (`quad_distance`: 2 × 4).
         let soft_taps = square(r / 2 * 2 + 1) + square(2 * r + 5);
-        let lookups = hard * (square(2 * r + 2) + 1) + soft * (soft_taps * 9 + 1);
+        let lookups = hard * (square(2 * r + 2) + 1) + soft * (soft_taps + 1);
         (lights + samples + lookups + fixed, lights)
     }
 
