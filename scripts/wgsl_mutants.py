@@ -3,7 +3,7 @@
 runs the already-built test binaries against each mutant through the debug-only test hook
 `SHADE_SHADER_DIR` (src/shader/mod.rs), so no mutant needs a rebuild.
 
-Usage: scripts/wgsl_mutants.py [--quick] [--file lighting.wgsl] [--list] [--timeout S] [--jobs N]
+Usage: scripts/wgsl_mutants.py [--quick] [--file lighting.wgsl] [--function NAME] [--list] [--timeout S] [--jobs N]
 
 Mutations (comments skipped): binary operator swaps (+ <-> -, * <-> /, < <-> <=, > <-> >=,
 && <-> ||, == <-> !=, += <-> -=), numeric literals +-1 ulp (f32; integers +-1) and x2, a
@@ -72,7 +72,15 @@ TESTS = {
         "gpu_matches_the_cpu_rasteriser_for_each_light_kind",
         "shadow_maps_agree_with_exact_shadow_rays_without_leaks",
     )
-    + [("stability", [])],
+    + [("stability", [])]
+    + each(
+        "soft_shadows",
+        "eight_soft_shadowed_rect_lights_are_all_drawn",
+        "gpu_matches_the_cpu_rasteriser",
+        "penumbrae_grow_from_the_foot_as_the_truth_says",
+        "a_rect_lights_penumbrae_follow_its_extent_across_the_edge",
+        "a_disc_lights_penumbrae_grow_as_the_truth_says",
+    ),
     "raycast.wgsl": [
         ("raycast_sphere", []),
         ("oracle", []),
@@ -367,20 +375,36 @@ def run_binary(name: str, filters: list[str], env: dict, timeout: float) -> tupl
     return verdict, time.monotonic() - start
 
 
+def function_lines(src: str, name: str) -> tuple[int, int]:
+    """The first and last line (1-based) of the module-scope WGSL function `name` (its `fn` line
+    to the next line that is a lone `}`)."""
+    lines = src.splitlines()
+    start = next((i for i, l in enumerate(lines) if l.startswith(f"fn {name}(")), None)
+    if start is None:
+        sys.exit(f"no function {name} in the shader")
+    end = next(i for i in range(start, len(lines)) if lines[i] == "}")
+    return start + 1, end + 1
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="no +-1 ulp mutants")
     ap.add_argument("--file", action="append", help="only this shader (path under shaders/); repeatable")
     ap.add_argument("--list", action="store_true", help="list the mutants and exit")
     ap.add_argument("--full-gate", action="store_true", help="also validate all 2 304 specialisations per mutant")
+    ap.add_argument("--function", action="append", default=[],
+                    help="only the mutants inside this WGSL function (by name); repeatable")
     ap.add_argument("--survivors-of", metavar="JSON", action="append", default=[],
                     help="only the mutants that survived in this earlier result (after adding tests); repeatable")
     args = ap.parse_args()
     files = args.file or list(TESTS)
     if args.list:
         for f in files:
-            for m in mutants_of((ROOT / "shaders" / f).read_text(), args.quick):
-                print(f"{f}:{m.line}: {m.kind}: {m.original!r} -> {m.replacement!r}")
+            src = (ROOT / "shaders" / f).read_text()
+            spans = [function_lines(src, name) for name in args.function]
+            for m in mutants_of(src, args.quick):
+                if not spans or any(a <= m.line <= b for a, b in spans):
+                    print(f"{f}:{m.line}: {m.kind}: {m.original!r} -> {m.replacement!r}")
         return 0
     gate = GATE + ([GATE_SPECIALISATIONS] if args.full_gate else [])
     names = sorted({n for n, _ in gate} | {n for f in files for n, _ in TESTS[f]})
@@ -417,6 +441,9 @@ def main() -> int:
         if args.survivors_of:
             keep = {(r["line"], r["kind"], r["from"], r["to"]) for r in earlier}
             mutants = [m for m in mutants if (m.line, m.kind, m.original, m.replacement) in keep]
+        if args.function:
+            spans = [function_lines(src, name) for name in args.function]
+            mutants = [m for m in mutants if any(a <= m.line <= b for a, b in spans)]
         tests = sorted(TESTS[f], key=lambda nt: clean[(nt[0], tuple(nt[1]))])
         results, counts, t0 = [], {"invalid": 0, "caught": 0, "survived": 0}, time.monotonic()
         print(f"== shaders/{f}: {len(mutants)} mutants", flush=True)
@@ -444,7 +471,7 @@ def main() -> int:
                 print(f"[{i + 1}/{len(mutants)}] {f}:{m.line} {m.kind}: {m.original!r} -> {m.replacement!r}: {status}"
                       + (f" by {by}" if by else ""), flush=True)
         secs = time.monotonic() - t0
-        name = f.replace("/", "_") + (".quick" if args.quick else "") + ".json"
+        name = f.replace("/", "_") + (".quick" if args.quick else "") + (".functions" if args.function else "") + ".json"
         (out_dir / name).write_text(json.dumps(
             {"file": f, "quick": args.quick, "seconds": round(secs), "counts": counts, "mutants": results}, indent=1))
         summary.append((f, len(mutants), counts, secs))

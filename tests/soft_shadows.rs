@@ -264,10 +264,18 @@ fn gpu_matches_the_cpu_rasteriser() {
         let scene = Scene::from_toml_str_in(&text, name, name, Path::new(".")).expect("parses");
         let gpu = common::gpu(&mut renderer, &scene);
         let cpu = common::Reference::new(&renderer, &scene, shade::reference::Precision::F32);
-        // SwiftShader: mean 0.021 / 0.027 steps (a few silhouette pixels; the rect's p99 1 step),
-        // lavapipe 0.001.
-        let tol =
-            common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 64, over_fraction: 5e-4, threshold: 2 };
+        // Lavapipe rasterises as the CPU does: mean 0.0002-0.0005 steps, a step at most (f32
+        // rounding), so a change to the search's or the filter's shape (the blockers it counts, their
+        // weights, the filter's least radius: 3 to 11 steps on a few pixels) fails here. SwiftShader:
+        // mean 0.021 / 0.027 (a few silhouette pixels flip; the rect's p99 1 step).
+        let tol = match cpu.exact_raster {
+            true => {
+                common::Tolerance { mean_steps: 0.005, p99_steps: 1, max_steps: 1, over_fraction: 0.0, threshold: 1 }
+            }
+            false => {
+                common::Tolerance { mean_steps: 0.05, p99_steps: 1, max_steps: 64, over_fraction: 5e-4, threshold: 2 }
+            }
+        };
         common::assert_close(&format!("{name}_gpu_vs_cpu"), &gpu, cpu.frame(), None, cpu.tolerance(tol));
     }
 }
