@@ -386,6 +386,12 @@ def function_lines(src: str, name: str) -> tuple[int, int]:
     return start + 1, end + 1
 
 
+def in_functions(src: str, names: list[str], mutants: list[Mutant]) -> list[Mutant]:
+    """The mutants inside the functions `names` of `src` (all of them where `names` is empty)."""
+    spans = [function_lines(src, name) for name in names]
+    return [m for m in mutants if not spans or any(a <= m.line <= b for a, b in spans)]
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="no +-1 ulp mutants")
@@ -401,10 +407,8 @@ def main() -> int:
     if args.list:
         for f in files:
             src = (ROOT / "shaders" / f).read_text()
-            spans = [function_lines(src, name) for name in args.function]
-            for m in mutants_of(src, args.quick):
-                if not spans or any(a <= m.line <= b for a, b in spans):
-                    print(f"{f}:{m.line}: {m.kind}: {m.original!r} -> {m.replacement!r}")
+            for m in in_functions(src, args.function, mutants_of(src, args.quick)):
+                print(f"{f}:{m.line}: {m.kind}: {m.original!r} -> {m.replacement!r}")
         return 0
     gate = GATE + ([GATE_SPECIALISATIONS] if args.full_gate else [])
     names = sorted({n for n, _ in gate} | {n for f in files for n, _ in TESTS[f]})
@@ -441,9 +445,7 @@ def main() -> int:
         if args.survivors_of:
             keep = {(r["line"], r["kind"], r["from"], r["to"]) for r in earlier}
             mutants = [m for m in mutants if (m.line, m.kind, m.original, m.replacement) in keep]
-        if args.function:
-            spans = [function_lines(src, name) for name in args.function]
-            mutants = [m for m in mutants if any(a <= m.line <= b for a, b in spans)]
+        mutants = in_functions(src, args.function, mutants)
         tests = sorted(TESTS[f], key=lambda nt: clean[(nt[0], tuple(nt[1]))])
         results, counts, t0 = [], {"invalid": 0, "caught": 0, "survived": 0}, time.monotonic()
         print(f"== shaders/{f}: {len(mutants)} mutants", flush=True)
